@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(thrustspace VERSION 0.1.0 LANGUAGES CXX)
+
+# Build cache: ccache when present (CGAL translation units are slow to compile).
+find_program(THRUSTSPACE_CCACHE ccache)
+if(THRUSTSPACE_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${THRUSTSPACE_CCACHE}")
+endif()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(THRUSTSPACE_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+# Every dependency comes from a Debian package (see README.md).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+
+# One helper sets standard, warnings and include root for every module.
+function(thrustspace_module target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(geom)
+add_subdirectory(cli)
+
+if(THRUSTSPACE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest 1.12 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,211 @@
+#include "cli/info.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "cli/layout_options.h"
+#include "geom/algebraic_feasibility.h"
+#include "geom/effectiveness.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+struct InfoOptions {
+  LayoutOptions layout;
+  bool json = false;
+};
+
+struct SpaceSummary {
+  geom::Space space;
+  Eigen::MatrixXd matrix;
+  geom::AlgebraicFeasibility feasibility;
+};
+
+json Rows(const Eigen::MatrixXd& matrix) {
+  json rows = json::array();
+  for (int r = 0; r < matrix.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < matrix.cols(); ++c) row.push_back(matrix(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json Vector(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
+
+template <typename T>
+json Optional(const std::optional<T>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+const char* Form(const geom::Layout& layout) {
+  if (layout.is_geometric()) return "geometric";
+  if (layout.is_matrix_form()) return "matrix";
+  return "mixed";
+}
+
+json SpaceJson(const SpaceSummary& s) {
+  const geom::AlgebraicFeasibility& f = s.feasibility;
+  return {{"dimension", f.dimension},
+          {"matrix", Rows(s.matrix)},
+          {"rank", f.rank},
+          {"full_rank", f.full_rank},
+          {"positive_null_vector",
+           f.positive_null_vector ? Vector(*f.positive_null_vector) : json(nullptr)},
+          {"positively_spanning", f.is_positively_spanning}};
+}
+
+json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& spaces) {
+  json out;
+  out["name"] = layout.name;
+  out["source"] = layout.source;
+  out["description"] = layout.description;
+  out["form"] = Form(layout);
+  out["thrusters"] = layout.size();
+  out["ids"] = layout.ids();
+  json bounds = json::array();
+  for (const geom::Thruster& t : layout.thrusters) {
+    bounds.push_back({{"id", t.id},
+                      {"min_thrust_N", t.min_thrust_N},
+                      {"max_thrust_N", t.max_thrust_N},
+                      {"isp_s", Optional(t.isp_s)},
+                      {"failure_rate_per_s", Optional(t.failure_rate_per_s)}});
+  }
+  out["thruster_values"] = bounds;
+  out["center_of_mass_m"] = Vector(layout.center_of_mass_m);
+  const SpaceSummary& torque = spaces.front();
+  out["torque_matrix"] = Rows(torque.matrix);
+  out["rank"] = torque.feasibility.rank;
+  out["positive_null_vector"] = torque.feasibility.positive_null_vector
+                                    ? Vector(*torque.feasibility.positive_null_vector)
+                                    : json(nullptr);
+  out["positively_spanning"] = torque.feasibility.is_positively_spanning;
+  json by_space = {{"torque", nullptr}, {"force", nullptr}, {"wrench", nullptr}};
+  for (const SpaceSummary& s : spaces) by_space[geom::space_name(s.space)] = SpaceJson(s);
+  out["spaces"] = by_space;
+  out["mission"] = {{"duration_s", Optional(layout.mission.duration_s)},
+                    {"required_torque_Nm", Optional(layout.mission.required_torque_Nm)},
+                    {"target_reliability", Optional(layout.mission.target_reliability)},
+                    {"redundancy_level", Optional(layout.mission.redundancy_level)}};
+  json inertia = nullptr;
+  if (layout.spacecraft.inertia_kgm2) inertia = Rows(*layout.spacecraft.inertia_kgm2);
+  out["spacecraft"] = {{"mass_kg", Optional(layout.spacecraft.mass_kg)},
+                       {"inertia_kgm2", inertia},
+                       {"mesh", Optional(layout.spacecraft.mesh)},
+                       {"body_triangles", layout.body.triangles.rows()}};
+  out["warnings"] = layout.warnings;
+  return out;
+}
+
+std::string Number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%9.4f", value);
+  return buffer;
+}
+
+void PrintMatrix(const geom::Layout& layout, const SpaceSummary& s) {
+  static const char* kTorqueRows[] = {"Mx", "My", "Mz"};
+  static const char* kWrenchRows[] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
+  const char** labels = s.space == geom::Space::kTorque ? kTorqueRows : kWrenchRows;
+  const char* unit = s.space == geom::Space::kForce ? "N/N" : "N·m/N";
+  std::cout << "\n" << geom::space_name(s.space) << " matrix [" << unit
+            << (s.space == geom::Space::kWrench ? " and N/N" : "") << "], " << s.matrix.rows()
+            << " x " << s.matrix.cols() << ":\n    id";
+  for (const geom::Thruster& t : layout.thrusters) std::printf("%10s", t.id.c_str());
+  std::cout << "\n";
+  for (int r = 0; r < s.matrix.rows(); ++r) {
+    std::printf("  %4s", labels[r]);
+    for (int c = 0; c < s.matrix.cols(); ++c) std::cout << " " << Number(s.matrix(r, c));
+    std::cout << "\n";
+  }
+  const geom::AlgebraicFeasibility& f = s.feasibility;
+  std::cout << "  rank " << f.rank << " of " << f.dimension << (f.full_rank ? " (full)" : "")
+            << "; positive null vector: ";
+  if (f.positive_null_vector) {
+    std::cout << "[";
+    for (int i = 0; i < f.positive_null_vector->size(); ++i) {
+      std::printf("%s%.4g", i ? " " : "", (*f.positive_null_vector)[i]);
+    }
+    std::cout << "]";
+  } else {
+    std::cout << "none";
+  }
+  std::cout << "\n  algebraic test (paper 1, Eqs. 8-9): "
+            << (f.is_positively_spanning ? "positively spanning - every direction reachable"
+                                         : "NOT positively spanning")
+            << "\n";
+}
+
+void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spaces) {
+  std::cout << "layout " << layout.name << " (" << layout.source << ")\n";
+  if (!layout.description.empty()) std::cout << "  " << layout.description << "\n";
+  std::cout << "  " << layout.size() << " thrusters, " << Form(layout) << " form; ids";
+  for (const std::string& id : layout.ids()) std::cout << " " << id;
+  std::cout << "\n  thrust bounds [N]:";
+  for (const geom::Thruster& t : layout.thrusters) {
+    std::printf(" %s:[%g,%g]", t.id.c_str(), t.min_thrust_N, t.max_thrust_N);
+  }
+  std::cout << "\n";
+  const geom::Mission& m = layout.mission;
+  if (m.duration_s || m.required_torque_Nm || m.target_reliability || m.redundancy_level) {
+    std::cout << "  mission:";
+    if (m.duration_s) std::cout << " duration " << *m.duration_s << " s;";
+    if (m.required_torque_Nm) std::cout << " required torque " << *m.required_torque_Nm << " N·m;";
+    if (m.target_reliability) std::cout << " target reliability " << *m.target_reliability << ";";
+    if (m.redundancy_level) std::cout << " redundancy level " << *m.redundancy_level;
+    std::cout << "\n";
+  }
+  const geom::Spacecraft& sc = layout.spacecraft;
+  if (sc.mass_kg) std::cout << "  spacecraft: " << *sc.mass_kg << " kg";
+  if (sc.inertia_kgm2) {
+    const Eigen::Matrix3d& i = *sc.inertia_kgm2;
+    std::cout << ", inertia diag(" << i(0, 0) << ", " << i(1, 1) << ", " << i(2, 2) << ") kg·m²";
+  }
+  if (sc.mass_kg || sc.inertia_kgm2) std::cout << "\n";
+  if (!layout.body.empty()) {
+    std::cout << "  body mesh: " << layout.body.triangles.rows() << " triangles\n";
+  }
+  for (const SpaceSummary& s : spaces) PrintMatrix(layout, s);
+  if (!layout.has_force_directions()) {
+    std::cout << "\nforce and wrench spaces: not available (thrusters given by torque_arm_m "
+                 "alone; add force_direction or use the geometric form)\n";
+  }
+}
+
+void RunInfo(const InfoOptions& options) {
+  const geom::Layout layout = options.layout.Load();
+  std::vector<SpaceSummary> spaces;
+  for (geom::Space space : {geom::Space::kTorque, geom::Space::kForce, geom::Space::kWrench}) {
+    if (!geom::has_space(layout, space)) continue;
+    spaces.push_back({space, geom::effectiveness_matrix(layout, space),
+                      geom::algebraic_feasibility(layout, space)});
+  }
+  if (options.json) {
+    std::cout << InfoJson(layout, spaces).dump(2) << "\n";
+  } else {
+    PrintInfo(layout, spaces);
+  }
+}
+
+}  // namespace
+
+void AddInfoCommand(CLI::App& app) {
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* command = app.add_subcommand(
+      "info", "layout summary: ids, bounds, effectiveness matrices, exact ranks, algebraic "
+              "feasibility (positive null vector)");
+  options->layout.AddTo(*command);
+  command->add_flag("--json", options->json, "print one JSON object on stdout");
+  command->callback([options] { RunInfo(*options); });
+}
+
+}  // namespace thrustspace::cli

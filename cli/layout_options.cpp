@@ -1,0 +1,33 @@
+#include "cli/layout_options.h"
+
+#include <iostream>
+
+#include "geom/layout_json.h"
+
+namespace thrustspace::cli {
+
+void LayoutOptions::AddTo(CLI::App& command) {
+  command.add_option("LAYOUT", path, "layout: a thrustspace-layout/1 JSON file or a scene file")
+      ->required();
+  command.add_option("--thruster-prefix", scene.thruster_prefix,
+                     "scene files: node-name prefix of thruster nodes (default \"thruster\")");
+  command
+      .add_option("--thrust-axis", scene.thrust_axis,
+                  "scene files: local axis a thruster node pushes along (default +z)")
+      ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
+  command.add_option("--mesh-scale", scene.mesh_scale,
+                     "scene files: metres per scene unit (default 1)");
+  command.add_option("--snap-grid", scene.snap_grid_m,
+                     "scene files: grid [m] that positions (and, relatively, directions) are "
+                     "snapped to, undoing single-precision noise (default 1e-6; 0 = off)");
+}
+
+geom::Layout LayoutOptions::Load() const {
+  geom::Layout layout = geom::load_layout(path, scene);
+  for (const std::string& warning : layout.warnings) {
+    std::cerr << "warning: " << path << ": " << warning << "\n";
+  }
+  return layout;
+}
+
+}  // namespace thrustspace::cli

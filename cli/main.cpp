@@ -1,0 +1,39 @@
+// thrustspace: exact attainable sets, failure audits and allocators for thruster layouts.
+// Exit codes (DESIGN.md): 0 ran, 2 usage error, 3 invalid input, 4 internal error.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "cli/info.h"
+#include "geom/input_error.h"
+
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitInvalidInput = 3;
+constexpr int kExitInternal = 4;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "thrustspace: what torques and forces a thruster layout can produce, exactly; what "
+      "survives failures; what each allocator reaches."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "thrustspace 0.1.0");
+  thrustspace::cli::AddInfoCommand(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : kExitUsage;
+  } catch (const thrustspace::geom::InputError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const std::exception& error) {
+    std::cerr << "internal error: " << error.what() << "\n";
+    return kExitInternal;
+  }
+  return 0;
+}

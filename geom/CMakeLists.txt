@@ -1,0 +1,15 @@
+add_library(thrustspace_geom
+  algebraic_feasibility.cpp
+  effectiveness.cpp
+  input_error.cpp
+  internal/exact.cpp
+  internal/thruster_values.cpp
+  layout.cpp
+  layout_json.cpp
+  scene.cpp
+)
+add_library(thrustspace::geom ALIAS thrustspace_geom)
+thrustspace_module(thrustspace_geom)
+target_link_libraries(thrustspace_geom
+  PUBLIC Eigen3::Eigen
+  PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json)

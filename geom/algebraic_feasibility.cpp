@@ -1,0 +1,90 @@
+#include "geom/algebraic_feasibility.h"
+
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "geom/internal/exact.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using internal::Rational;
+
+// max t  s.t.  B x = 0,  x_i - t >= 0 (one-sided i),  x_i in [0, 1] (one-sided) or [-1, 1]
+// (two-sided),  t in [0, 1].  Variables x_0..x_{n-1}, t = x_n.  Returns x scaled to max |x| = 1
+// when t* > 0.
+std::optional<std::vector<Rational>> PositiveNullVector(const internal::RationalMatrix& b,
+                                                        const Layout& layout) {
+  const int n = b.cols;
+  const int t = n;
+  CGAL::Quadratic_program<Rational> lp(CGAL::SMALLER, true, Rational(0), true, Rational(1));
+  for (int r = 0; r < b.rows; ++r) {
+    for (int j = 0; j < n; ++j) {
+      if (!CGAL::is_zero(b(r, j))) lp.set_a(j, r, b(r, j));
+    }
+    lp.set_r(r, CGAL::EQUAL);
+    lp.set_b(r, Rational(0));
+  }
+  int row = b.rows;
+  for (int j = 0; j < n; ++j) {
+    if (layout.thrusters[j].is_two_sided()) {
+      lp.set_l(j, true, Rational(-1));
+      continue;
+    }
+    lp.set_a(j, row, Rational(1));
+    lp.set_a(t, row, Rational(-1));
+    lp.set_r(row, CGAL::LARGER);
+    lp.set_b(row, Rational(0));
+    ++row;
+  }
+  lp.set_c(t, Rational(-1));
+
+  const CGAL::Quadratic_program_solution<Rational> solution =
+      CGAL::solve_linear_program(lp, Rational());
+  if (!solution.is_optimal()) {
+    throw std::logic_error("algebraic_feasibility: the bounded LP is not optimal");
+  }
+  std::vector<Rational> x;
+  x.reserve(n + 1);
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
+    x.push_back(it->numerator() / it->denominator());
+  }
+  if (!CGAL::is_positive(x[t])) return std::nullopt;
+  x.resize(n);
+  Rational largest(0);
+  for (const Rational& v : x) largest = std::max(largest, CGAL::abs(v));
+  for (Rational& v : x) v /= largest;
+  return x;
+}
+
+}  // namespace
+
+AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space) {
+  const internal::RationalMatrix b = internal::exact_effectiveness(layout, space);
+  AlgebraicFeasibility out;
+  out.space = space;
+  out.dimension = b.rows;
+  out.rank = internal::rank(b);
+  out.full_rank = out.rank == out.dimension;
+
+  const bool any_one_sided =
+      std::any_of(layout.thrusters.begin(), layout.thrusters.end(),
+                  [](const Thruster& thruster) { return !thruster.is_two_sided(); });
+  if (!any_one_sided) {
+    out.is_positively_spanning = out.full_rank;
+    return out;
+  }
+  const std::optional<std::vector<Rational>> x = PositiveNullVector(b, layout);
+  if (x) {
+    Eigen::VectorXd v(b.cols);
+    for (int j = 0; j < b.cols; ++j) v[j] = internal::to_double((*x)[j]);
+    out.positive_null_vector = v;
+  }
+  out.is_positively_spanning = out.full_rank && x.has_value();
+  return out;
+}
+
+}  // namespace thrustspace::geom

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace thrustspace::geom {
+
+// Bad input: a file, a field or a value that does not meet its contract.
+// The message reads "SOURCE: FIELD: expected EXPECTED, found FOUND", e.g.
+//   layouts/x.json: thrusters[3].max_thrust_N: expected a number > min_thrust_N (0), found -1
+// `source` is the file (or "<text>" / "--flag"), `field` the JSON path or node name.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string source, std::string field, std::string expected, std::string found);
+
+  const std::string& source() const { return source_; }
+  const std::string& field() const { return field_; }
+  const std::string& expected() const { return expected_; }
+  const std::string& found() const { return found_; }
+
+ private:
+  std::string source_;
+  std::string field_;
+  std::string expected_;
+  std::string found_;
+};
+
+}  // namespace thrustspace::geom

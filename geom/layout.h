@@ -1,0 +1,90 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace thrustspace::geom {
+
+// One thruster. Frames: B is the body frame of the layout, T the thruster.
+// A thruster is given in one of two forms:
+//  - geometric: position r_TB_B_m and unit force direction u_T_B (the force on the spacecraft,
+//    opposite the exhaust); its torque column is (r_TB_B_m - c) x u_T_B;
+//  - matrix: torque_arm_m, the torque column itself [N·m per N] (a published configuration
+//    matrix); u_T_B may accompany it (`force_direction` in the file) and then gives the force column.
+struct Thruster {
+  std::string id;                               // unique within the layout
+  std::optional<Eigen::Vector3d> r_TB_B_m;      // [m] geometric form only
+  std::optional<Eigen::Vector3d> u_T_B;         // [-] unit force direction
+  std::optional<Eigen::Vector3d> torque_arm_m;  // [N·m/N] matrix form only
+  double max_thrust_N = 0.0;                    // [N] > min_thrust_N, > 0
+  double min_thrust_N = 0.0;                    // [N] < 0 models a two-sided actuator
+  std::optional<double> isp_s;                  // [s] specific impulse, > 0
+  std::optional<double> failure_rate_per_s;     // [1/s] exponential life, >= 0
+
+  bool is_geometric() const { return r_TB_B_m.has_value(); }
+  bool is_two_sided() const { return min_thrust_N < 0.0; }
+  bool has_force_direction() const { return u_T_B.has_value(); }
+};
+
+// Per-thruster values used where a thruster omits them (as read from the file).
+struct ThrusterDefaults {
+  std::optional<double> max_thrust_N;        // [N]
+  std::optional<double> min_thrust_N;        // [N]; 0 when neither thruster nor defaults give it
+  std::optional<double> isp_s;               // [s]
+  std::optional<double> failure_rate_per_s;  // [1/s]
+};
+
+// What the mission asks of the layout. Every value is optional; a command that needs a missing one
+// names the key to add.
+struct Mission {
+  std::optional<double> duration_s;          // [s] > 0
+  std::optional<double> required_torque_Nm;  // [N·m] >= 0, radius of the required-torque sphere
+  std::optional<double> target_reliability;  // (0, 1)
+  std::optional<int> redundancy_level;       // >= 0
+};
+
+// A triangle mesh in the body frame, used for rendering only.
+struct BodyMesh {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> vertices_m;  // [m] V x 3
+  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangles;      // T x 3 vertex indices
+
+  bool empty() const { return triangles.rows() == 0; }
+};
+
+struct Spacecraft {
+  std::optional<double> mass_kg;                // [kg] > 0
+  std::optional<Eigen::Matrix3d> inertia_kgm2;  // [kg·m²] symmetric positive definite, about c
+  std::optional<std::string> mesh;              // body mesh file as written in the layout
+};
+
+// An immutable thruster layout, as loaded from a `thrustspace-layout/1` file or a scene.
+struct Layout {
+  std::string name;
+  std::string description;
+  std::string source;                                         // file it was read from
+  Eigen::Vector3d center_of_mass_m = Eigen::Vector3d::Zero();  // [m] c, in B
+  ThrusterDefaults defaults;
+  Mission mission;
+  Spacecraft spacecraft;
+  std::vector<Thruster> thrusters;
+  BodyMesh body;                        // the spacecraft body: scene meshes or spacecraft.mesh
+  std::vector<std::string> warnings;    // said while loading (snapped values, ignored metadata)
+
+  int size() const { return static_cast<int>(thrusters.size()); }
+  std::vector<std::string> ids() const;
+  // Index of the thruster with this id, or -1.
+  int index_of(const std::string& id) const;
+  // True when every thruster has a force direction, so force and wrench spaces exist.
+  bool has_force_directions() const;
+  bool is_geometric() const;  // every thruster in geometric form
+  bool is_matrix_form() const;  // every thruster in matrix form
+};
+
+// A direction made unit length robustly: divided first by its largest |component| (so tiny,
+// huge and axis-aligned vectors come out exact), then by its norm.
+// Precondition: finite and not zero (checked by the loaders, which name the field).
+Eigen::Vector3d unit_direction(const Eigen::Vector3d& v);
+
+}  // namespace thrustspace::geom

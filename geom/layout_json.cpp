@@ -1,0 +1,459 @@
+#include "geom/layout_json.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "geom/input_error.h"
+#include "geom/internal/thruster_values.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// --- messages -------------------------------------------------------------------------------
+
+std::string describe_json(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  const char* kind = value.type_name();
+  if (value.is_number()) kind = "number";
+  return text + " (" + kind + ")";
+}
+
+// --- duplicate keys -------------------------------------------------------------------------
+
+// nlohmann::json keeps the last of duplicate keys silently; a parser callback catches them with
+// the JSON path of the second occurrence.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        BeginElement();
+        frames_.push_back(Frame{false, -1, {}, {}});
+        break;
+      case json::parse_event_t::array_start:
+        BeginElement();
+        frames_.push_back(Frame{true, -1, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.key).second) {
+          throw InputError(source_, Path(), "each key once in an object",
+                           "\"" + frame.key + "\" a second time");
+        }
+        break;
+      }
+      case json::parse_event_t::value:
+        BeginElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool is_array;
+    int index;
+    std::set<std::string> keys;
+    std::string key;
+  };
+
+  void BeginElement() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+  }
+
+  std::string Path() const {
+    std::string path;
+    for (const Frame& frame : frames_) {
+      if (frame.is_array) {
+        path += "[" + std::to_string(frame.index) + "]";
+      } else {
+        if (!path.empty()) path += ".";
+        path += frame.key;
+      }
+    }
+    return path;
+  }
+
+  std::string source_;
+  std::vector<Frame> frames_;
+};
+
+// --- typed reading with paths ---------------------------------------------------------------
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  const std::string& source() const { return source_; }
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& expected,
+                         const std::string& found) const {
+    throw InputError(source_, path, expected, found);
+  }
+
+  // Checks that `value` is an object whose keys are all in `allowed`.
+  void Object(const json& value, const std::string& path,
+              std::initializer_list<const char*> allowed) const {
+    if (!value.is_object()) Fail(path, "an object", describe_json(value));
+    for (const auto& [key, unused] : value.items()) {
+      bool known = false;
+      for (const char* name : allowed) known = known || key == name;
+      if (!known) {
+        std::string list;
+        for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+        Fail(Join(path, key), "one of the keys " + list, "unknown key \"" + key + "\"");
+      }
+    }
+  }
+
+  double Number(const json& value, const std::string& path) const {
+    if (!value.is_number()) Fail(path, "a number", describe_json(value));
+    const double number = value.get<double>();
+    if (!std::isfinite(number)) Fail(path, "a finite number", describe_json(value));
+    return number;
+  }
+
+  std::optional<double> OptionalNumber(const json& object, const std::string& path,
+                                       const char* key) const {
+    if (!object.contains(key)) return std::nullopt;
+    return Number(object.at(key), Join(path, key));
+  }
+
+  // A per-thruster value (max_thrust_N, ...), checked by its key's rule.
+  std::optional<double> OptionalThrusterValue(const json& object, const std::string& path,
+                                              const char* key) const {
+    std::optional<double> number = OptionalNumber(object, path, key);
+    if (number) internal::check_value(key, *number, source_, Join(path, key));
+    return number;
+  }
+
+  int Integer(const json& value, const std::string& path) const {
+    if (!value.is_number_integer()) Fail(path, "an integer", describe_json(value));
+    const auto number = value.get<long long>();
+    if (number < -1000000000LL || number > 1000000000LL) {
+      Fail(path, "an integer of reasonable size", describe_json(value));
+    }
+    return static_cast<int>(number);
+  }
+
+  std::string String(const json& value, const std::string& path) const {
+    if (!value.is_string()) Fail(path, "a string", describe_json(value));
+    return value.get<std::string>();
+  }
+
+  Eigen::Vector3d Vector3(const json& value, const std::string& path) const {
+    if (!value.is_array() || value.size() != 3) {
+      Fail(path, "an array of 3 numbers", describe_json(value));
+    }
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) v[k] = Number(value[k], path + "[" + std::to_string(k) + "]");
+    return v;
+  }
+
+  Eigen::Vector3d Direction(const json& value, const std::string& path) const {
+    const Eigen::Vector3d v = Vector3(value, path);
+    if (v.isZero(0.0)) Fail(path, "a direction of non-zero length", describe_json(value));
+    return unit_direction(v);
+  }
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  std::string source_;
+};
+
+// --- sections -------------------------------------------------------------------------------
+
+ThrusterDefaults ReadDefaults(const Reader& in, const json& value) {
+  const std::string path = "defaults";
+  in.Object(value, path, {"max_thrust_N", "min_thrust_N", "isp_s", "failure_rate_per_s"});
+  ThrusterDefaults defaults;
+  defaults.max_thrust_N = in.OptionalThrusterValue(value, path, "max_thrust_N");
+  defaults.min_thrust_N = in.OptionalThrusterValue(value, path, "min_thrust_N");
+  defaults.isp_s = in.OptionalThrusterValue(value, path, "isp_s");
+  defaults.failure_rate_per_s = in.OptionalThrusterValue(value, path, "failure_rate_per_s");
+  if (defaults.max_thrust_N && defaults.min_thrust_N &&
+      !(*defaults.min_thrust_N < *defaults.max_thrust_N)) {
+    in.Fail("defaults.min_thrust_N", "min_thrust_N < max_thrust_N",
+            internal::describe(*defaults.min_thrust_N) + " with max_thrust_N " +
+                internal::describe(*defaults.max_thrust_N));
+  }
+  return defaults;
+}
+
+Mission ReadMission(const Reader& in, const json& value) {
+  const std::string path = "mission";
+  in.Object(value, path,
+            {"duration_s", "required_torque_Nm", "target_reliability", "redundancy_level"});
+  Mission mission;
+  mission.duration_s = in.OptionalNumber(value, path, "duration_s");
+  if (mission.duration_s && !(*mission.duration_s > 0.0)) {
+    in.Fail("mission.duration_s", "a duration > 0 [s]", internal::describe(*mission.duration_s));
+  }
+  mission.required_torque_Nm = in.OptionalNumber(value, path, "required_torque_Nm");
+  if (mission.required_torque_Nm && !(*mission.required_torque_Nm >= 0.0)) {
+    in.Fail("mission.required_torque_Nm", "a torque >= 0 [N·m]",
+            internal::describe(*mission.required_torque_Nm));
+  }
+  mission.target_reliability = in.OptionalNumber(value, path, "target_reliability");
+  if (mission.target_reliability &&
+      !(*mission.target_reliability > 0.0 && *mission.target_reliability < 1.0)) {
+    in.Fail("mission.target_reliability", "a probability strictly between 0 and 1",
+            internal::describe(*mission.target_reliability));
+  }
+  if (value.contains("redundancy_level")) {
+    const int level = in.Integer(value.at("redundancy_level"), "mission.redundancy_level");
+    if (level < 0) in.Fail("mission.redundancy_level", "an integer >= 0", std::to_string(level));
+    mission.redundancy_level = level;
+  }
+  return mission;
+}
+
+Eigen::Matrix3d ReadInertia(const Reader& in, const json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 3) {
+    in.Fail(path, "a 3 x 3 array of numbers [kg·m²]", describe_json(value));
+  }
+  Eigen::Matrix3d inertia;
+  for (int row = 0; row < 3; ++row) {
+    inertia.row(row) = in.Vector3(value[row], path + "[" + std::to_string(row) + "]").transpose();
+  }
+  // Symmetry as typed: the two off-diagonal copies must agree to the last few digits.
+  const double scale = inertia.cwiseAbs().maxCoeff();
+  for (int row = 0; row < 3; ++row) {
+    for (int col = row + 1; col < 3; ++col) {
+      if (std::abs(inertia(row, col) - inertia(col, row)) > 1e-12 * scale) {
+        in.Fail(path + "[" + std::to_string(row) + "][" + std::to_string(col) + "]",
+                "a symmetric inertia matrix (equal to [" + std::to_string(col) + "][" +
+                    std::to_string(row) + "] = " + internal::describe(inertia(col, row)) + ")",
+                internal::describe(inertia(row, col)));
+      }
+    }
+  }
+  if (Eigen::LLT<Eigen::Matrix3d>(inertia).info() != Eigen::Success || !(scale > 0.0)) {
+    in.Fail(path, "a positive definite inertia matrix", describe_json(value));
+  }
+  return inertia;
+}
+
+Spacecraft ReadSpacecraft(const Reader& in, const json& value) {
+  const std::string path = "spacecraft";
+  in.Object(value, path, {"mass_kg", "inertia_kgm2", "mesh"});
+  Spacecraft spacecraft;
+  spacecraft.mass_kg = in.OptionalNumber(value, path, "mass_kg");
+  if (spacecraft.mass_kg && !(*spacecraft.mass_kg > 0.0)) {
+    in.Fail("spacecraft.mass_kg", "a mass > 0 [kg]", internal::describe(*spacecraft.mass_kg));
+  }
+  if (value.contains("inertia_kgm2")) {
+    spacecraft.inertia_kgm2 = ReadInertia(in, value.at("inertia_kgm2"), "spacecraft.inertia_kgm2");
+  }
+  if (value.contains("mesh")) {
+    spacecraft.mesh = in.String(value.at("mesh"), "spacecraft.mesh");
+    if (spacecraft.mesh->empty()) in.Fail("spacecraft.mesh", "a file name", "\"\"");
+  }
+  return spacecraft;
+}
+
+// The scene options of an "import" object, and its mesh path.
+std::pair<std::string, SceneOptions> ReadImport(const Reader& in, const json& value) {
+  const std::string path = "import";
+  in.Object(value, path, {"mesh", "thruster_prefix", "thrust_axis", "mesh_scale", "snap_grid_m"});
+  if (!value.contains("mesh")) in.Fail("import.mesh", "the scene file to import", "nothing");
+  const std::string mesh = in.String(value.at("mesh"), "import.mesh");
+  SceneOptions options;
+  if (value.contains("thruster_prefix")) {
+    options.thruster_prefix = in.String(value.at("thruster_prefix"), "import.thruster_prefix");
+  }
+  if (value.contains("thrust_axis")) {
+    options.thrust_axis = in.String(value.at("thrust_axis"), "import.thrust_axis");
+  }
+  options.mesh_scale = in.OptionalNumber(value, path, "mesh_scale");
+  options.snap_grid_m = in.OptionalNumber(value, path, "snap_grid_m");
+  return {mesh, options};
+}
+
+Thruster ReadThruster(const Reader& in, const json& value, int index,
+                      const ThrusterDefaults& defaults) {
+  const std::string path = "thrusters[" + std::to_string(index) + "]";
+  in.Object(value, path,
+            {"id", "position_m", "direction", "torque_arm_m", "force_direction", "max_thrust_N",
+             "min_thrust_N", "isp_s", "failure_rate_per_s"});
+  Thruster thruster;
+  thruster.id = value.contains("id") ? in.String(value.at("id"), path + ".id")
+                                     : std::to_string(index + 1);
+  if (thruster.id.empty()) in.Fail(path + ".id", "a non-empty id", "\"\"");
+
+  const bool has_position = value.contains("position_m");
+  const bool has_direction = value.contains("direction");
+  const bool has_arm = value.contains("torque_arm_m");
+  if (has_arm && (has_position || has_direction)) {
+    in.Fail(path + "." + (has_position ? "position_m" : "direction"),
+            "either position_m + direction (geometric form) or torque_arm_m (matrix form)",
+            "both forms in one thruster");
+  }
+  if (value.contains("force_direction") && !has_arm) {
+    in.Fail(path + ".force_direction", "force_direction only beside torque_arm_m",
+            has_direction ? "it beside direction (use direction alone)"
+                          : "it without torque_arm_m");
+  }
+  if (has_arm) {
+    thruster.torque_arm_m = in.Vector3(value.at("torque_arm_m"), path + ".torque_arm_m");
+    if (value.contains("force_direction")) {
+      thruster.u_T_B = in.Direction(value.at("force_direction"), path + ".force_direction");
+    }
+  } else if (has_position || has_direction) {
+    if (!has_position) in.Fail(path + ".position_m", "a position [m] beside direction", "nothing");
+    if (!has_direction) in.Fail(path + ".direction", "a direction beside position_m", "nothing");
+    thruster.r_TB_B_m = in.Vector3(value.at("position_m"), path + ".position_m");
+    thruster.u_T_B = in.Direction(value.at("direction"), path + ".direction");
+  } else {
+    in.Fail(path, "position_m + direction or torque_arm_m", "neither");
+  }
+
+  internal::ThrusterValues given;
+  given.max_thrust_N = in.OptionalThrusterValue(value, path, "max_thrust_N");
+  given.min_thrust_N = in.OptionalThrusterValue(value, path, "min_thrust_N");
+  given.isp_s = in.OptionalThrusterValue(value, path, "isp_s");
+  given.failure_rate_per_s = in.OptionalThrusterValue(value, path, "failure_rate_per_s");
+  internal::apply_values(thruster, given, defaults, {in.source(), path + ".", "defaults"});
+  return thruster;
+}
+
+void CheckUniqueIds(const Reader& in, const std::vector<Thruster>& thrusters) {
+  std::map<std::string, int> first;
+  for (int i = 0; i < static_cast<int>(thrusters.size()); ++i) {
+    const auto [it, inserted] = first.emplace(thrusters[i].id, i);
+    if (!inserted) {
+      in.Fail("thrusters[" + std::to_string(i) + "].id",
+              "a unique id (thrusters[" + std::to_string(it->second) + "] has it already)",
+              "\"" + thrusters[i].id + "\"");
+    }
+  }
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw InputError(path, "", "a readable file",
+                     fs::exists(path) ? "a file that cannot be opened" : "no such file");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& file) {
+  const fs::path path(file);
+  if (path.is_absolute() || base_dir.empty()) return path.lexically_normal().string();
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+}  // namespace
+
+Layout layout_from_json_text(const std::string& text, const std::string& source,
+                             const std::string& base_dir, const SceneOptions& scene_overrides) {
+  const Reader in(source);
+  json root;
+  try {
+    root = json::parse(text, DuplicateKeyCheck(source));
+  } catch (const json::exception& error) {
+    // e.g. "parse error at line 3, column 5: syntax error while parsing value - ..."
+    std::string what = error.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    in.Fail("", "well-formed JSON (numbers finite, no NaN or Infinity)", what);
+  }
+
+  in.Object(root, "",
+            {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
+             "spacecraft", "thrusters", "import"});
+  if (!root.contains("format")) in.Fail("format", std::string("\"") + kLayoutFormat + "\"", "nothing");
+  if (in.String(root.at("format"), "format") != kLayoutFormat) {
+    in.Fail("format", std::string("\"") + kLayoutFormat + "\"", describe_json(root.at("format")));
+  }
+
+  Layout layout;
+  layout.source = source;
+  layout.name = root.contains("name") ? in.String(root.at("name"), "name")
+                                      : fs::path(source).stem().string();
+  if (root.contains("description")) {
+    layout.description = in.String(root.at("description"), "description");
+  }
+  if (root.contains("center_of_mass_m")) {
+    layout.center_of_mass_m = in.Vector3(root.at("center_of_mass_m"), "center_of_mass_m");
+  }
+  if (root.contains("defaults")) layout.defaults = ReadDefaults(in, root.at("defaults"));
+  if (root.contains("mission")) layout.mission = ReadMission(in, root.at("mission"));
+  if (root.contains("spacecraft")) layout.spacecraft = ReadSpacecraft(in, root.at("spacecraft"));
+
+  const bool has_import = root.contains("import");
+  if (has_import && root.contains("thrusters")) {
+    in.Fail("thrusters", "thrusters from import.mesh or from this list, not both",
+            "both import and thrusters");
+  }
+  if (has_import) {
+    const auto [mesh, import_options] = ReadImport(in, root.at("import"));
+    if (layout.spacecraft.mesh) {
+      in.Fail("spacecraft.mesh", "no body mesh beside import.mesh (the scene gives the body)",
+              "\"" + *layout.spacecraft.mesh + "\"");
+    }
+    Layout scene = layout_from_scene(Resolve(base_dir, mesh),
+                                     scene_overrides.overriding(import_options), layout.defaults);
+    layout.thrusters = std::move(scene.thrusters);
+    layout.body = std::move(scene.body);
+    layout.warnings = std::move(scene.warnings);
+  } else {
+    if (!root.contains("thrusters")) {
+      in.Fail("thrusters", "a list of thrusters (or an import of a scene)", "nothing");
+    }
+    const json& list = root.at("thrusters");
+    if (!list.is_array()) in.Fail("thrusters", "an array of thrusters", describe_json(list));
+    if (list.empty()) in.Fail("thrusters", "at least one thruster", "an empty list");
+    for (int i = 0; i < static_cast<int>(list.size()); ++i) {
+      layout.thrusters.push_back(ReadThruster(in, list[i], i, layout.defaults));
+    }
+    CheckUniqueIds(in, layout.thrusters);
+    if (layout.spacecraft.mesh) {
+      const std::string mesh_path = Resolve(base_dir, *layout.spacecraft.mesh);
+      if (!fs::exists(mesh_path)) {
+        in.Fail("spacecraft.mesh", "an existing mesh file", "no file " + mesh_path);
+      }
+      layout.body = body_mesh_from_file(mesh_path, 1.0);
+    }
+  }
+  return layout;
+}
+
+Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_overrides) {
+  return layout_from_json_text(ReadFile(path), path, fs::path(path).parent_path().string(),
+                               scene_overrides);
+}
+
+Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
+  std::string extension = fs::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".json") return layout_from_json_file(path, scene_options);
+  if (!fs::exists(path)) throw InputError(path, "", "a layout file (.json or a scene)", "no such file");
+  return layout_from_scene(path, scene_options);
+}
+
+}  // namespace thrustspace::geom
