@@ -116,9 +116,10 @@ void PrintMatrix(const geom::Layout& layout, const SpaceSummary& s) {
   static const char* kTorqueRows[] = {"Mx", "My", "Mz"};
   static const char* kWrenchRows[] = {"Fx", "Fy", "Fz", "Mx", "My", "Mz"};
   const char** labels = s.space == geom::Space::kTorque ? kTorqueRows : kWrenchRows;
-  const char* unit = s.space == geom::Space::kForce ? "N/N" : "N·m/N";
-  std::cout << "\n" << geom::space_name(s.space) << " matrix [" << unit
-            << (s.space == geom::Space::kWrench ? " and N/N" : "") << "], " << s.matrix.rows()
+  const char* unit = s.space == geom::Space::kTorque  ? "N·m/N"
+                     : s.space == geom::Space::kForce ? "N/N"
+                                                      : "force rows N/N, torque rows N·m/N";
+  std::cout << "\n" << geom::space_name(s.space) << " matrix [" << unit << "], " << s.matrix.rows()
             << " x " << s.matrix.cols() << ":\n    id";
   for (const geom::Thruster& t : layout.thrusters) std::printf("%10s", t.id.c_str());
   std::cout << "\n";
@@ -169,6 +170,10 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
   if (sc.inertia_kgm2) {
     const Eigen::Matrix3d& i = *sc.inertia_kgm2;
     std::cout << ", inertia diag(" << i(0, 0) << ", " << i(1, 1) << ", " << i(2, 2) << ") kg·m²";
+    if (!i.isDiagonal(0.0)) {
+      std::cout << " with products of inertia (" << i(0, 1) << ", " << i(0, 2) << ", " << i(1, 2)
+                << ")";
+    }
   }
   if (sc.mass_kg || sc.inertia_kgm2) std::cout << "\n";
   if (!layout.body.empty()) {

@@ -22,8 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Single-precision noise of a value that came through assimp's float transforms, relative to the
-// size of the vector it belongs to.
-constexpr double kFloatNoise = 8.0 * FLT_EPSILON;
+// size of the vector it belongs to (a few float roundings: quaternion to matrix, matrix products).
+constexpr double kFloatNoise = 4.0 * FLT_EPSILON;
 
 struct Resolved {
   std::string prefix;
@@ -258,7 +258,11 @@ class SceneReader {
                            "failure_rate_per_s",
                            "unknown key \"" + key + "\"");
         }
-        layout_.warnings.push_back(key_field + " is not a thruster key; ignored");
+        // Other formats carry bookkeeping of their own (FBX: IsNull, InheritType, ...); only a
+        // key that looks like a misspelt thruster key is worth a warning.
+        if (LooksLikeThrusterKey(key)) {
+          layout_.warnings.push_back(key_field + " is not a thruster key; ignored");
+        }
         continue;
       }
       const std::optional<double> number = Number(entry);
@@ -266,6 +270,14 @@ class SceneReader {
       internal::check_value(key, *number, path_, key_field);
       *slot = number;
     }
+  }
+
+  static bool LooksLikeThrusterKey(std::string key) {
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* word : {"thrust", "isp", "failure", "rate"}) {
+      if (key.find(word) != std::string::npos) return true;
+    }
+    return false;
   }
 
   static std::optional<double> Number(const aiMetadataEntry& entry) {

@@ -1,3 +1,26 @@
 include(GoogleTest)
+
+# Shared test helpers (temporary folders, file writing) and the compile definitions that let tests
+# find the reference layouts and the CLI without guessing relative paths.
+add_library(thrustspace_test_support INTERFACE)
+target_include_directories(thrustspace_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(thrustspace_test_support INTERFACE
+  THRUSTSPACE_LAYOUTS_DIR="${PROJECT_SOURCE_DIR}/layouts")
+
+# Every file in layouts/ is listed here once; tests/geom/layouts_test.cpp fails when a file in the
+# folder is missing from this list, so no layout escapes the CLI run below.
+set(THRUSTSPACE_LAYOUT_FILES
+  example-bus-geometric.json
+  example-bus.gltf
+  example-bus.json
+  ghobadi2020-config1.json
+  ghobadi2020-config2.json
+  ghobadi2020-config3.json
+  spheres.json
+)
+string(REPLACE ";" "," THRUSTSPACE_LAYOUT_LIST "${THRUSTSPACE_LAYOUT_FILES}")
+target_compile_definitions(thrustspace_test_support INTERFACE
+  THRUSTSPACE_LAYOUT_LIST="${THRUSTSPACE_LAYOUT_LIST}")
+
 add_subdirectory(geom)
 add_subdirectory(cli)

@@ -1,0 +1,17 @@
+add_executable(cli_tests
+  info_test.cpp
+)
+thrustspace_module(cli_tests)
+target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
+  GTest::gmock GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>")
+add_dependencies(cli_tests thrustspace)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# Every reference layout runs through the CLI, human-readable and --json.
+foreach(layout IN LISTS THRUSTSPACE_LAYOUT_FILES)
+  add_test(NAME layout.info.${layout}
+    COMMAND thrustspace info "${PROJECT_SOURCE_DIR}/layouts/${layout}")
+  add_test(NAME layout.info_json.${layout}
+    COMMAND thrustspace info "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
+endforeach()

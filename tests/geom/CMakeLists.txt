@@ -1,0 +1,13 @@
+add_executable(geom_tests
+  algebraic_feasibility_test.cpp
+  effectiveness_test.cpp
+  layout_json_test.cpp
+  layout_test.cpp
+  layouts_test.cpp
+  scene_test.cpp
+)
+thrustspace_module(geom_tests)
+target_link_libraries(geom_tests PRIVATE
+  thrustspace::geom thrustspace_test_support assimp::assimp nlohmann_json::nlohmann_json
+  GTest::gmock GTest::gtest_main)
+gtest_discover_tests(geom_tests DISCOVERY_TIMEOUT 60)
