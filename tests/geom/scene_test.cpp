@@ -288,7 +288,7 @@ TEST(Scene, ExampleBusSceneAndEquivalentJsonGiveIdenticalMatrices) {
   EXPECT_EQ(*sidecar.thrusters[0].isp_s, *json_form.thrusters[0].isp_s);
 }
 
-// FBX and COLLADA go through the same node walk: convert a glTF with assimp's exporter and
+// Binary glTF, FBX and COLLADA go through the same node walk: convert a glTF with assimp's exporter and
 // read it back. assimp 5.2's binary FBX exporter fails its own assertion (SceneCombiner) and
 // writes a file its importer rejects, so the FBX case uses its ASCII FBX exporter ("fbxa"); that
 // exporter also drops the root node's own transform, so the rotated "bus" sits under an identity
@@ -305,7 +305,8 @@ TEST_P(SceneFormats, OtherFormatsThroughTheSameCode) {
   const aiScene* scene = importer.ReadFile(gltf, 0);
   ASSERT_NE(scene, nullptr);
   Assimp::Exporter exporter;
-  const std::string out = dir.File("bus." + std::string(format == std::string("collada") ? "dae" : "fbx"));
+  const std::string extension = format == "collada" ? "dae" : format == "glb2" ? "glb" : "fbx";
+  const std::string out = dir.File("bus." + extension);
   ASSERT_EQ(exporter.Export(scene, format, out), AI_SUCCESS) << exporter.GetErrorString();
 
   ThrusterDefaults defaults;
@@ -319,7 +320,7 @@ TEST_P(SceneFormats, OtherFormatsThroughTheSameCode) {
   EXPECT_EQ(*layout.thrusters[1].u_T_B, Eigen::Vector3d(0, 0, 1));
 }
 
-INSTANTIATE_TEST_SUITE_P(Exported, SceneFormats, ::testing::Values("collada", "fbxa"));
+INSTANTIATE_TEST_SUITE_P(Exported, SceneFormats, ::testing::Values("collada", "fbxa", "glb2"));
 
 // --- bad scenes: each names the file and the node -------------------------------------------
 
