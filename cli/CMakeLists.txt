@@ -1,4 +1,5 @@
 add_executable(thrustspace
+  ams.cpp
   info.cpp
   layout_options.cpp
   main.cpp

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/effectiveness.h"
@@ -25,27 +26,6 @@ struct SpaceSummary {
   Eigen::MatrixXd matrix;
   geom::AlgebraicFeasibility feasibility;
 };
-
-json Rows(const Eigen::MatrixXd& matrix) {
-  json rows = json::array();
-  for (int r = 0; r < matrix.rows(); ++r) {
-    json row = json::array();
-    for (int c = 0; c < matrix.cols(); ++c) row.push_back(matrix(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json Vector(const Eigen::VectorXd& v) {
-  json out = json::array();
-  for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
-  return out;
-}
-
-template <typename T>
-json Optional(const std::optional<T>& value) {
-  return value ? json(*value) : json(nullptr);
-}
 
 const char* Form(const geom::Layout& layout) {
   if (layout.is_geometric()) return "geometric";

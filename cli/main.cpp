@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/ams.h"
 #include "cli/info.h"
 #include "geom/input_error.h"
 
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "thrustspace 0.1.0");
   thrustspace::cli::AddInfoCommand(app);
+  thrustspace::cli::AddAmsCommand(app);
+  thrustspace::cli::AddRedundancyCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -1,15 +1,18 @@
 add_library(thrustspace_geom
   algebraic_feasibility.cpp
+  attainable_set.cpp
   effectiveness.cpp
   input_error.cpp
   internal/exact.cpp
+  internal/integer_zonotope.cpp
   internal/thruster_values.cpp
   layout.cpp
   layout_json.cpp
+  redundancy.cpp
   scene.cpp
 )
 add_library(thrustspace::geom ALIAS thrustspace_geom)
 thrustspace_module(thrustspace_geom)
 target_link_libraries(thrustspace_geom
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json)
+  PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json gmpxx gmp mpfr)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "geom/input_error.h"
+
 namespace thrustspace::geom {
 
 std::vector<std::string> Layout::ids() const {
@@ -33,6 +35,33 @@ bool Layout::is_geometric() const {
 bool Layout::is_matrix_form() const {
   return std::none_of(thrusters.begin(), thrusters.end(),
                       [](const Thruster& t) { return t.is_geometric(); });
+}
+
+std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
+                                  const std::string& source) {
+  std::vector<int> out;
+  std::size_t start = 0;
+  while (start < ids.size()) {
+    std::size_t comma = ids.find(',', start);
+    if (comma == std::string::npos) comma = ids.size();
+    std::string id = ids.substr(start, comma - start);
+    const auto first = id.find_first_not_of(' ');
+    const auto last = id.find_last_not_of(' ');
+    id = first == std::string::npos ? "" : id.substr(first, last - first + 1);
+    const int index = layout.index_of(id);
+    if (index < 0) {
+      std::string known;
+      for (const Thruster& t : layout.thrusters) known += (known.empty() ? "" : " ") + t.id;
+      throw InputError(source, "", "thruster ids of " + layout.name + " (" + known + ")",
+                       "\"" + id + "\"");
+    }
+    if (std::find(out.begin(), out.end(), index) != out.end()) {
+      throw InputError(source, "", "each id once", "\"" + id + "\" twice");
+    }
+    out.push_back(index);
+    start = comma + 1;
+  }
+  return out;
 }
 
 Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {

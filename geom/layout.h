@@ -82,6 +82,11 @@ struct Layout {
   bool is_matrix_form() const;  // every thruster in matrix form
 };
 
+// The thruster indices named by a comma-separated id list ("1,8"); "" names none. Throws
+// InputError naming `source` (e.g. "--fail") for an unknown or repeated id.
+std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
+                                  const std::string& source);
+
 // A direction made unit length robustly: divided first by its largest |component| (so tiny,
 // huge and axis-aligned vectors come out exact), then by its norm.
 // Precondition: finite and not zero (checked by the loaders, which name the field).

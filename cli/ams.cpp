@@ -1,0 +1,216 @@
+#include "cli/ams.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "geom/attainable_set.h"
+#include "geom/redundancy.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+// --fail and --space, shared by the set-building commands.
+struct SetOptions {
+  LayoutOptions layout;
+  std::string fail;
+  std::string space = "torque";
+  bool json = false;
+
+  void AddTo(CLI::App& command) {
+    layout.AddTo(command);
+    command.add_option("--fail", fail, "failed thrusters by id, comma-separated (e.g. 1,8)");
+    command.add_option("--space", space, "torque, force or wrench (default torque)")
+        ->check(CLI::IsMember({"torque", "force", "wrench"}));
+    command.add_flag("--json", json, "print one JSON object on stdout");
+  }
+};
+
+const char* Unit(geom::Space space) {
+  switch (space) {
+    case geom::Space::kTorque: return "N·m";
+    case geom::Space::kForce: return "N";
+    case geom::Space::kWrench: return "N·m (force scaled)";
+  }
+  return "";
+}
+
+struct AmsOptions {
+  SetOptions set;
+  std::optional<double> sphere;
+  double force_scale_m = 1.0;
+  bool vertices = false;
+};
+
+void RunAms(const AmsOptions& o) {
+  const geom::Layout layout = o.set.layout.Load();
+  geom::AttainableSetOptions options;
+  options.space = geom::parse_space(o.set.space, "--space");
+  options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
+  options.force_scale_m = o.force_scale_m;
+  std::string sphere_source = "none";
+  if (o.sphere) {
+    options.sphere_radius = o.sphere;
+    sphere_source = "--sphere";
+  } else if (options.space == geom::Space::kTorque && layout.mission.required_torque_Nm) {
+    options.sphere_radius = layout.mission.required_torque_Nm;
+    sphere_source = "mission.required_torque_Nm";
+  }
+  const geom::AttainableSet set = geom::attainable_set(layout, options);
+
+  if (o.set.json) {
+    json facets = json::array();
+    for (const geom::AttainableFacet& f : set.facets) {
+      json facet = {{"normal", Vector(f.normal)},
+                    {"offset", f.offset},
+                    {"at_max", Ids(layout, f.at_max)},
+                    {"at_min", Ids(layout, f.at_min)},
+                    {"free", Ids(layout, f.free)}};
+      if (!f.vertices.empty()) facet["vertices"] = f.vertices;
+      facets.push_back(facet);
+    }
+    const json out = {{"name", layout.name},
+                      {"space", geom::space_name(set.space)},
+                      {"failed", Ids(layout, set.failed)},
+                      {"ambient_dimension", set.ambient_dimension},
+                      {"dimension", set.dimension},
+                      {"generators", set.generators},
+                      {"volume", set.volume},
+                      {"measure", set.measure},
+                      {"origin_interior", set.origin_interior},
+                      {"inscribed_radius", set.inscribed_radius},
+                      {"sphere_radius", Optional(set.sphere_radius)},
+                      {"sphere_covered", Optional(set.sphere_covered)},
+                      {"sphere_source", sphere_source},
+                      {"force_scale_m", set.space == geom::Space::kWrench
+                                            ? json(set.force_scale_m)
+                                            : json(nullptr)},
+                      {"facet_count", set.facets.size()},
+                      {"vertex_count", set.vertices.cols()},
+                      {"facets", facets},
+                      {"vertices", Columns(set.vertices)}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const char* unit = Unit(set.space);
+  std::cout << "attainable " << geom::space_name(set.space) << " set of " << layout.name << " ("
+            << layout.size() << " thrusters; failed: "
+            << (set.failed.empty() ? "none" : IdList(layout, set.failed)) << ")\n";
+  std::cout << "  dimension " << set.dimension << " of " << set.ambient_dimension << "; "
+            << set.generators << " distinct generator directions; " << set.facets.size()
+            << " facets, " << set.vertices.cols() << " vertices\n";
+  if (set.dimension == set.ambient_dimension) {
+    std::printf("  volume %.10g (%s)^%d\n", set.volume, unit, set.ambient_dimension);
+  } else {
+    const char* what = set.dimension == 2 ? "area" : set.dimension == 1 ? "length" : "measure";
+    std::printf("  flat: volume 0; %s %.10g\n", what, set.measure);
+  }
+  std::printf("  origin interior: %s; inscribed radius %.10g %s\n",
+              set.origin_interior ? "yes" : "no", set.inscribed_radius, unit);
+  if (set.space == geom::Space::kWrench) {
+    std::printf("  force rows scaled by %g m\n", set.force_scale_m);
+  }
+  if (set.sphere_radius) {
+    std::printf("  required sphere %.10g %s (%s): %s\n", *set.sphere_radius, unit,
+                sphere_source.c_str(), *set.sphere_covered ? "covered" : "NOT covered");
+  }
+  if (o.vertices) {
+    std::cout << "  vertices:\n";
+    for (int v = 0; v < set.vertices.cols(); ++v) {
+      std::printf("    %4d", v);
+      for (int k = 0; k < set.vertices.rows(); ++k) std::printf(" %12.6g", set.vertices(k, v));
+      std::printf("\n");
+    }
+    std::cout << "  facets (unit normal, offset; thrusters at max / at min / free):\n";
+    for (const geom::AttainableFacet& f : set.facets) {
+      std::printf("    ");
+      for (int k = 0; k < f.normal.size(); ++k) std::printf("%9.5f ", f.normal[k]);
+      std::printf(" %10.6g  max %s min %s free %s\n", f.offset, IdList(layout, f.at_max).c_str(),
+                  IdList(layout, f.at_min).c_str(), IdList(layout, f.free).c_str());
+    }
+  }
+}
+
+void RunRedundancy(const SetOptions& o) {
+  const geom::Layout layout = o.layout.Load();
+  const geom::Space space = geom::parse_space(o.space, "--space");
+  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const geom::Redundancy r = geom::redundancy(layout, space, failed);
+  if (o.json) {
+    json critical = json::array();
+    for (const geom::CriticalHyperplane& h : r.critical) {
+      critical.push_back({{"normal", Vector(h.normal)},
+                          {"in_plane", Ids(layout, h.in_plane)},
+                          {"weak_side", Ids(layout, h.weak_side)}});
+    }
+    json cuts = json::array();
+    for (const auto& cut : r.minimal_cut_sets) cuts.push_back(Ids(layout, cut));
+    const json out = {{"name", layout.name},
+                      {"space", geom::space_name(space)},
+                      {"failed", Ids(layout, failed)},
+                      {"rank", r.rank},
+                      {"redundancy_level", r.level},
+                      {"positively_spanning", r.positively_spanning},
+                      {"hyperplanes_checked", r.hyperplanes},
+                      {"critical_hyperplanes", critical},
+                      {"minimal_cut_sets", cuts}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::cout << "redundancy of " << layout.name << " in " << geom::space_name(space) << " space"
+            << (failed.empty() ? "" : " after failing " + IdList(layout, failed)) << "\n";
+  std::cout << "  rank " << r.rank << " of " << r.dimension << "; " << r.hyperplanes
+            << " hyperplanes spanned by columns checked exactly\n";
+  std::cout << "  redundancy level " << r.level
+            << (r.positively_spanning ? " (positively spanning)" : " (NOT positively spanning)")
+            << "\n";
+  if (r.level >= 0 && layout.mission.redundancy_level && space == geom::Space::kTorque) {
+    std::cout << "  mission asks for " << *layout.mission.redundancy_level << ": "
+              << (r.level >= *layout.mission.redundancy_level ? "met" : "NOT met") << "\n";
+  }
+  const std::size_t shown = std::min<std::size_t>(r.critical.size(), 12);
+  std::cout << "  critical hyperplanes (" << r.critical.size() << "; weak side has "
+            << r.level + 1 << " thrusters):\n";
+  for (std::size_t k = 0; k < shown; ++k) {
+    const geom::CriticalHyperplane& h = r.critical[k];
+    std::cout << "    spanned by " << IdList(layout, h.in_plane) << ", weak side "
+              << IdList(layout, h.weak_side) << "\n";
+  }
+  if (shown < r.critical.size()) std::cout << "    ... (--json lists all)\n";
+  std::cout << "  minimal cut sets (" << r.minimal_cut_sets.size() << "):";
+  for (const auto& cut : r.minimal_cut_sets) std::cout << " " << IdList(layout, cut);
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void AddAmsCommand(CLI::App& app) {
+  auto options = std::make_shared<AmsOptions>();
+  CLI::App* command = app.add_subcommand(
+      "ams", "the exact attainable set (zonotope): volume, facets, vertices, inscribed radius, "
+             "required-sphere coverage");
+  options->set.AddTo(*command);
+  command->add_option("--sphere", options->sphere,
+                      "required sphere radius [N·m or N] (default: mission.required_torque_Nm "
+                      "in torque space)");
+  command->add_option("--force-scale", options->force_scale_m,
+                      "wrench space: metres that force rows are multiplied by, so force and "
+                      "torque share N·m (default 1)");
+  command->add_flag("--vertices", options->vertices, "list vertices and facets");
+  command->callback([options] { RunAms(*options); });
+}
+
+void AddRedundancyCommand(CLI::App& app) {
+  auto options = std::make_shared<SetOptions>();
+  CLI::App* command = app.add_subcommand(
+      "redundancy", "Crawford's hyperplane-cut test, exact: redundancy level, critical "
+                    "hyperplanes, minimal cut sets");
+  options->AddTo(*command);
+  command->callback([options] { RunRedundancy(*options); });
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,352 @@
+#include "geom/attainable_set.h"
+
+#include <mpfr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+
+#include "geom/input_error.h"
+#include "geom/internal/bits.h"
+#include "geom/internal/exact_attainable_set.h"
+
+namespace thrustspace::geom {
+namespace internal {
+namespace {
+
+Integer Triple(const IntegerVector& a, const IntegerVector& b, const IntegerVector& n) {
+  // (a x b) . n
+  return (a[1] * b[2] - a[2] * b[1]) * n[0] + (a[2] * b[0] - a[0] * b[2]) * n[1] +
+         (a[0] * b[1] - a[1] * b[0]) * n[2];
+}
+
+// Directions +-p_c (c in `plane`) sorted counter-clockwise about `normal`, starting at +p of the
+// first class. Each entry is (class, +1 or -1). Exactly one of +-p_c falls in the first half.
+std::vector<std::pair<int, int>> AngularOrder(const std::vector<IntegerVector>& p,
+                                              const std::vector<int>& plane,
+                                              const IntegerVector& normal) {
+  const IntegerVector& reference = p[plane[0]];
+  std::vector<std::pair<int, int>> first_half;
+  for (int c : plane) {
+    // +p_c is in [0, pi) when (ref x p_c) . n > 0, or when it is the reference itself.
+    const int side = c == plane[0] ? 1 : sgn(Triple(reference, p[c], normal));
+    first_half.emplace_back(c, side > 0 ? 1 : -1);
+  }
+  const auto oriented = [&](const std::pair<int, int>& e) {
+    IntegerVector v = p[e.first];
+    if (e.second < 0) {
+      for (Integer& x : v) x = -x;
+    }
+    return v;
+  };
+  std::sort(first_half.begin(), first_half.end(), [&](const auto& u, const auto& v) {
+    if (u.first == v.first) return false;
+    return sgn(Triple(oriented(u), oriented(v), normal)) > 0;
+  });
+  std::vector<std::pair<int, int>> order = first_half;
+  for (const auto& [c, s] : first_half) order.emplace_back(c, -s);
+  return order;
+}
+
+class Builder {
+ public:
+  Builder(const IntegerZonotope& z, bool with_vertices, ExactAttainableSet& out)
+      : z_(z), with_vertices_(with_vertices), out_(out), classes_(z.classes()) {
+    for (int c = 0; c < z.classes(); ++c) generators_.push_back(z.generator(c));
+    center2_ = z.base;  // 2 D center = 2 base + sum G
+    for (Integer& x : center2_) x *= 2;
+    for (const IntegerVector& g : generators_) {
+      for (int k = 0; k < z.dimension; ++k) center2_[k] += g[k];
+    }
+  }
+
+  void Full() {
+    const int d = z_.dimension;
+    bool interior = true;
+    Integer best_support_squared = -1;  // the min of support^2 / |n|^2, as a pair
+    Integer best_norm_squared = 1;
+    // sum over planes of A_P T_P: integer while every plane is generic in 3-D (A_P = w_a w_b),
+    // rational for the others.
+    Integer integer_sum = 0;
+    mpq_class rational_sum = 0;
+    Integer magnitude;
+    for_each_hyperplane(z_.direction, d, [&](const Hyperplane& h) {
+      Integer total = 0;  // T_P = sum_c w_c |n . p_c|
+      for (int c = 0; c < z_.classes(); ++c) {
+        mpz_abs(magnitude.get_mpz_t(), h.dot[c].get_mpz_t());
+        mpz_addmul(total.get_mpz_t(), magnitude.get_mpz_t(), z_.weight[c].get_mpz_t());
+      }
+      if (d == 3 && h.in_plane.size() == 2) {
+        // The visitor's normal is p_a x p_b of this very pair: mu = 1.
+        integer_sum += total * z_.weight[h.in_plane[0]] * z_.weight[h.in_plane[1]];
+      } else {
+        rational_sum += mpq_class(total) * PlaneArea(h);
+      }
+      const Integer center_dot = dot(h.normal, center2_);
+      const Integer norm_squared = dot(h.normal, h.normal);
+      for (int side : {1, -1}) {
+        ExactFacet facet;
+        facet.normal = h.normal;
+        if (side < 0) {
+          for (Integer& x : facet.normal) x = -x;
+        }
+        facet.support = total + side * center_dot;
+        facet.class_sign.resize(z_.classes());
+        for (int c = 0; c < z_.classes(); ++c) {
+          facet.class_sign[c] = static_cast<signed char>(side * sgn(h.dot[c]));
+        }
+        if (sgn(facet.support) <= 0) interior = false;
+        const Integer support_squared = facet.support * facet.support;
+        if (sgn(best_support_squared) < 0 ||
+            support_squared * best_norm_squared < best_support_squared * norm_squared) {
+          best_support_squared = support_squared;
+          best_norm_squared = norm_squared;
+        }
+        if (with_vertices_ && d == 3) facet.vertices = FacetPolygon(h, side, facet.normal);
+        out_.facets.push_back(std::move(facet));
+      }
+    });
+    out_.origin_interior = interior;
+    out_.volume = (mpq_class(integer_sum) + rational_sum) / (mpq_class(d) * Power(z_.scale, d));
+    if (interior) {
+      out_.inscribed_radius_squared =
+          mpq_class(best_support_squared, 4 * z_.scale * z_.scale * best_norm_squared);
+      out_.inscribed_radius_squared.canonicalize();
+    }
+  }
+
+  // The flat cases in 3-D: a polygon (rank 2), a segment (rank 1), a point (rank 0).
+  void Flat(int rank, double& measure) {
+    const int m = z_.classes();
+    if (rank == 0) {
+      out_.vertices.push_back(z_.base);
+      return;
+    }
+    if (rank == 1) {
+      out_.vertices.push_back(z_.base);
+      IntegerVector end = z_.base;
+      for (int k = 0; k < 3; ++k) end[k] += generators_[0][k];
+      out_.vertices.push_back(end);
+      measure = std::sqrt(internal::to_double(
+          mpq_class(dot(generators_[0], generators_[0]), z_.scale * z_.scale)));
+      return;
+    }
+    const IntegerVector normal = normal_of({&z_.direction[0], &z_.direction[1]}, 3);
+    std::vector<int> all(m);
+    for (int c = 0; c < m; ++c) all[c] = c;
+    Hyperplane h;
+    h.normal = normal;
+    h.in_plane = all;
+    h.dot.assign(m, 0);
+    if (with_vertices_) FacetPolygon(h, 1, normal);
+    Integer area = 0;  // sum_{a<b} w_a w_b |n . (p_a x p_b)|
+    for (int a = 0; a < m; ++a) {
+      for (int b = a + 1; b < m; ++b) {
+        area += z_.weight[a] * z_.weight[b] * abs(Triple(z_.direction[a], z_.direction[b], normal));
+      }
+    }
+    measure = internal::to_double(mpq_class(area, z_.scale * z_.scale)) /
+              std::sqrt(internal::to_double(mpq_class(dot(normal, normal))));
+  }
+
+ private:
+  static Integer Power(const Integer& x, int k) {
+    Integer out = 1;
+    for (int i = 0; i < k; ++i) out *= x;
+    return out;
+  }
+
+  // sum over (d-1)-subsets Q of the plane's classes of |mu_Q| prod w, normal(Q) = mu_Q n.
+  mpq_class PlaneArea(const Hyperplane& h) const {
+    const int k = z_.dimension - 1;
+    const std::vector<int>& s = h.in_plane;
+    int pivot = 0;  // a non-zero component of the normal
+    while (sgn(h.normal[pivot]) == 0) ++pivot;
+    mpq_class area = 0;
+    std::vector<int> pick(k);
+    for (int i = 0; i < k; ++i) pick[i] = i;
+    std::vector<const IntegerVector*> rows(k);
+    while (true) {
+      for (int i = 0; i < k; ++i) rows[i] = &z_.direction[s[pick[i]]];
+      const IntegerVector normal = normal_of(rows, z_.dimension);
+      if (sgn(normal[pivot]) != 0) {
+        mpq_class mu(normal[pivot], h.normal[pivot]);
+        mu.canonicalize();
+        Integer weights = 1;
+        for (int i = 0; i < k; ++i) weights *= z_.weight[s[pick[i]]];
+        area += abs(mu) * mpq_class(weights);
+      }
+      int i = k - 1;
+      while (i >= 0 && pick[i] == static_cast<int>(s.size()) - k + i) --i;
+      if (i < 0) break;
+      ++pick[i];
+      for (int j = i + 1; j < k; ++j) pick[j] = pick[j - 1] + 1;
+    }
+    return area;
+  }
+
+  int VertexIndex(const Bits& bits, const IntegerVector& coordinates) {
+    const auto [it, inserted] = vertex_index_.emplace(bits, static_cast<int>(out_.vertices.size()));
+    if (inserted) out_.vertices.push_back(coordinates);
+    return it->second;
+  }
+
+  // The facet's polygon: base point from the signs off the plane, then one edge per generator of
+  // the plane in angular order about the outward normal.
+  std::vector<int> FacetPolygon(const Hyperplane& h, int side, const IntegerVector& outward) {
+    Bits bits = make_bits(classes_);
+    IntegerVector point = z_.base;
+    std::vector<bool> in_plane(z_.classes(), false);
+    for (int c : h.in_plane) in_plane[c] = true;
+    for (int c = 0; c < z_.classes(); ++c) {
+      if (in_plane[c] || side * sgn(h.dot[c]) <= 0) continue;
+      set_bit(bits, c, true);
+      for (int k = 0; k < 3; ++k) point[k] += generators_[c][k];
+    }
+    const std::vector<std::pair<int, int>> order = AngularOrder(z_.direction, h.in_plane, outward);
+    const int half = static_cast<int>(h.in_plane.size());
+    // Start where every generator whose + direction comes in the second half is at its upper end.
+    for (int j = half; j < 2 * half; ++j) {
+      if (order[j].second > 0) {
+        const int c = order[j].first;
+        set_bit(bits, c, true);
+        for (int k = 0; k < 3; ++k) point[k] += generators_[c][k];
+      }
+    }
+    std::vector<int> polygon;
+    polygon.reserve(2 * half);
+    for (int j = 0; j < 2 * half; ++j) {
+      polygon.push_back(VertexIndex(bits, point));
+      const auto [c, s] = order[j];
+      set_bit(bits, c, s > 0);
+      for (int k = 0; k < 3; ++k) {
+        if (s > 0) {
+          point[k] += generators_[c][k];
+        } else {
+          point[k] -= generators_[c][k];
+        }
+      }
+    }
+    return polygon;
+  }
+
+  const IntegerZonotope& z_;
+  bool with_vertices_;
+  ExactAttainableSet& out_;
+  int classes_;
+  std::vector<IntegerVector> generators_;
+  IntegerVector center2_;
+  std::unordered_map<Bits, int, BitsHash> vertex_index_;
+};
+
+void CheckOptions(const Layout& layout, const AttainableSetOptions& options) {
+  for (int i : options.failed) {
+    if (i < 0 || i >= layout.size()) {
+      throw InputError(layout.source, "failed", "thruster indices 0.." + std::to_string(layout.size() - 1),
+                       std::to_string(i));
+    }
+  }
+  if (!std::isfinite(options.force_scale_m) || !(options.force_scale_m > 0.0)) {
+    throw InputError("--force-scale", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
+  }
+  if (options.sphere_radius &&
+      (!std::isfinite(*options.sphere_radius) || *options.sphere_radius < 0.0)) {
+    throw InputError("--sphere", "", "a radius >= 0", std::to_string(*options.sphere_radius));
+  }
+}
+
+void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSetOptions& options,
+             double measure) {
+  AttainableSet& out = exact.result;
+  const IntegerZonotope& z = exact.zonotope;
+  out.space = options.space;
+  out.ambient_dimension = z.dimension;
+  out.dimension = exact.dimension;
+  out.generators = z.classes();
+  out.failed = options.failed;
+  std::sort(out.failed.begin(), out.failed.end());
+  out.force_scale_m = options.force_scale_m;
+  out.volume = to_double(exact.volume);
+  out.measure = exact.dimension == z.dimension ? out.volume : measure;
+  out.origin_interior = exact.origin_interior;
+  out.inscribed_radius = std::sqrt(to_double(exact.inscribed_radius_squared));
+  out.vertices.resize(z.dimension, static_cast<Eigen::Index>(exact.vertices.size()));
+  for (std::size_t v = 0; v < exact.vertices.size(); ++v) {
+    for (int k = 0; k < z.dimension; ++k) {
+      out.vertices(k, v) = to_double(mpq_class(exact.vertices[v][k], z.scale));
+    }
+  }
+  for (const ExactFacet& f : exact.facets) {
+    AttainableFacet facet;
+    facet.normal = unit_double(f.normal);
+    const mpq_class offset_squared(f.support * f.support,
+                                   4 * z.scale * z.scale * dot(f.normal, f.normal));
+    facet.offset = sgn(f.support) * std::sqrt(to_double(offset_squared));
+    facet.vertices = f.vertices;
+    for (int i = 0; i < layout.size(); ++i) {
+      if (z.failed[i]) continue;
+      const int c = z.class_of[i];
+      const int s = c < 0 ? 0 : f.class_sign[c] * z.orientation[i];
+      (s > 0 ? facet.at_max : s < 0 ? facet.at_min : facet.free).push_back(i);
+    }
+    out.facets.push_back(std::move(facet));
+  }
+  if (options.sphere_radius) {
+    out.sphere_radius = options.sphere_radius;
+    const mpq_class r(*options.sphere_radius);
+    if (sgn(r) == 0) {
+      // The origin belongs to Z: inside every facet's closed half-space (or Z is a point at 0).
+      bool inside = exact.dimension == z.dimension;
+      for (const ExactFacet& f : exact.facets) inside = inside && sgn(f.support) >= 0;
+      out.sphere_covered = inside;
+    } else {
+      out.sphere_covered = exact.origin_interior && r * r <= exact.inscribed_radius_squared;
+    }
+  }
+}
+
+}  // namespace
+
+double to_double(const mpq_class& q) {
+  mpfr_t x;
+  mpfr_init2(x, 53);
+  mpfr_set_q(x, q.get_mpq_t(), MPFR_RNDN);
+  const double out = mpfr_get_d(x, MPFR_RNDN);
+  mpfr_clear(x);
+  return out;
+}
+
+ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
+  CheckOptions(layout, options);
+  ExactAttainableSet exact;
+  exact.columns = exact_effectiveness(layout, options.space);
+  if (options.space == Space::kWrench) {
+    const Rational scale(options.force_scale_m);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < exact.columns.cols; ++c) exact.columns(r, c) *= scale;
+    }
+  }
+  std::vector<bool> failed(layout.size(), false);
+  for (int i : options.failed) failed[i] = true;
+  exact.zonotope = integer_zonotope(exact.columns, layout, failed);
+  const IntegerZonotope& z = exact.zonotope;
+  exact.dimension = rank(z.direction, z.dimension);
+  Builder builder(z, options.vertices, exact);
+  double measure = 0.0;
+  if (exact.dimension == z.dimension) {
+    builder.Full();
+  } else if (z.dimension == 3) {
+    builder.Flat(exact.dimension, measure);
+  }
+  Convert(exact, layout, options, measure);
+  return exact;
+}
+
+}  // namespace internal
+
+AttainableSet attainable_set(const Layout& layout, const AttainableSetOptions& options) {
+  return internal::exact_attainable_set(layout, options).result;
+}
+
+}  // namespace thrustspace::geom

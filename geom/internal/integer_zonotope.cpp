@@ -1,0 +1,351 @@
+#include "geom/internal/integer_zonotope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+namespace thrustspace::geom::internal {
+namespace {
+
+std::string Key(const IntegerVector& v) {
+  std::string key;
+  for (const Integer& x : v) key += x.get_str(16) + ",";
+  return key;
+}
+
+// The primitive integer direction of a non-zero rational vector and the factor: q = lambda p.
+IntegerVector PrimitiveDirection(const std::vector<mpq_class>& q, mpq_class& lambda) {
+  Integer common = 1;
+  for (const mpq_class& x : q) mpz_lcm(common.get_mpz_t(), common.get_mpz_t(),
+                                       x.get_den_mpz_t());
+  IntegerVector p(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    p[k] = q[k].get_num() * (common / q[k].get_den());
+  }
+  const Integer factor = make_primitive(p);  // scaled = factor * p
+  lambda = mpq_class(factor, common);
+  lambda.canonicalize();
+  return p;
+}
+
+// Determinant of a small rational matrix by Gaussian elimination.
+mpq_class RationalDeterminant(std::vector<std::vector<mpq_class>> m) {
+  const int n = static_cast<int>(m.size());
+  mpq_class det = 1;
+  for (int col = 0; col < n; ++col) {
+    int pivot = col;
+    while (pivot < n && sgn(m[pivot][col]) == 0) ++pivot;
+    if (pivot == n) return 0;
+    if (pivot != col) {
+      std::swap(m[pivot], m[col]);
+      det = -det;
+    }
+    det *= m[col][col];
+    for (int r = col + 1; r < n; ++r) {
+      if (sgn(m[r][col]) == 0) continue;
+      const mpq_class factor = m[r][col] / m[col][col];
+      for (int c = col; c < n; ++c) m[r][c] -= factor * m[col][c];
+    }
+  }
+  return det;
+}
+
+void ForEachHyperplane3(const std::vector<IntegerVector>& p,
+                        const std::function<void(const Hyperplane&)>& visit) {
+  const int m = static_cast<int>(p.size());
+  Hyperplane h;
+  h.normal.assign(3, 0);
+  h.dot.assign(m, 0);
+  for (int a = 0; a < m; ++a) {
+    for (int b = a + 1; b < m; ++b) {
+      mpz_ptr n0 = h.normal[0].get_mpz_t(), n1 = h.normal[1].get_mpz_t(),
+              n2 = h.normal[2].get_mpz_t();
+      const IntegerVector& u = p[a];
+      const IntegerVector& v = p[b];
+      mpz_mul(n0, u[1].get_mpz_t(), v[2].get_mpz_t());
+      mpz_submul(n0, u[2].get_mpz_t(), v[1].get_mpz_t());
+      mpz_mul(n1, u[2].get_mpz_t(), v[0].get_mpz_t());
+      mpz_submul(n1, u[0].get_mpz_t(), v[2].get_mpz_t());
+      mpz_mul(n2, u[0].get_mpz_t(), v[1].get_mpz_t());
+      mpz_submul(n2, u[1].get_mpz_t(), v[0].get_mpz_t());
+      // The plane is new only when a, b are its two smallest directions.
+      bool fresh = true;
+      for (int c = 0; c < m && fresh; ++c) {
+        mpz_ptr d = h.dot[c].get_mpz_t();
+        if (c == a || c == b) {
+          mpz_set_ui(d, 0);
+          continue;
+        }
+        mpz_mul(d, n0, p[c][0].get_mpz_t());
+        mpz_addmul(d, n1, p[c][1].get_mpz_t());
+        mpz_addmul(d, n2, p[c][2].get_mpz_t());
+        if (c < b && mpz_sgn(d) == 0) fresh = false;
+      }
+      if (!fresh) continue;
+      h.in_plane.clear();
+      for (int c = 0; c < m; ++c) {
+        if (mpz_sgn(h.dot[c].get_mpz_t()) == 0) h.in_plane.push_back(c);
+      }
+      visit(h);
+    }
+  }
+}
+
+void ForEachHyperplaneGeneral(const std::vector<IntegerVector>& p, int dimension,
+                              const std::function<void(const Hyperplane&)>& visit) {
+  const int m = static_cast<int>(p.size());
+  const int k = dimension - 1;
+  if (m < k) return;
+  std::vector<int> pick(k);
+  for (int i = 0; i < k; ++i) pick[i] = i;
+  std::unordered_set<std::string> seen;
+  Hyperplane h;
+  h.dot.assign(m, 0);
+  std::vector<const IntegerVector*> rows(k);
+  while (true) {
+    for (int i = 0; i < k; ++i) rows[i] = &p[pick[i]];
+    IntegerVector normal = normal_of(rows, dimension);
+    const bool independent =
+        std::any_of(normal.begin(), normal.end(), [](const Integer& x) { return sgn(x) != 0; });
+    if (independent) {
+      make_primitive(normal);
+      if (seen.insert(Key(normal)).second) {
+        h.normal = normal;
+        h.in_plane.clear();
+        for (int c = 0; c < m; ++c) {
+          h.dot[c] = dot(normal, p[c]);
+          if (sgn(h.dot[c]) == 0) h.in_plane.push_back(c);
+        }
+        visit(h);
+      }
+    }
+    int i = k - 1;
+    while (i >= 0 && pick[i] == m - k + i) --i;
+    if (i < 0) break;
+    ++pick[i];
+    for (int j = i + 1; j < k; ++j) pick[j] = pick[j - 1] + 1;
+  }
+}
+
+}  // namespace
+
+IntegerVector IntegerZonotope::generator(int c) const {
+  IntegerVector g(direction[c].size());
+  for (std::size_t k = 0; k < g.size(); ++k) g[k] = weight[c] * direction[c][k];
+  return g;
+}
+
+Integer dot(const IntegerVector& a, const IntegerVector& b) {
+  Integer sum = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) mpz_addmul(sum.get_mpz_t(), a[k].get_mpz_t(),
+                                                        b[k].get_mpz_t());
+  return sum;
+}
+
+Integer make_primitive(IntegerVector& v) {
+  Integer g = 0;
+  for (const Integer& x : v) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), x.get_mpz_t());
+  if (sgn(g) == 0) return 0;
+  for (const Integer& x : v) {
+    if (sgn(x) != 0) {
+      if (sgn(x) < 0) g = -g;
+      break;
+    }
+  }
+  for (Integer& x : v) mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), g.get_mpz_t());
+  return g;
+}
+
+mpq_class to_mpq(const Rational& q) { return mpq_class(q.mpq()); }
+
+Eigen::VectorXd unit_double(const IntegerVector& v) {
+  long largest = 0;
+  for (const Integer& x : v) {
+    if (sgn(x) != 0) largest = std::max<long>(largest, mpz_sizeinbase(x.get_mpz_t(), 2));
+  }
+  Eigen::VectorXd out(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    long exponent = 0;
+    const double mantissa = mpz_get_d_2exp(&exponent, v[k].get_mpz_t());
+    out[k] = std::ldexp(mantissa, static_cast<int>(exponent - largest));
+  }
+  return out / out.norm();
+}
+
+IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& layout,
+                                 const std::vector<bool>& failed) {
+  const int d = columns.rows;
+  const int n = columns.cols;
+  if (n != layout.size()) throw std::invalid_argument("integer_zonotope: column count");
+  IntegerZonotope z;
+  z.dimension = d;
+  z.failed.assign(n, false);
+  for (int i = 0; i < n && i < static_cast<int>(failed.size()); ++i) z.failed[i] = failed[i];
+  z.class_of.assign(n, -1);
+  z.orientation.assign(n, 0);
+  z.pushes_forward.assign(n, false);
+  z.pushes_backward.assign(n, false);
+
+  std::map<std::string, int> class_index;
+  std::vector<mpq_class> lower;  // per class: sum of the smaller coefficients along p_c
+  std::vector<mpq_class> width;  // per class: sum of (max - min) |lambda|
+  for (int i = 0; i < n; ++i) {
+    const Thruster& thruster = layout.thrusters[i];
+    z.pushes_forward[i] = thruster.max_thrust_N > 0.0;
+    z.pushes_backward[i] = thruster.min_thrust_N < 0.0;
+    if (z.failed[i]) continue;
+    std::vector<mpq_class> col(d);
+    bool zero = true;
+    for (int r = 0; r < d; ++r) {
+      col[r] = to_mpq(columns(r, i));
+      zero = zero && sgn(col[r]) == 0;
+    }
+    if (zero) continue;
+    mpq_class lambda;
+    IntegerVector p = PrimitiveDirection(col, lambda);
+    const std::string key = Key(p);
+    auto [it, inserted] = class_index.emplace(key, static_cast<int>(z.direction.size()));
+    if (inserted) {
+      z.direction.push_back(std::move(p));
+      lower.emplace_back(0);
+      width.emplace_back(0);
+    }
+    const int c = it->second;
+    z.class_of[i] = c;
+    z.orientation[i] = sgn(lambda);
+    const mpq_class a = mpq_class(thruster.min_thrust_N) * lambda;
+    const mpq_class b = mpq_class(thruster.max_thrust_N) * lambda;
+    lower[c] += a < b ? a : b;
+    width[c] += abs(b - a);
+  }
+
+  Integer common = 1;
+  for (std::size_t c = 0; c < lower.size(); ++c) {
+    mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), lower[c].get_den_mpz_t());
+    mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), width[c].get_den_mpz_t());
+  }
+  z.scale = common;
+  z.base.assign(d, 0);
+  for (std::size_t c = 0; c < lower.size(); ++c) {
+    const Integer coefficient = lower[c].get_num() * (common / lower[c].get_den());
+    for (int r = 0; r < d; ++r) z.base[r] += coefficient * z.direction[c][r];
+    z.weight.push_back(width[c].get_num() * (common / width[c].get_den()));
+  }
+  return z;
+}
+
+void for_each_hyperplane(const std::vector<IntegerVector>& directions, int dimension,
+                         const std::function<void(const Hyperplane&)>& visit) {
+  if (dimension == 3) {
+    ForEachHyperplane3(directions, visit);
+  } else {
+    ForEachHyperplaneGeneral(directions, dimension, visit);
+  }
+}
+
+int rank(const std::vector<IntegerVector>& vectors, int dimension) {
+  std::vector<IntegerVector> m = vectors;
+  const int rows = static_cast<int>(m.size());
+  int rank = 0;
+  for (int col = 0; col < dimension && rank < rows; ++col) {
+    int pivot = rank;
+    while (pivot < rows && sgn(m[pivot][col]) == 0) ++pivot;
+    if (pivot == rows) continue;
+    std::swap(m[pivot], m[rank]);
+    for (int r = rank + 1; r < rows; ++r) {
+      if (sgn(m[r][col]) == 0) continue;
+      // Cross-multiplied elimination, then the row divided by its gcd to keep entries small.
+      const Integer a = m[rank][col];
+      const Integer b = m[r][col];
+      for (int c = col; c < dimension; ++c) m[r][c] = a * m[r][c] - b * m[rank][c];
+      make_primitive(m[r]);
+    }
+    ++rank;
+  }
+  return rank;
+}
+
+Integer determinant(std::vector<IntegerVector> m) {
+  const int n = static_cast<int>(m.size());
+  if (n == 0) return 1;
+  int sign = 1;
+  Integer previous = 1;
+  for (int k = 0; k < n - 1; ++k) {
+    if (sgn(m[k][k]) == 0) {
+      int swap = k + 1;
+      while (swap < n && sgn(m[swap][k]) == 0) ++swap;
+      if (swap == n) return 0;
+      std::swap(m[k], m[swap]);
+      sign = -sign;
+    }
+    for (int i = k + 1; i < n; ++i) {
+      for (int j = k + 1; j < n; ++j) {
+        m[i][j] = m[i][j] * m[k][k] - m[i][k] * m[k][j];
+        mpz_divexact(m[i][j].get_mpz_t(), m[i][j].get_mpz_t(), previous.get_mpz_t());
+      }
+    }
+    previous = m[k][k];
+  }
+  return sign * m[n - 1][n - 1];
+}
+
+IntegerVector normal_of(const std::vector<const IntegerVector*>& vectors, int dimension) {
+  IntegerVector normal(dimension);
+  if (dimension == 3) {
+    const IntegerVector& u = *vectors[0];
+    const IntegerVector& v = *vectors[1];
+    normal[0] = u[1] * v[2] - u[2] * v[1];
+    normal[1] = u[2] * v[0] - u[0] * v[2];
+    normal[2] = u[0] * v[1] - u[1] * v[0];
+    return normal;
+  }
+  const int k = dimension - 1;
+  for (int skip = 0; skip < dimension; ++skip) {
+    std::vector<IntegerVector> minor(k, IntegerVector(k));
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0, cc = 0; c < dimension; ++c) {
+        if (c != skip) minor[r][cc++] = (*vectors[r])[c];
+      }
+    }
+    normal[skip] = determinant(std::move(minor));
+    if (skip % 2 == 1) normal[skip] = -normal[skip];
+  }
+  return normal;
+}
+
+mpq_class closed_form_volume(const RationalMatrix& columns, const Layout& layout,
+                             const std::vector<bool>& failed) {
+  const int d = columns.rows;
+  std::vector<int> live;
+  for (int i = 0; i < columns.cols; ++i) {
+    if (i < static_cast<int>(failed.size()) && failed[i]) continue;
+    live.push_back(i);
+  }
+  const int m = static_cast<int>(live.size());
+  mpq_class volume = 0;
+  if (m < d) return volume;
+  std::vector<int> pick(d);
+  for (int i = 0; i < d; ++i) pick[i] = i;
+  while (true) {
+    std::vector<std::vector<mpq_class>> rows(d, std::vector<mpq_class>(d));
+    mpq_class product = 1;
+    for (int j = 0; j < d; ++j) {
+      const int i = live[pick[j]];
+      for (int r = 0; r < d; ++r) rows[j][r] = to_mpq(columns(r, i));
+      product *= mpq_class(layout.thrusters[i].max_thrust_N) -
+                 mpq_class(layout.thrusters[i].min_thrust_N);
+    }
+    volume += abs(RationalDeterminant(std::move(rows))) * product;
+    int i = d - 1;
+    while (i >= 0 && pick[i] == m - d + i) --i;
+    if (i < 0) break;
+    ++pick[i];
+    for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+  }
+  return volume;
+}
+
+}  // namespace thrustspace::geom::internal
