@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "geom/attainable_set.h"
+#include "geom/polytope_check.h"
 #include "geom/redundancy.h"
 
 namespace thrustspace::cli {
@@ -44,6 +46,7 @@ struct AmsOptions {
   std::optional<double> sphere;
   double force_scale_m = 1.0;
   bool vertices = false;
+  bool verify = false;
 };
 
 void RunAms(const AmsOptions& o) {
@@ -61,6 +64,11 @@ void RunAms(const AmsOptions& o) {
     sphere_source = "mission.required_torque_Nm";
   }
   const geom::AttainableSet set = geom::attainable_set(layout, options);
+  std::optional<geom::PolytopeCheck> check;
+  if (o.verify) {
+    check = geom::check_attainable_set(layout, options);
+    if (!check->ok()) throw std::logic_error("ams --verify: " + check->message);
+  }
 
   if (o.set.json) {
     json facets = json::array();
@@ -93,7 +101,15 @@ void RunAms(const AmsOptions& o) {
                       {"vertex_count", set.vertices.cols()},
                       {"facets", facets},
                       {"vertices", Columns(set.vertices)}};
-    std::cout << out.dump(2) << "\n";
+    json with_check = out;
+    if (check) {
+      with_check["verified"] = {{"closed_form", check->closed_form_matches},
+                                {"mesh_closed", Optional(check->mesh_closed)},
+                                {"mesh_volume", Optional(check->mesh_volume_matches)},
+                                {"facets_planar_convex", Optional(check->facets_planar_convex)},
+                                {"hull", Optional(check->hull_matches)}};
+    }
+    std::cout << with_check.dump(2) << "\n";
     return;
   }
   const char* unit = Unit(set.space);
@@ -117,6 +133,15 @@ void RunAms(const AmsOptions& o) {
   if (set.sphere_radius) {
     std::printf("  required sphere %.10g %s (%s): %s\n", *set.sphere_radius, unit,
                 sphere_source.c_str(), *set.sphere_covered ? "covered" : "NOT covered");
+  }
+  if (check) {
+    std::cout << "  verified: closed-form volume equal";
+    if (check->mesh_volume_matches) std::cout << "; CGAL mesh closed, convex, same volume";
+    if (check->hull_matches) {
+      std::cout << "; hull of all corner images has the same " << check->hull_vertices
+                << " vertices";
+    }
+    std::cout << "\n";
   }
   if (o.vertices) {
     std::cout << "  vertices:\n";
@@ -201,6 +226,9 @@ void AddAmsCommand(CLI::App& app) {
                       "wrench space: metres that force rows are multiplied by, so force and "
                       "torque share N·m (default 1)");
   command->add_flag("--vertices", options->vertices, "list vertices and facets");
+  command->add_flag("--verify", options->verify,
+                    "cross-check exactly: closed-form volume, CGAL mesh of the facets, and (up to "
+                    "14 thrusters) CGAL's hull of all corner images; exit 4 on any difference");
   command->callback([options] { RunAms(*options); });
 }
 

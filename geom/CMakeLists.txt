@@ -8,6 +8,7 @@ add_library(thrustspace_geom
   internal/thruster_values.cpp
   layout.cpp
   layout_json.cpp
+  polytope_check.cpp
   redundancy.cpp
   scene.cpp
 )

@@ -53,55 +53,75 @@ class Builder {
  public:
   Builder(const IntegerZonotope& z, bool with_vertices, ExactAttainableSet& out)
       : z_(z), with_vertices_(with_vertices), out_(out), classes_(z.classes()) {
-    for (int c = 0; c < z.classes(); ++c) generators_.push_back(z.generator(c));
-    center2_ = z.base;  // 2 D center = 2 base + sum G
-    for (Integer& x : center2_) x *= 2;
+    const int d = z.dimension;
+    for (int c = 0; c < classes_; ++c) generators_.push_back(z.generator(c));
+    total_.assign(d, 0);
     for (const IntegerVector& g : generators_) {
-      for (int k = 0; k < z.dimension; ++k) center2_[k] += g[k];
+      for (int k = 0; k < d; ++k) total_[k] += g[k];
     }
+    center2_ = z.base;  // 2 D center = 2 base + sum G
+    for (int k = 0; k < d; ++k) center2_[k] = 2 * center2_[k] + total_[k];
+    signed_sum_.assign(d, 0);
   }
 
   void Full() {
     const int d = z_.dimension;
     bool interior = true;
-    Integer best_support_squared = -1;  // the min of support^2 / |n|^2, as a pair
+    // The smallest support^2 / |n|^2 so far: a double estimate, and the exact pair behind it.
+    double best_estimate = HUGE_VAL;
+    Integer best_support_squared = -1;
     Integer best_norm_squared = 1;
     // sum over planes of A_P T_P: integer while every plane is generic in 3-D (A_P = w_a w_b),
     // rational for the others.
     Integer integer_sum = 0;
     mpq_class rational_sum = 0;
-    Integer magnitude;
+    Integer total, center_dot, support_squared, norm_squared;
     for_each_hyperplane(z_.direction, d, [&](const Hyperplane& h) {
-      Integer total = 0;  // T_P = sum_c w_c |n . p_c|
-      for (int c = 0; c < z_.classes(); ++c) {
-        mpz_abs(magnitude.get_mpz_t(), h.dot[c].get_mpz_t());
-        mpz_addmul(total.get_mpz_t(), magnitude.get_mpz_t(), z_.weight[c].get_mpz_t());
+      // S_P = sum_c sign_c G_c; then T_P = sum_c w_c |n . p_c| = n . S_P, and the two facets'
+      // supports are T_P +- n . (2 D center).
+      for (int k = 0; k < d; ++k) mpz_set_ui(signed_sum_[k].get_mpz_t(), 0);
+      for (int c = 0; c < classes_; ++c) {
+        if (h.sign[c] == 0) continue;
+        for (int k = 0; k < d; ++k) {
+          if (h.sign[c] > 0) {
+            mpz_add(signed_sum_[k].get_mpz_t(), signed_sum_[k].get_mpz_t(),
+                    generators_[c][k].get_mpz_t());
+          } else {
+            mpz_sub(signed_sum_[k].get_mpz_t(), signed_sum_[k].get_mpz_t(),
+                    generators_[c][k].get_mpz_t());
+          }
+        }
       }
+      total = dot(h.normal, signed_sum_);
       if (d == 3 && h.in_plane.size() == 2) {
         // The visitor's normal is p_a x p_b of this very pair: mu = 1.
         integer_sum += total * z_.weight[h.in_plane[0]] * z_.weight[h.in_plane[1]];
       } else {
         rational_sum += mpq_class(total) * PlaneArea(h);
       }
-      const Integer center_dot = dot(h.normal, center2_);
-      const Integer norm_squared = dot(h.normal, h.normal);
+      center_dot = dot(h.normal, center2_);
+      norm_squared = dot(h.normal, h.normal);
       for (int side : {1, -1}) {
         ExactFacet facet;
         facet.normal = h.normal;
         if (side < 0) {
           for (Integer& x : facet.normal) x = -x;
         }
-        facet.support = total + side * center_dot;
-        facet.class_sign.resize(z_.classes());
-        for (int c = 0; c < z_.classes(); ++c) {
-          facet.class_sign[c] = static_cast<signed char>(side * sgn(h.dot[c]));
+        facet.support = side > 0 ? Integer(total + center_dot) : Integer(total - center_dot);
+        facet.class_sign.resize(classes_);
+        for (int c = 0; c < classes_; ++c) {
+          facet.class_sign[c] = static_cast<signed char>(side * h.sign[c]);
         }
         if (sgn(facet.support) <= 0) interior = false;
-        const Integer support_squared = facet.support * facet.support;
-        if (sgn(best_support_squared) < 0 ||
-            support_squared * best_norm_squared < best_support_squared * norm_squared) {
-          best_support_squared = support_squared;
-          best_norm_squared = norm_squared;
+        const double estimate = Estimate(facet.support, norm_squared);
+        if (estimate <= best_estimate * (1 + 1e-9)) {
+          support_squared = facet.support * facet.support;
+          if (sgn(best_support_squared) < 0 ||
+              support_squared * best_norm_squared < best_support_squared * norm_squared) {
+            best_support_squared = support_squared;
+            best_norm_squared = norm_squared;
+            best_estimate = std::min(best_estimate, estimate);
+          }
         }
         if (with_vertices_ && d == 3) facet.vertices = FacetPolygon(h, side, facet.normal);
         out_.facets.push_back(std::move(facet));
@@ -118,7 +138,6 @@ class Builder {
 
   // The flat cases in 3-D: a polygon (rank 2), a segment (rank 1), a point (rank 0).
   void Flat(int rank, double& measure) {
-    const int m = z_.classes();
     if (rank == 0) {
       out_.vertices.push_back(z_.base);
       return;
@@ -128,26 +147,25 @@ class Builder {
       IntegerVector end = z_.base;
       for (int k = 0; k < 3; ++k) end[k] += generators_[0][k];
       out_.vertices.push_back(end);
-      measure = std::sqrt(internal::to_double(
-          mpq_class(dot(generators_[0], generators_[0]), z_.scale * z_.scale)));
+      measure = std::sqrt(
+          to_double(mpq_class(dot(generators_[0], generators_[0]), z_.scale * z_.scale)));
       return;
     }
-    const IntegerVector normal = normal_of({&z_.direction[0], &z_.direction[1]}, 3);
-    std::vector<int> all(m);
-    for (int c = 0; c < m; ++c) all[c] = c;
     Hyperplane h;
-    h.normal = normal;
-    h.in_plane = all;
-    h.dot.assign(m, 0);
-    if (with_vertices_) FacetPolygon(h, 1, normal);
+    h.normal = normal_of({&z_.direction[0], &z_.direction[1]}, 3);
+    h.sign.assign(classes_, 0);
+    for (int c = 0; c < classes_; ++c) h.in_plane.push_back(c);
+    for (Integer& x : signed_sum_) x = 0;
+    if (with_vertices_) FacetPolygon(h, 1, h.normal);
     Integer area = 0;  // sum_{a<b} w_a w_b |n . (p_a x p_b)|
-    for (int a = 0; a < m; ++a) {
-      for (int b = a + 1; b < m; ++b) {
-        area += z_.weight[a] * z_.weight[b] * abs(Triple(z_.direction[a], z_.direction[b], normal));
+    for (int a = 0; a < classes_; ++a) {
+      for (int b = a + 1; b < classes_; ++b) {
+        area += z_.weight[a] * z_.weight[b] *
+                abs(Triple(z_.direction[a], z_.direction[b], h.normal));
       }
     }
-    measure = internal::to_double(mpq_class(area, z_.scale * z_.scale)) /
-              std::sqrt(internal::to_double(mpq_class(dot(normal, normal))));
+    measure = to_double(mpq_class(area, z_.scale * z_.scale)) /
+              std::sqrt(to_double(mpq_class(dot(h.normal, h.normal))));
   }
 
  private:
@@ -155,6 +173,14 @@ class Builder {
     Integer out = 1;
     for (int i = 0; i < k; ++i) out *= x;
     return out;
+  }
+
+  // support^2 / |n|^2 in double, safe for integers of any size.
+  static double Estimate(const Integer& support, const Integer& norm_squared) {
+    long e1 = 0, e2 = 0;
+    const double m1 = mpz_get_d_2exp(&e1, support.get_mpz_t());
+    const double m2 = mpz_get_d_2exp(&e2, norm_squared.get_mpz_t());
+    return std::ldexp(m1 * m1 / m2, static_cast<int>(std::clamp(2 * e1 - e2, -2000L, 2000L)));
   }
 
   // sum over (d-1)-subsets Q of the plane's classes of |mu_Q| prod w, normal(Q) = mu_Q n.
@@ -192,25 +218,42 @@ class Builder {
     return it->second;
   }
 
-  // The facet's polygon: base point from the signs off the plane, then one edge per generator of
-  // the plane in angular order about the outward normal.
-  std::vector<int> FacetPolygon(const Hyperplane& h, int side, const IntegerVector& outward) {
-    Bits bits = make_bits(classes_);
-    IntegerVector point = z_.base;
-    std::vector<bool> in_plane(z_.classes(), false);
-    for (int c : h.in_plane) in_plane[c] = true;
-    for (int c = 0; c < z_.classes(); ++c) {
-      if (in_plane[c] || side * sgn(h.dot[c]) <= 0) continue;
-      set_bit(bits, c, true);
-      for (int k = 0; k < 3; ++k) point[k] += generators_[c][k];
+  // The generators of the plane in counter-clockwise order about the outward normal, as
+  // (class, +1 or -1) edge directions; the first half holds one of +-p_c for every class.
+  std::vector<std::pair<int, int>> EdgeOrder(const Hyperplane& h, int side,
+                                             const IntegerVector& outward) const {
+    if (h.in_plane.size() == 2) {
+      // (p_a x p_b) . outward = side |n|^2: +p_b follows +p_a exactly when side > 0.
+      const int a = h.in_plane[0], b = h.in_plane[1];
+      return {{a, 1}, {b, side}, {a, -1}, {b, -side}};
     }
-    const std::vector<std::pair<int, int>> order = AngularOrder(z_.direction, h.in_plane, outward);
+    return AngularOrder(z_.direction, h.in_plane, outward);
+  }
+
+  // The facet's polygon: its lowest corner from the signs off the plane, then one edge per
+  // generator of the plane in angular order about the outward normal.
+  std::vector<int> FacetPolygon(const Hyperplane& h, int side, const IntegerVector& outward) {
+    // Corner = base + sum_{c off the plane, side * sign_c > 0} G_c
+    //        = base + (side * S_P + sum_{c off the plane} G_c) / 2.
+    IntegerVector point(3);
+    for (int k = 0; k < 3; ++k) {
+      Integer off_plane = total_[k];
+      for (int c : h.in_plane) off_plane -= generators_[c][k];
+      point[k] = side > 0 ? Integer(signed_sum_[k] + off_plane) : Integer(off_plane - signed_sum_[k]);
+      mpz_divexact_ui(point[k].get_mpz_t(), point[k].get_mpz_t(), 2);
+      point[k] += z_.base[k];
+    }
+    Bits bits = make_bits(classes_);
+    for (int c = 0; c < classes_; ++c) {
+      if (side * h.sign[c] > 0) set_bit(bits, c);
+    }
+    const std::vector<std::pair<int, int>> order = EdgeOrder(h, side, outward);
     const int half = static_cast<int>(h.in_plane.size());
     // Start where every generator whose + direction comes in the second half is at its upper end.
     for (int j = half; j < 2 * half; ++j) {
       if (order[j].second > 0) {
         const int c = order[j].first;
-        set_bit(bits, c, true);
+        set_bit(bits, c);
         for (int k = 0; k < 3; ++k) point[k] += generators_[c][k];
       }
     }
@@ -236,7 +279,9 @@ class Builder {
   ExactAttainableSet& out_;
   int classes_;
   std::vector<IntegerVector> generators_;
-  IntegerVector center2_;
+  IntegerVector total_;       // sum of all generators
+  IntegerVector center2_;     // 2 D center
+  IntegerVector signed_sum_;  // S_P of the current plane
   std::unordered_map<Bits, int, BitsHash> vertex_index_;
 };
 

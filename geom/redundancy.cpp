@@ -49,7 +49,7 @@ Redundancy redundancy(const Layout& layout, Space space, const std::vector<int>&
       for (int i = 0; i < n; ++i) {
         const int c = z.class_of[i];
         if (c < 0) continue;
-        const int s = side * sgn(h.dot[c]) * z.orientation[i];
+        const int s = side * h.sign[c] * z.orientation[i];
         if (s == 0) {
           internal::set_bit(plane, i);
         } else if ((s > 0 && z.pushes_forward[i]) || (s < 0 && z.pushes_backward[i])) {

@@ -24,3 +24,4 @@ target_compile_definitions(thrustspace_test_support INTERFACE
 
 add_subdirectory(geom)
 add_subdirectory(cli)
+add_subdirectory(bench)

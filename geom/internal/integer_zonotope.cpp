@@ -1,6 +1,7 @@
 #include "geom/internal/integer_zonotope.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -53,41 +54,99 @@ mpq_class RationalDeterminant(std::vector<std::vector<mpq_class>> m) {
   return det;
 }
 
+// A direction scaled by a power of two so that its largest component is about 1, in double:
+// the scaling keeps every sign, and each component carries a relative error below 2^-52.
+struct Approximation {
+  double q[3];
+  double magnitude[3];
+};
+
+Approximation Approximate(const IntegerVector& p) {
+  long largest = LONG_MIN;
+  long exponents[3];
+  double mantissas[3];
+  for (int k = 0; k < 3; ++k) {
+    mantissas[k] = mpz_get_d_2exp(&exponents[k], p[k].get_mpz_t());
+    if (sgn(p[k]) != 0) largest = std::max(largest, exponents[k]);
+  }
+  Approximation a;
+  for (int k = 0; k < 3; ++k) {
+    a.q[k] = sgn(p[k]) == 0 ? 0.0 : std::ldexp(mantissas[k], static_cast<int>(exponents[k] - largest));
+    a.magnitude[k] = std::abs(a.q[k]);
+  }
+  return a;
+}
+
+// det(q_a, q_b, q_c) computed as (q_a x q_b) . q_c in double differs from the exact determinant of
+// the exact directions by at most (3 input errors of 2^-52 + 7 roundings of 2^-53) times the
+// permanent of |q| (13 u), plus underflow below 1e-290 (|q| <= 1): the filter trusts a sign only
+// beyond 32 u times the permanent plus 1e-290.
+constexpr double kFilterRelative = 32.0 * 0x1p-53;
+constexpr double kFilterAbsolute = 1e-290;
+
 void ForEachHyperplane3(const std::vector<IntegerVector>& p,
                         const std::function<void(const Hyperplane&)>& visit) {
   const int m = static_cast<int>(p.size());
+  std::vector<Approximation> approx;
+  approx.reserve(m);
+  for (const IntegerVector& v : p) approx.push_back(Approximate(v));
   Hyperplane h;
   h.normal.assign(3, 0);
-  h.dot.assign(m, 0);
+  h.sign.assign(m, 0);
+  Integer exact_dot;
   for (int a = 0; a < m; ++a) {
+    const double* u = approx[a].q;
+    const double* ua = approx[a].magnitude;
     for (int b = a + 1; b < m; ++b) {
-      mpz_ptr n0 = h.normal[0].get_mpz_t(), n1 = h.normal[1].get_mpz_t(),
-              n2 = h.normal[2].get_mpz_t();
-      const IntegerVector& u = p[a];
-      const IntegerVector& v = p[b];
-      mpz_mul(n0, u[1].get_mpz_t(), v[2].get_mpz_t());
-      mpz_submul(n0, u[2].get_mpz_t(), v[1].get_mpz_t());
-      mpz_mul(n1, u[2].get_mpz_t(), v[0].get_mpz_t());
-      mpz_submul(n1, u[0].get_mpz_t(), v[2].get_mpz_t());
-      mpz_mul(n2, u[0].get_mpz_t(), v[1].get_mpz_t());
-      mpz_submul(n2, u[1].get_mpz_t(), v[0].get_mpz_t());
+      const double* v = approx[b].q;
+      const double* va = approx[b].magnitude;
+      const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                           u[0] * v[1] - u[1] * v[0]};
+      const double bound[3] = {ua[1] * va[2] + ua[2] * va[1], ua[2] * va[0] + ua[0] * va[2],
+                               ua[0] * va[1] + ua[1] * va[0]};
+      bool have_exact_normal = false;
+      const auto exact_normal = [&] {
+        if (have_exact_normal) return;
+        const IntegerVector& x = p[a];
+        const IntegerVector& y = p[b];
+        mpz_ptr n0 = h.normal[0].get_mpz_t(), n1 = h.normal[1].get_mpz_t(),
+                n2 = h.normal[2].get_mpz_t();
+        mpz_mul(n0, x[1].get_mpz_t(), y[2].get_mpz_t());
+        mpz_submul(n0, x[2].get_mpz_t(), y[1].get_mpz_t());
+        mpz_mul(n1, x[2].get_mpz_t(), y[0].get_mpz_t());
+        mpz_submul(n1, x[0].get_mpz_t(), y[2].get_mpz_t());
+        mpz_mul(n2, x[0].get_mpz_t(), y[1].get_mpz_t());
+        mpz_submul(n2, x[1].get_mpz_t(), y[0].get_mpz_t());
+        have_exact_normal = true;
+      };
       // The plane is new only when a, b are its two smallest directions.
       bool fresh = true;
       for (int c = 0; c < m && fresh; ++c) {
-        mpz_ptr d = h.dot[c].get_mpz_t();
         if (c == a || c == b) {
-          mpz_set_ui(d, 0);
+          h.sign[c] = 0;
           continue;
         }
-        mpz_mul(d, n0, p[c][0].get_mpz_t());
-        mpz_addmul(d, n1, p[c][1].get_mpz_t());
-        mpz_addmul(d, n2, p[c][2].get_mpz_t());
-        if (c < b && mpz_sgn(d) == 0) fresh = false;
+        const double* w = approx[c].q;
+        const double* wa = approx[c].magnitude;
+        const double d = n[0] * w[0] + n[1] * w[1] + n[2] * w[2];
+        const double permanent = bound[0] * wa[0] + bound[1] * wa[1] + bound[2] * wa[2];
+        if (std::abs(d) > kFilterRelative * permanent + kFilterAbsolute) {
+          h.sign[c] = d > 0 ? 1 : -1;
+        } else {
+          exact_normal();
+          mpz_ptr e = exact_dot.get_mpz_t();
+          mpz_mul(e, h.normal[0].get_mpz_t(), p[c][0].get_mpz_t());
+          mpz_addmul(e, h.normal[1].get_mpz_t(), p[c][1].get_mpz_t());
+          mpz_addmul(e, h.normal[2].get_mpz_t(), p[c][2].get_mpz_t());
+          h.sign[c] = static_cast<signed char>(mpz_sgn(e));
+        }
+        if (c < b && h.sign[c] == 0) fresh = false;
       }
       if (!fresh) continue;
+      exact_normal();
       h.in_plane.clear();
       for (int c = 0; c < m; ++c) {
-        if (mpz_sgn(h.dot[c].get_mpz_t()) == 0) h.in_plane.push_back(c);
+        if (h.sign[c] == 0) h.in_plane.push_back(c);
       }
       visit(h);
     }
@@ -103,7 +162,7 @@ void ForEachHyperplaneGeneral(const std::vector<IntegerVector>& p, int dimension
   for (int i = 0; i < k; ++i) pick[i] = i;
   std::unordered_set<std::string> seen;
   Hyperplane h;
-  h.dot.assign(m, 0);
+  h.sign.assign(m, 0);
   std::vector<const IntegerVector*> rows(k);
   while (true) {
     for (int i = 0; i < k; ++i) rows[i] = &p[pick[i]];
@@ -116,8 +175,8 @@ void ForEachHyperplaneGeneral(const std::vector<IntegerVector>& p, int dimension
         h.normal = normal;
         h.in_plane.clear();
         for (int c = 0; c < m; ++c) {
-          h.dot[c] = dot(normal, p[c]);
-          if (sgn(h.dot[c]) == 0) h.in_plane.push_back(c);
+          h.sign[c] = static_cast<signed char>(sgn(dot(normal, p[c])));
+          if (h.sign[c] == 0) h.in_plane.push_back(c);
         }
         visit(h);
       }

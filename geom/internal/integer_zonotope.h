@@ -43,13 +43,15 @@ IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& la
 
 // A hyperplane through the origin, n . x = 0, spanned by dimension-1 independent directions.
 struct Hyperplane {
-  IntegerVector normal;           // n != 0 (primitive in 6-D; p_a x p_b for the first pair in 3-D)
-  std::vector<Integer> dot;       // n . p_c for every direction c
-  std::vector<int> in_plane;      // the c with n . p_c = 0, ascending
+  IntegerVector normal;            // n != 0 (primitive in 6-D; p_a x p_b of its first pair in 3-D)
+  std::vector<signed char> sign;   // sign of n . p_c for every direction c, exact
+  std::vector<int> in_plane;       // the c with n . p_c = 0, ascending
 };
 
 // Calls `visit` once for every distinct hyperplane spanned by dimension-1 linearly independent
-// directions (no two of which may be parallel). dimension 3 or 6.
+// directions (no two of which may be parallel). dimension 3 or 6. In 3-D each sign is decided by
+// a floating-point filter with a proven error bound, and exactly (GMP) whenever the filter cannot
+// decide, so every sign is exact.
 void for_each_hyperplane(const std::vector<IntegerVector>& directions, int dimension,
                          const std::function<void(const Hyperplane&)>& visit);
 

@@ -1,9 +1,11 @@
 add_executable(geom_tests
   algebraic_feasibility_test.cpp
+  attainable_set_test.cpp
   effectiveness_test.cpp
   layout_json_test.cpp
   layout_test.cpp
   layouts_test.cpp
+  redundancy_test.cpp
   scene_test.cpp
 )
 thrustspace_module(geom_tests)

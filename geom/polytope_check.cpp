@@ -1,0 +1,238 @@
+#include "geom/polytope_check.h"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <set>
+
+#include "geom/internal/exact_attainable_set.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using Exact = CGAL::Exact_rational;
+using internal::IntegerVector;
+using Triple = std::array<mpq_class, 3>;
+
+mpq_class ToMpq(const CGAL::Gmpq& q) { return mpq_class(q.mpq()); }
+[[maybe_unused]] mpq_class ToMpq(const mpq_class& q) { return q; }
+
+Kernel::FT ToFt(const mpq_class& q) { return Kernel::FT(Exact(q.get_mpq_t())); }
+
+Point ToPoint(const Triple& t) { return Point(ToFt(t[0]), ToFt(t[1]), ToFt(t[2])); }
+
+Triple FromPoint(const Point& p) {
+  return {ToMpq(CGAL::exact(p.x())), ToMpq(CGAL::exact(p.y())), ToMpq(CGAL::exact(p.z()))};
+}
+
+Triple Scaled(const IntegerVector& v, const internal::Integer& scale) {
+  Triple t;
+  for (int k = 0; k < 3; ++k) {
+    t[k] = mpq_class(v[k], scale);
+    t[k].canonicalize();
+  }
+  return t;
+}
+
+// All 2^n corner images sum_i T_i col_i, T_i in {min_i, max_i}, exactly (Gray code order).
+std::vector<Triple> Corners(const internal::RationalMatrix& columns, const Layout& layout,
+                            const std::vector<int>& live) {
+  Triple point = {0, 0, 0};
+  std::vector<Triple> step(live.size());
+  for (std::size_t j = 0; j < live.size(); ++j) {
+    const int i = live[j];
+    const mpq_class low(layout.thrusters[i].min_thrust_N);
+    const mpq_class width = mpq_class(layout.thrusters[i].max_thrust_N) - low;
+    for (int k = 0; k < 3; ++k) {
+      const mpq_class c = internal::to_mpq(columns(k, i));
+      point[k] += low * c;
+      step[j][k] = width * c;
+    }
+  }
+  std::vector<Triple> corners;
+  const uint64_t count = uint64_t{1} << live.size();
+  corners.reserve(count);
+  uint64_t gray = 0;
+  corners.push_back(point);
+  for (uint64_t k = 1; k < count; ++k) {
+    const int bit = __builtin_ctzll(k);
+    const bool up = !((gray >> bit) & 1);
+    gray ^= uint64_t{1} << bit;
+    for (int c = 0; c < 3; ++c) point[c] += up ? step[bit][c] : -step[bit][c];
+    corners.push_back(point);
+  }
+  return corners;
+}
+
+std::set<Triple> HullVertices(const std::vector<Triple>& corners, int dimension,
+                              const IntegerVector& plane_normal) {
+  std::set<Triple> unique(corners.begin(), corners.end());
+  if (dimension == 0) return unique;
+  if (dimension == 1) {
+    // The extreme points along the segment (lexicographic order is monotone along a line).
+    return {*unique.begin(), *unique.rbegin()};
+  }
+  if (dimension == 2) {
+    // Project onto the two coordinates that the plane normal's largest component leaves out.
+    int drop = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (abs(plane_normal[k]) > abs(plane_normal[drop])) drop = k;
+    }
+    const int a = drop == 0 ? 1 : 0, b = drop == 2 ? 1 : 2;
+    using Point2 = Kernel::Point_2;
+    std::vector<Point2> projected;
+    std::map<std::pair<mpq_class, mpq_class>, Triple> lift;
+    for (const Triple& t : unique) {
+      projected.emplace_back(ToFt(t[a]), ToFt(t[b]));
+      lift[{t[a], t[b]}] = t;
+    }
+    std::vector<Point2> hull;
+    CGAL::convex_hull_2(projected.begin(), projected.end(), std::back_inserter(hull));
+    std::set<Triple> out;
+    for (const Point2& p : hull) out.insert(lift.at({ToMpq(CGAL::exact(p.x())), ToMpq(CGAL::exact(p.y()))}));
+    return out;
+  }
+  std::vector<Point> points;
+  points.reserve(unique.size());
+  for (const Triple& t : unique) points.push_back(ToPoint(t));
+  Mesh hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  // convex_hull_3 keeps no point in the interior of a face or edge of the hull: every hull
+  // vertex is a vertex of the polytope.
+  std::set<Triple> out;
+  for (Mesh::Vertex_index v : hull.vertices()) out.insert(FromPoint(hull.point(v)));
+  return out;
+}
+
+}  // namespace
+
+int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options) {
+  using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const Eigen::MatrixXd columns = effectiveness_matrix(layout, options.space);
+  if (columns.rows() != 3) throw std::invalid_argument("corner_hull_vertex_count: 3-D only");
+  std::vector<int> live;
+  for (int i = 0; i < layout.size(); ++i) {
+    if (std::find(options.failed.begin(), options.failed.end(), i) == options.failed.end()) {
+      live.push_back(i);
+    }
+  }
+  if (live.size() > 24) throw std::invalid_argument("corner_hull_vertex_count: n > 24");
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> step;
+  for (int i : live) {
+    point += layout.thrusters[i].min_thrust_N * columns.col(i);
+    step.push_back((layout.thrusters[i].max_thrust_N - layout.thrusters[i].min_thrust_N) *
+                   columns.col(i));
+  }
+  const uint64_t count = uint64_t{1} << live.size();
+  std::vector<Fast::Point_3> points;
+  points.reserve(count);
+  points.emplace_back(point[0], point[1], point[2]);
+  uint64_t gray = 0;
+  for (uint64_t k = 1; k < count; ++k) {
+    const int bit = __builtin_ctzll(k);
+    const bool up = !((gray >> bit) & 1);
+    gray ^= uint64_t{1} << bit;
+    point += up ? step[bit] : Eigen::Vector3d(-step[bit]);
+    points.emplace_back(point[0], point[1], point[2]);
+  }
+  CGAL::Surface_mesh<Fast::Point_3> hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  return static_cast<int>(hull.number_of_vertices());
+}
+
+PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
+                                   int max_hull_thrusters) {
+  const internal::ExactAttainableSet exact = internal::exact_attainable_set(layout, options);
+  const internal::IntegerZonotope& z = exact.zonotope;
+  PolytopeCheck check;
+  const auto fail = [&](const std::string& what) {
+    check.message += (check.message.empty() ? "" : "; ") + what;
+  };
+
+  std::vector<bool> failed(layout.size(), false);
+  for (int i : options.failed) failed[i] = true;
+  const mpq_class closed_form = internal::closed_form_volume(exact.columns, layout, failed);
+  check.closed_form_matches = closed_form == exact.volume;
+  if (!check.closed_form_matches) {
+    fail("closed-form volume " + closed_form.get_str() + " != " + exact.volume.get_str());
+  }
+  if (z.dimension != 3) return check;
+
+  std::vector<Triple> vertices;
+  for (const IntegerVector& v : exact.vertices) vertices.push_back(Scaled(v, z.scale));
+
+  if (exact.dimension == 3 && options.vertices) {
+    Mesh mesh;
+    std::vector<Mesh::Vertex_index> index;
+    for (const Triple& v : vertices) index.push_back(mesh.add_vertex(ToPoint(v)));
+    bool planar_convex = true;
+    for (const internal::ExactFacet& f : exact.facets) {
+      std::vector<Mesh::Vertex_index> face;
+      for (int v : f.vertices) face.push_back(index[v]);
+      const std::size_t k = face.size();
+      const Kernel::Vector_3 outward(ToFt(mpq_class(f.normal[0])), ToFt(mpq_class(f.normal[1])),
+                                     ToFt(mpq_class(f.normal[2])));
+      for (std::size_t t = 3; t < k && planar_convex; ++t) {
+        planar_convex = CGAL::coplanar(mesh.point(face[0]), mesh.point(face[1]),
+                                       mesh.point(face[2]), mesh.point(face[t]));
+      }
+      // Every turn strictly counter-clockwise seen from outside: convex, no vertex inside an edge.
+      for (std::size_t j = 0; j < k && planar_convex; ++j) {
+        const Point& p = mesh.point(face[j]);
+        const Point& q = mesh.point(face[(j + 1) % k]);
+        const Point& r = mesh.point(face[(j + 2) % k]);
+        planar_convex = CGAL::orientation(p, q, r, p + outward) == CGAL::POSITIVE;
+      }
+      if (mesh.add_face(face) == Mesh::null_face()) {
+        fail("a facet polygon does not fit the mesh (non-manifold)");
+        break;
+      }
+    }
+    check.facets_planar_convex = planar_convex;
+    if (!planar_convex) fail("a facet polygon is not planar and convex");
+    check.mesh_closed = CGAL::is_closed(mesh);
+    if (!*check.mesh_closed) fail("facet polygons do not close");
+    if (*check.mesh_closed) {
+      CGAL::Polygon_mesh_processing::triangulate_faces(mesh);
+      const mpq_class volume = ToMpq(CGAL::exact(CGAL::Polygon_mesh_processing::volume(mesh)));
+      check.mesh_volume_matches = volume == exact.volume;
+      if (!*check.mesh_volume_matches) {
+        fail("CGAL mesh volume " + volume.get_str() + " != " + exact.volume.get_str());
+      }
+    }
+  }
+
+  std::vector<int> live;
+  for (int i = 0; i < layout.size(); ++i) {
+    if (!failed[i]) live.push_back(i);
+  }
+  if (static_cast<int>(live.size()) <= max_hull_thrusters && options.vertices) {
+    IntegerVector plane_normal(3, 0);
+    if (exact.dimension == 2) {
+      plane_normal = internal::normal_of({&z.direction[0], &z.direction[1]}, 3);
+    }
+    const std::set<Triple> hull =
+        HullVertices(Corners(exact.columns, layout, live), exact.dimension, plane_normal);
+    const std::set<Triple> ours(vertices.begin(), vertices.end());
+    check.hull_vertices = static_cast<int>(hull.size());
+    check.hull_matches = hull == ours && ours.size() == vertices.size();
+    if (!*check.hull_matches) {
+      fail("hull of corner images has " + std::to_string(hull.size()) + " vertices, zonotope " +
+           std::to_string(vertices.size()));
+    }
+  }
+  return check;
+}
+
+}  // namespace thrustspace::geom

@@ -1,0 +1,72 @@
+// Exact attainable sets against the hull of all 2^n corner images, in one run.
+//   build/tests/bench/ams_bench --benchmark_min_time=0.5
+// Figures and the machine are in BENCHMARKS.md.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "geom/attainable_set.h"
+#include "geom/polytope_check.h"
+#include "geom/redundancy.h"
+
+namespace thrustspace::geom {
+namespace {
+
+// n thrusters with random torque columns (unit directions times a 0.1-0.5 m arm), 0..1 N:
+// generic position, the zonotope's worst case (every pair of columns spans its own facet pair).
+Layout RandomLayout(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> arm(0.1, 0.5);
+  Layout layout;
+  layout.name = "random";
+  layout.source = "random";
+  for (int i = 0; i < n; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    const Eigen::Vector3d u(normal(rng), normal(rng), normal(rng));
+    t.torque_arm_m = arm(rng) * u.normalized();
+    t.max_thrust_N = 1.0;
+    layout.thrusters.push_back(t);
+  }
+  return layout;
+}
+
+void BM_ExactAttainableSet(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  int facets = 0;
+  for (auto _ : state) {
+    const AttainableSet set = attainable_set(layout);
+    facets = static_cast<int>(set.facets.size());
+    benchmark::DoNotOptimize(set.volume);
+  }
+  state.counters["facets"] = facets;
+}
+BENCHMARK(BM_ExactAttainableSet)->Arg(8)->Arg(18)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_ExactAttainableSetNoVertices(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  AttainableSetOptions options;
+  options.vertices = false;
+  for (auto _ : state) benchmark::DoNotOptimize(attainable_set(layout, options).volume);
+}
+BENCHMARK(BM_ExactAttainableSetNoVertices)->Arg(18)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_Redundancy(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  for (auto _ : state) benchmark::DoNotOptimize(redundancy(layout, Space::kTorque).level);
+}
+BENCHMARK(BM_Redundancy)->Arg(8)->Arg(18)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_CornerHull(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  int vertices = 0;
+  for (auto _ : state) vertices = corner_hull_vertex_count(layout, {});
+  state.counters["vertices"] = vertices;
+}
+BENCHMARK(BM_CornerHull)->DenseRange(8, 20, 2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace thrustspace::geom
+
+BENCHMARK_MAIN();
