@@ -92,15 +92,25 @@ class Builder {
           }
         }
       }
-      total = dot(h.normal, signed_sum_);
+      dot_into(total, h.normal, signed_sum_);
       if (d == 3 && h.in_plane.size() == 2) {
         // The visitor's normal is p_a x p_b of this very pair: mu = 1.
         integer_sum += total * z_.weight[h.in_plane[0]] * z_.weight[h.in_plane[1]];
       } else {
         rational_sum += mpq_class(total) * PlaneArea(h);
       }
-      center_dot = dot(h.normal, center2_);
-      norm_squared = dot(h.normal, h.normal);
+      dot_into(center_dot, h.normal, center2_);
+      dot_into(norm_squared, h.normal, h.normal);
+      if (with_vertices_ && d == 3) {
+        // Off-plane total: sum of G_c over the classes off this plane, for both facets' corners.
+        for (int k = 0; k < 3; ++k) {
+          mpz_set(off_plane_[k].get_mpz_t(), total_[k].get_mpz_t());
+          for (int c : h.in_plane) {
+            mpz_sub(off_plane_[k].get_mpz_t(), off_plane_[k].get_mpz_t(),
+                    generators_[c][k].get_mpz_t());
+          }
+        }
+      }
       for (int side : {1, -1}) {
         ExactFacet facet;
         facet.normal = h.normal;
@@ -156,6 +166,7 @@ class Builder {
     h.sign.assign(classes_, 0);
     for (int c = 0; c < classes_; ++c) h.in_plane.push_back(c);
     for (Integer& x : signed_sum_) x = 0;
+    for (Integer& x : off_plane_) x = 0;
     if (with_vertices_) FacetPolygon(h, 1, h.normal);
     Integer area = 0;  // sum_{a<b} w_a w_b |n . (p_a x p_b)|
     for (int a = 0; a < classes_; ++a) {
@@ -213,9 +224,21 @@ class Builder {
   }
 
   int VertexIndex(const Bits& bits, const IntegerVector& coordinates) {
-    const auto [it, inserted] = vertex_index_.emplace(bits, static_cast<int>(out_.vertices.size()));
+    const int next = static_cast<int>(out_.vertices.size());
+    // Up to 64 classes a vertex's bits are one word: no allocation per lookup.
+    int index;
+    bool inserted;
+    if (classes_ <= 64) {
+      const auto result = small_index_.emplace(bits[0], next);
+      index = result.first->second;
+      inserted = result.second;
+    } else {
+      const auto result = large_index_.emplace(bits, next);
+      index = result.first->second;
+      inserted = result.second;
+    }
     if (inserted) out_.vertices.push_back(coordinates);
-    return it->second;
+    return index;
   }
 
   // The generators of the plane in counter-clockwise order about the outward normal, as
@@ -235,13 +258,16 @@ class Builder {
   std::vector<int> FacetPolygon(const Hyperplane& h, int side, const IntegerVector& outward) {
     // Corner = base + sum_{c off the plane, side * sign_c > 0} G_c
     //        = base + (side * S_P + sum_{c off the plane} G_c) / 2.
-    IntegerVector point(3);
+    IntegerVector& point = point_;
     for (int k = 0; k < 3; ++k) {
-      Integer off_plane = total_[k];
-      for (int c : h.in_plane) off_plane -= generators_[c][k];
-      point[k] = side > 0 ? Integer(signed_sum_[k] + off_plane) : Integer(off_plane - signed_sum_[k]);
-      mpz_divexact_ui(point[k].get_mpz_t(), point[k].get_mpz_t(), 2);
-      point[k] += z_.base[k];
+      mpz_ptr x = point[k].get_mpz_t();
+      if (side > 0) {
+        mpz_add(x, off_plane_[k].get_mpz_t(), signed_sum_[k].get_mpz_t());
+      } else {
+        mpz_sub(x, off_plane_[k].get_mpz_t(), signed_sum_[k].get_mpz_t());
+      }
+      mpz_divexact_ui(x, x, 2);
+      mpz_add(x, x, z_.base[k].get_mpz_t());
     }
     Bits bits = make_bits(classes_);
     for (int c = 0; c < classes_; ++c) {
@@ -254,7 +280,9 @@ class Builder {
       if (order[j].second > 0) {
         const int c = order[j].first;
         set_bit(bits, c);
-        for (int k = 0; k < 3; ++k) point[k] += generators_[c][k];
+        for (int k = 0; k < 3; ++k) {
+          mpz_add(point[k].get_mpz_t(), point[k].get_mpz_t(), generators_[c][k].get_mpz_t());
+        }
       }
     }
     std::vector<int> polygon;
@@ -265,9 +293,9 @@ class Builder {
       set_bit(bits, c, s > 0);
       for (int k = 0; k < 3; ++k) {
         if (s > 0) {
-          point[k] += generators_[c][k];
+          mpz_add(point[k].get_mpz_t(), point[k].get_mpz_t(), generators_[c][k].get_mpz_t());
         } else {
-          point[k] -= generators_[c][k];
+          mpz_sub(point[k].get_mpz_t(), point[k].get_mpz_t(), generators_[c][k].get_mpz_t());
         }
       }
     }
@@ -282,8 +310,43 @@ class Builder {
   IntegerVector total_;       // sum of all generators
   IntegerVector center2_;     // 2 D center
   IntegerVector signed_sum_;  // S_P of the current plane
-  std::unordered_map<Bits, int, BitsHash> vertex_index_;
+  IntegerVector off_plane_ = IntegerVector(3);  // sum of G_c off the current plane
+  IntegerVector point_ = IntegerVector(3);      // the walk's current vertex
+  std::unordered_map<uint64_t, int> small_index_;
+  std::unordered_map<Bits, int, BitsHash> large_index_;
 };
+
+// num / den rounded to the nearest double: one correctly rounded step for a power-of-two
+// denominator (the usual case: every input is a double), the rational path otherwise.
+double Quotient(const Integer& num, const Integer& den) {
+  const std::size_t bits = mpz_sizeinbase(den.get_mpz_t(), 2);
+  if (mpz_scan1(den.get_mpz_t(), 0) == bits - 1) {
+    thread_local mpfr_t x;
+    thread_local bool ready = false;
+    if (!ready) {
+      mpfr_init2(x, 53);
+      ready = true;
+    }
+    mpfr_set_z(x, num.get_mpz_t(), MPFR_RNDN);
+    mpfr_div_2ui(x, x, bits - 1, MPFR_RNDN);
+    return mpfr_get_d(x, MPFR_RNDN);
+  }
+  return to_double(mpq_class(num, den));
+}
+
+// support / (2 D |n|) in double without overflow for integers of any size.
+double Distance(const Integer& support, const Integer& norm_squared, const Integer& scale) {
+  if (sgn(support) == 0) return 0.0;
+  long es = 0, en = 0, ed = 0;
+  const double ms = mpz_get_d_2exp(&es, support.get_mpz_t());
+  double mn = mpz_get_d_2exp(&en, norm_squared.get_mpz_t());
+  const double md = mpz_get_d_2exp(&ed, scale.get_mpz_t());
+  if (en % 2 != 0) {
+    mn *= 2;
+    --en;
+  }
+  return std::ldexp(ms / (2 * std::sqrt(mn) * md), static_cast<int>(es - en / 2 - ed));
+}
 
 void CheckOptions(const Layout& layout, const AttainableSetOptions& options) {
   for (int i : options.failed) {
@@ -319,15 +382,13 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
   out.vertices.resize(z.dimension, static_cast<Eigen::Index>(exact.vertices.size()));
   for (std::size_t v = 0; v < exact.vertices.size(); ++v) {
     for (int k = 0; k < z.dimension; ++k) {
-      out.vertices(k, v) = to_double(mpq_class(exact.vertices[v][k], z.scale));
+      out.vertices(k, v) = Quotient(exact.vertices[v][k], z.scale);
     }
   }
   for (const ExactFacet& f : exact.facets) {
     AttainableFacet facet;
     facet.normal = unit_double(f.normal);
-    const mpq_class offset_squared(f.support * f.support,
-                                   4 * z.scale * z.scale * dot(f.normal, f.normal));
-    facet.offset = sgn(f.support) * std::sqrt(to_double(offset_squared));
+    facet.offset = Distance(f.support, dot(f.normal, f.normal), z.scale);
     facet.vertices = f.vertices;
     for (int i = 0; i < layout.size(); ++i) {
       if (z.failed[i]) continue;

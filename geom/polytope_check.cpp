@@ -116,8 +116,24 @@ std::set<Triple> HullVertices(const std::vector<Triple>& corners, int dimension,
 
 }  // namespace
 
-int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options) {
+int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
+                             bool exact) {
   using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
+  if (exact) {
+    const internal::RationalMatrix columns = internal::exact_effectiveness(layout, options.space);
+    std::vector<int> live;
+    for (int i = 0; i < layout.size(); ++i) {
+      if (std::find(options.failed.begin(), options.failed.end(), i) == options.failed.end()) {
+        live.push_back(i);
+      }
+    }
+    if (live.size() > 24) throw std::invalid_argument("corner_hull_vertex_count: n > 24");
+    std::vector<Point> points;
+    for (const Triple& t : Corners(columns, layout, live)) points.push_back(ToPoint(t));
+    Mesh hull;
+    CGAL::convex_hull_3(points.begin(), points.end(), hull);
+    return static_cast<int>(hull.number_of_vertices());
+  }
   const Eigen::MatrixXd columns = effectiveness_matrix(layout, options.space);
   if (columns.rows() != 3) throw std::invalid_argument("corner_hull_vertex_count: 3-D only");
   std::vector<int> live;

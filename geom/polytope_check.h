@@ -26,10 +26,13 @@ struct PolytopeCheck {
   bool ok() const { return message.empty(); }
 };
 
-// The baseline that the zonotope construction replaces: CGAL's convex hull (exact predicates,
-// double coordinates) of all 2^n corner images sum_i T_i col_i, T_i in {min_i, max_i}, of the live
-// torque or force columns. Returns the number of hull vertices. For benchmarks; n <= 24.
-int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options);
+// The baseline that the zonotope construction replaces: CGAL's convex hull of all 2^n corner
+// images sum_i T_i col_i, T_i in {min_i, max_i}, of the live torque or force columns. With
+// `exact`, the corner images are exact rationals and the hull uses CGAL's exact kernel (the same
+// exact polytope as attainable_set); without, double coordinates with exact predicates (faster,
+// but the hull of rounded points). Returns the number of hull vertices. For benchmarks; n <= 24.
+int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
+                             bool exact);
 
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
                                    int max_hull_thrusters = 14);

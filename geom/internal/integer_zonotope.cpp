@@ -204,6 +204,13 @@ Integer dot(const IntegerVector& a, const IntegerVector& b) {
   return sum;
 }
 
+void dot_into(Integer& out, const IntegerVector& a, const IntegerVector& b) {
+  mpz_set_ui(out.get_mpz_t(), 0);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    mpz_addmul(out.get_mpz_t(), a[k].get_mpz_t(), b[k].get_mpz_t());
+  }
+}
+
 Integer make_primitive(IntegerVector& v) {
   Integer g = 0;
   for (const Integer& x : v) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), x.get_mpz_t());

@@ -69,6 +69,8 @@ IntegerVector normal_of(const std::vector<const IntegerVector*>& vectors, int di
 Integer make_primitive(IntegerVector& v);
 
 Integer dot(const IntegerVector& a, const IntegerVector& b);
+// out = a . b, reusing out's storage.
+void dot_into(Integer& out, const IntegerVector& a, const IntegerVector& b);
 
 // The exact volume by the closed form over thrusters (not classes), independent of the engine:
 // sum over dimension-subsets S of |det(col_S)| * prod_{i in S} (max_i - min_i).

@@ -58,13 +58,23 @@ void BM_Redundancy(benchmark::State& state) {
 }
 BENCHMARK(BM_Redundancy)->Arg(8)->Arg(18)->Arg(64)->Unit(benchmark::kMillisecond);
 
-void BM_CornerHull(benchmark::State& state) {
+// The exact baseline: exact corner images, CGAL's exact kernel (the same exact polytope).
+void BM_CornerHullExact(benchmark::State& state) {
   const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
   int vertices = 0;
-  for (auto _ : state) vertices = corner_hull_vertex_count(layout, {});
+  for (auto _ : state) vertices = corner_hull_vertex_count(layout, {}, true);
   state.counters["vertices"] = vertices;
 }
-BENCHMARK(BM_CornerHull)->DenseRange(8, 20, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CornerHullExact)->DenseRange(8, 20, 2)->Unit(benchmark::kMillisecond);
+
+// The fast inexact baseline: double corner images, exact predicates.
+void BM_CornerHullDouble(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  int vertices = 0;
+  for (auto _ : state) vertices = corner_hull_vertex_count(layout, {}, false);
+  state.counters["vertices"] = vertices;
+}
+BENCHMARK(BM_CornerHullDouble)->DenseRange(8, 20, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace thrustspace::geom

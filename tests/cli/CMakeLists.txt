@@ -1,4 +1,5 @@
 add_executable(cli_tests
+  ams_test.cpp
   info_test.cpp
 )
 thrustspace_module(cli_tests)
@@ -14,4 +15,8 @@ foreach(layout IN LISTS THRUSTSPACE_LAYOUT_FILES)
     COMMAND thrustspace info "${PROJECT_SOURCE_DIR}/layouts/${layout}")
   add_test(NAME layout.info_json.${layout}
     COMMAND thrustspace info "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
+  add_test(NAME layout.ams_verify.${layout}
+    COMMAND thrustspace ams "${PROJECT_SOURCE_DIR}/layouts/${layout}" --verify)
+  add_test(NAME layout.redundancy.${layout}
+    COMMAND thrustspace redundancy "${PROJECT_SOURCE_DIR}/layouts/${layout}")
 endforeach()

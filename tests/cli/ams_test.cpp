@@ -1,0 +1,120 @@
+// `thrustspace ams` and `thrustspace redundancy` end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+json RunJson(const TempDir& dir, const std::string& arguments, int expected_exit = 0) {
+  const CliResult result = RunCli(arguments, dir.File("stderr.txt"));
+  EXPECT_EQ(result.exit_code, expected_exit) << result.err;
+  return expected_exit == 0 ? json::parse(result.out) : json();
+}
+
+TEST(AmsCommand, Config3KeysAndMissionSphere) {
+  const TempDir dir;
+  const json ams = RunJson(dir, "ams '" + LayoutPath("ghobadi2020-config3.json") + "' --json");
+  for (const char* key : {"volume", "facets", "vertices", "inscribed_radius", "origin_interior"}) {
+    EXPECT_TRUE(ams.contains(key)) << key;
+  }
+  EXPECT_EQ(ams["facets"].size(), 56u);
+  EXPECT_EQ(ams["vertices"].size(), 58u);
+  EXPECT_EQ(ams["origin_interior"], true);
+  EXPECT_EQ(ams["sphere_radius"], 0.1);
+  EXPECT_EQ(ams["sphere_source"], "mission.required_torque_Nm");
+  EXPECT_EQ(ams["sphere_covered"], true);
+  EXPECT_EQ(ams["facets"][0]["at_max"].size() + ams["facets"][0]["at_min"].size() +
+                ams["facets"][0]["free"].size(),
+            8u);
+}
+
+TEST(AmsCommand, FailureSubsetByIdsAndVerify) {
+  const TempDir dir;
+  const json ams = RunJson(dir, "ams '" + LayoutPath("ghobadi2020-config2.json") +
+                                    "' --fail 1,8 --sphere 0.05 --verify --json");
+  EXPECT_EQ(ams["failed"], json({"1", "8"}));
+  EXPECT_EQ(ams["origin_interior"], false);
+  EXPECT_EQ(ams["inscribed_radius"], 0.0);
+  EXPECT_EQ(ams["sphere_covered"], false);
+  EXPECT_EQ(ams["verified"]["hull"], true);
+  EXPECT_EQ(ams["verified"]["mesh_volume"], true);
+  EXPECT_EQ(ams["verified"]["closed_form"], true);
+}
+
+TEST(AmsCommand, WrenchSpaceWithForceScale) {
+  const TempDir dir;
+  const json ams = RunJson(dir, "ams '" + LayoutPath("spheres.json") +
+                                    "' --space wrench --force-scale 0.1 --json");
+  EXPECT_EQ(ams["ambient_dimension"], 6);
+  EXPECT_EQ(ams["dimension"], 6);
+  EXPECT_EQ(ams["force_scale_m"], 0.1);
+  EXPECT_EQ(ams["facets"].size(), 12u);
+  EXPECT_EQ(ams["facets"][0]["normal"].size(), 6u);
+}
+
+TEST(AmsCommand, MatrixFormLayoutHasNoForceSpace) {
+  const TempDir dir;
+  const CliResult result =
+      RunCli("ams '" + LayoutPath("ghobadi2020-config1.json") + "' --space force",
+             dir.File("stderr.txt"));
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.err, HasSubstr("force_direction"));
+}
+
+TEST(AmsCommand, UnknownFailIdExits3NamingTheFlag) {
+  const TempDir dir;
+  const CliResult result = RunCli(
+      "ams '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,9", dir.File("stderr.txt"));
+  EXPECT_EQ(result.exit_code, 3);
+  EXPECT_THAT(result.err, HasSubstr("--fail"));
+  EXPECT_THAT(result.err, HasSubstr("\"9\""));
+  EXPECT_TRUE(result.out.empty());
+}
+
+TEST(AmsCommand, HumanReadableSummary) {
+  const TempDir dir;
+  const CliResult result = RunCli("ams '" + LayoutPath("ghobadi2020-config1.json") + "' --vertices",
+                                  dir.File("stderr.txt"));
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_THAT(result.out, HasSubstr("6 facets, 8 vertices"));
+  EXPECT_THAT(result.out, HasSubstr("inscribed radius 0.63 N·m"));
+  EXPECT_THAT(result.out, HasSubstr("covered"));
+}
+
+TEST(RedundancyCommand, PaperLevelsAndCutSets) {
+  const TempDir dir;
+  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config1.json") + "' --json")
+                ["redundancy_level"],
+            2);
+  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config3.json") + "' --json")
+                ["redundancy_level"],
+            2);
+  const json config2 =
+      RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --json");
+  EXPECT_EQ(config2["redundancy_level"], 1);
+  EXPECT_THAT(config2["minimal_cut_sets"], ::testing::Contains(json({"1", "8"})));
+  EXPECT_FALSE(config2["critical_hyperplanes"].empty());
+  const json spheres =
+      RunJson(dir, "redundancy '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  EXPECT_EQ(spheres["redundancy_level"], 0);
+  EXPECT_EQ(spheres["positively_spanning"], true);
+}
+
+TEST(RedundancyCommand, AfterFailures) {
+  const TempDir dir;
+  const json after = RunJson(
+      dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,8 --json");
+  EXPECT_EQ(after["redundancy_level"], -1);
+  EXPECT_EQ(after["positively_spanning"], false);
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
