@@ -414,15 +414,6 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
 
 }  // namespace
 
-double to_double(const mpq_class& q) {
-  mpfr_t x;
-  mpfr_init2(x, 53);
-  mpfr_set_q(x, q.get_mpq_t(), MPFR_RNDN);
-  const double out = mpfr_get_d(x, MPFR_RNDN);
-  mpfr_clear(x);
-  return out;
-}
-
 ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
   CheckOptions(layout, options);
   ExactAttainableSet exact;

@@ -71,10 +71,10 @@ int rank(RationalMatrix m) {
   return rank;
 }
 
-double to_double(const Rational& value) {
+double to_double(mpq_srcptr value) {
   mpfr_t x;
   mpfr_init2(x, 53);
-  mpfr_set_q(x, value.mpq(), MPFR_RNDN);
+  mpfr_set_q(x, value, MPFR_RNDN);
   const double out = mpfr_get_d(x, MPFR_RNDN);
   mpfr_clear(x);
   return out;

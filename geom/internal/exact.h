@@ -32,7 +32,8 @@ RationalMatrix exact_effectiveness(const Layout& layout, Space space);
 // Rank by exact Gaussian elimination.
 int rank(RationalMatrix matrix);
 
-// The one exact-to-double boundary: the nearest double (ties to even).
-double to_double(const Rational& value);
+// The one exact-to-double boundary: the nearest double (ties to even) of a GMP rational.
+double to_double(mpq_srcptr value);
+inline double to_double(const Rational& value) { return to_double(value.mpq()); }
 
 }  // namespace thrustspace::geom::internal

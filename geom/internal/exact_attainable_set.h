@@ -34,6 +34,6 @@ struct ExactAttainableSet {
 ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options);
 
 // The nearest double (ties to even) of a rational.
-double to_double(const mpq_class& q);
+inline double to_double(const mpq_class& q) { return to_double(q.get_mpq_t()); }
 
 }  // namespace thrustspace::geom::internal
