@@ -359,8 +359,8 @@ void CheckOptions(const Layout& layout, const AttainableSetOptions& options) {
     throw InputError("--force-scale", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
   }
   if (options.sphere_radius &&
-      (!std::isfinite(*options.sphere_radius) || *options.sphere_radius < 0.0)) {
-    throw InputError("--sphere", "", "a radius >= 0", std::to_string(*options.sphere_radius));
+      (!std::isfinite(*options.sphere_radius) || !(*options.sphere_radius > 0.0))) {
+    throw InputError("--sphere", "", "a radius > 0", std::to_string(*options.sphere_radius));
   }
 }
 
@@ -401,14 +401,7 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
   if (options.sphere_radius) {
     out.sphere_radius = options.sphere_radius;
     const mpq_class r(*options.sphere_radius);
-    if (sgn(r) == 0) {
-      // The origin belongs to Z: inside every facet's closed half-space (or Z is a point at 0).
-      bool inside = exact.dimension == z.dimension;
-      for (const ExactFacet& f : exact.facets) inside = inside && sgn(f.support) >= 0;
-      out.sphere_covered = inside;
-    } else {
-      out.sphere_covered = exact.origin_interior && r * r <= exact.inscribed_radius_squared;
-    }
+    out.sphere_covered = exact.origin_interior && r * r <= exact.inscribed_radius_squared;
   }
 }
 

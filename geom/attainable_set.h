@@ -15,7 +15,7 @@ struct AttainableSetOptions {
   // [m] wrench space only: force rows are multiplied by this length so that force and torque
   // share the unit N·m; distances (inscribed radius, facet offsets) are in that scaled space.
   double force_scale_m = 1.0;
-  std::optional<double> sphere_radius;        // [N·m or N] required sphere to test
+  std::optional<double> sphere_radius;        // [N·m or N] required sphere to test, > 0
   bool vertices = true;                       // 3-D: compute vertices and facet polygons
 };
 

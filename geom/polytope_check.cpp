@@ -24,7 +24,7 @@ using Exact = CGAL::Exact_rational;
 using internal::IntegerVector;
 using Triple = std::array<mpq_class, 3>;
 
-mpq_class ToMpq(const CGAL::Gmpq& q) { return mpq_class(q.mpq()); }
+[[maybe_unused]] mpq_class ToMpq(const CGAL::Gmpq& q) { return mpq_class(q.mpq()); }
 [[maybe_unused]] mpq_class ToMpq(const mpq_class& q) { return q; }
 
 Kernel::FT ToFt(const mpq_class& q) { return Kernel::FT(Exact(q.get_mpq_t())); }

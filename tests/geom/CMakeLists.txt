@@ -1,6 +1,7 @@
 add_executable(geom_tests
   algebraic_feasibility_test.cpp
   attainable_set_test.cpp
+  audit_test.cpp
   effectiveness_test.cpp
   layout_json_test.cpp
   layout_test.cpp

@@ -299,7 +299,7 @@ TEST(AttainableSetOptionsCheck, BadOptionsAreInputErrors) {
   failed.failed = {3};
   EXPECT_THROW(attainable_set(layout, failed), InputError);
   AttainableSetOptions sphere;
-  sphere.sphere_radius = -1;
+  sphere.sphere_radius = 0.0;
   EXPECT_THROW(attainable_set(layout, sphere), InputError);
   AttainableSetOptions force;
   force.space = Space::kForce;

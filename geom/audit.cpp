@@ -1,0 +1,625 @@
+#include "geom/audit.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "geom/attainable_set.h"
+#include "geom/input_error.h"
+#include "geom/internal/exact_attainable_set.h"
+#include "geom/internal/integer_zonotope.h"
+#include "geom/redundancy.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using internal::Hyperplane;
+using internal::IntegerVector;
+
+// 64-bit fixed point: every value is rounded once to a multiple of 2^-k with k chosen so that the
+// largest sum stays below 2^62; sums of such integers are then exact, in any order and any thread.
+struct FixedPoint {
+  double factor = 1.0;  // value * factor = integer
+  static FixedPoint For(double largest_sum) {
+    FixedPoint f;
+    if (largest_sum > 0.0) f.factor = std::ldexp(1.0, 61 - std::ilogb(largest_sum));
+    return f;
+  }
+  int64_t Of(double value) const { return std::llround(value * factor); }
+  double Value(int64_t x) const { return static_cast<double>(x) / factor; }
+};
+
+// Everything about a layout that subsets share. Sides: index 2p is +n_p, 2p+1 is -n_p.
+struct Model {
+  int n = 0;
+  int dimension = 3;
+  int rank = 0;
+  int sides = 0;
+  // support[i * sides + s]: thruster i's share of the support h(u_s) = max over Z of u_s . x,
+  // with u_s the unit normal of side s (fixed point).
+  std::vector<int64_t> support;
+  // pushes[i * sides + s]: 1 when thruster i pushes strictly to side s.
+  std::vector<int32_t> pushes;
+  FixedPoint support_scale;
+  // Closed-form volume terms of D-subsets (fixed point); 3-D: dense [i][j][k], 6-D: by mask.
+  std::vector<int64_t> triple;
+  std::vector<std::pair<uint64_t, int64_t>> sextuples;
+  FixedPoint volume_scale;
+};
+
+double Determinant3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                    double& permanent) {
+  permanent = std::abs(a[0]) * (std::abs(b[1] * c[2]) + std::abs(b[2] * c[1])) +
+              std::abs(a[1]) * (std::abs(b[2] * c[0]) + std::abs(b[0] * c[2])) +
+              std::abs(a[2]) * (std::abs(b[0] * c[1]) + std::abs(b[1] * c[0]));
+  return a.dot(b.cross(c));
+}
+
+mpq_class ExactDeterminant(const internal::RationalMatrix& columns, const std::vector<int>& pick) {
+  const int d = static_cast<int>(pick.size());
+  std::vector<std::vector<mpq_class>> m(d, std::vector<mpq_class>(d));
+  for (int r = 0; r < d; ++r) {
+    for (int c = 0; c < d; ++c) m[r][c] = internal::to_mpq(columns(r, pick[c]));
+  }
+  mpq_class det = 1;
+  for (int col = 0; col < d; ++col) {
+    int pivot = col;
+    while (pivot < d && sgn(m[pivot][col]) == 0) ++pivot;
+    if (pivot == d) return 0;
+    if (pivot != col) {
+      std::swap(m[pivot], m[col]);
+      det = -det;
+    }
+    det *= m[col][col];
+    for (int r = col + 1; r < d; ++r) {
+      if (sgn(m[r][col]) == 0) continue;
+      const mpq_class f = m[r][col] / m[col][col];
+      for (int c = col; c < d; ++c) m[r][c] -= f * m[col][c];
+    }
+  }
+  return det;
+}
+
+internal::RationalMatrix ScaledColumns(const Layout& layout, const AuditOptions& options) {
+  internal::RationalMatrix columns = internal::exact_effectiveness(layout, options.space);
+  if (options.space == Space::kWrench) {
+    const internal::Rational scale(options.force_scale_m);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < columns.cols; ++c) columns(r, c) *= scale;
+    }
+  }
+  return columns;
+}
+
+Model BuildModel(const Layout& layout, const AuditOptions& options) {
+  Model model;
+  model.n = layout.size();
+  const internal::RationalMatrix exact = ScaledColumns(layout, options);
+  const int d = exact.rows;
+  model.dimension = d;
+  Eigen::MatrixXd columns(d, model.n);
+  for (int r = 0; r < d; ++r) {
+    for (int c = 0; c < model.n; ++c) columns(r, c) = internal::to_double(exact(r, c));
+  }
+  const internal::IntegerZonotope z = internal::integer_zonotope(exact, layout, {});
+  model.rank = internal::rank(z.direction, d);
+
+  // Supports and pushes per hyperplane side, in double first.
+  std::vector<std::vector<double>> share;  // [side][thruster]
+  std::vector<std::vector<int32_t>> push;
+  if (model.rank == d) {
+    internal::for_each_hyperplane(z.direction, d, [&](const Hyperplane& h) {
+      const Eigen::VectorXd u = internal::unit_double(h.normal);
+      for (int side : {1, -1}) {
+        std::vector<double> s(model.n, 0.0);
+        std::vector<int32_t> p(model.n, 0);
+        for (int i = 0; i < model.n; ++i) {
+          const int c = z.class_of[i];
+          if (c < 0) continue;
+          const int sign = side * h.sign[c] * z.orientation[i];
+          if (sign == 0) continue;
+          const double along = std::abs(u.dot(columns.col(i)));
+          const Thruster& t = layout.thrusters[i];
+          // max over [min, max] of T * (+-along): the bound on the side the column points to.
+          const double reach = sign > 0 ? t.max_thrust_N : -t.min_thrust_N;
+          s[i] = reach * along;
+          p[i] = reach > 0.0 ? 1 : 0;
+        }
+        share.push_back(std::move(s));
+        push.push_back(std::move(p));
+      }
+    });
+  }
+  model.sides = static_cast<int>(share.size());
+  double largest = 0.0;
+  for (const auto& s : share) {
+    double sum = 0.0;
+    for (double x : s) sum += x;
+    largest = std::max(largest, sum);
+  }
+  model.support_scale = FixedPoint::For(largest);
+  model.support.assign(static_cast<std::size_t>(model.n) * model.sides, 0);
+  model.pushes.assign(static_cast<std::size_t>(model.n) * model.sides, 0);
+  for (int s = 0; s < model.sides; ++s) {
+    for (int i = 0; i < model.n; ++i) {
+      model.support[static_cast<std::size_t>(i) * model.sides + s] =
+          model.support_scale.Of(share[s][i]);
+      model.pushes[static_cast<std::size_t>(i) * model.sides + s] = push[s][i];
+    }
+  }
+
+  // Closed-form volume terms |det| prod (max - min), each exact in sign and zero-ness.
+  std::vector<double> width(model.n);
+  for (int i = 0; i < model.n; ++i) {
+    width[i] = layout.thrusters[i].max_thrust_N - layout.thrusters[i].min_thrust_N;
+  }
+  double total = 0.0;
+  if (d == 3) {
+    std::vector<double> terms(static_cast<std::size_t>(model.n) * model.n * model.n, 0.0);
+    for (int i = 0; i < model.n; ++i) {
+      for (int j = i + 1; j < model.n; ++j) {
+        for (int k = j + 1; k < model.n; ++k) {
+          double permanent = 0.0;
+          double det = Determinant3(columns.col(i), columns.col(j), columns.col(k), permanent);
+          if (!(std::abs(det) > 64 * 0x1p-53 * permanent + 1e-290)) {
+            det = internal::to_double(ExactDeterminant(exact, {i, j, k}));
+          }
+          const double term = std::abs(det) * width[i] * width[j] * width[k];
+          total += term;
+          for (const auto& [a, b, c] : {std::array{i, j, k}, std::array{i, k, j},
+                                       std::array{j, i, k}, std::array{j, k, i},
+                                       std::array{k, i, j}, std::array{k, j, i}}) {
+            terms[(static_cast<std::size_t>(a) * model.n + b) * model.n + c] = term;
+          }
+        }
+      }
+    }
+    model.volume_scale = FixedPoint::For(total);
+    model.triple.resize(terms.size());
+    for (std::size_t k = 0; k < terms.size(); ++k) model.triple[k] = model.volume_scale.Of(terms[k]);
+  } else {
+    std::vector<std::pair<uint64_t, double>> terms;
+    std::vector<int> pick(d);
+    for (int i = 0; i < d; ++i) pick[i] = i;
+    while (model.n >= d) {
+      const double det = internal::to_double(ExactDeterminant(exact, pick));
+      if (det != 0.0) {
+        double term = std::abs(det);
+        uint64_t mask = 0;
+        for (int i : pick) {
+          term *= width[i];
+          mask |= uint64_t{1} << i;
+        }
+        terms.emplace_back(mask, term);
+        total += term;
+      }
+      int i = d - 1;
+      while (i >= 0 && pick[i] == model.n - d + i) --i;
+      if (i < 0) break;
+      ++pick[i];
+      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+    }
+    model.volume_scale = FixedPoint::For(total);
+    for (const auto& [mask, term] : terms) {
+      model.sextuples.emplace_back(mask, model.volume_scale.Of(term));
+    }
+  }
+  return model;
+}
+
+// The incremental state of one remainder (live = thrusters not failed).
+class State {
+ public:
+  explicit State(const Model& model) : m_(model), support_(model.sides), count_(model.sides) {}
+
+  void Reset(uint64_t failed) {
+    failed_ = failed;
+    std::fill(support_.begin(), support_.end(), 0);
+    std::fill(count_.begin(), count_.end(), 0);
+    for (int i = 0; i < m_.n; ++i) {
+      if (!IsFailed(i)) AddThruster(i, 1);
+    }
+    volume_ = 0;
+    if (m_.dimension == 3) {
+      const uint64_t live = Live();
+      for (uint64_t a = live; a != 0; a &= a - 1) {
+        const int i = std::countr_zero(a);
+        for (uint64_t b = a & (a - 1); b != 0; b &= b - 1) {
+          const int j = std::countr_zero(b);
+          for (uint64_t c = b & (b - 1); c != 0; c &= c - 1) {
+            volume_ += Triple(i, j, std::countr_zero(c));
+          }
+        }
+      }
+    } else {
+      const uint64_t live = Live();
+      for (const auto& [mask, term] : m_.sextuples) {
+        if ((mask & live) == mask) volume_ += term;
+      }
+    }
+  }
+
+  // Moves to another subset by toggling the thrusters that differ.
+  void MoveTo(uint64_t failed) {
+    uint64_t change = failed ^ failed_;
+    // Revive first, then fail: the volume deltas are taken over the live set at each step.
+    for (uint64_t x = change & failed_; x != 0; x &= x - 1) Toggle(std::countr_zero(x), true);
+    for (uint64_t x = change & failed; x != 0; x &= x - 1) Toggle(std::countr_zero(x), false);
+    failed_ = failed;
+  }
+
+  int MinCount() const {
+    int best = INT_MAX;
+    for (int32_t c : count_) best = std::min(best, static_cast<int>(c));
+    return m_.sides == 0 ? 0 : best;
+  }
+  int64_t MinSupport() const {
+    int64_t best = INT64_MAX;
+    for (int64_t s : support_) best = std::min(best, s);
+    return m_.sides == 0 ? 0 : best;
+  }
+  int64_t Volume() const { return volume_; }
+
+ private:
+  bool IsFailed(int i) const { return (failed_ >> i) & 1; }
+  uint64_t Live() const {
+    const uint64_t all = m_.n == 64 ? ~uint64_t{0} : (uint64_t{1} << m_.n) - 1;
+    return all & ~failed_;
+  }
+  int64_t Triple(int i, int j, int k) const {
+    return m_.triple[(static_cast<std::size_t>(i) * m_.n + j) * m_.n + k];
+  }
+
+  void AddThruster(int i, int sign) {
+    const int64_t* s = &m_.support[static_cast<std::size_t>(i) * m_.sides];
+    const int32_t* p = &m_.pushes[static_cast<std::size_t>(i) * m_.sides];
+    for (int k = 0; k < m_.sides; ++k) {
+      support_[k] += sign * s[k];
+      count_[k] += sign * p[k];
+    }
+  }
+
+  // Thruster i becomes live (revive) or failed; failed_ is updated bit by bit.
+  void Toggle(int i, bool revive) {
+    if (revive) failed_ &= ~(uint64_t{1} << i);
+    const uint64_t others = Live() & ~(uint64_t{1} << i);
+    int64_t delta = 0;
+    if (m_.dimension == 3) {
+      for (uint64_t b = others; b != 0; b &= b - 1) {
+        const int j = std::countr_zero(b);
+        for (uint64_t c = b & (b - 1); c != 0; c &= c - 1) delta += Triple(i, j, std::countr_zero(c));
+      }
+    } else {
+      const uint64_t bit = uint64_t{1} << i;
+      for (const auto& [mask, term] : m_.sextuples) {
+        if ((mask & bit) && ((mask & ~bit) & others) == (mask & ~bit)) delta += term;
+      }
+    }
+    if (revive) {
+      volume_ += delta;
+      AddThruster(i, 1);
+    } else {
+      volume_ -= delta;
+      AddThruster(i, -1);
+      failed_ |= uint64_t{1} << i;
+    }
+  }
+
+  const Model& m_;
+  uint64_t failed_ = 0;
+  std::vector<int64_t> support_;
+  std::vector<int32_t> count_;
+  int64_t volume_ = 0;
+};
+
+struct Partial {
+  std::vector<SubsetRecord> records;
+  std::vector<uint64_t> active, checked, covered;
+  std::vector<WorstRadius> worst;
+  std::vector<bool> has_worst;
+  uint64_t fallbacks = 0;
+};
+
+class Auditor {
+ public:
+  Auditor(const Layout& layout, const AuditOptions& options)
+      : layout_(layout), options_(options), model_(BuildModel(layout, options)) {
+    State nominal(model_);
+    nominal.Reset(0);
+    nominal_radius_ = model_.support_scale.Value(nominal.MinSupport());
+    nominal_volume_ = model_.volume_scale.Value(nominal.Volume());
+  }
+
+  const Model& model() const { return model_; }
+  double nominal_radius() const { return nominal_radius_; }
+
+  // Evaluates the subsets masks(first..last) in order.
+  Partial Run(const std::function<uint64_t(uint64_t)>& mask_at, uint64_t first, uint64_t last,
+              bool keep_records) const {
+    Partial out;
+    const int n = model_.n;
+    out.active.assign(n + 1, 0);
+    out.checked.assign(n + 1, 0);
+    out.covered.assign(n + 1, 0);
+    out.worst.assign(n + 1, {});
+    out.has_worst.assign(n + 1, false);
+    State state(model_);
+    for (uint64_t k = first; k < last; ++k) {
+      const uint64_t mask = mask_at(k);
+      if (k == first) {
+        state.Reset(mask);
+      } else {
+        state.MoveTo(mask);
+      }
+      SubsetRecord r = Evaluate(state, mask, out.fallbacks);
+      const int f = r.failures;
+      ++out.checked[f];
+      if (r.active) ++out.active[f];
+      if (r.covered.value_or(false)) ++out.covered[f];
+      if (!out.has_worst[f] || r.inscribed_radius < out.worst[f].inscribed_radius) {
+        out.worst[f] = {f, r.inscribed_radius, mask};
+        out.has_worst[f] = true;
+      }
+      if (keep_records) out.records.push_back(r);
+    }
+    return out;
+  }
+
+ private:
+  SubsetRecord Evaluate(const State& state, uint64_t mask, uint64_t& fallbacks) const {
+    SubsetRecord r;
+    r.failed = mask;
+    r.failures = std::popcount(mask);
+    const bool full_rank = model_.rank == model_.dimension;
+    r.redundancy_level = full_rank ? state.MinCount() - 1 : -1;
+    r.active = r.redundancy_level >= 0;
+    r.ams_volume = model_.volume_scale.Value(state.Volume());
+    r.inscribed_radius = r.active ? model_.support_scale.Value(state.MinSupport()) : 0.0;
+    if (options_.sphere_radius) {
+      const double radius = *options_.sphere_radius;
+      if (!r.active) {
+        r.covered = false;
+      } else if (std::abs(r.inscribed_radius - radius) <=
+                 1e-12 * std::max(radius, nominal_radius_)) {
+        r.covered = exact_subset_record(layout_, options_, mask).covered;
+        ++fallbacks;
+      } else {
+        r.covered = r.inscribed_radius >= radius;
+      }
+    }
+    return r;
+  }
+
+  const Layout& layout_;
+  const AuditOptions& options_;
+  Model model_;
+  double nominal_radius_ = 0.0;
+  double nominal_volume_ = 0.0;
+};
+
+void CheckAuditable(const Layout& layout, const AuditOptions& options) {
+  const int n = layout.size();
+  if (n > kMaxAuditThrusters) {
+    throw InputError(layout.source, "thrusters",
+                     "at most " + std::to_string(kMaxAuditThrusters) + " thrusters for an audit",
+                     std::to_string(n));
+  }
+  if (options.max_failures && *options.max_failures < 0) {
+    throw InputError("--max-failures", "", "a number of failures >= 0",
+                     std::to_string(*options.max_failures));
+  }
+  const bool full = !options.max_failures || *options.max_failures >= n;
+  if (full && n > kMaxFullEnumerationThrusters) {
+    throw InputError(layout.source, "",
+                     "at most " + std::to_string(kMaxFullEnumerationThrusters) +
+                         " thrusters for a full enumeration of 2^n failure subsets (use "
+                         "--max-failures K, or `thrustspace reliability` for the cut-set method)",
+                     std::to_string(n) + " thrusters");
+  }
+  if (options.space == Space::kWrench && n > 24) {
+    throw InputError(layout.source, "", "at most 24 thrusters for a wrench-space audit",
+                     std::to_string(n));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (layout.thrusters[i].min_thrust_N > 0.0) {
+      throw InputError(layout.source, "thrusters[" + std::to_string(i) + "].min_thrust_N",
+                       "min_thrust_N <= 0 for an audit (zero thrust must be attainable)",
+                       std::to_string(layout.thrusters[i].min_thrust_N));
+    }
+  }
+  if (options.tolerate && *options.tolerate < 0) {
+    throw InputError("--tolerate", "", "a number of failures >= 0",
+                     std::to_string(*options.tolerate));
+  }
+}
+
+// Subsets of at most k failures, by size then lexicographic (the next combination of equal size
+// by Gosper's hack).
+std::vector<uint64_t> LimitedSubsets(int n, int k) {
+  std::vector<uint64_t> out;
+  out.push_back(0);
+  for (int size = 1; size <= std::min(k, n); ++size) {
+    uint64_t x = size == 64 ? ~uint64_t{0} : (uint64_t{1} << size) - 1;
+    while (true) {
+      out.push_back(x);
+      const uint64_t lowest = x & (~x + 1);
+      const uint64_t ripple = x + lowest;
+      if (ripple == 0) break;  // x held the top bits of a 64-bit word
+      const uint64_t next = (((ripple ^ x) >> 2) / lowest) | ripple;
+      if (n < 64 && next >= (uint64_t{1} << n)) break;
+      x = next;
+    }
+  }
+  return out;
+}
+
+// The smallest common max thrust covering the sphere after every subset of <= tolerate failures.
+std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& options,
+                                     int tolerate) {
+  if (!options.sphere_radius) return std::nullopt;
+  Layout unit = layout;
+  for (Thruster& t : unit.thrusters) {
+    t.min_thrust_N /= t.max_thrust_N;
+    t.max_thrust_N = 1.0;
+  }
+  AuditOptions unit_options;
+  unit_options.space = options.space;
+  unit_options.force_scale_m = options.force_scale_m;
+  const Auditor auditor(unit, unit_options);
+  const std::vector<uint64_t> masks = LimitedSubsets(layout.size(), tolerate);
+  const Partial p = auditor.Run([&](uint64_t k) { return masks[k]; }, 0, masks.size(), true);
+  double worst = HUGE_VAL;
+  for (const SubsetRecord& r : p.records) worst = std::min(worst, r.inscribed_radius);
+  if (!(worst > 0.0)) return std::nullopt;
+  // The exact worst radius among the subsets that come near the double estimate.
+  mpq_class best = -1;
+  for (const SubsetRecord& r : p.records) {
+    if (r.inscribed_radius > worst * (1 + 1e-9)) continue;
+    AttainableSetOptions set;
+    set.space = options.space;
+    set.force_scale_m = options.force_scale_m;
+    for (int i = 0; i < layout.size(); ++i) {
+      if ((r.failed >> i) & 1) set.failed.push_back(i);
+    }
+    const mpq_class q = internal::exact_attainable_set(unit, set).inscribed_radius_squared;
+    if (sgn(best) < 0 || q < best) best = q;
+  }
+  return *options.sphere_radius / std::sqrt(internal::to_double(best));
+}
+
+}  // namespace
+
+std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures) {
+  if (max_failures && *max_failures < thrusters) return LimitedSubsets(thrusters, *max_failures);
+  std::vector<uint64_t> out(uint64_t{1} << thrusters);
+  for (uint64_t k = 0; k < out.size(); ++k) out[k] = k;
+  return out;
+}
+
+SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& options,
+                                 uint64_t failed) {
+  AttainableSetOptions set;
+  set.space = options.space;
+  set.force_scale_m = options.force_scale_m;
+  set.sphere_radius = options.sphere_radius;
+  for (int i = 0; i < layout.size(); ++i) {
+    if ((failed >> i) & 1) set.failed.push_back(i);
+  }
+  const AttainableSet ams = attainable_set(layout, set);
+  const Redundancy red = redundancy(layout, options.space, set.failed);
+  SubsetRecord r;
+  r.failed = failed;
+  r.failures = std::popcount(failed);
+  r.active = red.positively_spanning;
+  r.redundancy_level = red.level;
+  r.ams_volume = ams.volume;
+  r.inscribed_radius = ams.inscribed_radius;
+  r.covered = ams.sphere_covered;
+  return r;
+}
+
+std::string compare_records(const SubsetRecord& fast, const SubsetRecord& exact,
+                            double nominal_volume, double nominal_radius) {
+  std::ostringstream out;
+  if (fast.active != exact.active) out << "active " << fast.active << " vs " << exact.active << "; ";
+  if (fast.redundancy_level != exact.redundancy_level) {
+    out << "redundancy level " << fast.redundancy_level << " vs " << exact.redundancy_level << "; ";
+  }
+  if (fast.covered != exact.covered) out << "covered differs; ";
+  if (std::abs(fast.ams_volume - exact.ams_volume) > 1e-9 * std::max(nominal_volume, 1e-300)) {
+    out << "volume " << fast.ams_volume << " vs " << exact.ams_volume << "; ";
+  }
+  if (std::abs(fast.inscribed_radius - exact.inscribed_radius) >
+      1e-9 * std::max(nominal_radius, 1e-300)) {
+    out << "inscribed radius " << fast.inscribed_radius << " vs " << exact.inscribed_radius << "; ";
+  }
+  return out.str();
+}
+
+AuditSummary audit(const Layout& layout, const AuditOptions& options) {
+  CheckAuditable(layout, options);
+  const int n = layout.size();
+  const Auditor auditor(layout, options);
+  AuditSummary summary;
+  summary.thrusters = n;
+  summary.active_states_by_failures.assign(n + 1, 0);
+  summary.subsets_by_failures.assign(n + 1, 0);
+  std::vector<uint64_t> covered(n + 1, 0);
+  std::vector<bool> has_worst(n + 1, false);
+  std::vector<WorstRadius> worst(n + 1);
+
+  const bool full = !options.max_failures || *options.max_failures >= n;
+  std::vector<uint64_t> limited;
+  if (!full) limited = LimitedSubsets(n, *options.max_failures);
+  const uint64_t total = full ? uint64_t{1} << n : limited.size();
+  const std::function<uint64_t(uint64_t)> mask_at =
+      full ? std::function<uint64_t(uint64_t)>([](uint64_t k) { return k; })
+           : std::function<uint64_t(uint64_t)>([&](uint64_t k) { return limited[k]; });
+
+  const int threads =
+      std::max(1, options.threads > 0 ? options.threads
+                                      : static_cast<int>(std::thread::hardware_concurrency()));
+  const uint64_t chunk = 1 << 14;
+  const bool keep = static_cast<bool>(options.on_record);
+  uint64_t done = 0;
+  while (done < total) {
+    if (options.cancel && options.cancel->load()) {
+      summary.cancelled = true;
+      break;
+    }
+    std::vector<Partial> parts(threads);
+    std::vector<std::thread> workers;
+    for (int t = 0; t < threads; ++t) {
+      const uint64_t first = done + t * chunk;
+      const uint64_t last = std::min(total, first + chunk);
+      if (first >= last) break;
+      workers.emplace_back([&, t, first, last] { parts[t] = auditor.Run(mask_at, first, last, keep); });
+    }
+    for (std::thread& w : workers) w.join();
+    for (std::size_t t = 0; t < workers.size(); ++t) {
+      const Partial& p = parts[t];
+      for (int f = 0; f <= n; ++f) {
+        summary.active_states_by_failures[f] += p.active[f];
+        summary.subsets_by_failures[f] += p.checked[f];
+        covered[f] += p.covered[f];
+        if (p.has_worst[f] && (!has_worst[f] || p.worst[f].inscribed_radius < worst[f].inscribed_radius)) {
+          worst[f] = p.worst[f];
+          has_worst[f] = true;
+        }
+      }
+      summary.exact_fallbacks += p.fallbacks;
+      if (keep) {
+        for (const SubsetRecord& r : p.records) options.on_record(r);
+      }
+      done = std::min(total, done + chunk);
+    }
+    if (options.on_progress) options.on_progress(done, total);
+  }
+  for (uint64_t c : summary.subsets_by_failures) summary.subsets_checked += c;
+  // Trim to the sizes visited.
+  int largest = full ? n : std::min(n, *options.max_failures);
+  summary.active_states_by_failures.resize(largest + 1);
+  summary.subsets_by_failures.resize(largest + 1);
+  covered.resize(largest + 1);
+  for (int f = 0; f <= largest; ++f) {
+    if (has_worst[f]) summary.worst_inscribed_radius_by_failures.push_back(worst[f]);
+  }
+  if (options.sphere_radius) summary.covered_states_by_failures = covered;
+
+  const Redundancy nominal = redundancy(layout, options.space);
+  summary.redundancy_level = nominal.level;
+  summary.minimal_cut_sets = nominal.minimal_cut_sets;
+  summary.tolerate = options.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
+  if (!summary.cancelled) {
+    summary.required_thrust_N = RequiredThrust(layout, options, std::min(summary.tolerate, n));
+  }
+  return summary;
+}
+
+}  // namespace thrustspace::geom

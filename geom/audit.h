@@ -1,0 +1,90 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "geom/effectiveness.h"
+#include "geom/layout.h"
+
+namespace thrustspace::geom {
+
+inline constexpr int kMaxAuditThrusters = 64;        // subsets are 64-bit masks
+inline constexpr int kMaxFullEnumerationThrusters = 30;  // beyond: --max-failures is required
+
+struct AuditOptions {
+  Space space = Space::kTorque;
+  std::optional<int> max_failures;      // subsets with at most this many failures; all when unset
+  std::optional<double> sphere_radius;  // [N·m or N] the required sphere to test per subset
+  // Failures to tolerate for the required-thrust sizing; the mission's redundancy level when unset.
+  std::optional<int> tolerate;
+  double force_scale_m = 1.0;           // wrench space: see AttainableSetOptions
+  int threads = 0;                      // 0: one per hardware thread
+  // Called once per subset, in a deterministic order (by number of failures when max_failures is
+  // set, otherwise by mask), from the calling thread. May be empty.
+  std::function<void(const struct SubsetRecord&)> on_record;
+  // Called from the calling thread with (done, total) now and then.
+  std::function<void(uint64_t, uint64_t)> on_progress;
+  const std::atomic<bool>* cancel = nullptr;  // set to stop early; the summary says so
+};
+
+// One failure subset's outcome. Bit i of `failed` is thruster i.
+struct SubsetRecord {
+  uint64_t failed = 0;
+  int failures = 0;
+  bool active = false;         // the remaining columns positively span the space
+  int redundancy_level = -1;   // of the remainder
+  double ams_volume = 0.0;     // of the remainder's attainable set
+  double inscribed_radius = 0.0;
+  std::optional<bool> covered;  // sphere_radius <= inscribed radius (exact decision)
+};
+
+struct WorstRadius {
+  int failures = 0;
+  double inscribed_radius = 0.0;
+  uint64_t failed = 0;  // the first subset (in record order) that attains it
+};
+
+struct AuditSummary {
+  int thrusters = 0;
+  uint64_t subsets_checked = 0;
+  int redundancy_level = -1;
+  std::vector<uint64_t> active_states_by_failures;   // index k: subsets of k failures left active
+  std::vector<uint64_t> subsets_by_failures;         // index k: subsets of k failures checked
+  std::vector<std::vector<int>> minimal_cut_sets;
+  std::vector<WorstRadius> worst_inscribed_radius_by_failures;
+  std::optional<std::vector<uint64_t>> covered_states_by_failures;
+  // The smallest common max thrust [N] for which the sphere is covered after every failure subset
+  // of at most `tolerate` thrusters (thrust bounds [m_i T, T] with m_i = min_i / max_i); empty when
+  // no sphere is given or some such subset is inactive at any thrust.
+  std::optional<double> required_thrust_N;
+  int tolerate = 0;
+  uint64_t exact_fallbacks = 0;  // subsets whose coverage was decided by the exact path
+  bool cancelled = false;
+};
+
+// The fast path: no polytope per subset. Hyperplane sign patterns and facet supports are
+// precomputed per hyperplane of the nominal layout (a superset of every remainder's facet
+// normals); each subset updates 64-bit fixed-point supports, weak-side counts and the closed-form
+// volume incrementally. Activity and redundancy level are exact (integer counts); coverage is exact
+// (subsets within 1e-12 of the sphere radius go through the exact path). Requires
+// min_i <= 0 <= max_i for every thruster.
+// Throws InputError for more than kMaxAuditThrusters thrusters, a full enumeration beyond
+// kMaxFullEnumerationThrusters, or bad options.
+AuditSummary audit(const Layout& layout, const AuditOptions& options);
+
+// The exact per-subset path: the exact attainable set and redundancy of the remainder.
+SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& options,
+                                 uint64_t failed);
+
+// The subsets `audit` visits, in its record order.
+std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures);
+
+// Compares a fast record with the exact one; empty when they agree (exact fields equal, volume
+// and radius within 1e-9 of the nominal values), else what differs.
+std::string compare_records(const SubsetRecord& fast, const SubsetRecord& exact,
+                            double nominal_volume, double nominal_radius);
+
+}  // namespace thrustspace::geom
