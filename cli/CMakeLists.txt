@@ -1,5 +1,7 @@
 add_executable(thrustspace
   ams.cpp
+  atomic_file.cpp
+  audit.cpp
   info.cpp
   layout_options.cpp
   main.cpp

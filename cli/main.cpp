@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/ams.h"
+#include "cli/audit.h"
 #include "cli/info.h"
 #include "geom/input_error.h"
 
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddInfoCommand(app);
   thrustspace::cli::AddAmsCommand(app);
   thrustspace::cli::AddRedundancyCommand(app);
+  int exit_code = 0;
+  thrustspace::cli::AddAuditCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);
@@ -38,5 +41,5 @@ int main(int argc, char** argv) {
     std::cerr << "internal error: " << error.what() << "\n";
     return kExitInternal;
   }
-  return 0;
+  return exit_code;
 }

@@ -51,6 +51,15 @@ struct Model {
   std::vector<int64_t> triple;
   std::vector<std::pair<uint64_t, int64_t>> sextuples;
   FixedPoint volume_scale;
+  // With few distinct column directions (classes), the volume comes from the class widths
+  // instead: V = sum over D-subsets S of classes of |det(q_S)| prod_{c in S} W_c, W_c the summed
+  // width ((max - min) |col_i|) of the class's live thrusters along its unit direction q_c.
+  bool by_class = false;
+  std::vector<int> class_of;               // per thruster, -1 for a zero column
+  std::vector<int64_t> class_width;        // per thruster: its width along q_c (fixed point)
+  FixedPoint width_scale;
+  std::vector<std::pair<std::vector<int>, double>> class_terms;  // (classes, |det(q_S)|)
+  int classes = 0;
 };
 
 double Determinant3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
@@ -210,22 +219,69 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
       model.sextuples.emplace_back(mask, model.volume_scale.Of(term));
     }
   }
+  // The class formula when it has few terms (always exact in which terms vanish: the sign of each
+  // class determinant is taken exactly).
+  const int m = z.classes();
+  std::vector<std::pair<std::vector<int>, double>> class_terms;
+  bool small = m <= 12;
+  if (small && m >= d) {
+    std::vector<Eigen::VectorXd> unit(m);
+    for (int c = 0; c < m; ++c) unit[c] = internal::unit_double(z.direction[c]);
+    std::vector<int> pick(d);
+    for (int i = 0; i < d; ++i) pick[i] = i;
+    while (true) {
+      std::vector<IntegerVector> rows;
+      Eigen::MatrixXd q(d, d);
+      for (int j = 0; j < d; ++j) {
+        rows.push_back(z.direction[pick[j]]);
+        q.col(j) = unit[pick[j]];
+      }
+      if (sgn(internal::determinant(rows)) != 0) {
+        class_terms.emplace_back(pick, std::abs(q.determinant()));
+      }
+      int i = d - 1;
+      while (i >= 0 && pick[i] == m - d + i) --i;
+      if (i < 0) break;
+      ++pick[i];
+      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+    }
+  }
+  if (small && class_terms.size() <= 256) {
+    model.by_class = true;
+    model.classes = m;
+    model.class_terms = std::move(class_terms);
+    model.class_of = z.class_of;
+    std::vector<double> along(model.n, 0.0);
+    std::vector<double> class_total(m, 0.0);
+    for (int i = 0; i < model.n; ++i) {
+      if (z.class_of[i] < 0) continue;
+      along[i] = width[i] * columns.col(i).norm();
+      class_total[z.class_of[i]] += along[i];
+    }
+    model.width_scale =
+        FixedPoint::For(m == 0 ? 0.0 : *std::max_element(class_total.begin(), class_total.end()));
+    model.class_width.resize(model.n);
+    for (int i = 0; i < model.n; ++i) model.class_width[i] = model.width_scale.Of(along[i]);
+  }
   return model;
 }
 
 // The incremental state of one remainder (live = thrusters not failed).
 class State {
  public:
-  explicit State(const Model& model) : m_(model), support_(model.sides), count_(model.sides) {}
+  explicit State(const Model& model)
+      : m_(model), support_(model.sides), count_(model.sides), class_weight_(model.classes) {}
 
   void Reset(uint64_t failed) {
     failed_ = failed;
     std::fill(support_.begin(), support_.end(), 0);
     std::fill(count_.begin(), count_.end(), 0);
+    std::fill(class_weight_.begin(), class_weight_.end(), 0);
     for (int i = 0; i < m_.n; ++i) {
       if (!IsFailed(i)) AddThruster(i, 1);
     }
     volume_ = 0;
+    if (m_.by_class) return;
     if (m_.dimension == 3) {
       const uint64_t live = Live();
       for (uint64_t a = live; a != 0; a &= a - 1) {
@@ -264,7 +320,16 @@ class State {
     for (int64_t s : support_) best = std::min(best, s);
     return m_.sides == 0 ? 0 : best;
   }
-  int64_t Volume() const { return volume_; }
+  double Volume() const {
+    if (!m_.by_class) return m_.volume_scale.Value(volume_);
+    double volume = 0.0;
+    for (const auto& [classes, det] : m_.class_terms) {
+      double term = det;
+      for (int c : classes) term *= m_.width_scale.Value(class_weight_[c]);
+      volume += term;
+    }
+    return volume;
+  }
 
  private:
   bool IsFailed(int i) const { return (failed_ >> i) & 1; }
@@ -283,11 +348,17 @@ class State {
       support_[k] += sign * s[k];
       count_[k] += sign * p[k];
     }
+    if (m_.by_class && m_.class_of[i] >= 0) class_weight_[m_.class_of[i]] += sign * m_.class_width[i];
   }
 
   // Thruster i becomes live (revive) or failed; failed_ is updated bit by bit.
   void Toggle(int i, bool revive) {
     if (revive) failed_ &= ~(uint64_t{1} << i);
+    if (m_.by_class) {
+      AddThruster(i, revive ? 1 : -1);
+      if (!revive) failed_ |= uint64_t{1} << i;
+      return;
+    }
     const uint64_t others = Live() & ~(uint64_t{1} << i);
     int64_t delta = 0;
     if (m_.dimension == 3) {
@@ -315,6 +386,7 @@ class State {
   uint64_t failed_ = 0;
   std::vector<int64_t> support_;
   std::vector<int32_t> count_;
+  std::vector<int64_t> class_weight_;
   int64_t volume_ = 0;
 };
 
@@ -333,7 +405,7 @@ class Auditor {
     State nominal(model_);
     nominal.Reset(0);
     nominal_radius_ = model_.support_scale.Value(nominal.MinSupport());
-    nominal_volume_ = model_.volume_scale.Value(nominal.Volume());
+    nominal_volume_ = nominal.Volume();
   }
 
   const Model& model() const { return model_; }
@@ -379,7 +451,7 @@ class Auditor {
     const bool full_rank = model_.rank == model_.dimension;
     r.redundancy_level = full_rank ? state.MinCount() - 1 : -1;
     r.active = r.redundancy_level >= 0;
-    r.ams_volume = model_.volume_scale.Value(state.Volume());
+    r.ams_volume = state.Volume();
     r.inscribed_radius = r.active ? model_.support_scale.Value(state.MinSupport()) : 0.0;
     if (options_.sphere_radius) {
       const double radius = *options_.sphere_radius;

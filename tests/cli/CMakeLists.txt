@@ -1,5 +1,6 @@
 add_executable(cli_tests
   ams_test.cpp
+  audit_test.cpp
   info_test.cpp
 )
 thrustspace_module(cli_tests)
@@ -17,6 +18,8 @@ foreach(layout IN LISTS THRUSTSPACE_LAYOUT_FILES)
     COMMAND thrustspace info "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
   add_test(NAME layout.ams_verify.${layout}
     COMMAND thrustspace ams "${PROJECT_SOURCE_DIR}/layouts/${layout}" --verify)
+  add_test(NAME layout.audit_verify.${layout}
+    COMMAND thrustspace audit "${PROJECT_SOURCE_DIR}/layouts/${layout}" --verify --verify-sample 200)
   add_test(NAME layout.redundancy.${layout}
     COMMAND thrustspace redundancy "${PROJECT_SOURCE_DIR}/layouts/${layout}")
 endforeach()

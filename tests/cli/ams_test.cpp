@@ -14,7 +14,7 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 
 json RunJson(const TempDir& dir, const std::string& arguments, int expected_exit = 0) {
-  const CliResult result = RunCli(arguments, dir.File("stderr.txt"));
+  const CliResult result = RunIn(dir, arguments);
   EXPECT_EQ(result.exit_code, expected_exit) << result.err;
   return expected_exit == 0 ? json::parse(result.out) : json();
 }

@@ -36,4 +36,10 @@ inline CliResult RunCli(const std::string& arguments, const std::string& err_fil
   return result;
 }
 
+// RunCli with stderr captured in a file of `dir` (any type with File(name)).
+template <typename Dir>
+CliResult RunIn(const Dir& dir, const std::string& arguments) {
+  return RunCli(arguments, dir.File("stderr.txt"));
+}
+
 }  // namespace thrustspace::testing

@@ -14,10 +14,6 @@ namespace {
 using ::testing::HasSubstr;
 using nlohmann::json;
 
-CliResult RunIn(const TempDir& dir, const std::string& arguments) {
-  return RunCli(arguments, dir.File("stderr.txt"));
-}
-
 json InfoJson(const TempDir& dir, const std::string& layout) {
   const CliResult result = RunIn(dir, "info '" + LayoutPath(layout) + "' --json");
   EXPECT_EQ(result.exit_code, 0) << result.err;

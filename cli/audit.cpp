@@ -1,0 +1,411 @@
+#include "cli/audit.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include "cli/atomic_file.h"
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "geom/audit.h"
+#include "geom/input_error.h"
+#include "geom/layout_json.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+struct AuditCommandOptions {
+  std::vector<std::string> layouts;
+  geom::SceneOptions scene;
+  std::optional<int> max_failures;
+  std::string space = "torque";
+  std::optional<double> sphere;
+  std::optional<int> tolerate;
+  double force_scale_m = 1.0;
+  std::string jsonl;
+  std::string csv;
+  int threads = 0;
+  bool verify = false;
+  std::optional<uint64_t> verify_sample;
+  unsigned seed = 1;
+  bool json = false;
+  bool strict = false;
+};
+
+std::vector<int> Indices(uint64_t mask) {
+  std::vector<int> out;
+  for (int i = 0; i < 64; ++i) {
+    if ((mask >> i) & 1) out.push_back(i);
+  }
+  return out;
+}
+
+// Files named on the command line, with each directory replaced by its layout files, sorted.
+std::vector<std::string> Expand(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& path : paths) {
+    if (!std::filesystem::is_directory(path)) {
+      out.push_back(path);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& entry : std::filesystem::directory_iterator(path)) {
+      std::string ext = entry.path().extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (entry.is_regular_file() &&
+          (ext == ".json" || ext == ".gltf" || ext == ".glb" || ext == ".fbx" || ext == ".dae")) {
+        inside.push_back(entry.path().string());
+      }
+    }
+    if (inside.empty()) {
+      throw geom::InputError(path, "", "a folder with layout files (.json, .gltf, .glb, ...)",
+                             "none");
+    }
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
+}
+
+// A progress line on stderr with rate and ETA, once the work has taken more than a second.
+class Progress {
+ public:
+  Progress() : start_(std::chrono::steady_clock::now()) {}
+  void Update(uint64_t done, uint64_t total) {
+    const double elapsed = Seconds();
+    // Quiet for the first second; then a few updates a second, and the last one.
+    if (elapsed < 1.0 || (done < total && elapsed - last_ < 0.5)) return;
+    last_ = elapsed;
+    shown_ = true;
+    const double rate = done / elapsed;
+    const double eta = rate > 0 ? (total - done) / rate : 0.0;
+    const int width = 30;
+    const int filled = static_cast<int>(width * static_cast<double>(done) / std::max<uint64_t>(total, 1));
+    std::fprintf(stderr, "\r[%s%s] %5.1f%% %llu/%llu subsets, %.3g/s, ETA %.0f s ",
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
+                 100.0 * done / std::max<uint64_t>(total, 1),
+                 static_cast<unsigned long long>(done), static_cast<unsigned long long>(total),
+                 rate, eta);
+    std::fflush(stderr);
+  }
+  void Finish() {
+    if (shown_) std::fprintf(stderr, "\n");
+  }
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+  double last_ = 0.0;
+  bool shown_ = false;
+};
+
+json RecordJson(const geom::Layout& layout, const geom::SubsetRecord& r) {
+  return {{"failed", Ids(layout, Indices(r.failed))},
+          {"active", r.active},
+          {"redundancy_level", r.redundancy_level},
+          {"ams_volume", r.ams_volume},
+          {"inscribed_radius", r.inscribed_radius},
+          {"covered", Optional(r.covered)}};
+}
+
+std::string RecordCsv(const geom::Layout& layout, const geom::SubsetRecord& r) {
+  std::string ids;
+  for (int i : Indices(r.failed)) ids += (ids.empty() ? "" : " ") + layout.thrusters[i].id;
+  char numbers[96];
+  std::snprintf(numbers, sizeof numbers, "%.17g,%.17g", r.ams_volume, r.inscribed_radius);
+  return "\"" + ids + "\"," + std::to_string(r.failures) + "," + (r.active ? "true" : "false") +
+         "," + std::to_string(r.redundancy_level) + "," + numbers + "," +
+         (r.covered ? (*r.covered ? "true" : "false") : "") + "\n";
+}
+
+struct Verification {
+  uint64_t checked = 0;
+  uint64_t mismatches = 0;
+  std::string first;
+};
+
+Verification Verify(const geom::Layout& layout, const geom::AuditOptions& options,
+                    const std::vector<geom::SubsetRecord>& records,
+                    std::optional<uint64_t> sample, unsigned seed) {
+  Verification v;
+  const geom::SubsetRecord nominal = geom::exact_subset_record(layout, options, 0);
+  std::vector<std::size_t> picks(records.size());
+  for (std::size_t k = 0; k < picks.size(); ++k) picks[k] = k;
+  if (sample && *sample < records.size()) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(picks.begin(), picks.end(), rng);
+    picks.resize(*sample);
+    std::sort(picks.begin(), picks.end());
+  }
+  Progress progress;
+  for (std::size_t k : picks) {
+    const geom::SubsetRecord exact = geom::exact_subset_record(layout, options, records[k].failed);
+    const std::string diff =
+        geom::compare_records(records[k], exact, nominal.ams_volume, nominal.inscribed_radius);
+    ++v.checked;
+    if (!diff.empty()) {
+      ++v.mismatches;
+      if (v.first.empty()) {
+        v.first = "subset " + IdList(layout, Indices(records[k].failed)) + ": " + diff;
+      }
+    }
+    progress.Update(v.checked, picks.size());
+    if (g_interrupted.load()) break;
+  }
+  progress.Finish();
+  return v;
+}
+
+json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
+                 const geom::AuditOptions& options, const geom::AuditSummary& s,
+                 const std::string& sphere_source, const Verification* verification) {
+  json worst = json::array();
+  for (const geom::WorstRadius& w : s.worst_inscribed_radius_by_failures) {
+    worst.push_back({{"failures", w.failures},
+                     {"inscribed_radius", w.inscribed_radius},
+                     {"failed", Ids(layout, Indices(w.failed))}});
+  }
+  json cuts = json::array();
+  for (const auto& cut : s.minimal_cut_sets) cuts.push_back(Ids(layout, cut));
+  json out = {{"name", layout.name},
+              {"source", layout.source},
+              {"space", geom::space_name(options.space)},
+              {"thrusters", s.thrusters},
+              {"max_failures", Optional(o.max_failures)},
+              {"subsets_checked", s.subsets_checked},
+              {"subsets_by_failures", s.subsets_by_failures},
+              {"redundancy_level", s.redundancy_level},
+              {"active_states_by_failures", s.active_states_by_failures},
+              {"minimal_cut_sets", cuts},
+              {"worst_inscribed_radius_by_failures", worst},
+              {"sphere_radius", Optional(options.sphere_radius)},
+              {"sphere_source", sphere_source},
+              {"tolerate", s.tolerate},
+              {"required_thrust_N", Optional(s.required_thrust_N)},
+              {"exact_fallbacks", s.exact_fallbacks}};
+  if (s.covered_states_by_failures) out["covered_states_by_failures"] = *s.covered_states_by_failures;
+  if (verification) {
+    out["verified"] = {{"checked", verification->checked},
+                       {"mismatches", verification->mismatches}};
+  }
+  return out;
+}
+
+void PrintSummary(const geom::Layout& layout, const geom::AuditOptions& options,
+                  const geom::AuditSummary& s, const std::string& sphere_source, double seconds) {
+  std::printf("audit of %s (%d thrusters, %s space): %llu failure subsets checked in %.3g s\n",
+              layout.name.c_str(), s.thrusters, geom::space_name(options.space),
+              static_cast<unsigned long long>(s.subsets_checked), seconds);
+  std::printf("  redundancy level %d", s.redundancy_level);
+  if (layout.mission.redundancy_level) {
+    std::printf(" (mission asks %d: %s)", *layout.mission.redundancy_level,
+                s.redundancy_level >= *layout.mission.redundancy_level ? "met" : "NOT met");
+  }
+  std::printf("\n");
+  if (options.sphere_radius) {
+    std::printf("  required sphere %g (%s)\n", *options.sphere_radius, sphere_source.c_str());
+  }
+  std::printf("  %8s %10s %10s %10s  %s\n", "failures", "subsets", "active",
+              options.sphere_radius ? "covered" : "", "worst inscribed radius (subset)");
+  for (std::size_t k = 0; k < s.subsets_by_failures.size(); ++k) {
+    std::string worst;
+    for (const geom::WorstRadius& w : s.worst_inscribed_radius_by_failures) {
+      if (w.failures == static_cast<int>(k)) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.6g ", w.inscribed_radius);
+        worst = text + IdList(layout, Indices(w.failed));
+      }
+    }
+    std::printf("  %8zu %10llu %10llu %10s  %s\n", k,
+                static_cast<unsigned long long>(s.subsets_by_failures[k]),
+                static_cast<unsigned long long>(s.active_states_by_failures[k]),
+                s.covered_states_by_failures
+                    ? std::to_string((*s.covered_states_by_failures)[k]).c_str()
+                    : "",
+                worst.c_str());
+  }
+  uint64_t active = 0;
+  for (uint64_t a : s.active_states_by_failures) active += a;
+  std::printf("  active states in all: %llu of %llu\n", static_cast<unsigned long long>(active),
+              static_cast<unsigned long long>(s.subsets_checked));
+  std::printf("  minimal cut sets (%zu):", s.minimal_cut_sets.size());
+  const std::size_t shown = std::min<std::size_t>(s.minimal_cut_sets.size(), 24);
+  for (std::size_t k = 0; k < shown; ++k) std::printf(" %s", IdList(layout, s.minimal_cut_sets[k]).c_str());
+  if (shown < s.minimal_cut_sets.size()) std::printf(" ... (--json lists all)");
+  std::printf("\n");
+  if (options.sphere_radius) {
+    if (s.required_thrust_N) {
+      std::printf("  required common max thrust for the sphere after any %d failures: %.6g N\n",
+                  s.tolerate, *s.required_thrust_N);
+    } else {
+      std::printf("  required common max thrust after any %d failures: none suffices (a subset of "
+                  "that size leaves the layout inactive)\n",
+                  s.tolerate);
+    }
+  }
+}
+
+bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
+  if (layout.mission.redundancy_level && s.redundancy_level < *layout.mission.redundancy_level) {
+    return false;
+  }
+  if (s.covered_states_by_failures) {
+    for (int k = 0; k <= s.tolerate && k < static_cast<int>(s.subsets_by_failures.size()); ++k) {
+      if ((*s.covered_states_by_failures)[k] < s.subsets_by_failures[k]) return false;
+    }
+  }
+  return true;
+}
+
+int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
+  const geom::Layout layout = geom::load_layout(path, o.scene);
+  for (const std::string& warning : layout.warnings) {
+    std::cerr << "warning: " << path << ": " << warning << "\n";
+  }
+  geom::AuditOptions options;
+  options.space = geom::parse_space(o.space, "--space");
+  options.max_failures = o.max_failures;
+  options.tolerate = o.tolerate;
+  options.force_scale_m = o.force_scale_m;
+  options.threads = o.threads;
+  options.cancel = &g_interrupted;
+  std::string sphere_source = "none";
+  if (o.sphere) {
+    options.sphere_radius = o.sphere;
+    sphere_source = "--sphere";
+  } else if (options.space == geom::Space::kTorque && layout.mission.required_torque_Nm &&
+             *layout.mission.required_torque_Nm > 0.0) {
+    options.sphere_radius = layout.mission.required_torque_Nm;
+    sphere_source = "mission.required_torque_Nm";
+  }
+
+  // Open the outputs first: a bad path fails before the work, and nothing half-written stays.
+  std::unique_ptr<AtomicFile> jsonl, csv;
+  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
+  if (!o.csv.empty()) {
+    csv = std::make_unique<AtomicFile>(o.csv);
+    csv->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
+  }
+  std::vector<geom::SubsetRecord> kept;
+  if (jsonl || csv || o.verify) {
+    options.on_record = [&](const geom::SubsetRecord& r) {
+      if (jsonl) jsonl->stream() << RecordJson(layout, r).dump() << "\n";
+      if (csv) csv->stream() << RecordCsv(layout, r);
+      if (o.verify) kept.push_back(r);
+    };
+  }
+  Progress progress;
+  options.on_progress = [&](uint64_t done, uint64_t total) { progress.Update(done, total); };
+  const geom::AuditSummary summary = geom::audit(layout, options);
+  progress.Finish();
+  const double seconds = progress.Seconds();
+  if (summary.cancelled || g_interrupted.load()) {
+    std::cerr << "interrupted: no output files written\n";
+    return 130;
+  }
+  std::optional<Verification> verification;
+  if (o.verify) {
+    verification = Verify(layout, options, kept, o.verify_sample, o.seed);
+    if (g_interrupted.load()) {
+      std::cerr << "interrupted: no output files written\n";
+      return 130;
+    }
+    std::cerr << "verify: " << verification->checked << " subsets checked against the exact path, "
+              << verification->mismatches << " mismatches\n";
+    if (verification->mismatches > 0) {
+      throw std::logic_error("audit --verify: fast and exact paths differ on " +
+                             std::to_string(verification->mismatches) + " subsets; first: " +
+                             verification->first);
+    }
+  }
+  if (jsonl) jsonl->Commit();
+  if (csv) csv->Commit();
+  met = MissionMet(layout, summary);
+  const json out = SummaryJson(layout, o, options, summary, sphere_source,
+                               verification ? &*verification : nullptr);
+  if (batch) {
+    std::cout << out.dump() << "\n";
+  } else if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    PrintSummary(layout, options, summary, sphere_source, seconds);
+  }
+  return 0;
+}
+
+int RunAudit(const AuditCommandOptions& o) {
+  const std::vector<std::string> paths = Expand(o.layouts);
+  const bool batch = paths.size() > 1;
+  if (batch && (!o.jsonl.empty() || !o.csv.empty())) {
+    throw CLI::ValidationError("--jsonl/--csv",
+                               "per-subset files take one layout; a batch writes one summary line "
+                               "per layout on stdout");
+  }
+  g_interrupted.store(false);
+  std::signal(SIGINT, OnInterrupt);
+  bool all_met = true;
+  for (const std::string& path : paths) {
+    bool met = true;
+    const int code = RunOne(o, path, batch, met);
+    if (code != 0) return code;
+    all_met = all_met && met;
+  }
+  return o.strict && !all_met ? 1 : 0;
+}
+
+}  // namespace
+
+void AddAuditCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<AuditCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "audit", "every failure subset: active, redundancy level, volume and inscribed radius of "
+               "the remainder, sphere coverage; cut sets and required thrust");
+  command->add_option("LAYOUT", o->layouts,
+                      "one or more layouts (JSON or scene files) or folders of them; several "
+                      "write one JSON summary line each")
+      ->required();
+  command->add_option("--thruster-prefix", o->scene.thruster_prefix, "scene files: node prefix");
+  command->add_option("--thrust-axis", o->scene.thrust_axis, "scene files: local thrust axis")
+      ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
+  command->add_option("--mesh-scale", o->scene.mesh_scale, "scene files: metres per unit");
+  command->add_option("--snap-grid", o->scene.snap_grid_m, "scene files: snap grid [m]");
+  command->add_option("--max-failures", o->max_failures,
+                      "only subsets of at most K failed thrusters (default: all 2^n)");
+  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
+      ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  command->add_option("--sphere", o->sphere,
+                      "required sphere radius (default mission.required_torque_Nm in torque space)");
+  command->add_option("--tolerate", o->tolerate,
+                      "failures the required-thrust sizing must survive (default: the mission's "
+                      "redundancy level)");
+  command->add_option("--force-scale", o->force_scale_m, "wrench space: force row scale [m]");
+  command->add_option("--jsonl", o->jsonl, "write one JSON object per subset to this file");
+  command->add_option("--csv", o->csv, "write one CSV row per subset to this file");
+  command->add_option("--threads", o->threads, "worker threads (default: all cores)");
+  command->add_flag("--verify", o->verify,
+                    "run the exact per-subset path too and fail (exit 4) on any difference");
+  command->add_option("--verify-sample", o->verify_sample,
+                      "with --verify: check N seeded random subsets instead of all");
+  command->add_option("--seed", o->seed, "seed of --verify-sample (default 1)");
+  command->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
+  command->add_flag("--strict", o->strict,
+                    "exit 1 when the mission's redundancy level or sphere is not met");
+  command->callback([o, &exit_code] { exit_code = RunAudit(*o); });
+}
+
+}  // namespace thrustspace::cli

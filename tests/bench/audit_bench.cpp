@@ -1,0 +1,77 @@
+// The failure audit's fast path against the exact per-subset path, in one run.
+//   build/tests/bench/audit_bench
+// Figures and the machine are in BENCHMARKS.md.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "geom/audit.h"
+#include "geom/layout_json.h"
+
+namespace thrustspace::geom {
+namespace {
+
+Layout Config1() {
+  return load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/ghobadi2020-config1.json");
+}
+
+// n generic thrusters (random torque columns), 0..1 N.
+Layout RandomLayout(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> arm(0.1, 0.5);
+  Layout layout;
+  layout.name = "random";
+  layout.source = "random";
+  for (int i = 0; i < n; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.torque_arm_m = arm(rng) * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    t.max_thrust_N = 1.0;
+    layout.thrusters.push_back(t);
+  }
+  return layout;
+}
+
+void BM_AuditFullConfig1(benchmark::State& state) {
+  const Layout layout = Config1();
+  AuditOptions options;
+  options.sphere_radius = 0.1;
+  double checksum = 0.0;  // every record's volume and radius, so none is skipped
+  options.on_record = [&](const SubsetRecord& r) { checksum += r.ams_volume + r.inscribed_radius; };
+  uint64_t subsets = 0;
+  for (auto _ : state) subsets = audit(layout, options).subsets_checked;
+  benchmark::DoNotOptimize(checksum);
+  state.counters["subsets"] = static_cast<double>(subsets);
+}
+BENCHMARK(BM_AuditFullConfig1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ExactPerSubsetConfig1(benchmark::State& state) {
+  const Layout layout = Config1();
+  AuditOptions options;
+  options.sphere_radius = 0.1;
+  std::mt19937_64 rng(5);
+  std::vector<uint64_t> sample(64);
+  for (uint64_t& mask : sample) mask = rng() & ((uint64_t{1} << 18) - 1);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(exact_subset_record(layout, options, sample[k++ % sample.size()]));
+  }
+}
+BENCHMARK(BM_ExactPerSubsetConfig1)->Unit(benchmark::kMillisecond);
+
+void BM_AuditFullRandom24(benchmark::State& state) {
+  const Layout layout = RandomLayout(24, 3);
+  AuditOptions options;
+  options.sphere_radius = 0.1;
+  uint64_t subsets = 0;
+  for (auto _ : state) subsets = audit(layout, options).subsets_checked;
+  state.counters["subsets"] = static_cast<double>(subsets);
+}
+BENCHMARK(BM_AuditFullRandom24)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+}  // namespace thrustspace::geom
+
+BENCHMARK_MAIN();

@@ -1,0 +1,192 @@
+// `thrustspace audit` end to end: summaries, per-subset files, batch, verify, guard rails.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream file(path);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(file, line);) out.push_back(line);
+  return out;
+}
+
+TEST(AuditCommand, Config3SummaryKeysAndTable9) {
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  for (const char* key : {"thrusters", "subsets_checked", "redundancy_level",
+                          "active_states_by_failures", "minimal_cut_sets",
+                          "worst_inscribed_radius_by_failures", "required_thrust_N",
+                          "covered_states_by_failures"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["active_states_by_failures"], json({1, 8, 28, 40, 20, 0, 0, 0, 0}));
+  EXPECT_EQ(s["subsets_checked"], 256);
+  EXPECT_EQ(s["sphere_source"], "mission.required_torque_Nm");
+  // Paper 1 sized config 3's thrusters at 2.8 N by trial and error; the exact sizing for the
+  // 0.1 N·m sphere after any two failures is just under that.
+  EXPECT_GT(s["required_thrust_N"].get<double>(), 2.7);
+  EXPECT_LT(s["required_thrust_N"].get<double>(), 2.8);
+  EXPECT_EQ(s["worst_inscribed_radius_by_failures"][2]["failures"], 2);
+}
+
+TEST(AuditCommand, PerSubsetJsonlAndCsv) {
+  const TempDir dir;
+  const std::string jsonl = dir.File("subsets.jsonl");
+  const std::string csv = dir.File("subsets.csv");
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' --jsonl '" +
+                                   jsonl + "' --csv '" + csv + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(jsonl);
+  ASSERT_EQ(lines.size(), 256u);
+  bool found = false;
+  for (const std::string& line : lines) {
+    const json record = json::parse(line);
+    for (const char* key :
+         {"failed", "active", "redundancy_level", "ams_volume", "inscribed_radius", "covered"}) {
+      ASSERT_TRUE(record.contains(key)) << key;
+    }
+    if (record["failed"] == json({"1", "8"})) {
+      found = true;
+      EXPECT_EQ(record["active"], false);
+      EXPECT_EQ(record["covered"], false);
+    }
+  }
+  EXPECT_TRUE(found);
+  const std::vector<std::string> rows = Lines(csv);
+  ASSERT_EQ(rows.size(), 257u);
+  EXPECT_EQ(rows[0], "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered");
+  // No temporary files are left beside the outputs.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    files += entry.path().filename().string().find(".tmp.") == std::string::npos ? 1 : 100;
+  }
+  EXPECT_EQ(files, 3);  // subsets.jsonl, subsets.csv, stderr.txt
+}
+
+TEST(AuditCommand, VerifyAllSubsetsAndASample) {
+  const TempDir dir;
+  const CliResult all =
+      RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' --verify --json");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_EQ(json::parse(all.out)["verified"]["checked"], 256);
+  EXPECT_EQ(json::parse(all.out)["verified"]["mismatches"], 0);
+  EXPECT_THAT(all.err, HasSubstr("0 mismatches"));
+  const CliResult sample = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config1.json") +
+                                        "' --verify --verify-sample 40 --seed 3 --json");
+  ASSERT_EQ(sample.exit_code, 0) << sample.err;
+  EXPECT_EQ(json::parse(sample.out)["verified"]["checked"], 40);
+}
+
+TEST(AuditCommand, BatchOfLayoutsAndFolders) {
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' '" +
+                                   LayoutPath("ghobadi2020-config3.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<json> summaries;
+  for (std::string line; std::getline(lines, line);) summaries.push_back(json::parse(line));
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0]["name"], "ghobadi2020-config2");
+  EXPECT_EQ(summaries[1]["redundancy_level"], 2);
+
+  std::filesystem::copy(LayoutPath("ghobadi2020-config2.json"), dir.File("a.json"));
+  std::filesystem::copy(LayoutPath("ghobadi2020-config3.json"), dir.File("b.json"));
+  std::filesystem::create_directory(dir.File("family"));
+  std::filesystem::rename(dir.File("a.json"), dir.File("family/a.json"));
+  std::filesystem::rename(dir.File("b.json"), dir.File("family/b.json"));
+  const CliResult folder = RunIn(dir, "audit '" + dir.File("family") + "' --max-failures 2");
+  ASSERT_EQ(folder.exit_code, 0) << folder.err;
+  EXPECT_EQ(std::count(folder.out.begin(), folder.out.end(), '\n'), 2);
+}
+
+TEST(AuditCommand, StrictExitsOneWhenTheMissionIsNotMet) {
+  const TempDir dir;
+  EXPECT_EQ(RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' --strict").exit_code,
+            1);
+  EXPECT_EQ(RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' --strict").exit_code,
+            0);
+}
+
+TEST(AuditCommand, GuardRailForLargeLayouts) {
+  const TempDir dir;
+  std::string thrusters;
+  for (int i = 0; i < 31; ++i) {
+    thrusters += std::string(i ? "," : "") + "{\"torque_arm_m\": [" + std::to_string(i % 3 == 0) +
+                 ", " + std::to_string(i % 3 == 1) + ", " + std::to_string(i % 3 == 2) + "]}";
+  }
+  const std::string layout = dir.Write(
+      "big.json", "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                  "\"thrusters\": [" + thrusters + "]}");
+  const CliResult refused = RunIn(dir, "audit '" + layout + "'");
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_THAT(refused.err, HasSubstr("--max-failures"));
+  EXPECT_THAT(refused.err, HasSubstr("reliability"));
+  EXPECT_EQ(RunIn(dir, "audit '" + layout + "' --max-failures 2 --json").exit_code, 0);
+}
+
+TEST(AuditCommand, BadOutputPathExits3WithoutWork) {
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") +
+                                   "' --jsonl /nonexistent/folder/out.jsonl");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("/nonexistent/folder/out.jsonl"));
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(AuditCommand, BatchRefusesPerSubsetFiles) {
+  const TempDir dir;
+  const CliResult r =
+      RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' '" +
+                   LayoutPath("ghobadi2020-config3.json") + "' --jsonl '" + dir.File("x") + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("x")));
+}
+
+TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
+  const TempDir dir;
+  // 22 generic thrusters: 4 M subsets, long enough to be interrupted after a second.
+  std::string thrusters;
+  for (int i = 0; i < 22; ++i) {
+    const double a = 0.7 * i + 0.1, b = 1.3 * i * i + 0.2;
+    thrusters += std::string(i ? "," : "") + "{\"torque_arm_m\": [" + std::to_string(std::cos(a)) +
+                 ", " + std::to_string(std::sin(a) * std::cos(b)) + ", " +
+                 std::to_string(std::sin(a) * std::sin(b)) + "]}";
+  }
+  const std::string layout = dir.Write(
+      "long.json", "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                   "\"thrusters\": [" + thrusters + "]}");
+  const std::string out = dir.File("out.jsonl");
+  const std::string script = "'" + std::string(THRUSTSPACE_CLI) + "' audit '" + layout +
+                             "' --jsonl '" + out + "' 2>'" + dir.File("err") +
+                             "' & pid=$!; sleep 1; kill -INT $pid; wait $pid; echo $?";
+  FILE* pipe = ::popen(script.c_str(), "r");  // popen runs the script with sh
+  ASSERT_NE(pipe, nullptr);
+  char buffer[64] = {};
+  const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, pipe);
+  ::pclose(pipe);
+  EXPECT_EQ(std::string(buffer, n), "130\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
