@@ -421,6 +421,7 @@ class Auditor {
     out.covered.assign(n + 1, 0);
     out.worst.assign(n + 1, {});
     out.has_worst.assign(n + 1, false);
+    if (keep_records) out.records.reserve(last - first);
     State state(model_);
     for (uint64_t k = first; k < last; ++k) {
       const uint64_t mask = mask_at(k);
@@ -637,7 +638,9 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   const int threads =
       std::max(1, options.threads > 0 ? options.threads
                                       : static_cast<int>(std::thread::hardware_concurrency()));
-  const uint64_t chunk = 1 << 14;
+  // Large chunks: few thread starts; each chunk starts from scratch, so results do not depend on
+  // the chunking.
+  const uint64_t chunk = 1 << 16;
   const bool keep = static_cast<bool>(options.on_record);
   uint64_t done = 0;
   while (done < total) {
