@@ -29,6 +29,7 @@ function(thrustspace_module target)
 endfunction()
 
 add_subdirectory(geom)
+add_subdirectory(reliability)
 add_subdirectory(cli)
 
 if(THRUSTSPACE_BUILD_TESTS)

@@ -5,6 +5,7 @@ add_executable(thrustspace
   info.cpp
   layout_options.cpp
   main.cpp
+  reliability.cpp
 )
 thrustspace_module(thrustspace)
-target_link_libraries(thrustspace PRIVATE thrustspace::geom CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 #include "cli/ams.h"
 #include "cli/audit.h"
 #include "cli/info.h"
+#include "cli/reliability.h"
 #include "geom/input_error.h"
 
 namespace {
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddInfoCommand(app);
   thrustspace::cli::AddAmsCommand(app);
   thrustspace::cli::AddRedundancyCommand(app);
+  thrustspace::cli::AddMissionSizeCommand(app);
+  thrustspace::cli::AddReliabilityCommand(app);
   int exit_code = 0;
   thrustspace::cli::AddAuditCommand(app, exit_code);
 

@@ -23,5 +23,6 @@ target_compile_definitions(thrustspace_test_support INTERFACE
   THRUSTSPACE_LAYOUT_LIST="${THRUSTSPACE_LAYOUT_LIST}")
 
 add_subdirectory(geom)
+add_subdirectory(reliability)
 add_subdirectory(cli)
 add_subdirectory(bench)

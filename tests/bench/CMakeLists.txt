@@ -6,3 +6,6 @@ add_executable(audit_bench audit_bench.cpp)
 thrustspace_module(audit_bench)
 target_link_libraries(audit_bench PRIVATE thrustspace::geom thrustspace_test_support
   benchmark::benchmark)
+add_executable(reliability_bench reliability_bench.cpp)
+thrustspace_module(reliability_bench)
+target_link_libraries(reliability_bench PRIVATE thrustspace::reliability benchmark::benchmark)

@@ -2,6 +2,7 @@ add_executable(cli_tests
   ams_test.cpp
   audit_test.cpp
   info_test.cpp
+  reliability_test.cpp
 )
 thrustspace_module(cli_tests)
 target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
@@ -22,4 +23,11 @@ foreach(layout IN LISTS THRUSTSPACE_LAYOUT_FILES)
     COMMAND thrustspace audit "${PROJECT_SOURCE_DIR}/layouts/${layout}" --verify --verify-sample 200)
   add_test(NAME layout.redundancy.${layout}
     COMMAND thrustspace redundancy "${PROJECT_SOURCE_DIR}/layouts/${layout}")
+endforeach()
+
+# Reliability for every reference layout that carries failure rates and a mission duration.
+foreach(layout IN ITEMS ghobadi2020-config1.json ghobadi2020-config2.json
+                       ghobadi2020-config3.json example-bus.json example-bus-geometric.json)
+  add_test(NAME layout.reliability.${layout}
+    COMMAND thrustspace reliability "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
 endforeach()

@@ -1,0 +1,188 @@
+#include "cli/reliability.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/atomic_file.h"
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "reliability/layout_reliability.h"
+#include "reliability/mission_sizing.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+struct MissionSizeOptions {
+  int dimensions = 3;
+  double duration_s = 0.0;
+  double failure_rate_per_s = 0.0;
+  double target = 0.0;
+  bool json = false;
+};
+
+void RunMissionSize(const MissionSizeOptions& o) {
+  const reliability::MissionSizing s =
+      reliability::mission_sizing(o.dimensions, o.duration_s, o.failure_rate_per_s, o.target);
+  if (o.json) {
+    const json out = {{"dimensions", o.dimensions},
+                      {"duration_s", o.duration_s},
+                      {"failure_rate_per_s", o.failure_rate_per_s},
+                      {"target_reliability", o.target},
+                      {"thruster_reliability", s.thruster_reliability},
+                      {"series_reliability", s.series_reliability},
+                      {"required_thruster_reliability", s.required_thruster_reliability},
+                      {"thrusters_per_channel", s.thrusters_per_channel},
+                      {"redundancy_level", s.redundancy_level},
+                      {"n_max", s.n_max},
+                      {"n_min", s.n_min}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("mission sizing (paper 1, Eqs. 1-7): D = %d, %g s, failure rate %g /s, target %g\n",
+              o.dimensions, o.duration_s, o.failure_rate_per_s, o.target);
+  std::printf("  thruster reliability e^(-lambda t)        %.6f  (Eq. 2)\n", s.thruster_reliability);
+  std::printf("  series reliability of %d thrusters         %.6f  (Eq. 1)\n", 2 * o.dimensions,
+              s.series_reliability);
+  std::printf("  required reliability per channel          %.6f  (Eq. 3)\n",
+              s.required_thruster_reliability);
+  std::printf("  thrusters per channel m                   %d         (Eq. 4)\n",
+              s.thrusters_per_channel);
+  std::printf("  redundancy level n_r                      %d         (Eq. 5)\n", s.redundancy_level);
+  std::printf("  n_max (one channel per thruster)          %d        (Eq. 6)\n", s.n_max);
+  std::printf("  n_min (Crawford)                          %d         (Eq. 7)\n", s.n_min);
+}
+
+struct ReliabilityCommandOptions {
+  LayoutOptions layout;
+  std::optional<double> duration_s;
+  std::string method = "auto";
+  std::string space = "torque";
+  std::string curve;
+  int points = 101;
+  bool json = false;
+};
+
+void RunReliability(const ReliabilityCommandOptions& o) {
+  const geom::Layout layout = o.layout.Load();
+  reliability::ReliabilityOptions options;
+  options.space = geom::parse_space(o.space, "--space");
+  options.duration_s = o.duration_s;
+  options.method = o.method == "enumeration" ? reliability::Method::kEnumeration
+                   : o.method == "cut-sets"  ? reliability::Method::kCutSets
+                                             : reliability::Method::kAuto;
+  options.curve_points = o.points;
+  std::unique_ptr<AtomicFile> curve;
+  if (!o.curve.empty()) curve = std::make_unique<AtomicFile>(o.curve);
+  const reliability::LayoutReliability r = reliability::layout_reliability(layout, options);
+  if (curve) {
+    curve->stream() << "t_s,reliability\n";
+    for (const auto& [t, value] : r.curve) {
+      char line[64];
+      std::snprintf(line, sizeof line, "%.17g,%.17g\n", t, value);
+      curve->stream() << line;
+    }
+    curve->Commit();
+  }
+  if (o.json) {
+    json importance = json::array();
+    for (const auto& imp : r.importance) {
+      importance.push_back({{"id", layout.thrusters[imp.thruster].id}, {"birnbaum", imp.birnbaum}});
+    }
+    json cuts = json::array();
+    for (const auto& cut : r.minimal_cut_sets) cuts.push_back(Ids(layout, cut));
+    json out = {{"name", layout.name},
+                {"space", geom::space_name(options.space)},
+                {"method", r.method},
+                {"duration_s", r.duration_s},
+                {"thruster_reliability", r.thruster_reliability},
+                {"layout_reliability", r.layout_reliability},
+                {"layout_unreliability", r.layout_unreliability},
+                {"minimal_cut_sets", cuts},
+                {"bdd_nodes", r.bdd_nodes},
+                {"active_states_by_failures", Optional(r.active_states_by_failures)},
+                {"eq20_channel_reliability", Optional(r.channel_closed_form)},
+                {"mttf_s", r.mttf_s},
+                {"birnbaum_importance", importance}};
+    if (r.channel_closed_form) {
+      out["channels"] = r.channels;
+      out["thrusters_per_channel"] = r.thrusters_per_channel;
+    }
+    if (layout.mission.target_reliability) {
+      out["target_reliability"] = *layout.mission.target_reliability;
+      out["target_met"] = r.layout_reliability >= *layout.mission.target_reliability;
+    }
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("reliability of %s over %g s (%s space, %s method)\n", layout.name.c_str(),
+              r.duration_s, geom::space_name(options.space), r.method.c_str());
+  bool equal = true;
+  for (double x : r.thruster_reliability) equal = equal && x == r.thruster_reliability[0];
+  if (equal && !r.thruster_reliability.empty()) {
+    std::printf("  thruster reliability %.6f (all %d thrusters)\n", r.thruster_reliability[0],
+                layout.size());
+  }
+  std::printf("  layout reliability   %.6f (failure probability %.6g)", r.layout_reliability,
+              r.layout_unreliability);
+  if (layout.mission.target_reliability) {
+    std::printf("  (target %g: %s)", *layout.mission.target_reliability,
+                r.layout_reliability >= *layout.mission.target_reliability ? "met" : "NOT met");
+  }
+  std::printf("\n");
+  if (r.channel_closed_form) {
+    std::printf("  paper 1 Eq. 20, (1 - F^%d)^%d: %.6f\n", r.thrusters_per_channel, r.channels,
+                *r.channel_closed_form);
+  }
+  if (r.active_states_by_failures) {
+    std::printf("  active states by failures:");
+    for (uint64_t a : *r.active_states_by_failures) std::printf(" %llu", static_cast<unsigned long long>(a));
+    std::printf("\n");
+  }
+  std::printf("  minimal cut sets %zu (BDD of %d nodes)\n", r.minimal_cut_sets.size(), r.bdd_nodes);
+  std::printf("  mean time to failure %.6g s\n", r.mttf_s);
+  std::printf("  Birnbaum importance (largest first):");
+  for (std::size_t k = 0; k < r.importance.size() && k < 12; ++k) {
+    std::printf(" %s:%.4g", layout.thrusters[r.importance[k].thruster].id.c_str(),
+                r.importance[k].birnbaum);
+  }
+  std::printf("%s\n", r.importance.size() > 12 ? " ..." : "");
+}
+
+}  // namespace
+
+void AddMissionSizeCommand(CLI::App& app) {
+  auto o = std::make_shared<MissionSizeOptions>();
+  CLI::App* command = app.add_subcommand(
+      "mission-size", "paper 1 Eqs. 1-7: thrusters per channel, redundancy level, n_max, n_min");
+  command->add_option("--dimensions", o->dimensions, "controlled dimensions D (3 for attitude)")
+      ->required();
+  command->add_option("--duration", o->duration_s, "mission duration [s]")->required();
+  command->add_option("--failure-rate", o->failure_rate_per_s, "thruster failure rate [1/s]")
+      ->required();
+  command->add_option("--target", o->target, "desired reliability of the thrusters")->required();
+  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  command->callback([o] { RunMissionSize(*o); });
+}
+
+void AddReliabilityCommand(CLI::App& app) {
+  auto o = std::make_shared<ReliabilityCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "reliability", "layout reliability (active-state enumeration or cut sets + BDD), R(t), "
+                     "MTTF, Birnbaum importance");
+  o->layout.AddTo(*command);
+  command->add_option("--duration", o->duration_s, "mission duration [s] (default mission.duration_s)");
+  command->add_option("--method", o->method, "auto, enumeration or cut-sets (default auto)")
+      ->check(CLI::IsMember({"auto", "enumeration", "cut-sets"}));
+  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
+      ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  command->add_option("--curve", o->curve, "write R(t) on [0, duration] as CSV to this file");
+  command->add_option("--points", o->points, "samples of R(t) (default 101)")
+      ->check(CLI::Range(2, 1000000));
+  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  command->callback([o] { RunReliability(*o); });
+}
+
+}  // namespace thrustspace::cli

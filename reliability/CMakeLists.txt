@@ -1,0 +1,12 @@
+find_path(BUDDY_INCLUDE_DIR bdd.h REQUIRED)
+find_library(BUDDY_LIBRARY bdd REQUIRED)
+
+add_library(thrustspace_reliability
+  cut_set_bdd.cpp
+  layout_reliability.cpp
+  mission_sizing.cpp
+)
+add_library(thrustspace::reliability ALIAS thrustspace_reliability)
+thrustspace_module(thrustspace_reliability)
+target_include_directories(thrustspace_reliability PRIVATE "${BUDDY_INCLUDE_DIR}")
+target_link_libraries(thrustspace_reliability PUBLIC thrustspace::geom PRIVATE "${BUDDY_LIBRARY}")

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <vector>
+
+namespace thrustspace::reliability {
+
+// The failure function of a layout, "some minimal cut set has failed entirely", as a binary
+// decision diagram (BuDDy): OR over cut sets C of AND over i in C of x_i, x_i = thruster i failed.
+// Its probability under independent failures is exact up to double rounding, for any number of
+// thrusters the BDD stays small for (40-64 are routine). BuDDy is a process-wide library; every
+// use here holds one lock.
+class CutSetBdd {
+ public:
+  // `cut_sets`: thruster indices in [0, thrusters). An empty cut set means "always failed".
+  CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_sets);
+  ~CutSetBdd();
+  CutSetBdd(const CutSetBdd&) = delete;
+  CutSetBdd& operator=(const CutSetBdd&) = delete;
+
+  // P(failed) for independent thruster failure probabilities q (size thrusters). Thread-safe: it
+  // walks a compiled copy of the diagram, not BuDDy's tables.
+  double failure_probability(const std::vector<double>& q) const;
+  // dP(failed)/dq_i for every thruster in one reverse pass: since P is linear in each q_i, this is
+  // P(failed | i failed) - P(failed | i works), the Birnbaum importance.
+  std::vector<double> failure_gradient(const std::vector<double>& q) const;
+  int nodes() const { return static_cast<int>(variable_.size()); }
+
+ private:
+  // Nodes in post-order (children first); child index -1 is false, -2 is true. The root is the
+  // last node, or a constant when there are no nodes.
+  std::vector<double> Values(const std::vector<double>& q) const;
+  double Child(const std::vector<double>& values, int child) const {
+    return child == -1 ? 0.0 : child == -2 ? 1.0 : values[child];
+  }
+
+  int thrusters_;
+  bool constant_true_ = false;
+  std::vector<int> variable_, low_, high_;
+};
+
+}  // namespace thrustspace::reliability

@@ -1,0 +1,170 @@
+#include "reliability/layout_reliability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "geom/audit.h"
+#include "geom/input_error.h"
+#include "geom/redundancy.h"
+#include "reliability/cut_set_bdd.h"
+
+namespace thrustspace::reliability {
+namespace {
+
+std::vector<double> FailureRates(const geom::Layout& layout) {
+  std::vector<double> rates;
+  for (int i = 0; i < layout.size(); ++i) {
+    const auto& rate = layout.thrusters[i].failure_rate_per_s;
+    if (!rate) {
+      throw geom::InputError(layout.source,
+                             "thrusters[" + std::to_string(i) + "].failure_rate_per_s",
+                             "a failure rate [1/s] (or defaults.failure_rate_per_s)", "nothing");
+    }
+    rates.push_back(*rate);
+  }
+  return rates;
+}
+
+std::vector<double> FailureProbabilities(const std::vector<double>& rates, double t) {
+  std::vector<double> q(rates.size());
+  for (std::size_t i = 0; i < rates.size(); ++i) q[i] = -std::expm1(-rates[i] * t);
+  return q;
+}
+
+// Sum over active states of their probability; the states come from the audit's fast path
+// (hyperplane counts), independent of the cut sets.
+double ByEnumeration(const geom::Layout& layout, geom::Space space, const std::vector<double>& q,
+                     std::vector<uint64_t>& active_by_failures) {
+  const int n = layout.size();
+  active_by_failures.assign(n + 1, 0);
+  double reliability = 0.0;
+  geom::AuditOptions options;
+  options.space = space;
+  options.on_record = [&](const geom::SubsetRecord& r) {
+    if (!r.active) return;
+    ++active_by_failures[r.failures];
+    double p = 1.0;
+    for (int i = 0; i < n; ++i) p *= ((r.failed >> i) & 1) ? q[i] : 1.0 - q[i];
+    reliability += p;
+  };
+  geom::audit(layout, options);
+  return reliability;
+}
+
+// Eq. 20 applies when the minimal cut sets are disjoint channels of equal size whose thrusters
+// have identical columns and one failure rate, covering every thruster.
+void ChannelForm(const geom::Layout& layout, const std::vector<std::vector<int>>& cuts,
+                 const std::vector<double>& rates, double duration_s, LayoutReliability& out) {
+  if (cuts.empty() || cuts[0].empty()) return;
+  const std::size_t m = cuts[0].size();
+  std::vector<int> seen(layout.size(), 0);
+  const Eigen::MatrixXd b = geom::effectiveness_matrix(layout, geom::Space::kTorque);
+  for (const auto& cut : cuts) {
+    if (cut.size() != m) return;
+    for (int i : cut) {
+      if (seen[i]++ || rates[i] != rates[0] || b.col(i) != b.col(cut[0])) return;
+    }
+  }
+  if (std::find(seen.begin(), seen.end(), 0) != seen.end()) return;
+  const double f = -std::expm1(-rates[0] * duration_s);
+  out.channels = static_cast<int>(cuts.size());
+  out.thrusters_per_channel = static_cast<int>(m);
+  out.channel_closed_form = std::pow(1.0 - std::pow(f, static_cast<double>(m)), out.channels);
+}
+
+// MTTF = integral of R(t) on [0, inf), with t = tau s / (1 - s) on s in [0, 1) and composite
+// 8-point Gauss-Legendre on 24 panels: R falls off like a sum of exponentials, so the integrand is
+// smooth and vanishes at s = 1.
+double MeanTimeToFailure(const std::function<double(double)>& reliability_at, double tau) {
+  static const double kNodes[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                   0.9602898564975363};
+  static const double kWeights[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                                     0.1012285362903763};
+  const int panels = 24;
+  double sum = 0.0;
+  for (int p = 0; p < panels; ++p) {
+    const double a = static_cast<double>(p) / panels, b = static_cast<double>(p + 1) / panels;
+    const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    for (int k = 0; k < 4; ++k) {
+      for (int sign : {-1, 1}) {
+        const double s = mid + sign * half * kNodes[k];
+        const double t = tau * s / (1.0 - s);
+        sum += half * kWeights[k] * reliability_at(t) * tau / ((1.0 - s) * (1.0 - s));
+      }
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+LayoutReliability layout_reliability(const geom::Layout& layout, const ReliabilityOptions& options) {
+  LayoutReliability out;
+  const std::optional<double> duration =
+      options.duration_s ? options.duration_s : layout.mission.duration_s;
+  if (!duration) {
+    throw geom::InputError(layout.source, "mission.duration_s",
+                           "a mission duration [s] (or --duration)", "nothing");
+  }
+  if (!std::isfinite(*duration) || !(*duration > 0.0)) {
+    throw geom::InputError("--duration", "", "a duration > 0 [s]", std::to_string(*duration));
+  }
+  out.duration_s = *duration;
+  const int n = layout.size();
+  if (options.method == Method::kEnumeration && n > kMaxEnumerationThrusters) {
+    throw geom::InputError("--method", "",
+                           "cut-sets for more than " + std::to_string(kMaxEnumerationThrusters) +
+                               " thrusters (2^n states)",
+                           "enumeration with " + std::to_string(n) + " thrusters");
+  }
+  const std::vector<double> rates = FailureRates(layout);
+  const std::vector<double> q = FailureProbabilities(rates, out.duration_s);
+  for (double qi : q) out.thruster_reliability.push_back(1.0 - qi);
+
+  out.minimal_cut_sets = geom::redundancy(layout, options.space).minimal_cut_sets;
+  const CutSetBdd bdd(n, out.minimal_cut_sets);
+  out.bdd_nodes = bdd.nodes();
+  const auto reliability_at = [&](double t) {
+    return 1.0 - bdd.failure_probability(FailureProbabilities(rates, t));
+  };
+
+  const bool enumerate = options.method == Method::kEnumeration ||
+                         (options.method == Method::kAuto && n <= kAutoEnumerationThrusters);
+  if (enumerate) {
+    out.method = "enumeration";
+    std::vector<uint64_t> active;
+    out.layout_reliability = ByEnumeration(layout, options.space, q, active);
+    out.active_states_by_failures = active;
+  } else {
+    out.method = "cut-sets";
+    out.layout_reliability = 1.0 - bdd.failure_probability(q);
+  }
+  out.layout_unreliability = bdd.failure_probability(q);
+  if (options.space == geom::Space::kTorque) {
+    ChannelForm(layout, out.minimal_cut_sets, rates, out.duration_s, out);
+  }
+
+  double rate_sum = 0.0;
+  for (double r : rates) rate_sum += r;
+  const double tau = rate_sum > 0.0 ? n / rate_sum : out.duration_s;
+  out.mttf_s = rate_sum > 0.0 ? MeanTimeToFailure(reliability_at, tau) : HUGE_VAL;
+
+  const std::vector<double> gradient = bdd.failure_gradient(q);
+  for (int i = 0; i < n; ++i) out.importance.push_back({i, gradient[i]});
+  // Largest first; values equal to rounding (symmetric thrusters) keep thruster order.
+  std::stable_sort(out.importance.begin(), out.importance.end(),
+                   [](const ThrusterImportance& a, const ThrusterImportance& b) {
+                     const double tie = 1e-12 * std::max(std::abs(a.birnbaum), std::abs(b.birnbaum));
+                     return a.birnbaum > b.birnbaum + tie;
+                   });
+  for (int k = 0; k < options.curve_points; ++k) {
+    const double t = options.curve_points == 1
+                         ? out.duration_s
+                         : out.duration_s * k / (options.curve_points - 1);
+    out.curve.emplace_back(t, reliability_at(t));
+  }
+  return out;
+}
+
+}  // namespace thrustspace::reliability

@@ -1,0 +1,57 @@
+#include "reliability/mission_sizing.h"
+
+#include <cmath>
+#include <string>
+
+#include "geom/input_error.h"
+
+namespace thrustspace::reliability {
+namespace {
+
+std::string Text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+}  // namespace
+
+MissionSizing mission_sizing(int dimensions, double duration_s, double failure_rate_per_s,
+                             double target_reliability) {
+  if (dimensions < 1 || dimensions > 1000) {
+    throw geom::InputError("--dimensions", "", "a number of controlled dimensions >= 1",
+                           std::to_string(dimensions));
+  }
+  if (!std::isfinite(duration_s) || !(duration_s > 0.0)) {
+    throw geom::InputError("--duration", "", "a duration > 0 [s]", Text(duration_s));
+  }
+  if (!std::isfinite(failure_rate_per_s) || failure_rate_per_s < 0.0) {
+    throw geom::InputError("--failure-rate", "", "a failure rate >= 0 [1/s]",
+                           Text(failure_rate_per_s));
+  }
+  if (!(target_reliability > 0.0 && target_reliability < 1.0)) {
+    throw geom::InputError("--target", "", "a reliability strictly between 0 and 1",
+                           Text(target_reliability));
+  }
+  const int channels = 2 * dimensions;  // a positive and a negative channel per dimension
+  MissionSizing out;
+  out.thruster_reliability = std::exp(-failure_rate_per_s * duration_s);
+  out.series_reliability = std::pow(out.thruster_reliability, channels);
+  out.required_thruster_reliability = std::pow(target_reliability, 1.0 / channels);
+  // Eq. 4: 1 - (1 - R)^m >= R_TDi, i.e. m >= ln(1 - R_TDi) / ln(1 - R) (both logarithms < 0).
+  const double unreliability = -std::expm1(-failure_rate_per_s * duration_s);
+  if (unreliability == 0.0) {
+    out.thrusters_per_channel = 1;
+  } else {
+    const double bound =
+        std::log1p(-out.required_thruster_reliability) / std::log(unreliability);
+    // The smallest whole m >= bound; a bound that is a whole number up to rounding stays.
+    out.thrusters_per_channel = std::max(1, static_cast<int>(std::ceil(bound - 1e-12)));
+  }
+  out.redundancy_level = out.thrusters_per_channel - 1;
+  out.n_max = channels * (out.redundancy_level + 1);
+  out.n_min = dimensions - 1 + 2 * (out.redundancy_level + 1);
+  return out;
+}
+
+}  // namespace thrustspace::reliability

@@ -1,0 +1,8 @@
+add_executable(reliability_tests
+  layout_reliability_test.cpp
+  mission_sizing_test.cpp
+)
+thrustspace_module(reliability_tests)
+target_link_libraries(reliability_tests PRIVATE
+  thrustspace::reliability thrustspace_test_support GTest::gmock GTest::gtest_main)
+gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60)
