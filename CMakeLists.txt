@@ -25,11 +25,16 @@ function(thrustspace_module target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 false positive on std::string assignment (GCC bug 105651).
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
 endfunction()
 
 add_subdirectory(geom)
 add_subdirectory(reliability)
+add_subdirectory(alloc)
 add_subdirectory(cli)
 
 if(THRUSTSPACE_BUILD_TESTS)

@@ -1,4 +1,5 @@
 add_executable(thrustspace
+  alloc.cpp
   ams.cpp
   atomic_file.cpp
   audit.cpp
@@ -8,4 +9,4 @@ add_executable(thrustspace
   reliability.cpp
 )
 thrustspace_module(thrustspace)
-target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc CLI11::CLI11 nlohmann_json::nlohmann_json)

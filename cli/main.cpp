@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli/alloc.h"
 #include "cli/ams.h"
 #include "cli/audit.h"
 #include "cli/info.h"
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddInfoCommand(app);
   thrustspace::cli::AddAmsCommand(app);
   thrustspace::cli::AddRedundancyCommand(app);
+  thrustspace::cli::AddAllocCommand(app);
+  thrustspace::cli::AddCompareCommand(app);
   thrustspace::cli::AddMissionSizeCommand(app);
   thrustspace::cli::AddReliabilityCommand(app);
   int exit_code = 0;

@@ -17,7 +17,7 @@ using internal::Rational;
 // (two-sided),  t in [0, 1].  Variables x_0..x_{n-1}, t = x_n.  Returns x scaled to max |x| = 1
 // when t* > 0.
 std::optional<std::vector<Rational>> PositiveNullVector(const internal::RationalMatrix& b,
-                                                        const Layout& layout) {
+                                                        const std::vector<bool>& two_sided) {
   const int n = b.cols;
   const int t = n;
   CGAL::Quadratic_program<Rational> lp(CGAL::SMALLER, true, Rational(0), true, Rational(1));
@@ -30,7 +30,7 @@ std::optional<std::vector<Rational>> PositiveNullVector(const internal::Rational
   }
   int row = b.rows;
   for (int j = 0; j < n; ++j) {
-    if (layout.thrusters[j].is_two_sided()) {
+    if (two_sided[j]) {
       lp.set_l(j, true, Rational(-1));
       continue;
     }
@@ -77,7 +77,9 @@ AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space) {
     out.is_positively_spanning = out.full_rank;
     return out;
   }
-  const std::optional<std::vector<Rational>> x = PositiveNullVector(b, layout);
+  std::vector<bool> two_sided;
+  for (const Thruster& t : layout.thrusters) two_sided.push_back(t.is_two_sided());
+  const std::optional<std::vector<Rational>> x = PositiveNullVector(b, two_sided);
   if (x) {
     Eigen::VectorXd v(b.cols);
     for (int j = 0; j < b.cols; ++j) v[j] = internal::to_double((*x)[j]);
@@ -85,6 +87,20 @@ AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space) {
   }
   out.is_positively_spanning = out.full_rank && x.has_value();
   return out;
+}
+
+std::optional<Eigen::VectorXd> positive_null_vector(const Eigen::Ref<const Eigen::MatrixXd>& columns,
+                                                    const std::vector<bool>& two_sided) {
+  internal::RationalMatrix b(static_cast<int>(columns.rows()), static_cast<int>(columns.cols()));
+  for (int r = 0; r < b.rows; ++r) {
+    for (int c = 0; c < b.cols; ++c) b(r, c) = Rational(columns(r, c));
+  }
+  if (std::all_of(two_sided.begin(), two_sided.end(), [](bool t) { return t; })) return std::nullopt;
+  const std::optional<std::vector<Rational>> x = PositiveNullVector(b, two_sided);
+  if (!x) return std::nullopt;
+  Eigen::VectorXd v(b.cols);
+  for (int j = 0; j < b.cols; ++j) v[j] = internal::to_double((*x)[j]);
+  return v;
 }
 
 }  // namespace thrustspace::geom

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "geom/effectiveness.h"
 #include "geom/layout.h"
@@ -28,5 +29,10 @@ struct AlgebraicFeasibility {
 
 // Throws InputError when the layout has no such space (see has_space).
 AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space);
+
+// The same positive null vector for any matrix of doubles (taken exactly): strictly positive on
+// the columns not marked two-sided, normalised to max |component| 1; empty when none exists.
+std::optional<Eigen::VectorXd> positive_null_vector(const Eigen::Ref<const Eigen::MatrixXd>& columns,
+                                                    const std::vector<bool>& two_sided);
 
 }  // namespace thrustspace::geom

@@ -29,6 +29,14 @@ bool has_space(const Layout& layout, Space space) {
   return space == Space::kTorque || layout.has_force_directions();
 }
 
+int exact_rank(const Eigen::Ref<const Eigen::MatrixXd>& matrix) {
+  internal::RationalMatrix exact(static_cast<int>(matrix.rows()), static_cast<int>(matrix.cols()));
+  for (int r = 0; r < matrix.rows(); ++r) {
+    for (int c = 0; c < matrix.cols(); ++c) exact(r, c) = internal::Rational(matrix(r, c));
+  }
+  return internal::rank(exact);
+}
+
 Eigen::MatrixXd effectiveness_matrix(const Layout& layout, Space space) {
   const internal::RationalMatrix exact = internal::exact_effectiveness(layout, space);
   Eigen::MatrixXd matrix(exact.rows, exact.cols);

@@ -27,4 +27,7 @@ bool has_space(const Layout& layout, Space space);
 // Throws InputError when the layout has no such space or an entry overflows.
 Eigen::MatrixXd effectiveness_matrix(const Layout& layout, Space space);
 
+// The exact rank of a matrix of doubles (rational elimination on the given values; no tolerance).
+int exact_rank(const Eigen::Ref<const Eigen::MatrixXd>& matrix);
+
 }  // namespace thrustspace::geom

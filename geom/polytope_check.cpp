@@ -8,6 +8,7 @@
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <stdexcept>
 #include <set>
@@ -115,6 +116,36 @@ std::set<Triple> HullVertices(const std::vector<Triple>& corners, int dimension,
 }
 
 }  // namespace
+
+double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b) {
+  // The vertices are the points where three planes meet inside every half-space; CGAL's hull of
+  // them is the polytope.
+  using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const int k = static_cast<int>(a.rows());
+  const double scale = b.cwiseAbs().maxCoeff();
+  std::vector<Fast::Point_3> vertices;
+  for (int i = 0; i < k; ++i) {
+    for (int j = i + 1; j < k; ++j) {
+      for (int l = j + 1; l < k; ++l) {
+        Eigen::Matrix3d m;
+        m << a.row(i), a.row(j), a.row(l);
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(m);
+        if (!lu.isInvertible()) continue;
+        const Eigen::Vector3d x = lu.solve(Eigen::Vector3d(b[i], b[j], b[l]));
+        if (((a * x - b).array() <= 1e-9 * scale).all()) {
+          vertices.emplace_back(x[0], x[1], x[2]);
+        }
+      }
+    }
+  }
+  if (vertices.size() < 4) return 0.0;
+  CGAL::Surface_mesh<Fast::Point_3> hull;
+  CGAL::convex_hull_3(vertices.begin(), vertices.end(), hull);
+  if (hull.number_of_faces() == 0) return 0.0;
+  CGAL::Polygon_mesh_processing::triangulate_faces(hull);
+  return std::abs(CGAL::to_double(CGAL::Polygon_mesh_processing::volume(hull)));
+}
 
 int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
                              bool exact) {

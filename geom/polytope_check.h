@@ -34,6 +34,12 @@ struct PolytopeCheck {
 int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
                              bool exact);
 
+// The volume of { x in R^3 : a_k . x <= b_k for every row k }: its vertices (three planes meeting
+// inside every half-space, to 1e-9) hulled by CGAL. Precondition: bounded, origin inside. For
+// tens of planes (O(k^3 k)).
+double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b);
+
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
                                    int max_hull_thrusters = 14);
 

@@ -24,5 +24,6 @@ target_compile_definitions(thrustspace_test_support INTERFACE
 
 add_subdirectory(geom)
 add_subdirectory(reliability)
+add_subdirectory(alloc)
 add_subdirectory(cli)
 add_subdirectory(bench)

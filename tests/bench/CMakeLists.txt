@@ -9,3 +9,7 @@ target_link_libraries(audit_bench PRIVATE thrustspace::geom thrustspace_test_sup
 add_executable(reliability_bench reliability_bench.cpp)
 thrustspace_module(reliability_bench)
 target_link_libraries(reliability_bench PRIVATE thrustspace::reliability benchmark::benchmark)
+add_executable(alloc_bench alloc_bench.cpp)
+thrustspace_module(alloc_bench)
+target_link_libraries(alloc_bench PRIVATE thrustspace::alloc thrustspace_test_support
+  benchmark::benchmark)

@@ -1,4 +1,5 @@
 add_executable(cli_tests
+  alloc_test.cpp
   ams_test.cpp
   audit_test.cpp
   info_test.cpp

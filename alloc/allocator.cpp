@@ -1,0 +1,109 @@
+#include "alloc/allocator.h"
+
+#include <Eigen/SVD>
+
+#include "alloc/internal/allocators.h"
+#include "geom/input_error.h"
+
+namespace thrustspace::alloc {
+
+std::vector<int> AllocationProblem::live() const {
+  std::vector<int> out;
+  for (int i = 0; i < thrusters(); ++i) {
+    if (!failed[i]) out.push_back(i);
+  }
+  return out;
+}
+
+AllocationProblem allocation_problem(const geom::Layout& layout, geom::Space space,
+                                     const std::vector<int>& failed) {
+  AllocationProblem p;
+  p.layout = layout;
+  p.space = space;
+  p.columns = geom::effectiveness_matrix(layout, space);
+  const int n = layout.size();
+  p.min_thrust_N.resize(n);
+  p.max_thrust_N.resize(n);
+  p.failed.assign(n, false);
+  for (int i = 0; i < n; ++i) {
+    p.min_thrust_N[i] = layout.thrusters[i].min_thrust_N;
+    p.max_thrust_N[i] = layout.thrusters[i].max_thrust_N;
+    p.ids.push_back(layout.thrusters[i].id);
+  }
+  for (int i : failed) {
+    if (i < 0 || i >= n) {
+      throw geom::InputError(layout.source, "failed", "thruster indices 0.." + std::to_string(n - 1),
+                             std::to_string(i));
+    }
+    p.failed[i] = true;
+  }
+  return p;
+}
+
+const char* status_name(AllocationStatus status) {
+  switch (status) {
+    case AllocationStatus::kExact: return "exact";
+    case AllocationStatus::kSaturated: return "saturated";
+    case AllocationStatus::kInfeasible: return "infeasible";
+  }
+  return "?";
+}
+
+Allocation finish(const AllocationProblem& problem, const Eigen::VectorXd& thrust,
+                  const Eigen::Ref<const Eigen::VectorXd>& desired, const std::string& why) {
+  Allocation a;
+  a.thrust_N = thrust.cwiseMax(problem.min_thrust_N).cwiseMin(problem.max_thrust_N);
+  for (int i = 0; i < problem.thrusters(); ++i) {
+    if (problem.failed[i]) a.thrust_N[i] = 0.0;
+  }
+  a.achieved = problem.columns * a.thrust_N;
+  a.residual = desired - a.achieved;
+  const bool exact = a.residual.norm() <= kExactTolerance * std::max(1.0, desired.norm());
+  a.status = exact ? AllocationStatus::kExact : AllocationStatus::kSaturated;
+  if (!exact) a.why = why.empty() ? "the desired vector is beyond this allocator's reach" : why;
+  return a;
+}
+
+namespace internal {
+
+Eigen::MatrixXd pseudo_inverse(const Eigen::MatrixXd& columns, int rank) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(columns, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(columns.cols(), columns.rows());
+  for (int k = 0; k < rank; ++k) {
+    out += svd.matrixV().col(k) * (svd.matrixU().col(k).transpose() / svd.singularValues()[k]);
+  }
+  return out;
+}
+
+LiveColumns live_columns(const AllocationProblem& problem) {
+  LiveColumns live;
+  live.index = problem.live();
+  const int m = static_cast<int>(live.index.size());
+  live.columns.resize(problem.dimension(), m);
+  live.min.resize(m);
+  live.max.resize(m);
+  for (int k = 0; k < m; ++k) {
+    live.columns.col(k) = problem.columns.col(live.index[k]);
+    live.min[k] = problem.min_thrust_N[live.index[k]];
+    live.max[k] = problem.max_thrust_N[live.index[k]];
+  }
+  return live;
+}
+
+}  // namespace internal
+
+std::vector<std::string> allocator_names() { return {"pinv", "rpi", "direct", "lp", "qp", "enum"}; }
+
+std::unique_ptr<Allocator> make_allocator(const std::string& name, const AllocationProblem& problem,
+                                          const AllocatorOptions& options) {
+  if (name == "pinv") return internal::make_pinv(problem);
+  if (name == "rpi") return internal::make_rpi(problem);
+  if (name == "lp") return internal::make_lp(problem, options);
+  if (name == "qp") return internal::make_qp(problem, options);
+  if (name == "enum") return internal::make_enum(problem, options);
+  if (name == "direct") return internal::make_direct(problem);
+  throw geom::InputError("--allocator", "", "one of pinv, rpi, direct, lp, qp, enum",
+                         "\"" + name + "\"");
+}
+
+}  // namespace thrustspace::alloc

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geom/effectiveness.h"
+#include "geom/layout.h"
+
+namespace thrustspace::alloc {
+
+// What an allocator works on: a layout's columns in one space, the thrust bounds, and which
+// thrusters have failed (they always get 0 N).
+struct AllocationProblem {
+  geom::Space space = geom::Space::kTorque;
+  Eigen::MatrixXd columns;       // D x n [N·m/N or N/N]
+  Eigen::VectorXd min_thrust_N;  // n
+  Eigen::VectorXd max_thrust_N;  // n
+  std::vector<bool> failed;      // n
+  std::vector<std::string> ids;  // n, for messages
+  geom::Layout layout;           // the layout it came from (direct allocation needs its AMS)
+
+  int dimension() const { return static_cast<int>(columns.rows()); }
+  int thrusters() const { return static_cast<int>(columns.cols()); }
+  std::vector<int> live() const;
+};
+
+// Throws geom::InputError for a space the layout lacks or a failed index out of range.
+AllocationProblem allocation_problem(const geom::Layout& layout, geom::Space space,
+                                     const std::vector<int>& failed = {});
+
+enum class AllocationStatus { kExact, kSaturated, kInfeasible };
+const char* status_name(AllocationStatus status);  // "exact", "saturated", "infeasible"
+
+// One allocation: thrust always within [min_i, max_i] and 0 on failed thrusters.
+struct Allocation {
+  Eigen::VectorXd thrust_N;   // n
+  Eigen::VectorXd achieved;   // D: columns * thrust
+  Eigen::VectorXd residual;   // D: desired - achieved
+  AllocationStatus status = AllocationStatus::kExact;
+  std::string why;            // for saturated and infeasible
+};
+
+// Tolerance deciding "exact": |residual| <= kExactTolerance * max(1, |desired|).
+inline constexpr double kExactTolerance = 1e-9;
+
+// Allocators are stateless after construction for a given problem: allocate() may be called
+// every control step without re-factorising. allocate() is thread-safe.
+class Allocator {
+ public:
+  virtual ~Allocator() = default;
+  virtual const char* name() const = 0;
+  virtual Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const = 0;
+};
+
+struct AllocatorOptions {
+  Eigen::VectorXd lp_cost;          // lp: cost per thruster (default all 1: minimum fuel)
+  // qp: min w |T - T_d|^2 + |B T - M|^2 (T_d = 0): a tiny w prefers the least thrust among exact
+  // solutions and keeps the problem strictly convex.
+  double qp_thrust_weight = 1e-10;
+  int enum_levels = 20;             // enum: steps per thruster in a firing window (10 ms of 200 ms)
+};
+
+// Names: pinv, rpi, direct, lp, qp, enum. Throws geom::InputError for an unknown name (naming
+// "--allocator") or a problem the allocator cannot take (enum on too many thrusters).
+std::unique_ptr<Allocator> make_allocator(const std::string& name,
+                                          const AllocationProblem& problem,
+                                          const AllocatorOptions& options = {});
+
+std::vector<std::string> allocator_names();
+
+// Fills achieved, residual and status (exact when the residual is within tolerance) for a thrust.
+Allocation finish(const AllocationProblem& problem, const Eigen::VectorXd& thrust,
+                  const Eigen::Ref<const Eigen::VectorXd>& desired, const std::string& why = "");
+
+}  // namespace thrustspace::alloc

@@ -1,0 +1,119 @@
+// direct: Durham's direct allocation on the exact attainable set. The desired direction is scaled
+// to the AMS boundary; the facet it meets fixes every thruster off the facet's plane at its bound,
+// and the thrusters in the plane are solved within the facet. Inside the AMS the boundary solution
+// is scaled back toward a preimage of zero, so the direction is kept and all of the AMS is reached.
+#include <cmath>
+
+#include "alloc/box_qp.h"
+#include "alloc/internal/allocators.h"
+#include "geom/attainable_set.h"
+
+namespace thrustspace::alloc::internal {
+namespace {
+
+class Direct final : public Allocator {
+ public:
+  explicit Direct(const AllocationProblem& problem) : problem_(problem) {
+    geom::AttainableSetOptions options;
+    options.space = problem.space;
+    options.vertices = false;
+    for (int i = 0; i < problem.thrusters(); ++i) {
+      if (problem.failed[i]) options.failed.push_back(i);
+    }
+    const geom::AttainableSet ams = geom::attainable_set(problem.layout, options);
+    interior_ = ams.origin_interior;
+    const int f = static_cast<int>(ams.facets.size());
+    normals_.resize(f, problem.dimension());
+    offsets_.resize(f);
+    for (int k = 0; k < f; ++k) {
+      normals_.row(k) = ams.facets[k].normal.transpose();
+      offsets_[k] = ams.facets[k].offset;
+      facets_.push_back({ams.facets[k].at_max, ams.facets[k].at_min, ams.facets[k].free});
+    }
+    // A preimage of 0 near the middle of the box (all zero for one-sided thrusters).
+    zero_ = Eigen::VectorXd::Zero(problem.thrusters())
+                .cwiseMax(problem.min_thrust_N)
+                .cwiseMin(problem.max_thrust_N);
+    for (int i = 0; i < problem.thrusters(); ++i) {
+      if (problem.failed[i]) zero_[i] = 0.0;
+    }
+  }
+  const char* name() const override { return "direct"; }
+
+  Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const override {
+    const double size = desired.norm();
+    if (size == 0.0) return finish(problem_, zero_, desired);
+    if (!interior_) {
+      Allocation a = finish(problem_, zero_, desired);
+      a.status = AllocationStatus::kInfeasible;
+      a.why = "the attainable set does not contain the origin in its interior (not positively "
+              "spanning): direct allocation needs it";
+      return a;
+    }
+    const Eigen::VectorXd d = desired / size;
+    // The boundary: lambda = min over facets facing d of offset / (n . d).
+    double lambda = HUGE_VAL;
+    int hit = -1;
+    const Eigen::VectorXd along = normals_ * d;
+    for (int k = 0; k < along.size(); ++k) {
+      if (along[k] > 0.0) {
+        const double l = offsets_[k] / along[k];
+        if (l < lambda) lambda = l, hit = k;
+      }
+    }
+    const Eigen::VectorXd boundary = BoundaryThrust(hit, lambda * d);
+    if (size <= lambda * (1.0 + 1e-12)) {
+      const double ratio = size / lambda;
+      return finish(problem_, zero_ + ratio * (boundary - zero_), desired);
+    }
+    return finish(problem_, boundary, desired,
+                  "beyond the attainable set: the direction kept at its boundary");
+  }
+
+ private:
+  struct Facet {
+    std::vector<int> at_max, at_min, free;
+  };
+
+  Eigen::VectorXd BoundaryThrust(int k, const Eigen::VectorXd& point) const {
+    const Facet& facet = facets_[k];
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(problem_.thrusters());
+    for (int i : facet.at_max) t[i] = problem_.max_thrust_N[i];
+    for (int i : facet.at_min) t[i] = problem_.min_thrust_N[i];
+    const Eigen::VectorXd rest = point - problem_.columns * t;
+    const int m = static_cast<int>(facet.free.size());
+    if (m == 0) return t;
+    // The thrusters in the facet's plane reach `rest` within the facet (a 2-D zonotope in 3-D):
+    // bounded least squares, slightly regularised toward the middle of their ranges.
+    Eigen::MatrixXd b(problem_.dimension(), m);
+    Eigen::VectorXd lower(m), upper(m), middle(m);
+    for (int j = 0; j < m; ++j) {
+      const int i = facet.free[j];
+      b.col(j) = problem_.columns.col(i);
+      lower[j] = problem_.min_thrust_N[i];
+      upper[j] = problem_.max_thrust_N[i];
+      middle[j] = 0.5 * (lower[j] + upper[j]);
+    }
+    const double epsilon = 1e-14 * (1.0 + b.squaredNorm());
+    const Eigen::MatrixXd h = b.transpose() * b + epsilon * Eigen::MatrixXd::Identity(m, m);
+    const Eigen::VectorXd g = b.transpose() * rest + epsilon * middle;
+    const Eigen::VectorXd solution = box_qp(h, g, lower, upper);
+    for (int j = 0; j < m; ++j) t[facet.free[j]] = solution[j];
+    return t;
+  }
+
+  const AllocationProblem problem_;
+  bool interior_ = false;
+  Eigen::MatrixXd normals_;
+  Eigen::VectorXd offsets_;
+  std::vector<Facet> facets_;
+  Eigen::VectorXd zero_;
+};
+
+}  // namespace
+
+std::unique_ptr<Allocator> make_direct(const AllocationProblem& problem) {
+  return std::make_unique<Direct>(problem);
+}
+
+}  // namespace thrustspace::alloc::internal

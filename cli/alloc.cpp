@@ -1,0 +1,305 @@
+#include "cli/alloc.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "alloc/allocator.h"
+#include "alloc/attainable.h"
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "cli/progress.h"
+#include "geom/audit.h"
+#include "geom/input_error.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+Eigen::VectorXd ParseVector(const std::string& text, int size, const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(part.c_str(), &end);
+    if (part.empty() || end == part.c_str() || *end != '\0' || !std::isfinite(v)) {
+      throw geom::InputError(flag, "", std::to_string(size) + " comma-separated finite numbers",
+                             "\"" + text + "\"");
+    }
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != size) {
+    throw geom::InputError(flag, "", std::to_string(size) + " comma-separated numbers",
+                           "\"" + text + "\"");
+  }
+  return Eigen::Map<Eigen::VectorXd>(values.data(), size);
+}
+
+struct AllocOptions {
+  LayoutOptions layout;
+  std::string allocator = "lp";
+  std::string torque, force, wrench;
+  std::string fail;
+  bool json = false;
+};
+
+void RunAlloc(const AllocOptions& o) {
+  const int given = !o.torque.empty() + !o.force.empty() + !o.wrench.empty();
+  if (given != 1) {
+    throw CLI::ValidationError("--torque/--force/--wrench", "give exactly one desired vector");
+  }
+  const geom::Layout layout = o.layout.Load();
+  const geom::Space space = !o.torque.empty()  ? geom::Space::kTorque
+                            : !o.force.empty() ? geom::Space::kForce
+                                               : geom::Space::kWrench;
+  const Eigen::VectorXd desired =
+      space == geom::Space::kTorque  ? ParseVector(o.torque, 3, "--torque")
+      : space == geom::Space::kForce ? ParseVector(o.force, 3, "--force")
+                                     : ParseVector(o.wrench, 6, "--wrench");
+  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
+  const std::unique_ptr<alloc::Allocator> allocator = alloc::make_allocator(o.allocator, problem);
+  const alloc::Allocation a = allocator->allocate(desired);
+  const char* key = space == geom::Space::kTorque  ? "achieved_torque_Nm"
+                    : space == geom::Space::kForce ? "achieved_force_N"
+                                                   : "achieved_wrench";
+  if (o.json) {
+    const json out = {{"name", layout.name},
+                      {"allocator", allocator->name()},
+                      {"space", geom::space_name(space)},
+                      {"failed", Ids(layout, failed)},
+                      {"ids", layout.ids()},
+                      {"desired", Vector(desired)},
+                      {"thrust_N", Vector(a.thrust_N)},
+                      {key, Vector(a.achieved)},
+                      {"residual", Vector(a.residual)},
+                      {"status", alloc::status_name(a.status)},
+                      {"why", a.why}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("%s allocation on %s (%s space): %s%s%s\n", allocator->name(), layout.name.c_str(),
+              geom::space_name(space), alloc::status_name(a.status), a.why.empty() ? "" : " - ",
+              a.why.c_str());
+  std::printf("  thrust [N]:");
+  for (int i = 0; i < layout.size(); ++i) {
+    std::printf(" %s:%.6g", layout.thrusters[i].id.c_str(), a.thrust_N[i]);
+  }
+  std::printf("\n  achieved:");
+  for (int k = 0; k < a.achieved.size(); ++k) std::printf(" %.9g", a.achieved[k]);
+  std::printf("  (residual %.3g)\n", a.residual.norm());
+}
+
+struct CompareOptions {
+  LayoutOptions layout;
+  std::string fail;
+  std::string space = "torque";
+  std::optional<int> max_failures;
+  std::optional<int> tolerate;
+  std::optional<double> sphere;
+  int samples = 2000;
+  int sweep_samples = 200;
+  bool json = false;
+};
+
+struct Row {
+  std::string name;
+  std::optional<alloc::AllocatorReach> reach;
+  std::string skipped;  // why the allocator does not apply
+};
+
+std::vector<Row> Reaches(const geom::Layout& layout, geom::Space space,
+                         const std::vector<int>& failed, int samples,
+                         geom::AttainableSet* ams_out) {
+  geom::AttainableSetOptions options;
+  options.space = space;
+  options.failed = failed;
+  options.vertices = false;
+  const geom::AttainableSet ams = geom::attainable_set(layout, options);
+  if (ams_out) *ams_out = ams;
+  const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
+  std::vector<Row> rows;
+  for (const std::string& name : alloc::allocator_names()) {
+    Row row{name, std::nullopt, ""};
+    try {
+      row.reach = alloc::allocator_reach(name, problem, ams, samples);
+    } catch (const geom::InputError& error) {
+      row.skipped = error.what();
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json RowsJson(const std::vector<Row>& rows) {
+  json out = json::array();
+  for (const Row& row : rows) {
+    if (!row.reach) {
+      out.push_back({{"name", row.name}, {"skipped", row.skipped}});
+      continue;
+    }
+    const alloc::AllocatorReach& r = *row.reach;
+    out.push_back({{"name", row.name},
+                   {"attainable_volume", r.volume},
+                   {"volume_ratio", r.volume_ratio},
+                   {"inscribed_radius", r.inscribed_radius},
+                   {"method", r.method},
+                   {"samples", r.samples},
+                   {"volume_error", r.volume_error}});
+  }
+  return out;
+}
+
+void RunCompare(const CompareOptions& o) {
+  const geom::Layout layout = o.layout.Load();
+  const geom::Space space = geom::parse_space(o.space, "--space");
+  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  geom::AttainableSet ams;
+  const std::vector<Row> nominal = Reaches(layout, space, failed, o.samples, &ams);
+  json out = {{"name", layout.name},
+              {"space", geom::space_name(space)},
+              {"failed", Ids(layout, failed)},
+              {"ams_volume", ams.volume},
+              {"ams_inscribed_radius", ams.inscribed_radius},
+              {"allocators", RowsJson(nominal)}};
+
+  // Worst case per number of failures, and the required thrust per allocator.
+  const int n = layout.size();
+  std::optional<double> sphere = o.sphere;
+  if (!sphere && space == geom::Space::kTorque) sphere = layout.mission.required_torque_Nm;
+  const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
+  const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
+  json worst = json::array();
+  std::map<std::string, double> smallest_radius;
+  if (sweep > 0 && n <= geom::kMaxAuditThrusters) {
+    // At unit common max thrust for the sizing (bounds [m_i, 1], m_i = min_i / max_i).
+    geom::Layout unit = layout;
+    for (geom::Thruster& t : unit.thrusters) {
+      t.min_thrust_N /= t.max_thrust_N;
+      t.max_thrust_N = 1.0;
+    }
+    const std::vector<uint64_t> subsets = geom::audit_subsets(n, sweep);
+    std::map<int, std::map<std::string, std::pair<double, uint64_t>>> by_size;
+    std::size_t done = 0;
+    Progress progress("failure subsets");
+    for (uint64_t mask : subsets) {
+      std::vector<int> f = failed;
+      for (int i = 0; i < n; ++i) {
+        if ((mask >> i) & 1) f.push_back(i);
+      }
+      const int k = __builtin_popcountll(mask);
+      const std::vector<Row> rows = Reaches(unit, space, f, o.sweep_samples, nullptr);
+      for (const Row& row : rows) {
+        if (!row.reach) continue;
+        auto& per = by_size[k];
+        const auto it = per.find(row.name);
+        if (it == per.end() || row.reach->volume_ratio < it->second.first) {
+          per[row.name] = {row.reach->volume_ratio, mask};
+        }
+        if (k <= tolerate) {
+          auto [it, inserted] = smallest_radius.emplace(row.name, row.reach->inscribed_radius);
+          if (!inserted) it->second = std::min(it->second, row.reach->inscribed_radius);
+        }
+      }
+      progress.Update(++done, subsets.size());
+    }
+    progress.Finish();
+    for (const auto& [k, per] : by_size) {
+      if (k > o.max_failures.value_or(0)) continue;
+      json entry = {{"failures", k}};
+      json list = json::array();
+      for (const auto& [name, value] : per) {
+        std::vector<int> ids;
+        for (int i = 0; i < n; ++i) {
+          if ((value.second >> i) & 1) ids.push_back(i);
+        }
+        list.push_back({{"name", name}, {"worst_volume_ratio", value.first}, {"failed", Ids(layout, ids)}});
+      }
+      entry["allocators"] = list;
+      worst.push_back(entry);
+    }
+  }
+  out["worst_by_failures"] = worst;
+  json required = json::object();
+  if (sphere) {
+    for (const auto& [name, radius] : smallest_radius) {
+      required[name] = radius > 0.0 ? json(*sphere / radius) : json(nullptr);
+    }
+  }
+  out["required_thrust_N"] = required;
+  out["tolerate"] = tolerate;
+  out["sphere_radius"] = Optional(sphere);
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::printf("allocators on %s (%s space; failed: %s): AMS volume %.6g, inscribed radius %.6g\n",
+              layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
+              ams.volume, ams.inscribed_radius);
+  std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
+  for (const Row& row : nominal) {
+    if (!row.reach) {
+      std::printf("  %-7s  not applicable: %s\n", row.name.c_str(), row.skipped.c_str());
+      continue;
+    }
+    const alloc::AllocatorReach& r = *row.reach;
+    std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
+                r.inscribed_radius, r.method.c_str());
+    if (r.samples > 0) std::printf(" (%d directions, volume error %.2g)", r.samples, r.volume_error);
+    if (sphere && smallest_radius.count(row.name)) {
+      const double radius = smallest_radius[row.name];
+      if (radius > 0.0) {
+        std::printf("; %.4g N for %g after any %d failures", *sphere / radius, *sphere, tolerate);
+      } else {
+        std::printf("; no thrust suffices after %d failures", tolerate);
+      }
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+void AddAllocCommand(CLI::App& app) {
+  auto o = std::make_shared<AllocOptions>();
+  CLI::App* command = app.add_subcommand("alloc", "one allocation of a desired torque, force or wrench");
+  o->layout.AddTo(*command);
+  command->add_option("--allocator", o->allocator, "pinv, rpi, direct, lp, qp or enum (default lp)")
+      ->check(CLI::IsMember(alloc::allocator_names()));
+  command->add_option("--torque", o->torque, "desired torque X,Y,Z [N·m]");
+  command->add_option("--force", o->force, "desired force X,Y,Z [N]");
+  command->add_option("--wrench", o->wrench, "desired wrench Fx,Fy,Fz,Mx,My,Mz");
+  command->add_option("--fail", o->fail, "failed thrusters by id, comma-separated");
+  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  command->callback([o] { RunAlloc(*o); });
+}
+
+void AddCompareCommand(CLI::App& app) {
+  auto o = std::make_shared<CompareOptions>();
+  CLI::App* command = app.add_subcommand(
+      "compare", "allocators by the part of the attainable set they reach; worst case after "
+                 "failures; required thrust per allocator");
+  o->layout.AddTo(*command);
+  command->add_option("--fail", o->fail, "failed thrusters by id, comma-separated");
+  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
+      ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  command->add_option("--max-failures", o->max_failures,
+                      "also the worst volume ratio per number of failures up to K");
+  command->add_option("--tolerate", o->tolerate,
+                      "failures the required thrust must survive (default mission redundancy)");
+  command->add_option("--sphere", o->sphere, "required sphere (default mission torque)");
+  command->add_option("--samples", o->samples, "directions for sampled sets (default 2000)")
+      ->check(CLI::Range(8, 1000000));
+  command->add_option("--sweep-samples", o->sweep_samples,
+                      "directions per failure subset in the sweep (default 200)")
+      ->check(CLI::Range(8, 1000000));
+  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  command->callback([o] { RunCompare(*o); });
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,182 @@
+#include "alloc/allocator.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geom/attainable_set.h"
+#include "geom/input_error.h"
+#include "geom/layout_json.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::alloc {
+namespace {
+
+constexpr double kReproduce = 1e-9;  // [N·m] torque reproduced by direct and lp
+
+geom::Layout Load(const std::string& name) {
+  return geom::load_layout(thrustspace::testing::LayoutPath(name));
+}
+
+void ExpectInBounds(const AllocationProblem& p, const Allocation& a) {
+  for (int i = 0; i < p.thrusters(); ++i) {
+    EXPECT_GE(a.thrust_N[i], p.min_thrust_N[i]) << i;
+    EXPECT_LE(a.thrust_N[i], p.max_thrust_N[i]) << i;
+    if (p.failed[i]) EXPECT_EQ(a.thrust_N[i], 0.0) << i;
+  }
+}
+
+// Random torques inside the AMS: a random direction scaled to a random fraction of the boundary.
+std::vector<Eigen::VectorXd> InsideTorques(const geom::AttainableSet& ams, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> fraction(0.0, 0.999);
+  std::vector<Eigen::VectorXd> out;
+  while (static_cast<int>(out.size()) < count) {
+    Eigen::VectorXd d(ams.ambient_dimension);
+    for (int k = 0; k < d.size(); ++k) d[k] = normal(rng);
+    d.normalize();
+    double boundary = HUGE_VAL;
+    for (const geom::AttainableFacet& f : ams.facets) {
+      if (f.normal.dot(d) > 0) boundary = std::min(boundary, f.offset / f.normal.dot(d));
+    }
+    out.push_back(fraction(rng) * boundary * d);
+  }
+  return out;
+}
+
+class ReproducesInsideTheAms : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+
+TEST_P(ReproducesInsideTheAms, NominalAndAfterFailures) {
+  const auto [file, name] = GetParam();
+  const geom::Layout layout = Load(file);
+  // Nominal, and after every single failure that leaves the origin interior.
+  std::vector<std::vector<int>> subsets = {{}};
+  for (int i = 0; i < layout.size(); ++i) subsets.push_back({i});
+  for (const std::vector<int>& failed : subsets) {
+    geom::AttainableSetOptions options;
+    options.failed = failed;
+    options.vertices = false;
+    const geom::AttainableSet ams = geom::attainable_set(layout, options);
+    if (!ams.origin_interior) continue;
+    const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque, failed);
+    const std::unique_ptr<Allocator> allocator = make_allocator(name, problem);
+    for (const Eigen::VectorXd& m : InsideTorques(ams, 60, 3 + failed.size())) {
+      const Allocation a = allocator->allocate(m);
+      EXPECT_EQ(a.status, AllocationStatus::kExact) << name << " " << m.transpose();
+      EXPECT_LT((problem.columns * a.thrust_N - m).norm(), kReproduce);
+      ExpectInBounds(problem, a);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PaperLayouts, ReproducesInsideTheAms,
+    ::testing::Combine(::testing::Values("ghobadi2020-config1.json", "ghobadi2020-config2.json",
+                                         "ghobadi2020-config3.json"),
+                       ::testing::Values("direct", "lp")));
+
+TEST(Allocators, NoneEverLeavesTheBoundsOrUsesAFailedThruster) {
+  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  std::mt19937 rng(9);
+  std::normal_distribution<double> normal(0.0, 2.0);
+  for (const std::vector<int>& failed : {std::vector<int>{}, {0}, {1, 4}, {0, 1, 2}}) {
+    const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque, failed);
+    for (const char* name : {"pinv", "rpi", "direct", "lp", "qp"}) {
+      const std::unique_ptr<Allocator> allocator = make_allocator(name, problem);
+      for (int k = 0; k < 40; ++k) {
+        const Eigen::Vector3d m(normal(rng), normal(rng), normal(rng));
+        const Allocation a = allocator->allocate(m);
+        ExpectInBounds(problem, a);
+        EXPECT_LT((a.achieved - problem.columns * a.thrust_N).norm(), 1e-12);
+        if (a.status != AllocationStatus::kExact) EXPECT_FALSE(a.why.empty());
+      }
+    }
+  }
+}
+
+TEST(Allocators, DirectAndLpKeepTheDirectionWhenSaturated) {
+  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const Eigen::Vector3d far(30.0, -10.0, 5.0);
+  for (const char* name : {"direct", "lp"}) {
+    const Allocation a = make_allocator(name, problem)->allocate(far);
+    EXPECT_EQ(a.status, AllocationStatus::kSaturated);
+    EXPECT_NEAR(a.achieved.normalized().dot(far.normalized()), 1.0, 1e-9) << name;
+  }
+  // Both stop at the same boundary point: the AMS along that direction.
+  EXPECT_NEAR((make_allocator("direct", problem)->allocate(far).achieved -
+               make_allocator("lp", problem)->allocate(far).achieved)
+                  .norm(),
+              0.0, 1e-8);
+}
+
+TEST(Allocators, PinvOffsetsByTheAllEqualNullVector) {
+  // Config 3's columns sum to zero: pinv's thrust is B+ M plus the smallest multiple of all ones
+  // that lifts every thruster to 0, so at least one thruster is exactly off.
+  const AllocationProblem problem =
+      allocation_problem(Load("ghobadi2020-config3.json"), geom::Space::kTorque);
+  const Allocation a = make_allocator("pinv", problem)->allocate(Eigen::Vector3d(0.2, 0.1, -0.1));
+  EXPECT_EQ(a.status, AllocationStatus::kExact);
+  EXPECT_NEAR(a.thrust_N.minCoeff(), 0.0, 1e-15);
+}
+
+TEST(Allocators, PinvDecidesRankExactly) {
+  // Failing 5 of config 3's thrusters leaves 3 columns; one more leaves rank 2: an out-of-plane
+  // torque is then reported, not amplified by a near-singular inverse.
+  const geom::Layout layout = Load("ghobadi2020-config1.json");
+  // Config 1 without every +-z thruster: rank 2.
+  const AllocationProblem problem =
+      allocation_problem(layout, geom::Space::kTorque, {12, 13, 14, 15, 16, 17});
+  const Allocation a = make_allocator("pinv", problem)->allocate(Eigen::Vector3d(0.1, 0.1, 0.1));
+  EXPECT_EQ(a.status, AllocationStatus::kSaturated);
+  EXPECT_THAT(a.why, ::testing::HasSubstr("rank 2"));
+  EXPECT_NEAR(a.achieved[0], 0.1, 1e-12);
+  EXPECT_NEAR(a.achieved[2], 0.0, 1e-15);
+}
+
+TEST(Allocators, EnumOnOneSpheresChannel) {
+  // Paper 2's channel x: thrusters 0, 1 (+x) and 6, 7 (-x) as two back-to-back pairs
+  // (0 with 6, 1 with 7): 41 x 41 = 1681 commands.
+  geom::Layout spheres = Load("spheres.json");
+  geom::Layout channel = spheres;
+  channel.thrusters = {spheres.thrusters[0], spheres.thrusters[1], spheres.thrusters[6],
+                       spheres.thrusters[7]};
+  const AllocationProblem problem = allocation_problem(channel, geom::Space::kWrench);
+  const std::unique_ptr<Allocator> enumeration = make_allocator("enum", problem);
+  // Force 0.06 N along +x with no torque: both +x thrusters at a quarter of 0.12 N... or one pair.
+  Eigen::VectorXd wrench = Eigen::VectorXd::Zero(6);
+  wrench[0] = 0.06;
+  const Allocation a = enumeration->allocate(wrench);
+  EXPECT_EQ(a.status, AllocationStatus::kExact);
+  EXPECT_NEAR(a.thrust_N[0] + a.thrust_N[1] - a.thrust_N[2] - a.thrust_N[3], 0.06, 1e-12);
+  for (int i : {0, 1}) EXPECT_TRUE(a.thrust_N[i] == 0.0 || a.thrust_N[i + 2] == 0.0);
+  // A failed thruster leaves 41 x 21 = 861 commands and still never fires its partner with it.
+  const AllocationProblem failed = allocation_problem(channel, geom::Space::kWrench, {0});
+  const Allocation b = make_allocator("enum", failed)->allocate(wrench);
+  EXPECT_EQ(b.thrust_N[0], 0.0);
+  // Too many groups are refused with a clear message.
+  EXPECT_THAT([&] { make_allocator("enum", allocation_problem(spheres, geom::Space::kWrench)); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
+}
+
+TEST(Allocators, UnknownNameAndSpaces) {
+  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  EXPECT_THAT([&] { make_allocator("magic", problem); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("--allocator")));
+  EXPECT_THROW(allocation_problem(layout, geom::Space::kForce), geom::InputError);
+}
+
+TEST(Allocators, NotPositivelySpanningIsInfeasibleForDirect) {
+  const geom::Layout config2 = Load("ghobadi2020-config2.json");
+  const AllocationProblem problem = allocation_problem(
+      config2, geom::Space::kTorque, {config2.index_of("1"), config2.index_of("8")});
+  const Allocation a = make_allocator("direct", problem)->allocate(Eigen::Vector3d(0.01, 0, 0));
+  EXPECT_EQ(a.status, AllocationStatus::kInfeasible);
+  EXPECT_THAT(a.why, ::testing::HasSubstr("origin"));
+}
+
+}  // namespace
+}  // namespace thrustspace::alloc

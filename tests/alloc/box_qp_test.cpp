@@ -1,0 +1,80 @@
+// The active-set box QP against CGAL's exact QP solver on the same problems.
+#include "alloc/box_qp.h"
+
+#include <CGAL/Gmpzf.h>
+#include <CGAL/QP_functions.h>
+#include <CGAL/QP_models.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "alloc/allocator.h"
+#include "geom/layout_json.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::alloc {
+namespace {
+
+// min 1/2 x'Hx - g'x, l <= x <= u, exactly (inputs are doubles, exact type Gmpzf).
+Eigen::VectorXd ExactBoxQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& g,
+                           const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
+  const int n = static_cast<int>(g.size());
+  CGAL::Quadratic_program<double> qp(CGAL::EQUAL, true, 0, true, 0);
+  for (int i = 0; i < n; ++i) {
+    qp.set_l(i, true, l[i]);
+    qp.set_u(i, true, u[i]);
+    qp.set_c(i, -g[i]);
+    // CGAL minimises x'Dx + c'x and set_d takes entries of 2D: 2D = H gives 1/2 x'Hx - g'x.
+    for (int j = 0; j <= i; ++j) qp.set_d(i, j, h(i, j));
+  }
+  const auto solution = CGAL::solve_quadratic_program(qp, CGAL::Gmpzf());
+  EXPECT_TRUE(solution.is_optimal());
+  Eigen::VectorXd x(n);
+  int k = 0;
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
+    x[k++] = CGAL::to_double(*it);
+  }
+  return x;
+}
+
+TEST(BoxQp, MatchesCgalsExactSolverOnRandomProblems) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + trial % 7;
+    Eigen::MatrixXd a(n + 2, n);
+    for (int r = 0; r < a.rows(); ++r) {
+      for (int c = 0; c < n; ++c) a(r, c) = normal(rng);
+    }
+    const Eigen::MatrixXd h = a.transpose() * a + 1e-3 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd g(n), l(n), u(n);
+    for (int i = 0; i < n; ++i) {
+      g[i] = 3 * normal(rng);
+      l[i] = trial % 2 == 0 ? 0.0 : -1.0;
+      u[i] = 1.0;
+    }
+    const Eigen::VectorXd ours = box_qp(h, g, l, u);
+    const Eigen::VectorXd exact = ExactBoxQp(h, g, l, u);
+    EXPECT_LT((ours - exact).cwiseAbs().maxCoeff(), 1e-9) << trial;
+  }
+}
+
+TEST(BoxQp, QpAllocatorMatchesTheExactSolverOnConfig3) {
+  const geom::Layout layout =
+      geom::load_layout(thrustspace::testing::LayoutPath("ghobadi2020-config3.json"));
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const std::unique_ptr<Allocator> qp = make_allocator("qp", problem);
+  const double w = 1e-10 * problem.columns.squaredNorm() / 8;
+  const Eigen::MatrixXd h =
+      problem.columns.transpose() * problem.columns + w * Eigen::MatrixXd::Identity(8, 8);
+  for (const Eigen::Vector3d m : {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(5, 5, 5)}) {
+    const Eigen::VectorXd g = problem.columns.transpose() * m;
+    const Eigen::VectorXd exact = ExactBoxQp(h, g, problem.min_thrust_N, problem.max_thrust_N);
+    const Allocation a = qp->allocate(m);
+    // The problem is nearly singular in the null space (w = 1e-10): compare what it achieves.
+    EXPECT_LT((problem.columns * (a.thrust_N - exact)).norm(), 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace thrustspace::alloc
