@@ -58,7 +58,11 @@ Allocation finish(const AllocationProblem& problem, const Eigen::VectorXd& thrus
   }
   a.achieved = problem.columns * a.thrust_N;
   a.residual = desired - a.achieved;
-  const bool exact = a.residual.norm() <= kExactTolerance * std::max(1.0, desired.norm());
+  // Relative to the desired vector, with a floor far below anything the layout can produce, so
+  // that a tiny demand is not "reached" by doing nothing.
+  const double floor = 1e-6 * problem.columns.cwiseAbs().maxCoeff() *
+                       problem.max_thrust_N.cwiseAbs().maxCoeff();
+  const bool exact = a.residual.norm() <= kExactTolerance * std::max(floor, desired.norm());
   a.status = exact ? AllocationStatus::kExact : AllocationStatus::kSaturated;
   if (!exact) a.why = why.empty() ? "the desired vector is beyond this allocator's reach" : why;
   return a;

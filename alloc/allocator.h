@@ -42,7 +42,8 @@ struct Allocation {
   std::string why;            // for saturated and infeasible
 };
 
-// Tolerance deciding "exact": |residual| <= kExactTolerance * max(1, |desired|).
+// Tolerance deciding "exact": |residual| <= kExactTolerance * max(|desired|, 1e-6 x the largest
+// |column entry| x the largest max thrust).
 inline constexpr double kExactTolerance = 1e-9;
 
 // Allocators are stateless after construction for a given problem: allocate() may be called
@@ -60,6 +61,7 @@ struct AllocatorOptions {
   // solutions and keeps the problem strictly convex.
   double qp_thrust_weight = 1e-10;
   int enum_levels = 20;             // enum: steps per thruster in a firing window (10 ms of 200 ms)
+  double enum_max_combinations = 2e6;  // enum: refuse larger searches (each call visits them all)
 };
 
 // Names: pinv, rpi, direct, lp, qp, enum. Throws geom::InputError for an unknown name (naming

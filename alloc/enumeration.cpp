@@ -4,14 +4,14 @@
 // then the least thrust, wins. For small groups such as one SPHERES channel (41 x 41 = 1681 cases;
 // 861 with one failed thruster).
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "alloc/internal/allocators.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::alloc::internal {
 namespace {
-
-constexpr double kMaxCombinations = 2e6;
 
 class Enumeration final : public Allocator {
  public:
@@ -37,9 +37,12 @@ class Enumeration final : public Allocator {
     }
     double combinations = 1.0;
     for (const Group& g : groups_) combinations *= g.back >= 0 ? 2 * levels_ + 1 : levels_ + 1;
-    if (combinations > kMaxCombinations) {
+    if (combinations > options.enum_max_combinations) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%.3g", options.enum_max_combinations);
       throw geom::InputError("--allocator enum", "",
-                             "a small group of thrusters (at most 2e6 quantised commands)",
+                             std::string("a small group of thrusters (at most ") + limit +
+                                 " quantised commands)",
                              std::to_string(static_cast<long long>(combinations)) +
                                  " combinations for " + std::to_string(groups_.size()) +
                                  " thruster groups");

@@ -124,10 +124,13 @@ std::vector<Row> Reaches(const geom::Layout& layout, geom::Space space,
   if (ams_out) *ams_out = ams;
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
   std::vector<Row> rows;
+  // Sampling calls an allocator ~40 times per direction: keep enum's search small here.
+  alloc::AllocatorOptions allocator_options;
+  allocator_options.enum_max_combinations = 5000;
   for (const std::string& name : alloc::allocator_names()) {
     Row row{name, std::nullopt, ""};
     try {
-      row.reach = alloc::allocator_reach(name, problem, ams, samples);
+      row.reach = alloc::allocator_reach(name, problem, ams, samples, allocator_options);
     } catch (const geom::InputError& error) {
       row.skipped = error.what();
     }
