@@ -57,9 +57,12 @@ class Allocator {
 
 struct AllocatorOptions {
   Eigen::VectorXd lp_cost;          // lp: cost per thruster (default all 1: minimum fuel)
-  // qp: min w |T - T_d|^2 + |B T - M|^2 (T_d = 0): a tiny w prefers the least thrust among exact
-  // solutions and keeps the problem strictly convex.
+  // qp: min w |W_u (T - T_d)|^2 + |W_v (B T - M)|^2. A tiny w prefers the thrust nearest T_d among
+  // exact solutions and keeps the problem strictly convex; w is relative to the columns' scale.
   double qp_thrust_weight = 1e-10;
+  Eigen::VectorXd qp_thrust_weights;    // W_u diagonal, per thruster (default all 1)
+  Eigen::VectorXd qp_preferred_thrust;  // T_d, per thruster [N] (default 0)
+  Eigen::VectorXd qp_axis_weights;      // W_v diagonal, per axis (default all 1)
   int enum_levels = 20;             // enum: steps per thruster in a firing window (10 ms of 200 ms)
   double enum_max_combinations = 2e6;  // enum: refuse larger searches (each call visits them all)
 };

@@ -45,6 +45,7 @@ struct AllocOptions {
   std::string allocator = "lp";
   std::string torque, force, wrench;
   std::string fail;
+  std::string cost;
   bool json = false;
 };
 
@@ -63,7 +64,10 @@ void RunAlloc(const AllocOptions& o) {
                                      : ParseVector(o.wrench, 6, "--wrench");
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
-  const std::unique_ptr<alloc::Allocator> allocator = alloc::make_allocator(o.allocator, problem);
+  alloc::AllocatorOptions options;
+  if (!o.cost.empty()) options.lp_cost = ParseVector(o.cost, layout.size(), "--cost");
+  const std::unique_ptr<alloc::Allocator> allocator =
+      alloc::make_allocator(o.allocator, problem, options);
   const alloc::Allocation a = allocator->allocate(desired);
   const char* key = space == geom::Space::kTorque  ? "achieved_torque_Nm"
                     : space == geom::Space::kForce ? "achieved_force_N"
@@ -278,6 +282,8 @@ void AddAllocCommand(CLI::App& app) {
   command->add_option("--force", o->force, "desired force X,Y,Z [N]");
   command->add_option("--wrench", o->wrench, "desired wrench Fx,Fy,Fz,Mx,My,Mz");
   command->add_option("--fail", o->fail, "failed thrusters by id, comma-separated");
+  command->add_option("--cost", o->cost,
+                      "lp: cost per thruster c1,...,cn (default all 1: minimum fuel)");
   command->add_flag("--json", o->json, "print one JSON object on stdout");
   command->callback([o] { RunAlloc(*o); });
 }

@@ -161,6 +161,29 @@ TEST(Allocators, EnumOnOneSpheresChannel) {
               ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
 }
 
+TEST(Allocators, LpCostAndQpWeightsSteerTheSolution) {
+  // Config 1 has three identical thrusters per channel: a high cost on thruster 1 moves +x torque
+  // to thrusters 2 and 3; a preferred thrust pulls qp's solution toward it.
+  const AllocationProblem problem =
+      allocation_problem(Load("ghobadi2020-config1.json"), geom::Space::kTorque);
+  AllocatorOptions costly;
+  costly.lp_cost = Eigen::VectorXd::Ones(18);
+  costly.lp_cost[0] = 10.0;
+  const Allocation lp = make_allocator("lp", problem, costly)->allocate(Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_EQ(lp.status, AllocationStatus::kExact);
+  EXPECT_NEAR(lp.thrust_N[0], 0.0, 1e-12);
+  AllocatorOptions preferred;
+  preferred.qp_thrust_weight = 1e-3;
+  preferred.qp_preferred_thrust = Eigen::VectorXd::Zero(18);
+  preferred.qp_preferred_thrust[0] = 0.7;
+  const Allocation qp =
+      make_allocator("qp", problem, preferred)->allocate(Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_GT(qp.thrust_N[0], qp.thrust_N[1]);
+  AllocatorOptions wrong;
+  wrong.qp_axis_weights = Eigen::VectorXd::Ones(2);
+  EXPECT_THROW(make_allocator("qp", problem, wrong), geom::InputError);
+}
+
 TEST(Allocators, UnknownNameAndSpaces) {
   const geom::Layout layout = Load("ghobadi2020-config3.json");
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
