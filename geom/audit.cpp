@@ -76,23 +76,7 @@ mpq_class ExactDeterminant(const internal::RationalMatrix& columns, const std::v
   for (int r = 0; r < d; ++r) {
     for (int c = 0; c < d; ++c) m[r][c] = internal::to_mpq(columns(r, pick[c]));
   }
-  mpq_class det = 1;
-  for (int col = 0; col < d; ++col) {
-    int pivot = col;
-    while (pivot < d && sgn(m[pivot][col]) == 0) ++pivot;
-    if (pivot == d) return 0;
-    if (pivot != col) {
-      std::swap(m[pivot], m[col]);
-      det = -det;
-    }
-    det *= m[col][col];
-    for (int r = col + 1; r < d; ++r) {
-      if (sgn(m[r][col]) == 0) continue;
-      const mpq_class f = m[r][col] / m[col][col];
-      for (int c = col; c < d; ++c) m[r][c] -= f * m[col][c];
-    }
-  }
-  return det;
+  return internal::rational_determinant(std::move(m));
 }
 
 internal::RationalMatrix ScaledColumns(const Layout& layout, const AuditOptions& options) {

@@ -32,8 +32,9 @@ IntegerVector PrimitiveDirection(const std::vector<mpq_class>& q, mpq_class& lam
   return p;
 }
 
-// Determinant of a small rational matrix by Gaussian elimination.
-mpq_class RationalDeterminant(std::vector<std::vector<mpq_class>> m) {
+}  // namespace
+
+mpq_class rational_determinant(std::vector<std::vector<mpq_class>> m) {
   const int n = static_cast<int>(m.size());
   mpq_class det = 1;
   for (int col = 0; col < n; ++col) {
@@ -53,6 +54,8 @@ mpq_class RationalDeterminant(std::vector<std::vector<mpq_class>> m) {
   }
   return det;
 }
+
+namespace {
 
 // A direction scaled by a power of two so that its largest component is about 1, in double:
 // the scaling keeps every sign, and each component carries a relative error below 2^-52.
@@ -404,7 +407,7 @@ mpq_class closed_form_volume(const RationalMatrix& columns, const Layout& layout
       product *= mpq_class(layout.thrusters[i].max_thrust_N) -
                  mpq_class(layout.thrusters[i].min_thrust_N);
     }
-    volume += abs(RationalDeterminant(std::move(rows))) * product;
+    volume += abs(rational_determinant(std::move(rows))) * product;
     int i = d - 1;
     while (i >= 0 && pick[i] == m - d + i) --i;
     if (i < 0) break;

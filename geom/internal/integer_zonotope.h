@@ -79,6 +79,9 @@ mpq_class closed_form_volume(const RationalMatrix& columns, const Layout& layout
 
 mpq_class to_mpq(const Rational& q);
 
+// Determinant of a small square rational matrix (rows), by Gaussian elimination.
+mpq_class rational_determinant(std::vector<std::vector<mpq_class>> rows);
+
 // A unit double vector along an integer vector of any size (no overflow for huge entries).
 Eigen::VectorXd unit_double(const IntegerVector& v);
 

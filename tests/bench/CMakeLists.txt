@@ -1,14 +1,14 @@
 find_package(benchmark 1.7 REQUIRED)
 add_executable(ams_bench ams_bench.cpp)
 thrustspace_module(ams_bench)
-target_link_libraries(ams_bench PRIVATE thrustspace::geom benchmark::benchmark)
+target_link_libraries(ams_bench PRIVATE thrustspace::geom thrustspace_test_support benchmark::benchmark)
 add_executable(audit_bench audit_bench.cpp)
 thrustspace_module(audit_bench)
 target_link_libraries(audit_bench PRIVATE thrustspace::geom thrustspace_test_support
   benchmark::benchmark)
 add_executable(reliability_bench reliability_bench.cpp)
 thrustspace_module(reliability_bench)
-target_link_libraries(reliability_bench PRIVATE thrustspace::reliability benchmark::benchmark)
+target_link_libraries(reliability_bench PRIVATE thrustspace::reliability thrustspace_test_support benchmark::benchmark)
 add_executable(alloc_bench alloc_bench.cpp)
 thrustspace_module(alloc_bench)
 target_link_libraries(alloc_bench PRIVATE thrustspace::alloc thrustspace_test_support

@@ -3,6 +3,8 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
+#include "tests/bench/random_layout.h"
+
 #include <random>
 
 #include "geom/attainable_set.h"
@@ -12,25 +14,7 @@
 namespace thrustspace::geom {
 namespace {
 
-// n thrusters with random torque columns (unit directions times a 0.1-0.5 m arm), 0..1 N:
-// generic position, the zonotope's worst case (every pair of columns spans its own facet pair).
-Layout RandomLayout(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> arm(0.1, 0.5);
-  Layout layout;
-  layout.name = "random";
-  layout.source = "random";
-  for (int i = 0; i < n; ++i) {
-    Thruster t;
-    t.id = std::to_string(i + 1);
-    const Eigen::Vector3d u(normal(rng), normal(rng), normal(rng));
-    t.torque_arm_m = arm(rng) * u.normalized();
-    t.max_thrust_N = 1.0;
-    layout.thrusters.push_back(t);
-  }
-  return layout;
-}
+using bench::RandomLayout;
 
 void BM_ExactAttainableSet(benchmark::State& state) {
   const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);

@@ -3,6 +3,8 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
+#include "tests/bench/random_layout.h"
+
 #include <cmath>
 #include <random>
 
@@ -16,23 +18,7 @@ Layout Config1() {
   return load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/ghobadi2020-config1.json");
 }
 
-// n generic thrusters (random torque columns), 0..1 N.
-Layout RandomLayout(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> arm(0.1, 0.5);
-  Layout layout;
-  layout.name = "random";
-  layout.source = "random";
-  for (int i = 0; i < n; ++i) {
-    Thruster t;
-    t.id = std::to_string(i + 1);
-    t.torque_arm_m = arm(rng) * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-    t.max_thrust_N = 1.0;
-    layout.thrusters.push_back(t);
-  }
-  return layout;
-}
+using bench::RandomLayout;
 
 void BM_AuditFullConfig1(benchmark::State& state) {
   const Layout layout = Config1();
