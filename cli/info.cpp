@@ -41,7 +41,8 @@ json SpaceJson(const SpaceSummary& s) {
           {"full_rank", f.full_rank},
           {"positive_null_vector",
            f.positive_null_vector ? Vector(*f.positive_null_vector) : json(nullptr)},
-          {"positively_spanning", f.is_positively_spanning}};
+          {"positively_spanning", f.is_positively_spanning},
+          {"positive_null_vector_skipped", f.null_vector_skipped}};
 }
 
 json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& spaces) {
@@ -117,6 +118,9 @@ void PrintMatrix(const geom::Layout& layout, const SpaceSummary& s) {
       std::printf("%s%.4g", i ? " " : "", (*f.positive_null_vector)[i]);
     }
     std::cout << "]";
+  } else if (f.null_vector_skipped) {
+    std::cout << "not computed (more than " << geom::kMaxExactLpThrusters
+              << " thrusters for the exact LP; decided by the exact hyperplane test)";
   } else {
     std::cout << "none";
   }

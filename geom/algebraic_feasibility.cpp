@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "geom/internal/exact.h"
+#include "geom/redundancy.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -75,6 +76,11 @@ AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space) {
                   [](const Thruster& thruster) { return !thruster.is_two_sided(); });
   if (!any_one_sided) {
     out.is_positively_spanning = out.full_rank;
+    return out;
+  }
+  if (layout.size() > kMaxExactLpThrusters) {
+    out.null_vector_skipped = true;
+    out.is_positively_spanning = out.full_rank && redundancy(layout, space).positively_spanning;
     return out;
   }
   std::vector<bool> two_sided;

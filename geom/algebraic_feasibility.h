@@ -25,7 +25,12 @@ struct AlgebraicFeasibility {
   // is two-sided (then full rank alone decides).
   std::optional<Eigen::VectorXd> positive_null_vector;
   bool is_positively_spanning = false;
+  // Beyond kMaxExactLpThrusters the exact LP (minutes at a few hundred thrusters) is skipped: the
+  // decision then comes from the exact hyperplane test (geom::redundancy) and no vector is given.
+  bool null_vector_skipped = false;
 };
+
+inline constexpr int kMaxExactLpThrusters = 120;
 
 // Throws InputError when the layout has no such space (see has_space).
 AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space);

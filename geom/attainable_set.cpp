@@ -420,6 +420,7 @@ ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSe
   std::vector<bool> failed(layout.size(), false);
   for (int i : options.failed) failed[i] = true;
   exact.zonotope = integer_zonotope(exact.columns, layout, failed);
+  internal::check_enumerable(exact.zonotope, layout);
   const IntegerZonotope& z = exact.zonotope;
   exact.dimension = rank(z.direction, z.dimension);
   Builder builder(z, options.vertices, exact);

@@ -28,6 +28,7 @@ Redundancy redundancy(const Layout& layout, Space space, const std::vector<int>&
   }
   const internal::RationalMatrix columns = internal::exact_effectiveness(layout, space);
   const internal::IntegerZonotope z = internal::integer_zonotope(columns, layout, is_failed);
+  internal::check_enumerable(z, layout);
 
   Redundancy out;
   out.space = space;

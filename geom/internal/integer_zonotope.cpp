@@ -8,6 +8,8 @@
 #include <string>
 #include <unordered_set>
 
+#include "geom/input_error.h"
+
 namespace thrustspace::geom::internal {
 namespace {
 
@@ -242,6 +244,18 @@ Eigen::VectorXd unit_double(const IntegerVector& v) {
     out[k] = std::ldexp(mantissa, static_cast<int>(exponent - largest));
   }
   return out / out.norm();
+}
+
+void check_enumerable(const IntegerZonotope& z, const Layout& layout) {
+  const int limit = z.dimension == 3 ? kMaxClasses3 : kMaxClasses6;
+  if (z.classes() > limit) {
+    throw InputError(layout.source, "thrusters",
+                     "at most " + std::to_string(limit) + " distinct column directions in " +
+                         std::to_string(z.dimension) +
+                         "-D for the exact hyperplane enumeration (it grows as m^" +
+                         (z.dimension == 3 ? "3" : "6") + "); merge identical thrusters or split the layout",
+                     std::to_string(z.classes()) + " directions");
+  }
 }
 
 IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& layout,

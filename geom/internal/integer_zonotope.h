@@ -36,6 +36,15 @@ struct IntegerZonotope {
   IntegerVector generator(int c) const;
 };
 
+// Beyond these many distinct column directions the exact hyperplane enumeration (O(m^3) in 3-D,
+// O(m^5) hyperplanes in 6-D) would run for hours: callers refuse up front.
+inline constexpr int kMaxClasses3 = 1500;
+inline constexpr int kMaxClasses6 = 48;
+
+// Throws InputError naming the layout when the zonotope has too many distinct directions for
+// the exact enumeration.
+void check_enumerable(const struct IntegerZonotope& zonotope, const Layout& layout);
+
 // Builds the integer zonotope of `columns` (dimension x n, exact) with the layout's bounds,
 // leaving out thrusters marked in `failed` (size n, or empty for none).
 IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& layout,

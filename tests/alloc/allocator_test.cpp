@@ -23,7 +23,9 @@ void ExpectInBounds(const AllocationProblem& p, const Allocation& a) {
   for (int i = 0; i < p.thrusters(); ++i) {
     EXPECT_GE(a.thrust_N[i], p.min_thrust_N[i]) << i;
     EXPECT_LE(a.thrust_N[i], p.max_thrust_N[i]) << i;
-    if (p.failed[i]) EXPECT_EQ(a.thrust_N[i], 0.0) << i;
+    if (p.failed[i]) {
+      EXPECT_EQ(a.thrust_N[i], 0.0) << i;
+    }
   }
 }
 
@@ -90,7 +92,9 @@ TEST(Allocators, NoneEverLeavesTheBoundsOrUsesAFailedThruster) {
         const Allocation a = allocator->allocate(m);
         ExpectInBounds(problem, a);
         EXPECT_LT((a.achieved - problem.columns * a.thrust_N).norm(), 1e-12);
-        if (a.status != AllocationStatus::kExact) EXPECT_FALSE(a.why.empty());
+        if (a.status != AllocationStatus::kExact) {
+          EXPECT_FALSE(a.why.empty());
+        }
       }
     }
   }

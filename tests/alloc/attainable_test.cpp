@@ -64,7 +64,9 @@ TEST(AllocatorReach, PinvIsTheSmallestAndStrictlyInsideForCoupledLayouts) {
     for (const auto& [name, reach] : r.by_name) {
       EXPECT_LE(pinv.volume, reach.volume + reach.volume_error + 1e-9 * r.ams.volume) << name;
     }
-    if (ratio < 1.0) EXPECT_LT(pinv.volume, 0.9 * r.ams.volume);
+    if (ratio < 1.0) {
+      EXPECT_LT(pinv.volume, 0.9 * r.ams.volume);
+    }
   }
 }
 

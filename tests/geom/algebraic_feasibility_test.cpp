@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "geom/layout_json.h"
 #include "tests/geom/layout_builders.h"
 #include "tests/test_support.h"
@@ -151,6 +153,36 @@ TEST(AlgebraicFeasibility, MixedTwoSidedAndOneSided) {
   EXPECT_EQ((*f.positive_null_vector)[2], 1.0);
   EXPECT_EQ((*f.positive_null_vector)[3], 1.0);
   EXPECT_EQ((*f.positive_null_vector)[0], -0.5);
+}
+
+TEST(AlgebraicFeasibility, LargeLayoutsSkipTheLpButStillDecideExactly) {
+  // 126 thrusters (21 on each of +-x, +-y, +-z): beyond the exact LP's limit the decision comes
+  // from the exact hyperplane test.
+  std::vector<Eigen::Vector3d> columns;
+  for (int k = 0; k < 21; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      columns.push_back(Eigen::Vector3d::Unit(axis));
+      columns.push_back(-Eigen::Vector3d::Unit(axis));
+    }
+  }
+  Layout layout = MatrixLayout({});
+  for (const Eigen::Vector3d& c : columns) {
+    Thruster t;
+    t.id = std::to_string(layout.thrusters.size() + 1);
+    t.torque_arm_m = c;
+    t.max_thrust_N = 1;
+    layout.thrusters.push_back(t);
+  }
+  ASSERT_GT(layout.size(), kMaxExactLpThrusters);
+  const AlgebraicFeasibility f = algebraic_feasibility(layout, Space::kTorque);
+  EXPECT_TRUE(f.null_vector_skipped);
+  EXPECT_FALSE(f.positive_null_vector.has_value());
+  EXPECT_TRUE(f.is_positively_spanning);
+  layout.thrusters.erase(std::remove_if(layout.thrusters.begin(), layout.thrusters.end(),
+                                        [](const Thruster& t) { return (*t.torque_arm_m)[2] < 0; }),
+                         layout.thrusters.end());
+  while (layout.size() <= kMaxExactLpThrusters) layout.thrusters.push_back(layout.thrusters[0]);
+  EXPECT_FALSE(algebraic_feasibility(layout, Space::kTorque).is_positively_spanning);
 }
 
 TEST(AlgebraicFeasibility, NoThrustersIsRankZeroAndNotSpanning) {

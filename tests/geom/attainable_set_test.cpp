@@ -293,6 +293,23 @@ TEST(AttainableSetWrench, SpheresLosesFullActuationAfterOneFailure) {
   ExpectChecksPass(layout, options);
 }
 
+TEST(AttainableSetOptionsCheck, TooManyDirectionsAreRefusedUpFront) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Layout layout;
+  layout.source = "huge.json";
+  for (int i = 0; i < 1501; ++i) {
+    Thruster t;
+    t.id = std::to_string(i);
+    t.torque_arm_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t.max_thrust_N = 1;
+    layout.thrusters.push_back(t);
+  }
+  EXPECT_THAT([&] { attainable_set(layout); },
+              ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                  ::testing::HasSubstr("huge.json"), ::testing::HasSubstr("1501 directions"))));
+}
+
 TEST(AttainableSetOptionsCheck, BadOptionsAreInputErrors) {
   const Layout layout = MatrixLayout({{1, 0, 0}});
   AttainableSetOptions failed;
