@@ -160,6 +160,7 @@ json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
               {"active_states_by_failures", s.active_states_by_failures},
               {"minimal_cut_sets", cuts},
               {"worst_inscribed_radius_by_failures", worst},
+              {"smallest_volume_by_failures", s.smallest_volume_by_failures},
               {"sphere_radius", Optional(options.sphere_radius)},
               {"sphere_source", sphere_source},
               {"tolerate", s.tolerate},
@@ -270,10 +271,12 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   }
   std::vector<geom::SubsetRecord> kept;
   if (jsonl || csv || o.verify) {
-    options.on_record = [&](const geom::SubsetRecord& r) {
-      if (jsonl) jsonl->stream() << RecordJson(layout, r).dump() << "\n";
-      if (csv) csv->stream() << RecordCsv(layout, r);
-      if (o.verify) kept.push_back(r);
+    options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
+      for (const geom::SubsetRecord& r : records) {
+        if (jsonl) jsonl->stream() << RecordJson(layout, r).dump() << "\n";
+        if (csv) csv->stream() << RecordCsv(layout, r);
+        if (o.verify) kept.push_back(r);
+      }
     };
   }
   Progress progress;

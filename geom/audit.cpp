@@ -6,6 +6,7 @@
 #include <bit>
 #include <climits>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -32,7 +33,8 @@ struct FixedPoint {
     return f;
   }
   int64_t Of(double value) const { return std::llround(value * factor); }
-  double Value(int64_t x) const { return static_cast<double>(x) / factor; }
+  // factor is a power of two: multiplying by its inverse is exact.
+  double Value(int64_t x) const { return static_cast<double>(x) * (1.0 / factor); }
 };
 
 // Everything about a layout that subsets share. Sides: index 2p is +n_p, 2p+1 is -n_p.
@@ -147,11 +149,57 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
     }
   }
 
-  // Closed-form volume terms |det| prod (max - min), each exact in sign and zero-ness.
   std::vector<double> width(model.n);
   for (int i = 0; i < model.n; ++i) {
     width[i] = layout.thrusters[i].max_thrust_N - layout.thrusters[i].min_thrust_N;
   }
+  // The class formula when it has few terms (always exact in which terms vanish: the sign of each
+  // class determinant is taken exactly).
+  const int m = z.classes();
+  std::vector<std::pair<std::vector<int>, double>> class_terms;
+  bool small = m <= 12;
+  if (small && m >= d) {
+    std::vector<Eigen::VectorXd> unit(m);
+    for (int c = 0; c < m; ++c) unit[c] = internal::unit_double(z.direction[c]);
+    std::vector<int> pick(d);
+    for (int i = 0; i < d; ++i) pick[i] = i;
+    while (true) {
+      std::vector<IntegerVector> rows;
+      Eigen::MatrixXd q(d, d);
+      for (int j = 0; j < d; ++j) {
+        rows.push_back(z.direction[pick[j]]);
+        q.col(j) = unit[pick[j]];
+      }
+      if (sgn(internal::determinant(rows)) != 0) {
+        class_terms.emplace_back(pick, std::abs(q.determinant()));
+      }
+      int i = d - 1;
+      while (i >= 0 && pick[i] == m - d + i) --i;
+      if (i < 0) break;
+      ++pick[i];
+      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+    }
+  }
+  if (small && class_terms.size() <= 256) {
+    model.by_class = true;
+    model.classes = m;
+    model.class_terms = std::move(class_terms);
+    model.class_of = z.class_of;
+    std::vector<double> along(model.n, 0.0);
+    std::vector<double> class_total(m, 0.0);
+    for (int i = 0; i < model.n; ++i) {
+      if (z.class_of[i] < 0) continue;
+      along[i] = width[i] * columns.col(i).norm();
+      class_total[z.class_of[i]] += along[i];
+    }
+    model.width_scale =
+        FixedPoint::For(m == 0 ? 0.0 : *std::max_element(class_total.begin(), class_total.end()));
+    model.class_width.resize(model.n);
+    for (int i = 0; i < model.n; ++i) model.class_width[i] = model.width_scale.Of(along[i]);
+  }
+  if (model.by_class) return model;
+
+  // Closed-form volume terms |det| prod (max - min), each exact in sign and zero-ness.
   double total = 0.0;
   if (d == 3) {
     std::vector<double> terms(static_cast<std::size_t>(model.n) * model.n * model.n, 0.0);
@@ -202,50 +250,6 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
     for (const auto& [mask, term] : terms) {
       model.sextuples.emplace_back(mask, model.volume_scale.Of(term));
     }
-  }
-  // The class formula when it has few terms (always exact in which terms vanish: the sign of each
-  // class determinant is taken exactly).
-  const int m = z.classes();
-  std::vector<std::pair<std::vector<int>, double>> class_terms;
-  bool small = m <= 12;
-  if (small && m >= d) {
-    std::vector<Eigen::VectorXd> unit(m);
-    for (int c = 0; c < m; ++c) unit[c] = internal::unit_double(z.direction[c]);
-    std::vector<int> pick(d);
-    for (int i = 0; i < d; ++i) pick[i] = i;
-    while (true) {
-      std::vector<IntegerVector> rows;
-      Eigen::MatrixXd q(d, d);
-      for (int j = 0; j < d; ++j) {
-        rows.push_back(z.direction[pick[j]]);
-        q.col(j) = unit[pick[j]];
-      }
-      if (sgn(internal::determinant(rows)) != 0) {
-        class_terms.emplace_back(pick, std::abs(q.determinant()));
-      }
-      int i = d - 1;
-      while (i >= 0 && pick[i] == m - d + i) --i;
-      if (i < 0) break;
-      ++pick[i];
-      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
-    }
-  }
-  if (small && class_terms.size() <= 256) {
-    model.by_class = true;
-    model.classes = m;
-    model.class_terms = std::move(class_terms);
-    model.class_of = z.class_of;
-    std::vector<double> along(model.n, 0.0);
-    std::vector<double> class_total(m, 0.0);
-    for (int i = 0; i < model.n; ++i) {
-      if (z.class_of[i] < 0) continue;
-      along[i] = width[i] * columns.col(i).norm();
-      class_total[z.class_of[i]] += along[i];
-    }
-    model.width_scale =
-        FixedPoint::For(m == 0 ? 0.0 : *std::max_element(class_total.begin(), class_total.end()));
-    model.class_width.resize(model.n);
-    for (int i = 0; i < model.n; ++i) model.class_width[i] = model.width_scale.Of(along[i]);
   }
   return model;
 }
@@ -374,11 +378,13 @@ class State {
   int64_t volume_ = 0;
 };
 
-struct Partial {
+// One worker's results; cache-line aligned so that workers never write to a shared line.
+struct alignas(64) Partial {
   std::vector<SubsetRecord> records;
   std::vector<uint64_t> active, checked, covered;
   std::vector<WorstRadius> worst;
   std::vector<bool> has_worst;
+  std::vector<double> smallest_volume;
   uint64_t fallbacks = 0;
 };
 
@@ -395,12 +401,23 @@ class Auditor {
   const Model& model() const { return model_; }
   double nominal_radius() const { return nominal_radius_; }
 
-  // Evaluates the subsets masks(first..last) in order.
-  Partial Run(const std::function<uint64_t(uint64_t)>& mask_at, uint64_t first, uint64_t last,
-              bool keep_records) const {
+  // Evaluates the subsets mask_at(first..last) in order.
+  template <typename MaskAt>
+  Partial Run(const MaskAt& mask_at, uint64_t first, uint64_t last, bool keep_records) const {
     Partial out;
+    Run(mask_at, first, last, keep_records, out);
+    return out;
+  }
+
+  // The same into `out`, reusing its record storage (no fresh pages per chunk).
+  template <typename MaskAt>
+  void Run(const MaskAt& mask_at, uint64_t first, uint64_t last, bool keep_records,
+           Partial& out) const {
     const int n = model_.n;
+    out.records.clear();
+    out.fallbacks = 0;
     out.active.assign(n + 1, 0);
+    out.smallest_volume.assign(n + 1, HUGE_VAL);
     out.checked.assign(n + 1, 0);
     out.covered.assign(n + 1, 0);
     out.worst.assign(n + 1, {});
@@ -419,13 +436,13 @@ class Auditor {
       ++out.checked[f];
       if (r.active) ++out.active[f];
       if (r.covered.value_or(false)) ++out.covered[f];
+      out.smallest_volume[f] = std::min(out.smallest_volume[f], r.ams_volume);
       if (!out.has_worst[f] || r.inscribed_radius < out.worst[f].inscribed_radius) {
         out.worst[f] = {f, r.inscribed_radius, mask};
         out.has_worst[f] = true;
       }
       if (keep_records) out.records.push_back(r);
     }
-    return out;
   }
 
  private:
@@ -531,6 +548,7 @@ std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& o
   const Auditor auditor(unit, unit_options);
   const std::vector<uint64_t> masks = LimitedSubsets(layout.size(), tolerate);
   const Partial p = auditor.Run([&](uint64_t k) { return masks[k]; }, 0, masks.size(), true);
+
   double worst = HUGE_VAL;
   for (const SubsetRecord& r : p.records) worst = std::min(worst, r.inscribed_radius);
   if (!(worst > 0.0)) return std::nullopt;
@@ -555,7 +573,7 @@ std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& o
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures) {
   if (max_failures && *max_failures < thrusters) return LimitedSubsets(thrusters, *max_failures);
   std::vector<uint64_t> out(uint64_t{1} << thrusters);
-  for (uint64_t k = 0; k < out.size(); ++k) out[k] = k;
+  for (uint64_t k = 0; k < out.size(); ++k) out[k] = k ^ (k >> 1);  // Gray code
   return out;
 }
 
@@ -608,6 +626,7 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   summary.active_states_by_failures.assign(n + 1, 0);
   summary.subsets_by_failures.assign(n + 1, 0);
   std::vector<uint64_t> covered(n + 1, 0);
+  std::vector<double> smallest_volume(n + 1, HUGE_VAL);
   std::vector<bool> has_worst(n + 1, false);
   std::vector<WorstRadius> worst(n + 1);
 
@@ -615,50 +634,83 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   std::vector<uint64_t> limited;
   if (!full) limited = LimitedSubsets(n, *options.max_failures);
   const uint64_t total = full ? uint64_t{1} << n : limited.size();
-  const std::function<uint64_t(uint64_t)> mask_at =
-      full ? std::function<uint64_t(uint64_t)>([](uint64_t k) { return k; })
-           : std::function<uint64_t(uint64_t)>([&](uint64_t k) { return limited[k]; });
+  // A full enumeration runs in Gray-code order: one thruster toggles from each subset to the next.
+  const auto gray = [](uint64_t k) { return k ^ (k >> 1); };
+  const auto listed = [&](uint64_t k) { return limited[k]; };
 
   const int threads =
       std::max(1, options.threads > 0 ? options.threads
                                       : static_cast<int>(std::thread::hardware_concurrency()));
   // Large chunks: few thread starts; each chunk starts from scratch, so results do not depend on
   // the chunking.
-  const uint64_t chunk = 1 << 16;
-  const bool keep = static_cast<bool>(options.on_record);
-  uint64_t done = 0;
-  while (done < total) {
-    if (options.cancel && options.cancel->load()) {
-      summary.cancelled = true;
-      break;
-    }
-    std::vector<Partial> parts(threads);
+  const uint64_t chunk = 1 << 15;
+  const bool keep = static_cast<bool>(options.on_records);
+  // A batch is one chunk per thread. The next batch is computed while the calling thread merges
+  // and emits the previous one, in order.
+  struct Batch {
+    uint64_t first = 0, last = 0;
+    std::vector<Partial> parts;
     std::vector<std::thread> workers;
-    for (int t = 0; t < threads; ++t) {
-      const uint64_t first = done + t * chunk;
-      const uint64_t last = std::min(total, first + chunk);
-      if (first >= last) break;
-      workers.emplace_back([&, t, first, last] { parts[t] = auditor.Run(mask_at, first, last, keep); });
+  };
+  std::vector<std::unique_ptr<Batch>> spare;  // finished batches, their storage reused
+  const auto launch = [&](uint64_t start) {
+    std::unique_ptr<Batch> batch;
+    if (spare.empty()) {
+      batch = std::make_unique<Batch>();
+    } else {
+      batch = std::move(spare.back());
+      spare.pop_back();
+      batch->workers.clear();
     }
-    for (std::thread& w : workers) w.join();
-    for (std::size_t t = 0; t < workers.size(); ++t) {
-      const Partial& p = parts[t];
+    batch->first = start;
+    batch->last = std::min(total, start + chunk * threads);
+    batch->parts.resize(threads);
+    for (int t = 0; t < threads; ++t) {
+      const uint64_t first = start + t * chunk;
+      const uint64_t last = std::min(batch->last, first + chunk);
+      if (first >= last) break;
+      Partial* part = &batch->parts[t];
+      batch->workers.emplace_back([&, part, first, last] {
+        if (full) {
+          auditor.Run(gray, first, last, keep, *part);
+        } else {
+          auditor.Run(listed, first, last, keep, *part);
+        }
+      });
+    }
+    return batch;
+  };
+  std::unique_ptr<Batch> current = launch(0);
+  while (current && current->first < total) {
+    for (std::thread& w : current->workers) w.join();
+    const bool stop = options.cancel && options.cancel->load();
+    std::unique_ptr<Batch> next =
+        !stop && current->last < total ? launch(current->last) : nullptr;
+    for (std::size_t t = 0; t < current->workers.size(); ++t) {
+      const Partial& p = current->parts[t];
       for (int f = 0; f <= n; ++f) {
         summary.active_states_by_failures[f] += p.active[f];
         summary.subsets_by_failures[f] += p.checked[f];
         covered[f] += p.covered[f];
-        if (p.has_worst[f] && (!has_worst[f] || p.worst[f].inscribed_radius < worst[f].inscribed_radius)) {
+        smallest_volume[f] = std::min(smallest_volume[f], p.smallest_volume[f]);
+        if (p.has_worst[f] &&
+            (!has_worst[f] || p.worst[f].inscribed_radius < worst[f].inscribed_radius)) {
           worst[f] = p.worst[f];
           has_worst[f] = true;
         }
       }
       summary.exact_fallbacks += p.fallbacks;
       if (keep) {
-        for (const SubsetRecord& r : p.records) options.on_record(r);
+        options.on_records(p.records);
       }
-      done = std::min(total, done + chunk);
     }
-    if (options.on_progress) options.on_progress(done, total);
+    if (options.on_progress) options.on_progress(current->last, total);
+    if (stop) {
+      summary.cancelled = current->last < total;
+      break;
+    }
+    spare.push_back(std::move(current));
+    current = std::move(next);
   }
   for (uint64_t c : summary.subsets_by_failures) summary.subsets_checked += c;
   // Trim to the sizes visited.
@@ -666,6 +718,8 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   summary.active_states_by_failures.resize(largest + 1);
   summary.subsets_by_failures.resize(largest + 1);
   covered.resize(largest + 1);
+  smallest_volume.resize(largest + 1);
+  summary.smallest_volume_by_failures = smallest_volume;
   for (int f = 0; f <= largest; ++f) {
     if (has_worst[f]) summary.worst_inscribed_radius_by_failures.push_back(worst[f]);
   }

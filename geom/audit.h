@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "geom/effectiveness.h"
@@ -22,9 +23,11 @@ struct AuditOptions {
   std::optional<int> tolerate;
   double force_scale_m = 1.0;           // wrench space: see AttainableSetOptions
   int threads = 0;                      // 0: one per hardware thread
-  // Called once per subset, in a deterministic order (by number of failures when max_failures is
-  // set, otherwise by mask), from the calling thread. May be empty.
-  std::function<void(const struct SubsetRecord&)> on_record;
+  // Called with consecutive runs of subset records that together cover every subset once, in a
+  // deterministic order (by number of failures, then lexicographic, when max_failures is set;
+  // otherwise in Gray-code order of the masks, 0, 1, 3, 2, 6, ...), from the calling thread.
+  // May be empty.
+  std::function<void(const std::vector<struct SubsetRecord>&)> on_records;
   // Called from the calling thread with (done, total) now and then.
   std::function<void(uint64_t, uint64_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;  // set to stop early; the summary says so
@@ -55,6 +58,7 @@ struct AuditSummary {
   std::vector<uint64_t> subsets_by_failures;         // index k: subsets of k failures checked
   std::vector<std::vector<int>> minimal_cut_sets;
   std::vector<WorstRadius> worst_inscribed_radius_by_failures;
+  std::vector<double> smallest_volume_by_failures;  // index k: the least remainder AMS volume
   std::optional<std::vector<uint64_t>> covered_states_by_failures;
   // The smallest common max thrust [N] for which the sphere is covered after every failure subset
   // of at most `tolerate` thrusters (thrust bounds [m_i T, T] with m_i = min_i / max_i); empty when

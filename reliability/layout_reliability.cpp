@@ -41,12 +41,14 @@ double ByEnumeration(const geom::Layout& layout, geom::Space space, const std::v
   double reliability = 0.0;
   geom::AuditOptions options;
   options.space = space;
-  options.on_record = [&](const geom::SubsetRecord& r) {
-    if (!r.active) return;
-    ++active_by_failures[r.failures];
-    double p = 1.0;
-    for (int i = 0; i < n; ++i) p *= ((r.failed >> i) & 1) ? q[i] : 1.0 - q[i];
-    reliability += p;
+  options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
+    for (const geom::SubsetRecord& r : records) {
+      if (!r.active) continue;
+      ++active_by_failures[r.failures];
+      double p = 1.0;
+      for (int i = 0; i < n; ++i) p *= ((r.failed >> i) & 1) ? q[i] : 1.0 - q[i];
+      reliability += p;
+    }
   };
   geom::audit(layout, options);
   return reliability;

@@ -20,18 +20,39 @@ Layout Config1() {
 
 using bench::RandomLayout;
 
+// The audit itself: every subset's activity, level, volume, radius and coverage, folded into
+// the summary (counts, worst radius and smallest volume per number of failures).
 void BM_AuditFullConfig1(benchmark::State& state) {
   const Layout layout = Config1();
   AuditOptions options;
   options.sphere_radius = 0.1;
+  uint64_t subsets = 0;
+  double volume = 0.0;
+  for (auto _ : state) {
+    const AuditSummary summary = audit(layout, options);
+    subsets = summary.subsets_checked;
+    volume = summary.smallest_volume_by_failures[2];
+  }
+  benchmark::DoNotOptimize(volume);
+  state.counters["subsets"] = static_cast<double>(subsets);
+}
+BENCHMARK(BM_AuditFullConfig1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same with every record delivered to a callback (what --jsonl consumes).
+void BM_AuditFullConfig1Records(benchmark::State& state) {
+  const Layout layout = Config1();
+  AuditOptions options;
+  options.sphere_radius = 0.1;
   double checksum = 0.0;  // every record's volume and radius, so none is skipped
-  options.on_record = [&](const SubsetRecord& r) { checksum += r.ams_volume + r.inscribed_radius; };
+  options.on_records = [&](const std::vector<SubsetRecord>& records) {
+    for (const SubsetRecord& r : records) checksum += r.ams_volume + r.inscribed_radius;
+  };
   uint64_t subsets = 0;
   for (auto _ : state) subsets = audit(layout, options).subsets_checked;
   benchmark::DoNotOptimize(checksum);
   state.counters["subsets"] = static_cast<double>(subsets);
 }
-BENCHMARK(BM_AuditFullConfig1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AuditFullConfig1Records)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ExactPerSubsetConfig1(benchmark::State& state) {
   const Layout layout = Config1();

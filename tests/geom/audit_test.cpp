@@ -28,7 +28,9 @@ uint64_t Mask(const Layout& layout, std::initializer_list<const char*> ids) {
 // exact per-subset path.
 void ExpectFastMatchesExact(const Layout& layout, AuditOptions options, uint64_t stride = 1) {
   std::vector<SubsetRecord> records;
-  options.on_record = [&](const SubsetRecord& r) { records.push_back(r); };
+  options.on_records = [&](const std::vector<SubsetRecord>& batch) {
+    records.insert(records.end(), batch.begin(), batch.end());
+  };
   const AuditSummary summary = audit(layout, options);
   ASSERT_EQ(records.size(), summary.subsets_checked);
   const SubsetRecord nominal = exact_subset_record(layout, options, 0);
@@ -67,7 +69,9 @@ TEST(Audit, Config2DiesWithoutThrusters1And8AndConfig3SurvivesEveryDoubleFailure
   const Layout config2 = Load("ghobadi2020-config2.json");
   AuditOptions options;
   std::vector<SubsetRecord> records;
-  options.on_record = [&](const SubsetRecord& r) { records.push_back(r); };
+  options.on_records = [&](const std::vector<SubsetRecord>& batch) {
+    records.insert(records.end(), batch.begin(), batch.end());
+  };
   audit(config2, options);
   const uint64_t one_eight = Mask(config2, {"1", "8"});
   const auto it = std::find_if(records.begin(), records.end(),
@@ -100,14 +104,29 @@ TEST(Audit, RecordsComeInDeterministicOrderWhateverTheThreads) {
   std::vector<uint64_t> one, four;
   AuditOptions a;
   a.threads = 1;
-  a.on_record = [&](const SubsetRecord& r) { one.push_back(r.failed); };
+  a.on_records = [&](const std::vector<SubsetRecord>& batch) {
+    for (const SubsetRecord& r : batch) one.push_back(r.failed);
+  };
   audit(layout, a);
   AuditOptions b;
   b.threads = 4;
-  b.on_record = [&](const SubsetRecord& r) { four.push_back(r.failed); };
+  b.on_records = [&](const std::vector<SubsetRecord>& batch) {
+    for (const SubsetRecord& r : batch) four.push_back(r.failed);
+  };
   audit(layout, b);
   EXPECT_EQ(one, four);
   EXPECT_EQ(one, audit_subsets(8, std::nullopt));
+}
+
+TEST(Audit, SmallestVolumeByFailuresStartsAtTheNominalAms) {
+  const Layout config3 = Load("ghobadi2020-config3.json");
+  const AuditSummary s = audit(config3, {});
+  const SubsetRecord nominal = exact_subset_record(config3, {}, 0);
+  EXPECT_NEAR(s.smallest_volume_by_failures[0], nominal.ams_volume, 1e-12 * nominal.ams_volume);
+  for (std::size_t k = 1; k < s.smallest_volume_by_failures.size(); ++k) {
+    EXPECT_LE(s.smallest_volume_by_failures[k], s.smallest_volume_by_failures[k - 1]);
+  }
+  EXPECT_EQ(s.smallest_volume_by_failures.back(), 0.0);  // nothing left
 }
 
 TEST(Audit, WorstRadiusAndCoverage) {
