@@ -67,7 +67,7 @@ TEST(BoxQp, QpAllocatorMatchesTheExactSolverOnConfig3) {
   const double w = 1e-10 * problem.columns.squaredNorm() / 8;
   const Eigen::MatrixXd h =
       problem.columns.transpose() * problem.columns + w * Eigen::MatrixXd::Identity(8, 8);
-  for (const Eigen::Vector3d m : {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(5, 5, 5)}) {
+  for (const Eigen::Vector3d& m : {Eigen::Vector3d(0.3, -0.2, 0.1), Eigen::Vector3d(5, 5, 5)}) {
     const Eigen::VectorXd g = problem.columns.transpose() * m;
     const Eigen::VectorXd exact = ExactBoxQp(h, g, problem.min_thrust_N, problem.max_thrust_N);
     const Allocation a = qp->allocate(m);

@@ -32,7 +32,9 @@ TEST(MissionSizing, ChannelCountSatisfiesEq4AndIsTheSmallest) {
       const double f = 1 - std::exp(-rate * 400);
       const int m = s.thrusters_per_channel;
       EXPECT_GE(1 - std::pow(f, m), s.required_thruster_reliability * (1 - 1e-15));
-      if (m > 1) EXPECT_LT(1 - std::pow(f, m - 1), s.required_thruster_reliability);
+      if (m > 1) {
+        EXPECT_LT(1 - std::pow(f, m - 1), s.required_thruster_reliability);
+      }
     }
   }
   EXPECT_EQ(mission_sizing(3, 400, 0.0, 0.995).thrusters_per_channel, 1);
