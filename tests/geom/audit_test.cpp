@@ -177,21 +177,12 @@ class AuditRandom : public ::testing::TestWithParam<int> {};
 
 TEST_P(AuditRandom, FastMatchesExactOnRandomAndDegenerateLayouts) {
   std::mt19937 rng(900 + GetParam());
-  std::uniform_int_distribution<int> small(-2, 2);
-  std::uniform_int_distribution<int> count(3, 8);
   std::uniform_int_distribution<int> kind(0, 4);
-  Layout layout;
-  layout.source = "random";
-  const int n = count(rng);
-  for (int i = 0; i < n; ++i) {
-    Thruster t;
-    t.id = std::to_string(i + 1);
-    t.torque_arm_m = Eigen::Vector3d(small(rng), small(rng), small(rng));
-    const int k = kind(rng);
+  const Layout layout = testing::RandomLatticeLayout(rng, 3, 8, [&](Thruster& t, std::mt19937& r) {
+    const int k = kind(r);
     t.max_thrust_N = k == 0 ? 0.5 : 1.0;
     t.min_thrust_N = k == 1 ? -1.0 : 0.0;
-    layout.thrusters.push_back(t);
-  }
+  });
   AuditOptions options;
   options.sphere_radius = 0.5;
   ExpectFastMatchesExact(layout, options);

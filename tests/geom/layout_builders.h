@@ -1,6 +1,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <random>
 #include <string>
 
 #include "geom/layout.h"
@@ -33,6 +34,26 @@ inline Thruster GeometricThruster(const std::string& id, const Eigen::Vector3d& 
   t.u_T_B = unit_direction(u);
   t.max_thrust_N = max_N;
   return t;
+}
+
+// Between min_n and max_n thrusters whose torque columns lie on the integer lattice [-2, 2]^3, so
+// that parallel, antiparallel, coplanar and rank-deficient cases are common. `bounds(thruster,
+// rng)` sets each thruster's bounds after its column is drawn. Seeded by the caller's generator.
+template <typename Rng, typename Bounds>
+Layout RandomLatticeLayout(Rng& rng, int min_n, int max_n, Bounds bounds) {
+  std::uniform_int_distribution<int> small(-2, 2);
+  std::uniform_int_distribution<int> count(min_n, max_n);
+  Layout layout;
+  layout.source = "random";
+  const int n = count(rng);
+  for (int i = 0; i < n; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.torque_arm_m = Eigen::Vector3d(small(rng), small(rng), small(rng));
+    bounds(t, rng);
+    layout.thrusters.push_back(t);
+  }
+  return layout;
 }
 
 }  // namespace thrustspace::geom::testing

@@ -115,20 +115,12 @@ class RedundancyRandom : public ::testing::TestWithParam<int> {};
 
 TEST_P(RedundancyRandom, LevelAndCutSetsMatchBruteForceOverSubsets) {
   std::mt19937 rng(500 + GetParam());
-  std::uniform_int_distribution<int> small(-2, 2);
-  std::uniform_int_distribution<int> count(3, 8);
   std::uniform_int_distribution<int> sided(0, 5);
-  Layout layout;
-  layout.source = "random";
-  const int n = count(rng);
-  for (int i = 0; i < n; ++i) {
-    Thruster t;
-    t.id = std::to_string(i + 1);
-    t.torque_arm_m = Eigen::Vector3d(small(rng), small(rng), small(rng));
+  const Layout layout = testing::RandomLatticeLayout(rng, 3, 8, [&](Thruster& t, std::mt19937& r) {
     t.max_thrust_N = 1.0;
-    t.min_thrust_N = sided(rng) == 0 ? -1.0 : 0.0;
-    layout.thrusters.push_back(t);
-  }
+    t.min_thrust_N = sided(r) == 0 ? -1.0 : 0.0;
+  });
+  const int n = layout.size();
   const Redundancy r = redundancy(layout, Space::kTorque);
   // Brute force: the smallest defeating subset, by the LP test on what remains.
   int smallest = n + 1;
