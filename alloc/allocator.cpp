@@ -24,18 +24,11 @@ AllocationProblem allocation_problem(const geom::Layout& layout, geom::Space spa
   const int n = layout.size();
   p.min_thrust_N.resize(n);
   p.max_thrust_N.resize(n);
-  p.failed.assign(n, false);
+  p.failed = geom::failure_mask(layout, failed);
   for (int i = 0; i < n; ++i) {
     p.min_thrust_N[i] = layout.thrusters[i].min_thrust_N;
     p.max_thrust_N[i] = layout.thrusters[i].max_thrust_N;
     p.ids.push_back(layout.thrusters[i].id);
-  }
-  for (int i : failed) {
-    if (i < 0 || i >= n) {
-      throw geom::InputError(layout.source, "failed", "thruster indices 0.." + std::to_string(n - 1),
-                             std::to_string(i));
-    }
-    p.failed[i] = true;
   }
   return p;
 }

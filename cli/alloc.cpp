@@ -185,11 +185,7 @@ void RunCompare(const CompareOptions& o) {
   std::map<std::string, double> smallest_radius;
   if (sweep > 0 && n <= geom::kMaxAuditThrusters) {
     // At unit common max thrust for the sizing (bounds [m_i, 1], m_i = min_i / max_i).
-    geom::Layout unit = layout;
-    for (geom::Thruster& t : unit.thrusters) {
-      t.min_thrust_N /= t.max_thrust_N;
-      t.max_thrust_N = 1.0;
-    }
+    const geom::Layout unit = geom::unit_thrust_layout(layout);
     const std::vector<uint64_t> subsets = geom::audit_subsets(n, sweep);
     std::map<int, std::map<std::string, std::pair<double, uint64_t>>> by_size;
     std::size_t done = 0;

@@ -64,8 +64,7 @@ std::vector<std::string> Expand(const std::vector<std::string>& paths) {
     }
     std::vector<std::string> inside;
     for (const auto& entry : std::filesystem::directory_iterator(path)) {
-      std::string ext = entry.path().extension().string();
-      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      const std::string ext = geom::lowercase_extension(entry.path().string());
       if (entry.is_regular_file() &&
           (ext == ".json" || ext == ".gltf" || ext == ".glb" || ext == ".fbx" || ext == ".dae")) {
         inside.push_back(entry.path().string());

@@ -214,11 +214,7 @@ class Builder {
         for (int i = 0; i < k; ++i) weights *= z_.weight[s[pick[i]]];
         area += abs(mu) * mpq_class(weights);
       }
-      int i = k - 1;
-      while (i >= 0 && pick[i] == static_cast<int>(s.size()) - k + i) --i;
-      if (i < 0) break;
-      ++pick[i];
-      for (int j = i + 1; j < k; ++j) pick[j] = pick[j - 1] + 1;
+      if (!next_combination(pick, static_cast<int>(s.size()))) break;
     }
     return area;
   }
@@ -348,13 +344,7 @@ double Distance(const Integer& support, const Integer& norm_squared, const Integ
   return std::ldexp(ms / (2 * std::sqrt(mn) * md), static_cast<int>(es - en / 2 - ed));
 }
 
-void CheckOptions(const Layout& layout, const AttainableSetOptions& options) {
-  for (int i : options.failed) {
-    if (i < 0 || i >= layout.size()) {
-      throw InputError(layout.source, "failed", "thruster indices 0.." + std::to_string(layout.size() - 1),
-                       std::to_string(i));
-    }
-  }
+void CheckOptions(const AttainableSetOptions& options) {
   if (!std::isfinite(options.force_scale_m) || !(options.force_scale_m > 0.0)) {
     throw InputError("--force-scale", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
   }
@@ -408,7 +398,7 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
 }  // namespace
 
 ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
-  CheckOptions(layout, options);
+  CheckOptions(options);
   ExactAttainableSet exact;
   exact.columns = exact_effectiveness(layout, options.space);
   if (options.space == Space::kWrench) {
@@ -417,9 +407,7 @@ ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSe
       for (int c = 0; c < exact.columns.cols; ++c) exact.columns(r, c) *= scale;
     }
   }
-  std::vector<bool> failed(layout.size(), false);
-  for (int i : options.failed) failed[i] = true;
-  exact.zonotope = integer_zonotope(exact.columns, layout, failed);
+  exact.zonotope = integer_zonotope(exact.columns, layout, failure_mask(layout, options.failed));
   internal::check_enumerable(exact.zonotope, layout);
   const IntegerZonotope& z = exact.zonotope;
   exact.dimension = rank(z.direction, z.dimension);

@@ -173,11 +173,7 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
       if (sgn(internal::determinant(rows)) != 0) {
         class_terms.emplace_back(pick, std::abs(q.determinant()));
       }
-      int i = d - 1;
-      while (i >= 0 && pick[i] == m - d + i) --i;
-      if (i < 0) break;
-      ++pick[i];
-      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+      if (!internal::next_combination(pick, m)) break;
     }
   }
   if (small && class_terms.size() <= 256) {
@@ -240,11 +236,7 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
         terms.emplace_back(mask, term);
         total += term;
       }
-      int i = d - 1;
-      while (i >= 0 && pick[i] == model.n - d + i) --i;
-      if (i < 0) break;
-      ++pick[i];
-      for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+      if (!internal::next_combination(pick, model.n)) break;
     }
     model.volume_scale = FixedPoint::For(total);
     for (const auto& [mask, term] : terms) {
@@ -537,11 +529,7 @@ std::vector<uint64_t> LimitedSubsets(int n, int k) {
 std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& options,
                                      int tolerate) {
   if (!options.sphere_radius) return std::nullopt;
-  Layout unit = layout;
-  for (Thruster& t : unit.thrusters) {
-    t.min_thrust_N /= t.max_thrust_N;
-    t.max_thrust_N = 1.0;
-  }
+  const Layout unit = unit_thrust_layout(layout);
   AuditOptions unit_options;
   unit_options.space = options.space;
   unit_options.force_scale_m = options.force_scale_m;

@@ -64,6 +64,28 @@ std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
   return out;
 }
 
+std::vector<bool> failure_mask(const Layout& layout, const std::vector<int>& failed) {
+  std::vector<bool> mask(layout.size(), false);
+  for (int i : failed) {
+    if (i < 0 || i >= layout.size()) {
+      throw InputError(layout.source, "failed",
+                       "thruster indices 0.." + std::to_string(layout.size() - 1),
+                       std::to_string(i));
+    }
+    mask[i] = true;
+  }
+  return mask;
+}
+
+Layout unit_thrust_layout(const Layout& layout) {
+  Layout unit = layout;
+  for (Thruster& t : unit.thrusters) {
+    t.min_thrust_N /= t.max_thrust_N;
+    t.max_thrust_N = 1.0;
+  }
+  return unit;
+}
+
 Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {
   const double largest = v.cwiseAbs().maxCoeff();
   if (!std::isfinite(largest) || largest == 0.0) {

@@ -87,6 +87,14 @@ struct Layout {
 std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
                                   const std::string& source);
 
+// Thruster indices as a mask over the layout (size n). Throws InputError naming `failed` for an
+// index out of range.
+std::vector<bool> failure_mask(const Layout& layout, const std::vector<int>& failed);
+
+// The layout with every max thrust 1 N and each min scaled with it (min_i / max_i): attainable
+// sets scale linearly with a common max thrust, so sizing happens here.
+Layout unit_thrust_layout(const Layout& layout);
+
 // A direction made unit length robustly: divided first by its largest |component| (so tiny,
 // huge and axis-aligned vectors come out exact), then by its norm.
 // Precondition: finite and not zero (checked by the loaders, which name the field).

@@ -448,10 +448,14 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
                                scene_overrides);
 }
 
-Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
+std::string lowercase_extension(const std::string& path) {
   std::string extension = fs::path(path).extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".json") return layout_from_json_file(path, scene_options);
+  return extension;
+}
+
+Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
+  if (lowercase_extension(path) == ".json") return layout_from_json_file(path, scene_options);
   if (!fs::exists(path)) throw InputError(path, "", "a layout file (.json or a scene)", "no such file");
   return layout_from_scene(path, scene_options);
 }

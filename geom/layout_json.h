@@ -22,6 +22,9 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
                              const std::string& base_dir,
                              const SceneOptions& scene_overrides = {});
 
+// A path's extension in lower case, with its dot (".glb"), or "".
+std::string lowercase_extension(const std::string& path);
+
 // A JSON layout (by extension .json) or a scene file (anything else assimp reads).
 Layout load_layout(const std::string& path, const SceneOptions& scene_options = {});
 

@@ -207,8 +207,7 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
     check.message += (check.message.empty() ? "" : "; ") + what;
   };
 
-  std::vector<bool> failed(layout.size(), false);
-  for (int i : options.failed) failed[i] = true;
+  const std::vector<bool> failed = failure_mask(layout, options.failed);
   const mpq_class closed_form = internal::closed_form_volume(exact.columns, layout, failed);
   check.closed_form_matches = closed_form == exact.volume;
   if (!check.closed_form_matches) {

@@ -18,14 +18,7 @@ using internal::Bits;
 
 Redundancy redundancy(const Layout& layout, Space space, const std::vector<int>& failed) {
   const int n = layout.size();
-  std::vector<bool> is_failed(n, false);
-  for (int i : failed) {
-    if (i < 0 || i >= n) {
-      throw InputError(layout.source, "failed", "thruster indices 0.." + std::to_string(n - 1),
-                       std::to_string(i));
-    }
-    is_failed[i] = true;
-  }
+  const std::vector<bool> is_failed = failure_mask(layout, failed);
   const internal::RationalMatrix columns = internal::exact_effectiveness(layout, space);
   const internal::IntegerZonotope z = internal::integer_zonotope(columns, layout, is_failed);
   internal::check_enumerable(z, layout);

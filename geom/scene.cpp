@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "geom/input_error.h"
+#include "geom/layout_json.h"
 #include "geom/internal/thruster_values.h"
 
 namespace thrustspace::geom {
@@ -77,8 +78,7 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
 }
 
 bool IsGltf(const std::string& path) {
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = lowercase_extension(path);
   return extension == ".gltf" || extension == ".glb";
 }
 

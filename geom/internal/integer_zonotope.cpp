@@ -186,11 +186,7 @@ void ForEachHyperplaneGeneral(const std::vector<IntegerVector>& p, int dimension
         visit(h);
       }
     }
-    int i = k - 1;
-    while (i >= 0 && pick[i] == m - k + i) --i;
-    if (i < 0) break;
-    ++pick[i];
-    for (int j = i + 1; j < k; ++j) pick[j] = pick[j - 1] + 1;
+    if (!next_combination(pick, m)) break;
   }
 }
 
@@ -207,6 +203,16 @@ Integer dot(const IntegerVector& a, const IntegerVector& b) {
   for (std::size_t k = 0; k < a.size(); ++k) mpz_addmul(sum.get_mpz_t(), a[k].get_mpz_t(),
                                                         b[k].get_mpz_t());
   return sum;
+}
+
+bool next_combination(std::vector<int>& pick, int m) {
+  const int k = static_cast<int>(pick.size());
+  int i = k - 1;
+  while (i >= 0 && pick[i] == m - k + i) --i;
+  if (i < 0) return false;
+  ++pick[i];
+  for (int j = i + 1; j < k; ++j) pick[j] = pick[j - 1] + 1;
+  return true;
 }
 
 void dot_into(Integer& out, const IntegerVector& a, const IntegerVector& b) {
@@ -422,11 +428,7 @@ mpq_class closed_form_volume(const RationalMatrix& columns, const Layout& layout
                  mpq_class(layout.thrusters[i].min_thrust_N);
     }
     volume += abs(rational_determinant(std::move(rows))) * product;
-    int i = d - 1;
-    while (i >= 0 && pick[i] == m - d + i) --i;
-    if (i < 0) break;
-    ++pick[i];
-    for (int j = i + 1; j < d; ++j) pick[j] = pick[j - 1] + 1;
+    if (!next_combination(pick, m)) break;
   }
   return volume;
 }

@@ -78,6 +78,10 @@ IntegerVector normal_of(const std::vector<const IntegerVector*>& vectors, int di
 Integer make_primitive(IntegerVector& v);
 
 Integer dot(const IntegerVector& a, const IntegerVector& b);
+
+// Advances `pick`, an increasing k-subset of 0..m-1, to the next one in lexicographic order;
+// false when it was the last.
+bool next_combination(std::vector<int>& pick, int m);
 // out = a . b, reusing out's storage.
 void dot_into(Integer& out, const IntegerVector& a, const IntegerVector& b);
 
