@@ -7,6 +7,7 @@ add_library(thrustspace_geom
   internal/exact.cpp
   internal/integer_zonotope.cpp
   internal/thruster_values.cpp
+  json_reader.cpp
   layout.cpp
   layout_json.cpp
   polytope_check.cpp
@@ -16,5 +17,5 @@ add_library(thrustspace_geom
 add_library(thrustspace::geom ALIAS thrustspace_geom)
 thrustspace_module(thrustspace_geom)
 target_link_libraries(thrustspace_geom
-  PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json gmpxx gmp mpfr)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL assimp::assimp gmpxx gmp mpfr)

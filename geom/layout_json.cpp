@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geom/input_error.h"
+#include "geom/json_reader.h"
 #include "geom/internal/thruster_values.h"
 
 namespace thrustspace::geom {
@@ -18,169 +19,15 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+using Reader = JsonReader;
 
-// --- messages -------------------------------------------------------------------------------
-
-std::string describe_json(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  const char* kind = value.type_name();
-  if (value.is_number()) kind = "number";
-  return text + " (" + kind + ")";
+// A per-thruster value (max_thrust_N, ...), checked by its key's rule.
+std::optional<double> OptionalThrusterValue(const Reader& in, const json& object,
+                                            const std::string& path, const char* key) {
+  std::optional<double> number = in.OptionalNumber(object, path, key);
+  if (number) internal::check_value(key, *number, in.source(), Reader::Join(path, key));
+  return number;
 }
-
-// --- duplicate keys -------------------------------------------------------------------------
-
-// nlohmann::json keeps the last of duplicate keys silently; a parser callback catches them with
-// the JSON path of the second occurrence.
-class DuplicateKeyCheck {
- public:
-  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
-
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        BeginElement();
-        frames_.push_back(Frame{false, -1, {}, {}});
-        break;
-      case json::parse_event_t::array_start:
-        BeginElement();
-        frames_.push_back(Frame{true, -1, {}, {}});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& frame = frames_.back();
-        frame.key = parsed.get<std::string>();
-        if (!frame.keys.insert(frame.key).second) {
-          throw InputError(source_, Path(), "each key once in an object",
-                           "\"" + frame.key + "\" a second time");
-        }
-        break;
-      }
-      case json::parse_event_t::value:
-        BeginElement();
-        break;
-    }
-    return true;
-  }
-
- private:
-  struct Frame {
-    bool is_array;
-    int index;
-    std::set<std::string> keys;
-    std::string key;
-  };
-
-  void BeginElement() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
-  }
-
-  std::string Path() const {
-    std::string path;
-    for (const Frame& frame : frames_) {
-      if (frame.is_array) {
-        path += "[" + std::to_string(frame.index) + "]";
-      } else {
-        if (!path.empty()) path += ".";
-        path += frame.key;
-      }
-    }
-    return path;
-  }
-
-  std::string source_;
-  std::vector<Frame> frames_;
-};
-
-// --- typed reading with paths ---------------------------------------------------------------
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  const std::string& source() const { return source_; }
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected,
-                         const std::string& found) const {
-    throw InputError(source_, path, expected, found);
-  }
-
-  // Checks that `value` is an object whose keys are all in `allowed`.
-  void Object(const json& value, const std::string& path,
-              std::initializer_list<const char*> allowed) const {
-    if (!value.is_object()) Fail(path, "an object", describe_json(value));
-    for (const auto& [key, unused] : value.items()) {
-      bool known = false;
-      for (const char* name : allowed) known = known || key == name;
-      if (!known) {
-        std::string list;
-        for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
-        Fail(Join(path, key), "one of the keys " + list, "unknown key \"" + key + "\"");
-      }
-    }
-  }
-
-  double Number(const json& value, const std::string& path) const {
-    if (!value.is_number()) Fail(path, "a number", describe_json(value));
-    const double number = value.get<double>();
-    if (!std::isfinite(number)) Fail(path, "a finite number", describe_json(value));
-    return number;
-  }
-
-  std::optional<double> OptionalNumber(const json& object, const std::string& path,
-                                       const char* key) const {
-    if (!object.contains(key)) return std::nullopt;
-    return Number(object.at(key), Join(path, key));
-  }
-
-  // A per-thruster value (max_thrust_N, ...), checked by its key's rule.
-  std::optional<double> OptionalThrusterValue(const json& object, const std::string& path,
-                                              const char* key) const {
-    std::optional<double> number = OptionalNumber(object, path, key);
-    if (number) internal::check_value(key, *number, source_, Join(path, key));
-    return number;
-  }
-
-  int Integer(const json& value, const std::string& path) const {
-    if (!value.is_number_integer()) Fail(path, "an integer", describe_json(value));
-    const auto number = value.get<long long>();
-    if (number < -1000000000LL || number > 1000000000LL) {
-      Fail(path, "an integer of reasonable size", describe_json(value));
-    }
-    return static_cast<int>(number);
-  }
-
-  std::string String(const json& value, const std::string& path) const {
-    if (!value.is_string()) Fail(path, "a string", describe_json(value));
-    return value.get<std::string>();
-  }
-
-  Eigen::Vector3d Vector3(const json& value, const std::string& path) const {
-    if (!value.is_array() || value.size() != 3) {
-      Fail(path, "an array of 3 numbers", describe_json(value));
-    }
-    Eigen::Vector3d v;
-    for (int k = 0; k < 3; ++k) v[k] = Number(value[k], path + "[" + std::to_string(k) + "]");
-    return v;
-  }
-
-  Eigen::Vector3d Direction(const json& value, const std::string& path) const {
-    const Eigen::Vector3d v = Vector3(value, path);
-    if (v.isZero(0.0)) Fail(path, "a direction of non-zero length", describe_json(value));
-    return unit_direction(v);
-  }
-
-  static std::string Join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
- private:
-  std::string source_;
-};
 
 // --- sections -------------------------------------------------------------------------------
 
@@ -188,10 +35,10 @@ ThrusterDefaults ReadDefaults(const Reader& in, const json& value) {
   const std::string path = "defaults";
   in.Object(value, path, {"max_thrust_N", "min_thrust_N", "isp_s", "failure_rate_per_s"});
   ThrusterDefaults defaults;
-  defaults.max_thrust_N = in.OptionalThrusterValue(value, path, "max_thrust_N");
-  defaults.min_thrust_N = in.OptionalThrusterValue(value, path, "min_thrust_N");
-  defaults.isp_s = in.OptionalThrusterValue(value, path, "isp_s");
-  defaults.failure_rate_per_s = in.OptionalThrusterValue(value, path, "failure_rate_per_s");
+  defaults.max_thrust_N = OptionalThrusterValue(in, value, path, "max_thrust_N");
+  defaults.min_thrust_N = OptionalThrusterValue(in, value, path, "min_thrust_N");
+  defaults.isp_s = OptionalThrusterValue(in, value, path, "isp_s");
+  defaults.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
   if (defaults.max_thrust_N && defaults.min_thrust_N &&
       !(*defaults.min_thrust_N < *defaults.max_thrust_N)) {
     in.Fail("defaults.min_thrust_N", "min_thrust_N < max_thrust_N",
@@ -330,10 +177,10 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   }
 
   internal::ThrusterValues given;
-  given.max_thrust_N = in.OptionalThrusterValue(value, path, "max_thrust_N");
-  given.min_thrust_N = in.OptionalThrusterValue(value, path, "min_thrust_N");
-  given.isp_s = in.OptionalThrusterValue(value, path, "isp_s");
-  given.failure_rate_per_s = in.OptionalThrusterValue(value, path, "failure_rate_per_s");
+  given.max_thrust_N = OptionalThrusterValue(in, value, path, "max_thrust_N");
+  given.min_thrust_N = OptionalThrusterValue(in, value, path, "min_thrust_N");
+  given.isp_s = OptionalThrusterValue(in, value, path, "isp_s");
+  given.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
   internal::apply_values(thruster, given, defaults, {in.source(), path + ".", "defaults"});
   return thruster;
 }
@@ -350,17 +197,6 @@ void CheckUniqueIds(const Reader& in, const std::vector<Thruster>& thrusters) {
   }
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw InputError(path, "", "a readable file",
-                     fs::exists(path) ? "a file that cannot be opened" : "no such file");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
 std::string Resolve(const std::string& base_dir, const std::string& file) {
   const fs::path path(file);
   if (path.is_absolute() || base_dir.empty()) return path.lexically_normal().string();
@@ -372,16 +208,7 @@ std::string Resolve(const std::string& base_dir, const std::string& file) {
 Layout layout_from_json_text(const std::string& text, const std::string& source,
                              const std::string& base_dir, const SceneOptions& scene_overrides) {
   const Reader in(source);
-  json root;
-  try {
-    root = json::parse(text, DuplicateKeyCheck(source));
-  } catch (const json::exception& error) {
-    // e.g. "parse error at line 3, column 5: syntax error while parsing value - ..."
-    std::string what = error.what();
-    const auto bracket = what.find("] ");
-    if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    in.Fail("", "well-formed JSON (numbers finite, no NaN or Infinity)", what);
-  }
+  const json root = parse_json(text, source);
 
   in.Object(root, "",
             {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
@@ -444,7 +271,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
 }
 
 Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_overrides) {
-  return layout_from_json_text(ReadFile(path), path, fs::path(path).parent_path().string(),
+  return layout_from_json_text(read_text_file(path), path, fs::path(path).parent_path().string(),
                                scene_overrides);
 }
 

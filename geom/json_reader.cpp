@@ -1,0 +1,185 @@
+#include "geom/json_reader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "geom/input_error.h"
+#include "geom/layout.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// --- duplicate keys -------------------------------------------------------------------------
+
+// nlohmann::json keeps the last of duplicate keys silently; a parser callback catches them with
+// the JSON path of the second occurrence.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        BeginElement();
+        frames_.push_back(Frame{false, -1, {}, {}});
+        break;
+      case json::parse_event_t::array_start:
+        BeginElement();
+        frames_.push_back(Frame{true, -1, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        if (!frame.keys.insert(frame.key).second) {
+          throw InputError(source_, Path(), "each key once in an object",
+                           "\"" + frame.key + "\" a second time");
+        }
+        break;
+      }
+      case json::parse_event_t::value:
+        BeginElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool is_array;
+    int index;
+    std::set<std::string> keys;
+    std::string key;
+  };
+
+  void BeginElement() {
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+  }
+
+  std::string Path() const {
+    std::string path;
+    for (const Frame& frame : frames_) {
+      if (frame.is_array) {
+        path += "[" + std::to_string(frame.index) + "]";
+      } else {
+        if (!path.empty()) path += ".";
+        path += frame.key;
+      }
+    }
+    return path;
+  }
+
+  std::string source_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+std::string describe_json(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  const char* kind = value.type_name();
+  if (value.is_number()) kind = "number";
+  return text + " (" + kind + ")";
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw InputError(path, "", "a readable file",
+                     fs::exists(path) ? "a file that cannot be opened" : "no such file");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+json parse_json(const std::string& text, const std::string& source) {
+  try {
+    return json::parse(text, DuplicateKeyCheck(source));
+  } catch (const json::exception& error) {
+    // e.g. "parse error at line 3, column 5: syntax error while parsing value - ..."
+    std::string what = error.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InputError(source, "", "well-formed JSON (numbers finite, no NaN or Infinity)", what);
+  }
+}
+
+void JsonReader::Fail(const std::string& path, const std::string& expected,
+                      const std::string& found) const {
+  throw InputError(source_, path, expected, found);
+}
+
+void JsonReader::Object(const json& value, const std::string& path,
+                        std::initializer_list<const char*> allowed) const {
+  if (!value.is_object()) Fail(path, "an object", describe_json(value));
+  for (const auto& [key, unused] : value.items()) {
+    bool known = false;
+    for (const char* name : allowed) known = known || key == name;
+    if (!known) {
+      std::string list;
+      for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+      Fail(Join(path, key), "one of the keys " + list, "unknown key \"" + key + "\"");
+    }
+  }
+}
+
+double JsonReader::Number(const json& value, const std::string& path) const {
+  if (!value.is_number()) Fail(path, "a number", describe_json(value));
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) Fail(path, "a finite number", describe_json(value));
+  return number;
+}
+
+std::optional<double> JsonReader::OptionalNumber(const json& object, const std::string& path,
+                                                 const char* key) const {
+  if (!object.contains(key)) return std::nullopt;
+  return Number(object.at(key), Join(path, key));
+}
+
+int JsonReader::Integer(const json& value, const std::string& path) const {
+  if (!value.is_number_integer()) Fail(path, "an integer", describe_json(value));
+  const auto number = value.get<long long>();
+  if (number < -1000000000LL || number > 1000000000LL) {
+    Fail(path, "an integer of reasonable size", describe_json(value));
+  }
+  return static_cast<int>(number);
+}
+
+bool JsonReader::Boolean(const json& value, const std::string& path) const {
+  if (!value.is_boolean()) Fail(path, "true or false", describe_json(value));
+  return value.get<bool>();
+}
+
+std::string JsonReader::String(const json& value, const std::string& path) const {
+  if (!value.is_string()) Fail(path, "a string", describe_json(value));
+  return value.get<std::string>();
+}
+
+Eigen::Vector3d JsonReader::Vector3(const json& value, const std::string& path) const {
+  if (!value.is_array() || value.size() != 3) {
+    Fail(path, "an array of 3 numbers", describe_json(value));
+  }
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) v[k] = Number(value[k], path + "[" + std::to_string(k) + "]");
+  return v;
+}
+
+Eigen::Vector3d JsonReader::Direction(const json& value, const std::string& path) const {
+  const Eigen::Vector3d v = Vector3(value, path);
+  if (v.isZero(0.0)) Fail(path, "a direction of non-zero length", describe_json(value));
+  return unit_direction(v);
+}
+
+}  // namespace thrustspace::geom

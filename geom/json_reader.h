@@ -1,0 +1,57 @@
+#pragma once
+
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace thrustspace::geom {
+
+// Shared by every JSON input of the toolkit (layouts, scenarios): parsing that rejects duplicate
+// keys, and typed reads that throw InputError naming the file, the JSON path, what was expected
+// and what was found ("layouts/x.json: thrusters[3].max_thrust_N: expected a number, found ...").
+
+// The whole file as text; throws InputError naming the path when it cannot be read.
+std::string read_text_file(const std::string& path);
+
+// Parses JSON text; throws InputError for malformed text or a key given twice in one object.
+nlohmann::json parse_json(const std::string& text, const std::string& source);
+
+// A value as a short text for messages: `"abc" (string)`, `1e400 (number)`.
+std::string describe_json(const nlohmann::json& value);
+
+class JsonReader {
+ public:
+  explicit JsonReader(std::string source) : source_(std::move(source)) {}
+
+  const std::string& source() const { return source_; }
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& expected,
+                         const std::string& found) const;
+
+  // Checks that `value` is an object whose keys are all in `allowed`.
+  void Object(const nlohmann::json& value, const std::string& path,
+              std::initializer_list<const char*> allowed) const;
+  // A finite number.
+  double Number(const nlohmann::json& value, const std::string& path) const;
+  std::optional<double> OptionalNumber(const nlohmann::json& object, const std::string& path,
+                                       const char* key) const;
+  // An integer within +-1e9.
+  int Integer(const nlohmann::json& value, const std::string& path) const;
+  bool Boolean(const nlohmann::json& value, const std::string& path) const;
+  std::string String(const nlohmann::json& value, const std::string& path) const;
+  Eigen::Vector3d Vector3(const nlohmann::json& value, const std::string& path) const;
+  // A non-zero vector, normalised.
+  Eigen::Vector3d Direction(const nlohmann::json& value, const std::string& path) const;
+
+  static std::string Join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace thrustspace::geom
