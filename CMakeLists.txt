@@ -35,6 +35,7 @@ endfunction()
 add_subdirectory(geom)
 add_subdirectory(reliability)
 add_subdirectory(alloc)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(THRUSTSPACE_BUILD_TESTS)

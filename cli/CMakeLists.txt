@@ -6,7 +6,9 @@ add_executable(thrustspace
   info.cpp
   layout_options.cpp
   main.cpp
+  output_folder.cpp
   reliability.cpp
+  simulate.cpp
 )
 thrustspace_module(thrustspace)
-target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc thrustspace::sim thrustspace::render CLI11::CLI11 nlohmann_json::nlohmann_json)

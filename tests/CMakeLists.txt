@@ -25,5 +25,6 @@ target_compile_definitions(thrustspace_test_support INTERFACE
 add_subdirectory(geom)
 add_subdirectory(reliability)
 add_subdirectory(alloc)
+add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(bench)

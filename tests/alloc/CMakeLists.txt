@@ -7,3 +7,16 @@ thrustspace_module(alloc_tests)
 target_link_libraries(alloc_tests PRIVATE
   thrustspace::alloc thrustspace_test_support CGAL::CGAL GTest::gmock GTest::gtest_main)
 gtest_discover_tests(alloc_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(sim_tests
+  sim/attitude_test.cpp
+  sim/modulator_test.cpp
+  sim/pd_control_test.cpp
+  sim/propulsion_mass_test.cpp
+  sim/scenario_test.cpp
+  sim/simulation_test.cpp
+)
+thrustspace_module(sim_tests)
+target_link_libraries(sim_tests PRIVATE
+  thrustspace::sim thrustspace_test_support GTest::gmock GTest::gtest_main)
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)

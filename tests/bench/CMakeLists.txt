@@ -13,3 +13,7 @@ add_executable(alloc_bench alloc_bench.cpp)
 thrustspace_module(alloc_bench)
 target_link_libraries(alloc_bench PRIVATE thrustspace::alloc thrustspace_test_support
   benchmark::benchmark)
+add_executable(sim_bench sim_bench.cpp)
+thrustspace_module(sim_bench)
+target_link_libraries(sim_bench PRIVATE thrustspace::sim thrustspace_test_support
+  benchmark::benchmark)

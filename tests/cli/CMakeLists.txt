@@ -4,6 +4,7 @@ add_executable(cli_tests
   audit_test.cpp
   info_test.cpp
   reliability_test.cpp
+  simulate_test.cpp
 )
 thrustspace_module(cli_tests)
 target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
@@ -31,4 +32,11 @@ foreach(layout IN ITEMS ghobadi2020-config1.json ghobadi2020-config2.json
                        ghobadi2020-config3.json example-bus.json example-bus-geometric.json)
   add_test(NAME layout.reliability.${layout}
     COMMAND thrustspace reliability "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
+endforeach()
+
+# The closed-loop manoeuvre for every reference layout with a spacecraft inertia (paper 1's three).
+foreach(layout IN ITEMS ghobadi2020-config1.json ghobadi2020-config2.json ghobadi2020-config3.json)
+  add_test(NAME layout.simulate.${layout}
+    COMMAND thrustspace simulate "${PROJECT_SOURCE_DIR}/layouts/${layout}" --strict
+            --out "${CMAKE_CURRENT_BINARY_DIR}/simulate-${layout}")
 endforeach()

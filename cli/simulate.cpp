@@ -1,0 +1,268 @@
+#include "cli/simulate.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "alloc/sim/scenario.h"
+#include "alloc/sim/simulation.h"
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "cli/output_folder.h"
+#include "cli/progress.h"
+#include "geom/input_error.h"
+#include "render/plot.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+namespace sim = alloc::sim;
+
+struct SimulateOptions {
+  LayoutOptions layout;
+  std::string scenario;
+  std::optional<std::string> fail;
+  std::optional<double> fail_at;
+  std::optional<std::string> allocator;
+  std::optional<std::string> modulator;
+  std::optional<double> duration;
+  std::string out;
+  bool json = false;
+  bool strict = false;
+};
+
+std::string Csv(const sim::SimulationResult& r) {
+  std::ostringstream out;
+  out << "time_s,q_w,q_x,q_y,q_z,yaw_deg,pitch_deg,roll_deg,p_radps,q_radps,r_radps,error_deg,"
+         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,torque_mean_x_Nm,torque_mean_y_Nm,"
+         "torque_mean_z_Nm";
+  for (const sim::ThrusterUse& t : r.thrusters) out << ",thrust_mean_" << t.id << "_N";
+  out << ",propellant_kg\n";
+  const sim::TimeHistory& h = r.history;
+  char cell[48];
+  const auto put = [&](double v) {
+    std::snprintf(cell, sizeof cell, ",%.9g", v + 0.0);  // no "-0"
+    out << cell;
+  };
+  for (std::size_t s = 0; s < h.time_s.size(); ++s) {
+    std::snprintf(cell, sizeof cell, "%.6f", h.time_s[s]);
+    out << cell;
+    for (int k = 0; k < 4; ++k) put(h.q_NB[s][k]);
+    for (int k = 0; k < 3; ++k) put(h.euler_deg[s][k]);
+    for (int k = 0; k < 3; ++k) put(h.omega_radps[s][k]);
+    put(h.error_deg[s]);
+    for (int k = 0; k < 3; ++k) put(h.torque_command_Nm[s][k]);
+    for (int k = 0; k < 3; ++k) put(h.torque_applied_Nm[s][k]);
+    for (int i = 0; i < h.thrust_N[s].size(); ++i) put(h.thrust_N[s][i]);
+    put(h.propellant_kg[s]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+render::Series Component(const std::string& name, const std::vector<double>& t,
+                         const std::vector<Eigen::Vector3d>& v, int k, double scale = 1.0) {
+  render::Series s{name, t, std::vector<double>(t.size()), false};
+  for (std::size_t i = 0; i < t.size(); ++i) s.y[i] = v[i][k] * scale;
+  return s;
+}
+
+std::string Title(const sim::SimulationResult& r, const std::string& what) {
+  std::string title = what + " - " + r.layout + ", " + r.allocator + " + " + r.modulator;
+  if (!r.failed_ids.empty()) {
+    title += ", failed {";
+    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
+    title += "}";
+  }
+  return title;
+}
+
+void AddPlots(OutputFolder& folder, const sim::SimulationResult& r, const sim::Scenario& scenario) {
+  const sim::TimeHistory& h = r.history;
+  const std::vector<double>& t = h.time_s;
+  const char* axis[] = {"yaw", "pitch", "roll"};
+  const char* rate[] = {"p", "q", "r"};
+
+  render::LineFigure euler{Title(r, "Euler angles (3-2-1)"), "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    render::Panel panel{std::string(axis[k]) + " [deg]", {}, std::nullopt, {}};
+    panel.series.push_back(Component(axis[k], t, h.euler_deg, k));
+    panel.series.push_back(render::Series{
+        "target", {t.front(), t.back()},
+        {scenario.target_euler_deg[k], scenario.target_euler_deg[k]}, true});
+    euler.panels.push_back(panel);
+  }
+  folder.Add("euler.png", render::line_plot_png(euler));
+
+  render::LineFigure rates{Title(r, "Body rates"), "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    rates.panels.push_back(render::Panel{std::string(rate[k]) + " [deg/s]",
+                                         {Component(rate[k], t, h.omega_radps, k, 180.0 / M_PI)},
+                                         std::nullopt,
+                                         {}});
+  }
+  folder.Add("rates.png", render::line_plot_png(rates));
+
+  render::LineFigure error{Title(r, "Attitude error"), "time [s]", {}};
+  render::Panel error_panel{"error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt,
+                            {r.band_deg}};
+  error.panels.push_back(error_panel);
+  render::Panel torque_panel{"torque [N m]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) {
+    torque_panel.series.push_back(
+        Component(std::string("M") + "xyz"[k] + " (interval mean)", t, h.torque_applied_Nm, k));
+  }
+  error.panels.push_back(torque_panel);
+  folder.Add("error.png", render::line_plot_png(error));
+
+  render::LineFigure fuel{Title(r, "Propellant used"), "time [s]", {}};
+  std::vector<double> grams(h.propellant_kg.size());
+  for (std::size_t i = 0; i < grams.size(); ++i) grams[i] = 1000.0 * h.propellant_kg[i];
+  fuel.panels.push_back(render::Panel{"propellant [g]", {{"propellant", t, grams, false}},
+                                      std::nullopt, {}});
+  fuel.height_px = 420;
+  folder.Add("propellant.png", render::line_plot_png(fuel));
+
+  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
+                               std::max(r.duration_s, r.step_s), {}};
+  for (const sim::ThrusterUse& use : r.thrusters) {
+    firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
+  }
+  folder.Add("firings.png", render::raster_png(firings));
+}
+
+json Summary(const sim::SimulationResult& r, const std::vector<std::string>& files) {
+  json thrusters = json::array();
+  for (const sim::ThrusterUse& t : r.thrusters) {
+    thrusters.push_back({{"id", t.id},
+                         {"pulses", t.pulses},
+                         {"on_time_s", t.on_time_s},
+                         {"impulse_Ns", t.impulse_Ns},
+                         {"propellant_kg", t.propellant_kg}});
+  }
+  return {{"layout", r.layout},
+          {"scenario", r.scenario},
+          {"allocator", r.allocator},
+          {"modulator", r.modulator},
+          {"failed", r.failed_ids},
+          {"failure_time_s", r.failure_time_s},
+          {"duration_s", r.duration_s},
+          {"step_s", r.step_s},
+          {"verdict", r.passed ? "pass" : "fail"},
+          {"reason", r.reason},
+          {"band_deg", r.band_deg},
+          {"settling_time_s", Optional(r.settling_time_s)},
+          {"final_error_deg", r.final_error_deg},
+          {"max_error_deg", r.max_error_deg},
+          {"max_error_after_settling_deg", r.max_error_after_settling_deg},
+          {"max_rate_radps", r.max_rate_radps},
+          {"propellant_kg", r.propellant_kg},
+          {"total_impulse_Ns", r.total_impulse_Ns},
+          {"allocations",
+           {{"exact", r.allocations_exact},
+            {"saturated", r.allocations_saturated},
+            {"infeasible", r.allocations_infeasible}}},
+          {"thrusters", thrusters},
+          {"propulsion_mass",
+           {{"thrusters", r.mass.thrusters},
+            {"thruster_unit_mass_kg", r.mass.thruster_unit_mass_kg},
+            {"thrusters_kg", r.mass.thrusters_kg},
+            {"propellant_kg", r.mass.propellant_kg},
+            {"tank_kg", r.mass.tank_kg},
+            {"other_kg", r.mass.other_kg},
+            {"total_kg", r.mass.total_kg}}},
+          {"files", files}};
+}
+
+int RunSimulate(const SimulateOptions& o) {
+  const geom::Layout layout = o.layout.Load();
+  sim::Scenario scenario = o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
+  if (o.fail) {
+    scenario.failed_ids.clear();
+    for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
+      scenario.failed_ids.push_back(layout.thrusters[i].id);
+    }
+  }
+  if (o.fail_at) scenario.failure_time_s = *o.fail_at;
+  if (o.allocator) scenario.allocator = *o.allocator;
+  if (o.duration) scenario.duration_s = *o.duration;
+  if (o.modulator) {
+    scenario.modulator.kind =
+        *o.modulator == "pwm" ? sim::ModulatorKind::kPwm : sim::ModulatorKind::kPwpf;
+  }
+  sim::check_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
+  OutputFolder folder(o.out, "--out");
+
+  Progress progress("% simulated");
+  const sim::SimulationResult r = sim::simulate(layout, scenario, [&](double fraction) {
+    progress.Update(static_cast<uint64_t>(fraction * 100), 100);
+  });
+  progress.Finish();
+
+  folder.Add("simulation.csv", Csv(r));
+  AddPlots(folder, r, scenario);
+  const char* names[] = {"simulation.csv", "euler.png", "rates.png", "error.png",
+                         "propellant.png", "firings.png", "summary.json"};
+  std::vector<std::string> files;
+  for (const char* name : names) files.push_back((std::filesystem::path(o.out) / name).string());
+  const json summary = Summary(r, files);
+  folder.Add("summary.json", summary.dump(2) + "\n");
+  folder.Commit();
+
+  if (o.json) {
+    std::cout << summary.dump(2) << "\n";
+    return o.strict && !r.passed ? 1 : 0;
+  }
+  std::string failed;
+  for (const std::string& id : r.failed_ids) failed += (failed.empty() ? "" : ",") + id;
+  std::printf("simulate %s: %s + %s, %.1f s at %.3g s steps%s\n", r.layout.c_str(),
+              r.allocator.c_str(), r.modulator.c_str(), r.duration_s, r.step_s,
+              failed.empty() ? "" : (", failed {" + failed + "}").c_str());
+  std::printf("  verdict:          %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
+  if (r.settling_time_s) std::printf("  settling time:    %.2f s\n", *r.settling_time_s);
+  std::printf("  final error:      %.4g deg (max %.4g deg)\n", r.final_error_deg, r.max_error_deg);
+  std::printf("  propellant:       %.6g kg\n", r.propellant_kg);
+  std::printf("  total impulse:    %.6g N s\n", r.total_impulse_Ns);
+  std::printf("  propulsion mass:  %d x %.3g kg thrusters + %.4g kg propellant + %.3g kg tank + "
+              "%.3g kg other = %.4g kg\n",
+              r.mass.thrusters, r.mass.thruster_unit_mass_kg, r.mass.propellant_kg, r.mass.tank_kg,
+              r.mass.other_kg, r.mass.total_kg);
+  std::printf("  wrote %s/{simulation.csv, summary.json, euler, rates, error, propellant, firings .png}\n",
+              o.out.c_str());
+  return o.strict && !r.passed ? 1 : 0;
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* command = app.add_subcommand(
+      "simulate",
+      "closed-loop attitude manoeuvre (paper 1): PD law, allocator, PWPF modulator, on/off "
+      "thrusters, failures; writes a CSV, PNG plots and a pass/fail verdict");
+  options->layout.AddTo(*command);
+  command->add_option("--scenario", options->scenario,
+                      "scenario file (thrustspace-scenario/1, alloc/sim/README.md); default: "
+                      "paper 1's manoeuvre (0,0,0) -> (10,20,-15) deg yaw, pitch, roll")
+      ->check(CLI::ExistingFile);
+  command->add_option("--fail", options->fail, "failed thruster ids, e.g. 1,8 (overrides the scenario)");
+  command->add_option("--fail-at", options->fail_at, "time the failures start [s] (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--allocator", options->allocator, "allocator (default lp, as in paper 1)")
+      ->check(CLI::IsMember({"pinv", "rpi", "direct", "lp", "qp", "enum"}));
+  command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
+      ->check(CLI::IsMember({"pwpf", "pwm"}));
+  command->add_option("--duration", options->duration,
+                      "simulated time [s] (default: the layout's mission.duration_s, else 400)")
+      ->check(CLI::Range(1e-9, 1e6));
+  command->add_option("--out", options->out, "output folder (created; its parent must exist)")
+      ->required();
+  command->add_flag("--json", options->json, "print the summary as JSON on stdout");
+  command->add_flag("--strict", options->strict, "exit 1 when the verdict is fail");
+  command->callback([options, &exit_code] { exit_code = RunSimulate(*options); });
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,134 @@
+// `thrustspace simulate` end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(SimulateCommand, WritesCsvPlotsAndSummary) {
+  const TempDir dir;
+  const std::string out = dir.File("run");
+  const CliResult r = RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                                     "' --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);  // stdout is one JSON object and nothing else
+  for (const char* key : {"verdict", "settling_time_s", "final_error_deg", "propellant_kg",
+                          "total_impulse_Ns", "propulsion_mass", "thrusters", "allocations"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["verdict"], "pass");
+  EXPECT_EQ(summary["allocator"], "lp");
+  EXPECT_EQ(summary["modulator"], "pwpf");
+  EXPECT_EQ(json::parse(ReadAll(out + "/summary.json")), summary);
+  for (const char* png : {"euler.png", "rates.png", "error.png", "propellant.png", "firings.png"}) {
+    const std::string bytes = ReadAll(out + "/" + png);
+    EXPECT_EQ(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << png;
+  }
+  std::ifstream csv(out + "/simulation.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("time_s,q_w,q_x,q_y,q_z,yaw_deg,pitch_deg,roll_deg,p_radps"));
+  EXPECT_THAT(header, HasSubstr("thrust_mean_8_N,propellant_kg"));
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 4001);
+  // No temporary files left beside the outputs.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 7);
+}
+
+TEST(SimulateCommand, Config2WithFailures1And8FailsAndStrictExits1) {
+  const TempDir dir;
+  const std::string command = "simulate '" + LayoutPath("ghobadi2020-config2.json") +
+                              "' --fail 1,8 --out '" + dir.File("run") + "'";
+  const CliResult r = RunIn(dir, command);
+  ASSERT_EQ(r.exit_code, 0) << r.err;  // the command ran; the verdict is data
+  EXPECT_THAT(r.out, HasSubstr("verdict:          fail - never settled"));
+  EXPECT_THAT(r.out, HasSubstr("propulsion mass:  8 x 0.12 kg thrusters"));
+  EXPECT_EQ(RunIn(dir, command + " --strict").exit_code, 1);
+}
+
+TEST(SimulateCommand, ScenarioFileAndFlagsOverride) {
+  const TempDir dir;
+  const std::string scenario = dir.Write("s.json", R"({"format": "thrustspace-scenario/1",
+    "name": "short", "duration_s": 60, "target_euler_deg": [5, 0, 0], "allocator": "qp",
+    "failures": {"ids": ["2"], "at_s": 10}})");
+  const CliResult r =
+      RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config1.json") + "' --scenario '" +
+                     scenario + "' --allocator rpi --modulator pwm --out '" + dir.File("run") +
+                     "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["scenario"], "short");
+  EXPECT_EQ(summary["allocator"], "rpi");  // the flag wins
+  EXPECT_EQ(summary["modulator"], "pwm");
+  EXPECT_EQ(summary["duration_s"], 60.0);
+  EXPECT_EQ(summary["failed"], json::array({"2"}));
+  EXPECT_EQ(summary["failure_time_s"], 10.0);
+  EXPECT_EQ(summary["verdict"], "pass");
+}
+
+TEST(SimulateCommand, BadInputExits3WithoutOutput) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config1.json");
+  const std::string out = dir.File("run");
+  struct Case {
+    std::string arguments, message;
+  };
+  const std::string no_inertia = dir.Write(
+      "no-inertia.json",
+      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1, "isp_s": 70},
+          "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
+                        {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
+                        {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
+  const std::string bad_scenario =
+      dir.Write("bad.json", R"({"format": "thrustspace-scenario/1", "modulator": {"u_off": 2}})");
+  for (const Case& c : std::vector<Case>{
+           {"'" + layout + "' --fail 1,99 --out '" + out + "'", "--fail"},
+           {"'" + no_inertia + "' --out '" + out + "'", "spacecraft.inertia_kgm2"},
+           {"'" + layout + "' --scenario '" + bad_scenario + "' --out '" + out + "'",
+            "bad.json: modulator.u_off: expected a level in [0, u_on)"},
+           {"'" + layout + "' --out '" + dir.File("missing/run") + "'",
+            "expected an output folder whose parent exists"}}) {
+    SCOPED_TRACE(c.arguments);
+    const CliResult r = RunIn(dir, "simulate " + c.arguments);
+    EXPECT_EQ(r.exit_code, 3) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(r.out.empty());
+  }
+  EXPECT_EQ(RunIn(dir, "simulate '" + layout + "' --allocator magic --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(RunIn(dir, "simulate '" + layout + "'").exit_code, 2);  // --out is required
+  for (const char* flag : {"--duration -5", "--duration 0", "--fail-at -1", "--modulator bang"}) {
+    const CliResult r = RunIn(dir, "simulate '" + layout + "' " + flag + " --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << flag;
+    EXPECT_THAT(r.err, HasSubstr(std::string(flag).substr(0, std::string(flag).find(' '))));
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace thrustspace::testing

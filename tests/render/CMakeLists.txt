@@ -1,0 +1,7 @@
+add_executable(render_tests
+  plot_test.cpp
+)
+thrustspace_module(render_tests)
+target_link_libraries(render_tests PRIVATE
+  thrustspace::render thrustspace_test_support GTest::gmock GTest::gtest_main)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,88 @@
+#include "render/plot.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+namespace thrustspace::render {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+// Width and height from the PNG's IHDR chunk.
+std::pair<uint32_t, uint32_t> PngSize(const std::string& png) {
+  const auto word = [&](std::size_t at) {
+    uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(png[at + k]);
+    return v;
+  };
+  return {word(16), word(20)};
+}
+
+bool IsPng(const std::string& bytes) {
+  return bytes.size() > 24 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 &&
+         bytes.compare(12, 4, "IHDR") == 0;
+}
+
+LineFigure Sine(int points) {
+  Series s{"sin", {}, {}, false};
+  for (int i = 0; i < points; ++i) {
+    s.x.push_back(i * 0.01);
+    s.y.push_back(std::sin(i * 0.01));
+  }
+  return LineFigure{"a title", "time [s]",
+                    {Panel{"y [m]", {s}, std::nullopt, {0.5}}, Panel{"z [m]", {s}, std::pair{-2.0, 2.0}, {}}}};
+}
+
+TEST(Plot, LinePlotIsADeterministicPngOfTheAskedSize) {
+  const LineFigure figure = Sine(40000);  // long series: the per-pixel min/max reduction
+  const std::string a = line_plot_png(figure);
+  ASSERT_TRUE(IsPng(a));
+  EXPECT_EQ(PngSize(a), (std::pair<uint32_t, uint32_t>{1100, 70 + 250 * 2 + 30}));
+  EXPECT_EQ(a, line_plot_png(figure));  // same bytes
+  LineFigure other = figure;
+  other.panels[0].series[0].y[100] += 1.0;
+  EXPECT_NE(a, line_plot_png(other));  // the data reaches the image
+}
+
+TEST(Plot, RasterAndBarChart) {
+  RasterFigure raster{"firings", "time [s]", 0.0, 10.0,
+                      {RasterRow{"1", {{0.0, 1.0}, {2.0, 2.01}}}, RasterRow{"2", {}}}};
+  const std::string r = raster_png(raster);
+  ASSERT_TRUE(IsPng(r));
+  EXPECT_EQ(PngSize(r).second, 44u + 28 * 2 + 60);
+  BarFigure bars{"active states", "failures", "states", {"0", "1", "2"},
+                 {BarSeries{"config 3", {1, 8, 28}}, BarSeries{"config 2", {1, 8, 16}}}};
+  const std::string b = bar_chart_png(bars);
+  ASSERT_TRUE(IsPng(b));
+  EXPECT_EQ(PngSize(b), (std::pair<uint32_t, uint32_t>{900, 560}));
+}
+
+TEST(Plot, InconsistentDataIsRefused) {
+  LineFigure bad = Sine(10);
+  bad.panels[0].series[0].y.pop_back();
+  EXPECT_THAT([&] { line_plot_png(bad); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("x and y lengths differ")));
+  LineFigure nan = Sine(10);
+  nan.panels[1].series[0].y[3] = std::nan("");
+  EXPECT_THAT([&] { line_plot_png(nan); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("not finite")));
+  EXPECT_THROW(line_plot_png(LineFigure{}), std::invalid_argument);
+  EXPECT_THROW(raster_png(RasterFigure{"", "", 1.0, 1.0, {RasterRow{"1", {}}}}), std::invalid_argument);
+  EXPECT_THROW(bar_chart_png(BarFigure{"", "", "", {"a"}, {BarSeries{"s", {1, 2}}}}),
+               std::invalid_argument);
+}
+
+TEST(Plot, NiceTicks) {
+  EXPECT_THAT(nice_ticks(0.0, 400.0), ElementsAre(0, 100, 200, 300, 400));
+  EXPECT_THAT(nice_ticks(-0.13, 0.27, 4), ElementsAre(-0.1, 0.0, 0.1, 0.2));
+  EXPECT_TRUE(nice_ticks(1.0, 1.0).empty());
+}
+
+}  // namespace
+}  // namespace thrustspace::render
