@@ -122,6 +122,16 @@ bool PinvHalfspaces(const AllocationProblem& problem, Eigen::MatrixXd& a, Eigen:
 
 }  // namespace
 
+std::vector<double> reach_radii(const Allocator& allocator, const geom::AttainableSet& ams,
+                                const std::vector<Eigen::Vector3d>& directions) {
+  std::vector<double> radii(directions.size(), 0.0);
+  if (!ams.origin_interior) return radii;
+  for (std::size_t k = 0; k < directions.size(); ++k) {
+    radii[k] = RadialReach(allocator, ams, Eigen::VectorXd(directions[k]));
+  }
+  return radii;
+}
+
 AllocatorReach sampled_reach(const Allocator& allocator, const AllocationProblem& problem,
                              const geom::AttainableSet& ams, int samples) {
   AllocatorReach out;

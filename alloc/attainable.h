@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "alloc/allocator.h"
 #include "geom/attainable_set.h"
@@ -29,5 +30,11 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
 // The same, sampled, for any allocator (used by allocator_reach and by tests on pinv).
 AllocatorReach sampled_reach(const Allocator& allocator, const AllocationProblem& problem,
                              const geom::AttainableSet& ams, int samples);
+
+// Distance from the origin to the edge of what the allocator reaches along each unit direction
+// (bisection up to the AMS boundary, 1e-12 relative): the radial surface used to draw its set.
+// Requires the AMS to contain the origin in its interior (else all zero).
+std::vector<double> reach_radii(const Allocator& allocator, const geom::AttainableSet& ams,
+                                const std::vector<Eigen::Vector3d>& directions);
 
 }  // namespace thrustspace::alloc

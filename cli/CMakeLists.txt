@@ -3,11 +3,13 @@ add_executable(thrustspace
   ams.cpp
   atomic_file.cpp
   audit.cpp
+  figures.cpp
   info.cpp
   layout_options.cpp
   main.cpp
   output_folder.cpp
   reliability.cpp
+  render.cpp
   simulate.cpp
 )
 thrustspace_module(thrustspace)

@@ -9,6 +9,7 @@
 #include "cli/audit.h"
 #include "cli/info.h"
 #include "cli/reliability.h"
+#include "cli/render.h"
 #include "cli/simulate.h"
 #include "geom/input_error.h"
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddCompareCommand(app);
   thrustspace::cli::AddMissionSizeCommand(app);
   thrustspace::cli::AddReliabilityCommand(app);
+  thrustspace::cli::AddRenderCommands(app);
   int exit_code = 0;
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);

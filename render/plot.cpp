@@ -4,6 +4,8 @@
 
 #include <cairo.h>
 
+#include "render/internal/canvas.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,87 +16,7 @@
 namespace thrustspace::render {
 namespace {
 
-constexpr const char* kFont = "DejaVu Sans";
-constexpr double kTitleSize = 17.0;
-constexpr double kLabelSize = 14.0;
-constexpr double kTickSize = 12.0;
-
-struct Rgb {
-  double r, g, b;
-};
-
-// Colour-blind-safe palette (Okabe-Ito), then greys.
-const Rgb kPalette[] = {{0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451},
-                        {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
-                        {0.941, 0.894, 0.259}, {0.000, 0.000, 0.000}};
-
-Rgb Colour(std::size_t k) { return kPalette[k % (sizeof(kPalette) / sizeof(kPalette[0]))]; }
-
-using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
-
-struct Canvas {
-  Surface surface;
-  Context cr;
-  Canvas(int width, int height)
-      : surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height),
-                &cairo_surface_destroy),
-        cr(cairo_create(surface.get()), &cairo_destroy) {
-    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
-      throw std::runtime_error("cairo could not create a " + std::to_string(width) + " x " +
-                               std::to_string(height) + " image");
-    }
-    cairo_set_source_rgb(cr.get(), 1, 1, 1);
-    cairo_paint(cr.get());
-  }
-  cairo_t* operator*() const { return cr.get(); }
-};
-
-cairo_status_t AppendBytes(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-std::string Png(const Canvas& canvas) {
-  std::string bytes;
-  cairo_surface_flush(canvas.surface.get());
-  if (cairo_surface_write_to_png_stream(canvas.surface.get(), &AppendBytes, &bytes) !=
-      CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error("cairo could not encode the PNG");
-  }
-  return bytes;
-}
-
-enum class Align { kLeft, kCentre, kRight };
-
-// Text with its anchor at (x, y): horizontally by `align`, vertically centred.
-void Text(cairo_t* cr, const std::string& text, double x, double y, double size, Align align,
-          bool bold = false, double angle = 0.0) {
-  cairo_save(cr);
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
-  cairo_translate(cr, x, y);
-  cairo_rotate(cr, angle);
-  const double dx = align == Align::kLeft ? 0.0 : align == Align::kCentre ? -e.x_advance / 2
-                                                                          : -e.x_advance;
-  cairo_move_to(cr, dx, size * 0.36);
-  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-  cairo_show_text(cr, text.c_str());
-  cairo_restore(cr);
-}
-
-double TextWidth(cairo_t* cr, const std::string& text, double size) {
-  cairo_save(cr);
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
-  cairo_restore(cr);
-  return e.x_advance;
-}
+using namespace internal;  // NOLINT: the canvas helpers of this module
 
 std::string TickLabel(double value, double step) {
   if (std::abs(value) < step * 1e-9) value = 0.0;
@@ -318,7 +240,7 @@ std::string line_plot_png(const LineFigure& figure) {
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
-      const Rgb c = Colour(k);
+      const Rgb c = PaletteColour(k);
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_set_line_width(cr, 1.8);
       const double dash[] = {6.0, 4.0};
@@ -371,7 +293,7 @@ std::string raster_png(const RasterFigure& figure) {
     const RasterRow& row = figure.rows[r];
     const double cy = ys(r);
     Text(cr, row.label, box.left - 8, cy, kTickSize, Align::kRight);
-    const Rgb c = Colour(r);
+    const Rgb c = PaletteColour(r);
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     for (const auto& [start, end] : row.on) {
       CheckFinite(start, "an interval start");
@@ -428,7 +350,7 @@ std::string bar_chart_png(const BarFigure& figure) {
   std::vector<std::pair<std::string, Rgb>> entries;
   std::vector<bool> dashed;
   for (std::size_t k = 0; k < figure.series.size(); ++k) {
-    const Rgb c = Colour(k);
+    const Rgb c = PaletteColour(k);
     if (!figure.series[k].name.empty()) {
       entries.emplace_back(figure.series[k].name, c);
       dashed.push_back(false);

@@ -1,0 +1,108 @@
+#include "cli/figures.h"
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "alloc/allocator.h"
+#include "alloc/attainable.h"
+#include "cli/json_util.h"
+#include "geom/attainable_set.h"
+#include "geom/input_error.h"
+#include "render/figures.h"
+
+namespace thrustspace::cli {
+
+const render::Renderer3d& Renderer() {
+  static const std::unique_ptr<render::Renderer3d> renderer = render::make_renderer3d();
+  if (!renderer) throw std::runtime_error(render::renderer3d_unavailable_reason());
+  return *renderer;
+}
+
+std::pair<int, int> ParseSize(const std::string& text, const std::string& flag) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw geom::InputError(flag, "", "WIDTHxHEIGHT in pixels, each 16..8192 (e.g. 1024x1024)",
+                           "\"" + text + "\"");
+  }
+  return {w, h};
+}
+
+render::View3d ParseView(const std::string& text, const std::string& flag) {
+  try {
+    return render::view_named(text);
+  } catch (const std::invalid_argument& error) {
+    throw geom::InputError(flag, "", error.what(), "\"" + text + "\"");
+  }
+}
+
+namespace {
+
+std::string Short(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+}  // namespace
+
+std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) {
+  if (o.space == geom::Space::kWrench) {
+    throw geom::InputError("--space", "", "torque or force (a figure is 3-D)", "wrench");
+  }
+  std::optional<double> sphere = o.sphere_radius;
+  if (!sphere && o.space == geom::Space::kTorque) sphere = layout.mission.required_torque_Nm;
+  geom::AttainableSetOptions ams_options;
+  ams_options.space = o.space;
+  ams_options.failed = o.failed;
+  ams_options.sphere_radius = sphere && *sphere > 0.0 ? sphere : std::nullopt;
+  const geom::AttainableSet ams = geom::attainable_set(layout, ams_options);
+  std::optional<geom::AttainableSet> nominal;
+  if (!o.failed.empty()) {
+    geom::AttainableSetOptions n = ams_options;
+    n.failed.clear();
+    nominal = geom::attainable_set(layout, n);
+  }
+  const bool torque = o.space == geom::Space::kTorque;
+  render::AmsFigure figure;
+  figure.ams = &ams;
+  figure.nominal = nominal ? &*nominal : nullptr;
+  figure.sphere_radius = ams_options.sphere_radius;
+  figure.unit = torque ? "N·m" : "N";
+  figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
+                             : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
+  const std::string failed = o.failed.empty() ? "" : ", failed " + IdList(layout, o.failed);
+  figure.ams_label = std::string(torque ? "attainable torque set" : "attainable force set") +
+                     (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed));
+  figure.title = std::string(torque ? "Attainable torque set" : "Attainable force set") + " - " +
+                 layout.name + failed + ": volume " + Short(ams.volume) + ", inscribed radius " +
+                 Short(ams.inscribed_radius) + " " + figure.unit;
+  if (o.allocator && !ams.origin_interior) {
+    figure.title += " - " + *o.allocator + " reaches nothing (origin not interior)";
+  } else if (o.allocator) {
+    const alloc::AllocationProblem problem = alloc::allocation_problem(layout, o.space, o.failed);
+    const std::unique_ptr<alloc::Allocator> allocator = alloc::make_allocator(*o.allocator, problem);
+    const render::Mesh3d sphere_mesh = render::unit_sphere(3);
+    std::vector<Eigen::Vector3d> directions;
+    for (Eigen::Index i = 0; i < sphere_mesh.vertices.rows(); ++i) {
+      directions.push_back(sphere_mesh.vertices.row(i).transpose());
+    }
+    const std::vector<double> radii = alloc::reach_radii(*allocator, ams, directions);
+    figure.reach = render::radial_mesh(sphere_mesh, radii, render::kReachColour);
+    figure.reach_label = std::string(allocator->name()) + " reach (" +
+                         std::to_string(directions.size()) + " directions)";
+  }
+  return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
+}
+
+std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,
+                            int height_px) {
+  const std::string title = "Thruster layout - " + layout.name + " (" +
+                            std::to_string(layout.size()) + " thrusters" +
+                            (layout.is_geometric() ? ")" : ", torque columns)");
+  return Renderer().png(render::layout_scene(layout, title), view, width_px, height_px);
+}
+
+}  // namespace thrustspace::cli

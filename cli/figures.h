@@ -1,0 +1,39 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geom/effectiveness.h"
+#include "geom/layout.h"
+#include "render/scene3d.h"
+
+namespace thrustspace::cli {
+
+// The build's 3-D renderer; throws std::runtime_error with the reason when there is none.
+const render::Renderer3d& Renderer();
+
+// "WxH" within 16..8192; throws geom::InputError naming `flag`.
+std::pair<int, int> ParseSize(const std::string& text, const std::string& flag);
+// A view name (render::view_named); throws geom::InputError naming `flag`.
+render::View3d ParseView(const std::string& text, const std::string& flag);
+
+struct AmsFigureOptions {
+  geom::Space space = geom::Space::kTorque;
+  std::vector<int> failed;
+  std::optional<std::string> allocator;  // draw this allocator's set inside the AMS
+  std::optional<double> sphere_radius;   // default: mission.required_torque_Nm (torque space)
+  render::View3d view;
+  int width_px = 1024, height_px = 1024;
+};
+
+// Paper 1 Figs. 4-9: the AMS (of the layout minus `failed`; with failures the nominal set as a
+// wireframe), the allocator's set and the required sphere, as PNG bytes.
+std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& options);
+
+// Paper 1 Figs. 1-3: the body with the thruster arrows and ids.
+std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,
+                            int height_px);
+
+}  // namespace thrustspace::cli

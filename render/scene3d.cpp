@@ -1,0 +1,135 @@
+#include "render/scene3d.h"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "render/internal/osmesa_renderer.h"
+
+namespace thrustspace::render {
+
+View3d view_named(const std::string& name) {
+  if (name == "iso") return {35.0, 25.0};
+  if (name == "x") return {0.0, 0.0};
+  if (name == "-x") return {180.0, 0.0};
+  if (name == "y") return {90.0, 0.0};
+  if (name == "-y") return {-90.0, 0.0};
+  if (name == "z") return {-90.0, 90.0};
+  if (name == "-z") return {-90.0, -90.0};
+  std::istringstream in(name);
+  View3d view;
+  char comma = 0;
+  if (in >> view.azimuth_deg >> comma >> view.elevation_deg && comma == ',' && in.peek() == EOF &&
+      std::isfinite(view.azimuth_deg) && std::abs(view.elevation_deg) <= 90.0) {
+    return view;
+  }
+  throw std::invalid_argument("a view: iso, x, y, z, -x, -y, -z or AZIMUTH,ELEVATION in degrees "
+                              "(elevation within +-90), not \"" + name + "\"");
+}
+
+std::unique_ptr<Renderer3d> make_renderer3d() {
+#ifdef THRUSTSPACE_HAS_OSMESA
+  return internal::make_osmesa_renderer();
+#else
+  return nullptr;
+#endif
+}
+
+std::string renderer3d_unavailable_reason() {
+#ifdef THRUSTSPACE_HAS_OSMESA
+  return "";
+#else
+  return "this build has no OSMesa (install libosmesa6-dev and reconfigure) - 3-D figures are off";
+#endif
+}
+
+Mesh3d unit_sphere(int subdivisions) {
+  if (subdivisions < 0 || subdivisions > 6) {
+    throw std::invalid_argument("sphere subdivisions must be 0..6");
+  }
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  for (Eigen::Vector3d& p : v) p.normalize();
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<int, int>, int> middle;
+    const auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      v.push_back((v[a] + v[b]).normalized());
+      middle.emplace(key, static_cast<int>(v.size()) - 1);
+      return static_cast<int>(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    next.reserve(f.size() * 4);
+    for (const auto& [a, b, c] : f) {
+      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      next.push_back({a, ab, ca});
+      next.push_back({b, bc, ab});
+      next.push_back({c, ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    f = std::move(next);
+  }
+  Mesh3d mesh;
+  mesh.smooth = true;
+  mesh.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) mesh.vertices.row(i) = v[i].transpose();
+  mesh.triangles.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t i = 0; i < f.size(); ++i) mesh.triangles.row(i) << f[i][0], f[i][1], f[i][2];
+  return mesh;
+}
+
+Mesh3d arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radius,
+             const Colour& colour) {
+  const Eigen::Vector3d axis = to - from;
+  const double length = axis.norm();
+  if (!(length > 0.0) || !(radius > 0.0)) throw std::invalid_argument("an arrow needs a length and a radius");
+  const Eigen::Vector3d w = axis / length;
+  const Eigen::Vector3d helper = std::abs(w.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = w.cross(helper).normalized(), v = w.cross(u);
+  const int sides = 24;
+  const double head = std::min(0.3 * length, 6.0 * radius);
+  const Eigen::Vector3d neck = to - head * w;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 3>> faces;
+  // Rings: shaft start, shaft end, head base (wider); then tip and the two cap centres.
+  for (const auto& [centre, r] : {std::pair{from, radius}, std::pair{neck, radius},
+                                  std::pair{neck, 2.5 * radius}}) {
+    for (int k = 0; k < sides; ++k) {
+      const double a = 2.0 * M_PI * k / sides;
+      points.push_back(centre + r * (std::cos(a) * u + std::sin(a) * v));
+    }
+  }
+  const int tip = static_cast<int>(points.size());
+  points.push_back(to);
+  const int base_centre = tip + 1;
+  points.push_back(from);
+  const int neck_centre = tip + 2;
+  points.push_back(neck);
+  for (int k = 0; k < sides; ++k) {
+    const int a = k, b = (k + 1) % sides;
+    faces.push_back({a, b, sides + b});
+    faces.push_back({a, sides + b, sides + a});
+    faces.push_back({2 * sides + a, 2 * sides + b, tip});
+    faces.push_back({base_centre, b, a});
+    faces.push_back({neck_centre, 2 * sides + a, 2 * sides + b});
+  }
+  Mesh3d mesh;
+  mesh.colour = colour;
+  mesh.smooth = false;
+  mesh.vertices.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) mesh.vertices.row(i) = points[i].transpose();
+  mesh.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t i = 0; i < faces.size(); ++i) mesh.triangles.row(i) << faces[i][0], faces[i][1], faces[i][2];
+  return mesh;
+}
+
+}  // namespace thrustspace::render
