@@ -5,6 +5,7 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 
 add_library(thrustspace_render
   figures.cpp
+  image.cpp
   plot.cpp
   scene3d.cpp
 )

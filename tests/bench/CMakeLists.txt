@@ -17,3 +17,7 @@ add_executable(sim_bench sim_bench.cpp)
 thrustspace_module(sim_bench)
 target_link_libraries(sim_bench PRIVATE thrustspace::sim thrustspace_test_support
   benchmark::benchmark)
+add_executable(render_bench render_bench.cpp)
+thrustspace_module(render_bench)
+target_link_libraries(render_bench PRIVATE thrustspace::render thrustspace_test_support
+  benchmark::benchmark)

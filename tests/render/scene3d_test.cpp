@@ -1,0 +1,157 @@
+#include "render/scene3d.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "geom/attainable_set.h"
+#include "geom/layout_json.h"
+#include "render/figures.h"
+#include "render/image.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::render {
+namespace {
+
+using ::testing::HasSubstr;
+using thrustspace::testing::LayoutPath;
+namespace fs = std::filesystem;
+
+// Golden images: at most this mean channel difference and this share of clearly different pixels
+// (antialiasing and font hinting may move a few edge pixels between Mesa versions).
+constexpr double kGoldenMeanAbs = 1.5;         // [0, 255]
+constexpr double kGoldenFractionOver = 0.004;  // of pixels
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Compares with tests/data/golden/NAME; on failure saves the actual image next to the test binary.
+// THRUSTSPACE_UPDATE_GOLDEN=1 rewrites the golden instead.
+void ExpectGolden(const std::string& png, const std::string& name) {
+  const std::string golden = std::string(THRUSTSPACE_GOLDEN_DIR) + "/" + name;
+  if (std::getenv("THRUSTSPACE_UPDATE_GOLDEN")) {
+    std::ofstream(golden, std::ios::binary) << png;
+    GTEST_SKIP() << "golden image rewritten: " << golden;
+  }
+  ASSERT_TRUE(fs::exists(golden)) << golden;
+  const ImageDifference d = image_difference(image_from_png(png), image_from_png(ReadAll(golden)));
+  const bool ok = d.same_size && d.mean_abs <= kGoldenMeanAbs && d.fraction_over <= kGoldenFractionOver;
+  if (!ok) {
+    const std::string actual = (fs::current_path() / ("actual-" + name)).string();
+    std::ofstream(actual, std::ios::binary) << png;
+    ADD_FAILURE() << name << ": mean |diff| " << d.mean_abs << ", pixels over threshold "
+                  << d.fraction_over << " (max " << d.max_abs << "); actual image saved as " << actual;
+  }
+}
+
+#define REQUIRE_RENDERER(renderer)                                 \
+  const std::unique_ptr<Renderer3d> renderer = make_renderer3d();  \
+  if (!renderer) GTEST_SKIP() << renderer3d_unavailable_reason()
+
+Scene3d Config2FailedScene() {
+  const geom::Layout layout = geom::load_layout(LayoutPath("ghobadi2020-config2.json"));
+  geom::AttainableSetOptions options;
+  options.failed = {0, 7};
+  options.sphere_radius = 0.1;
+  static const geom::AttainableSet failed = geom::attainable_set(layout, options);
+  options.failed.clear();
+  static const geom::AttainableSet nominal = geom::attainable_set(layout, options);
+  AmsFigure figure;
+  figure.title = "config 2 minus {1,8}";
+  figure.ams = &failed;
+  figure.nominal = &nominal;
+  figure.sphere_radius = 0.1;
+  return ams_scene(figure);
+}
+
+TEST(Scene3d, Views) {
+  EXPECT_EQ(view_named("iso").azimuth_deg, 35.0);
+  EXPECT_EQ(view_named("z").elevation_deg, 90.0);
+  EXPECT_EQ(view_named("-y").azimuth_deg, -90.0);
+  const View3d v = view_named("120,-30");
+  EXPECT_EQ(v.azimuth_deg, 120.0);
+  EXPECT_EQ(v.elevation_deg, -30.0);
+  for (const char* bad : {"top", "1,2,3", "10,95", "10,", ""}) {
+    EXPECT_THAT([&] { view_named(bad); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("iso, x, y, z"))) << bad;
+  }
+}
+
+TEST(Scene3d, SphereAndArrowMeshes) {
+  for (int level : {0, 1, 3, 5}) {
+    const Mesh3d s = unit_sphere(level);
+    const long faces = 20L << (2 * level);
+    EXPECT_EQ(s.triangles.rows(), faces);
+    EXPECT_EQ(s.vertices.rows(), faces / 2 + 2);  // Euler: V = F/2 + 2
+    EXPECT_NEAR((s.vertices.rowwise().norm().array() - 1.0).abs().maxCoeff(), 0.0, 1e-15);
+  }
+  const Mesh3d a = arrow(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 2), 0.05, Colour{});
+  EXPECT_NEAR(a.vertices.col(2).maxCoeff(), 2.0, 1e-15);
+  EXPECT_THROW(arrow(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.05, Colour{}),
+               std::invalid_argument);
+}
+
+TEST(Scene3d, AmsSceneColoursTheSphereByCoverage) {
+  const Scene3d scene = Config2FailedScene();
+  // The sphere (first mesh) is half inside: the origin lies on a facet of the failed set.
+  const Mesh3d& sphere = scene.meshes.front();
+  int inside = 0;
+  for (const Colour& c : sphere.vertex_colours) inside += c.g == kSphereInsideColour.g;
+  const double share = static_cast<double>(inside) / sphere.vertex_colours.size();
+  EXPECT_GT(share, 0.4);
+  EXPECT_LT(share, 0.6);
+  EXPECT_THAT(scene.legend.front().text, HasSubstr("NOT covered"));
+}
+
+TEST(Scene3d, AmsFigureMatchesGoldenAndIsDeterministic) {
+  REQUIRE_RENDERER(renderer);
+  const Scene3d scene = Config2FailedScene();
+  const std::string a = renderer->png(scene, view_named("iso"), 320, 320);
+  EXPECT_EQ(a, renderer->png(scene, view_named("iso"), 320, 320));  // same bytes
+  const Image image = image_from_png(a);
+  EXPECT_EQ(image.width, 320);
+  EXPECT_EQ(image.height, 320);
+  ExpectGolden(a, "ams-config2-fail-1-8.png");
+}
+
+TEST(Scene3d, GoldenToleranceSeesARealChange) {
+  REQUIRE_RENDERER(renderer);
+  const Scene3d scene = Config2FailedScene();
+  Scene3d moved = scene;
+  moved.meshes.front().vertices *= 1.5;  // a larger sphere
+  const ImageDifference d = image_difference(image_from_png(renderer->png(scene, View3d{}, 320, 320)),
+                                             image_from_png(renderer->png(moved, View3d{}, 320, 320)));
+  EXPECT_TRUE(d.same_size);
+  EXPECT_GT(d.fraction_over, 5 * kGoldenFractionOver);  // well outside the golden tolerance
+}
+
+TEST(Scene3d, LayoutFigureMatchesGolden) {
+  REQUIRE_RENDERER(renderer);
+  const geom::Layout layout = geom::load_layout(LayoutPath("example-bus.json"));
+  ExpectGolden(renderer->png(layout_scene(layout, "example bus"), view_named("iso"), 320, 320),
+               "layout-example-bus.png");
+}
+
+TEST(Scene3d, RendererRefusesBadInput) {
+  REQUIRE_RENDERER(renderer);
+  EXPECT_THROW(renderer->png(Scene3d{}, View3d{}, 8, 8), std::invalid_argument);
+  Scene3d bad;
+  Mesh3d mesh = unit_sphere(0);
+  mesh.triangles(0, 0) = 99;
+  bad.meshes.push_back(mesh);
+  EXPECT_THAT([&] { renderer->png(bad, View3d{}, 64, 64); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("out of range")));
+  // An empty scene still gives an image (axes around the origin).
+  EXPECT_EQ(image_from_png(renderer->png(Scene3d{}, View3d{}, 64, 48)).height, 48);
+}
+
+}  // namespace
+}  // namespace thrustspace::render
