@@ -8,6 +8,7 @@ add_executable(thrustspace
   layout_options.cpp
   main.cpp
   output_folder.cpp
+  plots.cpp
   reliability.cpp
   render.cpp
   simulate.cpp

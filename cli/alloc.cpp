@@ -9,7 +9,9 @@
 
 #include "alloc/allocator.h"
 #include "alloc/attainable.h"
+#include "cli/atomic_file.h"
 #include "cli/json_util.h"
+#include "cli/plots.h"
 #include "cli/layout_options.h"
 #include "cli/progress.h"
 #include "geom/audit.h"
@@ -108,16 +110,13 @@ struct CompareOptions {
   std::optional<double> sphere;
   int samples = 2000;
   int sweep_samples = 200;
+  std::string plot;
   bool json = false;
 };
 
-struct Row {
-  std::string name;
-  std::optional<alloc::AllocatorReach> reach;
-  std::string skipped;  // why the allocator does not apply
-};
+}  // namespace
 
-std::vector<Row> Reaches(const geom::Layout& layout, geom::Space space,
+std::vector<AllocatorRow> AllocatorReaches(const geom::Layout& layout, geom::Space space,
                          const std::vector<int>& failed, int samples,
                          geom::AttainableSet* ams_out) {
   geom::AttainableSetOptions options;
@@ -127,12 +126,12 @@ std::vector<Row> Reaches(const geom::Layout& layout, geom::Space space,
   const geom::AttainableSet ams = geom::attainable_set(layout, options);
   if (ams_out) *ams_out = ams;
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
-  std::vector<Row> rows;
+  std::vector<AllocatorRow> rows;
   // Sampling calls an allocator ~40 times per direction: keep enum's search small here.
   alloc::AllocatorOptions allocator_options;
   allocator_options.enum_max_combinations = 5000;
   for (const std::string& name : alloc::allocator_names()) {
-    Row row{name, std::nullopt, ""};
+    AllocatorRow row{name, std::nullopt, ""};
     try {
       row.reach = alloc::allocator_reach(name, problem, ams, samples, allocator_options);
     } catch (const geom::InputError& error) {
@@ -143,9 +142,9 @@ std::vector<Row> Reaches(const geom::Layout& layout, geom::Space space,
   return rows;
 }
 
-json RowsJson(const std::vector<Row>& rows) {
+nlohmann::json AllocatorRowsJson(const std::vector<AllocatorRow>& rows) {
   json out = json::array();
-  for (const Row& row : rows) {
+  for (const AllocatorRow& row : rows) {
     if (!row.reach) {
       out.push_back({{"name", row.name}, {"skipped", row.skipped}});
       continue;
@@ -162,18 +161,26 @@ json RowsJson(const std::vector<Row>& rows) {
   return out;
 }
 
+namespace {
+
 void RunCompare(const CompareOptions& o) {
   const geom::Layout layout = o.layout.Load();
   const geom::Space space = geom::parse_space(o.space, "--space");
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  std::unique_ptr<AtomicFile> plot;
+  if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   geom::AttainableSet ams;
-  const std::vector<Row> nominal = Reaches(layout, space, failed, o.samples, &ams);
+  const std::vector<AllocatorRow> nominal = AllocatorReaches(layout, space, failed, o.samples, &ams);
+  if (plot) {
+    const std::string png = AllocatorRatiosPng(layout.name, nominal);
+    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+  }
   json out = {{"name", layout.name},
               {"space", geom::space_name(space)},
               {"failed", Ids(layout, failed)},
               {"ams_volume", ams.volume},
               {"ams_inscribed_radius", ams.inscribed_radius},
-              {"allocators", RowsJson(nominal)}};
+              {"allocators", AllocatorRowsJson(nominal)}};
 
   // Worst case per number of failures, and the required thrust per allocator.
   const int n = layout.size();
@@ -196,8 +203,8 @@ void RunCompare(const CompareOptions& o) {
         if ((mask >> i) & 1) f.push_back(i);
       }
       const int k = __builtin_popcountll(mask);
-      const std::vector<Row> rows = Reaches(unit, space, f, o.sweep_samples, nullptr);
-      for (const Row& row : rows) {
+      const std::vector<AllocatorRow> rows = AllocatorReaches(unit, space, f, o.sweep_samples, nullptr);
+      for (const AllocatorRow& row : rows) {
         if (!row.reach) continue;
         auto& per = by_size[k];
         const auto it = per.find(row.name);
@@ -237,6 +244,7 @@ void RunCompare(const CompareOptions& o) {
   out["required_thrust_N"] = required;
   out["tolerate"] = tolerate;
   out["sphere_radius"] = Optional(sphere);
+  if (plot) plot->Commit();
   if (o.json) {
     std::cout << out.dump(2) << "\n";
     return;
@@ -245,7 +253,7 @@ void RunCompare(const CompareOptions& o) {
               layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
               ams.volume, ams.inscribed_radius);
   std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
-  for (const Row& row : nominal) {
+  for (const AllocatorRow& row : nominal) {
     if (!row.reach) {
       std::printf("  %-7s  not applicable: %s\n", row.name.c_str(), row.skipped.c_str());
       continue;
@@ -298,6 +306,7 @@ void AddCompareCommand(CLI::App& app) {
   command->add_option("--tolerate", o->tolerate,
                       "failures the required thrust must survive (default mission redundancy)");
   command->add_option("--sphere", o->sphere, "required sphere (default mission torque)");
+  command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
   command->add_option("--samples", o->samples, "directions for sampled sets (default 2000)")
       ->check(CLI::Range(8, 1000000));
   command->add_option("--sweep-samples", o->sweep_samples,

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "cli/atomic_file.h"
+#include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/progress.h"
@@ -38,6 +39,7 @@ struct AuditCommandOptions {
   double force_scale_m = 1.0;
   std::string jsonl;
   std::string csv;
+  std::string plot;
   int threads = 0;
   bool verify = false;
   std::optional<uint64_t> verify_sample;
@@ -262,8 +264,9 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   }
 
   // Open the outputs first: a bad path fails before the work, and nothing half-written stays.
-  std::unique_ptr<AtomicFile> jsonl, csv;
+  std::unique_ptr<AtomicFile> jsonl, csv, plot;
   if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
+  if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   if (!o.csv.empty()) {
     csv = std::make_unique<AtomicFile>(o.csv);
     csv->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
@@ -302,8 +305,13 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
                              verification->first);
     }
   }
+  if (plot) {
+    const std::string png = ActiveStatesPng(layout.name, summary);
+    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+  }
   if (jsonl) jsonl->Commit();
   if (csv) csv->Commit();
+  if (plot) plot->Commit();
   met = MissionMet(layout, summary);
   const json out = SummaryJson(layout, o, options, summary, sphere_source,
                                verification ? &*verification : nullptr);
@@ -320,8 +328,8 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
 int RunAudit(const AuditCommandOptions& o) {
   const std::vector<std::string> paths = Expand(o.layouts);
   const bool batch = paths.size() > 1;
-  if (batch && (!o.jsonl.empty() || !o.csv.empty())) {
-    throw CLI::ValidationError("--jsonl/--csv",
+  if (batch && (!o.jsonl.empty() || !o.csv.empty() || !o.plot.empty())) {
+    throw CLI::ValidationError("--jsonl/--csv/--plot",
                                "per-subset files take one layout; a batch writes one summary line "
                                "per layout on stdout");
   }
@@ -365,6 +373,7 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--force-scale", o->force_scale_m, "wrench space: force row scale [m]");
   command->add_option("--jsonl", o->jsonl, "write one JSON object per subset to this file");
   command->add_option("--csv", o->csv, "write one CSV row per subset to this file");
+  command->add_option("--plot", o->plot, "write the active states by number of failures as a PNG bar chart");
   command->add_option("--threads", o->threads, "worker threads (default: all cores)");
   command->add_flag("--verify", o->verify,
                     "run the exact per-subset path too and fail (exit 4) on any difference");

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/atomic_file.h"
+#include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "reliability/layout_reliability.h"
@@ -61,6 +62,7 @@ struct ReliabilityCommandOptions {
   std::string method = "auto";
   std::string space = "torque";
   std::string curve;
+  std::string plot;
   int points = 101;
   bool json = false;
 };
@@ -76,7 +78,17 @@ void RunReliability(const ReliabilityCommandOptions& o) {
   options.curve_points = o.points;
   std::unique_ptr<AtomicFile> curve;
   if (!o.curve.empty()) curve = std::make_unique<AtomicFile>(o.curve);
+  std::unique_ptr<AtomicFile> plot;
+  if (!o.plot.empty()) {
+    plot = std::make_unique<AtomicFile>(o.plot);
+    options.curve_points = std::max(options.curve_points, 101);
+  }
   const reliability::LayoutReliability r = reliability::layout_reliability(layout, options);
+  if (plot) {
+    const std::string png = ReliabilityCurvePng(layout.name, r);
+    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+    plot->Commit();
+  }
   if (curve) {
     curve->stream() << "t_s,reliability\n";
     for (const auto& [t, value] : r.curve) {
@@ -179,6 +191,7 @@ void AddReliabilityCommand(CLI::App& app) {
   command->add_option("--space", o->space, "torque, force or wrench (default torque)")
       ->check(CLI::IsMember({"torque", "force", "wrench"}));
   command->add_option("--curve", o->curve, "write R(t) on [0, duration] as CSV to this file");
+  command->add_option("--plot", o->plot, "write R(t) as a PNG plot to this file");
   command->add_option("--points", o->points, "samples of R(t) (default 101)")
       ->check(CLI::Range(2, 1000000));
   command->add_flag("--json", o->json, "print one JSON object on stdout");

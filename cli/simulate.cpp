@@ -11,9 +11,9 @@
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
+#include "cli/plots.h"
 #include "cli/progress.h"
 #include "geom/input_error.h"
-#include "render/plot.h"
 
 namespace thrustspace::cli {
 namespace {
@@ -61,77 +61,6 @@ std::string Csv(const sim::SimulationResult& r) {
     out << "\n";
   }
   return out.str();
-}
-
-render::Series Component(const std::string& name, const std::vector<double>& t,
-                         const std::vector<Eigen::Vector3d>& v, int k, double scale = 1.0) {
-  render::Series s{name, t, std::vector<double>(t.size()), false};
-  for (std::size_t i = 0; i < t.size(); ++i) s.y[i] = v[i][k] * scale;
-  return s;
-}
-
-std::string Title(const sim::SimulationResult& r, const std::string& what) {
-  std::string title = what + " - " + r.layout + ", " + r.allocator + " + " + r.modulator;
-  if (!r.failed_ids.empty()) {
-    title += ", failed {";
-    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
-    title += "}";
-  }
-  return title;
-}
-
-void AddPlots(OutputFolder& folder, const sim::SimulationResult& r, const sim::Scenario& scenario) {
-  const sim::TimeHistory& h = r.history;
-  const std::vector<double>& t = h.time_s;
-  const char* axis[] = {"yaw", "pitch", "roll"};
-  const char* rate[] = {"p", "q", "r"};
-
-  render::LineFigure euler{Title(r, "Euler angles (3-2-1)"), "time [s]", {}};
-  for (int k = 0; k < 3; ++k) {
-    render::Panel panel{std::string(axis[k]) + " [deg]", {}, std::nullopt, {}};
-    panel.series.push_back(Component(axis[k], t, h.euler_deg, k));
-    panel.series.push_back(render::Series{
-        "target", {t.front(), t.back()},
-        {scenario.target_euler_deg[k], scenario.target_euler_deg[k]}, true});
-    euler.panels.push_back(panel);
-  }
-  folder.Add("euler.png", render::line_plot_png(euler));
-
-  render::LineFigure rates{Title(r, "Body rates"), "time [s]", {}};
-  for (int k = 0; k < 3; ++k) {
-    rates.panels.push_back(render::Panel{std::string(rate[k]) + " [deg/s]",
-                                         {Component(rate[k], t, h.omega_radps, k, 180.0 / M_PI)},
-                                         std::nullopt,
-                                         {}});
-  }
-  folder.Add("rates.png", render::line_plot_png(rates));
-
-  render::LineFigure error{Title(r, "Attitude error"), "time [s]", {}};
-  render::Panel error_panel{"error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt,
-                            {r.band_deg}};
-  error.panels.push_back(error_panel);
-  render::Panel torque_panel{"torque [N m]", {}, std::nullopt, {}};
-  for (int k = 0; k < 3; ++k) {
-    torque_panel.series.push_back(
-        Component(std::string("M") + "xyz"[k] + " (interval mean)", t, h.torque_applied_Nm, k));
-  }
-  error.panels.push_back(torque_panel);
-  folder.Add("error.png", render::line_plot_png(error));
-
-  render::LineFigure fuel{Title(r, "Propellant used"), "time [s]", {}};
-  std::vector<double> grams(h.propellant_kg.size());
-  for (std::size_t i = 0; i < grams.size(); ++i) grams[i] = 1000.0 * h.propellant_kg[i];
-  fuel.panels.push_back(render::Panel{"propellant [g]", {{"propellant", t, grams, false}},
-                                      std::nullopt, {}});
-  fuel.height_px = 420;
-  folder.Add("propellant.png", render::line_plot_png(fuel));
-
-  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
-                               std::max(r.duration_s, r.step_s), {}};
-  for (const sim::ThrusterUse& use : r.thrusters) {
-    firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
-  }
-  folder.Add("firings.png", render::raster_png(firings));
 }
 
 json Summary(const sim::SimulationResult& r, const std::vector<std::string>& files) {
@@ -203,7 +132,7 @@ int RunSimulate(const SimulateOptions& o) {
   progress.Finish();
 
   folder.Add("simulation.csv", Csv(r));
-  AddPlots(folder, r, scenario);
+  for (auto& [name, bytes] : SimulationPngs(r, scenario)) folder.Add(name, std::move(bytes));
   const char* names[] = {"simulation.csv", "euler.png", "rates.png", "error.png",
                          "propellant.png", "firings.png", "summary.json"};
   std::vector<std::string> files;

@@ -1,0 +1,151 @@
+#include "cli/plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "render/plot.h"
+
+namespace thrustspace::cli {
+namespace {
+
+namespace sim = alloc::sim;
+
+render::Series Component(const std::string& name, const std::vector<double>& t,
+                         const std::vector<Eigen::Vector3d>& v, int k, double scale = 1.0) {
+  render::Series s{name, t, std::vector<double>(t.size()), false};
+  for (std::size_t i = 0; i < t.size(); ++i) s.y[i] = v[i][k] * scale;
+  return s;
+}
+
+std::string Title(const sim::SimulationResult& r, const std::string& what) {
+  std::string title = what + " - " + r.layout + ", " + r.allocator + " + " + r.modulator;
+  if (!r.failed_ids.empty()) {
+    title += ", failed {";
+    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
+    title += "}";
+  }
+  return title;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::SimulationResult& r,
+                                                                const sim::Scenario& scenario) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const sim::TimeHistory& h = r.history;
+  const std::vector<double>& t = h.time_s;
+  const char* axis[] = {"yaw", "pitch", "roll"};
+  const char* rate[] = {"p", "q", "r"};
+
+  render::LineFigure euler{Title(r, "Euler angles (3-2-1)"), "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    render::Panel panel{std::string(axis[k]) + " [deg]", {}, std::nullopt, {}};
+    panel.series.push_back(Component(axis[k], t, h.euler_deg, k));
+    panel.series.push_back(render::Series{
+        "target", {t.front(), t.back()},
+        {scenario.target_euler_deg[k], scenario.target_euler_deg[k]}, true});
+    euler.panels.push_back(panel);
+  }
+  out.emplace_back("euler.png", render::line_plot_png(euler));
+
+  render::LineFigure rates{Title(r, "Body rates"), "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    rates.panels.push_back(render::Panel{std::string(rate[k]) + " [deg/s]",
+                                         {Component(rate[k], t, h.omega_radps, k, 180.0 / M_PI)},
+                                         std::nullopt,
+                                         {}});
+  }
+  out.emplace_back("rates.png", render::line_plot_png(rates));
+
+  render::LineFigure error{Title(r, "Attitude error"), "time [s]", {}};
+  render::Panel error_panel{"error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt,
+                            {r.band_deg}};
+  error.panels.push_back(error_panel);
+  render::Panel torque_panel{"torque [N m]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) {
+    torque_panel.series.push_back(
+        Component(std::string("M") + "xyz"[k] + " (interval mean)", t, h.torque_applied_Nm, k));
+  }
+  error.panels.push_back(torque_panel);
+  out.emplace_back("error.png", render::line_plot_png(error));
+
+  render::LineFigure fuel{Title(r, "Propellant used"), "time [s]", {}};
+  std::vector<double> grams(h.propellant_kg.size());
+  for (std::size_t i = 0; i < grams.size(); ++i) grams[i] = 1000.0 * h.propellant_kg[i];
+  fuel.panels.push_back(render::Panel{"propellant [g]", {{"propellant", t, grams, false}},
+                                      std::nullopt, {}});
+  fuel.height_px = 420;
+  out.emplace_back("propellant.png", render::line_plot_png(fuel));
+
+  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
+                               std::max(r.duration_s, r.step_s), {}};
+  for (const sim::ThrusterUse& use : r.thrusters) {
+    firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
+  }
+  out.emplace_back("firings.png", render::raster_png(firings));
+  return out;
+}
+
+std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary& s) {
+  render::BarFigure f;
+  f.title = "Active states by number of failures - " + layout;
+  f.x_label = "failed thrusters";
+  f.y_label = "failure subsets";
+  render::BarSeries all{"subsets", {}}, active{"active (still positively spanning)", {}};
+  for (std::size_t k = 0; k < s.active_states_by_failures.size(); ++k) {
+    if (k > 0 && s.subsets_by_failures[k] > 0 && s.active_states_by_failures[k] == 0 &&
+        s.active_states_by_failures[k - 1] == 0) {
+      break;  // nothing active from here on
+    }
+    f.categories.push_back(std::to_string(k));
+    all.values.push_back(static_cast<double>(s.subsets_by_failures[k]));
+    active.values.push_back(static_cast<double>(s.active_states_by_failures[k]));
+  }
+  f.series = {all, active};
+  return render::bar_chart_png(f);
+}
+
+std::string ReliabilityCurvePng(const std::string& layout, const reliability::LayoutReliability& r) {
+  render::Series curve{"layout R(t)", {}, {}, false};
+  for (const auto& [t, value] : r.curve) {
+    curve.x.push_back(t);
+    curve.y.push_back(value);
+  }
+  render::Series single{"one thruster e^(-lambda t)", {}, {}, true};
+  if (!r.thruster_reliability.empty() && r.duration_s > 0.0) {
+    const double lambda = -std::log(*std::min_element(r.thruster_reliability.begin(),
+                                                      r.thruster_reliability.end())) / r.duration_s;
+    for (double t : curve.x) {
+      single.x.push_back(t);
+      single.y.push_back(std::exp(-lambda * t));
+    }
+  }
+  char title[160];
+  std::snprintf(title, sizeof title, "Reliability over the mission - %s (R = %.6f at %.0f s, %s)",
+                layout.c_str(), r.layout_reliability, r.duration_s, r.method.c_str());
+  render::LineFigure f{title, "time [s]", {render::Panel{"reliability", {curve, single}, std::nullopt, {}}}};
+  f.height_px = 460;
+  return render::line_plot_png(f);
+}
+
+std::string AllocatorRatiosPng(const std::string& layout, const std::vector<AllocatorRow>& rows) {
+  render::BarFigure f;
+  f.title = "Share of the attainable set each allocator reaches - " + layout;
+  f.x_label = "allocator";
+  f.y_label = "volume ratio";
+  render::BarSeries ratio{"attainable volume / AMS volume", {}};
+  for (const AllocatorRow& row : rows) {
+    if (!row.reach) continue;
+    f.categories.push_back(row.name);
+    ratio.values.push_back(row.reach->volume_ratio);
+  }
+  if (f.categories.empty()) {
+    f.categories.push_back("none");
+    ratio.values.push_back(0.0);
+  }
+  f.series = {ratio};
+  return render::bar_chart_png(f);
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "alloc/sim/scenario.h"
+#include "alloc/sim/simulation.h"
+#include "cli/alloc.h"
+#include "geom/audit.h"
+#include "reliability/layout_reliability.h"
+
+namespace thrustspace::cli {
+
+// The commands' 2-D figures as PNG bytes (render/plot.h).
+
+// Subsets and active states by number of failures (paper 1 Table 9 as bars).
+std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary& summary);
+// R(t) over the mission.
+std::string ReliabilityCurvePng(const std::string& layout, const reliability::LayoutReliability& r);
+// Attainable-volume ratio of every applicable allocator.
+std::string AllocatorRatiosPng(const std::string& layout, const std::vector<AllocatorRow>& rows);
+// The simulation's plots: (file name, bytes) for euler, rates, error, propellant and firings.
+std::vector<std::pair<std::string, std::string>> SimulationPngs(const alloc::sim::SimulationResult& r,
+                                                                const alloc::sim::Scenario& scenario);
+
+}  // namespace thrustspace::cli
