@@ -10,6 +10,7 @@ add_executable(thrustspace
   output_folder.cpp
   plots.cpp
   reliability.cpp
+  report.cpp
   render.cpp
   simulate.cpp
 )

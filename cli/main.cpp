@@ -10,6 +10,7 @@
 #include "cli/info.h"
 #include "cli/reliability.h"
 #include "cli/render.h"
+#include "cli/report.h"
 #include "cli/simulate.h"
 #include "geom/input_error.h"
 
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddMissionSizeCommand(app);
   thrustspace::cli::AddReliabilityCommand(app);
   thrustspace::cli::AddRenderCommands(app);
+  thrustspace::cli::AddReportCommand(app);
   int exit_code = 0;
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);

@@ -34,7 +34,9 @@ struct SimulateOptions {
   bool strict = false;
 };
 
-std::string Csv(const sim::SimulationResult& r) {
+}  // namespace
+
+std::string SimulationCsv(const sim::SimulationResult& r) {
   std::ostringstream out;
   out << "time_s,q_w,q_x,q_y,q_z,yaw_deg,pitch_deg,roll_deg,p_radps,q_radps,r_radps,error_deg,"
          "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,torque_mean_x_Nm,torque_mean_y_Nm,"
@@ -63,7 +65,7 @@ std::string Csv(const sim::SimulationResult& r) {
   return out.str();
 }
 
-json Summary(const sim::SimulationResult& r, const std::vector<std::string>& files) {
+nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r, const std::vector<std::string>& files) {
   json thrusters = json::array();
   for (const sim::ThrusterUse& t : r.thrusters) {
     thrusters.push_back({{"id", t.id},
@@ -106,6 +108,8 @@ json Summary(const sim::SimulationResult& r, const std::vector<std::string>& fil
           {"files", files}};
 }
 
+namespace {
+
 int RunSimulate(const SimulateOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::Scenario scenario = o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
@@ -131,13 +135,13 @@ int RunSimulate(const SimulateOptions& o) {
   });
   progress.Finish();
 
-  folder.Add("simulation.csv", Csv(r));
+  folder.Add("simulation.csv", SimulationCsv(r));
   for (auto& [name, bytes] : SimulationPngs(r, scenario)) folder.Add(name, std::move(bytes));
   const char* names[] = {"simulation.csv", "euler.png", "rates.png", "error.png",
                          "propellant.png", "firings.png", "summary.json"};
   std::vector<std::string> files;
   for (const char* name : names) files.push_back((std::filesystem::path(o.out) / name).string());
-  const json summary = Summary(r, files);
+  const json summary = SimulationSummaryJson(r, files);
   folder.Add("summary.json", summary.dump(2) + "\n");
   folder.Commit();
 

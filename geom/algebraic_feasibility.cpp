@@ -43,8 +43,13 @@ std::optional<std::vector<Rational>> PositiveNullVector(const internal::Rational
   }
   lp.set_c(t, Rational(-1));
 
+  // Full Dantzig pricing: CGAL's default partial pricing draws from a time-seeded random source,
+  // and the LP's optimum is not unique, so the null vector (and what depends on it) would change
+  // between runs.
+  CGAL::Quadratic_program_options options;
+  options.set_pricing_strategy(CGAL::QP_DANTZIG);
   const CGAL::Quadratic_program_solution<Rational> solution =
-      CGAL::solve_linear_program(lp, Rational());
+      CGAL::solve_linear_program(lp, Rational(), options);
   if (!solution.is_optimal()) {
     throw std::logic_error("algebraic_feasibility: the bounded LP is not optimal");
   }

@@ -34,9 +34,11 @@ struct PolytopeCheck {
 int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
                              bool exact);
 
-// The volume of { x in R^3 : a_k . x <= b_k for every row k }: its vertices (three planes meeting
-// inside every half-space, to 1e-9) hulled by CGAL. Precondition: bounded, origin inside. For
-// tens of planes (O(k^3 k)).
+// The volume of { x in R^3 : a_k . x <= b_k for every row k }. With every b_k > 0 (origin strictly
+// inside) its vertices come from the hull of the dual points a_k / b_k (O(k log k)); otherwise from
+// every three planes meeting inside all half-spaces (to 1e-9; O(k^4), for tens of planes). Vertices
+// within 1e-9 of the size are merged and the volume is summed exactly, so the result does not
+// depend on the order CGAL visits them. Precondition: bounded.
 double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                      const Eigen::Ref<const Eigen::VectorXd>& b);
 

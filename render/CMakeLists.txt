@@ -20,3 +20,5 @@ if(OSMESA_FOUND)
 else()
   message(STATUS "thrustspace: no OSMesa - 3-D figures off (install libosmesa6-dev)")
 endif()
+# Tests and benchmarks ask whether 3-D figures are built.
+set(THRUSTSPACE_HAS_OSMESA ${OSMESA_FOUND} CACHE INTERNAL "OSMesa found")

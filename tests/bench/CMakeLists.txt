@@ -21,3 +21,8 @@ add_executable(render_bench render_bench.cpp)
 thrustspace_module(render_bench)
 target_link_libraries(render_bench PRIVATE thrustspace::render thrustspace_test_support
   benchmark::benchmark)
+add_executable(report_bench report_bench.cpp)
+thrustspace_module(report_bench)
+target_link_libraries(report_bench PRIVATE thrustspace_test_support benchmark::benchmark)
+target_compile_definitions(report_bench PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>")
+add_dependencies(report_bench thrustspace)

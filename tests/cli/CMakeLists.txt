@@ -4,6 +4,8 @@ add_executable(cli_tests
   audit_test.cpp
   info_test.cpp
   reliability_test.cpp
+  render_test.cpp
+  report_test.cpp
   simulate_test.cpp
 )
 thrustspace_module(cli_tests)
@@ -11,6 +13,14 @@ target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::
   GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>")
 add_dependencies(cli_tests thrustspace)
+if(THRUSTSPACE_HAS_OSMESA)
+  target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_HAS_OSMESA)
+endif()
+# The report's HTML is checked in headless Chromium when the machine has it (Debian `chromium`).
+find_program(THRUSTSPACE_CHROMIUM NAMES chromium chromium-browser)
+if(THRUSTSPACE_CHROMIUM)
+  target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CHROMIUM="${THRUSTSPACE_CHROMIUM}")
+endif()
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 
 # Every reference layout runs through the CLI, human-readable and --json.

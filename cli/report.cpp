@@ -1,0 +1,375 @@
+#include "cli/report.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "alloc/sim/simulation.h"
+#include "cli/alloc.h"
+#include "cli/figures.h"
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "cli/output_folder.h"
+#include "cli/plots.h"
+#include "cli/simulate.h"
+#include "geom/algebraic_feasibility.h"
+#include "geom/audit.h"
+#include "geom/input_error.h"
+#include "reliability/layout_reliability.h"
+#include "render/scene3d.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+
+struct ReportOptions {
+  LayoutOptions layout;
+  std::string out;
+  int samples = 400;
+  std::string size = "900x900";
+  bool json = false;
+};
+
+std::string Fixed(double v, int digits = 6) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+
+std::vector<int> MaskIndices(uint64_t mask, int n) {
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i) {
+    if ((mask >> i) & 1) out.push_back(i);
+  }
+  return out;
+}
+
+// What the report found, section by section, as Markdown (the HTML is rendered from the same rows).
+struct Section {
+  std::string title;
+  std::vector<std::string> paragraphs;                // plain text
+  std::vector<std::vector<std::string>> table;        // first row: header
+  std::vector<std::pair<std::string, std::string>> figures;  // file, caption
+};
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Markdown(const std::string& title, const std::vector<Section>& sections) {
+  std::ostringstream md;
+  md << "# " << title << "\n\n";
+  for (const Section& s : sections) {
+    md << "## " << s.title << "\n\n";
+    for (const std::string& p : s.paragraphs) md << p << "\n\n";
+    if (!s.table.empty()) {
+      for (std::size_t r = 0; r < s.table.size(); ++r) {
+        md << "|";
+        for (const std::string& cell : s.table[r]) md << " " << cell << " |";
+        md << "\n";
+        if (r == 0) {
+          md << "|";
+          for (std::size_t c = 0; c < s.table[0].size(); ++c) md << "---|";
+          md << "\n";
+        }
+      }
+      md << "\n";
+    }
+    for (const auto& [file, caption] : s.figures) md << "![" << caption << "](" << file << ")\n\n";
+  }
+  return md.str();
+}
+
+std::string Html(const std::string& title, const std::vector<Section>& sections) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+    << Escape(title) << "</title>\n<style>\n"
+    << "body{font-family:'DejaVu Sans',sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
+       "color:#222}\n"
+    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em .6em;"
+       "text-align:right}th{background:#eef}\n"
+    << "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;"
+       "color:#555}\n</style>\n</head>\n<body>\n<h1>"
+    << Escape(title) << "</h1>\n";
+  for (const Section& s : sections) {
+    h << "<h2>" << Escape(s.title) << "</h2>\n";
+    for (const std::string& p : s.paragraphs) h << "<p>" << Escape(p) << "</p>\n";
+    if (!s.table.empty()) {
+      h << "<table>\n";
+      for (std::size_t r = 0; r < s.table.size(); ++r) {
+        h << "<tr>";
+        for (const std::string& cell : s.table[r]) {
+          h << (r == 0 ? "<th>" : "<td>") << Escape(cell) << (r == 0 ? "</th>" : "</td>");
+        }
+        h << "</tr>\n";
+      }
+      h << "</table>\n";
+    }
+    for (const auto& [file, caption] : s.figures) {
+      h << "<figure><img src=\"" << Escape(file) << "\" alt=\"" << Escape(caption)
+        << "\"><figcaption>" << Escape(caption) << "</figcaption></figure>\n";
+    }
+  }
+  // A self-check for headless browsers: after loading, the body says how many images decoded.
+  h << "<script>window.addEventListener('load',function(){var i=document.images,n=0;"
+       "for(var k=0;k<i.length;++k)if(i[k].complete&&i[k].naturalWidth>0)++n;"
+       "document.body.setAttribute('data-images-loaded',n+'/'+i.length);});</script>\n";
+  h << "</body>\n</html>\n";
+  return h.str();
+}
+
+void Step(const std::string& what) { std::cerr << "report: " << what << "\n"; }
+
+int RunReport(const ReportOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const geom::Layout layout = o.layout.Load();
+  const auto [width, height] = ParseSize(o.size, "--size");
+  if (o.samples < 50 || o.samples > 100000) {
+    throw geom::InputError("--samples", "", "a direction count in [50, 100000]", std::to_string(o.samples));
+  }
+  OutputFolder folder(o.out, "--out");
+  const int n = layout.size();
+  json report = {{"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
+  std::vector<Section> sections;
+  std::vector<std::string> figures;
+  const auto add_figure = [&](Section& section, const std::string& file, std::string bytes,
+                              const std::string& caption) {
+    folder.Add(file, std::move(bytes));
+    section.figures.emplace_back(file, caption);
+    figures.push_back(file);
+  };
+  const std::unique_ptr<render::Renderer3d> renderer = render::make_renderer3d();
+  const render::View3d iso = render::view_named("iso");
+
+  // --- info ---
+  Step("layout");
+  const geom::AlgebraicFeasibility feasibility = geom::algebraic_feasibility(layout, geom::Space::kTorque);
+  Section info{"Layout", {}, {}, {}};
+  info.paragraphs.push_back(layout.description.empty() ? "(no description)" : layout.description);
+  info.paragraphs.push_back(std::to_string(n) + " thrusters (" +
+                            (layout.is_geometric() ? "geometric form" : "matrix form") +
+                            "); torque matrix rank " + std::to_string(feasibility.rank) + " of 3; " +
+                            (feasibility.is_positively_spanning
+                                 ? "positively spanning (paper 1's algebraic test): every torque direction is reachable."
+                                 : "NOT positively spanning: some torque directions are unreachable."));
+  info.table.push_back({"id", "max thrust [N]", "min thrust [N]", "Isp [s]", "failure rate [1/s]"});
+  for (const geom::Thruster& t : layout.thrusters) {
+    info.table.push_back({t.id, Fixed(t.max_thrust_N), Fixed(t.min_thrust_N),
+                          t.isp_s ? Fixed(*t.isp_s) : "-",
+                          t.failure_rate_per_s ? Fixed(*t.failure_rate_per_s) : "-"});
+  }
+  report["info"] = {{"thrusters", n},
+                    {"ids", layout.ids()},
+                    {"rank", feasibility.rank},
+                    {"positively_spanning", feasibility.is_positively_spanning},
+                    {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
+  if (renderer) {
+    Step("layout figure");
+    add_figure(info, "layout.png", LayoutFigurePng(layout, iso, width, height),
+               "The layout: body and thruster force directions (or torque columns), with ids.");
+  } else {
+    info.paragraphs.push_back("3-D figures skipped: " + render::renderer3d_unavailable_reason());
+  }
+  sections.push_back(info);
+
+  // --- audit ---
+  Step("audit of the failure subsets");
+  geom::AuditOptions audit_options;
+  const std::optional<double> sphere = layout.mission.required_torque_Nm && *layout.mission.required_torque_Nm > 0
+                                           ? layout.mission.required_torque_Nm
+                                           : std::nullopt;
+  audit_options.sphere_radius = sphere;
+  if (n > geom::kMaxFullEnumerationThrusters) {
+    audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
+  }
+  const geom::AuditSummary audit = geom::audit(layout, audit_options);
+  Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
+  const int required_level = layout.mission.redundancy_level.value_or(-1);
+  audit_section.paragraphs.push_back(
+      "Redundancy level " + std::to_string(audit.redundancy_level) +
+      (required_level >= 0 ? (audit.redundancy_level >= required_level ? " (mission asks " +
+                                                                             std::to_string(required_level) + ": met)"
+                                                                       : " (mission asks " +
+                                                                             std::to_string(required_level) + ": NOT met)")
+                           : "") +
+      "; " + std::to_string(audit.subsets_checked) + " failure subsets checked exactly; " +
+      std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets.");
+  std::string cuts;
+  for (std::size_t k = 0; k < audit.minimal_cut_sets.size() && k < 40; ++k) {
+    cuts += (k ? " " : "") + IdList(layout, audit.minimal_cut_sets[k]);
+  }
+  if (audit.minimal_cut_sets.size() > 40) cuts += " ...";
+  if (!cuts.empty()) audit_section.paragraphs.push_back("Minimal cut sets: " + cuts);
+  if (audit.required_thrust_N) {
+    audit_section.paragraphs.push_back("Required common max thrust for the " + Fixed(*sphere) +
+                                       " N·m sphere after any " + std::to_string(audit.tolerate) +
+                                       " failures: " + Fixed(*audit.required_thrust_N) + " N.");
+  }
+  audit_section.table.push_back({"failures", "subsets", "active", "worst inscribed radius [N·m]", "worst subset"});
+  for (std::size_t k = 0; k < audit.subsets_by_failures.size(); ++k) {
+    if (audit.subsets_by_failures[k] == 0) continue;
+    const geom::WorstRadius& w = audit.worst_inscribed_radius_by_failures[k];
+    audit_section.table.push_back({std::to_string(k), std::to_string(audit.subsets_by_failures[k]),
+                                   std::to_string(audit.active_states_by_failures[k]),
+                                   Fixed(w.inscribed_radius), IdList(layout, MaskIndices(w.failed, n))});
+  }
+  json cut_ids = json::array();
+  for (const auto& cut : audit.minimal_cut_sets) cut_ids.push_back(Ids(layout, cut));
+  report["audit"] = {{"subsets_checked", audit.subsets_checked},
+                     {"redundancy_level", audit.redundancy_level},
+                     {"active_states_by_failures", audit.active_states_by_failures},
+                     {"minimal_cut_sets", cut_ids},
+                     {"required_thrust_N", Optional(audit.required_thrust_N)}};
+  add_figure(audit_section, "active-states.png", ActiveStatesPng(layout.name, audit),
+             "Failure subsets and the active ones (still positively spanning) by number of failures.");
+  if (renderer) {
+    Step("attainable-set figures");
+    AmsFigureOptions ams_options;
+    ams_options.view = iso;
+    ams_options.width_px = width;
+    ams_options.height_px = height;
+    add_figure(audit_section, "ams.png", AmsFigurePng(layout, ams_options),
+               "The attainable torque set against the required sphere (red: parts of the sphere outside).");
+    if (audit.worst_inscribed_radius_by_failures.size() > 2 && n >= 2) {
+      ams_options.failed = MaskIndices(audit.worst_inscribed_radius_by_failures[2].failed, n);
+      add_figure(audit_section, "ams-worst-double-failure.png", AmsFigurePng(layout, ams_options),
+                 "The worst double failure " + IdList(layout, ams_options.failed) +
+                     " (smallest inscribed radius): its set shaded, the nominal one as a wireframe.");
+      report["audit"]["worst_double_failure"] = Ids(layout, ams_options.failed);
+    }
+  }
+  sections.push_back(audit_section);
+
+  // --- reliability ---
+  Step("reliability");
+  Section reliability_section{"Reliability", {}, {}, {}};
+  try {
+    const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
+    reliability_section.paragraphs.push_back(
+        "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
+        " s (" + r.method + "; thruster reliability " + Fixed(r.thruster_reliability.front()) + ")" +
+        (layout.mission.target_reliability
+             ? (r.layout_reliability >= *layout.mission.target_reliability ? "; target " : "; NOT the target ") +
+                   Fixed(*layout.mission.target_reliability)
+             : "") +
+        ". Mean time to failure " + Fixed(r.mttf_s) + " s.");
+    add_figure(reliability_section, "reliability.png", ReliabilityCurvePng(layout.name, r),
+               "R(t) of the layout over the mission, beside a single thruster's.");
+    report["reliability"] = {{"layout_reliability", r.layout_reliability},
+                             {"method", r.method},
+                             {"duration_s", r.duration_s},
+                             {"mttf_s", r.mttf_s}};
+  } catch (const geom::InputError& error) {
+    reliability_section.paragraphs.push_back(std::string("Skipped: ") + error.what());
+    report["reliability"] = {{"skipped", error.what()}};
+  }
+  sections.push_back(reliability_section);
+
+  // --- compare ---
+  Step("allocators (" + std::to_string(o.samples) + " directions each)");
+  geom::AttainableSet ams;
+  const std::vector<AllocatorRow> rows = AllocatorReaches(layout, geom::Space::kTorque, {}, o.samples, &ams);
+  Section compare_section{"Allocators", {}, {}, {}};
+  compare_section.paragraphs.push_back("AMS volume " + Fixed(ams.volume) + " (N·m)³, inscribed radius " +
+                                       Fixed(ams.inscribed_radius) + " N·m. Each allocator's set: the part " +
+                                       "of the AMS it reaches without saturating.");
+  compare_section.table.push_back({"allocator", "volume", "ratio", "inscribed radius [N·m]", "method"});
+  for (const AllocatorRow& row : rows) {
+    if (!row.reach) {
+      compare_section.table.push_back({row.name, "-", "-", "-", "not applicable"});
+      continue;
+    }
+    compare_section.table.push_back({row.name, Fixed(row.reach->volume), Fixed(row.reach->volume_ratio, 4),
+                                     Fixed(row.reach->inscribed_radius), row.reach->method});
+  }
+  report["allocators"] = AllocatorRowsJson(rows);
+  report["ams"] = {{"volume", ams.volume}, {"inscribed_radius", ams.inscribed_radius}};
+  add_figure(compare_section, "allocators.png", AllocatorRatiosPng(layout.name, rows),
+             "The share of the AMS each allocator reaches.");
+  if (renderer && ams.origin_interior) {
+    AmsFigureOptions reach_options;
+    reach_options.view = iso;
+    reach_options.width_px = width;
+    reach_options.height_px = height;
+    reach_options.allocator = "pinv";
+    add_figure(compare_section, "ams-pinv.png", AmsFigurePng(layout, reach_options),
+               "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised inverse reaches.");
+  }
+  sections.push_back(compare_section);
+
+  // --- simulate ---
+  Section sim_section{"Closed-loop manoeuvre (paper 1)", {}, {}, {}};
+  if (layout.spacecraft.inertia_kgm2) {
+    Step("simulation");
+    try {
+      const alloc::sim::Scenario scenario;
+      const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
+      sim_section.paragraphs.push_back(
+          "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
+          r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
+          Fixed(r.propellant_kg) + " kg, total impulse " + Fixed(r.total_impulse_Ns) +
+          " N·s; propulsion mass estimate " + Fixed(r.mass.total_kg, 4) + " kg.");
+      for (auto& [name, bytes] : SimulationPngs(r, scenario)) {
+        add_figure(sim_section, "simulation-" + name, std::move(bytes), "Simulation: " + name.substr(0, name.size() - 4));
+      }
+      folder.Add("simulation.csv", SimulationCsv(r));
+      report["simulation"] = SimulationSummaryJson(r, {"simulation.csv"});
+    } catch (const geom::InputError& error) {
+      sim_section.paragraphs.push_back(std::string("Skipped: ") + error.what());
+      report["simulation"] = {{"skipped", error.what()}};
+    }
+  } else {
+    sim_section.paragraphs.push_back("Skipped: the layout has no spacecraft.inertia_kgm2.");
+    report["simulation"] = {{"skipped", "no spacecraft.inertia_kgm2"}};
+  }
+  sections.push_back(sim_section);
+
+  report["figures"] = figures;
+  report["files"] = {"report.html", "report.md", "report.json"};
+  const std::string title = "Thrustspace report - " + layout.name;
+  folder.Add("report.md", Markdown(title, sections));
+  folder.Add("report.html", Html(title, sections));
+  folder.Add("report.json", report.dump(2) + "\n");
+  folder.Commit();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Step("done in " + Fixed(seconds, 3) + " s");
+  if (o.json) {
+    std::cout << json{{"report", o.out + "/report.html"}, {"figures", figures}}.dump(2) << "\n";
+  } else {
+    std::printf("report of %s: %s/report.html (with report.md, report.json and %zu figures)\n",
+                layout.name.c_str(), o.out.c_str(), figures.size());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddReportCommand(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* command = app.add_subcommand(
+      "report", "the main job: info, audit, reliability, allocators and the simulation, as "
+                "report.html, report.md and report.json with PNG figures in one folder");
+  o->layout.AddTo(*command);
+  command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
+  command->add_option("--samples", o->samples, "directions per sampled allocator set (default 400)");
+  command->add_option("--size", o->size, "3-D figure size WIDTHxHEIGHT [px] (default 900x900)");
+  command->add_flag("--json", o->json, "print {report, figures} as JSON on stdout");
+  command->callback([o] { RunReport(*o); });
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,109 @@
+// `thrustspace render` and `thrustspace render-layout` end to end.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> PngSize(const std::string& png) {
+  const auto word = [&](std::size_t at) {
+    int v = 0;
+    for (int k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(png[at + k]);
+    return v;
+  };
+  return png.size() > 24 ? std::pair{word(16), word(20)} : std::pair{0, 0};
+}
+
+#ifndef THRUSTSPACE_HAS_OSMESA
+#define SKIP_WITHOUT_OSMESA() GTEST_SKIP() << "built without OSMesa: 3-D figures are off"
+#else
+#define SKIP_WITHOUT_OSMESA() (void)0
+#endif
+
+TEST(RenderCommand, WritesTheFigureDeterministically) {
+  SKIP_WITHOUT_OSMESA();
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config2.json");
+  const std::string a = dir.File("a.png"), b = dir.File("b.png");
+  for (const std::string& out : {a, b}) {
+    const CliResult r = RunIn(dir, "render '" + layout + "' --fail 1,8 --allocator lp --sphere 0.1 "
+                                   "--view 30,20 --size 640x480 --out '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(PngSize(Bytes(a)), (std::pair{640, 480}));
+  EXPECT_EQ(Bytes(a), Bytes(b));  // same command, same bytes
+  const CliResult nominal =
+      RunIn(dir, "render '" + LayoutPath("ghobadi2020-config3.json") + "' --allocator pinv --out '" +
+                     dir.File("c.png") + "'");
+  ASSERT_EQ(nominal.exit_code, 0) << nominal.err;
+  EXPECT_EQ(PngSize(Bytes(dir.File("c.png"))), (std::pair{1024, 1024}));
+  for (const char* view : {"x", "-y", "z"}) {
+    EXPECT_EQ(RunIn(dir, "render '" + layout + "' --view " + view + " --size 200x200 --out '" +
+                             dir.File("v.png") + "'").exit_code, 0) << view;
+  }
+}
+
+TEST(RenderCommand, LayoutFigureForGeometricSceneAndMatrixLayouts) {
+  SKIP_WITHOUT_OSMESA();
+  const TempDir dir;
+  for (const char* name : {"example-bus.json", "example-bus.gltf", "spheres.json", "ghobadi2020-config1.json"}) {
+    SCOPED_TRACE(name);
+    const std::string out = dir.File(std::string(name) + ".png");
+    const CliResult r = RunIn(dir, "render-layout '" + LayoutPath(name) + "' --size 400x300 --out '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(PngSize(Bytes(out)), (std::pair{400, 300}));
+  }
+}
+
+TEST(RenderCommand, BadFlagsExitWithoutOutput) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const std::string out = dir.File("x.png");
+  struct Case {
+    std::string arguments, message;
+    int code;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"render '" + layout + "' --size 10x10", "--size: expected WIDTHxHEIGHT", 3},
+           {"render '" + layout + "' --size big", "--size: expected WIDTHxHEIGHT", 3},
+           {"render '" + layout + "' --view top", "--view: expected a view: iso, x, y, z", 3},
+           {"render '" + layout + "' --fail 9", "--fail", 3},
+           {"render '" + layout + "' --space wrench", "--space", 2},
+           {"render '" + layout + "' --allocator magic", "--allocator", 2},
+           {"render '" + layout + "' --space force", "force", 3},  // matrix form: no force space
+           {"render-layout '" + layout + "' --view 10,100", "--view", 3}}) {
+    SCOPED_TRACE(c.arguments);
+    const CliResult r = RunIn(dir, c.arguments + " --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, c.code) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const CliResult missing = RunIn(dir, "render '" + layout + "' --out '" + dir.File("no/x.png") + "'");
+#ifdef THRUSTSPACE_HAS_OSMESA
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_THAT(missing.err, HasSubstr("expected an output path in an existing folder"));
+#else
+  EXPECT_NE(missing.exit_code, 0);
+#endif
+}
+
+}  // namespace
+}  // namespace thrustspace::testing

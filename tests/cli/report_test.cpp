@@ -1,0 +1,141 @@
+// `thrustspace report`, the main job, end to end; its HTML checked in headless Chromium.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Report(const TempDir& dir, const std::string& layout, const std::string& name) {
+  const std::string out = dir.File(name);
+  const CliResult r = RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["report"], out + "/report.html");
+  EXPECT_THAT(r.err, HasSubstr("report: audit"));  // progress on stderr
+  return out;
+}
+
+TEST(ReportCommand, Config3HasEverySectionAndFigure) {
+  const TempDir dir;
+  const std::string out = Report(dir, "ghobadi2020-config3.json", "r");
+  const json report = json::parse(Bytes(out + "/report.json"));
+  EXPECT_EQ(report["format"], "thrustspace-report/1");
+  EXPECT_EQ(report["audit"]["redundancy_level"], 2);
+  EXPECT_EQ(report["audit"]["active_states_by_failures"], json::parse("[1, 8, 28, 40, 20, 0, 0, 0, 0]"));
+  EXPECT_NEAR(report["reliability"]["layout_reliability"].get<double>(), 0.999105, 5e-7);
+  EXPECT_EQ(report["simulation"]["verdict"], "pass");
+  EXPECT_EQ(report["allocators"].size(), 6u);
+  std::vector<std::string> expected = {"active-states.png", "reliability.png", "allocators.png",
+                                       "simulation-euler.png", "simulation-rates.png",
+                                       "simulation-propellant.png", "simulation-firings.png"};
+#ifdef THRUSTSPACE_HAS_OSMESA
+  for (const char* f : {"layout.png", "ams.png", "ams-worst-double-failure.png", "ams-pinv.png"}) {
+    expected.push_back(f);
+  }
+  EXPECT_EQ(report["audit"]["worst_double_failure"], json::parse(R"(["2", "3"])"));
+#endif
+  const std::string html = Bytes(out + "/report.html");
+  const std::string md = Bytes(out + "/report.md");
+  for (const std::string& f : expected) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+    EXPECT_NE(std::find(report["figures"].begin(), report["figures"].end(), f), report["figures"].end()) << f;
+    EXPECT_THAT(html, HasSubstr("src=\"" + f + "\""));
+    EXPECT_THAT(md, HasSubstr("](" + f + ")"));
+  }
+  for (const auto& f : report["figures"]) EXPECT_TRUE(fs::exists(out + "/" + f.get<std::string>())) << f;
+  EXPECT_THAT(md, HasSubstr("Redundancy level 2 (mission asks 2: met)"));
+}
+
+TEST(ReportCommand, SameInputSameBytes) {
+  const TempDir dir;
+  const std::string a = Report(dir, "ghobadi2020-config2.json", "a");
+  const std::string b = Report(dir, "ghobadi2020-config2.json", "b");
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(a)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(Bytes(entry.path().string()), Bytes(b + "/" + name)) << name;
+    ++files;
+  }
+  EXPECT_GT(files, 8);
+}
+
+TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
+  const TempDir dir;
+  const std::string layout = dir.Write(
+      "bare.json",
+      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+          "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
+                        {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
+                        {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
+  const CliResult r = RunIn(dir, "report '" + layout + "' --out '" + dir.File("r") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json report = json::parse(Bytes(dir.File("r/report.json")));
+  EXPECT_THAT(report["simulation"]["skipped"].get<std::string>(), HasSubstr("inertia"));
+  EXPECT_THAT(report["reliability"]["skipped"].get<std::string>(), HasSubstr("mission.duration_s"));
+  EXPECT_EQ(report["audit"]["redundancy_level"], 0);
+}
+
+TEST(ReportCommand, BadOutputFolderLeavesNothing) {
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
+                                     dir.File("missing/r") + "'");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, HasSubstr("--out: expected an output folder whose parent exists"));
+  EXPECT_FALSE(fs::exists(dir.File("missing")));
+  EXPECT_EQ(RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
+                           dir.File("r") + "' --samples 3").exit_code, 3);
+  EXPECT_FALSE(fs::exists(dir.File("r")));
+}
+
+// Loads report.html in headless Chromium: the page's own check reports how many images decoded.
+std::string ImagesLoaded(const TempDir& dir, const std::string& html) {
+  const std::string command = std::string("'") + THRUSTSPACE_CHROMIUM +
+                              "' --headless --no-sandbox --disable-gpu --dump-dom 'file://" + html +
+                              "' 2> '" + dir.File("chromium.txt") + "'";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string dom;
+  char buffer[4096];
+  std::size_t n;
+  while (pipe && (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) dom.append(buffer, n);
+  if (pipe) ::pclose(pipe);
+  const std::string key = "data-images-loaded=\"";
+  const std::size_t at = dom.find(key);
+  return at == std::string::npos ? "" : dom.substr(at + key.size(), dom.find('"', at + key.size()) - at - key.size());
+}
+
+TEST(ReportCommand, EveryImageLoadsInHeadlessChromium) {
+#ifndef THRUSTSPACE_CHROMIUM
+  GTEST_SKIP() << "no chromium on this machine (Debian package `chromium`)";
+#else
+  const TempDir dir;
+  const std::string out = Report(dir, "ghobadi2020-config3.json", "r");
+  const json report = json::parse(Bytes(out + "/report.json"));
+  const std::string all = std::to_string(report["figures"].size());
+  EXPECT_EQ(ImagesLoaded(dir, out + "/report.html"), all + "/" + all);
+  // The check can fail: a missing figure is seen as not loaded.
+  fs::remove(out + "/allocators.png");
+  EXPECT_EQ(ImagesLoaded(dir, out + "/report.html"),
+            std::to_string(report["figures"].size() - 1) + "/" + all);
+#endif
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
