@@ -12,6 +12,23 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(THRUSTSPACE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(THRUSTSPACE_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
+option(THRUSTSPACE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(THRUSTSPACE_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+
+if(THRUSTSPACE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "THRUSTSPACE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; the fuzzer's main is linked into the fuzz targets only.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(THRUSTSPACE_SANITIZE ON)
+endif()
+if(THRUSTSPACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
 
 # Every dependency comes from a Debian package (see README.md).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

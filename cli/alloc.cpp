@@ -305,7 +305,8 @@ void AddCompareCommand(CLI::App& app) {
                       "also the worst volume ratio per number of failures up to K");
   command->add_option("--tolerate", o->tolerate,
                       "failures the required thrust must survive (default mission redundancy)");
-  command->add_option("--sphere", o->sphere, "required sphere (default mission torque)");
+  command->add_option("--sphere", o->sphere, "required sphere (default mission torque)")
+      ->check(CLI::PositiveNumber);
   command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
   command->add_option("--samples", o->samples, "directions for sampled sets (default 2000)")
       ->check(CLI::Range(8, 1000000));

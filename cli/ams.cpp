@@ -221,7 +221,8 @@ void AddAmsCommand(CLI::App& app) {
   options->set.AddTo(*command);
   command->add_option("--sphere", options->sphere,
                       "required sphere radius [N·m or N] (default: mission.required_torque_Nm "
-                      "in torque space)");
+                      "in torque space)")
+      ->check(CLI::PositiveNumber);
   command->add_option("--force-scale", options->force_scale_m,
                       "wrench space: metres that force rows are multiplied by, so force and "
                       "torque share N·m (default 1)");

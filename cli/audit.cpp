@@ -366,7 +366,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--space", o->space, "torque, force or wrench (default torque)")
       ->check(CLI::IsMember({"torque", "force", "wrench"}));
   command->add_option("--sphere", o->sphere,
-                      "required sphere radius (default mission.required_torque_Nm in torque space)");
+                      "required sphere radius (default mission.required_torque_Nm in torque space)")
+      ->check(CLI::PositiveNumber);
   command->add_option("--tolerate", o->tolerate,
                       "failures the required-thrust sizing must survive (default: the mission's "
                       "redundancy level)");

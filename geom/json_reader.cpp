@@ -1,6 +1,7 @@
 #include "geom/json_reader.h"
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -179,6 +180,10 @@ Eigen::Vector3d JsonReader::Vector3(const json& value, const std::string& path) 
 Eigen::Vector3d JsonReader::Direction(const json& value, const std::string& path) const {
   const Eigen::Vector3d v = Vector3(value, path);
   if (v.isZero(0.0)) Fail(path, "a direction of non-zero length", describe_json(value));
+  if (v.cwiseAbs().maxCoeff() < std::numeric_limits<double>::min()) {
+    Fail(path, "a direction with a component of normal size (all of these are denormal)",
+         describe_json(value));
+  }
   return unit_direction(v);
 }
 

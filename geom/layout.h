@@ -7,6 +7,14 @@
 
 namespace thrustspace::geom {
 
+// Input limits, checked by every loader so that no later computation overflows or runs for hours:
+// at most kMaxThrusters thrusters, and positions, torque arms and the centre of mass within
+// kMaxCoordinate_m of the origin in every component, thrust bounds within kMaxThrust_N (specific
+// impulse up to 1e7 s, failure rates up to 1e3 per second).
+inline constexpr int kMaxThrusters = 10000;
+inline constexpr double kMaxCoordinate_m = 1e6;
+inline constexpr double kMaxThrust_N = 1e6;  // |max_thrust_N| and |min_thrust_N|
+
 // One thruster. Frames: B is the body frame of the layout, T the thruster.
 // A thruster is given in one of two forms:
 //  - geometric: position r_TB_B_m and unit force direction u_T_B (the force on the spacecraft,

@@ -29,6 +29,15 @@ std::optional<double> OptionalThrusterValue(const Reader& in, const json& object
   return number;
 }
 
+// A position or arm [m] within kMaxCoordinate_m in every component.
+Eigen::Vector3d Coordinates(const Reader& in, const json& value, const std::string& path) {
+  const Eigen::Vector3d v = in.Vector3(value, path);
+  if (v.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
+    in.Fail(path, "coordinates within 1e6 m of the origin", describe_json(value));
+  }
+  return v;
+}
+
 // --- sections -------------------------------------------------------------------------------
 
 ThrusterDefaults ReadDefaults(const Reader& in, const json& value) {
@@ -163,14 +172,14 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
                           : "it without torque_arm_m");
   }
   if (has_arm) {
-    thruster.torque_arm_m = in.Vector3(value.at("torque_arm_m"), path + ".torque_arm_m");
+    thruster.torque_arm_m = Coordinates(in, value.at("torque_arm_m"), path + ".torque_arm_m");
     if (value.contains("force_direction")) {
       thruster.u_T_B = in.Direction(value.at("force_direction"), path + ".force_direction");
     }
   } else if (has_position || has_direction) {
     if (!has_position) in.Fail(path + ".position_m", "a position [m] beside direction", "nothing");
     if (!has_direction) in.Fail(path + ".direction", "a direction beside position_m", "nothing");
-    thruster.r_TB_B_m = in.Vector3(value.at("position_m"), path + ".position_m");
+    thruster.r_TB_B_m = Coordinates(in, value.at("position_m"), path + ".position_m");
     thruster.u_T_B = in.Direction(value.at("direction"), path + ".direction");
   } else {
     in.Fail(path, "position_m + direction or torque_arm_m", "neither");
@@ -226,7 +235,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
     layout.description = in.String(root.at("description"), "description");
   }
   if (root.contains("center_of_mass_m")) {
-    layout.center_of_mass_m = in.Vector3(root.at("center_of_mass_m"), "center_of_mass_m");
+    layout.center_of_mass_m = Coordinates(in, root.at("center_of_mass_m"), "center_of_mass_m");
   }
   if (root.contains("defaults")) layout.defaults = ReadDefaults(in, root.at("defaults"));
   if (root.contains("mission")) layout.mission = ReadMission(in, root.at("mission"));
@@ -255,6 +264,10 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
     const json& list = root.at("thrusters");
     if (!list.is_array()) in.Fail("thrusters", "an array of thrusters", describe_json(list));
     if (list.empty()) in.Fail("thrusters", "at least one thruster", "an empty list");
+    if (list.size() > static_cast<std::size_t>(kMaxThrusters)) {
+      in.Fail("thrusters", "at most " + std::to_string(kMaxThrusters) + " thrusters",
+              std::to_string(list.size()) + " thrusters");
+    }
     for (int i = 0; i < static_cast<int>(list.size()); ++i) {
       layout.thrusters.push_back(ReadThruster(in, list[i], i, layout.defaults));
     }

@@ -205,6 +205,14 @@ class SceneReader {
       throw InputError(path_, field, "a non-zero thrust axis", "a zero one");
     }
 
+    if (raw_position.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
+      throw InputError(path_, field, "a position within 1e6 m of the origin (after --mesh-scale)",
+                       "a component of " + std::to_string(raw_position.cwiseAbs().maxCoeff()) + " m");
+    }
+    if (layout_.thrusters.size() >= static_cast<std::size_t>(kMaxThrusters)) {
+      throw InputError(path_, field, "at most " + std::to_string(kMaxThrusters) + " thruster nodes",
+                       "more");
+    }
     Thruster thruster;
     thruster.r_TB_B_m = SnapVector(raw_position, options_.grid, raw_position.cwiseAbs().maxCoeff(),
                                    field + " position", " m");

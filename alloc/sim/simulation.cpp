@@ -106,6 +106,12 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   }
   const Eigen::Matrix3d inertia = *layout.spacecraft.inertia_kgm2;
   const Eigen::Matrix3d inverse_inertia = inertia.inverse();
+  if (layout.size() > kMaxSimulationThrusters) {
+    throw geom::InputError(layout.source, "thrusters",
+                           "at most " + std::to_string(kMaxSimulationThrusters) +
+                               " thrusters for the closed-loop simulation (one allocation per step)",
+                           std::to_string(layout.size()) + " thrusters");
+  }
   const std::vector<int> failed = FailedIndices(layout, scenario);
   const Loop loop = MakeLoop(layout, scenario, failed);
   const int n = layout.size();
@@ -113,6 +119,11 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   const double duration = scenario.duration_s.value_or(layout.mission.duration_s.value_or(400.0));
   const double h = scenario.step_s;
   const long long steps = std::max<long long>(1, std::llround(duration / h));
+  if (steps > kMaxSimulationSteps) {
+    throw geom::InputError("scenario", "duration_s / step_s",
+                           "at most 1e7 steps (lengthen step_s or shorten duration_s)",
+                           std::to_string(steps) + " steps");
+  }
   const long long output_every = std::max<long long>(1, std::llround(scenario.output_interval_s / h));
   const long long failure_step = std::llround(scenario.failure_time_s / h);
 

@@ -76,5 +76,8 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
                           const std::function<void(double)>& progress = {});
 
 inline constexpr double kStandardGravity_mps2 = 9.80665;
+// Resource guards: beyond these a run would take hours; simulate() refuses up front.
+inline constexpr int kMaxSimulationThrusters = 1000;
+inline constexpr long long kMaxSimulationSteps = 10000000;
 
 }  // namespace thrustspace::alloc::sim

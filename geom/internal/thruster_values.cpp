@@ -16,14 +16,17 @@ std::string describe(double value) {
 void check_value(const std::string& key, double value, const std::string& source,
                  const std::string& field) {
   if (!std::isfinite(value)) throw InputError(source, field, "a finite number", describe(value));
-  if (key == "max_thrust_N" && !(value > 0.0)) {
-    throw InputError(source, field, "a thrust > 0 [N]", describe(value));
+  if (key == "max_thrust_N" && !(value > 0.0 && value <= kMaxThrust_N)) {
+    throw InputError(source, field, "a thrust in (0, 1e6] [N]", describe(value));
   }
-  if (key == "isp_s" && !(value > 0.0)) {
-    throw InputError(source, field, "a specific impulse > 0 [s]", describe(value));
+  if (key == "min_thrust_N" && !(std::abs(value) <= kMaxThrust_N)) {
+    throw InputError(source, field, "a thrust in [-1e6, 1e6] [N]", describe(value));
   }
-  if (key == "failure_rate_per_s" && !(value >= 0.0)) {
-    throw InputError(source, field, "a failure rate >= 0 [1/s]", describe(value));
+  if (key == "isp_s" && !(value > 0.0 && value <= 1e7)) {
+    throw InputError(source, field, "a specific impulse in (0, 1e7] [s]", describe(value));
+  }
+  if (key == "failure_rate_per_s" && !(value >= 0.0 && value <= 1e3)) {
+    throw InputError(source, field, "a failure rate in [0, 1e3] [1/s]", describe(value));
   }
 }
 

@@ -2,6 +2,8 @@ add_executable(cli_tests
   alloc_test.cpp
   ams_test.cpp
   audit_test.cpp
+  bad_input_test.cpp
+  determinism_test.cpp
   info_test.cpp
   reliability_test.cpp
   render_test.cpp

@@ -15,13 +15,6 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Width and height from a PNG's IHDR chunk.
 std::pair<int, int> PngSize(const std::string& png) {
   const auto word = [&](std::size_t at) {
@@ -48,13 +41,13 @@ TEST(RenderCommand, WritesTheFigureDeterministically) {
                                    "--view 30,20 --size 640x480 --out '" + out + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  EXPECT_EQ(PngSize(Bytes(a)), (std::pair{640, 480}));
-  EXPECT_EQ(Bytes(a), Bytes(b));  // same command, same bytes
+  EXPECT_EQ(PngSize(ReadBytes(a)), (std::pair{640, 480}));
+  EXPECT_EQ(ReadBytes(a), ReadBytes(b));  // same command, same bytes
   const CliResult nominal =
       RunIn(dir, "render '" + LayoutPath("ghobadi2020-config3.json") + "' --allocator pinv --out '" +
                      dir.File("c.png") + "'");
   ASSERT_EQ(nominal.exit_code, 0) << nominal.err;
-  EXPECT_EQ(PngSize(Bytes(dir.File("c.png"))), (std::pair{1024, 1024}));
+  EXPECT_EQ(PngSize(ReadBytes(dir.File("c.png"))), (std::pair{1024, 1024}));
   for (const char* view : {"x", "-y", "z"}) {
     EXPECT_EQ(RunIn(dir, "render '" + layout + "' --view " + view + " --size 200x200 --out '" +
                              dir.File("v.png") + "'").exit_code, 0) << view;
@@ -69,7 +62,7 @@ TEST(RenderCommand, LayoutFigureForGeometricSceneAndMatrixLayouts) {
     const std::string out = dir.File(std::string(name) + ".png");
     const CliResult r = RunIn(dir, "render-layout '" + LayoutPath(name) + "' --size 400x300 --out '" + out + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(PngSize(Bytes(out)), (std::pair{400, 300}));
+    EXPECT_EQ(PngSize(ReadBytes(out)), (std::pair{400, 300}));
   }
 }
 

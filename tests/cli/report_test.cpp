@@ -17,13 +17,6 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string Report(const TempDir& dir, const std::string& layout, const std::string& name) {
   const std::string out = dir.File(name);
   const CliResult r = RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json");
@@ -36,7 +29,7 @@ std::string Report(const TempDir& dir, const std::string& layout, const std::str
 TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   const TempDir dir;
   const std::string out = Report(dir, "ghobadi2020-config3.json", "r");
-  const json report = json::parse(Bytes(out + "/report.json"));
+  const json report = json::parse(ReadBytes(out + "/report.json"));
   EXPECT_EQ(report["format"], "thrustspace-report/1");
   EXPECT_EQ(report["audit"]["redundancy_level"], 2);
   EXPECT_EQ(report["audit"]["active_states_by_failures"], json::parse("[1, 8, 28, 40, 20, 0, 0, 0, 0]"));
@@ -52,8 +45,8 @@ TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   }
   EXPECT_EQ(report["audit"]["worst_double_failure"], json::parse(R"(["2", "3"])"));
 #endif
-  const std::string html = Bytes(out + "/report.html");
-  const std::string md = Bytes(out + "/report.md");
+  const std::string html = ReadBytes(out + "/report.html");
+  const std::string md = ReadBytes(out + "/report.md");
   for (const std::string& f : expected) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
     EXPECT_NE(std::find(report["figures"].begin(), report["figures"].end(), f), report["figures"].end()) << f;
@@ -71,7 +64,7 @@ TEST(ReportCommand, SameInputSameBytes) {
   int files = 0;
   for (const auto& entry : fs::directory_iterator(a)) {
     const std::string name = entry.path().filename().string();
-    EXPECT_EQ(Bytes(entry.path().string()), Bytes(b + "/" + name)) << name;
+    EXPECT_EQ(ReadBytes(entry.path().string()), ReadBytes(b + "/" + name)) << name;
     ++files;
   }
   EXPECT_GT(files, 8);
@@ -87,7 +80,7 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
                         {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
   const CliResult r = RunIn(dir, "report '" + layout + "' --out '" + dir.File("r") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const json report = json::parse(Bytes(dir.File("r/report.json")));
+  const json report = json::parse(ReadBytes(dir.File("r/report.json")));
   EXPECT_THAT(report["simulation"]["skipped"].get<std::string>(), HasSubstr("inertia"));
   EXPECT_THAT(report["reliability"]["skipped"].get<std::string>(), HasSubstr("mission.duration_s"));
   EXPECT_EQ(report["audit"]["redundancy_level"], 0);
@@ -127,7 +120,7 @@ TEST(ReportCommand, EveryImageLoadsInHeadlessChromium) {
 #else
   const TempDir dir;
   const std::string out = Report(dir, "ghobadi2020-config3.json", "r");
-  const json report = json::parse(Bytes(out + "/report.json"));
+  const json report = json::parse(ReadBytes(out + "/report.json"));
   const std::string all = std::to_string(report["figures"].size());
   EXPECT_EQ(ImagesLoaded(dir, out + "/report.html"), all + "/" + all);
   // The check can fail: a missing figure is seen as not loaded.

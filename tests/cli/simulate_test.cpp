@@ -17,13 +17,6 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(SimulateCommand, WritesCsvPlotsAndSummary) {
   const TempDir dir;
   const std::string out = dir.File("run");
@@ -38,9 +31,9 @@ TEST(SimulateCommand, WritesCsvPlotsAndSummary) {
   EXPECT_EQ(summary["verdict"], "pass");
   EXPECT_EQ(summary["allocator"], "lp");
   EXPECT_EQ(summary["modulator"], "pwpf");
-  EXPECT_EQ(json::parse(ReadAll(out + "/summary.json")), summary);
+  EXPECT_EQ(json::parse(ReadBytes(out + "/summary.json")), summary);
   for (const char* png : {"euler.png", "rates.png", "error.png", "propellant.png", "firings.png"}) {
-    const std::string bytes = ReadAll(out + "/" + png);
+    const std::string bytes = ReadBytes(out + "/" + png);
     EXPECT_EQ(bytes.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << png;
   }
   std::ifstream csv(out + "/simulation.csv");

@@ -60,13 +60,17 @@ TEST(LayoutJson, DefaultIdsFollowFileOrder) {
 TEST(LayoutJson, NormalisesDirectionsExactlyForAxesAndTinyOrHugeVectors) {
   const Layout layout = Parse(Valid(R"([
       {"position_m": [0, 0, 1], "direction": [0, 0, 7]},
-      {"position_m": [0, 0, 1], "direction": [5e-324, 0, 0]},
+      {"position_m": [0, 0, 1], "direction": [3e-308, 0, 0]},
       {"position_m": [0, 0, 1], "direction": [1e308, -1e308, 0]}])"));
   EXPECT_EQ(*layout.thrusters[0].u_T_B, Eigen::Vector3d(0, 0, 1));
   EXPECT_EQ(*layout.thrusters[1].u_T_B, Eigen::Vector3d(1, 0, 0));
   const Eigen::Vector3d diagonal = *layout.thrusters[2].u_T_B;
   EXPECT_DOUBLE_EQ(diagonal.norm(), 1.0);
   EXPECT_EQ(diagonal[0], -diagonal[1]);
+  // Below the smallest normal double a direction is noise, not a choice: refused (issue 11).
+  EXPECT_THAT([] { Parse(Valid(R"([{"position_m": [0, 0, 1], "direction": [5e-324, 0, 0]}])")); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                  "thrusters[0].direction: expected a direction with a component of normal size")));
 }
 
 TEST(LayoutJson, TwoSidedActuatorAndOwnValuesOverrideDefaults) {
@@ -189,7 +193,7 @@ INSTANTIATE_TEST_SUITE_P(
                 R"({"format": "thrustspace-layout/1", "thrusters": [{)" + kArm + "}]}",
                 "thrusters[0].max_thrust_N", "defaults.max_thrust_N"},
         BadCase{"max_thrust_negative", One(kArm + R"(, "max_thrust_N": -1)"),
-                "thrusters[0].max_thrust_N", "a thrust > 0"},
+                "thrusters[0].max_thrust_N", "a thrust in (0, 1e6]"},
         BadCase{"min_not_below_max", One(kArm + R"(, "min_thrust_N": 1, "max_thrust_N": 1)"),
                 "thrusters[0].min_thrust_N", "min_thrust_N < max_thrust_N"},
         BadCase{"defaults_min_above_max",
@@ -198,13 +202,13 @@ INSTANTIATE_TEST_SUITE_P(
                     kArm + "}]}",
                 "defaults.min_thrust_N", "min_thrust_N < max_thrust_N"},
         BadCase{"isp_zero", One(kArm + R"(, "isp_s": 0)"), "thrusters[0].isp_s",
-                "specific impulse > 0"},
+                "specific impulse in (0, 1e7]"},
         BadCase{"failure_rate_negative",
                 R"({"format": "thrustspace-layout/1",
                     "defaults": {"max_thrust_N": 1, "failure_rate_per_s": -1e-4},
                     "thrusters": [{)" +
                     kArm + "}]}",
-                "defaults.failure_rate_per_s", "failure rate >= 0"},
+                "defaults.failure_rate_per_s", "failure rate in [0, 1e3]"},
         BadCase{"unknown_defaults_key",
                 R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust": 1},
                     "thrusters": [{)" +

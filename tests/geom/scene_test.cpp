@@ -366,7 +366,7 @@ TEST(SceneBadInput, WrongExtrasTypeAndValue) {
       "n.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1},
                                        {{"max_thrust_N", -1}})})));
   EXPECT_THAT([&] { layout_from_scene(negative_path, {}); },
-              ThrowsMessage<InputError>(HasSubstr("extras.max_thrust_N: expected a thrust > 0")));
+              ThrowsMessage<InputError>(HasSubstr("extras.max_thrust_N: expected a thrust in (0, 1e6]")));
 }
 
 TEST(SceneBadInput, MissingMaxThrust) {

@@ -19,19 +19,13 @@ namespace {
 
 using ::testing::HasSubstr;
 using thrustspace::testing::LayoutPath;
+using thrustspace::testing::ReadBytes;
 namespace fs = std::filesystem;
 
 // Golden images: at most this mean channel difference and this share of clearly different pixels
 // (antialiasing and font hinting may move a few edge pixels between Mesa versions).
 constexpr double kGoldenMeanAbs = 1.5;         // [0, 255]
 constexpr double kGoldenFractionOver = 0.004;  // of pixels
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Compares with tests/data/golden/NAME; on failure saves the actual image next to the test binary.
 // THRUSTSPACE_UPDATE_GOLDEN=1 rewrites the golden instead.
@@ -42,7 +36,7 @@ void ExpectGolden(const std::string& png, const std::string& name) {
     GTEST_SKIP() << "golden image rewritten: " << golden;
   }
   ASSERT_TRUE(fs::exists(golden)) << golden;
-  const ImageDifference d = image_difference(image_from_png(png), image_from_png(ReadAll(golden)));
+  const ImageDifference d = image_difference(image_from_png(png), image_from_png(ReadBytes(golden)));
   const bool ok = d.same_size && d.mean_abs <= kGoldenMeanAbs && d.fraction_over <= kGoldenFractionOver;
   if (!ok) {
     const std::string actual = (fs::current_path() / ("actual-" + name)).string();

@@ -1,0 +1,179 @@
+// The bad-input catalogue: malformed files and flags, each through the CLI. Every case exits 3
+// (or 2 for a usage error) with a message naming the file (or flag), the field and what was
+// expected, prints nothing on stdout, and leaves no output file behind.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct Case {
+  std::string name;
+  std::string file_name;  // written into the test folder with `content`; empty: none
+  std::string content;
+  std::string arguments;  // after the command; FILE and OUT are replaced
+  std::vector<std::string> message;  // substrings of stderr (besides the file name)
+  int exit_code = 3;
+  std::string command = "audit";
+};
+
+std::string Layout(const std::string& thrusters, const std::string& extra = "") {
+  return R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1}, )" + extra +
+         R"("thrusters": )" + thrusters + "}";
+}
+
+const std::string kSix = R"([{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
+  {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]}, {"torque_arm_m": [0, 0, 1]},
+  {"torque_arm_m": [0, 0, -1]}])";
+
+std::string Many(int n) {
+  std::string list = "[";
+  for (int i = 0; i < n; ++i) list += std::string(i ? "," : "") + R"({"torque_arm_m":[1,0,0]})";
+  return list + "]";
+}
+
+// A glTF 2.0 text scene: a body node and the given extra nodes (JSON objects) as children.
+std::string Gltf(const std::string& nodes) {
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"name": "bus", "children": [1]}, )" + nodes + "]}";
+}
+
+std::vector<Case> Catalogue() {
+  std::string corrupt_glb = std::string("glTF") + std::string("\x02\x00\x00\x00", 4) +
+                            std::string("\x40\x00\x00\x00", 4) + std::string(52, '\x7f');
+  return {
+      {"truncated JSON", "l.json", R"({"format": "thrustspace-layout/1", "thrusters": [)",
+       "FILE --jsonl OUT", {"expected well-formed JSON"}},
+      {"empty file", "l.json", "", "FILE --jsonl OUT", {"expected well-formed JSON"}},
+      {"not an object", "l.json", "[1, 2]", "FILE --jsonl OUT", {"expected an object"}},
+      {"wrong format", "l.json", R"({"format": "thrustspace-layout/9", "thrusters": []})",
+       "FILE --jsonl OUT", {"format: expected \"thrustspace-layout/1\""}},
+      {"missing format", "l.json", R"({"thrusters": []})", "FILE --jsonl OUT",
+       {"format: expected \"thrustspace-layout/1\", found nothing"}},
+      {"thrusters not a list", "l.json", Layout("{}"), "FILE --jsonl OUT",
+       {"thrusters: expected an array of thrusters"}},
+      {"thruster not an object", "l.json", Layout("[3]"), "FILE --jsonl OUT",
+       {"thrusters[0]: expected an object"}},
+      {"string thrust", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "max_thrust_N": "2"}])"),
+       "FILE --jsonl OUT", {"thrusters[0].max_thrust_N: expected a number"}},
+      {"NaN literal", "l.json", Layout(R"([{"torque_arm_m": [NaN, 0, 0]}])"), "FILE --jsonl OUT",
+       {"expected well-formed JSON (numbers finite, no NaN or Infinity)"}},
+      {"Infinity literal", "l.json", Layout(R"([{"torque_arm_m": [Infinity, 0, 0]}])"),
+       "FILE --jsonl OUT", {"expected well-formed JSON"}},
+      {"overflowing number", "l.json", Layout(R"([{"torque_arm_m": [1e400, 0, 0]}])"),
+       "FILE --jsonl OUT", {"expected well-formed JSON", "number overflow parsing '1e400'"}},
+      {"1e308 position", "l.json",
+       Layout(R"([{"position_m": [1e308, 0, 0], "direction": [0, 1, 0]}])"), "FILE --jsonl OUT",
+       {"thrusters[0].position_m: expected coordinates within 1e6 m"}},
+      {"1e308 torque arm", "l.json", Layout(R"([{"torque_arm_m": [1e308, 1e308, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].torque_arm_m: expected coordinates within 1e6 m"}},
+      {"1e308 centre of mass", "l.json", Layout(kSix, R"("center_of_mass_m": [0, 0, -1e308], )"),
+       "FILE --jsonl OUT", {"center_of_mass_m: expected coordinates within 1e6 m"}},
+      {"zero direction", "l.json", Layout(R"([{"position_m": [1, 0, 0], "direction": [0, 0, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].direction: expected a direction of non-zero length"}},
+      {"denormal direction", "l.json",
+       Layout(R"([{"position_m": [1, 0, 0], "direction": [0, 4.9e-324, 0]}])"), "FILE --jsonl OUT",
+       {"thrusters[0].direction: expected a direction with a component of normal size"}},
+      {"duplicate ids", "l.json",
+       Layout(R"([{"id": "a", "torque_arm_m": [1, 0, 0]}, {"id": "a", "torque_arm_m": [0, 1, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[1].id: expected a unique id"}},
+      {"duplicate key", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "torque_arm_m": [0, 1, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].torque_arm_m: expected each key once"}},
+      {"unknown thruster key", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "max_thrust": 2}])"),
+       "FILE --jsonl OUT", {"thrusters[0].max_thrust: expected one of the keys"}},
+      {"unknown top-level key", "l.json", Layout(kSix, R"("missions": {}, )"), "FILE --jsonl OUT",
+       {"missions: expected one of the keys"}},
+      {"100,000 thrusters", "l.json", Layout(Many(100000)), "FILE --jsonl OUT",
+       {"thrusters: expected at most 10000 thrusters, found 100000 thrusters"}},
+      {"no thrusters", "l.json", Layout("[]"), "FILE --jsonl OUT",
+       {"thrusters: expected at least one thruster"}},
+      {"negative thrust", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "max_thrust_N": -1}])"),
+       "FILE --jsonl OUT", {"thrusters[0].max_thrust_N: expected a thrust in (0, 1e6] [N]"}},
+      {"huge thrust", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "max_thrust_N": 1e300}])"),
+       "FILE --jsonl OUT", {"thrusters[0].max_thrust_N: expected a thrust in (0, 1e6] [N]"}},
+      {"min above max", "l.json", Layout(R"([{"torque_arm_m": [1, 0, 0], "min_thrust_N": 2}])"),
+       "FILE --jsonl OUT", {"thrusters[0].min_thrust_N: expected min_thrust_N < max_thrust_N"}},
+      {"asymmetric inertia", "l.json",
+       Layout(kSix, R"("spacecraft": {"inertia_kgm2": [[9, 1, 0], [0, 13, 0], [0, 0, 13]]}, )"),
+       "FILE --jsonl OUT", {"spacecraft.inertia_kgm2[0][1]: expected a symmetric inertia matrix"}},
+      {"indefinite inertia", "l.json",
+       Layout(kSix, R"("spacecraft": {"inertia_kgm2": [[9, 0, 0], [0, -13, 0], [0, 0, 13]]}, )"),
+       "FILE --jsonl OUT", {"spacecraft.inertia_kgm2: expected a positive definite inertia matrix"}},
+      {"both forms", "l.json",
+       Layout(R"([{"torque_arm_m": [1, 0, 0], "position_m": [1, 0, 0], "direction": [0, 1, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].position_m: expected either position_m + direction"}},
+      {"direction without position", "l.json", Layout(R"([{"direction": [0, 1, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].position_m: expected a position [m] beside direction"}},
+      {"negative failure rate", "l.json",
+       Layout(R"([{"torque_arm_m": [1, 0, 0], "failure_rate_per_s": -1e-4}])"), "FILE --jsonl OUT",
+       {"thrusters[0].failure_rate_per_s: expected a failure rate in [0, 1e3]"}},
+      {"reliability above one", "l.json", Layout(kSix, R"("mission": {"target_reliability": 1.5}, )"),
+       "FILE --jsonl OUT", {"mission.target_reliability: expected a probability strictly between 0 and 1"}},
+      {"import and thrusters", "l.json", Layout(kSix, R"("import": {"mesh": "x.glb"}, )"),
+       "FILE --jsonl OUT", {"thrusters: expected thrusters from import.mesh or from this list, not both"}},
+      {"glTF without thruster nodes", "s.gltf", Gltf(R"({"name": "panel"})"), "FILE --jsonl OUT",
+       {"expected at least one node whose name starts with \"thruster\""}},
+      {"corrupt glb", "s.glb", corrupt_glb, "FILE --jsonl OUT",
+       {"expected a scene file assimp can read"}},
+      {"non-invertible transform", "s.gltf", Gltf(R"({"name": "thruster_1", "scale": [1, 0, 1]})"),
+       "FILE --jsonl OUT", {"expected an invertible world transform"}},
+      {"missing layout file", "", "", "MISSING/none.json --jsonl OUT", {"expected a readable file"}},
+      {"unknown --fail id", "l.json", Layout(kSix), "FILE --fail 1,99", {"--fail", "99"}, 3, "ams"},
+      {"output in a missing folder", "l.json", Layout(kSix), "FILE --jsonl MISSING/out.jsonl",
+       {"expected an output path in an existing folder"}},
+      {"output in a read-only place", "l.json", Layout(kSix), "FILE --jsonl /proc/thrustspace.jsonl",
+       {"expected a writable output location"}},
+      {"negative sphere (usage)", "l.json", Layout(kSix), "FILE --sphere -1 --jsonl OUT", {"--sphere"}, 2},
+      {"unknown space (usage)", "l.json", Layout(kSix), "FILE --space velocity --jsonl OUT", {"--space"}, 2},
+  };
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+TEST(BadInput, EveryCaseExitsCleanlyWithFileFieldAndExpectation) {
+  const std::vector<Case> cases = Catalogue();
+  ASSERT_GE(cases.size(), 30u);
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const TempDir dir;
+    std::string file;
+    if (!c.file_name.empty()) file = dir.Write(c.file_name, c.content);
+    const std::string out = dir.File("out.jsonl");
+    std::string arguments = Replace(c.arguments, "FILE", "'" + file + "'");
+    arguments = Replace(arguments, "OUT", "'" + out + "'");
+    arguments = Replace(arguments, "MISSING", dir.File("missing"));
+    const CliResult r = RunIn(dir, c.command + " " + arguments);
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    if (!file.empty() && c.exit_code == 3 && c.message[0].rfind("--", 0) != 0 &&
+        c.message[0].find("output") == std::string::npos) {
+      EXPECT_THAT(r.err, HasSubstr(file + ":")) << "the message names the file";
+    }
+    for (const std::string& m : c.message) EXPECT_THAT(r.err, HasSubstr(m));
+    if (c.exit_code == 3) {
+      EXPECT_THAT(r.err, HasSubstr("expected"));
+    }
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+    for (const auto& entry : fs::directory_iterator(dir.path())) {
+      EXPECT_NE(entry.path().filename().string().rfind(".out.jsonl", 0), 0u) << "temporary left";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
