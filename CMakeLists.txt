@@ -25,7 +25,9 @@ if(THRUSTSPACE_FUZZ)
   set(THRUSTSPACE_SANITIZE ON)
 endif()
 if(THRUSTSPACE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+  # -O1 (after the build type's -O3, so it wins): sanitizer builds compile about twice as fast
+  # and still catch everything; the Release build is the one that is timed.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
 endif()

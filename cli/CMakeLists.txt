@@ -6,6 +6,7 @@ add_executable(thrustspace
   figures.cpp
   info.cpp
   layout_options.cpp
+  optimize.cpp
   main.cpp
   output_folder.cpp
   plots.cpp

@@ -8,6 +8,7 @@
 #include "cli/ams.h"
 #include "cli/audit.h"
 #include "cli/info.h"
+#include "cli/optimize.h"
 #include "cli/reliability.h"
 #include "cli/render.h"
 #include "cli/report.h"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddReliabilityCommand(app);
   thrustspace::cli::AddRenderCommands(app);
   thrustspace::cli::AddReportCommand(app);
+  thrustspace::cli::AddOptimizeCommand(app);
   int exit_code = 0;
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);

@@ -245,7 +245,15 @@ std::string line_plot_png(const LineFigure& figure) {
       cairo_set_line_width(cr, 1.8);
       const double dash[] = {6.0, 4.0};
       cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0.0);
-      Polyline(cr, s, xs, ys);
+      if (s.markers) {
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+          cairo_new_sub_path(cr);
+          cairo_arc(cr, xs(s.x[i]), ys(s.y[i]), 4.0, 0.0, 2.0 * M_PI);
+        }
+        cairo_fill(cr);
+      } else {
+        Polyline(cr, s, xs, ys);
+      }
       cairo_set_dash(cr, nullptr, 0, 0.0);
       if (!s.name.empty()) {
         entries.emplace_back(s.name, c);

@@ -15,6 +15,7 @@ struct Series {
   std::vector<double> x;   // same length as y
   std::vector<double> y;
   bool dashed = false;
+  bool markers = false;  // points as dots instead of a line (a scatter plot)
 };
 
 // One axes box; a figure stacks panels vertically and they share the x axis.

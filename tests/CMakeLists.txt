@@ -18,6 +18,9 @@ set(THRUSTSPACE_LAYOUT_FILES
   ghobadi2020-config3.json
   spheres.json
 )
+if(THRUSTSPACE_SANITIZE)
+  target_compile_definitions(thrustspace_test_support INTERFACE THRUSTSPACE_SANITIZED)
+endif()
 string(REPLACE ";" "," THRUSTSPACE_LAYOUT_LIST "${THRUSTSPACE_LAYOUT_FILES}")
 target_compile_definitions(thrustspace_test_support INTERFACE
   THRUSTSPACE_LAYOUT_LIST="${THRUSTSPACE_LAYOUT_LIST}")

@@ -5,6 +5,7 @@ add_executable(cli_tests
   bad_input_test.cpp
   determinism_test.cpp
   info_test.cpp
+  optimize_test.cpp
   reliability_test.cpp
   render_test.cpp
   report_test.cpp

@@ -39,6 +39,13 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
     }
     ++replayed;
   }
+  for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "scene-seeds")) {
+    SCOPED_TRACE(file.string());
+    const std::string bytes = ReadBytes(file);
+    EXPECT_NO_THROW(scene_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(),
+                                scratch.path().string()));
+    ++replayed;
+  }
   for (const fs::path& file : Files(THRUSTSPACE_LAYOUTS_DIR)) {
     SCOPED_TRACE(file.string());
     const std::string bytes = ReadBytes(file);

@@ -1,4 +1,5 @@
 add_executable(reliability_tests
+  layout_optimizer_test.cpp
   layout_reliability_test.cpp
   mission_sizing_test.cpp
 )

@@ -1,0 +1,262 @@
+#include "cli/optimize.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "cli/output_folder.h"
+#include "cli/progress.h"
+#include "geom/attainable_set.h"
+#include "geom/audit.h"
+#include "geom/input_error.h"
+#include "geom/layout_json.h"
+#include "reliability/layout_optimizer.h"
+#include "reliability/layout_reliability.h"
+#include "render/plot.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+struct OptimizeOptions {
+  reliability::OptimizerOptions optimizer;
+  std::optional<std::string> reference;
+  std::string out;
+  bool json = false;
+};
+
+constexpr const char* kDefaultReference = "layouts/ghobadi2020-config3.json";
+
+// A layout as a thrustspace-layout/1 file (geometric form, every thruster at the layout's thrust).
+json LayoutFile(const geom::Layout& layout, const std::string& name, const std::string& description,
+                double isp_s) {
+  json thrusters = json::array();
+  for (const geom::Thruster& t : layout.thrusters) {
+    thrusters.push_back({{"id", t.id},
+                         {"position_m", Vector(*t.r_TB_B_m)},
+                         {"direction", Vector(*t.u_T_B)}});
+  }
+  json mission = json::object();
+  if (layout.mission.duration_s) mission["duration_s"] = *layout.mission.duration_s;
+  if (layout.mission.required_torque_Nm) mission["required_torque_Nm"] = *layout.mission.required_torque_Nm;
+  if (layout.mission.redundancy_level) mission["redundancy_level"] = *layout.mission.redundancy_level;
+  return {{"format", "thrustspace-layout/1"},
+          {"name", name},
+          {"description", description},
+          {"center_of_mass_m", {0.0, 0.0, 0.0}},
+          {"defaults",
+           {{"max_thrust_N", layout.thrusters.front().max_thrust_N},
+            {"min_thrust_N", 0.0},
+            {"isp_s", isp_s},
+            {"failure_rate_per_s", *layout.thrusters.front().failure_rate_per_s}}},
+          {"mission", mission},
+          {"thrusters", thrusters}};
+}
+
+double AmsVolume(const geom::Layout& layout) {
+  geom::AttainableSetOptions options;
+  options.vertices = false;
+  return geom::attainable_set(layout, options).volume;
+}
+
+struct Reference {
+  std::string name, path;
+  uint64_t active_states = 0;
+  std::vector<uint64_t> active_by_failures;
+  double reliability = 0.0;
+  std::optional<double> required_thrust_N;
+  double ams_volume = 0.0;
+  double max_thrust_N = 0.0;
+};
+
+std::optional<Reference> LoadReference(const OptimizeOptions& o) {
+  const std::string path = o.reference.value_or(kDefaultReference);
+  if (!o.reference && !fs::exists(path)) {
+    std::cerr << "warning: no " << path << " here: the summary has no reference column\n";
+    return std::nullopt;
+  }
+  const geom::Layout layout = geom::load_layout(path);
+  Reference r;
+  r.name = layout.name;
+  r.path = path;
+  geom::AuditOptions audit_options;
+  audit_options.sphere_radius = o.optimizer.sphere_radius_Nm;
+  audit_options.tolerate = o.optimizer.redundancy;
+  const geom::AuditSummary s = geom::audit(geom::unit_thrust_layout(layout), audit_options);
+  r.active_by_failures = s.active_states_by_failures;
+  for (uint64_t a : s.active_states_by_failures) r.active_states += a;
+  r.reliability = reliability::reliability_from_active_states(
+      s.active_states_by_failures, layout.size(),
+      std::exp(-o.optimizer.failure_rate_per_s * o.optimizer.duration_s));
+  r.required_thrust_N = s.required_thrust_N;
+  r.ams_volume = AmsVolume(layout);
+  r.max_thrust_N = layout.thrusters.front().max_thrust_N;
+  return r;
+}
+
+std::string Number(double v, int digits = 6) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+
+std::string Counts(const std::vector<uint64_t>& counts) {
+  std::string out;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    if (k > 0 && counts[k] == 0) break;
+    out += (k ? ", " : "") + std::to_string(counts[k]);
+  }
+  return out;
+}
+
+int RunOptimize(const OptimizeOptions& o) {
+  OutputFolder folder(o.out, "--out");
+  const std::optional<Reference> reference = LoadReference(o);
+  reliability::OptimizerOptions options = o.optimizer;
+  Progress progress("generations");
+  options.on_generation = [&](int g, int total, double best) {
+    progress.Update(static_cast<uint64_t>(g), static_cast<uint64_t>(total));
+    (void)best;
+  };
+  const reliability::OptimizerResult result = reliability::optimize_layout(options);
+  progress.Finish();
+
+  json front = json::array();
+  render::Series front_series{"Pareto front (NSGA-II)", {}, {}, false, true};
+  std::vector<double> volumes;
+  for (std::size_t k = 0; k < result.front.size(); ++k) {
+    const reliability::OptimizedLayout& f = result.front[k];
+    char file[32];
+    std::snprintf(file, sizeof file, "front-%02zu.json", k + 1);
+    const double volume = AmsVolume(f.layout);
+    volumes.push_back(volume);
+    const std::string description =
+        "thrustspace optimize: NSGA-II front member " + std::to_string(k + 1) + " of " +
+        std::to_string(result.front.size()) + " (seed " + std::to_string(o.optimizer.seed) +
+        "); cylinder radius " + Number(o.optimizer.radius_m) + " m, z arm +-" +
+        Number(o.optimizer.z_arm_m) + " m; max thrust = the exact required thrust for the " +
+        Number(o.optimizer.sphere_radius_Nm) + " N·m sphere after any " +
+        std::to_string(o.optimizer.redundancy) + " failures.";
+    folder.Add(file, LayoutFile(f.layout, std::string("optimized-") + std::to_string(k + 1),
+                                description, 72.0).dump(2) + "\n");
+    front.push_back({{"file", file},
+                     {"redundancy_level", f.redundancy_level},
+                     {"active_states", f.active_states},
+                     {"active_states_by_failures", f.active_states_by_failures},
+                     {"reliability", f.reliability},
+                     {"required_thrust_N", f.required_thrust_N},
+                     {"ams_volume", volume},
+                     {"variables", f.variables}});
+    front_series.x.push_back(f.required_thrust_N);
+    front_series.y.push_back(f.reliability);
+  }
+  json out = {{"thrusters", o.optimizer.thrusters},
+              {"redundancy", o.optimizer.redundancy},
+              {"sphere_radius_Nm", o.optimizer.sphere_radius_Nm},
+              {"radius_m", o.optimizer.radius_m},
+              {"z_arm_m", o.optimizer.z_arm_m},
+              {"population", o.optimizer.population},
+              {"generations", o.optimizer.generations},
+              {"seed", o.optimizer.seed},
+              {"evaluations", result.evaluations},
+              {"polish_evaluations", result.polish_evaluations},
+              {"feasible_in_final_population", result.feasible_in_final_population},
+              {"front", front}};
+  render::LineFigure plot{"Pareto front - " + std::to_string(o.optimizer.thrusters) +
+                              " thrusters, redundancy >= " + std::to_string(o.optimizer.redundancy) +
+                              ", seed " + std::to_string(o.optimizer.seed),
+                          "required thrust for the sphere after K failures [N]",
+                          {render::Panel{"layout reliability", {front_series}, std::nullopt, {}}}};
+  plot.height_px = 560;
+  if (reference) {
+    out["reference"] = {{"name", reference->name},
+                        {"file", reference->path},
+                        {"active_states", reference->active_states},
+                        {"active_states_by_failures", reference->active_by_failures},
+                        {"reliability", reference->reliability},
+                        {"required_thrust_N", Optional(reference->required_thrust_N)},
+                        {"ams_volume", reference->ams_volume}};
+    if (reference->required_thrust_N) {
+      plot.panels[0].series.push_back(render::Series{reference->name, {*reference->required_thrust_N},
+                                                     {reference->reliability}, false, true});
+    }
+  }
+  if (front_series.x.empty()) plot.panels[0].series[0] = render::Series{"no feasible layout", {0.0}, {0.0}, false, true};
+  folder.Add("front.png", render::line_plot_png(plot));
+  folder.Add("front.json", out.dump(2) + "\n");
+
+  std::ostringstream md;
+  md << "# Layout optimisation: " << o.optimizer.thrusters << " thrusters, redundancy >= "
+     << o.optimizer.redundancy << "\n\n"
+     << "NSGA-II (pagmo2), population " << o.optimizer.population << ", " << o.optimizer.generations
+     << " generations, seed " << o.optimizer.seed << ": " << result.evaluations
+     << " evaluations, then " << result.polish_evaluations
+     << " to lower the most reliable layout's required thrust. Thrusters on a cylinder of radius " << Number(o.optimizer.radius_m)
+     << " m at z = +-" << Number(o.optimizer.z_arm_m) << " m. Required thrust: the exact common max "
+     << "thrust covering the " << Number(o.optimizer.sphere_radius_Nm) << " N·m sphere after any "
+     << o.optimizer.redundancy << " failures. Reliability over " << Number(o.optimizer.duration_s)
+     << " s at " << Number(o.optimizer.failure_rate_per_s) << " failures/s per thruster.\n\n"
+     << "| layout | redundancy | active states (by failures) | all | reliability | required thrust [N] | AMS volume at that thrust [(N·m)³] |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < result.front.size() && k < 5; ++k) {
+    const auto& f = result.front[k];
+    md << "| front-" << (k < 9 ? "0" : "") << k + 1 << " | " << f.redundancy_level << " | "
+       << Counts(f.active_states_by_failures) << " | " << f.active_states << " | "
+       << Number(f.reliability, 7) << " | " << Number(f.required_thrust_N, 4) << " | "
+       << Number(volumes[k], 4) << " |\n";
+  }
+  if (reference) {
+    md << "| " << reference->name << " (reference, at its " << Number(reference->max_thrust_N)
+       << " N) | - | " << Counts(reference->active_by_failures) << " | " << reference->active_states
+       << " | " << Number(reference->reliability, 7) << " | "
+       << (reference->required_thrust_N ? Number(*reference->required_thrust_N, 4) : "-") << " | "
+       << Number(reference->ams_volume, 4) << " |\n";
+  }
+  folder.Add("summary.md", md.str());
+  folder.Commit();
+
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, front.png, summary.md, front-NN.json}\n",
+              result.front.size(), result.evaluations, o.out.c_str());
+  std::cout << md.str().substr(md.str().find("| layout"));
+  return 0;
+}
+
+}  // namespace
+
+void AddOptimizeCommand(CLI::App& app) {
+  auto o = std::make_shared<OptimizeOptions>();
+  CLI::App* command = app.add_subcommand(
+      "optimize", "search thruster layouts (paper 1's GA, NSGA-II from pagmo2) for reliability and "
+                  "required thrust under a hard redundancy constraint");
+  auto& p = o->optimizer;
+  command->add_option("--thrusters", p.thrusters, "number of thrusters N")->required();
+  command->add_option("--redundancy", p.redundancy, "required exact redundancy level K (default 2)");
+  command->add_option("--sphere", p.sphere_radius_Nm, "required torque sphere [N·m] (default 0.1)");
+  command->add_option("--radius", p.radius_m, "cylinder radius [m] (default 0.3, paper 1 Table 2)");
+  command->add_option("--z-arm", p.z_arm_m, "axial position +-z [m] (default 0.3)");
+  command->add_option("--population", p.population, "population (default 500; a multiple of 4)");
+  command->add_option("--generations", p.generations, "generations (default 25)");
+  command->add_option("--seed", p.seed, "random seed (default 1): same seed, same front");
+  command->add_option("--threads", p.threads, "evaluation threads (default 0: all)");
+  command->add_option("--polish", p.polish_evaluations,
+                      "evaluations of the thrust polish after NSGA-II (default 4000; 0: none)");
+  command->add_option("--failure-rate", p.failure_rate_per_s, "per thruster [1/s] (default 1e-4)");
+  command->add_option("--duration", p.duration_s, "mission duration [s] (default 400)");
+  command->add_option("--reference", o->reference,
+                      std::string("layout to compare with (default ") + kDefaultReference + ")");
+  command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
+  command->add_flag("--json", o->json, "print front.json on stdout");
+  command->callback([o] { RunOptimize(*o); });
+}
+
+}  // namespace thrustspace::cli

@@ -1,0 +1,82 @@
+// `thrustspace optimize` end to end, and paper 1's claim at its own GA budget.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
+  const TempDir dir;
+  const std::string out = dir.File("opt");
+  const CliResult r = RunIn(dir, "optimize --thrusters 8 --redundancy 2 --population 100 --generations 20 "
+                                 "--polish 100 --seed 5 --threads 2 --reference '" +
+                                     LayoutPath("ghobadi2020-config3.json") + "' --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json front = json::parse(r.out);
+  EXPECT_EQ(json::parse(ReadBytes(out + "/front.json")), front);
+  ASSERT_FALSE(front["front"].empty());
+  EXPECT_EQ(front["reference"]["active_states"], 97);
+  EXPECT_NEAR(front["reference"]["required_thrust_N"].get<double>(), 2.78887, 1e-5);
+  EXPECT_EQ(ReadBytes(out + "/front.png").compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  EXPECT_THAT(ReadBytes(out + "/summary.md"), HasSubstr("ghobadi2020-config3 (reference"));
+  // Every front layout is a valid layout file whose audit gives the numbers the front states.
+  for (const json& member : front["front"]) {
+    const std::string file = out + "/" + member["file"].get<std::string>();
+    ASSERT_TRUE(fs::exists(file));
+    const CliResult audit = RunIn(dir, "audit '" + file + "' --json");
+    ASSERT_EQ(audit.exit_code, 0) << audit.err;
+    const json a = json::parse(audit.out);
+    EXPECT_EQ(a["active_states_by_failures"], member["active_states_by_failures"]);
+    EXPECT_GE(a["redundancy_level"].get<int>(), 2);
+    // At the written max thrust (= the required thrust) the sphere is just covered.
+    EXPECT_NEAR(a["required_thrust_N"].get<double>(), member["required_thrust_N"].get<double>(), 1e-9);
+  }
+  EXPECT_THAT(r.err, HasSubstr("generations"));  // progress on stderr
+}
+
+TEST(OptimizeCommand, BadFlags) {
+  const TempDir dir;
+  const std::string out = dir.File("opt");
+  for (const char* flags : {"--thrusters 8 --population 30", "--thrusters 40", "--thrusters 8 --redundancy 6"}) {
+    const CliResult r = RunIn(dir, std::string("optimize ") + flags + " --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 3) << flags;
+    EXPECT_THAT(r.err, HasSubstr("expected")) << flags;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  EXPECT_EQ(RunIn(dir, "optimize --out '" + out + "'").exit_code, 2);  // --thrusters is required
+}
+
+// Paper 1 (Tables 2 and 3): its GA found configuration 3 (redundancy 2, 97 active states) with a
+// population of 500 over 25 generations. NSGA-II does it at that budget, without the polish, from
+// three different seeds.
+TEST(OptimizeCommand, PaperBudgetFinds97ActiveStatesFromThreeSeeds) {
+#ifdef THRUSTSPACE_SANITIZED
+  GTEST_SKIP() << "3 x 13,000 layout evaluations: run in the Release test job, not under the sanitizers";
+#endif
+  const TempDir dir;
+  for (int seed : {1, 2, 3}) {
+    SCOPED_TRACE(seed);
+    const CliResult r = RunIn(dir, "optimize --thrusters 8 --redundancy 2 --population 500 "
+                                   "--generations 25 --polish 0 --seed " + std::to_string(seed) +
+                                       " --out '" + dir.File("s" + std::to_string(seed)) + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json front = json::parse(r.out);
+    ASSERT_FALSE(front["front"].empty());
+    EXPECT_EQ(front["evaluations"], 500 * 26);
+    EXPECT_GE(front["front"][0]["active_states"].get<int>(), 97);
+    EXPECT_GE(front["front"][0]["redundancy_level"].get<int>(), 2);
+  }
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
