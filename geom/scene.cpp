@@ -15,6 +15,7 @@
 
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
+#include "geom/internal/gltf_guard.h"
 #include "geom/internal/thruster_values.h"
 
 namespace thrustspace::geom {
@@ -88,6 +89,7 @@ class SceneReader {
       : path_(std::move(path)), options_(std::move(options)), defaults_(defaults) {}
 
   Layout Read() {
+    internal::check_gltf_resources(path_);
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr || scene->mRootNode == nullptr) {

@@ -14,7 +14,8 @@ add_executable(cli_tests
 thrustspace_module(cli_tests)
 target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
   GTest::gmock GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>")
+target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
+  THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz")
 add_dependencies(cli_tests thrustspace)
 if(THRUSTSPACE_HAS_OSMESA)
   target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_HAS_OSMESA)

@@ -338,7 +338,7 @@ TEST(SceneBadInput, CorruptBinaryGltf) {
   const std::string path = dir.Write("bad.glb", std::string("glTF\x02\0\0\0garbage", 15));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("bad.glb"),
-                                                         HasSubstr("a scene file assimp can read"))));
+                                                         HasSubstr("expected a binary glTF of at least 20 bytes"))));
 }
 
 TEST(SceneBadInput, MissingFile) {
