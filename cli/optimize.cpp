@@ -1,5 +1,6 @@
 #include "cli/optimize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -128,6 +129,14 @@ int RunOptimize(const OptimizeOptions& o) {
   progress.Finish();
 
   json front = json::array();
+  render::Series cloud{"feasible layouts of the final population", {}, {}, false, true};
+  double least_thrust = HUGE_VAL;
+  for (const auto& f : result.front) least_thrust = std::min(least_thrust, f.required_thrust_N);
+  for (const auto& [reliability, thrust] : result.feasible_points) {
+    if (thrust > 10.0 * least_thrust) continue;  // keep the plot readable around the front
+    cloud.x.push_back(thrust);
+    cloud.y.push_back(1.0 - reliability);
+  }
   render::Series front_series{"Pareto front (NSGA-II)", {}, {}, false, true};
   std::vector<double> volumes;
   for (std::size_t k = 0; k < result.front.size(); ++k) {
@@ -154,7 +163,7 @@ int RunOptimize(const OptimizeOptions& o) {
                      {"ams_volume", volume},
                      {"variables", f.variables}});
     front_series.x.push_back(f.required_thrust_N);
-    front_series.y.push_back(f.reliability);
+    front_series.y.push_back(1.0 - f.reliability);
   }
   json out = {{"thrusters", o.optimizer.thrusters},
               {"redundancy", o.optimizer.redundancy},
@@ -172,7 +181,7 @@ int RunOptimize(const OptimizeOptions& o) {
                               " thrusters, redundancy >= " + std::to_string(o.optimizer.redundancy) +
                               ", seed " + std::to_string(o.optimizer.seed),
                           "required thrust for the sphere after K failures [N]",
-                          {render::Panel{"layout reliability", {front_series}, std::nullopt, {}}}};
+                          {render::Panel{"layout unreliability 1 - R", {cloud, front_series}, std::nullopt, {}}}};
   plot.height_px = 560;
   if (reference) {
     out["reference"] = {{"name", reference->name},
@@ -184,10 +193,12 @@ int RunOptimize(const OptimizeOptions& o) {
                         {"ams_volume", reference->ams_volume}};
     if (reference->required_thrust_N) {
       plot.panels[0].series.push_back(render::Series{reference->name, {*reference->required_thrust_N},
-                                                     {reference->reliability}, false, true});
+                                                     {1.0 - reference->reliability}, false, true});
     }
   }
-  if (front_series.x.empty()) plot.panels[0].series[0] = render::Series{"no feasible layout", {0.0}, {0.0}, false, true};
+  if (front_series.x.empty()) {
+    plot.panels[0].series = {render::Series{"no feasible layout", {0.0}, {0.0}, false, true}};
+  }
   folder.Add("front.png", render::line_plot_png(plot));
   folder.Add("front.json", out.dump(2) + "\n");
 

@@ -217,6 +217,7 @@ OptimizerResult optimize_layout(const OptimizerOptions& o) {
     if (fs[k][0] <= 1.0) {
       feasible_f.push_back(fs[k]);
       feasible_index.push_back(k);
+      result.feasible_points.emplace_back(1.0 - fs[k][0], fs[k][1]);
     }
   }
   result.feasible_in_final_population = static_cast<int>(feasible_f.size());

@@ -59,6 +59,8 @@ struct OptimizerResult {
   unsigned long long evaluations = 0;         // NSGA-II's
   unsigned long long polish_evaluations = 0;  // the polish's
   int feasible_in_final_population = 0;
+  // (reliability, required thrust [N]) of every feasible final member, for the trade-off plot.
+  std::vector<std::pair<double, double>> feasible_points;
 };
 
 // Throws geom::InputError for options out of range (naming the flag: --thrusters, --population...).

@@ -87,7 +87,7 @@ void Axes(cairo_t* cr, const Box& box, const Scale& xs, const Scale& ys, bool x_
 }
 
 void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string, Rgb>>& entries,
-            const std::vector<bool>& dashed) {
+            const std::vector<bool>& dashed, const std::vector<bool>& markers = {}) {
   if (entries.empty()) return;
   double width = 0.0;
   for (const auto& [name, unused] : entries) width = std::max(width, TextWidth(cr, name, kTickSize));
@@ -107,10 +107,15 @@ void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string
     cairo_set_source_rgb(cr, entries[k].second.r, entries[k].second.g, entries[k].second.b);
     cairo_set_line_width(cr, 2.0);
     const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, dashed[k] ? 2 : 0, 0.0);
-    cairo_move_to(cr, x + 6, cy);
-    cairo_line_to(cr, x + 30, cy);
-    cairo_stroke(cr);
+    if (k < markers.size() && markers[k]) {
+      cairo_arc(cr, x + 18, cy, 4.0, 0.0, 2.0 * M_PI);
+      cairo_fill(cr);
+    } else {
+      cairo_set_dash(cr, dash, dashed[k] ? 2 : 0, 0.0);
+      cairo_move_to(cr, x + 6, cy);
+      cairo_line_to(cr, x + 30, cy);
+      cairo_stroke(cr);
+    }
     cairo_set_dash(cr, nullptr, 0, 0.0);
     Text(cr, entries[k].first, x + 36, cy, kTickSize, Align::kLeft);
   }
@@ -190,6 +195,11 @@ std::string line_plot_png(const LineFigure& figure) {
     }
   }
   if (!(x_lo <= x_hi)) x_lo = 0.0, x_hi = 1.0;
+  bool scatter = false;
+  for (const Panel& panel : figure.panels) {
+    for (const Series& s : panel.series) scatter = scatter || s.markers;
+  }
+  if (scatter) std::tie(x_lo, x_hi) = Padded(x_lo, x_hi);  // dots stay off the frame
   if (x_lo == x_hi) x_hi = x_lo + 1.0;
 
   const int panels = static_cast<int>(figure.panels.size());
@@ -236,7 +246,7 @@ std::string line_plot_png(const LineFigure& figure) {
       cairo_set_dash(cr, nullptr, 0, 0.0);
     }
     std::vector<std::pair<std::string, Rgb>> entries;
-    std::vector<bool> dashed;
+    std::vector<bool> dashed, markers;
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
@@ -258,10 +268,11 @@ std::string line_plot_png(const LineFigure& figure) {
       if (!s.name.empty()) {
         entries.emplace_back(s.name, c);
         dashed.push_back(s.dashed);
+        markers.push_back(s.markers);
       }
     }
     cairo_restore(cr);
-    Legend(cr, box, entries, dashed);
+    Legend(cr, box, entries, dashed, markers);
   }
   Text(cr, figure.x_label, left + (width - left - right) / 2, height - 18, kLabelSize,
        Align::kCentre);
