@@ -322,8 +322,10 @@ class State {
   }
 
   void AddThruster(int i, int sign) {
-    const int64_t* s = &m_.support[static_cast<std::size_t>(i) * m_.sides];
-    const int32_t* p = &m_.pushes[static_cast<std::size_t>(i) * m_.sides];
+    // data() + offset, not &v[offset]: with no hyperplanes (a layout of rank < 3) the tables are
+    // empty, and indexing an empty vector is undefined (found by layout_json_fuzzer with UBSan).
+    const int64_t* s = m_.support.data() + static_cast<std::size_t>(i) * m_.sides;
+    const int32_t* p = m_.pushes.data() + static_cast<std::size_t>(i) * m_.sides;
     for (int k = 0; k < m_.sides; ++k) {
       support_[k] += sign * s[k];
       count_[k] += sign * p[k];
