@@ -317,15 +317,17 @@ class Builder {
 double Quotient(const Integer& num, const Integer& den) {
   const std::size_t bits = mpz_sizeinbase(den.get_mpz_t(), 2);
   if (mpz_scan1(den.get_mpz_t(), 0) == bits - 1) {
-    thread_local mpfr_t x;
-    thread_local bool ready = false;
-    if (!ready) {
-      mpfr_init2(x, 53);
-      ready = true;
-    }
-    mpfr_set_z(x, num.get_mpz_t(), MPFR_RNDN);
-    mpfr_div_2ui(x, x, bits - 1, MPFR_RNDN);
-    return mpfr_get_d(x, MPFR_RNDN);
+    // One 53-bit scratch per thread, released when the thread ends (LeakSanitizer found the
+    // earlier plain thread_local mpfr_t leaking on every audit worker thread).
+    struct Scratch {
+      mpfr_t x;
+      Scratch() { mpfr_init2(x, 53); }
+      ~Scratch() { mpfr_clear(x); }
+    };
+    thread_local Scratch scratch;
+    mpfr_set_z(scratch.x, num.get_mpz_t(), MPFR_RNDN);
+    mpfr_div_2ui(scratch.x, scratch.x, bits - 1, MPFR_RNDN);
+    return mpfr_get_d(scratch.x, MPFR_RNDN);
   }
   return to_double(mpq_class(num, den));
 }
