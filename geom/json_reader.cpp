@@ -63,8 +63,14 @@ class DuplicateKeyCheck {
     std::string key;
   };
 
+  // Arrays longer than any input needs (a layout holds at most kMaxThrusters thrusters) are
+  // refused while parsing, before a huge file is turned into a huge DOM.
   void BeginElement() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
+    if (!frames_.empty() && frames_.back().is_array && ++frames_.back().index >= kMaxThrusters) {
+      throw InputError(source_, Path(), "an array of at most " + std::to_string(kMaxThrusters) +
+                                            " entries (a layout has at most that many thrusters)",
+                       "more");
+    }
   }
 
   std::string Path() const {

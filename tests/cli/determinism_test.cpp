@@ -2,6 +2,7 @@
 // produced twice by separate processes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,7 +17,14 @@ namespace fs = std::filesystem;
 
 TEST(Determinism, AuditRenderAndReportTwiceGiveTheSameBytes) {
   const TempDir dir;
+#ifdef THRUSTSPACE_SANITIZED
+  // Under the sanitizers the 262,144-line audit of configuration 1 takes minutes: configuration 2.
+  const std::string config1 = LayoutPath("ghobadi2020-config2.json");
+  const std::size_t audit_lines = 256;
+#else
   const std::string config1 = LayoutPath("ghobadi2020-config1.json");
+  const std::size_t audit_lines = 262144;
+#endif
   const std::string config3 = LayoutPath("ghobadi2020-config3.json");
   for (const char* run : {"a", "b"}) {
     const std::string d = dir.File(run);
@@ -28,7 +36,8 @@ TEST(Determinism, AuditRenderAndReportTwiceGiveTheSameBytes) {
 #endif
     ASSERT_EQ(RunIn(dir, "report '" + config3 + "' --out '" + d + "/report'").exit_code, 0);
   }
-  EXPECT_GT(ReadBytes(dir.File("a/audit.jsonl")).size(), 262144u * 40);  // every subset, one line each
+  const std::string audit = ReadBytes(dir.File("a/audit.jsonl"));
+  EXPECT_EQ(static_cast<std::size_t>(std::count(audit.begin(), audit.end(), '\n')), audit_lines);
   int compared = 0;
   for (const auto& entry : fs::recursive_directory_iterator(dir.File("a"))) {
     if (!entry.is_regular_file()) continue;

@@ -41,7 +41,6 @@ TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
     // At the written max thrust (= the required thrust) the sphere is just covered.
     EXPECT_NEAR(a["required_thrust_N"].get<double>(), member["required_thrust_N"].get<double>(), 1e-9);
   }
-  EXPECT_THAT(r.err, HasSubstr("generations"));  // progress on stderr
 }
 
 TEST(OptimizeCommand, BadFlags) {

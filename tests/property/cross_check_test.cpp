@@ -16,7 +16,12 @@
 namespace thrustspace::geom {
 namespace {
 
+// 10,000 in the Release test run; the sanitizer run (about 10x slower) repeats the first 2,000.
+#ifdef THRUSTSPACE_SANITIZED
+constexpr int kLayouts = 2000;
+#else
 constexpr int kLayouts = 10000;
+#endif
 constexpr uint64_t kSeed = 20261213;
 
 // True when the columns' cone contains every +-e_k, decided by GLPK's exact (rational) simplex.
@@ -84,7 +89,7 @@ Layout RandomLayout(std::mt19937_64& rng) {
   return layout;
 }
 
-TEST(CrossCheck, FastAuditExactPathAndLpAgreeOn10000Layouts) {
+TEST(CrossCheck, FastAuditExactPathAndLpAgreeOnRandomLayouts) {
   std::mt19937_64 rng(kSeed);
   long subsets_fast_vs_exact = 0, subsets_vs_lp = 0, active_seen = 0, inactive_seen = 0;
   int mismatches = 0;
@@ -143,8 +148,8 @@ TEST(CrossCheck, FastAuditExactPathAndLpAgreeOn10000Layouts) {
   }
   EXPECT_EQ(mismatches, 0);
   // The sample is not degenerate: both outcomes are common.
-  EXPECT_GT(active_seen, 1000);
-  EXPECT_GT(inactive_seen, 1000);
+  EXPECT_GT(active_seen, kLayouts / 10);
+  EXPECT_GT(inactive_seen, kLayouts / 10);
   std::printf("cross-checked %d layouts: %ld subsets fast vs exact, %ld against the LP (%ld active, "
               "%ld not)\n", kLayouts, subsets_fast_vs_exact, subsets_vs_lp, active_seen, inactive_seen);
 }
