@@ -1,7 +1,12 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # OSMesa is optional: without it the 3-D renderer factory returns null and its tests skip.
-pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+option(THRUSTSPACE_WITH_OSMESA "Build the OSMesa 3-D renderer when OSMesa is found" ON)
+if(THRUSTSPACE_WITH_OSMESA)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+else()
+  set(OSMESA_FOUND FALSE)
+endif()
 
 add_library(thrustspace_render
   figures.cpp
