@@ -30,6 +30,11 @@ if(THRUSTSPACE_SANITIZE)
   add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 at -O1 with the sanitizers reports false "may be used uninitialized" inside CGAL's
+    # Epic_converter (std::pair<Plane_3, bool>); the Release build keeps the warning on.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # Every dependency comes from a Debian package (see README.md).
