@@ -55,35 +55,49 @@ void CheckFinite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " is not finite");
 }
 
-// Axes frame, grid, ticks and their labels.
-void Axes(cairo_t* cr, const Box& box, const Scale& xs, const Scale& ys, bool x_labels) {
+// Vertical grid lines at the x ticks, labelled below the box when asked.
+void XGrid(cairo_t* cr, const Box& box, const Scale& xs, bool labels) {
   cairo_set_line_width(cr, 1.0);
-  const double x_step = [&] {
-    const auto t = nice_ticks(xs.lo, xs.hi);
-    return t.size() > 1 ? t[1] - t[0] : 1.0;
-  }();
-  for (double t : nice_ticks(xs.lo, xs.hi)) {
+  const std::vector<double> ticks = nice_ticks(xs.lo, xs.hi);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  for (double t : ticks) {
     const double px = std::round(xs(t)) + 0.5;
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
     cairo_move_to(cr, px, box.top);
     cairo_line_to(cr, px, box.bottom());
     cairo_stroke(cr);
-    if (x_labels) Text(cr, TickLabel(t, x_step), px, box.bottom() + 14, kTickSize, Align::kCentre);
+    if (labels) Text(cr, TickLabel(t, step), px, box.bottom() + 14, kTickSize, Align::kCentre);
   }
-  const auto y_ticks = nice_ticks(ys.lo, ys.hi, 5);
-  const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
-  for (double t : y_ticks) {
+}
+
+// Horizontal grid lines at the y ticks, labelled left of the box.
+void YGrid(cairo_t* cr, const Box& box, const Scale& ys) {
+  cairo_set_line_width(cr, 1.0);
+  const std::vector<double> ticks = nice_ticks(ys.lo, ys.hi, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  for (double t : ticks) {
     const double py = std::round(ys(t)) + 0.5;
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
     cairo_move_to(cr, box.left, py);
     cairo_line_to(cr, box.right(), py);
     cairo_stroke(cr);
-    Text(cr, TickLabel(t, y_step), box.left - 6, py, kTickSize, Align::kRight);
+    Text(cr, TickLabel(t, step), box.left - 6, py, kTickSize, Align::kRight);
   }
+}
+
+void Frame(cairo_t* cr, const Box& box) {
+  cairo_set_line_width(cr, 1.0);
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   cairo_rectangle(cr, std::round(box.left) + 0.5, std::round(box.top) + 0.5,
                   std::round(box.width), std::round(box.height));
   cairo_stroke(cr);
+}
+
+// Axes frame, grid, ticks and their labels.
+void Axes(cairo_t* cr, const Box& box, const Scale& xs, const Scale& ys, bool x_labels) {
+  XGrid(cr, box, xs, x_labels);
+  YGrid(cr, box, ys);
+  Frame(cr, box);
 }
 
 void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string, Rgb>>& entries,
@@ -294,19 +308,7 @@ std::string raster_png(const RasterFigure& figure) {
   const Box box{left, top, width - left - right, height - top - bottom};
   const Scale xs{figure.x_min, figure.x_max, box.left, box.right()};
   const Scale ys{-0.5, rows - 0.5, box.top, box.bottom()};
-  const double step = [&] {
-    const auto t = nice_ticks(xs.lo, xs.hi);
-    return t.size() > 1 ? t[1] - t[0] : 1.0;
-  }();
-  cairo_set_line_width(cr, 1.0);
-  for (double t : nice_ticks(xs.lo, xs.hi)) {
-    const double px = std::round(xs(t)) + 0.5;
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, px, box.top);
-    cairo_line_to(cr, px, box.bottom());
-    cairo_stroke(cr);
-    Text(cr, TickLabel(t, step), px, box.bottom() + 14, kTickSize, Align::kCentre);
-  }
+  XGrid(cr, box, xs, true);
   const double bar = std::min(18.0, box.height / rows * 0.7);
   for (int r = 0; r < rows; ++r) {
     const RasterRow& row = figure.rows[r];
@@ -323,10 +325,7 @@ std::string raster_png(const RasterFigure& figure) {
     }
     cairo_fill(cr);
   }
-  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  cairo_rectangle(cr, std::round(box.left) + 0.5, std::round(box.top) + 0.5,
-                  std::round(box.width), std::round(box.height));
-  cairo_stroke(cr);
+  Frame(cr, box);
   Text(cr, figure.x_label, left + box.width / 2, height - 18, kLabelSize, Align::kCentre);
   return Png(canvas);
 }
@@ -353,17 +352,7 @@ std::string bar_chart_png(const BarFigure& figure) {
   const Box box{left, top, width - left - right, height - top - bottom};
   const Scale xs{0.0, static_cast<double>(figure.categories.size()), box.left, box.right()};
   const Scale ys{lo, hi * 1.12, box.bottom(), box.top};
-  const auto y_ticks = nice_ticks(ys.lo, ys.hi, 5);
-  const double y_step = y_ticks.size() > 1 ? y_ticks[1] - y_ticks[0] : 1.0;
-  cairo_set_line_width(cr, 1.0);
-  for (double t : y_ticks) {
-    const double py = std::round(ys(t)) + 0.5;
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, box.left, py);
-    cairo_line_to(cr, box.right(), py);
-    cairo_stroke(cr);
-    Text(cr, TickLabel(t, y_step), box.left - 6, py, kTickSize, Align::kRight);
-  }
+  YGrid(cr, box, ys);
   const std::size_t groups = figure.categories.size();
   const std::size_t per = std::max<std::size_t>(1, figure.series.size());
   std::vector<std::pair<std::string, Rgb>> entries;
@@ -390,10 +379,7 @@ std::string bar_chart_png(const BarFigure& figure) {
   for (std::size_t g = 0; g < groups; ++g) {
     Text(cr, figure.categories[g], xs(g + 0.5), box.bottom() + 14, kTickSize, Align::kCentre);
   }
-  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  cairo_rectangle(cr, std::round(box.left) + 0.5, std::round(box.top) + 0.5,
-                  std::round(box.width), std::round(box.height));
-  cairo_stroke(cr);
+  Frame(cr, box);
   Text(cr, figure.y_label, 22, box.top + box.height / 2, kLabelSize, Align::kCentre, false,
        -M_PI / 2);
   Text(cr, figure.x_label, left + box.width / 2, height - 18, kLabelSize, Align::kCentre);
