@@ -65,6 +65,9 @@ struct AllocatorOptions {
   Eigen::VectorXd qp_axis_weights;      // W_v diagonal, per axis (default all 1)
   int enum_levels = 20;             // enum: steps per thruster in a firing window (10 ms of 200 ms)
   double enum_max_combinations = 2e6;  // enum: refuse larger searches (each call visits them all)
+  // enum: error weight per axis (D; default all 1): minimises sum_r w_r (B T - M)_r^2. Paper 2's
+  // W' = diag(1, W_mf) of a channel is weights 1 on force rows and W_mf / d^2 on torque rows.
+  Eigen::VectorXd enum_axis_weights;
 };
 
 // Names: pinv, rpi, direct, lp, qp, enum. Throws geom::InputError for an unknown name (naming

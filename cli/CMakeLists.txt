@@ -14,6 +14,7 @@ add_executable(thrustspace
   report.cpp
   render.cpp
   simulate.cpp
+  simulate_6dof.cpp
 )
 thrustspace_module(thrustspace)
 target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc thrustspace::sim thrustspace::render CLI11::CLI11 nlohmann_json::nlohmann_json)

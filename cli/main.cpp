@@ -13,6 +13,7 @@
 #include "cli/render.h"
 #include "cli/report.h"
 #include "cli/simulate.h"
+#include "cli/simulate_6dof.h"
 #include "geom/input_error.h"
 
 namespace {
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddOptimizeCommand(app);
   int exit_code = 0;
   thrustspace::cli::AddSimulateCommand(app, exit_code);
+  thrustspace::cli::AddSimulate6DofCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);
 
   try {

@@ -1,10 +1,14 @@
 add_library(thrustspace_sim
   attitude.cpp
+  dp_policy.cpp
   modulator.cpp
   pd_control.cpp
   propulsion_mass.cpp
+  relative_orbit.cpp
   scenario.cpp
   simulation.cpp
+  six_dof.cpp
+  six_dof_scenario.cpp
 )
 add_library(thrustspace::sim ALIAS thrustspace_sim)
 thrustspace_module(thrustspace_sim)

@@ -160,9 +160,57 @@ TEST(Allocators, EnumOnOneSpheresChannel) {
   const AllocationProblem failed = allocation_problem(channel, geom::Space::kWrench, {0});
   const Allocation b = make_allocator("enum", failed)->allocate(wrench);
   EXPECT_EQ(b.thrust_N[0], 0.0);
-  // Too many groups are refused with a clear message.
-  EXPECT_THAT([&] { make_allocator("enum", allocation_problem(spheres, geom::Space::kWrench)); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
+  // Coupled groups too many to search are refused with a clear message (config 3: 21^8).
+  EXPECT_THAT(
+      [&] { make_allocator("enum", allocation_problem(Load("ghobadi2020-config3.json"),
+                                                      geom::Space::kTorque)); },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
+}
+
+TEST(Allocators, EnumSearchesSpheresChannelsAsIndependentBlocks) {
+  // The whole SPHERES wrench problem: three channels (Fx, My), (Fy, Mz), (Fz, Mx) of two pairs
+  // each, searched one by one. The result must equal a search of each channel on its own.
+  const geom::Layout spheres = Load("spheres.json");
+  const AllocationProblem problem = allocation_problem(spheres, geom::Space::kWrench, {9});
+  AllocatorOptions options;
+  options.enum_axis_weights = Eigen::VectorXd::Ones(6);
+  options.enum_axis_weights.tail(3).setConstant(2.0 / (0.0965 * 0.0965));
+  const std::unique_ptr<Allocator> whole = make_allocator("enum", problem, options);
+  Eigen::VectorXd wrench(6);
+  wrench << 0.013, -0.021, 0.004, -0.0011, 0.0007, 0.0019;
+  const Allocation a = whole->allocate(wrench);
+  const int channels[3][4] = {{0, 1, 6, 7}, {2, 3, 8, 9}, {4, 5, 10, 11}};
+  for (const auto& members : channels) {
+    geom::Layout channel = spheres;
+    channel.thrusters.clear();
+    std::vector<int> failed;
+    for (int k = 0; k < 4; ++k) {
+      channel.thrusters.push_back(spheres.thrusters[members[k]]);
+      if (members[k] == 9) failed.push_back(k);
+    }
+    const Allocation b = make_allocator("enum", allocation_problem(channel, geom::Space::kWrench,
+                                                                   failed),
+                                        options)
+                             ->allocate(wrench);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(a.thrust_N[members[k]], b.thrust_N[k]) << members[k];
+  }
+  EXPECT_EQ(a.thrust_N[9], 0.0);
+  // A brute-force check of one channel: no level pair has a smaller weighted error.
+  const double w = options.enum_axis_weights[4];
+  const double best = std::pow(a.achieved[0] - wrench[0], 2) + w * std::pow(a.achieved[4] - wrench[4], 2);
+  for (int p = -20; p <= 20; ++p) {
+    for (int q = -20; q <= 20; ++q) {
+      const double f = 0.12 * (p + q) / 20.0;
+      const double m = 0.0965 * 0.12 * (p - q) / 20.0;
+      EXPECT_GE(std::pow(f - wrench[0], 2) + w * std::pow(m - wrench[4], 2), best - 1e-15);
+    }
+  }
+  // Heavier torque weights trade force error for torque error.
+  AllocatorOptions force_only;
+  force_only.enum_axis_weights = Eigen::VectorXd::Ones(6);
+  force_only.enum_axis_weights.tail(3).setZero();
+  const Allocation c = make_allocator("enum", problem, force_only)->allocate(wrench);
+  EXPECT_LE(std::abs(c.residual[0]), std::abs(a.residual[0]) + 1e-15);
 }
 
 TEST(Allocators, LpCostAndQpWeightsSteerTheSolution) {

@@ -26,3 +26,7 @@ thrustspace_module(report_bench)
 target_link_libraries(report_bench PRIVATE thrustspace_test_support benchmark::benchmark)
 target_compile_definitions(report_bench PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>")
 add_dependencies(report_bench thrustspace)
+add_executable(six_dof_bench six_dof_bench.cpp)
+thrustspace_module(six_dof_bench)
+target_link_libraries(six_dof_bench PRIVATE thrustspace::sim thrustspace_test_support
+  benchmark::benchmark)

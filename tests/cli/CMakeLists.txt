@@ -10,6 +10,7 @@ add_executable(cli_tests
   render_test.cpp
   report_test.cpp
   simulate_test.cpp
+  simulate_6dof_test.cpp
 )
 thrustspace_module(cli_tests)
 target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json

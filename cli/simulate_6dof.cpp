@@ -1,0 +1,304 @@
+#include "cli/simulate_6dof.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "cli/json_util.h"
+#include "cli/layout_options.h"
+#include "cli/output_folder.h"
+#include "cli/progress.h"
+#include "geom/input_error.h"
+#include "render/plot.h"
+
+namespace thrustspace::cli {
+namespace {
+
+using nlohmann::json;
+namespace sim = alloc::sim;
+
+struct Simulate6DofOptions {
+  LayoutOptions layout;
+  std::string scenario;
+  std::optional<std::string> fail;
+  std::optional<double> duration;
+  std::optional<std::string> policy_cache;
+  int threads = 0;
+  std::string out;
+  bool json = false;
+  bool strict = false;
+};
+
+const char* const kPngs[] = {"position.png", "attitude.png", "forces.png", "firings.png",
+                             "w_mf.png", "trajectory.png"};
+
+std::string Title(const sim::SixDofResult& r, const std::string& what) {
+  std::string title = what + " - " + r.layout + ", " + r.scenario;
+  if (!r.failed_ids.empty()) {
+    title += ", failed {";
+    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
+    title += "}";
+  }
+  return title;
+}
+
+render::Series Component(const std::string& name, const std::vector<double>& t,
+                         const std::vector<Eigen::Vector3d>& v, int k, double scale = 1.0) {
+  render::Series s{name, t, std::vector<double>(t.size()), false};
+  for (std::size_t i = 0; i < t.size(); ++i) s.y[i] = v[i][k] * scale;
+  return s;
+}
+
+int Run(const Simulate6DofOptions& o) {
+  const geom::Layout layout = o.layout.Load();
+  sim::SixDofScenario scenario = o.scenario.empty() ? sim::SixDofScenario{}
+                                                    : sim::six_dof_scenario_from_json_file(o.scenario);
+  if (o.fail) {
+    scenario.failed_ids.clear();
+    for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
+      scenario.failed_ids.push_back(layout.thrusters[i].id);
+    }
+  }
+  if (o.duration) scenario.duration_s = *o.duration;
+  sim::check_six_dof_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
+  sim::six_dof_channels(layout);  // a clear error before any work
+  OutputFolder folder(o.out, "--out");
+
+  sim::SixDofOptions options;
+  options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
+  options.threads = o.threads;
+  Progress policies("% of the policies");
+  Progress simulation("% simulated");
+  options.progress = [&](const std::string& what, double f) {
+    if (what == "policies") {
+      policies.Update(static_cast<uint64_t>(f * 1000), 1000);
+    } else {
+      policies.Finish();
+      simulation.Update(static_cast<uint64_t>(f * 100), 100);
+    }
+  };
+  const sim::SixDofResult r = sim::simulate_six_dof(layout, scenario, options);
+  policies.Finish();
+  simulation.Finish();
+
+  folder.Add("simulation.csv", SixDofCsv(r));
+  for (auto& [name, bytes] : SixDofPngs(r)) folder.Add(name, std::move(bytes));
+  std::vector<std::string> files{(std::filesystem::path(o.out) / "simulation.csv").string()};
+  for (const char* name : kPngs) files.push_back((std::filesystem::path(o.out) / name).string());
+  files.push_back((std::filesystem::path(o.out) / "summary.json").string());
+  const json summary = SixDofSummaryJson(r, files);
+  folder.Add("summary.json", summary.dump(2) + "\n");
+  folder.Commit();
+
+  if (o.json) {
+    std::cout << summary.dump(2) << "\n";
+    return o.strict && !r.passed ? 1 : 0;
+  }
+  std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(), r.duration_s,
+              r.failed_ids.empty() ? "" : (", failed {" + summary["failed"].dump() + "}").c_str());
+  std::printf("  verdict:            %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
+  if (r.settling_time_s) std::printf("  settling time:      %.1f s (paper 2 Table 4: 238.5 s)\n", *r.settling_time_s);
+  for (const sim::ChannelSettling& c : r.channels) {
+    const bool angle = c.name.rfind("theta", 0) == 0;
+    std::printf("    %-7s band %.3g %s, settled %s, final %.3g %s\n", c.name.c_str(), c.band,
+                angle ? "deg" : "m",
+                c.settling_time_s ? (std::to_string(*c.settling_time_s).substr(0, 6) + " s").c_str()
+                                  : "never",
+                c.final_error, angle ? "deg" : "m");
+  }
+  std::printf("  total impulse:      %.4g N s over the run, %.4g N s to settling + 10 s (paper: 2.03 N s)\n",
+              r.total_impulse_Ns, r.impulse_to_settling_Ns);
+  std::printf("  steady-state error: %.3g cm position, %.3g deg attitude (max after settling)\n",
+              100.0 * r.max_position_error_after_settling_m, r.max_attitude_error_after_settling_deg);
+  std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
+  for (const sim::PolicyUse& p : r.policies) {
+    std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
+                p.seconds);
+  }
+  std::printf("  wrote %s/{simulation.csv, summary.json, position, attitude, forces, firings, w_mf, "
+              "trajectory .png}\n",
+              o.out.c_str());
+  return o.strict && !r.passed ? 1 : 0;
+}
+
+}  // namespace
+
+std::string SixDofCsv(const sim::SixDofResult& r) {
+  std::ostringstream out;
+  out << "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q_w,q_x,q_y,q_z,theta1_deg,theta2_deg,theta3_deg,"
+         "w1_radps,w2_radps,w3_radps,force_command_x_N,force_command_y_N,force_command_z_N,"
+         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,force_mean_x_N,force_mean_y_N,"
+         "force_mean_z_N,torque_mean_x_Nm,torque_mean_y_Nm,torque_mean_z_Nm,w_mf,impulse_Ns\n";
+  const sim::SixDofHistory& h = r.history;
+  char cell[48];
+  const auto put = [&](double v) {
+    std::snprintf(cell, sizeof cell, ",%.9g", v + 0.0);
+    out << cell;
+  };
+  const auto put3 = [&](const Eigen::Vector3d& v) {
+    for (int k = 0; k < 3; ++k) put(v[k]);
+  };
+  for (std::size_t s = 0; s < h.time_s.size(); ++s) {
+    std::snprintf(cell, sizeof cell, "%.6f", h.time_s[s]);
+    out << cell;
+    put3(h.position_m[s]);
+    put3(h.velocity_mps[s]);
+    for (int k = 0; k < 4; ++k) put(h.q_RB[s][k]);
+    put3(h.angles_deg[s]);
+    put3(h.rate_radps[s]);
+    put3(h.force_command_N[s]);
+    put3(h.torque_command_Nm[s]);
+    put3(h.force_B_N[s]);
+    put3(h.torque_B_Nm[s]);
+    put(h.w_mf[s]);
+    put(h.impulse_Ns[s]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+json SixDofSummaryJson(const sim::SixDofResult& r, const std::vector<std::string>& files) {
+  json channels = json::object();
+  for (const sim::ChannelSettling& c : r.channels) {
+    channels[c.name] = {{"band", c.band},
+                        {"settling_time_s", Optional(c.settling_time_s)},
+                        {"final_error", c.final_error},
+                        {"max_error_after_settling", c.max_error_after_settling}};
+  }
+  json thrusters = json::array();
+  for (const sim::SixDofThrusterUse& t : r.thrusters) {
+    thrusters.push_back({{"id", t.id},
+                         {"pulses", t.pulses},
+                         {"on_time_s", t.on_time_s},
+                         {"impulse_Ns", t.impulse_Ns}});
+  }
+  json policies = json::array();
+  for (const sim::PolicyUse& p : r.policies) {
+    policies.push_back({{"name", p.name}, {"loaded", p.loaded}, {"seconds", p.seconds}});
+  }
+  return {{"layout", r.layout},
+          {"scenario", r.scenario},
+          {"failed", r.failed_ids},
+          {"duration_s", r.duration_s},
+          {"verdict", r.passed ? "pass" : "fail"},
+          {"reason", r.reason},
+          {"settling_time_s", Optional(r.settling_time_s)},
+          {"channels", channels},
+          {"total_impulse_Ns", r.total_impulse_Ns},
+          {"impulse_to_settling_Ns", r.impulse_to_settling_Ns},
+          {"max_position_error_after_settling_m", r.max_position_error_after_settling_m},
+          {"max_attitude_error_after_settling_deg", r.max_attitude_error_after_settling_deg},
+          {"final_position_error_m", r.final_position_error_m},
+          {"final_attitude_error_deg", r.final_attitude_error_deg},
+          {"w_mf_switches", r.w_mf_switches},
+          {"paper", {{"settling_time_s", 238.5}, {"total_impulse_Ns", 2.03}}},
+          {"policies", policies},
+          {"thrusters", thrusters},
+          {"files", files}};
+}
+
+std::vector<std::pair<std::string, std::string>> SixDofPngs(const sim::SixDofResult& r) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const sim::SixDofHistory& h = r.history;
+  const std::vector<double>& t = h.time_s;
+  const char* axis[] = {"x", "y", "z"};
+  render::LineFigure position{Title(r, "Relative position and velocity (RSW)"), "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    const double band = r.channels.size() == 6 ? r.channels[k].band : 0.0;
+    position.panels.push_back(render::Panel{std::string(axis[k]) + " [m]",
+                                            {Component(axis[k], t, h.position_m, k)},
+                                            std::nullopt,
+                                            {-band, band}});
+  }
+  render::Panel velocity{"velocity [m/s]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) velocity.series.push_back(Component(std::string("v") + axis[k], t, h.velocity_mps, k));
+  position.panels.push_back(velocity);
+  out.emplace_back("position.png", render::line_plot_png(position));
+
+  render::LineFigure attitude{Title(r, "Attitude relative to RSW (Eq. 16 angles) and rates"),
+                              "time [s]", {}};
+  for (int k = 0; k < 3; ++k) {
+    const double band = r.channels.size() == 6 ? r.channels[3 + k].band : 0.0;
+    const std::string name = "theta" + std::to_string(k + 1);
+    attitude.panels.push_back(render::Panel{name + " [deg]", {Component(name, t, h.angles_deg, k)},
+                                            std::nullopt, {-band, band}});
+  }
+  render::Panel rates{"rate [deg/s]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) {
+    rates.series.push_back(Component("w" + std::to_string(k + 1), t, h.rate_radps, k, 180.0 / M_PI));
+  }
+  attitude.panels.push_back(rates);
+  out.emplace_back("attitude.png", render::line_plot_png(attitude));
+
+  render::LineFigure forces{Title(r, "Thruster force and torque in the body frame"), "time [s]", {}};
+  render::Panel force{"force [N]", {}, std::nullopt, {}}, torque{"torque [N m]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) {
+    force.series.push_back(Component(std::string("F") + axis[k] + " (interval mean)", t, h.force_B_N, k));
+    torque.series.push_back(Component(std::string("M") + axis[k] + " (interval mean)", t, h.torque_B_Nm, k));
+  }
+  render::Panel command{"policy force [N]", {}, std::nullopt, {}};
+  for (int k = 0; k < 3; ++k) command.series.push_back(Component(std::string("F*") + axis[k], t, h.force_command_N, k));
+  forces.panels = {force, torque, command};
+  out.emplace_back("forces.png", render::line_plot_png(forces));
+
+  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
+                               std::max(r.duration_s, 1e-3), {}};
+  for (const sim::SixDofThrusterUse& use : r.thrusters) {
+    firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
+  }
+  out.emplace_back("firings.png", render::raster_png(firings));
+
+  render::LineFigure weight{Title(r, "Allocator weight W_mf and impulse"), "time [s]", {}};
+  weight.panels.push_back(render::Panel{"W_mf", {{"W_mf", t, h.w_mf, false}}, std::nullopt, {}});
+  weight.panels.push_back(render::Panel{"impulse [N s]", {{"total impulse", t, h.impulse_Ns, false}},
+                                        std::nullopt, {}});
+  out.emplace_back("w_mf.png", render::line_plot_png(weight));
+
+  // Paper 2 Figs. 16 and 21: the path in two RSW planes.
+  render::LineFigure path{Title(r, "Path relative to the target (RSW)"), "x or z [m]", {}};
+  render::Series xy{"y against x", {}, {}, false}, zy{"y against z", {}, {}, true};
+  for (const Eigen::Vector3d& p : h.position_m) {
+    xy.x.push_back(p.x());
+    xy.y.push_back(p.y());
+    zy.x.push_back(p.z());
+    zy.y.push_back(p.y());
+  }
+  path.panels.push_back(render::Panel{"y [m]", {xy, zy}, std::nullopt, {}});
+  path.height_px = 520;
+  out.emplace_back("trajectory.png", render::line_plot_png(path));
+  return out;
+}
+
+void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<Simulate6DofOptions>();
+  CLI::App* command = app.add_subcommand(
+      "simulate-6dof",
+      "6-DOF failure-tolerant control of a SPHERES-type layout (paper 2): dynamic-programming "
+      "policies per channel, enum allocation with W_mf, pulse modulation, coupled translation and "
+      "rotation on the ISS orbit; writes a CSV, PNG plots and a pass/fail verdict");
+  options->layout.AddTo(*command);
+  command->add_option("--scenario", options->scenario,
+                      "scenario file (thrustspace-scenario-6dof/1, alloc/sim/README.md); default: "
+                      "paper 2's nominal case, rho0 = (-10, 10, 10) m, theta0 = (30, 30, -30) deg")
+      ->check(CLI::ExistingFile);
+  command->add_option("--fail", options->fail,
+                      "failed thruster ids, e.g. 4 (paper 2's u5); overrides the scenario");
+  command->add_option("--duration", options->duration, "simulated time [s] (default 500)")
+      ->check(CLI::Range(1e-3, 1e5));
+  command->add_option("--policy-cache", options->policy_cache,
+                      "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
+                      "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");
+  command->add_option("--threads", options->threads,
+                      "threads for computing the policies (default: all cores)")
+      ->check(CLI::Range(0, 256));
+  command->add_option("--out", options->out, "output folder (created; its parent must exist)")
+      ->required();
+  command->add_flag("--json", options->json, "print the summary as JSON on stdout");
+  command->add_flag("--strict", options->strict, "exit 1 when the verdict is fail");
+  command->callback([options, &exit_code] { exit_code = Run(*options); });
+}
+
+}  // namespace thrustspace::cli

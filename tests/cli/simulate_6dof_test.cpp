@@ -1,0 +1,135 @@
+// `thrustspace simulate-6dof` end to end, on coarse policies (the full-resolution runs are in
+// tests/alloc/sim/six_dof_test.cpp).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string CoarseScenario(const TempDir& dir, const std::string& extra = "") {
+  static int count = 0;
+  return dir.Write("coarse" + std::to_string(++count) + ".json", std::string(R"({"format": "thrustspace-scenario-6dof/1",
+    "name": "coarse", "grid_points": 100, "duration_s": 40, "settling": {"hold_s": 5})") +
+                                      extra + "}");
+}
+
+TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
+  const TempDir dir;
+  const std::string out = dir.File("run");
+  const CliResult r = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                                     CoarseScenario(dir) + "' --fail 9 --policy-cache '" +
+                                     dir.File("cache") + "' --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  for (const char* key : {"verdict", "reason", "settling_time_s", "channels", "total_impulse_Ns",
+                          "impulse_to_settling_Ns", "max_position_error_after_settling_m",
+                          "max_attitude_error_after_settling_deg", "w_mf_switches", "policies",
+                          "thrusters", "files"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["failed"], json({"9"}));
+  EXPECT_EQ(summary["verdict"], "fail");  // 40 s is far too short to arrive
+  EXPECT_THAT(summary["reason"].get<std::string>(), HasSubstr("never settled"));
+  for (const char* c : {"x", "y", "z", "theta1", "theta2", "theta3"}) {
+    EXPECT_TRUE(summary["channels"].contains(c)) << c;
+  }
+  EXPECT_EQ(summary["thrusters"][9]["pulses"], 0);
+  EXPECT_EQ(json::parse(ReadBytes(out + "/summary.json")), summary);
+  for (const char* png : {"position.png", "attitude.png", "forces.png", "firings.png", "w_mf.png",
+                          "trajectory.png"}) {
+    EXPECT_EQ(ReadBytes(out + "/" + png).compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << png;
+  }
+  std::ifstream csv(out + "/simulation.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("time_s,x_m,y_m,z_m"));
+  EXPECT_THAT(header, HasSubstr("theta1_deg"));
+  EXPECT_THAT(header, HasSubstr("w_mf,impulse_Ns"));
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 401);  // every 0.1 s over 40 s, and t = 0
+  // The policies were cached: a second run loads them and gives the same bytes.
+  const std::string again = dir.File("again");
+  const CliResult second = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") +
+                                          "' --scenario '" + CoarseScenario(dir) +
+                                          "' --fail 9 --policy-cache '" + dir.File("cache") +
+                                          "' --out '" + again + "'");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_THAT(second.out, HasSubstr("loaded"));
+  EXPECT_EQ(ReadBytes(out + "/simulation.csv"), ReadBytes(again + "/simulation.csv"));
+  EXPECT_EQ(ReadBytes(out + "/position.png"), ReadBytes(again + "/position.png"));
+}
+
+TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                                     CoarseScenario(dir) + "' --policy-cache '' --strict --out '" +
+                                     dir.File("run") + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict:            fail"));
+}
+
+TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
+  const TempDir dir;
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::string spheres = "'" + LayoutPath("spheres.json") + "'";
+  const std::vector<Case> cases = {
+      {"'" + LayoutPath("ghobadi2020-config3.json") + "'", "SPHERES-type"},
+      {spheres + " --fail 12", "12"},
+      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "w_mf": 0)") + "'", "w_mf"},
+      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "speed": 1)") + "'", "speed"},
+      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "initial_angles_deg": [170, 170, 170])") + "'",
+       "initial_angles_deg"},
+      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "grid_points": 7)") + "'", "grid_points"},
+  };
+  for (const Case& c : cases) {
+    const std::string out = dir.File("never");
+    const CliResult r = RunIn(dir, "simulate-6dof " + c.args + " --policy-cache '' --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 3) << c.args << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+TEST(Simulate6DofCommand, SpheresIsUnderActuatedAfterAnySingleFailure) {
+  // Why this controller exists: in wrench space SPHERES positively spans with all twelve
+  // thrusters but with none of the twelve single failures (redundancy level 0).
+  const TempDir dir;
+  const CliResult ams = RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  ASSERT_EQ(ams.exit_code, 0) << ams.err;
+  EXPECT_EQ(json::parse(ams.out)["origin_interior"], true);
+  for (int failed = 0; failed < 12; ++failed) {
+    const CliResult one = RunIn(dir, "ams '" + LayoutPath("spheres.json") +
+                                         "' --space wrench --json --fail " + std::to_string(failed));
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const json a = json::parse(one.out);
+    EXPECT_EQ(a["origin_interior"], false) << failed;
+    EXPECT_EQ(a["inscribed_radius"], 0.0) << failed;
+  }
+  const CliResult level = RunIn(dir, "redundancy '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  ASSERT_EQ(level.exit_code, 0) << level.err;
+  EXPECT_EQ(json::parse(level.out)["redundancy_level"], 0);
+  const CliResult audit = RunIn(dir, "audit '" + LayoutPath("spheres.json") +
+                                         "' --space wrench --max-failures 1 --json");
+  ASSERT_EQ(audit.exit_code, 0) << audit.err;
+  const json s = json::parse(audit.out);
+  EXPECT_EQ(s["redundancy_level"], 0);
+  EXPECT_EQ(s["active_states_by_failures"], json({1, 0}));
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
