@@ -97,20 +97,26 @@ int Run(const Simulate6DofOptions& o) {
     std::cout << summary.dump(2) << "\n";
     return o.strict && !r.passed ? 1 : 0;
   }
+  std::string failed;
+  for (const std::string& id : r.failed_ids) failed += (failed.empty() ? "" : ",") + id;
+  const bool nominal = failed.empty();
   std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(), r.duration_s,
-              r.failed_ids.empty() ? "" : (", failed {" + summary["failed"].dump() + "}").c_str());
+              nominal ? "" : (", failed {" + failed + "}").c_str());
   std::printf("  verdict:            %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
-  if (r.settling_time_s) std::printf("  settling time:      %.1f s (paper 2 Table 4: 238.5 s)\n", *r.settling_time_s);
+  if (r.settling_time_s) {
+    std::printf("  settling time:      %.1f s%s\n", *r.settling_time_s,
+                nominal ? " (paper 2 Table 4, nominal: 238.5 s)" : "");
+  }
   for (const sim::ChannelSettling& c : r.channels) {
     const bool angle = c.name.rfind("theta", 0) == 0;
+    char settled[32] = "never";
+    if (c.settling_time_s) std::snprintf(settled, sizeof settled, "at %.1f s", *c.settling_time_s);
     std::printf("    %-7s band %.3g %s, settled %s, final %.3g %s\n", c.name.c_str(), c.band,
-                angle ? "deg" : "m",
-                c.settling_time_s ? (std::to_string(*c.settling_time_s).substr(0, 6) + " s").c_str()
-                                  : "never",
-                c.final_error, angle ? "deg" : "m");
+                angle ? "deg" : "m", settled, c.final_error, angle ? "deg" : "m");
   }
-  std::printf("  total impulse:      %.4g N s over the run, %.4g N s to settling + 10 s (paper: 2.03 N s)\n",
-              r.total_impulse_Ns, r.impulse_to_settling_Ns);
+  std::printf("  total impulse:      %.4g N s over the run, %.4g N s to settling + 10 s%s\n",
+              r.total_impulse_Ns, r.impulse_to_settling_Ns,
+              nominal ? " (paper 2 Table 4, nominal: 2.03 N s)" : "");
   std::printf("  steady-state error: %.3g cm position, %.3g deg attitude (max after settling)\n",
               100.0 * r.max_position_error_after_settling_m, r.max_attitude_error_after_settling_deg);
   std::printf("  W_mf switches:      %d\n", r.w_mf_switches);

@@ -428,6 +428,9 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
           if (p.sign * rho_B[p.axis] > 0.0) bad_side = true;
         }
         w_mf = good_side_reached || !bad_side ? s.w_mf_failure : s.w_mf_suspend;
+        // Holding at the target: attitude first (the faulty channel cannot nudge the position in
+        // its weak direction without a torque that only a force the other way undoes).
+        if (x.rho.norm() < s.hold_distance_m) w_mf = s.w_mf_hold;
         if (w_mf != previous_w_mf) ++result.w_mf_switches;
         previous_w_mf = w_mf;
       }

@@ -89,9 +89,12 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   Check(s.failed_position, source, "failed_position");
   Check(s.failed_attitude, source, "failed_attitude");
   for (const auto& [v, field] : {std::pair{s.w_mf, "w_mf"}, std::pair{s.w_mf_failure, "w_mf_failure"},
-                                 std::pair{s.w_mf_suspend, "w_mf_suspend"}}) {
+                                 std::pair{s.w_mf_suspend, "w_mf_suspend"},
+                                 std::pair{s.w_mf_hold, "w_mf_hold"}}) {
     Require(v > 0.0 && v <= 1e6, source, field, "a weight in (0, 1e6]", v);
   }
+  Require(s.hold_distance_m >= 0.0 && s.hold_distance_m <= 1e4, source, "hold_distance_m",
+          "a distance in [0, 1e4] [m]", s.hold_distance_m);
   Require(s.switch_margin_m >= 0.0 && s.switch_margin_m <= 1e4, source, "switch_margin_m",
           "a distance in [0, 1e4] [m]", s.switch_margin_m);
   for (int k = 0; k < 3; ++k) {
@@ -146,7 +149,7 @@ SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const st
              "control_period_s", "firing_window_s", "output_interval_s", "orbit", "grid_points",
              "smallest_fraction", "actions", "position", "attitude", "failed_position",
              "failed_attitude", "failures", "w_mf", "w_mf_failure", "w_mf_suspend",
-             "switch_margin_m", "settling", "control"});
+             "switch_margin_m", "w_mf_hold", "hold_distance_m", "settling", "control"});
   if (!root.contains("format")) {
     in.Fail("format", std::string("\"") + kSixDofScenarioFormat + "\"", "nothing");
   }
@@ -173,6 +176,8 @@ SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const st
   Read(in, root, "", "w_mf_failure", s.w_mf_failure);
   Read(in, root, "", "w_mf_suspend", s.w_mf_suspend);
   Read(in, root, "", "switch_margin_m", s.switch_margin_m);
+  Read(in, root, "", "w_mf_hold", s.w_mf_hold);
+  Read(in, root, "", "hold_distance_m", s.hold_distance_m);
   Read(in, root, "position", s.position);
   Read(in, root, "attitude", s.attitude);
   Read(in, root, "failed_position", s.failed_position);

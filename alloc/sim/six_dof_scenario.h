@@ -60,9 +60,13 @@ struct SixDofScenario {
 
   std::vector<std::string> failed_ids;  // failed for the whole run (known to the controller)
   double w_mf = 1.0;             // W_mf with all thrusters operative (section 4.1)
-  double w_mf_failure = 0.93;    // W_mf approaching from the side with two operative thrusters
-  double w_mf_suspend = 10.0;    // W_mf approaching from the other side (attitude first)
-  double switch_margin_m = 0.5;  // [m] past the target on the good side before W_mf switches
+  // With a failed thruster (section 3.3): W_mf approaching from the side with two operative
+  // thrusters (paper: 0.93; its per-failure tuning may need another value, alloc/sim/README.md) ...
+  double w_mf_failure = 0.93;
+  double w_mf_suspend = 10.0;    // ... approaching from the other side (position suspended) ...
+  double switch_margin_m = 0.5;  // [m] ... until this far past the target on the good side ...
+  double w_mf_hold = 2.0;        // ... and holding within hold_distance_m of the target
+  double hold_distance_m = 0.5;  // [m]
   SettlingRule settling;
   bool control = true;  // false: no thrust at all (a free-motion check of the dynamics)
 };

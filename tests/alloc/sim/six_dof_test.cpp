@@ -194,15 +194,43 @@ TEST(SixDof, LostMinusYThrusterApproachesFromTheGoodSide) {
   EXPECT_TRUE(r.passed) << r.reason;
   EXPECT_GE(r.w_mf_switches, 1);
   EXPECT_EQ(r.history.w_mf.front(), s.w_mf_failure);  // at rest: nothing to brake yet
-  EXPECT_EQ(r.history.w_mf.back(), s.w_mf_failure);
-  bool suspended = false;
+  // Suspended, then 0.93 on the way back, then the hold weight at the target.
+  bool suspended = false, returned = false;
   double furthest_y = -1e9;
   for (std::size_t k = 0; k < r.history.w_mf.size(); ++k) {
     suspended = suspended || r.history.w_mf[k] == s.w_mf_suspend;
+    returned = returned || (suspended && r.history.w_mf[k] == s.w_mf_failure);
     furthest_y = std::max(furthest_y, r.history.position_m[k].y());
   }
   EXPECT_TRUE(suspended);
+  EXPECT_TRUE(returned);
+  EXPECT_EQ(r.history.w_mf.back(), s.w_mf_hold);
   EXPECT_GT(furthest_y, s.switch_margin_m);  // it went past the target
+  EXPECT_LT(r.final_position_error_m, 0.35);
+  EXPECT_LT(r.final_attitude_error_deg, 2.0);
+}
+
+TEST(SixDof, LostPlusZThrusterStillConverges) {
+  // Paper 2 section 4.2, case 1: u5 (id 4) failed, rho0 = (-10, -10, -10) m. The approach is from
+  // the good side throughout (W_mf never suspends position control); accelerating with the lone
+  // +z thruster turns the body, which the faulty channel's attitude policy takes back. With our
+  // reconstruction the approach needs W_mf = 0.8 (alloc/sim/scenarios/taheri2020-failure-u5.json).
+  SixDofScenario s;
+  s.failed_ids = {"4"};
+  s.initial_position_m = Eigen::Vector3d(-10, -10, -10);
+  s.initial_angles_deg.setZero();
+  s.duration_s = 1000.0;
+  s.w_mf_failure = 0.8;
+  const SixDofResult r = simulate_six_dof(Spheres(), s, Cached());
+  std::printf("failure u5: %s; settling %.1f s, impulse %.3f N s\n", r.reason.c_str(),
+              r.settling_time_s.value_or(-1), r.total_impulse_Ns);
+  EXPECT_TRUE(r.passed) << r.reason;
+  double largest_tilt = 0.0;
+  for (std::size_t k = 0; k < r.history.w_mf.size(); ++k) {
+    EXPECT_NE(r.history.w_mf[k], s.w_mf_suspend);
+    largest_tilt = std::max(largest_tilt, std::abs(r.history.angles_deg[k].x()));
+  }
+  EXPECT_GT(largest_tilt, 5.0);  // the lone +z thruster does turn the body about x
   EXPECT_LT(r.final_position_error_m, 0.35);
   EXPECT_LT(r.final_attitude_error_deg, 2.0);
 }
