@@ -10,6 +10,13 @@
 
 namespace thrustspace::cli {
 
+// Thruster ids joined with commas ("1,8").
+inline std::string JoinIds(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const std::string& id : ids) out += (out.empty() ? "" : ",") + id;
+  return out;
+}
+
 inline nlohmann::json Rows(const Eigen::MatrixXd& matrix) {
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < matrix.rows(); ++r) {

@@ -1,6 +1,7 @@
 #include "cli/output_folder.h"
 
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <system_error>
 
@@ -58,6 +59,19 @@ std::vector<std::string> OutputFolder::Commit() {
     throw;
   }
   return written;
+}
+
+std::vector<std::string> OutputPaths(const std::string& dir, const std::vector<std::string>& names) {
+  std::vector<std::string> paths;
+  for (const std::string& name : names) paths.push_back((std::filesystem::path(dir) / name).string());
+  return paths;
+}
+
+bool CommitWithSummary(OutputFolder& folder, const std::string& summary_json, bool print_json) {
+  folder.Add("summary.json", summary_json + "\n");
+  folder.Commit();
+  if (print_json) std::cout << summary_json << "\n";
+  return print_json;
 }
 
 }  // namespace thrustspace::cli

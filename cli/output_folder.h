@@ -25,4 +25,11 @@ class OutputFolder {
   std::vector<std::pair<std::string, std::string>> files_;
 };
 
+// dir/name for each name, in order (the "files" list of a summary).
+std::vector<std::string> OutputPaths(const std::string& dir, const std::vector<std::string>& names);
+
+// Adds summary.json (the summary and a newline), commits the folder and, with `print_json`,
+// prints the summary on stdout. Returns print_json.
+bool CommitWithSummary(OutputFolder& folder, const std::string& summary_json, bool print_json);
+
 }  // namespace thrustspace::cli

@@ -137,20 +137,11 @@ int RunSimulate(const SimulateOptions& o) {
 
   folder.Add("simulation.csv", SimulationCsv(r));
   for (auto& [name, bytes] : SimulationPngs(r, scenario)) folder.Add(name, std::move(bytes));
-  const char* names[] = {"simulation.csv", "euler.png", "rates.png", "error.png",
-                         "propellant.png", "firings.png", "summary.json"};
-  std::vector<std::string> files;
-  for (const char* name : names) files.push_back((std::filesystem::path(o.out) / name).string());
-  const json summary = SimulationSummaryJson(r, files);
-  folder.Add("summary.json", summary.dump(2) + "\n");
-  folder.Commit();
-
-  if (o.json) {
-    std::cout << summary.dump(2) << "\n";
-    return o.strict && !r.passed ? 1 : 0;
-  }
-  std::string failed;
-  for (const std::string& id : r.failed_ids) failed += (failed.empty() ? "" : ",") + id;
+  const json summary = SimulationSummaryJson(
+      r, OutputPaths(o.out, {"simulation.csv", "euler.png", "rates.png", "error.png",
+                             "propellant.png", "firings.png", "summary.json"}));
+  if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !r.passed ? 1 : 0;
+  const std::string failed = JoinIds(r.failed_ids);
   std::printf("simulate %s: %s + %s, %.1f s at %.3g s steps%s\n", r.layout.c_str(),
               r.allocator.c_str(), r.modulator.c_str(), r.duration_s, r.step_s,
               failed.empty() ? "" : (", failed {" + failed + "}").c_str());

@@ -86,19 +86,12 @@ int Run(const Simulate6DofOptions& o) {
 
   folder.Add("simulation.csv", SixDofCsv(r));
   for (auto& [name, bytes] : SixDofPngs(r)) folder.Add(name, std::move(bytes));
-  std::vector<std::string> files{(std::filesystem::path(o.out) / "simulation.csv").string()};
-  for (const char* name : kPngs) files.push_back((std::filesystem::path(o.out) / name).string());
-  files.push_back((std::filesystem::path(o.out) / "summary.json").string());
-  const json summary = SixDofSummaryJson(r, files);
-  folder.Add("summary.json", summary.dump(2) + "\n");
-  folder.Commit();
-
-  if (o.json) {
-    std::cout << summary.dump(2) << "\n";
-    return o.strict && !r.passed ? 1 : 0;
-  }
-  std::string failed;
-  for (const std::string& id : r.failed_ids) failed += (failed.empty() ? "" : ",") + id;
+  std::vector<std::string> names{"simulation.csv"};
+  for (const char* name : kPngs) names.push_back(name);
+  names.push_back("summary.json");
+  const json summary = SixDofSummaryJson(r, OutputPaths(o.out, names));
+  if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !r.passed ? 1 : 0;
+  const std::string failed = JoinIds(r.failed_ids);
   const bool nominal = failed.empty();
   std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(), r.duration_s,
               nominal ? "" : (", failed {" + failed + "}").c_str());

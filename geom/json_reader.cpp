@@ -174,6 +174,16 @@ std::string JsonReader::String(const json& value, const std::string& path) const
   return value.get<std::string>();
 }
 
+std::vector<std::string> JsonReader::Strings(const json& value, const std::string& path,
+                                             const std::string& what) const {
+  if (!value.is_array()) Fail(path, "an array of " + what, describe_json(value));
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < value.size(); ++k) {
+    out.push_back(String(value[k], path + "[" + std::to_string(k) + "]"));
+  }
+  return out;
+}
+
 Eigen::Vector3d JsonReader::Vector3(const json& value, const std::string& path) const {
   if (!value.is_array() || value.size() != 3) {
     Fail(path, "an array of 3 numbers", describe_json(value));

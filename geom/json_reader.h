@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,9 @@ class JsonReader {
   int Integer(const nlohmann::json& value, const std::string& path) const;
   bool Boolean(const nlohmann::json& value, const std::string& path) const;
   std::string String(const nlohmann::json& value, const std::string& path) const;
+  // An array of strings; `what` names the entries in the message ("thruster ids").
+  std::vector<std::string> Strings(const nlohmann::json& value, const std::string& path,
+                                   const std::string& what) const;
   Eigen::Vector3d Vector3(const nlohmann::json& value, const std::string& path) const;
   // A non-zero vector, normalised.
   Eigen::Vector3d Direction(const nlohmann::json& value, const std::string& path) const;

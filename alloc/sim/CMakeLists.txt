@@ -1,6 +1,7 @@
 add_library(thrustspace_sim
   attitude.cpp
   dp_policy.cpp
+  internal/failed_thrusters.cpp
   modulator.cpp
   pd_control.cpp
   propulsion_mass.cpp

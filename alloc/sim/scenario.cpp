@@ -133,13 +133,7 @@ Scenario scenario_from_json_text(const std::string& text, const std::string& sou
   if (root.contains("failures")) {
     const json& f = root.at("failures");
     in.Object(f, "failures", {"ids", "at_s"});
-    if (f.contains("ids")) {
-      const json& ids = f.at("ids");
-      if (!ids.is_array()) in.Fail("failures.ids", "an array of thruster ids", geom::describe_json(ids));
-      for (std::size_t k = 0; k < ids.size(); ++k) {
-        s.failed_ids.push_back(in.String(ids[k], "failures.ids[" + std::to_string(k) + "]"));
-      }
-    }
+    if (f.contains("ids")) s.failed_ids = in.Strings(f.at("ids"), "failures.ids", "thruster ids");
     Read(in, f, "failures", "at_s", s.failure_time_s);
   }
   if (root.contains("verdict")) {

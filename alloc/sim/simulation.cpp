@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "alloc/allocator.h"
+#include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/attitude.h"
 #include "alloc/sim/modulator.h"
 #include "alloc/sim/pd_control.h"
@@ -16,23 +17,6 @@ namespace thrustspace::alloc::sim {
 namespace {
 
 constexpr double kDegree = M_PI / 180.0;
-
-std::vector<int> FailedIndices(const geom::Layout& layout, const Scenario& scenario) {
-  std::vector<int> failed;
-  for (std::size_t k = 0; k < scenario.failed_ids.size(); ++k) {
-    const int i = layout.index_of(scenario.failed_ids[k]);
-    if (i < 0) {
-      std::string ids;
-      for (const std::string& id : layout.ids()) ids += (ids.empty() ? "" : ", ") + id;
-      throw geom::InputError(layout.source, "failures.ids[" + std::to_string(k) + "]",
-                             "a thruster id of the layout (" + ids + ")",
-                             "\"" + scenario.failed_ids[k] + "\"");
-    }
-    if (std::find(failed.begin(), failed.end(), i) == failed.end()) failed.push_back(i);
-  }
-  std::sort(failed.begin(), failed.end());
-  return failed;
-}
 
 struct Loop {
   Eigen::MatrixXd columns;  // 3 x n torque columns
@@ -112,7 +96,7 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
                                " thrusters for the closed-loop simulation (one allocation per step)",
                            std::to_string(layout.size()) + " thrusters");
   }
-  const std::vector<int> failed = FailedIndices(layout, scenario);
+  const std::vector<int> failed = internal::failed_thruster_indices(layout, scenario.failed_ids);
   const Loop loop = MakeLoop(layout, scenario, failed);
   const int n = layout.size();
 

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "alloc/allocator.h"
+#include "alloc/sim/internal/failed_thrusters.h"
 #include "geom/effectiveness.h"
 #include "geom/input_error.h"
 
@@ -92,23 +93,6 @@ Eigen::Quaterniond AttitudeRelativeToRsw(const Plant& p, double t, const State& 
 Eigen::Vector3d RateRelativeToRsw(const Plant& p, double t, const State& s) {
   const Eigen::Vector3d omega_RI = omega_RI_I(target_state(p.orbit, t));
   return s.omega_B - s.q_NB.conjugate() * omega_RI;
-}
-
-std::vector<int> FailedIndices(const geom::Layout& layout, const SixDofScenario& scenario) {
-  std::vector<int> failed;
-  for (std::size_t k = 0; k < scenario.failed_ids.size(); ++k) {
-    const int i = layout.index_of(scenario.failed_ids[k]);
-    if (i < 0) {
-      std::string ids;
-      for (const std::string& id : layout.ids()) ids += (ids.empty() ? "" : ", ") + id;
-      throw geom::InputError(layout.source, "failures.ids[" + std::to_string(k) + "]",
-                             "a thruster id of the layout (" + ids + ")",
-                             "\"" + scenario.failed_ids[k] + "\"");
-    }
-    if (std::find(failed.begin(), failed.end(), i) == failed.end()) failed.push_back(i);
-  }
-  std::sort(failed.begin(), failed.end());
-  return failed;
 }
 
 double ChannelThrust(const geom::Layout& layout, const SixDofChannel& c) {
@@ -262,14 +246,14 @@ std::vector<SixDofChannel> six_dof_channels(const geom::Layout& layout) {
 std::vector<DpProblem> six_dof_policy_problems(const geom::Layout& layout,
                                                const SixDofScenario& scenario) {
   check_six_dof_scenario(scenario, "scenario");
-  return Plan(layout, scenario, six_dof_channels(layout), FailedIndices(layout, scenario)).problems;
+  return Plan(layout, scenario, six_dof_channels(layout), internal::failed_thruster_indices(layout, scenario.failed_ids)).problems;
 }
 
 SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& s,
                               const SixDofOptions& options) {
   check_six_dof_scenario(s, "scenario");
   const std::vector<SixDofChannel> channels = six_dof_channels(layout);
-  const std::vector<int> failed = FailedIndices(layout, s);
+  const std::vector<int> failed = internal::failed_thruster_indices(layout, s.failed_ids);
   const PolicyPlan plan = Plan(layout, s, channels, failed);
   const int n = layout.size();
 
