@@ -64,7 +64,7 @@ int Run(const Simulate6DofOptions& o) {
   }
   if (o.duration) scenario.duration_s = *o.duration;
   sim::check_six_dof_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
-  sim::six_dof_channels(layout);  // a clear error before any work
+  sim::six_dof_policy_problems(layout, scenario);  // clear errors before any work or output
   OutputFolder folder(o.out, "--out");
 
   sim::SixDofOptions options;

@@ -20,7 +20,9 @@ namespace {
 
 constexpr char kCacheMagic[] = "thrustspace-dp-policy/1\n";
 constexpr int kMaxPoints = 4000;
-constexpr double kWeightScale = 1.0 / 65535.0;  // uint16 bracket indices and a bounded table size
+constexpr double kWeightScale = 1.0 / 65535.0;
+constexpr double kMaxPairs = 1e8;
+constexpr double kMaxPairStages = 2e11;  // uint16 bracket indices and a bounded table size
 
 std::string Number(double v) {
   char buffer[40];
@@ -191,6 +193,17 @@ void check_dp_problem(const DpProblem& p) {
   Require(std::isfinite(p.step_s) && p.step_s > 0.0, p, "step_s", "a positive step [s]", p.step_s);
   Require(std::isfinite(p.horizon_s) && p.horizon_s >= p.step_s && p.horizon_s / p.step_s <= 1e5,
           p, "horizon_s", "a horizon of 1 to 1e5 steps [s]", p.horizon_s);
+  // Resource guards: the precomputed tables take 4 bytes per (state, action) pair, and every
+  // stage visits each pair once (about 1 ns each).
+  const double pairs = static_cast<double>(p.points) * p.points * p.actions;
+  Require(pairs <= kMaxPairs, p, "points",
+          "at most 1e8 (state, state, action) triples, 400 MB of tables (points^2 x actions); "
+          "use fewer points or actions",
+          pairs);
+  Require(pairs * (p.horizon_s / p.step_s) <= kMaxPairStages, p, "horizon_s",
+          "at most 2e11 triple-stages (points^2 x actions x horizon_s / step_s, several minutes); "
+          "use a shorter horizon or a coarser grid",
+          pairs * (p.horizon_s / p.step_s));
 }
 
 std::vector<double> dp_grid(double max, int points, double smallest_fraction) {

@@ -141,6 +141,7 @@ PolicyPlan Plan(const geom::Layout& layout, const SixDofScenario& s,
   const Eigen::MatrixXd wrench = effectiveness_matrix(layout, geom::Space::kWrench);
   PolicyPlan plan;
   auto add = [&](const DpProblem& p) {
+    check_dp_problem(p);
     for (std::size_t k = 0; k < plan.problems.size(); ++k) {
       if (plan.problems[k].key() == p.key()) return static_cast<int>(k);
     }

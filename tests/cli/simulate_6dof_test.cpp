@@ -17,11 +17,12 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string CoarseScenario(const TempDir& dir, const std::string& extra = "") {
+std::string CoarseScenario(const TempDir& dir, const std::string& extra = "", int points = 100) {
   static int count = 0;
-  return dir.Write("coarse" + std::to_string(++count) + ".json", std::string(R"({"format": "thrustspace-scenario-6dof/1",
-    "name": "coarse", "grid_points": 100, "duration_s": 40, "settling": {"hold_s": 5})") +
-                                      extra + "}");
+  return dir.Write("coarse" + std::to_string(++count) + ".json",
+                   R"({"format": "thrustspace-scenario-6dof/1", "name": "coarse", "grid_points": )" +
+                       std::to_string(points) + R"(, "duration_s": 40, "settling": {"hold_s": 5})" +
+                       extra + "}");
 }
 
 TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
@@ -94,7 +95,10 @@ TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
       {spheres + " --scenario '" + CoarseScenario(dir, R"(, "speed": 1)") + "'", "speed"},
       {spheres + " --scenario '" + CoarseScenario(dir, R"(, "initial_angles_deg": [170, 170, 170])") + "'",
        "initial_angles_deg"},
-      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "grid_points": 7)") + "'", "grid_points"},
+      {spheres + " --scenario '" + CoarseScenario(dir, "", 7) + "'", "grid_points: expected an even"},
+      {spheres + " --scenario '" + CoarseScenario(dir, "", 3000) + "'", "400 MB"},
+      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "position": {"horizon_s": 90000})", 400) + "'",
+       "shorter horizon"},
   };
   for (const Case& c : cases) {
     const std::string out = dir.File("never");

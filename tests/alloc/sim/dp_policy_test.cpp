@@ -227,6 +227,18 @@ TEST(DpPolicy, BadParametersNameTheField) {
   p.action_min = 0.1;
   EXPECT_THAT([&] { dp_policy(p); },
               ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("action_min")));
+  // Resource guards: a grid whose tables would not fit, a horizon that would take hours.
+  p = Small();
+  p.points = 4000;
+  p.actions = 41;
+  EXPECT_THAT([&] { dp_policy(p); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("400 MB")));
+  p = Small();
+  p.points = 1400;
+  p.actions = 41;
+  p.horizon_s = 5000.0;
+  EXPECT_THAT([&] { dp_policy(p); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("shorter horizon")));
   p = Small();
   p.r = 0.0;
   EXPECT_THAT([&] { dp_policy(p); },
