@@ -166,7 +166,8 @@ std::string DpProblem::key() const {
       {"state1_max", state1_max}, {"state2_max", state2_max}, {"points", double(points)},
       {"smallest_fraction", smallest_fraction}, {"actions", double(actions)},
       {"action_min", action_min}, {"action_max", action_max}, {"gain", gain}, {"q1", q1},
-      {"q2", q2}, {"r", r}, {"angle", angle ? 1.0 : 0.0}, {"horizon_s", horizon_s},
+      {"q2", q2}, {"r", r}, {"angle", angle ? 1.0 : 0.0},
+      {"sine", angle && angle_error == AngleError::kSine ? 1.0 : 0.0}, {"horizon_s", horizon_s},
       {"step_s", step_s}};
   for (const auto& [name, value] : fields) k += std::string(" ") + name + "=" + Number(value);
   return k;
@@ -282,7 +283,9 @@ DpPolicy dp_policy(const DpProblem& p, int threads, const std::function<void(dou
   }
   std::vector<double> cost1(n1), cost2(n2), cost_u(na);
   for (int i = 0; i < n1; ++i) {
-    const double e = p.angle ? 2.0 * std::sin(g1[i] / 2.0) : g1[i];
+    const double e = !p.angle ? g1[i]
+                     : p.angle_error == AngleError::kSine ? std::sin(g1[i])
+                                                          : 2.0 * std::sin(g1[i] / 2.0);
     cost1[i] = 0.5 * p.q1 * e * e;
   }
   for (int j = 0; j < n2; ++j) cost2[j] = 0.5 * p.q2 * g2[j] * g2[j];

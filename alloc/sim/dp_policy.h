@@ -10,8 +10,14 @@ namespace thrustspace::alloc::sim {
 // Paper 2 section 3.1: a dynamic-programming policy for one 2-state channel,
 //   s1' = s2,  s2' = gain * u      (Eq. 13: s1 = position [m], s2 = velocity [m/s], gain = 1/m;
 //                                   Eq. 14: s1 = angle [rad], s2 = rate [rad/s], gain = 1/J_i),
-// with the stage cost g = (q1 e(s1)^2 + q2 s2^2 + r u^2) / 2 (Eq. 11), e(s1) = s1, or sin(s1) for an
-// angle (Eq. 18), no terminal cost (section 4), horizon_s / step_s stages of step_s (Δt = 1 s).
+// with the stage cost g = (q1 e(s1)^2 + q2 s2^2 + r u^2) / 2 (Eq. 11), e(s1) = s1, or for an angle
+// 2 sin(s1 / 2) (zero at whole turns only) or Eq. 18's sin(s1) as printed (zero at half turns too),
+// no terminal cost (section 4), horizon_s / step_s stages of step_s (Δt = 1 s).
+enum class AngleError {
+  kHalfAngleSine,  // e = 2 sin(theta / 2): theta for small errors, 0 only at multiples of 2 pi
+  kSine,           // e = sin(theta): Eq. 18 as printed; also 0 at odd multiples of pi
+};
+
 struct DpProblem {
   std::string name;              // for messages and the cache file name ("position", "attitude-x")
   double state1_max = 40.0;      // grid over [-state1_max, state1_max] [m or rad]
@@ -27,7 +33,8 @@ struct DpProblem {
   double q1 = 1.0;
   double q2 = 1.0;
   double r = 1.0;
-  bool angle = false;            // cost on sin(s1) (Eq. 18) instead of s1
+  bool angle = false;            // s1 is an angle: the cost uses angle_error(s1) instead of s1
+  AngleError angle_error = AngleError::kHalfAngleSine;
   double horizon_s = 500.0;      // [s] T_final
   double step_s = 1.0;           // [s] Δt
 

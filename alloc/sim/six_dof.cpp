@@ -117,6 +117,7 @@ DpProblem Problem(const std::string& name, const SixDofScenario& s, const DpChan
   p.q2 = c.q2;
   p.r = c.r;
   p.angle = angle;
+  p.angle_error = s.attitude_error;
   p.horizon_s = c.horizon_s;
   p.step_s = s.control_period_s;
   return p;

@@ -149,7 +149,8 @@ SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const st
              "control_period_s", "firing_window_s", "output_interval_s", "orbit", "grid_points",
              "smallest_fraction", "actions", "position", "attitude", "failed_position",
              "failed_attitude", "failures", "w_mf", "w_mf_failure", "w_mf_suspend",
-             "switch_margin_m", "w_mf_hold", "hold_distance_m", "settling", "control"});
+             "switch_margin_m", "w_mf_hold", "hold_distance_m", "settling", "control",
+             "attitude_error"});
   if (!root.contains("format")) {
     in.Fail("format", std::string("\"") + kSixDofScenarioFormat + "\"", "nothing");
   }
@@ -183,6 +184,17 @@ SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const st
   Read(in, root, "failed_position", s.failed_position);
   Read(in, root, "failed_attitude", s.failed_attitude);
   if (root.contains("control")) s.control = in.Boolean(root.at("control"), "control");
+  if (root.contains("attitude_error")) {
+    const std::string e = in.String(root.at("attitude_error"), "attitude_error");
+    if (e == "2sin(theta/2)") {
+      s.attitude_error = AngleError::kHalfAngleSine;
+    } else if (e == "sin(theta)") {
+      s.attitude_error = AngleError::kSine;
+    } else {
+      in.Fail("attitude_error", "\"2sin(theta/2)\" or \"sin(theta)\" (Eq. 18 as printed)",
+              "\"" + e + "\"");
+    }
+  }
   if (root.contains("orbit")) {
     const json& o = root.at("orbit");
     in.Object(o, "orbit",

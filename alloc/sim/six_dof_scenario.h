@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "alloc/sim/dp_policy.h"
 #include "alloc/sim/relative_orbit.h"
 
 namespace thrustspace::alloc::sim {
@@ -57,6 +58,10 @@ struct SixDofScenario {
   // print): Table 2's position weights, a stiffer attitude weight q1 = 0.2; alloc/sim/README.md.
   DpChannelSettings failed_position{40.0, 1.5, 0.03e-4, 21e-4, 1.0, 500.0};
   DpChannelSettings failed_attitude{400.0, 2.6, 0.2, 0.5, 1.0, 200.0};
+
+  // The attitude error in the policies' cost: 2 sin(theta/2) (default; zero at whole turns only)
+  // or Eq. 18's sin(theta) as printed (JSON "attitude_error": "2sin(theta/2)" or "sin(theta)").
+  AngleError attitude_error = AngleError::kHalfAngleSine;
 
   std::vector<std::string> failed_ids;  // failed for the whole run (known to the controller)
   double w_mf = 1.0;             // W_mf with all thrusters operative (section 4.1)

@@ -172,6 +172,13 @@ TEST(DpPolicy, AttitudeCostVanishesAtWholeTurnsOnly) {
   EXPECT_LT(policy.action(0.5, 0.0), 0.0);                  // back toward 0
   EXPECT_GT(policy.action(2.0 * M_PI - 0.5, 0.0), 0.0);     // on to 2 pi
   EXPECT_LT(policy.action(-2.0 * M_PI + 0.5, 0.0), 0.0);    // on to -2 pi
+  EXPECT_LT(policy.action(M_PI - 0.3, 0.0), 0.0);           // upside down is no goal: back to 0
+  // Eq. 18 as printed, e = sin(theta), is zero at half a turn too: there the policy makes the
+  // upside-down attitude a second goal and pushes on to pi.
+  p.angle_error = AngleError::kSine;
+  const DpPolicy printed = dp_policy(p);
+  EXPECT_GT(printed.action(M_PI - 0.3, 0.0), 0.0);
+  EXPECT_LT(printed.action(0.3, 0.0), 0.0);
 }
 
 TEST(DpPolicy, CacheStoresReloadsAndRejectsDamagedFiles) {
