@@ -23,5 +23,6 @@ thrustspace_module(sim_tests)
 target_link_libraries(sim_tests PRIVATE
   thrustspace::sim thrustspace_test_support GTest::gmock GTest::gtest_main)
 target_compile_definitions(sim_tests PRIVATE
-  THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
+  THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache"
+  THRUSTSPACE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/alloc/sim/scenarios")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)

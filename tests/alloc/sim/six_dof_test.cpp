@@ -78,6 +78,36 @@ TEST(SixDof, FailureBoundsFollowTheOperativeThrusters) {
   EXPECT_EQ(problems.size(), 5u);  // position, attitude-2, attitude-3 and the two failed ones
 }
 
+TEST(SixDof, ShippedScenarioFilesReadAsDocumented) {
+  const std::string dir = THRUSTSPACE_SCENARIOS_DIR;
+  const SixDofScenario nominal = six_dof_scenario_from_json_file(dir + "/taheri2020-nominal.json");
+  EXPECT_EQ(nominal.initial_position_m, SixDofScenario{}.initial_position_m);
+  EXPECT_TRUE(nominal.failed_ids.empty());
+  const SixDofScenario u10 = six_dof_scenario_from_json_file(dir + "/taheri2020-failure-u10.json");
+  EXPECT_EQ(u10.failed_ids, (std::vector<std::string>{"9"}));
+  EXPECT_EQ(u10.w_mf_failure, 0.93);
+  EXPECT_EQ(u10.duration_s, 1000.0);
+  const SixDofScenario u5 = six_dof_scenario_from_json_file(dir + "/taheri2020-failure-u5.json");
+  EXPECT_EQ(u5.failed_ids, (std::vector<std::string>{"4"}));
+  EXPECT_EQ(u5.w_mf_failure, 0.8);
+  EXPECT_EQ(u5.initial_position_m, Eigen::Vector3d(-10, -10, -10));
+  // Errors name the file and the field.
+  EXPECT_THAT(
+      [] {
+        six_dof_scenario_from_json_text(
+            R"({"format": "thrustspace-scenario-6dof/1", "attitude_error": "cos"})", "s.json");
+      },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("s.json: attitude_error")));
+  EXPECT_THAT([] { six_dof_scenario_from_json_text(R"({"format": "thrustspace-scenario/1"})", "s.json"); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("format")));
+  EXPECT_THAT(
+      [] {
+        six_dof_scenario_from_json_text(
+            R"({"format": "thrustspace-scenario-6dof/1", "failures": {"ids": [9]}})", "s.json");
+      },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("failures.ids[0]")));
+}
+
 TEST(SixDof, FreeMotionConservesAngularMomentum) {
   // No thrust: Euler's equation keeps the inertial angular momentum; the translation follows
   // the linearised relative motion alone.
