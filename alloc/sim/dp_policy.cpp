@@ -161,7 +161,9 @@ void WriteAtomically(const std::string& path, const std::string& bytes) {
 }  // namespace
 
 std::string DpProblem::key() const {
-  std::string k = "dp-v1";
+  // The version names the algorithm: bump it whenever the computation changes, so that no cache
+  // file of an earlier version is ever reused.
+  std::string k = "dp-v2";
   const std::pair<const char*, double> fields[] = {
       {"state1_max", state1_max}, {"state2_max", state2_max}, {"points", double(points)},
       {"smallest_fraction", smallest_fraction}, {"actions", double(actions)},
