@@ -347,7 +347,6 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     const double floor = c < 3 ? s.settling.position_floor_m : s.settling.attitude_floor_deg;
     trackers[c].band = std::max(s.settling.fraction * initial, floor);
   }
-  std::vector<double> max_error(6, 0.0);  // running max since entering for good (recomputed)
 
   const long long steps = std::llround(s.duration_s / s.step_s);
   const long long per_period = std::llround(s.control_period_s / s.step_s);
