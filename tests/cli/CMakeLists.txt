@@ -16,7 +16,8 @@ thrustspace_module(cli_tests)
 target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
   GTest::gmock GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
-  THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz")
+  THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
+  THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
 add_dependencies(cli_tests thrustspace)
 if(THRUSTSPACE_HAS_OSMESA)
   target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_HAS_OSMESA)

@@ -17,7 +17,14 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string CoarseScenario(const TempDir& dir, const std::string& extra = "", int points = 100) {
+#ifdef THRUSTSPACE_SANITIZED
+constexpr int kCoarsePoints = 60;  // every policy costs ten times as much under the sanitizers
+#else
+constexpr int kCoarsePoints = 100;
+#endif
+
+std::string CoarseScenario(const TempDir& dir, const std::string& extra = "",
+                           int points = kCoarsePoints) {
   static int count = 0;
   return dir.Write("coarse" + std::to_string(++count) + ".json",
                    R"({"format": "thrustspace-scenario-6dof/1", "name": "coarse", "grid_points": )" +
@@ -75,7 +82,8 @@ TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
 TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
   const TempDir dir;
   const CliResult r = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
-                                     CoarseScenario(dir) + "' --policy-cache '' --strict --out '" +
+                                     CoarseScenario(dir) + "' --policy-cache '" +
+                                     THRUSTSPACE_TEST_POLICY_CACHE + "' --strict --out '" +
                                      dir.File("run") + "'");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.out, HasSubstr("verdict:            fail"));

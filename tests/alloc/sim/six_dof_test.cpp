@@ -24,10 +24,15 @@ SixDofOptions Cached() {
   return o;
 }
 
-// A coarse, short run for properties that do not depend on the resolution.
+// A coarse, short run for properties that do not depend on the resolution (coarser still under
+// the sanitizers, where every policy costs ten times as much).
 SixDofScenario Coarse(double duration_s) {
   SixDofScenario s;
+#ifdef THRUSTSPACE_SANITIZED
+  s.grid_points = 60;
+#else
   s.grid_points = 120;
+#endif
   s.duration_s = duration_s;
   s.settling.hold_s = 0.0;
   return s;
@@ -138,7 +143,7 @@ TEST(SixDof, PairsNeverFireTogetherAndFailedThrustersStayOff) {
   s.failed_ids = {"9"};
   s.initial_position_m = Eigen::Vector3d(-10, -10, -10);
   s.initial_angles_deg.setZero();
-  const SixDofResult r = simulate_six_dof(Spheres(), s);
+  const SixDofResult r = simulate_six_dof(Spheres(), s, Cached());
   EXPECT_TRUE(r.thrusters[9].firings.empty());
   EXPECT_GT(r.total_impulse_Ns, 0.0);
   const int pairs[6][2] = {{0, 6}, {1, 7}, {2, 8}, {3, 9}, {4, 10}, {5, 11}};
@@ -167,20 +172,21 @@ TEST(SixDof, ApproachSideDecidesTheAllocatorWeight) {
   s.initial_position_m = Eigen::Vector3d(-10, -10, -10);
   s.initial_angles_deg.setZero();
   s.failed_ids = {"4"};
-  const SixDofResult good = simulate_six_dof(Spheres(), s);
+  const SixDofResult good = simulate_six_dof(Spheres(), s, Cached());
   for (double w : good.history.w_mf) EXPECT_EQ(w, 0.93);
   EXPECT_EQ(good.w_mf_switches, 0);
   s.failed_ids = {"9"};
-  const SixDofResult bad = simulate_six_dof(Spheres(), s);
+  const SixDofResult bad = simulate_six_dof(Spheres(), s, Cached());
   EXPECT_EQ(bad.history.w_mf.back(), s.w_mf_suspend);
   // All operative: W_mf = 1 (section 4.1).
   s.failed_ids.clear();
-  for (double w : simulate_six_dof(Spheres(), s).history.w_mf) EXPECT_EQ(w, 1.0);
+  for (double w : simulate_six_dof(Spheres(), s, Cached()).history.w_mf) EXPECT_EQ(w, 1.0);
 }
 
 TEST(SixDof, SameInputSameResult) {
+  // The second run computes its policies afresh (no cache): same bytes as the first, cached.
   const SixDofScenario s = Coarse(40.0);
-  const SixDofResult a = simulate_six_dof(Spheres(), s), b = simulate_six_dof(Spheres(), s);
+  const SixDofResult a = simulate_six_dof(Spheres(), s, Cached()), b = simulate_six_dof(Spheres(), s);
   ASSERT_EQ(a.history.position_m.size(), b.history.position_m.size());
   EXPECT_EQ(a.history.position_m.back(), b.history.position_m.back());
   EXPECT_EQ(a.total_impulse_Ns, b.total_impulse_Ns);
