@@ -81,18 +81,17 @@ State Step(const Plant& p, double t, const State& s, const Eigen::Vector3d& forc
   return n;
 }
 
-// Body relative to RSW at time t, w >= 0.
-Eigen::Quaterniond AttitudeRelativeToRsw(const Plant& p, double t, const State& s) {
-  const Eigen::Matrix3d dcm_RB = dcm_RI(target_state(p.orbit, t)) * s.q_NB.toRotationMatrix();
+// Body relative to RSW (the target at the state's time), w >= 0.
+Eigen::Quaterniond AttitudeRelativeToRsw(const TargetState& target, const State& s) {
+  const Eigen::Matrix3d dcm_RB = dcm_RI(target) * s.q_NB.toRotationMatrix();
   Eigen::Quaterniond q(dcm_RB);
   q.normalize();
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
   return q;
 }
 
-Eigen::Vector3d RateRelativeToRsw(const Plant& p, double t, const State& s) {
-  const Eigen::Vector3d omega_RI = omega_RI_I(target_state(p.orbit, t));
-  return s.omega_B - s.q_NB.conjugate() * omega_RI;
+Eigen::Vector3d RateRelativeToRsw(const TargetState& target, const State& s) {
+  return s.omega_B - s.q_NB.conjugate() * omega_RI_I(target);
 }
 
 double ChannelThrust(const geom::Layout& layout, const SixDofChannel& c) {
@@ -366,16 +365,17 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   std::vector<std::array<double, 6>> errors;
   std::vector<double> error_times;
 
-  auto record = [&](double t, const State& state) {
+  // One history row at time t; target and q are the target's state and AttitudeRelativeToRsw then.
+  auto record = [&](double t, const State& state, const TargetState& target,
+                    const Eigen::Quaterniond& q) {
     SixDofHistory& h = result.history;
-    const Eigen::Quaterniond q = AttitudeRelativeToRsw(plant, t, state);
     const Eigen::Vector4d qw(q.w(), q.x(), q.y(), q.z());
     h.time_s.push_back(t);
     h.position_m.push_back(state.rho);
     h.velocity_mps.push_back(state.rho_dot);
     h.q_RB.push_back(qw);
     h.angles_deg.push_back(eq16_angles_rad(qw) / kDegree);
-    h.rate_radps.push_back(RateRelativeToRsw(plant, t, state));
+    h.rate_radps.push_back(RateRelativeToRsw(target, state));
     h.force_command_N.push_back(force_command);
     h.torque_command_Nm.push_back(torque_command);
     h.force_B_N.push_back(sum_count ? Eigen::Vector3d(force_sum / sum_count) : Eigen::Vector3d::Zero());
@@ -387,7 +387,10 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     torque_sum.setZero();
     sum_count = 0;
   };
-  record(0.0, x);
+  {
+    const TargetState target0 = target_state(plant.orbit, 0.0);
+    record(0.0, x, target0, AttitudeRelativeToRsw(target0, x));
+  }
 
   std::string stop_reason;
   long long step = 0;
@@ -395,9 +398,10 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     const double t = step * s.step_s;
     if (s.control && step % per_period == 0) {
       // Control: policies on the RSW position channels and the Eq. 16 attitude channels.
-      const Eigen::Quaterniond q = AttitudeRelativeToRsw(plant, t, x);
+      const TargetState target = target_state(plant.orbit, t);
+      const Eigen::Quaterniond q = AttitudeRelativeToRsw(target, x);
       const Eigen::Vector3d theta = eq16_angles_rad(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()));
-      const Eigen::Vector3d rate = RateRelativeToRsw(plant, t, x);
+      const Eigen::Vector3d rate = RateRelativeToRsw(target, x);
       Eigen::Vector3d force_R;
       for (int a = 0; a < 3; ++a) {
         force_R[a] = policies[plan.position[a]].action(x.rho[a], x.rho_dot[a]);
@@ -457,7 +461,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     if (step % per_period == per_period - 1) impulse_at.emplace_back(t_next, impulse);
 
     // Settling and divergence.
-    const Eigen::Quaterniond q = AttitudeRelativeToRsw(plant, t_next, x);
+    const TargetState target_next = target_state(plant.orbit, t_next);
+    const Eigen::Quaterniond q = AttitudeRelativeToRsw(target_next, x);
     const Eigen::Vector3d theta = eq16_angles_rad(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())) / kDegree;
     std::array<double, 6> e{};
     for (int c = 0; c < 6; ++c) {
@@ -477,7 +482,9 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
                x.omega_B.norm() > s.settling.divergence_rate_radps) {
       stop_reason = "diverged: the body rate passed the divergence limit";
     }
-    if ((step + 1) % per_row == 0 || step + 1 == steps || !stop_reason.empty()) record(t_next, x);
+    if ((step + 1) % per_row == 0 || step + 1 == steps || !stop_reason.empty()) {
+      record(t_next, x, target_next, q);
+    }
     if (options.progress && (step + 1) % (std::max(1LL, steps / 100)) == 0) {
       options.progress("simulation", static_cast<double>(step + 1) / steps);
     }
@@ -535,7 +542,7 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   }
   result.final_position_error_m = x.rho.norm();
   {
-    const Eigen::Quaterniond q = AttitudeRelativeToRsw(plant, end, x);
+    const Eigen::Quaterniond q = AttitudeRelativeToRsw(target_state(plant.orbit, end), x);
     result.final_attitude_error_deg = 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())) / kDegree;
   }
   result.passed = all;
