@@ -28,7 +28,10 @@ class Direct final : public Allocator {
     for (int k = 0; k < f; ++k) {
       normals_.row(k) = ams.facets[k].normal.transpose();
       offsets_[k] = ams.facets[k].offset;
-      facets_.push_back({ams.facets[k].at_max, ams.facets[k].at_min, ams.facets[k].free});
+      const geom::AttainableFacet facet = ams.facets[k];
+      facets_.push_back({{facet.at_max.begin(), facet.at_max.end()},
+                         {facet.at_min.begin(), facet.at_min.end()},
+                         {facet.free.begin(), facet.free.end()}});
     }
     // A preimage of 0 near the middle of the box (all zero for one-sided thrusters).
     zero_ = Eigen::VectorXd::Zero(problem.thrusters())

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,13 +43,13 @@ nlohmann::json Optional(const std::optional<T>& value) {
 }
 
 // Thruster indices as their ids.
-inline nlohmann::json Ids(const geom::Layout& layout, const std::vector<int>& indices) {
+inline nlohmann::json Ids(const geom::Layout& layout, std::span<const int> indices) {
   nlohmann::json out = nlohmann::json::array();
   for (int i : indices) out.push_back(layout.thrusters[i].id);
   return out;
 }
 
-inline std::string IdList(const geom::Layout& layout, const std::vector<int>& indices) {
+inline std::string IdList(const geom::Layout& layout, std::span<const int> indices) {
   std::string out = "{";
   for (std::size_t k = 0; k < indices.size(); ++k) {
     out += (k ? "," : "") + layout.thrusters[indices[k]].id;

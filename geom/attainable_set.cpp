@@ -10,6 +10,8 @@
 #include "geom/input_error.h"
 #include "geom/internal/bits.h"
 #include "geom/internal/exact_attainable_set.h"
+#include "geom/internal/facet_numbers.h"
+#include "geom/internal/fast_attainable_set.h"
 
 namespace thrustspace::geom {
 namespace internal {
@@ -332,18 +334,10 @@ double Quotient(const Integer& num, const Integer& den) {
   return to_double(mpq_class(num, den));
 }
 
-// support / (2 D |n|) in double without overflow for integers of any size.
-double Distance(const Integer& support, const Integer& norm_squared, const Integer& scale) {
-  if (sgn(support) == 0) return 0.0;
-  long es = 0, en = 0, ed = 0;
-  const double ms = mpz_get_d_2exp(&es, support.get_mpz_t());
-  double mn = mpz_get_d_2exp(&en, norm_squared.get_mpz_t());
-  const double md = mpz_get_d_2exp(&ed, scale.get_mpz_t());
-  if (en % 2 != 0) {
-    mn *= 2;
-    --en;
-  }
-  return std::ldexp(ms / (2 * std::sqrt(mn) * md), static_cast<int>(es - en / 2 - ed));
+Parts PartsOf(const Integer& x) {
+  Parts parts;
+  parts.mantissa = mpz_get_d_2exp(&parts.exponent, x.get_mpz_t());
+  return parts;
 }
 
 void CheckOptions(const AttainableSetOptions& options) {
@@ -377,18 +371,28 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
       out.vertices(k, v) = Quotient(exact.vertices[v][k], z.scale);
     }
   }
+  out.facets.reset(z.dimension);
+  out.facets.reserve(exact.facets.size(), exact.facets.size() * (layout.size() + 8));
+  std::vector<int> at_max, at_min, free;
+  std::vector<Parts> parts(z.dimension);
+  std::vector<double> normal(z.dimension);
+  const Parts scale = PartsOf(z.scale);
   for (const ExactFacet& f : exact.facets) {
-    AttainableFacet facet;
-    facet.normal = unit_double(f.normal);
-    facet.offset = Distance(f.support, dot(f.normal, f.normal), z.scale);
-    facet.vertices = f.vertices;
+    for (int k = 0; k < z.dimension; ++k) parts[k] = PartsOf(f.normal[k]);
+    double norm_mantissa = 0.0;
+    long norm_exponent = 0;
+    unit_normal(parts.data(), z.dimension, normal.data(), norm_mantissa, norm_exponent);
+    const double offset = facet_distance(PartsOf(f.support), norm_mantissa, norm_exponent, scale);
+    at_max.clear();
+    at_min.clear();
+    free.clear();
     for (int i = 0; i < layout.size(); ++i) {
       if (z.failed[i]) continue;
       const int c = z.class_of[i];
       const int s = c < 0 ? 0 : f.class_sign[c] * z.orientation[i];
-      (s > 0 ? facet.at_max : s < 0 ? facet.at_min : facet.free).push_back(i);
+      (s > 0 ? at_max : s < 0 ? at_min : free).push_back(i);
     }
-    out.facets.push_back(std::move(facet));
+    out.facets.add(normal.data(), offset, at_max, at_min, free, f.vertices);
   }
   if (options.sphere_radius) {
     out.sphere_radius = options.sphere_radius;
@@ -426,7 +430,65 @@ ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSe
 
 }  // namespace internal
 
+AttainableFacet FacetList::operator[](std::size_t k) const {
+  const std::array<int, 5>& s = starts_[k];
+  const int* ids = indices_.data();
+  return {Eigen::Map<const Eigen::VectorXd>(normals_.data() + k * dimension_, dimension_),
+          offsets_[k],
+          {ids + s[0], ids + s[1]},
+          {ids + s[1], ids + s[2]},
+          {ids + s[2], ids + s[3]},
+          {ids + s[3], ids + s[4]}};
+}
+
+void FacetList::reset(int dimension) {
+  dimension_ = dimension;
+  normals_.clear();
+  offsets_.clear();
+  indices_.clear();
+  starts_.clear();
+}
+
+void FacetList::reserve(std::size_t facets, std::size_t indices) {
+  normals_.reserve(facets * dimension_);
+  offsets_.reserve(facets);
+  starts_.reserve(facets);
+  indices_.reserve(indices);
+}
+
+FacetList::Storage FacetList::allocate(int dimension, std::size_t facets, std::size_t indices) {
+  dimension_ = dimension;
+  normals_.assign(facets * dimension, 0.0);
+  offsets_.assign(facets, 0.0);
+  starts_.assign(facets, {0, 0, 0, 0, 0});
+  indices_.assign(indices, 0);
+  return {normals_.data(), offsets_.data(), starts_.data(), indices_.data()};
+}
+
+void FacetList::add(const double* normal, double offset, std::span<const int> at_max,
+                    std::span<const int> at_min, std::span<const int> free,
+                    std::span<const int> vertices) {
+  normals_.insert(normals_.end(), normal, normal + dimension_);
+  offsets_.push_back(offset);
+  std::array<int, 5> s;
+  s[0] = static_cast<int>(indices_.size());
+  indices_.insert(indices_.end(), at_max.begin(), at_max.end());
+  s[1] = static_cast<int>(indices_.size());
+  indices_.insert(indices_.end(), at_min.begin(), at_min.end());
+  s[2] = static_cast<int>(indices_.size());
+  indices_.insert(indices_.end(), free.begin(), free.end());
+  s[3] = static_cast<int>(indices_.size());
+  indices_.insert(indices_.end(), vertices.begin(), vertices.end());
+  s[4] = static_cast<int>(indices_.size());
+  starts_.push_back(s);
+}
+
 AttainableSet attainable_set(const Layout& layout, const AttainableSetOptions& options) {
+  internal::CheckOptions(options);
+  AttainableSet fast;
+  // Generic 3-D layouts within the fixed-width bounds take the allocation-free path; it gives the
+  // very same result (tests/geom/fast_attainable_set_test.cpp) and declines everything else.
+  if (internal::fast_attainable_set(layout, options, fast)) return fast;
   return internal::exact_attainable_set(layout, options).result;
 }
 

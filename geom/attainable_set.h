@@ -1,7 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "geom/effectiveness.h"
@@ -19,14 +22,73 @@ struct AttainableSetOptions {
   bool vertices = true;                       // 3-D: compute vertices and facet polygons
 };
 
-// One facet of a full-dimensional attainable set: { x : normal . x = offset } ∩ Z.
+// One facet of a full-dimensional attainable set: { x : normal . x = offset } ∩ Z. A view into the
+// AttainableSet it came from (valid while that set lives; copy the spans out to keep them longer).
 struct AttainableFacet {
-  Eigen::VectorXd normal;       // unit outward normal, ambient dimension
-  double offset = 0.0;          // [N·m, N] signed distance of the facet plane from the origin
-  std::vector<int> at_max;      // thrusters at max_thrust_N on every point of the facet
-  std::vector<int> at_min;      // thrusters at min_thrust_N
-  std::vector<int> free;        // thrusters that vary along the facet (columns in its plane)
-  std::vector<int> vertices;    // 3-D: polygon, counter-clockwise seen from outside
+  Eigen::Map<const Eigen::VectorXd> normal;  // unit outward normal, ambient dimension
+  double offset = 0.0;       // [N·m, N] signed distance of the facet plane from the origin
+  std::span<const int> at_max;    // thrusters at max_thrust_N on every point of the facet
+  std::span<const int> at_min;    // thrusters at min_thrust_N
+  std::span<const int> free;      // thrusters that vary along the facet (columns in its plane)
+  std::span<const int> vertices;  // 3-D: polygon, counter-clockwise seen from outside
+};
+
+// The facets of an attainable set, stored flat (no allocation per facet): a zonotope with
+// thousands of facets is built and copied in a few allocations.
+class FacetList {
+ public:
+  explicit FacetList(int dimension = 3) : dimension_(dimension) {}
+
+  std::size_t size() const { return offsets_.size(); }
+  bool empty() const { return offsets_.empty(); }
+  AttainableFacet operator[](std::size_t k) const;
+
+  class Iterator {
+   public:
+    using value_type = AttainableFacet;
+    using difference_type = std::ptrdiff_t;
+    Iterator() = default;
+    Iterator(const FacetList* list, std::size_t k) : list_(list), k_(k) {}
+    AttainableFacet operator*() const { return (*list_)[k_]; }
+    Iterator& operator++() {
+      ++k_;
+      return *this;
+    }
+    Iterator operator++(int) {
+      Iterator before = *this;
+      ++k_;
+      return before;
+    }
+    bool operator==(const Iterator& other) const { return k_ == other.k_; }
+
+   private:
+    const FacetList* list_ = nullptr;
+    std::size_t k_ = 0;
+  };
+  Iterator begin() const { return {this, 0}; }
+  Iterator end() const { return {this, size()}; }
+
+  // Building: the normal has `dimension` entries.
+  void reset(int dimension);
+  void reserve(std::size_t facets, std::size_t indices);
+  void add(const double* normal, double offset, std::span<const int> at_max,
+           std::span<const int> at_min, std::span<const int> free, std::span<const int> vertices);
+  // Building in one go: room for `facets` facets and `indices` list entries in all, to be filled
+  // in place. starts[k] = {at_max, at_min, free, vertices, end} as positions in `indices`.
+  struct Storage {
+    double* normals;
+    double* offsets;
+    std::array<int, 5>* starts;
+    int* indices;
+  };
+  Storage allocate(int dimension, std::size_t facets, std::size_t indices);
+
+ private:
+  int dimension_ = 3;
+  std::vector<double> normals_;  // dimension per facet
+  std::vector<double> offsets_;
+  std::vector<int> indices_;     // every facet's at_max, at_min, free, vertices, concatenated
+  std::vector<std::array<int, 5>> starts_;  // per facet: at_max, at_min, free, vertices, end
 };
 
 // The exact attainable set Z = { sum_i T_i col_i : min_i <= T_i <= max_i } of a layout minus a
@@ -41,7 +103,7 @@ struct AttainableSet {
   double force_scale_m = 1.0;    // wrench only
   // 3-D: ambient_dimension x V. For dimension 2 the polygon in order, 1 the two ends, 0 the point.
   Eigen::MatrixXd vertices;
-  std::vector<AttainableFacet> facets;  // only when dimension == ambient_dimension
+  FacetList facets;              // only when dimension == ambient_dimension
   double volume = 0.0;           // ambient-dimensional volume; 0 when flat
   double measure = 0.0;          // dimension-dimensional measure: volume, area, length (0 for a point)
   bool origin_interior = false;

@@ -15,9 +15,11 @@
 #include <array>
 #include <map>
 #include <stdexcept>
+#include <cstring>
 #include <set>
 
 #include "geom/internal/exact_attainable_set.h"
+#include "geom/internal/fast_attainable_set.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -336,6 +338,71 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
            std::to_string(vertices.size()));
     }
   }
+  return check;
+}
+
+namespace {
+
+std::string CompareSets(const AttainableSet& x, const AttainableSet& y) {
+  const auto same_bits = [](double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
+  if (x.space != y.space || x.ambient_dimension != y.ambient_dimension ||
+      x.dimension != y.dimension || x.generators != y.generators || x.failed != y.failed ||
+      !same_bits(x.force_scale_m, y.force_scale_m)) {
+    return "header (space, dimensions, generators, failed)";
+  }
+  if (!same_bits(x.volume, y.volume)) return "volume";
+  if (!same_bits(x.measure, y.measure)) return "measure";
+  if (x.origin_interior != y.origin_interior) return "origin_interior";
+  if (!same_bits(x.inscribed_radius, y.inscribed_radius)) return "inscribed_radius";
+  if (x.sphere_radius != y.sphere_radius || x.sphere_covered != y.sphere_covered) return "sphere";
+  if (x.vertices.rows() != y.vertices.rows() || x.vertices.cols() != y.vertices.cols()) {
+    return "vertex count";
+  }
+  for (Eigen::Index k = 0; k < x.vertices.size(); ++k) {
+    if (!same_bits(x.vertices.data()[k], y.vertices.data()[k])) {
+      return "vertex " + std::to_string(k / x.vertices.rows());
+    }
+  }
+  if (x.facets.size() != y.facets.size()) return "facet count";
+  const auto same_ids = [](std::span<const int> a, std::span<const int> b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end());
+  };
+  for (std::size_t k = 0; k < x.facets.size(); ++k) {
+    const AttainableFacet a = x.facets[k];
+    const AttainableFacet b = y.facets[k];
+    const std::string where = "facet " + std::to_string(k) + " ";
+    if (a.normal.size() != b.normal.size()) return where + "normal size";
+    for (Eigen::Index r = 0; r < a.normal.size(); ++r) {
+      if (!same_bits(a.normal[r], b.normal[r])) return where + "normal";
+    }
+    if (!same_bits(a.offset, b.offset)) return where + "offset";
+    if (!same_ids(a.at_max, b.at_max)) return where + "at_max";
+    if (!same_ids(a.at_min, b.at_min)) return where + "at_min";
+    if (!same_ids(a.free, b.free)) return where + "free";
+    if (!same_ids(a.vertices, b.vertices)) return where + "vertices";
+  }
+  return "";
+}
+
+}  // namespace
+
+AttainableSet gmp_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
+  return internal::exact_attainable_set(layout, options).result;
+}
+
+FastPathCheck check_fast_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
+  FastPathCheck check;
+  AttainableSet fast;
+  check.taken = internal::fast_attainable_set(layout, options, fast, &check.limbs);
+  const AttainableSet exact = internal::exact_attainable_set(layout, options).result;
+  if (check.taken) {
+    check.difference = CompareSets(fast, exact);
+  } else {
+    check.difference = CompareSets(attainable_set(layout, options), exact);
+  }
+  check.identical = check.difference.empty();
   return check;
 }
 

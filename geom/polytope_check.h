@@ -45,4 +45,17 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
                                    int max_hull_thrusters = 14);
 
+// The fixed-width fast path of attainable_set against the GMP engine on one layout.
+struct FastPathCheck {
+  bool taken = false;      // the fast path built the set (it declines degenerate or too-wide input)
+  int limbs = 0;           // 10 P + G of the instantiation that built it (12, 22, 23, 24), else 0
+  bool identical = false;  // every field of both results is the same, bit for bit
+  std::string difference;  // the first field that differs
+};
+FastPathCheck check_fast_attainable_set(const Layout& layout, const AttainableSetOptions& options);
+
+// The attainable set by the GMP engine alone (what attainable_set gives when the fast path
+// declines), for benchmarks and cross-checks.
+AttainableSet gmp_attainable_set(const Layout& layout, const AttainableSetOptions& options);
+
 }  // namespace thrustspace::geom

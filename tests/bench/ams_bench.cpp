@@ -16,6 +16,8 @@ namespace {
 
 using bench::RandomLayout;
 
+// What attainable_set does: the fixed-width fast path for these generic layouts ("limbs": 10 P + G of
+// the instantiation, 0 if the GMP engine answered), bit for bit the GMP engine's result.
 void BM_ExactAttainableSet(benchmark::State& state) {
   const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
   int facets = 0;
@@ -25,8 +27,16 @@ void BM_ExactAttainableSet(benchmark::State& state) {
     benchmark::DoNotOptimize(set.volume);
   }
   state.counters["facets"] = facets;
+  state.counters["limbs"] = check_fast_attainable_set(layout, {}).limbs;
 }
 BENCHMARK(BM_ExactAttainableSet)->Arg(8)->Arg(18)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+// The same set by the GMP engine alone (the path degenerate layouts take).
+void BM_GmpAttainableSet(benchmark::State& state) {
+  const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
+  for (auto _ : state) benchmark::DoNotOptimize(gmp_attainable_set(layout, {}).volume);
+}
+BENCHMARK(BM_GmpAttainableSet)->Arg(18)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_ExactAttainableSetNoVertices(benchmark::State& state) {
   const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);

@@ -3,6 +3,7 @@ add_executable(geom_tests
   attainable_set_test.cpp
   audit_test.cpp
   effectiveness_test.cpp
+  fast_attainable_set_test.cpp
   layout_json_test.cpp
   layout_test.cpp
   layouts_test.cpp
@@ -12,5 +13,5 @@ add_executable(geom_tests
 thrustspace_module(geom_tests)
 target_link_libraries(geom_tests PRIVATE
   thrustspace::geom thrustspace_test_support assimp::assimp nlohmann_json::nlohmann_json
-  GTest::gmock GTest::gtest_main)
+  GTest::gmock GTest::gtest_main gmp mpfr)
 gtest_discover_tests(geom_tests DISCOVERY_TIMEOUT 60)

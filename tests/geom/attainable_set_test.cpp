@@ -100,9 +100,9 @@ TEST(AttainableSet, FacetsReportThrustersAtMaxMinAndFree) {
   for (const AttainableFacet& f : set.facets) {
     if (f.normal.isApprox(Eigen::Vector3d(1, 0, 0))) {
       found = true;
-      EXPECT_EQ(f.at_max, std::vector<int>{0});
-      EXPECT_EQ(f.at_min, std::vector<int>{1});
-      EXPECT_EQ(f.free, (std::vector<int>{2, 3, 4, 5}));
+      EXPECT_EQ(std::vector<int>(f.at_max.begin(), f.at_max.end()), std::vector<int>{0});
+      EXPECT_EQ(std::vector<int>(f.at_min.begin(), f.at_min.end()), std::vector<int>{1});
+      EXPECT_EQ(std::vector<int>(f.free.begin(), f.free.end()), (std::vector<int>{2, 3, 4, 5}));
       EXPECT_DOUBLE_EQ(f.offset, 1.0);
       EXPECT_EQ(f.vertices.size(), 4u);
       for (int v : f.vertices) EXPECT_DOUBLE_EQ(set.vertices(0, v), 1.0);
