@@ -27,6 +27,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "geom/internal/facet_numbers.h"
 #include "geom/internal/wide_int.h"
 
@@ -317,7 +321,7 @@ class Engine {
     minus_g_.resize(m_);
     w_.resize(m_);
     q_.resize(m_);
-    for (auto& column : soa_) column.assign(m_, 0.0);
+    for (auto& column : soa_) column.assign(m_ + 1, 0.0);  // padded for two at a time
     for (int c = 0; c < m_; ++c) {
       int largest = 0;
       for (int k = 0; k < 3; ++k) {
@@ -336,6 +340,18 @@ class Engine {
     }
     // Per thruster, for the facet lists: its class (0 when it has none), orientation (0 for a
     // zero column, free everywhere) and whether it is live.
+    all_ = m_ >= 64 ? ~uint64_t{0} : (uint64_t{1} << m_) - 1;
+    class_thruster_.assign(m_, 0);
+    one_thruster_per_class_ = true;
+    for (int i = 0; i < in.n; ++i) {
+      const int c = in.class_of[i];
+      if (c >= 0) {
+        class_thruster_[c] = i;
+        if (in.orientation[i] > 0) forward_ |= uint64_t{1} << c;
+      } else if (!in.failed[i]) {
+        one_thruster_per_class_ = false;  // a zero column: free on every facet
+      }
+    }
     for (int i = 0; i < in.n; ++i) {
       thruster_class_.push_back(std::max(in.class_of[i], 0));
       thruster_orientation_.push_back(in.class_of[i] < 0 ? 0 : in.orientation[i]);
@@ -418,6 +434,31 @@ class Engine {
         const double* ax = soa_[3].data();
         const double* ay = soa_[4].data();
         const double* az = soa_[5].data();
+#if defined(__SSE2__)
+        // Two classes at a time (the arrays are padded to an even length with zeros).
+        {
+          const __m128d n0 = _mm_set1_pd(nd[0]), n1 = _mm_set1_pd(nd[1]), n2 = _mm_set1_pd(nd[2]);
+          const __m128d b0 = _mm_set1_pd(bound[0]), b1 = _mm_set1_pd(bound[1]),
+                        b2 = _mm_set1_pd(bound[2]);
+          const __m128d relative = _mm_set1_pd(kFilterRelative);
+          const __m128d absolute = _mm_set1_pd(kFilterAbsolute);
+          const __m128d sign_bit = _mm_set1_pd(-0.0);
+          const __m128d zero = _mm_setzero_pd();
+          for (int c = 0; c < m_; c += 2) {
+            const __m128d d = _mm_add_pd(
+                _mm_add_pd(_mm_mul_pd(n0, _mm_loadu_pd(qx + c)), _mm_mul_pd(n1, _mm_loadu_pd(qy + c))),
+                _mm_mul_pd(n2, _mm_loadu_pd(qz + c)));
+            const __m128d permanent = _mm_add_pd(
+                _mm_add_pd(_mm_mul_pd(b0, _mm_loadu_pd(ax + c)), _mm_mul_pd(b1, _mm_loadu_pd(ay + c))),
+                _mm_mul_pd(b2, _mm_loadu_pd(az + c)));
+            const int pos = _mm_movemask_pd(_mm_cmpgt_pd(d, zero));
+            const int sure = _mm_movemask_pd(_mm_cmpgt_pd(
+                _mm_andnot_pd(sign_bit, d), _mm_add_pd(_mm_mul_pd(relative, permanent), absolute)));
+            positive |= static_cast<uint64_t>(pos) << c;
+            unsure |= static_cast<uint64_t>(~sure & 3) << c;
+          }
+        }
+#else
         for (int c = 0; c < m_; ++c) {
           const double d = nd[0] * qx[c] + nd[1] * qy[c] + nd[2] * qz[c];
           const double permanent = bound[0] * ax[c] + bound[1] * ay[c] + bound[2] * az[c];
@@ -426,6 +467,7 @@ class Engine {
                                              kFilterAbsolute))
                     << c;
         }
+#endif
         unsure &= off_plane;
         positive &= off_plane & ~unsure;
         while (unsure != 0) {
@@ -455,6 +497,19 @@ class Engine {
         unit_normal(np, 3, unit, norm_mantissa, norm_exponent);
         // Thrusters at max / min on the side +1 facet (the side -1 facet swaps them), and free.
         int count_max = 0, count_min = 0, count_free = 0;
+        if (one_thruster_per_class_) {
+          // Every live thruster has its own class: the lists come from the sign bitmasks.
+          const auto write = [&](uint64_t mask, int* list) {
+            int count = 0;
+            for (; mask != 0; mask &= mask - 1) list[count++] = class_thruster_[std::countr_zero(mask)];
+            return count;
+          };
+          count_max = write((positive & forward_) | (negative & ~forward_ & all_), plus_max);
+          count_min = write((positive & ~forward_ & all_) | (negative & forward_), plus_min);
+          free[0] = class_thruster_[a];
+          free[1] = class_thruster_[b];
+          count_free = 2;
+        } else {
         for (int i = 0; i < n; ++i) {
           const int c = thruster_class_[i];
           const int s = (static_cast<int>(positive >> c & 1) - static_cast<int>(negative >> c & 1)) *
@@ -466,6 +521,7 @@ class Engine {
           count_min += used && s < 0;
           free[count_free] = i;
           count_free += used && s == 0;
+        }
         }
         Vec off{};
         if (with_vertices) {
@@ -658,6 +714,10 @@ class Engine {
   std::vector<Approximation> q_;
   std::array<std::vector<double>, 6> soa_;  // q_x, q_y, q_z, |q_x|, |q_y|, |q_z| per class
   std::vector<std::array<Wide<P + G>, 3>> center_cross_;  // |.| < 2 |p| |2 center|
+  bool one_thruster_per_class_ = true;  // no live zero column (classes never merge here)
+  std::vector<int> class_thruster_;     // class -> its thruster
+  uint64_t forward_ = 0;                // classes whose thruster has col_i = +lambda p_c
+  uint64_t all_ = 0;                    // every class
   std::vector<int> thruster_class_;
   std::vector<signed char> thruster_orientation_;
   std::vector<unsigned char> thruster_used_;
