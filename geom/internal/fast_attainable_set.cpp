@@ -84,15 +84,21 @@ struct Dyadic {
 };
 
 bool Decompose(double x, Dyadic& d) {
-  if (!std::isfinite(x)) return false;
+  const uint64_t bits = std::bit_cast<uint64_t>(x);
+  const int field = static_cast<int>(bits >> 52 & 0x7ff);
+  if (field == 0x7ff) return false;  // not finite
   d = {};
-  if (x == 0.0) return true;
-  int exponent = 0;
-  const double fraction = std::frexp(x, &exponent);
-  int64_t m = static_cast<int64_t>(std::ldexp(fraction, 53));
-  const int zeros = std::countr_zero(static_cast<uint64_t>(m < 0 ? -m : m));
-  d.m = m / (int64_t{1} << zeros);
-  d.e = exponent - 53 + zeros;
+  uint64_t m = bits & ((uint64_t{1} << 52) - 1);
+  int e = -1074;  // subnormal: m 2^-1074
+  if (field != 0) {
+    m |= uint64_t{1} << 52;
+    e = field - 1075;
+  }
+  if (m == 0) return true;
+  const int zeros = std::countr_zero(m);
+  d.m = static_cast<int64_t>(m >> zeros);
+  if (bits >> 63) d.m = -d.m;
+  d.e = e + zeros;
   return true;
 }
 
@@ -495,33 +501,26 @@ class Engine {
         double norm_mantissa = 0.0;
         long norm_exponent = 0;
         unit_normal(np, 3, unit, norm_mantissa, norm_exponent);
-        // Thrusters at max / min on the side +1 facet (the side -1 facet swaps them), and free.
+        // Thrusters at max / min on the side +1 facet (the side -1 facet swaps them), and free:
+        // from the sign bitmasks when every live thruster has its own class, else thruster by
+        // thruster (a zero column is free everywhere).
+        const uint64_t max_mask = (positive & forward_) | (negative & ~forward_ & all_);
+        const uint64_t min_mask = (positive & ~forward_ & all_) | (negative & forward_);
         int count_max = 0, count_min = 0, count_free = 0;
-        if (one_thruster_per_class_) {
-          // Every live thruster has its own class: the lists come from the sign bitmasks.
-          const auto write = [&](uint64_t mask, int* list) {
-            int count = 0;
-            for (; mask != 0; mask &= mask - 1) list[count++] = class_thruster_[std::countr_zero(mask)];
-            return count;
-          };
-          count_max = write((positive & forward_) | (negative & ~forward_ & all_), plus_max);
-          count_min = write((positive & ~forward_ & all_) | (negative & forward_), plus_min);
-          free[0] = class_thruster_[a];
-          free[1] = class_thruster_[b];
-          count_free = 2;
-        } else {
-        for (int i = 0; i < n; ++i) {
-          const int c = thruster_class_[i];
-          const int s = (static_cast<int>(positive >> c & 1) - static_cast<int>(negative >> c & 1)) *
-                        thruster_orientation_[i];
-          const bool used = thruster_used_[i] != 0;
-          plus_max[count_max] = i;
-          count_max += used && s > 0;
-          plus_min[count_min] = i;
-          count_min += used && s < 0;
-          free[count_free] = i;
-          count_free += used && s == 0;
-        }
+        if (!one_thruster_per_class_) {
+          for (int i = 0; i < n; ++i) {
+            const int c = thruster_class_[i];
+            const int s =
+                (static_cast<int>(positive >> c & 1) - static_cast<int>(negative >> c & 1)) *
+                thruster_orientation_[i];
+            const bool used = thruster_used_[i] != 0;
+            plus_max[count_max] = i;
+            count_max += used && s > 0;
+            plus_min[count_min] = i;
+            count_min += used && s < 0;
+            free[count_free] = i;
+            count_free += used && s == 0;
+          }
         }
         Vec off{};
         if (with_vertices) {
@@ -544,19 +543,30 @@ class Engine {
             facet_normal[k] = side > 0 || unit[k] == 0.0 ? unit[k] : -unit[k];
           }
           storage.offsets[f] = facet_distance(sp, norm_mantissa, norm_exponent, scale_parts);
-          const int* first = side > 0 ? plus_max : plus_min;
-          const int* second = side > 0 ? plus_min : plus_max;
-          const int first_count = side > 0 ? count_max : count_min;
-          const int second_count = side > 0 ? count_min : count_max;
           int* ids = storage.indices + position;
           std::array<int, 5>& starts = storage.starts[f];
           starts[0] = static_cast<int>(position);
-          std::copy(first, first + first_count, ids);
-          starts[1] = starts[0] + first_count;
-          std::copy(second, second + second_count, ids + first_count);
-          starts[2] = starts[1] + second_count;
-          std::copy(free, free + count_free, ids + first_count + second_count);
-          starts[3] = starts[2] + count_free;
+          if (one_thruster_per_class_) {
+            // Straight into the storage: at max, at min, then the plane's two thrusters.
+            const int first = WriteThrusters(side > 0 ? max_mask : min_mask, ids);
+            const int second = WriteThrusters(side > 0 ? min_mask : max_mask, ids + first);
+            ids[first + second] = class_thruster_[a];
+            ids[first + second + 1] = class_thruster_[b];
+            starts[1] = starts[0] + first;
+            starts[2] = starts[1] + second;
+            starts[3] = starts[2] + 2;
+          } else {
+            const int* first = side > 0 ? plus_max : plus_min;
+            const int* second = side > 0 ? plus_min : plus_max;
+            const int first_count = side > 0 ? count_max : count_min;
+            const int second_count = side > 0 ? count_min : count_max;
+            std::copy(first, first + first_count, ids);
+            starts[1] = starts[0] + first_count;
+            std::copy(second, second + second_count, ids + first_count);
+            starts[2] = starts[1] + second_count;
+            std::copy(free, free + count_free, ids + first_count + second_count);
+            starts[3] = starts[2] + count_free;
+          }
           if (with_vertices) {
             const uint64_t bits = side > 0 ? positive : ~positive & OffPlane(a, b);
             Polygon(a, b, side, bits, sum, off, out, table, vertices, ids + (starts[3] - starts[0]));
@@ -578,6 +588,13 @@ class Engine {
     double q[3];
     double magnitude[3];
   };
+
+  // The thrusters of the classes in `mask`, ascending; returns how many.
+  int WriteThrusters(uint64_t mask, int* out) const {
+    int count = 0;
+    for (; mask != 0; mask &= mask - 1) out[count++] = class_thruster_[std::countr_zero(mask)];
+    return count;
+  }
 
   // Every class but a and b, as a bitmask.
   uint64_t OffPlane(int a, int b) const {

@@ -129,6 +129,10 @@ inline Wide<N> magnitude(const Wide<N>& a) {
 // b < 0, is the signed product modulo 2^(64 (A + B)): no negation, no branch.
 template <int M, int A, int B>
 inline Wide<M> mul(const Wide<A>& a, const Wide<B>& b) {
+  if constexpr (A == 1 && B == 1 && M == 2) {  // one signed 64 x 64 -> 128 multiply
+    return Wide<2>::from(static_cast<Int128>(static_cast<int64_t>(a.limb[0])) *
+                         static_cast<int64_t>(b.limb[0]));
+  }
   constexpr int K = A + B < M ? A + B : M;  // limbs computed; the rest sign-extends
   Wide<M> r;
   for (int i = 0; i < A && i < K; ++i) {
