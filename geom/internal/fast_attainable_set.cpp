@@ -18,7 +18,6 @@
 // The decisions, supports and the volume are exact; every double comes out exactly as the GMP
 // engine makes it.
 #include <gmp.h>
-#include <mpfr.h>
 
 #include <algorithm>
 #include <bit>
@@ -35,6 +34,10 @@
 #include "geom/internal/wide_int.h"
 
 namespace thrustspace::geom::internal {
+
+// The one exact-to-double boundary, defined in exact.cpp (declared here: exact.h pulls in CGAL).
+double to_double(mpq_srcptr value);
+
 namespace {
 
 constexpr int kMaxGenerators = 1500;  // kMaxClasses3: beyond it the GMP engine refuses the layout
@@ -256,16 +259,6 @@ bool Read(const Layout& layout, const AttainableSetOptions& options, Input& in) 
   return true;
 }
 
-// The nearest double of a GMP rational (as exact.h's to_double, without its CGAL header).
-double Nearest(const mpq_t q) {
-  mpfr_t x;
-  mpfr_init2(x, 53);
-  mpfr_set_q(x, q, MPFR_RNDN);
-  const double out = mpfr_get_d(x, MPFR_RNDN);
-  mpfr_clear(x);
-  return out;
-}
-
 template <int N>
 Parts PartsOf(const Wide<N>& x) {
   Parts parts;
@@ -326,7 +319,6 @@ class Engine {
     g_.resize(m_);
     minus_g_.resize(m_);
     w_.resize(m_);
-    q_.resize(m_);
     for (auto& column : soa_) column.assign(m_ + 1, 0.0);  // padded for two at a time
     for (int c = 0; c < m_; ++c) {
       int largest = 0;
@@ -338,10 +330,8 @@ class Engine {
       }
       w_[c] = resize<G>(in.w[c]);
       for (int k = 0; k < 3; ++k) {
-        q_[c].q[k] = to_double_nearest(p_[c][k], -largest);
-        q_[c].magnitude[k] = std::abs(q_[c].q[k]);
-        soa_[k][c] = q_[c].q[k];
-        soa_[3 + k][c] = q_[c].magnitude[k];
+        soa_[k][c] = to_double_nearest(p_[c][k], -largest);
+        soa_[3 + k][c] = std::abs(soa_[k][c]);
       }
     }
     // Per thruster, for the facet lists: its class (0 when it has none), orientation (0 for a
@@ -419,13 +409,13 @@ class Engine {
     std::size_t position = 0;  // in the index storage
     for (int a = 0; a < m_; ++a) {
       Wide<kV1> inner{};
-      const double* u = q_[a].q;
-      const double* ua = q_[a].magnitude;
+      const double u[3] = {soa_[0][a], soa_[1][a], soa_[2][a]};
+      const double ua[3] = {soa_[3][a], soa_[4][a], soa_[5][a]};
       for (int b = a + 1; b < m_; ++b) {
         const std::array<Wide<kN>, 3> normal = Cross(p_[a], p_[b]);
         if (normal[0].zero() && normal[1].zero() && normal[2].zero()) return false;  // parallel
-        const double* v = q_[b].q;
-        const double* va = q_[b].magnitude;
+        const double v[3] = {soa_[0][b], soa_[1][b], soa_[2][b]};
+        const double va[3] = {soa_[3][b], soa_[4][b], soa_[5][b]};
         const double nd[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
                               u[0] * v[1] - u[1] * v[0]};
         const double bound[3] = {ua[1] * va[2] + ua[2] * va[1], ua[2] * va[0] + ua[0] * va[2],
@@ -584,11 +574,6 @@ class Engine {
   }
 
  private:
-  struct Approximation {
-    double q[3];
-    double magnitude[3];
-  };
-
   // The thrusters of the classes in `mask`, ascending; returns how many.
   int WriteThrusters(uint64_t mask, int* out) const {
     int count = 0;
@@ -676,7 +661,7 @@ class Engine {
     mpz_set_ui(mpq_denref(q), 3);
     mpz_mul_2exp(mpq_denref(q), mpq_denref(q), static_cast<unsigned long>(-3 * in_.s));
     mpq_canonicalize(q);
-    out.volume = Nearest(q);
+    out.volume = to_double(q);
     out.measure = out.volume;
     out.origin_interior = interior;
     out.inscribed_radius = 0.0;
@@ -706,7 +691,7 @@ class Engine {
       mpz_set(mpq_numref(q), best_s2);
       mpz_mul_2exp(mpq_denref(q), best_nn, static_cast<unsigned long>(2 - 2 * in_.s));
       mpq_canonicalize(q);
-      out.inscribed_radius = std::sqrt(Nearest(q));
+      out.inscribed_radius = std::sqrt(to_double(q));
       mpz_clears(s2, nn, best_s2, best_nn, x, y, nullptr);
     }
     if (options_.sphere_radius) {
@@ -728,7 +713,6 @@ class Engine {
   std::vector<Vec> g_;
   std::vector<Vec> minus_g_;
   std::vector<Wide<G>> w_;
-  std::vector<Approximation> q_;
   std::array<std::vector<double>, 6> soa_;  // q_x, q_y, q_z, |q_x|, |q_y|, |q_z| per class
   std::vector<std::array<Wide<P + G>, 3>> center_cross_;  // |.| < 2 |p| |2 center|
   bool one_thruster_per_class_ = true;  // no live zero column (classes never merge here)
