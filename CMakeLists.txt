@@ -1,17 +1,26 @@
 cmake_minimum_required(VERSION 3.25)
 project(thrustspace VERSION 0.1.0 LANGUAGES CXX)
 
-# Build cache: ccache when present (CGAL translation units are slow to compile).
+# Build cache: ccache when present (CGAL translation units are slow to compile). The sloppiness
+# lets ccache cache the translation units that use a precompiled header.
 find_program(THRUSTSPACE_CCACHE ccache)
 if(THRUSTSPACE_CCACHE)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${THRUSTSPACE_CCACHE}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_COMMAND}" -E env
+      "CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime"
+      "${THRUSTSPACE_CCACHE}")
 endif()
+# Precompiled headers: Eigen, nlohmann-json, CLI11 and GoogleTest take 5-10 s each to parse on a
+# 2-core CI machine, in every translation unit; one precompiled header per target parses them once.
+option(THRUSTSPACE_PCH "Precompile the heavy third-party headers per target" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(THRUSTSPACE_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The module libraries are shared by default: an installed package then asks its users for Eigen and
+# nlohmann-json only (CGAL, assimp, GLPK, BuDDy, pagmo2, cairo and OSMesa stay private).
+option(BUILD_SHARED_LIBS "Build the module libraries as shared libraries" ON)
 option(THRUSTSPACE_BUILD_BENCHMARKS "Build the benchmarks in tests/bench" ON)
 option(THRUSTSPACE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(THRUSTSPACE_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
@@ -37,6 +46,14 @@ if(THRUSTSPACE_SANITIZE)
   endif()
 endif()
 
+include(GNUInstallDirs)
+# Libraries and the OSMesa plugin in one folder of the build tree, as in the install tree, so that
+# the renderer finds its plugin beside itself in both (render/README.md).
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 # Every dependency comes from a Debian package (see README.md).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
@@ -50,10 +67,61 @@ function(thrustspace_module target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    # GCC 12 false positive on std::string assignment (GCC bug 105651).
-    target_compile_options(${target} PRIVATE -Wno-restrict)
+    # GCC 12 false positives on std::string copies (GCC bugs 105651, 105329): -Wrestrict, and
+    # -Warray-bounds / -Wstringop-overflow / -overread inside char_traits once strings are inlined across
+    # a shared library's functions.
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-array-bounds -Wno-stringop-overflow
+                                              -Wno-stringop-overread)
   endif()
-  target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Calls inside a shared module library may be inlined as in a static one.
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
+  target_include_directories(${target} PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
+endfunction()
+
+# One precompiled header per target for what nearly every file includes (STYLE.md 3: none of the
+# private dependencies, which stay in their few .cpp files). `kind`: library, cli, test, or
+# cli-test (tests that only run the executable: no Eigen).
+function(thrustspace_pch target kind)
+  if(NOT kind STREQUAL "library")
+    # The CLI and the tests spend their time in the libraries (built with the build type's -O3):
+    # -O1 compiles them in about half the time on the 2-core CI machine.
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+  # A precompiled header costs about one translation unit to build: worth it from six on.
+  get_target_property(sources ${target} SOURCES)
+  list(LENGTH sources source_count)
+  if(NOT THRUSTSPACE_PCH OR source_count LESS 6)
+    return()
+  endif()
+  set(headers <algorithm> <cmath> <filesystem> <functional> <map> <memory> <optional> <set>
+              <sstream> <stdexcept> <string> <vector> <nlohmann/json.hpp>)
+  if(NOT kind STREQUAL "cli-test")
+    list(APPEND headers <Eigen/Dense>)
+  endif()
+  if(kind STREQUAL "cli")
+    list(APPEND headers <iostream> <CLI/CLI.hpp>)
+  elseif(kind MATCHES "test")
+    list(APPEND headers <iostream> <gtest/gtest.h> <gmock/gmock.h>)
+  endif()
+  target_precompile_headers(${target} PRIVATE ${headers})
+  if(THRUSTSPACE_CCACHE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -fpch-preprocess)
+  endif()
+endfunction()
+
+# A module library of the installed package: thrustspace::NAME for find_package(Thrustspace) users.
+set(THRUSTSPACE_INSTALLED_MODULES "" CACHE INTERNAL "")
+function(thrustspace_library target name)
+  thrustspace_module(${target})
+  thrustspace_pch(${target} library)
+  add_library(thrustspace::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME thrustspace_${name}
+                                             VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_include_directories(${target} INTERFACE
+                             "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/thrustspace>")
+  set(THRUSTSPACE_INSTALLED_MODULES ${THRUSTSPACE_INSTALLED_MODULES} ${target} CACHE INTERNAL "")
 endfunction()
 
 add_subdirectory(geom)
@@ -61,6 +129,34 @@ add_subdirectory(reliability)
 add_subdirectory(alloc)
 add_subdirectory(render)
 add_subdirectory(cli)
+
+# The installed package: `cmake --install build --prefix P` gives P/bin/thrustspace, the module
+# libraries, their public headers (P/include/thrustspace/...) and find_package(Thrustspace) files.
+include(CMakePackageConfigHelpers)
+install(TARGETS ${THRUSTSPACE_INSTALLED_MODULES} EXPORT ThrustspaceTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(module IN ITEMS geom alloc reliability render)
+  install(DIRECTORY ${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/thrustspace/${module}
+          FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
+endforeach()
+set(THRUSTSPACE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Thrustspace)
+install(EXPORT ThrustspaceTargets NAMESPACE thrustspace:: DESTINATION ${THRUSTSPACE_CMAKE_DIR})
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/ThrustspaceConfig.cmake @ONLY CONTENT [=[
+# find_package(Thrustspace) - targets thrustspace::geom, ::alloc, ::sim, ::reliability, ::render.
+# The public headers need Eigen and nlohmann-json only; every other dependency is private to the
+# shared libraries.
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.4 NO_MODULE)
+find_dependency(nlohmann_json 3.11)
+include("${CMAKE_CURRENT_LIST_DIR}/ThrustspaceTargets.cmake")
+]=])
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ThrustspaceConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ThrustspaceConfig.cmake
+              ${PROJECT_BINARY_DIR}/ThrustspaceConfigVersion.cmake
+        DESTINATION ${THRUSTSPACE_CMAKE_DIR})
 
 if(THRUSTSPACE_BUILD_TESTS)
   enable_testing()

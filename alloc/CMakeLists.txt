@@ -12,8 +12,7 @@ add_library(thrustspace_alloc
   qp.cpp
   rpi.cpp
 )
-add_library(thrustspace::alloc ALIAS thrustspace_alloc)
-thrustspace_module(thrustspace_alloc)
+thrustspace_library(thrustspace_alloc alloc)
 target_include_directories(thrustspace_alloc PRIVATE "${GLPK_INCLUDE_DIR}")
 target_link_libraries(thrustspace_alloc PUBLIC thrustspace::geom PRIVATE "${GLPK_LIBRARY}")
 add_subdirectory(sim)

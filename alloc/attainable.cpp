@@ -5,7 +5,7 @@
 
 #include "alloc/internal/allocators.h"
 #include "geom/algebraic_feasibility.h"
-#include "geom/polytope_check.h"
+#include "geom/halfspace_volume.h"
 
 namespace thrustspace::alloc {
 namespace {
@@ -152,6 +152,12 @@ AllocatorReach sampled_reach(const Allocator& allocator, const AllocationProblem
 AllocatorReach allocator_reach(const std::string& name, const AllocationProblem& problem,
                                const geom::AttainableSet& ams, int samples,
                                const AllocatorOptions& options) {
+  if (problem.live().empty()) {  // every thruster failed: the set is the origin alone
+    AllocatorReach out;
+    out.allocator = name;
+    out.method = "exact (no live thrusters)";
+    return out;
+  }
   if (name == "pinv") {
     Eigen::MatrixXd a;
     Eigen::VectorXd b;

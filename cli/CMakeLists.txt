@@ -1,3 +1,12 @@
+# The git commit the binary is built from, for --version: rewritten at every build, only when it
+# changes (cli/version.cmake), so that a rebuild recompiles one small file.
+set(THRUSTSPACE_VERSION_CPP "${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp")
+add_custom_target(thrustspace_version
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${THRUSTSPACE_VERSION_CPP}
+          -DVERSION=${PROJECT_VERSION} -P "${CMAKE_CURRENT_SOURCE_DIR}/version.cmake"
+  BYPRODUCTS "${THRUSTSPACE_VERSION_CPP}"
+  COMMENT "thrustspace: version and git commit")
+
 add_executable(thrustspace
   alloc.cpp
   ams.cpp
@@ -9,12 +18,25 @@ add_executable(thrustspace
   optimize.cpp
   main.cpp
   output_folder.cpp
+  output_guard.cpp
   plots.cpp
+  progress.cpp
   reliability.cpp
   report.cpp
   render.cpp
   simulate.cpp
   simulate_6dof.cpp
+  "${THRUSTSPACE_VERSION_CPP}"
 )
+add_dependencies(thrustspace thrustspace_version)
+# Every command file includes CLI11, nlohmann-json and Eigen: compiled in batches (a unity build),
+# their templates are instantiated once per batch instead of once per file. The files whose
+# file-local helpers share a name with another's are compiled alone.
+set_target_properties(thrustspace PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+set_source_files_properties(info.cpp optimize.cpp simulate_6dof.cpp "${THRUSTSPACE_VERSION_CPP}"
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 thrustspace_module(thrustspace)
+thrustspace_pch(thrustspace cli)
+thrustspace_needs_renderer(thrustspace)
 target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc thrustspace::sim thrustspace::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS thrustspace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

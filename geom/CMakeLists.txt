@@ -12,12 +12,12 @@ add_library(thrustspace_geom
   json_reader.cpp
   layout.cpp
   layout_json.cpp
+  halfspace_volume.cpp
   polytope_check.cpp
   redundancy.cpp
   scene.cpp
 )
-add_library(thrustspace::geom ALIAS thrustspace_geom)
-thrustspace_module(thrustspace_geom)
+thrustspace_library(thrustspace_geom geom)
 target_link_libraries(thrustspace_geom
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL assimp::assimp gmpxx gmp mpfr)

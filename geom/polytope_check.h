@@ -4,6 +4,7 @@
 #include <string>
 
 #include "geom/attainable_set.h"
+#include "geom/halfspace_volume.h"
 #include "geom/layout.h"
 
 namespace thrustspace::geom {
@@ -33,14 +34,6 @@ struct PolytopeCheck {
 // but the hull of rounded points). Returns the number of hull vertices. For benchmarks; n <= 24.
 int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
                              bool exact);
-
-// The volume of { x in R^3 : a_k . x <= b_k for every row k }. With every b_k > 0 (origin strictly
-// inside) its vertices come from the hull of the dual points a_k / b_k (O(k log k)); otherwise from
-// every three planes meeting inside all half-spaces (to 1e-9; O(k^4), for tens of planes). Vertices
-// within 1e-9 of the size are merged and the volume is summed exactly, so the result does not
-// depend on the order CGAL visits them. Precondition: bounded.
-double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
-                                     const Eigen::Ref<const Eigen::VectorXd>& b);
 
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
                                    int max_hull_thrusters = 14);

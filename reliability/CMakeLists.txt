@@ -7,8 +7,7 @@ add_library(thrustspace_reliability
   layout_reliability.cpp
   mission_sizing.cpp
 )
-add_library(thrustspace::reliability ALIAS thrustspace_reliability)
-thrustspace_module(thrustspace_reliability)
+thrustspace_library(thrustspace_reliability reliability)
 target_include_directories(thrustspace_reliability PRIVATE "${BUDDY_INCLUDE_DIR}")
 target_link_libraries(thrustspace_reliability PUBLIC thrustspace::geom PRIVATE "${BUDDY_LIBRARY}")
 find_package(Pagmo 2.18 REQUIRED)

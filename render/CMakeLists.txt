@@ -14,16 +14,29 @@ add_library(thrustspace_render
   plot.cpp
   scene3d.cpp
 )
-add_library(thrustspace::render ALIAS thrustspace_render)
-thrustspace_module(thrustspace_render)
+thrustspace_library(thrustspace_render render)
 target_link_libraries(thrustspace_render PUBLIC thrustspace::geom PRIVATE PkgConfig::CAIRO)
+target_link_libraries(thrustspace_render PRIVATE ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
-  target_sources(thrustspace_render PRIVATE osmesa_renderer.cpp)
-  target_compile_definitions(thrustspace_render PRIVATE THRUSTSPACE_HAS_OSMESA)
-  target_link_libraries(thrustspace_render PRIVATE PkgConfig::OSMESA)
+  # A plugin loaded on the first 3-D figure (render/internal/osmesa_renderer.h), so that OSMesa and
+  # the LLVM behind it are loaded only by the commands that draw in 3-D.
+  add_library(thrustspace_osmesa MODULE osmesa_renderer.cpp)
+  thrustspace_module(thrustspace_osmesa)
+  set_target_properties(thrustspace_osmesa PROPERTIES PREFIX "lib")
+  target_link_libraries(thrustspace_osmesa PRIVATE thrustspace_render PkgConfig::OSMESA PkgConfig::CAIRO)
+  target_compile_definitions(thrustspace_render PRIVATE THRUSTSPACE_HAS_OSMESA
+    "THRUSTSPACE_OSMESA_PLUGIN_DIRS=\"${CMAKE_INSTALL_FULL_LIBDIR}\",\"${CMAKE_LIBRARY_OUTPUT_DIRECTORY}\"")
+  install(TARGETS thrustspace_osmesa LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   message(STATUS "thrustspace: 3-D figures with OSMesa ${OSMESA_VERSION}")
 else()
   message(STATUS "thrustspace: no OSMesa - 3-D figures off (install libosmesa6-dev)")
 endif()
+# Whatever draws 3-D figures builds the plugin with it (the plugin links the render library, so
+# the render library itself cannot depend on it).
+function(thrustspace_needs_renderer target)
+  if(TARGET thrustspace_osmesa)
+    add_dependencies(${target} thrustspace_osmesa)
+  endif()
+endfunction()
 # Tests and benchmarks ask whether 3-D figures are built.
 set(THRUSTSPACE_HAS_OSMESA ${OSMESA_FOUND} CACHE INTERNAL "OSMesa found")

@@ -409,6 +409,9 @@ class OsMesaRenderer final : public Renderer3d {
 
 }  // namespace
 
-std::unique_ptr<Renderer3d> make_osmesa_renderer() { return std::make_unique<OsMesaRenderer>(); }
-
 }  // namespace thrustspace::render::internal
+
+// The plugin's one entry point (render/internal/osmesa_renderer.h), found with dlsym.
+extern "C" thrustspace::render::Renderer3d* thrustspace_make_osmesa_renderer() {
+  return new thrustspace::render::internal::OsMesaRenderer();
+}

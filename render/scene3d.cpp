@@ -1,6 +1,9 @@
 #include "render/scene3d.h"
 
+#include <dlfcn.h>
+
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -28,21 +31,71 @@ View3d view_named(const std::string& name) {
                               "(elevation within +-90), not \"" + name + "\"");
 }
 
-std::unique_ptr<Renderer3d> make_renderer3d() {
-#ifdef THRUSTSPACE_HAS_OSMESA
-  return internal::make_osmesa_renderer();
-#else
-  return nullptr;
+namespace {
+
+// The OSMesa plugin, loaded once on first use and never unloaded. Looked for beside the library
+// that holds this function (the shared render library, or the executable it is linked into), then
+// in the install tree's and the build tree's library folders.
+struct OsMesaPlugin {
+  Renderer3d* (*make)() = nullptr;
+  std::string error;
+};
+
+[[maybe_unused]] OsMesaPlugin LoadOsMesaPlugin() {
+  std::vector<std::filesystem::path> candidates;
+  Dl_info self{};
+  if (::dladdr(reinterpret_cast<void*>(&make_renderer3d), &self) != 0 && self.dli_fname != nullptr) {
+    candidates.push_back(std::filesystem::path(self.dli_fname).parent_path() /
+                         internal::kOsMesaPluginFile);
+  }
+#ifdef THRUSTSPACE_OSMESA_PLUGIN_DIRS
+  for (const char* dir : {THRUSTSPACE_OSMESA_PLUGIN_DIRS}) {
+    candidates.push_back(std::filesystem::path(dir) / internal::kOsMesaPluginFile);
+  }
 #endif
+  OsMesaPlugin plugin;
+  for (const std::filesystem::path& path : candidates) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) continue;
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      plugin.error = "the 3-D renderer " + path.string() + " does not load: " + ::dlerror();
+      return plugin;
+    }
+    void* entry = ::dlsym(handle, internal::kOsMesaPluginEntry);
+    if (entry == nullptr) {
+      plugin.error = "the 3-D renderer " + path.string() + " has no " + internal::kOsMesaPluginEntry;
+      return plugin;
+    }
+    plugin.make = reinterpret_cast<Renderer3d* (*)()>(entry);
+    return plugin;
+  }
+  std::string looked;
+  for (const std::filesystem::path& path : candidates) looked += (looked.empty() ? "" : ", ") + path.string();
+  plugin.error = "the 3-D renderer plugin " + std::string(internal::kOsMesaPluginFile) +
+                 " is missing (looked for " + looked + ") - 3-D figures are off";
+  return plugin;
 }
 
-std::string renderer3d_unavailable_reason() {
+const OsMesaPlugin& Plugin() {
 #ifdef THRUSTSPACE_HAS_OSMESA
-  return "";
+  static const OsMesaPlugin plugin = LoadOsMesaPlugin();
 #else
-  return "this build has no OSMesa (install libosmesa6-dev and reconfigure) - 3-D figures are off";
+  static const OsMesaPlugin plugin{
+      nullptr,
+      "this build has no OSMesa (install libosmesa6-dev and reconfigure) - 3-D figures are off"};
 #endif
+  return plugin;
 }
+
+}  // namespace
+
+std::unique_ptr<Renderer3d> make_renderer3d() {
+  const OsMesaPlugin& plugin = Plugin();
+  return plugin.make ? std::unique_ptr<Renderer3d>(plugin.make()) : nullptr;
+}
+
+std::string renderer3d_unavailable_reason() { return Plugin().make ? "" : Plugin().error; }
 
 Mesh3d unit_sphere(int subdivisions) {
   if (subdivisions < 0 || subdivisions > 6) {

@@ -11,6 +11,5 @@ add_library(thrustspace_sim
   six_dof.cpp
   six_dof_scenario.cpp
 )
-add_library(thrustspace::sim ALIAS thrustspace_sim)
-thrustspace_module(thrustspace_sim)
+thrustspace_library(thrustspace_sim sim)
 target_link_libraries(thrustspace_sim PUBLIC thrustspace::alloc)

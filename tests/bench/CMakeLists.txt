@@ -21,6 +21,7 @@ add_executable(render_bench render_bench.cpp)
 thrustspace_module(render_bench)
 target_link_libraries(render_bench PRIVATE thrustspace::render thrustspace_test_support
   benchmark::benchmark)
+thrustspace_needs_renderer(render_bench)
 add_executable(report_bench report_bench.cpp)
 thrustspace_module(report_bench)
 target_link_libraries(report_bench PRIVATE thrustspace_test_support benchmark::benchmark)
@@ -30,3 +31,7 @@ add_executable(six_dof_bench six_dof_bench.cpp)
 thrustspace_module(six_dof_bench)
 target_link_libraries(six_dof_bench PRIVATE thrustspace::sim thrustspace_test_support
   benchmark::benchmark)
+
+# The start-up benchmark script, once as a smoke so that it cannot rot (no timing asserted).
+add_test(NAME bench.startup_smoke
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/startup_bench.sh" "$<TARGET_FILE:thrustspace>" 1)

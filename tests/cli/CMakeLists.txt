@@ -1,33 +1,49 @@
-add_executable(cli_tests
+# Two executables: cli_tests exercises what a hostile input reaches (loaders, geometry, audit,
+# allocators, figures, the bad-input catalogue) and runs in the sanitizer build too; cli_long_tests
+# flies the closed-loop simulations and builds the report and the optimiser's front, in the Release
+# suite only (label "long").
+function(thrustspace_cli_tests target)
+  add_executable(${target} ${ARGN})
+  thrustspace_module(${target})
+  thrustspace_pch(${target} cli-test)
+  target_link_libraries(${target} PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
+    GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
+    THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
+    THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
+  add_dependencies(${target} thrustspace)
+  if(THRUSTSPACE_HAS_OSMESA)
+    target_compile_definitions(${target} PRIVATE THRUSTSPACE_HAS_OSMESA)
+  endif()
+  # The report's HTML is checked in headless Chromium when the machine has it (Debian `chromium`).
+  find_program(THRUSTSPACE_CHROMIUM NAMES chromium chromium-browser)
+  if(THRUSTSPACE_CHROMIUM)
+    target_compile_definitions(${target} PRIVATE THRUSTSPACE_CHROMIUM="${THRUSTSPACE_CHROMIUM}")
+  endif()
+endfunction()
+
+thrustspace_cli_tests(cli_tests
   alloc_test.cpp
   ams_test.cpp
   audit_test.cpp
   bad_input_test.cpp
+  contract_test.cpp
   determinism_test.cpp
   info_test.cpp
-  optimize_test.cpp
   reliability_test.cpp
   render_test.cpp
-  report_test.cpp
-  simulate_test.cpp
-  simulate_6dof_test.cpp
+  robustness_test.cpp
 )
-thrustspace_module(cli_tests)
-target_link_libraries(cli_tests PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
-  GTest::gmock GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
-  THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
-  THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
-add_dependencies(cli_tests thrustspace)
-if(THRUSTSPACE_HAS_OSMESA)
-  target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_HAS_OSMESA)
-endif()
-# The report's HTML is checked in headless Chromium when the machine has it (Debian `chromium`).
-find_program(THRUSTSPACE_CHROMIUM NAMES chromium chromium-browser)
-if(THRUSTSPACE_CHROMIUM)
-  target_compile_definitions(cli_tests PRIVATE THRUSTSPACE_CHROMIUM="${THRUSTSPACE_CHROMIUM}")
-endif()
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+if(NOT THRUSTSPACE_SANITIZE)
+  thrustspace_cli_tests(cli_long_tests
+    optimize_test.cpp
+    report_test.cpp
+    simulate_test.cpp
+    simulate_6dof_test.cpp
+  )
+  gtest_discover_tests(cli_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+endif()
 
 # Every reference layout runs through the CLI, human-readable and --json.
 foreach(layout IN LISTS THRUSTSPACE_LAYOUT_FILES)
@@ -55,4 +71,5 @@ foreach(layout IN ITEMS ghobadi2020-config1.json ghobadi2020-config2.json ghobad
   add_test(NAME layout.simulate.${layout}
     COMMAND thrustspace simulate "${PROJECT_SOURCE_DIR}/layouts/${layout}" --strict
             --out "${CMAKE_CURRENT_BINARY_DIR}/simulate-${layout}")
+  set_tests_properties(layout.simulate.${layout} PROPERTIES LABELS long)
 endforeach()

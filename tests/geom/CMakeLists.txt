@@ -11,6 +11,7 @@ add_executable(geom_tests
   scene_test.cpp
 )
 thrustspace_module(geom_tests)
+thrustspace_pch(geom_tests test)
 target_link_libraries(geom_tests PRIVATE
   thrustspace::geom thrustspace_test_support assimp::assimp nlohmann_json::nlohmann_json
   GTest::gmock GTest::gtest_main gmp mpfr)

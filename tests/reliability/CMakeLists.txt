@@ -4,6 +4,7 @@ add_executable(reliability_tests
   mission_sizing_test.cpp
 )
 thrustspace_module(reliability_tests)
+thrustspace_pch(reliability_tests test)
 target_link_libraries(reliability_tests PRIVATE
   thrustspace::reliability thrustspace_test_support GTest::gmock GTest::gtest_main)
 gtest_discover_tests(reliability_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace thrustspace::geom {
+
+// The volume of { x in R^3 : a_k . x <= b_k for every row k }. With every b_k > 0 (origin strictly
+// inside) its vertices come from the hull of the dual points a_k / b_k (O(k log k)); otherwise from
+// every three planes meeting inside all half-spaces (to 1e-9; O(k^4), for tens of planes). Vertices
+// within 1e-9 of the size are merged and the volume is summed exactly, so the result does not
+// depend on the order CGAL visits them. Precondition: bounded.
+double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b);
+
+}  // namespace thrustspace::geom

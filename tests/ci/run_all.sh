@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Every check, in the order README (b) and .ci/run promise them, with the wall time of each stage:
+#   1. Release build of everything (libraries, CLI, tests, benchmarks) and the whole Release suite
+#      (the benchmarks run once, briefly, as smoke tests; the installed package is built against);
+#   2. the CLI built without OSMesa (a promised configuration: 3-D figures off, report still made);
+#   3. one clang build with AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer coverage,
+#      running the suites that exercise the code under attack (loaders, geometry, audit, the CLI
+#      and its bad-input catalogue, allocators; the long closed-loop runs stay in the Release
+#      suite: label "long"), then a short smoke of each libFuzzer target.
+# Needs the packages of README (b). Usage: tests/ci/run_all.sh  (from anywhere; builds in build*/)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+jobs=$(nproc)
+fuzz_seconds=${THRUSTSPACE_FUZZ_SECONDS:-15}
+stages=()
+start_all=$(date +%s)
+stage() {  # stage NAME COMMAND...: runs it, records its wall time
+  local name=$1 start end
+  shift
+  echo "=== stage: $name"
+  start=$(date +%s)
+  "$@"
+  end=$(date +%s)
+  stages+=("$(printf '%-34s %5d s' "$name" $((end - start)))")
+  echo "=== stage: $name done in $((end - start)) s"
+}
+
+lsan="suppressions=$PWD/tests/lsan.supp"
+
+release_build() {
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DTHRUSTSPACE_BUILD_TESTS=ON \
+        -DTHRUSTSPACE_BUILD_BENCHMARKS=ON
+  cmake --build build -j"$jobs"
+}
+release_tests() { ctest --test-dir build --output-on-failure -j"$jobs"; }
+no_osmesa() {
+  cmake -S . -B build-no-osmesa -G Ninja -DCMAKE_BUILD_TYPE=Release -DTHRUSTSPACE_WITH_OSMESA=OFF \
+        -DTHRUSTSPACE_BUILD_TESTS=OFF
+  cmake --build build-no-osmesa -j"$jobs" --target thrustspace
+  local cli=build-no-osmesa/cli/thrustspace out=build-no-osmesa/check
+  rm -rf "$out" && mkdir -p "$out"
+  # 3-D figures are refused with the reason (exit 4); the report is made without them.
+  set +e
+  "$cli" render layouts/ghobadi2020-config3.json --out "$out/ams.png" 2> "$out/render.err"
+  local code=$?
+  set -e
+  [ "$code" -eq 4 ] && grep -q "no OSMesa" "$out/render.err" ||
+    { echo "no-OSMesa render: exit $code, $(cat "$out/render.err")" >&2; return 1; }
+  "$cli" report layouts/ghobadi2020-config3.json --out "$out/report" --json > "$out/report.json"
+  grep -q '"report"' "$out/report.json" && [ -f "$out/report/report.html" ] && [ ! -f "$out/report/ams.png" ]
+}
+sanitizer_build() {
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+        -DTHRUSTSPACE_FUZZ=ON -DTHRUSTSPACE_BUILD_BENCHMARKS=OFF
+  cmake --build build-asan -j"$jobs"
+}
+sanitizer_tests() {
+  LSAN_OPTIONS=$lsan UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE long
+}
+fuzz_smoke() {
+  # target and its seed folders (tests/fuzz/README.md)
+  local -a targets=("layout_json_fuzzer layouts" "scene_fuzzer tests/fuzz/scene-seeds"
+                    "scenario_fuzzer alloc/sim/scenarios tests/fuzz/scenario-seeds" "fail_expression_fuzzer tests/fuzz/fail-seeds")
+  local entry target
+  for entry in "${targets[@]}"; do
+    read -r target seeds <<< "$entry"
+    mkdir -p "build-asan/corpus/$target"
+    LSAN_OPTIONS=$lsan "build-asan/tests/fuzz/$target" -max_total_time="$fuzz_seconds" \
+      "build-asan/corpus/$target" $seeds
+  done
+}
+
+stage "release build" release_build
+stage "release tests" release_tests
+stage "no-OSMesa CLI" no_osmesa
+stage "sanitizer+fuzz build (clang)" sanitizer_build
+stage "sanitizer tests" sanitizer_tests
+stage "fuzz smoke (${fuzz_seconds} s per target)" fuzz_smoke
+
+echo
+echo "stage times (wall):"
+printf '  %s\n' "${stages[@]}"
+echo "  $(printf '%-34s %5d s' total $(( $(date +%s) - start_all )))"
