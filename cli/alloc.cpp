@@ -196,7 +196,7 @@ void RunCompare(const CompareOptions& o) {
     const std::vector<uint64_t> subsets = geom::audit_subsets(n, sweep);
     std::map<int, std::map<std::string, std::pair<double, uint64_t>>> by_size;
     std::size_t done = 0;
-    Progress progress("failure subsets");
+    Progress progress("compare", "failure subsets");
     for (uint64_t mask : subsets) {
       std::vector<int> f = failed;
       for (int i = 0; i < n; ++i) {
@@ -302,17 +302,19 @@ void AddCompareCommand(CLI::App& app) {
   command->add_option("--space", o->space, "torque, force or wrench (default torque)")
       ->check(CLI::IsMember({"torque", "force", "wrench"}));
   command->add_option("--max-failures", o->max_failures,
-                      "also the worst volume ratio per number of failures up to K");
+                      "also the worst volume ratio per number of failures up to K (0 to 64)")
+      ->check(CLI::Range(0, 64));
   command->add_option("--tolerate", o->tolerate,
-                      "failures the required thrust must survive (default mission redundancy)");
+                      "failures the required thrust must survive (default mission redundancy)")
+      ->check(CLI::Range(0, 64));
   command->add_option("--sphere", o->sphere, "required sphere (default mission torque)")
       ->check(CLI::PositiveNumber);
   command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
-  command->add_option("--samples", o->samples, "directions for sampled sets (default 2000)")
-      ->check(CLI::Range(8, 1000000));
+  command->add_option("--samples", o->samples, "directions for sampled sets (default 2000, at most 100000)")
+      ->check(CLI::Range(8, 100000));
   command->add_option("--sweep-samples", o->sweep_samples,
-                      "directions per failure subset in the sweep (default 200)")
-      ->check(CLI::Range(8, 1000000));
+                      "directions per failure subset in the sweep (default 200, at most 100000)")
+      ->check(CLI::Range(8, 100000));
   command->add_flag("--json", o->json, "print one JSON object on stdout");
   command->callback([o] { RunCompare(*o); });
 }

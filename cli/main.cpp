@@ -2,6 +2,7 @@
 // Exit codes (DESIGN.md): 0 ran, 2 usage error, 3 invalid input, 4 internal error.
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/alloc.h"
@@ -9,11 +10,14 @@
 #include "cli/audit.h"
 #include "cli/info.h"
 #include "cli/optimize.h"
+#include "cli/output_guard.h"
+#include "cli/progress.h"
 #include "cli/reliability.h"
 #include "cli/render.h"
 #include "cli/report.h"
 #include "cli/simulate.h"
 #include "cli/simulate_6dof.h"
+#include "cli/version.h"
 #include "geom/input_error.h"
 
 namespace {
@@ -25,11 +29,25 @@ constexpr int kExitInternal = 4;
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A signal removes every temporary output before the process ends (cli/output_guard.h).
+  thrustspace::cli::InstallSignalGuard();
   CLI::App app{
       "thrustspace: what torques and forces a thruster layout can produce, exactly; what "
       "survives failures; what each allocator reaches."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "thrustspace 0.1.0");
+  app.set_version_flag("--version", thrustspace::cli::VersionLine());
+  // Progress bars and steps go to stderr only on a terminal unless asked; these two flags are
+  // accepted before or after the command's name (fallthrough).
+  bool progress = false;
+  bool quiet = false;
+  app.add_flag("--progress", progress, "show progress on stderr even when it is not a terminal");
+  app.add_flag("--quiet", quiet, "no progress on stderr, even on a terminal")->excludes("--progress");
+  app.fallthrough();
+  app.parse_complete_callback([&] {
+    using thrustspace::cli::ProgressMode;
+    thrustspace::cli::SetProgressMode(quiet ? ProgressMode::kOff
+                                            : progress ? ProgressMode::kOn : ProgressMode::kAuto);
+  });
   thrustspace::cli::AddInfoCommand(app);
   thrustspace::cli::AddAmsCommand(app);
   thrustspace::cli::AddRedundancyCommand(app);
@@ -52,6 +70,12 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitUsage;
   } catch (const thrustspace::geom::InputError& error) {
     std::cerr << "error: " << error.what() << "\n";
+    return kExitInvalidInput;
+  } catch (const std::filesystem::filesystem_error& error) {
+    // A path the system refuses (too long, a component not a folder, no permission): the
+    // input named it, so it is invalid input, not an internal error.
+    std::cerr << "error: " << (error.path1().empty() ? std::string("a path") : error.path1().string())
+              << ": expected a usable path, found \"" << error.code().message() << "\"\n";
     return kExitInvalidInput;
   } catch (const std::exception& error) {
     std::cerr << "internal error: " << error.what() << "\n";

@@ -118,9 +118,10 @@ std::string Counts(const std::vector<uint64_t>& counts) {
 
 int RunOptimize(const OptimizeOptions& o) {
   OutputFolder folder(o.out, "--out");
+  reliability::check_optimizer_options(o.optimizer);  // before the reference uses them
   const std::optional<Reference> reference = LoadReference(o);
   reliability::OptimizerOptions options = o.optimizer;
-  Progress progress("generations");
+  Progress progress("optimize", "generations");
   options.on_generation = [&](int g, int total, double best) {
     progress.Update(static_cast<uint64_t>(g), static_cast<uint64_t>(total));
     (void)best;

@@ -1,6 +1,7 @@
 #include "cli/render.h"
 
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <optional>
 
@@ -21,12 +22,22 @@ struct RenderOptions {
   std::string space = "torque";
   std::string view = "iso";
   std::string size = "1024x1024";
+  bool json = false;
 };
 
-void Write(const std::string& path, const std::string& bytes) {
-  AtomicFile file(path);
+// Writes the PNG atomically; with --json, a summary of what was written on stdout.
+void Write(const RenderOptions& o, const geom::Layout& layout, const std::string& command,
+           const std::string& bytes, int width_px, int height_px, nlohmann::json extra) {
+  AtomicFile file(o.out);
   file.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   file.Commit();
+  if (!o.json) return;
+  nlohmann::json summary = {{"command", command},     {"layout", layout.name},
+                            {"file", o.out},          {"bytes", bytes.size()},
+                            {"width_px", width_px},   {"height_px", height_px},
+                            {"view", o.view}};
+  summary.update(extra);
+  std::cout << summary.dump(2) << "\n";
 }
 
 void AddCommonFlags(CLI::App* command, RenderOptions& o) {
@@ -34,6 +45,7 @@ void AddCommonFlags(CLI::App* command, RenderOptions& o) {
   command->add_option("--out", o.out, "PNG file to write (atomically)")->required();
   command->add_option("--view", o.view, "iso (default), x, y, z, -x, -y, -z or AZIMUTH,ELEVATION [deg]");
   command->add_option("--size", o.size, "image size WIDTHxHEIGHT [px] (default 1024x1024)");
+  command->add_flag("--json", o.json, "print a JSON summary of the figure written on stdout");
 }
 
 }  // namespace
@@ -64,7 +76,19 @@ void AddRenderCommands(CLI::App& app) {
     options.width_px = w;
     options.height_px = h;
     if (o->sphere && *o->sphere == 0.0) options.sphere_radius = -1.0;  // none
-    Write(o->out, AmsFigurePng(layout, options));
+    nlohmann::json failed = nlohmann::json::array();
+    for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
+    // The sphere drawn: --sphere, else the mission's in torque space; 0 draws none.
+    double sphere = 0.0;
+    if (o->sphere) {
+      sphere = *o->sphere;
+    } else if (options.space == geom::Space::kTorque) {
+      sphere = layout.mission.required_torque_Nm.value_or(0.0);
+    }
+    Write(*o, layout, "render", AmsFigurePng(layout, options), w, h,
+          {{"space", o->space}, {"failed", failed},
+           {"allocator", o->allocator ? nlohmann::json(*o->allocator) : nlohmann::json()},
+           {"sphere_radius", sphere > 0.0 ? nlohmann::json(sphere) : nlohmann::json()}});
   });
 
   auto l = std::make_shared<RenderOptions>();
@@ -75,7 +99,8 @@ void AddRenderCommands(CLI::App& app) {
     const auto [w, h] = ParseSize(l->size, "--size");
     const render::View3d view = ParseView(l->view, "--view");
     const geom::Layout layout = l->layout.Load();
-    Write(l->out, LayoutFigurePng(layout, view, w, h));
+    Write(*l, layout, "render-layout", LayoutFigurePng(layout, view, w, h), w, h,
+          {{"thrusters", layout.size()}});
   });
 }
 

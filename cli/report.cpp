@@ -14,6 +14,7 @@
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
 #include "cli/plots.h"
+#include "cli/progress.h"
 #include "cli/simulate.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/audit.h"
@@ -132,7 +133,7 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
   return h.str();
 }
 
-void Step(const std::string& what) { std::cerr << "report: " << what << "\n"; }
+void Step(const std::string& what) { ProgressStep("report", what); }
 
 int RunReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();

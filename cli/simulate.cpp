@@ -129,7 +129,7 @@ int RunSimulate(const SimulateOptions& o) {
   sim::check_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
   OutputFolder folder(o.out, "--out");
 
-  Progress progress("% simulated");
+  Progress progress("simulation");
   const sim::SimulationResult r = sim::simulate(layout, scenario, [&](double fraction) {
     progress.Update(static_cast<uint64_t>(fraction * 100), 100);
   });
@@ -180,7 +180,8 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
       ->check(CLI::IsMember({"pwpf", "pwm"}));
   command->add_option("--duration", options->duration,
-                      "simulated time [s] (default: the layout's mission.duration_s, else 400)")
+                      "simulated time [s] (default: the layout's mission.duration_s, else 400); at most 1e7 "
+                      "integration steps: 1e5 s at the default 10 ms step")
       ->check(CLI::Range(1e-9, 1e6));
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();

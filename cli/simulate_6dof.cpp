@@ -70,8 +70,8 @@ int Run(const Simulate6DofOptions& o) {
   sim::SixDofOptions options;
   options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
   options.threads = o.threads;
-  Progress policies("% of the policies");
-  Progress simulation("% simulated");
+  Progress policies("DP policies");
+  Progress simulation("simulation");
   options.progress = [&](const std::string& what, double f) {
     if (what == "policies") {
       policies.Update(static_cast<uint64_t>(f * 1000), 1000);
@@ -285,7 +285,8 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   command->add_option("--fail", options->fail,
                       "failed thruster ids, e.g. 4 (paper 2's u5); overrides the scenario");
-  command->add_option("--duration", options->duration, "simulated time [s] (default 500)")
+  command->add_option("--duration", options->duration, "simulated time [s] (default 500); longer than the settling hold "
+                      "(settling.hold_s, 30 s by default)")
       ->check(CLI::Range(1e-3, 1e5));
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "

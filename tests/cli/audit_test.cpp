@@ -161,7 +161,7 @@ TEST(AuditCommand, BatchRefusesPerSubsetFiles) {
 
 TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
   const TempDir dir;
-  // 22 generic thrusters: 4 M subsets, long enough to be interrupted after a second.
+  // 22 generic thrusters: 4 M subsets, long enough to be interrupted once it has started.
   std::string thrusters;
   for (int i = 0; i < 22; ++i) {
     const double a = 0.7 * i + 0.1, b = 1.3 * i * i + 0.2;
@@ -173,9 +173,15 @@ TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
       "long.json", "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
                    "\"thrusters\": [" + thrusters + "]}");
   const std::string out = dir.File("out.jsonl");
+  // The sign that the handler is in place is the temporary output file, created after it (a
+  // background job of a non-interactive sh starts with SIGINT ignored until the audit installs its
+  // handler): wait for that file, however slow the machine, then interrupt. The loop ends when the
+  // file appears or the audit has exited.
   const std::string script = "'" + std::string(THRUSTSPACE_CLI) + "' audit '" + layout +
                              "' --jsonl '" + out + "' 2>'" + dir.File("err") +
-                             "' & pid=$!; sleep 1; kill -INT $pid; wait $pid; echo $?";
+                             "' & pid=$!; while kill -0 $pid 2>/dev/null && "
+                             "[ -z \"$(ls -a '" + dir.path().string() + "' | grep -F .tmp.)\" ]; do sleep 0.01; done; "
+                             "kill -INT $pid; wait $pid; echo $?";
   FILE* pipe = ::popen(script.c_str(), "r");  // popen runs the script with sh
   ASSERT_NE(pipe, nullptr);
   char buffer[64] = {};

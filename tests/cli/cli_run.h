@@ -17,10 +17,12 @@ struct CliResult {
 };
 
 // Runs the thrustspace executable with `arguments` (a shell-quoted string), capturing both
-// streams separately.
-inline CliResult RunCli(const std::string& arguments, const std::string& err_file) {
-  const std::string command =
-      std::string("'") + THRUSTSPACE_CLI + "' " + arguments + " 2> '" + err_file + "'";
+// streams separately. `environment` ("NAME=value ...") is set for it alone; a process ended by a
+// signal reports 128 + the signal, as a shell does.
+inline CliResult RunCli(const std::string& arguments, const std::string& err_file,
+                        const std::string& environment = "") {
+  const std::string command = (environment.empty() ? "" : "env " + environment + " ") + "'" +
+                              THRUSTSPACE_CLI + "' " + arguments + " 2> '" + err_file + "'; exit $?";
   CliResult result;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -38,8 +40,8 @@ inline CliResult RunCli(const std::string& arguments, const std::string& err_fil
 
 // RunCli with stderr captured in a file of `dir` (any type with File(name)).
 template <typename Dir>
-CliResult RunIn(const Dir& dir, const std::string& arguments) {
-  return RunCli(arguments, dir.File("stderr.txt"));
+CliResult RunIn(const Dir& dir, const std::string& arguments, const std::string& environment = "") {
+  return RunCli(arguments, dir.File("stderr.txt"), environment);
 }
 
 }  // namespace thrustspace::testing

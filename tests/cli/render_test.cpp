@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/cli/cli_run.h"
@@ -64,6 +65,31 @@ TEST(RenderCommand, LayoutFigureForGeometricSceneAndMatrixLayouts) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(PngSize(ReadBytes(out)), (std::pair{400, 300}));
   }
+}
+
+// Like every command, both take --json: a summary of the figure written, and nothing else on stdout.
+TEST(RenderCommand, JsonSummariesOfWhatWasWritten) {
+  SKIP_WITHOUT_OSMESA();
+  const TempDir dir;
+  const CliResult r = RunIn(dir, "render '" + LayoutPath("ghobadi2020-config2.json") +
+                                     "' --fail 1,8 --size 320x240 --json --out '" + dir.File("a.png") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(r.out);
+  EXPECT_EQ(a["command"], "render");
+  EXPECT_EQ(a["file"], dir.File("a.png"));
+  EXPECT_EQ(a["bytes"], ReadBytes(dir.File("a.png")).size());
+  EXPECT_EQ(a["width_px"], 320);
+  EXPECT_EQ(a["height_px"], 240);
+  EXPECT_EQ(a["failed"], nlohmann::json::parse(R"(["1", "8"])"));
+  EXPECT_EQ(a["sphere_radius"], 0.1);  // mission.required_torque_Nm
+  EXPECT_EQ(a["space"], "torque");
+  const CliResult l = RunIn(dir, "render-layout '" + LayoutPath("spheres.json") + "' --size 200x200 --json --out '" +
+                                     dir.File("l.png") + "'");
+  ASSERT_EQ(l.exit_code, 0) << l.err;
+  const nlohmann::json b = nlohmann::json::parse(l.out);
+  EXPECT_EQ(b["command"], "render-layout");
+  EXPECT_EQ(b["thrusters"], 12);
+  EXPECT_EQ(b["bytes"], ReadBytes(dir.File("l.png")).size());
 }
 
 TEST(RenderCommand, BadFlagsExitWithoutOutput) {

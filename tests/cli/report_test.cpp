@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "tests/cli/cli_run.h"
+#include "tests/cli/folder_snapshot.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::testing {
@@ -19,11 +20,27 @@ namespace fs = std::filesystem;
 
 std::string Report(const TempDir& dir, const std::string& layout, const std::string& name) {
   const std::string out = dir.File(name);
-  const CliResult r = RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json");
+  const CliResult r =
+      RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json --progress");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["report"], out + "/report.html");
-  EXPECT_THAT(r.err, HasSubstr("report: audit"));  // progress on stderr
+  EXPECT_THAT(r.err, HasSubstr("report: audit"));  // progress on stderr when asked
   return out;
+}
+
+// Progress reaches stderr only on a terminal or with --progress: a captured log stays clean.
+TEST(ReportCommand, NoProgressInACapturedLogUnlessAsked) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const CliResult quiet = RunIn(dir, "report '" + layout + "' --out '" + dir.File("a") + "'");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  const CliResult silenced =
+      RunIn(dir, "--progress report '" + layout + "' --out '" + dir.File("b") + "' --quiet");
+  EXPECT_EQ(silenced.exit_code, 2) << "--progress and --quiet exclude each other";
+  const CliResult asked = RunIn(dir, "--progress report '" + layout + "' --out '" + dir.File("c") + "'");
+  ASSERT_EQ(asked.exit_code, 0) << asked.err;
+  EXPECT_THAT(asked.err, HasSubstr("report: layout\n"));
 }
 
 TEST(ReportCommand, Config3HasEverySectionAndFigure) {
@@ -86,6 +103,27 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
   EXPECT_EQ(report["audit"]["redundancy_level"], 0);
 }
 
+// Issue 25: a failed re-run into an existing report folder (an injected write or rename fault, a
+// signal in the middle) leaves the previous report exactly as it was.
+TEST(ReportCommand, PreviousReportSurvivesInjectedFaults) {
+  const TempDir dir;
+  const std::string config3 = "'" + LayoutPath("ghobadi2020-config3.json") + "'";
+  const std::string target = dir.File("r");
+  ASSERT_EQ(RunIn(dir, "report " + config3 + " --out '" + target + "'").exit_code, 0);
+  const std::map<std::string, std::string> before = Snapshot(target);
+  const int files = static_cast<int>(before.size());
+  ASSERT_GE(files, 10);
+  for (const std::string& fault : {std::string("write:1"), "write:" + std::to_string(files), std::string("rename:1"),
+                                   "signal:" + std::to_string(files / 2)}) {
+    SCOPED_TRACE(fault);
+    const CliResult r =
+        RunIn(dir, "report " + config3 + " --out '" + target + "'", "THRUSTSPACE_INJECT_FAULT=" + fault);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(Snapshot(target), before) << "report.html would point at missing figures";
+    EXPECT_TRUE(Temporaries(dir.path().string()).empty());
+  }
+}
+
 TEST(ReportCommand, BadOutputFolderLeavesNothing) {
   const TempDir dir;
   const CliResult r = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
@@ -98,6 +136,7 @@ TEST(ReportCommand, BadOutputFolderLeavesNothing) {
   EXPECT_FALSE(fs::exists(dir.File("r")));
 }
 
+#ifdef THRUSTSPACE_CHROMIUM
 // Loads report.html in headless Chromium: the page's own check reports how many images decoded.
 std::string ImagesLoaded(const TempDir& dir, const std::string& html) {
   const std::string command = std::string("'") + THRUSTSPACE_CHROMIUM +
@@ -113,6 +152,7 @@ std::string ImagesLoaded(const TempDir& dir, const std::string& html) {
   const std::size_t at = dom.find(key);
   return at == std::string::npos ? "" : dom.substr(at + key.size(), dom.find('"', at + key.size()) - at - key.size());
 }
+#endif
 
 TEST(ReportCommand, EveryImageLoadsInHeadlessChromium) {
 #ifndef THRUSTSPACE_CHROMIUM

@@ -4,8 +4,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
 
+#include "geom/effectiveness.h"
 #include "geom/layout_json.h"
+#include "geom/redundancy.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::geom {
@@ -61,6 +67,48 @@ TEST(ReferenceLayouts, PaperConfigurationsCarryThePaperValues) {
     EXPECT_EQ(*layout.spacecraft.inertia_kgm2,
               Eigen::Vector3d(9, 13, 13).asDiagonal().toDenseMatrix());
   }
+}
+
+// The worked examples of layouts/README.md are real layouts: every complete ```json block loads and
+// says what the text claims of it.
+TEST(ReferenceLayouts, TheFormatDocumentationsWorkedExamplesLoad) {
+  std::ifstream file(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/README.md");
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string doc = text.str();
+  std::map<std::string, Layout> examples;
+  for (std::size_t at = doc.find("```json\n"); at != std::string::npos;
+       at = doc.find("```json\n", at + 1)) {
+    const std::size_t begin = at + 8;
+    const std::string block = doc.substr(begin, doc.find("```", begin) - begin);
+    if (block.find("\"format\"") == std::string::npos) continue;  // a fragment
+    if (block.find("\"import\"") != std::string::npos) {
+      // The sidecar is the shipped file: compare the block's keys with it.
+      const Layout shipped = load_layout(testing::LayoutPath("example-bus.json"));
+      const Layout shown = layout_from_json_text(
+          std::regex_replace(block, std::regex("example-bus.gltf"),
+                             std::string(THRUSTSPACE_LAYOUTS_DIR) + "/example-bus.gltf"),
+          "README.md", {});
+      EXPECT_EQ(effectiveness_matrix(shown, Space::kWrench),
+                effectiveness_matrix(shipped, Space::kWrench));
+      EXPECT_EQ(*shown.spacecraft.inertia_kgm2, *shipped.spacecraft.inertia_kgm2);
+      examples[shown.name] = shown;
+      continue;
+    }
+    const Layout layout = layout_from_json_text(block, "README.md", {});
+    examples[layout.name] = layout;
+  }
+  ASSERT_EQ(examples.size(), 3u);
+  const Layout& four = examples.at("four-columns");
+  EXPECT_EQ(four.ids(), (std::vector<std::string>{"A", "B", "C", "D"}));
+  EXPECT_FALSE(four.has_force_directions());
+  EXPECT_EQ(redundancy(four, Space::kTorque).level, 0);
+  const Layout& six = examples.at("six-tangential");
+  EXPECT_EQ(six.ids(), (std::vector<std::string>{"1", "2", "3", "4", "5", "6"}));
+  EXPECT_TRUE(six.has_force_directions());
+  EXPECT_EQ(six.thrusters[5].max_thrust_N, 2.0);
+  EXPECT_EQ(six.thrusters[0].max_thrust_N, 1.0);
+  EXPECT_EQ(examples.at("example-bus").size(), 8);
 }
 
 }  // namespace
