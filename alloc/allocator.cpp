@@ -1,6 +1,7 @@
 #include "alloc/allocator.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 
 #include "alloc/internal/allocators.h"
 #include "geom/input_error.h"
@@ -89,10 +90,38 @@ LiveColumns live_columns(const AllocationProblem& problem) {
 
 }  // namespace internal
 
+namespace {
+
+// Every thruster failed: nothing to allocate. Each allocator answers with zero thrust (a zero
+// demand is met exactly, any other is infeasible), rather than building an empty matrix or an
+// LP without columns.
+class NoLiveThrusters final : public Allocator {
+ public:
+  NoLiveThrusters(std::string name, const AllocationProblem& problem)
+      : name_(std::move(name)), problem_(problem) {}
+  const char* name() const override { return name_.c_str(); }
+  Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const override {
+    Allocation a = finish(problem_, Eigen::VectorXd::Zero(problem_.thrusters()), desired,
+                          "no live thrusters: every thruster has failed");
+    if (a.status != AllocationStatus::kExact) a.status = AllocationStatus::kInfeasible;
+    return a;
+  }
+
+ private:
+  std::string name_;
+  AllocationProblem problem_;
+};
+
+}  // namespace
+
 std::vector<std::string> allocator_names() { return {"pinv", "rpi", "direct", "lp", "qp", "enum"}; }
 
 std::unique_ptr<Allocator> make_allocator(const std::string& name, const AllocationProblem& problem,
                                           const AllocatorOptions& options) {
+  const std::vector<std::string> names = allocator_names();
+  if (problem.live().empty() && std::find(names.begin(), names.end(), name) != names.end()) {
+    return std::make_unique<NoLiveThrusters>(name, problem);
+  }
   if (name == "pinv") return internal::make_pinv(problem);
   if (name == "rpi") return internal::make_rpi(problem);
   if (name == "lp") return internal::make_lp(problem, options);

@@ -4,6 +4,8 @@
 // (Durham's LP formulation of direct allocation), with a tiny fuel cost as tie-break.
 #include <glpk.h>
 
+#include <cstdio>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <mutex>
@@ -28,6 +30,9 @@ class Lp final : public Allocator {
       }
       for (int k = 0; k < m; ++k) cost_[k] = options.lp_cost[live_.index[k]];
     }
+    // GLPK's terminal output (and the message before an abort) goes to stderr, never stdout,
+    // so that `--json` output stays clean whatever GLPK says.
+    glp_term_hook(ToStderr, nullptr);
     glp_term_out(GLP_OFF);
     exact_ = Build(m, d, false);
     scaled_ = Build(m, d, true);
@@ -35,6 +40,10 @@ class Lp final : public Allocator {
     parameters_.msg_lev = GLP_MSG_OFF;
     parameters_.tol_bnd = 1e-10;
     parameters_.tol_dj = 1e-10;
+  }
+  static int ToStderr(void* /*info*/, const char* text) {
+    std::fputs(text, stderr);
+    return 1;  // handled: GLPK prints nothing itself
   }
   ~Lp() override {
     glp_delete_prob(exact_);

@@ -15,6 +15,7 @@
 #include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/output_guard.h"
 #include "cli/progress.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -25,14 +26,12 @@ namespace {
 
 using nlohmann::json;
 
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
 
 struct AuditCommandOptions {
   std::vector<std::string> layouts;
   geom::SceneOptions scene;
   std::optional<int> max_failures;
+  bool allow_long = false;
   std::string space = "torque";
   std::optional<double> sphere;
   std::optional<int> tolerate;
@@ -120,7 +119,7 @@ Verification Verify(const geom::Layout& layout, const geom::AuditOptions& option
     picks.resize(*sample);
     std::sort(picks.begin(), picks.end());
   }
-  Progress progress;
+  Progress progress("verify", "subsets");
   for (std::size_t k : picks) {
     const geom::SubsetRecord exact = geom::exact_subset_record(layout, options, records[k].failed);
     const std::string diff =
@@ -133,7 +132,7 @@ Verification Verify(const geom::Layout& layout, const geom::AuditOptions& option
       }
     }
     progress.Update(v.checked, picks.size());
-    if (g_interrupted.load()) break;
+    if (CaughtSignal() != 0) break;
   }
   progress.Finish();
   return v;
@@ -252,7 +251,8 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   options.tolerate = o.tolerate;
   options.force_scale_m = o.force_scale_m;
   options.threads = o.threads;
-  options.cancel = &g_interrupted;
+  options.cancel = SignalCancelFlag();
+  options.allow_long_runs = o.allow_long;
   std::string sphere_source = "none";
   if (o.sphere) {
     options.sphere_radius = o.sphere;
@@ -263,6 +263,20 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
     sphere_source = "mission.required_torque_Nm";
   }
 
+  // Two outputs naming one file would interleave: refuse before any work.
+  const std::vector<std::pair<std::string, std::string>> outputs = {
+      {"--jsonl", o.jsonl}, {"--csv", o.csv}, {"--plot", o.plot}};
+  for (std::size_t a = 0; a < outputs.size(); ++a) {
+    for (std::size_t b = a + 1; b < outputs.size(); ++b) {
+      if (outputs[a].second.empty() || outputs[b].second.empty()) continue;
+      std::error_code ignored;
+      if (std::filesystem::weakly_canonical(outputs[a].second, ignored) ==
+          std::filesystem::weakly_canonical(outputs[b].second, ignored)) {
+        throw geom::InputError(outputs[b].first, "", "a file other than " + outputs[a].first + "'s",
+                               "the same file " + outputs[b].second);
+      }
+    }
+  }
   // Open the outputs first: a bad path fails before the work, and nothing half-written stays.
   std::unique_ptr<AtomicFile> jsonl, csv, plot;
   if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
@@ -281,21 +295,21 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
       }
     };
   }
-  Progress progress;
+  Progress progress("audit", "subsets");
   options.on_progress = [&](uint64_t done, uint64_t total) { progress.Update(done, total); };
   const geom::AuditSummary summary = geom::audit(layout, options);
   progress.Finish();
   const double seconds = progress.Seconds();
-  if (summary.cancelled || g_interrupted.load()) {
+  if (summary.cancelled || CaughtSignal() != 0) {
     std::cerr << "interrupted: no output files written\n";
-    return 130;
+    return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
   }
   std::optional<Verification> verification;
   if (o.verify) {
     verification = Verify(layout, options, kept, o.verify_sample, o.seed);
-    if (g_interrupted.load()) {
+    if (CaughtSignal() != 0) {
       std::cerr << "interrupted: no output files written\n";
-      return 130;
+      return 128 + CaughtSignal();
     }
     std::cerr << "verify: " << verification->checked << " subsets checked against the exact path, "
               << verification->mismatches << " mismatches\n";
@@ -333,8 +347,9 @@ int RunAudit(const AuditCommandOptions& o) {
                                "per-subset files take one layout; a batch writes one summary line "
                                "per layout on stdout");
   }
-  g_interrupted.store(false);
-  std::signal(SIGINT, OnInterrupt);
+  // SIGINT, SIGTERM and SIGHUP stop the workers; the outputs' temporaries are removed as the
+  // command unwinds (cli/output_guard.h).
+  const SignalWatch watch;
   bool all_met = true;
   for (const std::string& path : paths) {
     bool met = true;
@@ -376,6 +391,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--csv", o->csv, "write one CSV row per subset to this file");
   command->add_option("--plot", o->plot, "write the active states by number of failures as a PNG bar chart");
   command->add_option("--threads", o->threads, "worker threads (default: all cores)");
+  command->add_flag("--allow-long", o->allow_long,
+                    "run an audit estimated at more than an hour (refused by default)");
   command->add_flag("--verify", o->verify,
                     "run the exact per-subset path too and fail (exit 4) on any difference");
   command->add_option("--verify-sample", o->verify_sample,

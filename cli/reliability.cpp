@@ -35,10 +35,13 @@ void RunMissionSize(const MissionSizeOptions& o) {
                       {"thruster_reliability", s.thruster_reliability},
                       {"series_reliability", s.series_reliability},
                       {"required_thruster_reliability", s.required_thruster_reliability},
-                      {"thrusters_per_channel", s.thrusters_per_channel},
-                      {"redundancy_level", s.redundancy_level},
-                      {"n_max", s.n_max},
-                      {"n_min", s.n_min}};
+                      {"required_thruster_unreliability", s.required_thruster_unreliability},
+                      {"sized", s.sized},
+                      {"why", s.sized ? json() : json(s.why)},
+                      {"thrusters_per_channel", s.sized ? json(s.thrusters_per_channel) : json()},
+                      {"redundancy_level", s.sized ? json(s.redundancy_level) : json()},
+                      {"n_max", s.sized ? json(s.n_max) : json()},
+                      {"n_min", s.sized ? json(s.n_min) : json()}};
     std::cout << out.dump(2) << "\n";
     return;
   }
@@ -47,8 +50,12 @@ void RunMissionSize(const MissionSizeOptions& o) {
   std::printf("  thruster reliability e^(-lambda t)        %.6f  (Eq. 2)\n", s.thruster_reliability);
   std::printf("  series reliability of %d thrusters         %.6f  (Eq. 1)\n", 2 * o.dimensions,
               s.series_reliability);
-  std::printf("  required reliability per channel          %.6f  (Eq. 3)\n",
-              s.required_thruster_reliability);
+  std::printf("  required reliability per channel          %.6f  (Eq. 3; 1 - %.3g)\n",
+              s.required_thruster_reliability, s.required_thruster_unreliability);
+  if (!s.sized) {
+    std::printf("  thrusters per channel m                   none: %s (Eq. 4)\n", s.why.c_str());
+    return;
+  }
   std::printf("  thrusters per channel m                   %d         (Eq. 4)\n",
               s.thrusters_per_channel);
   std::printf("  redundancy level n_r                      %d         (Eq. 5)\n", s.redundancy_level);

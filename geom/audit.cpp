@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cstdio>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -483,6 +484,35 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
                      std::to_string(*options.max_failures));
   }
   const bool full = !options.max_failures || *options.max_failures >= n;
+  if (!full && !options.allow_long_runs) {
+    const AuditWork work = audit_work_estimate(n, options.max_failures);
+    if (work.estimated_seconds > kMaxAuditEstimate_s) {
+      int smaller = *options.max_failures;
+      while (smaller > 0 && audit_work_estimate(n, smaller).estimated_seconds > kMaxAuditEstimate_s) --smaller;
+      char found[200];
+      std::snprintf(found, sizeof found,
+                    "%.3g subsets of at most %d failures of %d thrusters, about %.2g hours",
+                    work.subsets, *options.max_failures, n, work.estimated_seconds / 3600.0);
+      throw InputError("--max-failures", "",
+                       "an audit estimated at most one hour (--max-failures " +
+                           std::to_string(smaller) + " fits; --allow-long runs it anyway)",
+                       found);
+    }
+  }
+  // The required-thrust sizing keeps one record per subset of at most `tolerate` failures.
+  const int tolerate = options.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
+  if (options.sphere_radius && tolerate > 0 && !options.allow_long_runs) {
+    const AuditWork sizing = audit_work_estimate(n, tolerate);
+    if (sizing.subsets > 1e7 || sizing.estimated_seconds > kMaxAuditEstimate_s) {
+      char found[160];
+      std::snprintf(found, sizeof found, "%.3g subsets of at most %d failures of %d thrusters",
+                    sizing.subsets, tolerate, n);
+      throw InputError("--tolerate", "",
+                       "a thrust sizing of at most 1e7 subsets and about an hour (--allow-long "
+                       "runs it anyway)",
+                       found);
+    }
+  }
   if (full && n > kMaxFullEnumerationThrusters) {
     throw InputError(layout.source, "",
                      "at most " + std::to_string(kMaxFullEnumerationThrusters) +
@@ -509,6 +539,19 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
 
 // Subsets of at most k failures, by size then lexicographic (the next combination of equal size
 // by Gosper's hack).
+// C(n, k) for n <= 64, exactly (C(64, 32) < 2^63).
+uint64_t Binomial(int n, int k) {
+  if (k < 0 || k > n) return 0;
+  k = std::min(k, n - k);
+  uint64_t c = 1;
+  for (int i = 1; i <= k; ++i) {
+    // c * m / i without overflowing c * m: c = q i + r, and i divides c * m, so it divides r * m.
+    const uint64_t m = static_cast<uint64_t>(n - k + i);
+    c = c / i * m + c % i * m / i;
+  }
+  return c;
+}
+
 std::vector<uint64_t> LimitedSubsets(int n, int k) {
   std::vector<uint64_t> out;
   out.push_back(0);
@@ -559,6 +602,30 @@ std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& o
 }
 
 }  // namespace
+
+AuditWork audit_work_estimate(int thrusters, std::optional<int> max_failures) {
+  AuditWork work;
+  const int bound = max_failures ? std::min(*max_failures, thrusters) : thrusters;
+  for (int k = 0; k <= bound; ++k) work.subsets += static_cast<double>(Binomial(thrusters, k));
+  work.estimated_seconds = work.subsets * 1e-9 * thrusters * thrusters * thrusters;
+  return work;
+}
+
+uint64_t limited_subset(int n, int bound, uint64_t k) {
+  int size = 0;
+  while (size < bound && k >= Binomial(n, size)) k -= Binomial(n, size++);
+  // Colex unranking: the largest c with C(c, i) <= k for i = size, ..., 1.
+  uint64_t mask = 0;
+  int c = n;
+  for (int i = size; i >= 1; --i) {
+    do {
+      --c;
+    } while (Binomial(c, i) > k);
+    mask |= uint64_t{1} << c;
+    k -= Binomial(c, i);
+  }
+  return mask;
+}
 
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures) {
   if (max_failures && *max_failures < thrusters) return LimitedSubsets(thrusters, *max_failures);
@@ -621,12 +688,13 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   std::vector<WorstRadius> worst(n + 1);
 
   const bool full = !options.max_failures || *options.max_failures >= n;
-  std::vector<uint64_t> limited;
-  if (!full) limited = LimitedSubsets(n, *options.max_failures);
-  const uint64_t total = full ? uint64_t{1} << n : limited.size();
+  const int bound = full ? n : *options.max_failures;
+  const uint64_t total =
+      full ? uint64_t{1} << n : static_cast<uint64_t>(audit_work_estimate(n, bound).subsets);
   // A full enumeration runs in Gray-code order: one thruster toggles from each subset to the next.
+  // A bounded one ranks its subsets, so that none is listed in memory beforehand.
   const auto gray = [](uint64_t k) { return k ^ (k >> 1); };
-  const auto listed = [&](uint64_t k) { return limited[k]; };
+  const auto listed = [&](uint64_t k) { return limited_subset(n, bound, k); };
 
   const int threads =
       std::max(1, options.threads > 0 ? options.threads

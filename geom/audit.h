@@ -14,6 +14,10 @@ namespace thrustspace::geom {
 
 inline constexpr int kMaxAuditThrusters = 64;        // subsets are 64-bit masks
 inline constexpr int kMaxFullEnumerationThrusters = 30;  // beyond: --max-failures is required
+// A bounded audit is refused up front when its estimated time exceeds this (AuditOptions::
+// allow_long_runs lifts it): the estimate is subsets x n^3 ns, the measured cost of one subset of
+// the per-subset path (227 us at n = 64); audit_work_estimate gives it.
+inline constexpr double kMaxAuditEstimate_s = 3600.0;
 
 struct AuditOptions {
   Space space = Space::kTorque;
@@ -31,7 +35,15 @@ struct AuditOptions {
   // Called from the calling thread with (done, total) now and then.
   std::function<void(uint64_t, uint64_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;  // set to stop early; the summary says so
+  bool allow_long_runs = false;  // run even when the estimate exceeds kMaxAuditEstimate_s
 };
+
+// How many subsets an audit visits and about how long that takes (one core).
+struct AuditWork {
+  double subsets = 0.0;            // exact up to double rounding
+  double estimated_seconds = 0.0;  // an estimate, not a bound
+};
+AuditWork audit_work_estimate(int thrusters, std::optional<int> max_failures);
 
 // One failure subset's outcome. Bit i of `failed` is thruster i.
 struct SubsetRecord {
@@ -85,6 +97,11 @@ SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& optio
 
 // The subsets `audit` visits, in its record order.
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures);
+
+// The k-th subset of at most `max_failures` of `thrusters` in that order (by size, then by
+// increasing mask), without listing the ones before it (combinatorial number system).
+// Precondition: k < the number of such subsets.
+uint64_t limited_subset(int thrusters, int max_failures, uint64_t k);
 
 // Compares a fast record with the exact one; empty when they agree (exact fields equal, volume
 // and radius within 1e-9 of the nominal values), else what differs.

@@ -29,10 +29,12 @@ class DuplicateKeyCheck {
     switch (event) {
       case json::parse_event_t::object_start:
         BeginElement();
+        BeginNesting();
         frames_.push_back(Frame{false, -1, {}, {}});
         break;
       case json::parse_event_t::array_start:
         BeginElement();
+        BeginNesting();
         frames_.push_back(Frame{true, -1, {}, {}});
         break;
       case json::parse_event_t::object_end:
@@ -73,6 +75,16 @@ class DuplicateKeyCheck {
     }
   }
 
+  // Deep nesting is refused while parsing: no input needs more than a few levels, and every later
+  // walk of the value (destruction, dump) is then bounded.
+  void BeginNesting() {
+    if (static_cast<int>(frames_.size()) >= kMaxJsonDepth) {
+      throw InputError(source_, Path(), "JSON nested at most " + std::to_string(kMaxJsonDepth) +
+                                            " levels deep",
+                       "deeper nesting");
+    }
+  }
+
   std::string Path() const {
     std::string path;
     for (const Frame& frame : frames_) {
@@ -92,23 +104,48 @@ class DuplicateKeyCheck {
 
 }  // namespace
 
+// Never recursive: containers are described by their size, strings cut before they are dumped.
 std::string describe_json(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  if (value.is_array()) {
+    return value.empty() ? "[] (array)" : "an array of " + std::to_string(value.size()) + " entries";
+  }
+  if (value.is_object()) {
+    return value.empty() ? "{} (object)" : "an object of " + std::to_string(value.size()) + " keys";
+  }
+  std::string text;
+  if (value.is_string()) {
+    const std::string& s = value.get_ref<const std::string&>();
+    text = json(s.size() > 60 ? s.substr(0, 57) : s).dump(-1, ' ', false, json::error_handler_t::replace);
+    if (s.size() > 60) text += "...";
+  } else {
+    text = value.dump();
+  }
+  if (text.size() > 64) text = text.substr(0, 61) + "...";
   const char* kind = value.type_name();
   if (value.is_number()) kind = "number";
   return text + " (" + kind + ")";
 }
 
 std::string read_text_file(const std::string& path) {
+  std::error_code error;
+  if (fs::is_directory(path, error)) throw InputError(path, "", "a file", "a folder");
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     throw InputError(path, "", "a readable file",
-                     fs::exists(path) ? "a file that cannot be opened" : "no such file");
+                     fs::exists(path, error) ? "a file that cannot be opened" : "no such file");
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
+  // Read in pieces up to the bound, so that /dev/zero or a huge file is refused, not swallowed.
+  std::string text;
+  char buffer[1 << 16];
+  while (file.read(buffer, sizeof buffer) || file.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(file.gcount()));
+    if (text.size() > kMaxInputFileBytes) {
+      throw InputError(path, "", "an input file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
+                       "a larger file");
+    }
+  }
+  if (file.bad()) throw InputError(path, "", "a readable file", "a read error");
+  return text;
 }
 
 json parse_json(const std::string& text, const std::string& source) {

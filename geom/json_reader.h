@@ -17,6 +17,11 @@ namespace thrustspace::geom {
 // The whole file as text; throws InputError naming the path when it cannot be read.
 std::string read_text_file(const std::string& path);
 
+// Input files are read whole, so their size is bounded: a layout of kMaxThrusters thrusters is a
+// few MB. Nesting is bounded too, so that no recursive walk of a value can overflow the stack.
+inline constexpr std::size_t kMaxInputFileBytes = 32u << 20;  // 32 MiB
+inline constexpr int kMaxJsonDepth = 64;
+
 // Parses JSON text; throws InputError for malformed text or a key given twice in one object.
 nlohmann::json parse_json(const std::string& text, const std::string& source);
 

@@ -14,6 +14,16 @@ namespace thrustspace::geom {
 inline constexpr int kMaxThrusters = 10000;
 inline constexpr double kMaxCoordinate_m = 1e6;
 inline constexpr double kMaxThrust_N = 1e6;  // |max_thrust_N| and |min_thrust_N|
+inline constexpr double kMinMass_kg = 1e-3;  // spacecraft.mass_kg
+inline constexpr double kMaxMass_kg = 1e7;
+inline constexpr double kMinInertia_kgm2 = 1e-9;  // principal moments of spacecraft.inertia_kgm2
+inline constexpr double kMaxInertia_kgm2 = 1e9;
+
+// Thruster ids: letters, digits and _ - . + #, 1 to kMaxIdLength characters, so that an id can be
+// named in a comma-separated --fail list, an event name ("3:on"), a CSV cell and a report as is.
+inline constexpr const char* kIdCharacters =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.+#";
+inline constexpr std::size_t kMaxIdLength = 64;
 
 // One thruster. Frames: B is the body frame of the layout, T the thruster.
 // A thruster is given in one of two forms:

@@ -1,6 +1,8 @@
 #include "geom/layout_json.h"
 
 #include <Eigen/Cholesky>
+#include <cstdio>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +110,14 @@ Eigen::Matrix3d ReadInertia(const Reader& in, const json& value, const std::stri
   if (Eigen::LLT<Eigen::Matrix3d>(inertia).info() != Eigen::Success || !(scale > 0.0)) {
     in.Fail(path, "a positive definite inertia matrix", describe_json(value));
   }
+  // Physical range: what a simulation can integrate without overflow or a stiff blow-up.
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
+  if (!(moments.maxCoeff() <= kMaxInertia_kgm2 && moments.minCoeff() >= kMinInertia_kgm2 &&
+        moments.minCoeff() >= 1e-9 * moments.maxCoeff())) {
+    in.Fail(path,
+            "principal moments in [1e-9, 1e9] kg·m², the smallest at least 1e-9 of the largest",
+            "moments " + internal::describe(moments.minCoeff()) + " to " + internal::describe(moments.maxCoeff()));
+  }
   return inertia;
 }
 
@@ -116,8 +126,8 @@ Spacecraft ReadSpacecraft(const Reader& in, const json& value) {
   in.Object(value, path, {"mass_kg", "inertia_kgm2", "mesh"});
   Spacecraft spacecraft;
   spacecraft.mass_kg = in.OptionalNumber(value, path, "mass_kg");
-  if (spacecraft.mass_kg && !(*spacecraft.mass_kg > 0.0)) {
-    in.Fail("spacecraft.mass_kg", "a mass > 0 [kg]", internal::describe(*spacecraft.mass_kg));
+  if (spacecraft.mass_kg && !(*spacecraft.mass_kg >= kMinMass_kg && *spacecraft.mass_kg <= kMaxMass_kg)) {
+    in.Fail("spacecraft.mass_kg", "a mass in [1e-3, 1e7] [kg]", internal::describe(*spacecraft.mass_kg));
   }
   if (value.contains("inertia_kgm2")) {
     spacecraft.inertia_kgm2 = ReadInertia(in, value.at("inertia_kgm2"), "spacecraft.inertia_kgm2");
@@ -147,6 +157,25 @@ std::pair<std::string, SceneOptions> ReadImport(const Reader& in, const json& va
   return {mesh, options};
 }
 
+// Free text that reaches every output (terminal, CSV, HTML): bounded, and without control
+// characters (a NUL or an escape sequence would corrupt them); a description may break lines.
+void CheckText(const Reader& in, const std::string& text, const std::string& field,
+               std::size_t max_length, bool lines) {
+  if (text.size() > max_length) {
+    in.Fail(field, "at most " + std::to_string(max_length) + " characters",
+            std::to_string(text.size()) + " characters");
+  }
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    if ((c < 0x20 && !(lines && (c == '\n' || c == '\t'))) || c == 0x7f) {
+      char code[16];
+      std::snprintf(code, sizeof code, "\\x%02x", c);
+      in.Fail(field, std::string("text without control characters") + (lines ? " (line breaks and tabs are fine)" : ""),
+              std::string("the character ") + code + " at position " + std::to_string(k));
+    }
+  }
+}
+
 Thruster ReadThruster(const Reader& in, const json& value, int index,
                       const ThrusterDefaults& defaults) {
   const std::string path = "thrusters[" + std::to_string(index) + "]";
@@ -156,7 +185,7 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   Thruster thruster;
   thruster.id = value.contains("id") ? in.String(value.at("id"), path + ".id")
                                      : std::to_string(index + 1);
-  if (thruster.id.empty()) in.Fail(path + ".id", "a non-empty id", "\"\"");
+  internal::check_id(thruster.id, in.source(), path + ".id");
 
   const bool has_position = value.contains("position_m");
   const bool has_direction = value.contains("direction");
@@ -231,8 +260,10 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
   layout.source = source;
   layout.name = root.contains("name") ? in.String(root.at("name"), "name")
                                       : fs::path(source).stem().string();
+  if (root.contains("name")) CheckText(in, layout.name, "name", 200, false);
   if (root.contains("description")) {
     layout.description = in.String(root.at("description"), "description");
+    CheckText(in, layout.description, "description", 20000, true);
   }
   if (root.contains("center_of_mass_m")) {
     layout.center_of_mass_m = Coordinates(in, root.at("center_of_mass_m"), "center_of_mass_m");

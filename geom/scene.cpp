@@ -90,6 +90,7 @@ class SceneReader {
 
   Layout Read() {
     internal::check_gltf_resources(path_);
+    internal::check_scene_structure(path_);
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr || scene->mRootNode == nullptr) {
@@ -98,7 +99,7 @@ class SceneReader {
     }
     scene_ = scene;
     strict_metadata_ = IsGltf(path_);
-    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false);
+    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
 
     if (layout_.thrusters.empty()) {
       throw InputError(path_, "", "at least one node whose name starts with \"" +
@@ -121,6 +122,8 @@ class SceneReader {
   }
 
   BodyMesh ReadMeshesOnly() {
+    internal::check_gltf_resources(path_);
+    internal::check_scene_structure(path_);
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr || scene->mRootNode == nullptr) {
@@ -129,14 +132,20 @@ class SceneReader {
     }
     scene_ = scene;
     meshes_only_ = true;
-    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false);
+    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
     return std::move(layout_.body);
   }
 
  private:
   static std::string NodeField(const std::string& name) { return "node \"" + name + "\""; }
 
-  void Visit(const aiNode* node, const Eigen::Matrix4d& parent, bool in_thruster) {
+  void Visit(const aiNode* node, const Eigen::Matrix4d& parent, bool in_thruster, int depth) {
+    if (depth > internal::kMaxSceneDepth) {  // formats without a pre-check (FBX, ...)
+      throw InputError(path_, NodeField(node->mName.C_Str()),
+                       "a node hierarchy at most " + std::to_string(internal::kMaxSceneDepth) +
+                           " levels deep",
+                       "deeper nesting");
+    }
     ++node_count_;
     const Eigen::Matrix4d world = parent * ToEigen(node->mTransformation);
     const std::string name = node->mName.C_Str();
@@ -145,7 +154,7 @@ class SceneReader {
     if (is_thruster) AddThruster(node, name, world);
     if (!is_thruster && !in_thruster) AddMeshes(node, world);
     for (unsigned i = 0; i < node->mNumChildren; ++i) {
-      Visit(node->mChildren[i], world, in_thruster || is_thruster);
+      Visit(node->mChildren[i], world, in_thruster || is_thruster, depth + 1);
     }
   }
 
@@ -158,17 +167,29 @@ class SceneReader {
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
         const aiVector3D& p = mesh->mVertices[v];
         const Eigen::Vector4d at = world * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
-        body.vertices_m.row(first + v) = (options_.scale * at.head<3>()).transpose();
+        const Eigen::Vector3d vertex = options_.scale * at.head<3>();
+        // Body vertices are checked like thruster positions: finite, within the input limits.
+        if (!vertex.allFinite() || vertex.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
+          throw InputError(path_, NodeField(node->mName.C_Str()) + " mesh " + std::to_string(k) +
+                                      " vertex " + std::to_string(v),
+                           "a finite position within " + internal::describe(kMaxCoordinate_m) +
+                               " m of the origin",
+                           "(" + internal::describe(vertex.x()) + ", " + internal::describe(vertex.y()) +
+                               ", " + internal::describe(vertex.z()) + ")");
+        }
+        body.vertices_m.row(first + v) = vertex.transpose();
       }
+      Eigen::Index row = body.triangles.rows();
+      body.triangles.conservativeResize(row + mesh->mNumFaces, Eigen::NoChange);
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         const aiFace& face = mesh->mFaces[f];
         if (face.mNumIndices != 3) continue;  // points and lines are not body surface
-        const Eigen::Index row = body.triangles.rows();
-        body.triangles.conservativeResize(row + 1, Eigen::NoChange);
         for (int c = 0; c < 3; ++c) {
           body.triangles(row, c) = static_cast<int>(first + face.mIndices[c]);
         }
+        ++row;
       }
+      body.triangles.conservativeResize(row, Eigen::NoChange);
     }
   }
 
@@ -227,6 +248,7 @@ class SceneReader {
     std::optional<std::string> id;
     ReadMetadata(node, field, given, id);
     thruster.id = id ? *id : DefaultId(name);
+    internal::check_id(thruster.id, path_, field + (id ? " extras.id" : " (the id its name gives)"));
     internal::apply_values(thruster, given, defaults_,
                            {path_, field + " extras.", "the sidecar layout's defaults"});
     layout_.thrusters.push_back(std::move(thruster));
@@ -322,13 +344,33 @@ SceneOptions SceneOptions::overriding(const SceneOptions& base) const {
   return out;
 }
 
+namespace {
+
+// assimp reads whole files and seeks in them: a scene must be a regular file of bounded size
+// (never /dev/zero, a FIFO or a folder, which would read without end or fail obscurely).
+void CheckSceneFile(const std::string& path) {
+  std::error_code error;
+  if (!fs::exists(path, error)) throw InputError(path, "", "a scene file", "no such file");
+  if (fs::is_directory(path, error)) throw InputError(path, "", "a scene file", "a folder");
+  if (!fs::is_regular_file(path, error)) {
+    throw InputError(path, "", "a regular scene file", "a device, FIFO or socket");
+  }
+  const auto size = fs::file_size(path, error);
+  if (!error && static_cast<double>(size) > internal::kMaxGltfBytes) {
+    throw InputError(path, "", "a scene file of at most 1e9 bytes", std::to_string(size) + " bytes");
+  }
+}
+
+}  // namespace
+
 Layout layout_from_scene(const std::string& path, const SceneOptions& options,
                          const ThrusterDefaults& defaults) {
-  if (!fs::exists(path)) throw InputError(path, "", "a scene file", "no such file");
+  CheckSceneFile(path);
   return SceneReader(path, Resolve(options, path), defaults).Read();
 }
 
 BodyMesh body_mesh_from_file(const std::string& path, double scale) {
+  CheckSceneFile(path);
   SceneOptions options;
   options.mesh_scale = scale;
   return SceneReader(path, Resolve(options, path), {}).ReadMeshesOnly();

@@ -26,6 +26,9 @@ void Prepare(int variables) {
     bdd_error_hook(OnError);
     bdd_gbc_hook(nullptr);  // no garbage-collection chatter on stdout
     bdd_setmaxincrease(1 << 22);
+    // A bound on the node table (20 bytes a node: 400 MB), so that a layout whose cut-set
+    // function has no small BDD is refused instead of growing without end.
+    bdd_setmaxnodenum(kMaxBddNodes);
     ready = true;
   }
   if (bdd_varnum() < variables) bdd_setvarnum(variables);
@@ -35,6 +38,11 @@ void Check(const char* what) {
   if (g_error != 0) {
     const int code = g_error;
     g_error = 0;
+    if (code == BDD_NODENUM || code == BDD_MEMORY) {
+      bdd_gbc();  // give the table back for the next layout
+      throw BddTooLarge(std::string("the cut-set BDD needs more than ") + std::to_string(kMaxBddNodes) +
+                        " nodes (" + what + ")");
+    }
     throw std::runtime_error(std::string("BuDDy ") + what + ": " + bdd_errstring(code));
   }
 }

@@ -1,8 +1,15 @@
 #pragma once
 
+#include <stdexcept>
 #include <vector>
 
 namespace thrustspace::reliability {
+
+// Beyond this many BDD nodes (about 400 MB) the construction stops with BddTooLarge.
+inline constexpr int kMaxBddNodes = 20000000;
+struct BddTooLarge : std::length_error {
+  using std::length_error::length_error;
+};
 
 // The failure function of a layout, "some minimal cut set has failed entirely", as a binary
 // decision diagram (BuDDy): OR over cut sets C of AND over i in C of x_i, x_i = thruster i failed.
@@ -12,6 +19,7 @@ namespace thrustspace::reliability {
 class CutSetBdd {
  public:
   // `cut_sets`: thruster indices in [0, thrusters). An empty cut set means "always failed".
+  // Throws BddTooLarge when the diagram would exceed kMaxBddNodes.
   CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_sets);
   ~CutSetBdd();
   CutSetBdd(const CutSetBdd&) = delete;

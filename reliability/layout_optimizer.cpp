@@ -128,7 +128,7 @@ geom::Layout layout_from_variables(const std::vector<double>& x, const Optimizer
   return layout;
 }
 
-OptimizerResult optimize_layout(const OptimizerOptions& o) {
+void check_optimizer_options(const OptimizerOptions& o) {
   Check(o.thrusters >= 4 && o.thrusters <= 16, "--thrusters", "4..16 thrusters (every failure subset is audited per layout)", o.thrusters);
   Check(o.redundancy >= 0 && o.redundancy < o.thrusters - 3, "--redundancy",
         "a level in [0, thrusters - 4]", o.redundancy);
@@ -138,11 +138,24 @@ OptimizerResult optimize_layout(const OptimizerOptions& o) {
   Check(o.population >= 8 && o.population % 4 == 0 && o.population <= 100000, "--population",
         "a multiple of 4 in [8, 100000] (NSGA-II)", o.population);
   Check(o.generations >= 1 && o.generations <= 100000, "--generations", "1..100000", o.generations);
+  // Each evaluation audits every failure subset of a layout (2^n of them): bound the whole run.
+  const double evaluations = static_cast<double>(o.population) * (o.generations + 1.0);
+  Check(evaluations <= kMaxOptimizerEvaluations, "--generations",
+        "population x (generations + 1) <= 1e6 layout evaluations (each audits 2^n failure "
+        "subsets; the paper's budget is 500 x 25); found " + std::to_string(o.population) + " x " +
+            std::to_string(o.generations + 1) + " =",
+        evaluations);
   Check(o.threads >= 0 && o.threads <= 1024, "--threads", "0 (all) .. 1024", o.threads);
   Check(o.polish_evaluations >= 0 && o.polish_evaluations <= 10000000, "--polish",
         "0..1e7 evaluations", o.polish_evaluations);
-  Check(o.failure_rate_per_s >= 0.0 && o.duration_s > 0.0, "--failure-rate",
-        "a rate >= 0 with a duration > 0", o.failure_rate_per_s);
+  Check(std::isfinite(o.failure_rate_per_s) && o.failure_rate_per_s >= 0.0 && o.failure_rate_per_s <= 1e3,
+        "--failure-rate", "a rate in [0, 1e3] [1/s]", o.failure_rate_per_s);
+  Check(std::isfinite(o.duration_s) && o.duration_s > 0.0 && o.duration_s <= 1e10, "--duration",
+        "a duration in (0, 1e10] [s]", o.duration_s);
+}
+
+OptimizerResult optimize_layout(const OptimizerOptions& o) {
+  check_optimizer_options(o);
 
   std::unique_ptr<tbb::global_control> threads;
   if (o.threads > 0) {

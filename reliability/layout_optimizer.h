@@ -64,6 +64,11 @@ struct OptimizerResult {
 };
 
 // Throws geom::InputError for options out of range (naming the flag: --thrusters, --population...).
+inline constexpr double kMaxOptimizerEvaluations = 1e6;
+
+// Throws geom::InputError naming the first option out of range (also done by optimize_layout).
+void check_optimizer_options(const OptimizerOptions& options);
+
 OptimizerResult optimize_layout(const OptimizerOptions& options);
 
 // The layout for a variable vector (exposed for tests and for re-evaluation).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -125,7 +126,17 @@ LayoutReliability layout_reliability(const geom::Layout& layout, const Reliabili
   for (double qi : q) out.thruster_reliability.push_back(1.0 - qi);
 
   out.minimal_cut_sets = geom::redundancy(layout, options.space).minimal_cut_sets;
-  const CutSetBdd bdd(n, out.minimal_cut_sets);
+  std::unique_ptr<CutSetBdd> built;
+  try {
+    built = std::make_unique<CutSetBdd>(n, out.minimal_cut_sets);
+  } catch (const BddTooLarge& error) {
+    throw geom::InputError(layout.source, "",
+                           "a layout whose cut-set function has a BDD of at most " +
+                               std::to_string(kMaxBddNodes) + " nodes",
+                           std::to_string(out.minimal_cut_sets.size()) + " minimal cut sets: " +
+                               error.what());
+  }
+  const CutSetBdd& bdd = *built;
   out.bdd_nodes = bdd.nodes();
   const auto reliability_at = [&](double t) {
     return 1.0 - bdd.failure_probability(FailureProbabilities(rates, t));

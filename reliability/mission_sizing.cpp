@@ -37,14 +37,29 @@ MissionSizing mission_sizing(int dimensions, double duration_s, double failure_r
   MissionSizing out;
   out.thruster_reliability = std::exp(-failure_rate_per_s * duration_s);
   out.series_reliability = std::pow(out.thruster_reliability, channels);
-  out.required_thruster_reliability = std::pow(target_reliability, 1.0 / channels);
+  // Eq. 3 in logarithms: R_TDi = R_TD^(1/2D), and 1 - R_TDi = -expm1(ln(R_TD) / 2D) keeps its
+  // digits when the target is within a few ulps of 1 (where R_TDi itself rounds to 1).
+  const double log_per_channel = std::log1p(target_reliability - 1.0) / channels;
+  out.required_thruster_reliability = std::exp(log_per_channel);
+  out.required_thruster_unreliability = -std::expm1(log_per_channel);
   // Eq. 4: 1 - (1 - R)^m >= R_TDi, i.e. m >= ln(1 - R_TDi) / ln(1 - R) (both logarithms < 0).
   const double unreliability = -std::expm1(-failure_rate_per_s * duration_s);
   if (unreliability == 0.0) {
     out.thrusters_per_channel = 1;
+  } else if (!(unreliability < 1.0)) {
+    out.sized = false;
+    out.why = "a thruster is certain to fail within the duration (reliability e^(-lambda t) = 0 "
+              "for lambda t = " + Text(failure_rate_per_s * duration_s) +
+              "): no number of thrusters per channel reaches the target";
+    return out;
   } else {
-    const double bound =
-        std::log1p(-out.required_thruster_reliability) / std::log(unreliability);
+    const double bound = std::log(out.required_thruster_unreliability) / std::log(unreliability);
+    if (!(bound <= kMaxThrustersPerChannel)) {
+      out.sized = false;
+      out.why = "more than " + std::to_string(kMaxThrustersPerChannel) +
+                " thrusters per channel would be needed (Eq. 4 gives " + Text(bound) + ")";
+      return out;
+    }
     // The smallest whole m >= bound; a bound that is a whole number up to rounding stays.
     out.thrusters_per_channel = std::max(1, static_cast<int>(std::ceil(bound - 1e-12)));
   }

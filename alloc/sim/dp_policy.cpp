@@ -136,6 +136,22 @@ bool Deserialise(const std::string& bytes, const DpProblem& problem, DpPolicy& p
   std::memcpy(g2.data(), bytes.data() + at, 8 * n2);
   at += 8 * n2;
   std::memcpy(table.data(), bytes.data() + at, 4 * table.size());
+  // The checksum only tells a torn write from a whole one: the content itself must be what this
+  // problem computes to, or the file is not used. The grids are derived from the problem, so they
+  // must equal it bit for bit; every action must be one of the problem's actions (finite, within
+  // its bounds), so that a forged file cannot steer the vehicle.
+  if (g1 != dp_grid(problem.state1_max, problem.points, problem.smallest_fraction) ||
+      g2 != dp_grid(problem.state2_max, problem.points, problem.smallest_fraction)) {
+    return false;
+  }
+  std::vector<float> allowed;
+  for (double u : dp_actions(problem.action_min, problem.action_max, problem.actions)) {
+    allowed.push_back(static_cast<float>(u));
+  }
+  std::sort(allowed.begin(), allowed.end());
+  for (float value : table) {
+    if (!std::binary_search(allowed.begin(), allowed.end(), value)) return false;
+  }
   policy = DpPolicy(problem, std::move(g1), std::move(g2), std::move(table));
   return true;
 }
@@ -358,13 +374,19 @@ DpPolicy cached_dp_policy(const DpProblem& problem, const std::string& dir, int 
   if (loaded) *loaded = false;
   if (dir.empty()) return dp_policy(problem, threads, progress);
   const std::string path = CacheFile(problem, dir);
-  {
+  // Only a regular file of exactly the size this problem's policy takes is read (never a device
+  // such as /dev/zero, never more than that size).
+  const std::size_t head = std::strlen(kCacheMagic) + problem.key().size() + 1;
+  const std::size_t n = static_cast<std::size_t>(problem.points);
+  const std::size_t expected = head + 8 + 16 * n + 4 * n * n + 8;
+  std::error_code error;
+  if (std::filesystem::is_regular_file(path, error) &&
+      std::filesystem::file_size(path, error) == expected && !error) {
     std::ifstream in(path, std::ios::binary);
-    if (in) {
-      std::ostringstream bytes;
-      bytes << in.rdbuf();
+    std::string bytes(expected, '\0');
+    if (in.read(bytes.data(), static_cast<std::streamsize>(expected))) {
       DpPolicy policy;
-      if (Deserialise(bytes.str(), problem, policy)) {
+      if (Deserialise(bytes, problem, policy)) {
         if (loaded) *loaded = true;
         if (progress) progress(1.0);
         return policy;

@@ -11,13 +11,15 @@ namespace {
 
 using nlohmann::json;
 
+std::string Number(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
 void Require(bool ok, const std::string& source, const std::string& field,
              const std::string& expected, double found) {
-  if (!ok) {
-    char buffer[40];
-    std::snprintf(buffer, sizeof buffer, "%.9g", found);
-    throw geom::InputError(source, field, expected, buffer);
-  }
+  if (!ok) throw geom::InputError(source, field, expected, Number(found));
 }
 
 void Read(const geom::JsonReader& in, const json& o, const std::string& path, const char* key,
@@ -133,7 +135,11 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   Require(r.attitude_floor_deg > 0.0, source, "settling.attitude_floor_deg", "a band > 0 [deg]",
           r.attitude_floor_deg);
   Require(r.hold_s >= 0.0 && r.hold_s < s.duration_s, source, "settling.hold_s",
-          "a time in [0, duration_s) [s]", r.hold_s);
+          "a time in [0, duration_s) [s], shorter than the run (duration_s = " +
+              Number(s.duration_s) +
+              " s): a run shorter than the settling hold cannot settle; lengthen the run or "
+              "shorten settling.hold_s",
+          r.hold_s);
   Require(r.divergence_distance_m > 0.0, source, "settling.divergence_distance_m",
           "a distance > 0 [m]", r.divergence_distance_m);
   Require(r.divergence_rate_radps > 0.0, source, "settling.divergence_rate_radps",

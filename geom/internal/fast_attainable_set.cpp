@@ -40,7 +40,7 @@ double to_double(mpq_srcptr value);
 
 namespace {
 
-constexpr int kMaxGenerators = 1500;  // kMaxClasses3: beyond it the GMP engine refuses the layout
+constexpr int kMaxGenerators = 1500;  // > kMaxClasses3: beyond that the GMP engine refuses the layout
 
 using U128 = UInt128;
 

@@ -1,5 +1,6 @@
 #include "geom/internal/gltf_guard.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geom/input_error.h"
+#include "geom/json_reader.h"
 #include "geom/layout_json.h"
 
 namespace thrustspace::geom::internal {
@@ -50,6 +52,8 @@ int Components(const std::string& type) {
   return 16;
 }
 
+void CheckConfined(const std::string& path, const std::string& field, const std::string& uri);
+
 void CheckJson(const json& g, const std::string& path, double bin_bytes) {
   const auto fail = [&](const std::string& field, const std::string& expected, const std::string& found) {
     throw InputError(path, field, expected, found);
@@ -63,7 +67,7 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       const std::string field = "buffers[" + std::to_string(k) + "].byteLength";
       if (!b.is_object() || !b.contains("byteLength") || !b["byteLength"].is_number() ||
           b["byteLength"].get<double>() < 0.0) {
-        fail(field, "a byte length >= 0", b.is_object() && b.contains("byteLength") ? b["byteLength"].dump() : "nothing");
+        fail(field, "a byte length >= 0", b.is_object() && b.contains("byteLength") ? describe_json(b["byteLength"]) : "nothing");
       }
       const double length = b["byteLength"].get<double>();
       double available = bin_bytes;
@@ -74,6 +78,7 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
           available = DataUriBytes(uri);
           where = "its data URI";
         } else {
+          CheckConfined(path, "buffers[" + std::to_string(k) + "].uri", uri);
           std::error_code error;
           const auto size = fs::file_size(folder / uri, error);
           available = error ? -1.0 : static_cast<double>(size);
@@ -81,11 +86,20 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
         }
       }
       if (available >= 0.0 && (length > available || length > kMaxGltfBytes)) {
-        char found[64];
-        std::snprintf(found, sizeof found, "%.0f bytes declared, %.0f in %s", length, available, "");
+        char found[96];
+        std::snprintf(found, sizeof found, "%.0f bytes declared, %.0f available", length, available);
         fail(field, "at most the bytes behind the buffer (" + where + ")", found);
       }
       buffer_bytes.push_back(length);
+    }
+  }
+  if (g.contains("images") && g["images"].is_array()) {
+    for (std::size_t k = 0; k < g["images"].size(); ++k) {
+      const json& image = g["images"][k];
+      if (image.is_object() && image.contains("uri") && image["uri"].is_string()) {
+        const std::string uri = image["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) != 0) CheckConfined(path, "images[" + std::to_string(k) + "].uri", uri);
+      }
     }
   }
   std::vector<double> view_bytes;
@@ -102,7 +116,7 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       }
       if (buffer < 0 || buffer >= static_cast<int>(buffer_bytes.size()) || length < 0.0 ||
           offset < 0.0 || offset + length > buffer_bytes[buffer]) {
-        fail(field, "a view inside an existing buffer", v.dump().substr(0, 80));
+        fail(field, "a view inside an existing buffer", describe_json(v));
       }
       view_bytes.push_back(length);
     }
@@ -113,7 +127,7 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       const std::string field = "accessors[" + std::to_string(k) + "].count";
       if (!a.is_object() || !a.contains("count") || !a["count"].is_number() || a["count"].get<double>() < 0.0 ||
           a["count"].get<double>() > 1e8) {
-        fail(field, "a count in [0, 1e8]", a.is_object() && a.contains("count") ? a["count"].dump() : "nothing");
+        fail(field, "a count in [0, 1e8]", a.is_object() && a.contains("count") ? describe_json(a["count"]) : "nothing");
       }
       const double count = a["count"].get<double>();
       const int component = a.contains("componentType") && a["componentType"].is_number_integer()
@@ -134,7 +148,116 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
   }
 }
 
+// glTF JSON, parsed with its nesting bounded (assimp's own JSON reader recurses).
+json ParseBounded(const std::string& path, const std::string& field, const char* first, const char* last,
+                  const std::string& what) {
+  const auto bounded = [&](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxJsonDepth) {
+      throw InputError(path, field, "glTF JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep",
+                       "deeper nesting");
+    }
+    return true;
+  };
+  try {
+    return json::parse(first, last, bounded);
+  } catch (const json::exception&) {
+    throw InputError(path, field, what, "text that does not parse");
+  }
+}
+
+// Nodes form a forest no deeper than kMaxSceneDepth (assimp and our own visit walk it recursively)
+// and no node is a child twice (a cycle, or a node shared by two parents).
+void CheckNodes(const json& g, const std::string& path) {
+  if (!g.contains("nodes") || !g["nodes"].is_array()) return;
+  const json& nodes = g["nodes"];
+  const std::size_t n = nodes.size();
+  if (n > kMaxSceneNodes) {
+    throw InputError(path, "nodes", "at most " + std::to_string(kMaxSceneNodes) + " nodes",
+                     std::to_string(n));
+  }
+  std::vector<int> parent(n, -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!nodes[k].is_object() || !nodes[k].contains("children")) continue;
+    const json& children = nodes[k]["children"];
+    if (!children.is_array()) continue;
+    for (const json& c : children) {
+      const std::string field = "nodes[" + std::to_string(k) + "].children";
+      if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<long long>() >= static_cast<long long>(n)) {
+        throw InputError(path, field, "indices of existing nodes", describe_json(c));
+      }
+      const std::size_t child = c.get<std::size_t>();
+      if (parent[child] >= 0 || child == k) {
+        throw InputError(path, field, "a tree: each node the child of at most one node, no cycle",
+                         "node " + std::to_string(child) + " a second time");
+      }
+      parent[child] = static_cast<int>(k);
+    }
+  }
+  // Depth by walking up from each node, memoised: O(n) in all.
+  std::vector<int> depth(n, 0);
+  std::vector<std::size_t> chain;
+  for (std::size_t k = 0; k < n; ++k) {
+    chain.clear();
+    std::size_t at = k;
+    while (depth[at] == 0 && parent[at] >= 0) {
+      chain.push_back(at);
+      at = static_cast<std::size_t>(parent[at]);
+      if (chain.size() > n) {
+        throw InputError(path, "nodes", "a tree without cycles", "a cycle through node " + std::to_string(k));
+      }
+    }
+    int d = depth[at] == 0 ? 1 : depth[at];
+    depth[at] = d;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) depth[*it] = ++d;
+    if (d > kMaxSceneDepth) {
+      throw InputError(path, "nodes[" + std::to_string(k) + "]",
+                       "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
+                       std::to_string(d) + " levels");
+    }
+  }
+}
+
+// An external resource must lie inside the scene's folder: no absolute path, no way out by "..",
+// no link leading elsewhere.
+void CheckConfined(const std::string& path, const std::string& field, const std::string& uri) {
+  const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code error;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder, error), error);
+  const fs::path target = fs::weakly_canonical(fs::absolute(folder / uri, error), error);
+  const auto [end, at] = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (fs::path(uri).is_absolute() || uri.find(':') != std::string::npos || end != root.end() || error) {
+    throw InputError(path, field, "a file inside the scene's folder",
+                     "\"" + uri.substr(0, 80) + "\"");
+  }
+}
+
 }  // namespace
+
+void check_scene_structure(const std::string& path) {
+  const std::string extension = lowercase_extension(path);
+  if (extension != ".dae" && extension != ".xml") return;
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // COLLADA nests <node> elements; count open minus closed ones as the text goes.
+  int depth = 0, deepest = 0;
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    const bool closing = text.compare(at, 6, "</node") == 0;
+    const bool opening = text.compare(at, 5, "<node") == 0 && at + 5 < text.size() &&
+                         (text[at + 5] == ' ' || text[at + 5] == '>' || text[at + 5] == '\t' ||
+                          text[at + 5] == '\n' || text[at + 5] == '\r' || text[at + 5] == '/');
+    if (closing) {
+      --depth;
+    } else if (opening) {
+      const std::size_t end = text.find('>', at);
+      if (end == std::string::npos) break;
+      if (text[end - 1] != '/') deepest = std::max(deepest, ++depth);
+    }
+    if (deepest > kMaxSceneDepth) {
+      throw InputError(path, "node", "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
+                       "deeper nesting");
+    }
+  }
+}
 
 void check_gltf_resources(const std::string& path) {
   std::error_code error;
@@ -171,19 +294,12 @@ void check_gltf_resources(const std::string& path) {
       }
       bin_bytes = bin_length;
     }
-    try {
-      g = json::parse(bytes.begin() + 20, bytes.begin() + static_cast<std::ptrdiff_t>(next));
-    } catch (const json::exception&) {
-      throw InputError(path, "chunk[0]", "a well-formed JSON chunk", "text that does not parse");
-    }
+    g = ParseBounded(path, "chunk[0]", bytes.data() + 20, bytes.data() + next, "a well-formed JSON chunk");
   } else {
-    try {
-      g = json::parse(bytes);
-    } catch (const json::exception&) {
-      throw InputError(path, "", "well-formed glTF JSON", "text that does not parse");
-    }
+    g = ParseBounded(path, "", bytes.data(), bytes.data() + bytes.size(), "well-formed glTF JSON");
   }
   CheckJson(g, path, bin_bytes);
+  CheckNodes(g, path);
 }
 
 }  // namespace thrustspace::geom::internal

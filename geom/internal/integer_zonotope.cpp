@@ -258,7 +258,7 @@ void check_enumerable(const IntegerZonotope& z, const Layout& layout) {
     throw InputError(layout.source, "thrusters",
                      "at most " + std::to_string(limit) + " distinct column directions in " +
                          std::to_string(z.dimension) +
-                         "-D for the exact hyperplane enumeration (it grows as m^" +
+                         "-D for the exact hyperplane enumeration (time and memory grow as m^" +
                          (z.dimension == 3 ? "3" : "6") + "); merge identical thrusters or split the layout",
                      std::to_string(z.classes()) + " directions");
   }

@@ -37,8 +37,9 @@ struct IntegerZonotope {
 };
 
 // Beyond these many distinct column directions the exact hyperplane enumeration (O(m^3) in 3-D,
-// O(m^5) hyperplanes in 6-D) would run for hours: callers refuse up front.
-inline constexpr int kMaxClasses3 = 1500;
+// O(m^5) hyperplanes in 6-D) would run for hours, and a 3-D set's facet lists take O(m^3) memory
+// (1,500 directions took 5.9 GB before this bound; 600 take about 0.4 GB): callers refuse up front.
+inline constexpr int kMaxClasses3 = 600;
 inline constexpr int kMaxClasses6 = 48;
 
 // Throws InputError naming the layout when the zonotope has too many distinct directions for

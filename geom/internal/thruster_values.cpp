@@ -7,6 +7,28 @@
 
 namespace thrustspace::geom::internal {
 
+void check_id(const std::string& id, const std::string& source, const std::string& field) {
+  const bool allowed = !id.empty() && id.size() <= kMaxIdLength &&
+                       id.find_first_not_of(kIdCharacters) == std::string::npos;
+  if (allowed) return;
+  std::string shown;
+  for (char c : id.substr(0, 40)) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f && c != '"' && c != '\\') {
+      shown += c;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", u);
+      shown += hex;
+    }
+  }
+  throw InputError(source, field,
+                   "an id of 1 to " + std::to_string(kMaxIdLength) +
+                       " letters, digits and _ - . + # (no commas, quotes, colons, spaces or "
+                       "control characters)",
+                   "\"" + shown + (id.size() > 40 ? "..." : "") + "\"");
+}
+
 std::string describe(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", value);

@@ -33,6 +33,10 @@ void check_value(const std::string& key, double value, const std::string& source
 void apply_values(Thruster& thruster, const ThrusterValues& given, const ThrusterDefaults& defaults,
                   const ValueOrigin& origin);
 
+// Checks a thruster id against the documented character set (geom/layout.h kIdCharacters, at most
+// kMaxIdLength characters); throws InputError at `field`.
+void check_id(const std::string& id, const std::string& source, const std::string& field);
+
 // Describes a double for a message ("0.5", "nan", "inf").
 std::string describe(double value);
 

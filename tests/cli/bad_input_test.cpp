@@ -48,6 +48,40 @@ std::string Gltf(const std::string& nodes) {
     "nodes": [{"name": "bus", "children": [1]}, )" + nodes + "]}";
 }
 
+// A glTF whose nodes form a chain `depth` deep, a thruster at the end.
+std::string DeepGltf(int depth) {
+  std::string nodes;
+  for (int i = 0; i < depth; ++i) {
+    nodes += std::string(i ? "," : "") + "{\"name\": \"" + (i + 1 == depth ? "thruster_1" : "n" + std::to_string(i)) +
+             "\"" + (i + 1 < depth ? ", \"children\": [" + std::to_string(i + 1) + "]" : "") + "}";
+  }
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + nodes + "]}";
+}
+
+// A COLLADA scene with <node> elements nested `depth` deep.
+std::string DeepCollada(int depth) {
+  std::string open, close;
+  for (int i = 0; i < depth; ++i) {
+    open += "<node id=\"n" + std::to_string(i) + "\" name=\"" + (i + 1 == depth ? "thruster_1" : "n") + "\">";
+    close += "</node>";
+  }
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset><unit meter="1"/><up_axis>Z_UP</up_axis></asset>
+<library_visual_scenes><visual_scene id="s">)" + open + close + R"(</visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene></COLLADA>)";
+}
+
+// A glTF with one triangle of the body (first vertex `first`, base64 of 9 floats) and a thruster.
+std::string GltfTriangle(const std::string& positions) {
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"name": "body", "mesh": 0}, {"name": "thruster_1", "extras": {"max_thrust_N": 1}}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + positions + R"("}]})";
+}
+
 std::vector<Case> Catalogue() {
   std::string corrupt_glb = std::string("glTF") + std::string("\x02\x00\x00\x00", 4) +
                             std::string("\x40\x00\x00\x00", 4) + std::string(52, '\x7f');
@@ -145,6 +179,47 @@ std::vector<Case> Catalogue() {
       {"output in a read-only place", "l.json", Layout(kSix), "FILE --jsonl /proc/thrustspace.jsonl",
        {"expected a writable output location"}},
       {"negative sphere (usage)", "l.json", Layout(kSix), "FILE --sphere -1 --jsonl OUT", {"--sphere"}, 2},
+      // Issue 25: crashes and unbounded reads that are now refusals.
+      {"100,000 nested arrays", "l.json", std::string(100000, '[') + std::string(100000, ']'),
+       "FILE --jsonl OUT", {"expected JSON nested at most 64 levels deep"}},
+      {"nesting inside description", "l.json",
+       Layout(kSix, "\"description\": " + std::string(5000, '[') + std::string(5000, ']') + ", "),
+       "FILE --jsonl OUT", {"description", "expected JSON nested at most 64 levels deep"}},
+      {"control character in the name", "l.json", Layout(kSix, R"("name": "a\u0000b", )"),
+       "FILE --jsonl OUT", {"name: expected text without control characters", "\\x00"}},
+      {"comma in an id", "l.json", Layout(R"([{"id": "1,2", "torque_arm_m": [1, 0, 0]}])"),
+       "FILE --jsonl OUT", {"thrusters[0].id: expected an id of 1 to 64 letters", "no commas"}},
+      {"inertia 1e308", "l.json",
+       Layout(kSix, R"("spacecraft": {"inertia_kgm2": [[1e308, 0, 0], [0, 1e308, 0], [0, 0, 1e308]]}, )"),
+       "FILE --jsonl OUT", {"spacecraft.inertia_kgm2: expected principal moments in [1e-9, 1e9]"}},
+      {"inertia 1e-300", "l.json",
+       Layout(kSix, R"("spacecraft": {"inertia_kgm2": [[1e-300, 0, 0], [0, 1e-300, 0], [0, 0, 1e-300]]}, )"),
+       "FILE --jsonl OUT", {"spacecraft.inertia_kgm2: expected principal moments in [1e-9, 1e9]"}},
+      {"20,000-node glTF chain", "s.gltf", DeepGltf(20000), "FILE --jsonl OUT",
+       {"expected a node hierarchy at most 256 levels deep"}},
+      {"10,000-deep COLLADA", "s.dae", DeepCollada(10000), "FILE --jsonl OUT",
+       {"expected a node hierarchy at most 256 levels deep"}},
+      {"glTF buffer outside the scene's folder", "s.gltf",
+       R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 4, "uri": "../../../../etc/passwd"}],
+          "nodes": [{"name": "thruster_1"}], "scenes": [{"nodes": [0]}], "scene": 0})",
+       "FILE --jsonl OUT", {"buffers[0].uri: expected a file inside the scene's folder"}},
+      {"glTF buffer at an absolute path", "s.gltf",
+       R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 4, "uri": "/etc/passwd"}],
+          "nodes": [{"name": "thruster_1"}], "scenes": [{"nodes": [0]}], "scene": 0})",
+       "FILE --jsonl OUT", {"buffers[0].uri: expected a file inside the scene's folder"}},
+      {"NaN body vertex", "s.gltf", GltfTriangle("AADAfwAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"),
+       "FILE", {"node \"body\" mesh 0 vertex 0: expected a finite position"}, 3, "info"},
+      {"a scene that is /dev/zero", "", "", "/dev/zero --jsonl OUT", {"expected a regular scene file"}},
+      {"a folder named x.json", "", "", "MISSING", {"expected a file, found a folder"}, 3, "info"},
+      {"a path longer than PATH_MAX", "", "", std::string(5000, 'a') + ".json --jsonl OUT",
+       {"expected"}},
+      {"nesting inside a scenario file", "s.json",
+       R"({"format": "thrustspace-scenario/1", "description": )" + std::string(100000, '[') +
+           std::string(100000, ']') + "}",
+       "'" + LayoutPath("ghobadi2020-config3.json") + "' --scenario FILE --out OUT",
+       {"expected JSON nested at most 64 levels deep"}, 3, "simulate"},
+      {"compare --max-failures -3 (usage)", "l.json", Layout(kSix), "FILE --max-failures -3",
+       {"--max-failures"}, 2, "compare"},
       {"unknown space (usage)", "l.json", Layout(kSix), "FILE --space velocity --jsonl OUT", {"--space"}, 2},
   };
 }
@@ -167,7 +242,8 @@ TEST(BadInput, EveryCaseExitsCleanlyWithFileFieldAndExpectation) {
     const std::string out = dir.File("out.jsonl");
     std::string arguments = Replace(c.arguments, "FILE", "'" + file + "'");
     arguments = Replace(arguments, "OUT", "'" + out + "'");
-    arguments = Replace(arguments, "MISSING", dir.File("missing"));
+    if (c.name == "a folder named x.json") fs::create_directory(dir.File("x.json"));
+    arguments = Replace(arguments, "MISSING", dir.File(c.name == "a folder named x.json" ? "x.json" : "missing"));
     const CliResult r = RunIn(dir, c.command + " " + arguments);
     EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
     if (!file.empty() && c.exit_code == 3 && c.message[0].rfind("--", 0) != 0 &&

@@ -32,8 +32,13 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
     SCOPED_TRACE(file.string());
     const std::string bytes = ReadBytes(file);
     const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
-    if (file.filename().string().rfind("scene-", 0) == 0) {
+    const std::string name = file.filename().string();
+    if (name.rfind("scene-", 0) == 0) {
       EXPECT_NO_THROW(scene_input(data, bytes.size(), scratch.path().string()));
+    } else if (name.rfind("scenario-", 0) == 0) {
+      EXPECT_NO_THROW(scenario_input(data, bytes.size()));
+    } else if (name.rfind("fail-", 0) == 0) {
+      EXPECT_NO_THROW(fail_expression_input(data, bytes.size()));
     } else {
       EXPECT_NO_THROW(layout_json_input(data, bytes.size()));
     }
@@ -54,7 +59,21 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
     EXPECT_NO_THROW(scene_input(data, bytes.size(), scratch.path().string()));
     ++replayed;
   }
-  EXPECT_GT(replayed, 6);
+  std::vector<fs::path> scenarios = Files(THRUSTSPACE_SCENARIOS_DIR);
+  for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "scenario-seeds")) scenarios.push_back(file);
+  for (const fs::path& file : scenarios) {
+    SCOPED_TRACE(file.string());
+    const std::string bytes = ReadBytes(file);
+    EXPECT_NO_THROW(scenario_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    ++replayed;
+  }
+  for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "fail-seeds")) {
+    SCOPED_TRACE(file.string());
+    const std::string bytes = ReadBytes(file);
+    EXPECT_NO_THROW(fail_expression_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    ++replayed;
+  }
+  EXPECT_GT(replayed, 16);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include "geom/layout_json.h"
 #include "geom/redundancy.h"
 #include "geom/scene.h"
+#include "alloc/sim/scenario.h"
+#include "alloc/sim/six_dof_scenario.h"
 
 namespace thrustspace::fuzz {
 namespace {
@@ -74,6 +76,56 @@ void scene_input(const uint8_t* data, std::size_t size, const std::string& scrat
   }
   std::remove(path.c_str());
   Exercise(layout);
+}
+
+void scenario_input(const uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const alloc::sim::Scenario scenario = alloc::sim::scenario_from_json_text(text, "<fuzz>");
+    alloc::sim::check_scenario(scenario, "<fuzz>");
+  } catch (const geom::InputError&) {
+  }
+  try {
+    const alloc::sim::SixDofScenario scenario = alloc::sim::six_dof_scenario_from_json_text(text, "<fuzz>");
+    alloc::sim::check_six_dof_scenario(scenario, "<fuzz>");
+  } catch (const geom::InputError&) {
+  }
+}
+
+void fail_expression_input(const uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  static const std::vector<geom::Layout> layouts = [] {
+    std::vector<geom::Layout> out(2);
+    const char* ids[] = {"1", "2", "3", "4", "5", "6", "7", "8"};
+    const char* odd[] = {"a-b", "A.1", "x_y", "c+d", "#7", "10", "01", "Z"};
+    for (int k = 0; k < 8; ++k) {
+      for (int l = 0; l < 2; ++l) {
+        geom::Thruster t;
+        t.id = l == 0 ? ids[k] : odd[k];
+        t.torque_arm_m = Eigen::Vector3d(k % 3 == 0, k % 3 == 1, k % 3 == 2) * (k < 4 ? 1.0 : -1.0);
+        t.max_thrust_N = 1.0;
+        out[l].thrusters.push_back(t);
+      }
+    }
+    return out;
+  }();
+  for (const geom::Layout& layout : layouts) {
+    std::vector<int> indices;
+    try {
+      indices = geom::thruster_indices(layout, text, "--fail");
+    } catch (const geom::InputError&) {
+      continue;
+    }
+    std::vector<bool> seen(layout.size(), false);
+    for (int i : indices) {
+      if (i < 0 || i >= layout.size() || seen[i]) throw std::logic_error("--fail gave a bad or repeated index");
+      seen[i] = true;
+      if (text.find(layout.thrusters[i].id) == std::string::npos) {
+        throw std::logic_error("--fail named a thruster the text does not contain");
+      }
+    }
+    geom::failure_mask(layout, indices);
+  }
 }
 
 }  // namespace thrustspace::fuzz

@@ -18,4 +18,13 @@ void layout_json_input(const uint8_t* data, std::size_t size);
 // to a file in `scratch_dir` for assimp.
 void scene_input(const uint8_t* data, std::size_t size, const std::string& scratch_dir);
 
+// Bytes as a scenario file, both kinds: `simulate`'s (thrustspace-scenario) and `simulate-6dof`'s;
+// an accepted scenario must pass its own validation (check_scenario, check_six_dof_scenario) or be
+// refused by it with geom::InputError.
+void scenario_input(const uint8_t* data, std::size_t size);
+
+// Bytes as a `--fail` expression ("1,8") against paper 1's configuration 3 ids and a layout whose
+// ids use every allowed character; accepted indices must be valid, distinct and named by the text.
+void fail_expression_input(const uint8_t* data, std::size_t size);
+
 }  // namespace thrustspace::fuzz

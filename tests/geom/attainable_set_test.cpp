@@ -298,7 +298,7 @@ TEST(AttainableSetOptionsCheck, TooManyDirectionsAreRefusedUpFront) {
   std::normal_distribution<double> normal(0.0, 1.0);
   Layout layout;
   layout.source = "huge.json";
-  for (int i = 0; i < 1501; ++i) {
+  for (int i = 0; i < 601; ++i) {  // kMaxClasses3 + 1
     Thruster t;
     t.id = std::to_string(i);
     t.torque_arm_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
@@ -307,7 +307,7 @@ TEST(AttainableSetOptionsCheck, TooManyDirectionsAreRefusedUpFront) {
   }
   EXPECT_THAT([&] { attainable_set(layout); },
               ::testing::ThrowsMessage<InputError>(::testing::AllOf(
-                  ::testing::HasSubstr("huge.json"), ::testing::HasSubstr("1501 directions"))));
+                  ::testing::HasSubstr("huge.json"), ::testing::HasSubstr("601 directions"))));
 }
 
 TEST(AttainableSetOptionsCheck, BadOptionsAreInputErrors) {

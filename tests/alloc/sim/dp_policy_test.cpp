@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <tuple>
 
 #include "geom/input_error.h"
 #include "tests/test_support.h"
@@ -223,6 +225,60 @@ TEST(DpPolicy, CacheStoresReloadsAndRejectsDamagedFiles) {
   const DpPolicy uncached = cached_dp_policy(p, "/proc/thrustspace-no-such-dir", 0, {}, &loaded);
   EXPECT_FALSE(loaded);
   EXPECT_EQ(uncached.table(), first.table());
+}
+
+// Issue 25 item 13: a forged file with a recomputed checksum is still not trusted when its values
+// are not what the problem computes to (NaN or out-of-range actions, other grids); a device or a
+// file of the wrong size is never read.
+TEST(DpPolicy, ForgedCacheWithAValidChecksumIsNotTrusted) {
+  const testing::TempDir dir;
+  const DpProblem p = Small();
+  bool loaded = true;
+  const DpPolicy fresh = cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);
+  std::filesystem::path file;
+  for (const auto& e : std::filesystem::directory_iterator(dir.File("cache"))) file = e.path();
+  const std::string good = testing::ReadBytes(file);
+  const auto fnv1a = [](const std::string& bytes) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::size_t i = 0; i < bytes.size() - 8; ++i) {
+      h ^= static_cast<unsigned char>(bytes[i]);
+      h *= 1099511628211ull;
+    }
+    return h;
+  };
+  const std::size_t n = static_cast<std::size_t>(p.points);
+  const std::size_t table_at = good.size() - 8 - 4 * n * n;
+  const std::size_t grid_at = table_at - 16 * n;
+  const auto forge = [&](std::size_t at, const void* value, std::size_t size) {
+    std::string bytes = good;
+    std::memcpy(bytes.data() + at, value, size);
+    const std::uint64_t sum = fnv1a(bytes);
+    std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN(), huge = 3e38f;
+  const double shifted = 1.5 * p.state1_max;
+  for (const auto& [what, at, value, size] :
+       std::vector<std::tuple<const char*, std::size_t, const void*, std::size_t>>{
+           {"NaN action", table_at + 4 * 5, &nan, 4},
+           {"3e38 action", table_at, &huge, 4},
+           {"moved grid point", grid_at, &shifted, 8}}) {
+    SCOPED_TRACE(what);
+    forge(at, value, size);
+    const DpPolicy again = cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);
+    EXPECT_FALSE(loaded);
+    EXPECT_EQ(again.table(), fresh.table());
+  }
+  // The untouched file is trusted (so the checks above are what refused the forgeries).
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << good;
+  cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);
+  EXPECT_TRUE(loaded);
+  // A cache entry that is a device is not read (it would never end).
+  std::filesystem::remove(file);
+  std::filesystem::create_symlink("/dev/zero", file);
+  const DpPolicy beside_zero = cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);
+  EXPECT_FALSE(loaded);
+  EXPECT_EQ(beside_zero.table(), fresh.table());
 }
 
 TEST(DpPolicy, BadParametersNameTheField) {
