@@ -37,6 +37,6 @@ set_source_files_properties(info.cpp optimize.cpp simulate_6dof.cpp "${THRUSTSPA
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 thrustspace_module(thrustspace)
 thrustspace_pch(thrustspace cli)
-thrustspace_needs_renderer(thrustspace)
+thrustspace_needs_plugins(thrustspace)
 target_link_libraries(thrustspace PRIVATE thrustspace::geom thrustspace::reliability thrustspace::alloc thrustspace::sim thrustspace::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS thrustspace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -13,6 +13,7 @@ add_library(thrustspace_geom
   layout.cpp
   layout_json.cpp
   halfspace_volume.cpp
+  plugin.cpp
   polytope_check.cpp
   redundancy.cpp
   scene.cpp
@@ -20,4 +21,14 @@ add_library(thrustspace_geom
 thrustspace_library(thrustspace_geom geom)
 target_link_libraries(thrustspace_geom
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL assimp::assimp gmpxx gmp mpfr)
+  PRIVATE CGAL::CGAL gmpxx gmp mpfr ${CMAKE_DL_LIBS})
+target_compile_definitions(thrustspace_geom PRIVATE
+  "THRUSTSPACE_PLUGIN_DIRS=\"${CMAKE_INSTALL_FULL_LIBDIR}\",\"${CMAKE_LIBRARY_OUTPUT_DIRECTORY}\"")
+
+# Scene files are read by a plugin loaded on first use (geom/internal/scene_plugin.h), so that
+# commands on JSON layouts never load assimp.
+add_library(thrustspace_assimp MODULE internal/assimp_scene.cpp)
+thrustspace_module(thrustspace_assimp)
+set_target_properties(thrustspace_assimp PROPERTIES PREFIX "lib")
+target_link_libraries(thrustspace_assimp PRIVATE thrustspace_geom assimp::assimp)
+install(TARGETS thrustspace_assimp LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

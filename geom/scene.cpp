@@ -1,339 +1,20 @@
 #include "geom/scene.h"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <Eigen/Dense>
-#include <algorithm>
-#include <assimp/Importer.hpp>
-#include <cfloat>
-#include <cmath>
+#include <exception>
 #include <filesystem>
-#include <map>
-#include <string_view>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "geom/input_error.h"
-#include "geom/layout_json.h"
 #include "geom/internal/gltf_guard.h"
-#include "geom/internal/thruster_values.h"
+#include "geom/internal/scene_plugin.h"
+#include "geom/plugin.h"
 
 namespace thrustspace::geom {
-namespace {
 
 namespace fs = std::filesystem;
-
-// Single-precision noise of a value that came through assimp's float transforms, relative to the
-// size of the vector it belongs to (a few float roundings: quaternion to matrix, matrix products).
-constexpr double kFloatNoise = 4.0 * FLT_EPSILON;
-
-struct Resolved {
-  std::string prefix;
-  Eigen::Vector3d axis;
-  double scale;
-  double grid;
-};
-
-Resolved Resolve(const SceneOptions& options, const std::string& source) {
-  Resolved out;
-  out.prefix = options.thruster_prefix.value_or(kDefaultThrusterPrefix);
-  if (out.prefix.empty()) throw InputError(source, "thruster_prefix", "a non-empty prefix", "\"\"");
-  const std::string axis = options.thrust_axis.value_or(kDefaultThrustAxis);
-  static const std::map<std::string, Eigen::Vector3d> kAxes = {
-      {"+x", Eigen::Vector3d::UnitX()},  {"-x", -Eigen::Vector3d::UnitX()},
-      {"+y", Eigen::Vector3d::UnitY()},  {"-y", -Eigen::Vector3d::UnitY()},
-      {"+z", Eigen::Vector3d::UnitZ()},  {"-z", -Eigen::Vector3d::UnitZ()}};
-  const auto it = kAxes.find(axis);
-  if (it == kAxes.end()) {
-    throw InputError(source, "thrust_axis", "one of +x -x +y -y +z -z", "\"" + axis + "\"");
-  }
-  out.axis = it->second;
-  out.scale = options.mesh_scale.value_or(kDefaultMeshScale);
-  if (!std::isfinite(out.scale) || !(out.scale > 0.0)) {
-    throw InputError(source, "mesh_scale", "a scale > 0 [m per scene unit]",
-                     internal::describe(out.scale));
-  }
-  out.grid = options.snap_grid_m.value_or(kDefaultSnapGrid_m);
-  if (!std::isfinite(out.grid) || out.grid < 0.0) {
-    throw InputError(source, "snap_grid_m", "a grid >= 0 [m] (0 turns snapping off)",
-                     internal::describe(out.grid));
-  }
-  return out;
-}
-
-// Rounds to the nearest multiple of `grid`. When 1/grid is a whole number the result is the
-// correctly rounded decimal (0.3, not 0.30000000000000004), as a JSON file would give it.
-double Snap(double value, double grid) {
-  const double inverse = std::round(1.0 / grid);
-  if (inverse >= 1.0 && std::abs(inverse * grid - 1.0) < 1e-12) {
-    return std::round(value * inverse) / inverse;
-  }
-  return std::round(value / grid) * grid;
-}
-
-Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
-  Eigen::Matrix4d out;
-  out << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
-      m.d4;
-  return out;
-}
-
-bool IsGltf(const std::string& path) {
-  const std::string extension = lowercase_extension(path);
-  return extension == ".gltf" || extension == ".glb";
-}
-
-class SceneReader {
- public:
-  SceneReader(std::string path, Resolved options, const ThrusterDefaults& defaults)
-      : path_(std::move(path)), options_(std::move(options)), defaults_(defaults) {}
-
-  Layout Read() {
-    internal::check_gltf_resources(path_);
-    internal::check_scene_structure(path_);
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
-    if (scene == nullptr || scene->mRootNode == nullptr) {
-      throw InputError(path_, "", "a scene file assimp can read (glTF, FBX, COLLADA, ...)",
-                       "\"" + std::string(importer.GetErrorString()) + "\"");
-    }
-    scene_ = scene;
-    strict_metadata_ = IsGltf(path_);
-    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
-
-    if (layout_.thrusters.empty()) {
-      throw InputError(path_, "", "at least one node whose name starts with \"" +
-                                      options_.prefix + "\" (see --thruster-prefix)",
-                       "none among " + std::to_string(node_count_) + " nodes");
-    }
-    std::map<std::string, std::string> owner;
-    for (std::size_t i = 0; i < layout_.thrusters.size(); ++i) {
-      const auto [it, inserted] = owner.emplace(layout_.thrusters[i].id, node_names_[i]);
-      if (!inserted) {
-        throw InputError(path_, NodeField(node_names_[i]) + " id",
-                         "a unique thruster id (node \"" + it->second + "\" has it already)",
-                         "\"" + layout_.thrusters[i].id + "\"");
-      }
-    }
-    layout_.source = path_;
-    layout_.name = fs::path(path_).stem().string();
-    layout_.defaults = defaults_;
-    return std::move(layout_);
-  }
-
-  BodyMesh ReadMeshesOnly() {
-    internal::check_gltf_resources(path_);
-    internal::check_scene_structure(path_);
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
-    if (scene == nullptr || scene->mRootNode == nullptr) {
-      throw InputError(path_, "", "a mesh file assimp can read",
-                       "\"" + std::string(importer.GetErrorString()) + "\"");
-    }
-    scene_ = scene;
-    meshes_only_ = true;
-    Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
-    return std::move(layout_.body);
-  }
-
- private:
-  static std::string NodeField(const std::string& name) { return "node \"" + name + "\""; }
-
-  void Visit(const aiNode* node, const Eigen::Matrix4d& parent, bool in_thruster, int depth) {
-    if (depth > internal::kMaxSceneDepth) {  // formats without a pre-check (FBX, ...)
-      throw InputError(path_, NodeField(node->mName.C_Str()),
-                       "a node hierarchy at most " + std::to_string(internal::kMaxSceneDepth) +
-                           " levels deep",
-                       "deeper nesting");
-    }
-    ++node_count_;
-    const Eigen::Matrix4d world = parent * ToEigen(node->mTransformation);
-    const std::string name = node->mName.C_Str();
-    const bool is_thruster =
-        !meshes_only_ && !in_thruster && std::string_view(name).starts_with(options_.prefix);
-    if (is_thruster) AddThruster(node, name, world);
-    if (!is_thruster && !in_thruster) AddMeshes(node, world);
-    for (unsigned i = 0; i < node->mNumChildren; ++i) {
-      Visit(node->mChildren[i], world, in_thruster || is_thruster, depth + 1);
-    }
-  }
-
-  void AddMeshes(const aiNode* node, const Eigen::Matrix4d& world) {
-    BodyMesh& body = layout_.body;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const aiMesh* mesh = scene_->mMeshes[node->mMeshes[k]];
-      const Eigen::Index first = body.vertices_m.rows();
-      body.vertices_m.conservativeResize(first + mesh->mNumVertices, Eigen::NoChange);
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-        const aiVector3D& p = mesh->mVertices[v];
-        const Eigen::Vector4d at = world * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
-        const Eigen::Vector3d vertex = options_.scale * at.head<3>();
-        // Body vertices are checked like thruster positions: finite, within the input limits.
-        if (!vertex.allFinite() || vertex.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
-          throw InputError(path_, NodeField(node->mName.C_Str()) + " mesh " + std::to_string(k) +
-                                      " vertex " + std::to_string(v),
-                           "a finite position within " + internal::describe(kMaxCoordinate_m) +
-                               " m of the origin",
-                           "(" + internal::describe(vertex.x()) + ", " + internal::describe(vertex.y()) +
-                               ", " + internal::describe(vertex.z()) + ")");
-        }
-        body.vertices_m.row(first + v) = vertex.transpose();
-      }
-      Eigen::Index row = body.triangles.rows();
-      body.triangles.conservativeResize(row + mesh->mNumFaces, Eigen::NoChange);
-      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-        const aiFace& face = mesh->mFaces[f];
-        if (face.mNumIndices != 3) continue;  // points and lines are not body surface
-        for (int c = 0; c < 3; ++c) {
-          body.triangles(row, c) = static_cast<int>(first + face.mIndices[c]);
-        }
-        ++row;
-      }
-      body.triangles.conservativeResize(row, Eigen::NoChange);
-    }
-  }
-
-  // Snaps each component to the grid (relative to `unit`), warning when a value moves by more
-  // than single-precision noise of a vector of size `noise_scale`.
-  Eigen::Vector3d SnapVector(const Eigen::Vector3d& raw, double grid, double noise_scale,
-                             const std::string& what, const char* unit) {
-    if (grid == 0.0) return raw;
-    Eigen::Vector3d snapped;
-    for (int k = 0; k < 3; ++k) {
-      snapped[k] = Snap(raw[k], grid);
-      const double change = std::abs(snapped[k] - raw[k]);
-      if (change > kFloatNoise * noise_scale) {
-        layout_.warnings.push_back(what + " " + "xyz"[k] + " = " + internal::describe(raw[k]) +
-                                   " snapped to " + internal::describe(snapped[k]) + " (moved " +
-                                   internal::describe(change) + unit +
-                                   ", more than single-precision noise; --snap-grid 0 keeps it)");
-      }
-    }
-    return snapped;
-  }
-
-  void AddThruster(const aiNode* node, const std::string& name, const Eigen::Matrix4d& world) {
-    const std::string field = NodeField(name);
-    const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
-    if (!linear.allFinite() || !world.col(3).allFinite()) {
-      throw InputError(path_, field, "a finite transform", "non-finite values");
-    }
-    if (linear.determinant() == 0.0) {
-      throw InputError(path_, field, "an invertible world transform", "a singular one (scale 0?)");
-    }
-    const Eigen::Vector3d raw_position = options_.scale * world.block<3, 1>(0, 3);
-    const Eigen::Vector3d raw_axis = linear * options_.axis;
-    const double largest = raw_axis.cwiseAbs().maxCoeff();
-    if (!(largest > 0.0)) {
-      throw InputError(path_, field, "a non-zero thrust axis", "a zero one");
-    }
-
-    if (raw_position.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
-      throw InputError(path_, field, "a position within 1e6 m of the origin (after --mesh-scale)",
-                       "a component of " + std::to_string(raw_position.cwiseAbs().maxCoeff()) + " m");
-    }
-    if (layout_.thrusters.size() >= static_cast<std::size_t>(kMaxThrusters)) {
-      throw InputError(path_, field, "at most " + std::to_string(kMaxThrusters) + " thruster nodes",
-                       "more");
-    }
-    Thruster thruster;
-    thruster.r_TB_B_m = SnapVector(raw_position, options_.grid, raw_position.cwiseAbs().maxCoeff(),
-                                   field + " position", " m");
-    const Eigen::Vector3d axis =
-        SnapVector(raw_axis / largest, options_.grid, 1.0, field + " direction", "");
-    if (axis.isZero(0.0)) throw InputError(path_, field, "a non-zero thrust axis", "a zero one");
-    thruster.u_T_B = unit_direction(axis);
-
-    internal::ThrusterValues given;
-    std::optional<std::string> id;
-    ReadMetadata(node, field, given, id);
-    thruster.id = id ? *id : DefaultId(name);
-    internal::check_id(thruster.id, path_, field + (id ? " extras.id" : " (the id its name gives)"));
-    internal::apply_values(thruster, given, defaults_,
-                           {path_, field + " extras.", "the sidecar layout's defaults"});
-    layout_.thrusters.push_back(std::move(thruster));
-    node_names_.push_back(name);
-  }
-
-  std::string DefaultId(const std::string& name) const {
-    std::string rest = name.substr(options_.prefix.size());
-    const auto start = rest.find_first_not_of("_-. ");
-    rest = start == std::string::npos ? "" : rest.substr(start);
-    return rest.empty() ? std::to_string(layout_.thrusters.size() + 1) : rest;
-  }
-
-  void ReadMetadata(const aiNode* node, const std::string& field, internal::ThrusterValues& given,
-                    std::optional<std::string>& id) {
-    const aiMetadata* meta = node->mMetaData;
-    if (meta == nullptr) return;
-    for (unsigned i = 0; i < meta->mNumProperties; ++i) {
-      const std::string key = meta->mKeys[i].C_Str();
-      const aiMetadataEntry& entry = meta->mValues[i];
-      const std::string key_field = field + " extras." + key;
-      if (key == "id") {
-        if (entry.mType != AI_AISTRING) {
-          throw InputError(path_, key_field, "a string", "a value of another type");
-        }
-        id = static_cast<const aiString*>(entry.mData)->C_Str();
-        if (id->empty()) throw InputError(path_, key_field, "a non-empty id", "\"\"");
-        continue;
-      }
-      std::optional<double>* slot = key == "max_thrust_N"         ? &given.max_thrust_N
-                                    : key == "min_thrust_N"       ? &given.min_thrust_N
-                                    : key == "isp_s"              ? &given.isp_s
-                                    : key == "failure_rate_per_s" ? &given.failure_rate_per_s
-                                                                  : nullptr;
-      if (slot == nullptr) {
-        if (strict_metadata_) {
-          throw InputError(path_, key_field,
-                           "one of the keys id, max_thrust_N, min_thrust_N, isp_s, "
-                           "failure_rate_per_s",
-                           "unknown key \"" + key + "\"");
-        }
-        // Other formats carry bookkeeping of their own (FBX: IsNull, InheritType, ...); only a
-        // key that looks like a misspelt thruster key is worth a warning.
-        if (LooksLikeThrusterKey(key)) {
-          layout_.warnings.push_back(key_field + " is not a thruster key; ignored");
-        }
-        continue;
-      }
-      const std::optional<double> number = Number(entry);
-      if (!number) throw InputError(path_, key_field, "a number", "a value of another type");
-      internal::check_value(key, *number, path_, key_field);
-      *slot = number;
-    }
-  }
-
-  static bool LooksLikeThrusterKey(std::string key) {
-    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (const char* word : {"thrust", "isp", "failure", "rate"}) {
-      if (key.find(word) != std::string::npos) return true;
-    }
-    return false;
-  }
-
-  static std::optional<double> Number(const aiMetadataEntry& entry) {
-    switch (entry.mType) {
-      case AI_DOUBLE: return *static_cast<const double*>(entry.mData);
-      case AI_FLOAT: return *static_cast<const float*>(entry.mData);
-      case AI_INT32: return *static_cast<const int32_t*>(entry.mData);
-      case AI_UINT64: return static_cast<double>(*static_cast<const uint64_t*>(entry.mData));
-      default: return std::nullopt;
-    }
-  }
-
-  std::string path_;
-  Resolved options_;
-  ThrusterDefaults defaults_;
-  const aiScene* scene_ = nullptr;
-  bool strict_metadata_ = false;
-  bool meshes_only_ = false;
-  int node_count_ = 0;
-  Layout layout_;
-  std::vector<std::string> node_names_;
-};
-
-}  // namespace
 
 SceneOptions SceneOptions::overriding(const SceneOptions& base) const {
   SceneOptions out = base;
@@ -363,17 +44,45 @@ void CheckSceneFile(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The assimp reader, loaded on the first scene (geom/internal/scene_plugin.h).
+internal::SceneEntry SceneReaderEntry() {
+  static const auto entry = [] {
+    std::string error;
+    std::vector<std::string> dirs;
+#ifdef THRUSTSPACE_PLUGIN_DIRS
+    for (const char* dir : {THRUSTSPACE_PLUGIN_DIRS}) dirs.push_back(dir);
+#endif
+    void* address = plugin_entry(internal::kScenePluginFile, internal::kScenePluginEntry,
+                                 reinterpret_cast<const void*>(&body_mesh_from_file), dirs, error);
+    return std::make_pair(reinterpret_cast<internal::SceneEntry>(address), error);
+  }();
+  if (entry.first == nullptr) throw std::runtime_error("scene files: " + entry.second);
+  return entry.first;
+}
+
+Layout ReadScene(const std::string& path, const SceneOptions& options, const ThrusterDefaults& defaults,
+                 bool meshes_only) {
+  CheckSceneFile(path);
+  Layout out;
+  std::exception_ptr failure;
+  SceneReaderEntry()(path, options, defaults, meshes_only, out, failure);
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+}  // namespace
+
 Layout layout_from_scene(const std::string& path, const SceneOptions& options,
                          const ThrusterDefaults& defaults) {
-  CheckSceneFile(path);
-  return SceneReader(path, Resolve(options, path), defaults).Read();
+  return ReadScene(path, options, defaults, false);
 }
 
 BodyMesh body_mesh_from_file(const std::string& path, double scale) {
-  CheckSceneFile(path);
   SceneOptions options;
   options.mesh_scale = scale;
-  return SceneReader(path, Resolve(options, path), {}).ReadMeshesOnly();
+  return ReadScene(path, options, {}, true).body;
 }
 
 }  // namespace thrustspace::geom

@@ -10,6 +10,13 @@ add_library(thrustspace_reliability
 thrustspace_library(thrustspace_reliability reliability)
 target_include_directories(thrustspace_reliability PRIVATE "${BUDDY_INCLUDE_DIR}")
 target_link_libraries(thrustspace_reliability PUBLIC thrustspace::geom PRIVATE "${BUDDY_LIBRARY}")
+# NSGA-II (pagmo2, TBB) is a plugin loaded by optimize_layout on first use (geom/plugin.h).
 find_package(Pagmo 2.18 REQUIRED)
 find_package(TBB REQUIRED)
-target_link_libraries(thrustspace_reliability PRIVATE Pagmo::pagmo TBB::tbb)
+add_library(thrustspace_nsga2 MODULE internal/nsga2_optimizer.cpp)
+thrustspace_module(thrustspace_nsga2)
+set_target_properties(thrustspace_nsga2 PROPERTIES PREFIX "lib")
+target_link_libraries(thrustspace_nsga2 PRIVATE thrustspace_reliability Pagmo::pagmo TBB::tbb)
+target_compile_definitions(thrustspace_reliability PRIVATE
+  "THRUSTSPACE_PLUGIN_DIRS=\"${CMAKE_INSTALL_FULL_LIBDIR}\",\"${CMAKE_LIBRARY_OUTPUT_DIRECTORY}\"")
+install(TARGETS thrustspace_nsga2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,89 +1,16 @@
 #include "reliability/layout_optimizer.h"
 
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/batch_evaluators/thread_bfe.hpp>
-#include <pagmo/bfe.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-#include <pagmo/utils/multi_objective.hpp>
-#include <tbb/global_control.h>
-
-#include <algorithm>
 #include <cmath>
-#include <memory>
-#include <random>
-#include <set>
+#include <cstdio>
+#include <exception>
+#include <string>
 
-#include "geom/audit.h"
 #include "geom/input_error.h"
+#include "geom/plugin.h"
+#include "reliability/internal/nsga2_plugin.h"
 
 namespace thrustspace::reliability {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-struct Evaluation {
-  int redundancy_level = -1;
-  uint64_t small_subsets = 0;           // failure subsets of at most K thrusters
-  uint64_t small_subsets_defeated = 0;  // of those, the ones that leave the layout inactive
-  std::vector<uint64_t> active;
-  double reliability = 0.0;
-  std::optional<double> required_thrust_N;
-};
-
-Evaluation Evaluate(const std::vector<double>& x, const OptimizerOptions& o) {
-  const geom::Layout layout = layout_from_variables(x, o);
-  geom::AuditOptions audit_options;
-  audit_options.sphere_radius = o.sphere_radius_Nm;
-  audit_options.tolerate = o.redundancy;
-  audit_options.threads = 1;  // the batch evaluator parallelises across layouts
-  const geom::AuditSummary s = geom::audit(layout, audit_options);
-  Evaluation e;
-  e.redundancy_level = s.redundancy_level;
-  e.active = s.active_states_by_failures;
-  e.reliability = reliability_from_active_states(
-      e.active, o.thrusters, std::exp(-o.failure_rate_per_s * o.duration_s));
-  e.required_thrust_N = s.required_thrust_N;
-  for (int k = 0; k <= o.redundancy && k < static_cast<int>(e.active.size()); ++k) {
-    e.small_subsets += s.subsets_by_failures[k];
-    e.small_subsets_defeated += s.subsets_by_failures[k] - s.active_states_by_failures[k];
-  }
-  return e;
-}
-
-// The pagmo user-defined problem: continuous angles first, the z sides as integers last.
-struct LayoutProblem {
-  OptimizerOptions options;
-
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    const Evaluation e = Evaluate(x, options);
-    if (e.redundancy_level < options.redundancy || !e.required_thrust_N) {
-      // Worse than every feasible layout, and graded by how many failure subsets of at most K
-      // thrusters still defeat it, so that the search is led towards the feasible region.
-      const double share = static_cast<double>(e.small_subsets_defeated) /
-                           static_cast<double>(std::max<uint64_t>(e.small_subsets, 1));
-      return {1.0 + share, 1e6 * (1.0 + share)};
-    }
-    return {1.0 - e.reliability, *e.required_thrust_N};
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    const int n = options.thrusters;
-    pagmo::vector_double lo, hi;
-    for (int i = 0; i < n; ++i) {
-      lo.insert(lo.end(), {-kPi, -kPi / 2, -kPi});
-      hi.insert(hi.end(), {kPi, kPi / 2, kPi});
-    }
-    for (int i = 0; i < n; ++i) {
-      lo.push_back(0.0);
-      hi.push_back(1.0);
-    }
-    return {lo, hi};
-  }
-  pagmo::vector_double::size_type get_nobj() const { return 2; }
-  pagmo::vector_double::size_type get_nix() const { return options.thrusters; }
-  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
-  std::string get_name() const { return "thrustspace layout (reliability, required thrust)"; }
-};
 
 void Check(bool ok, const std::string& flag, const std::string& expected, double found) {
   if (!ok) {
@@ -156,106 +83,22 @@ void check_optimizer_options(const OptimizerOptions& o) {
 
 OptimizerResult optimize_layout(const OptimizerOptions& o) {
   check_optimizer_options(o);
-
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0) {
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                   static_cast<std::size_t>(o.threads));
-  }
-  LayoutProblem udp;
-  udp.options = o;
-  udp.options.on_generation = nullptr;
-  const pagmo::problem problem{udp};
-  const pagmo::bfe evaluator{pagmo::thread_bfe{}};
-  // Paper 1 Table 3: crossover fraction 0.8; mutation one variable per individual on average.
-  pagmo::nsga2 algorithm(1u, o.crossover, 10.0, 1.0 / (4.0 * o.thrusters), 20.0, o.seed);
-  algorithm.set_bfe(evaluator);
-  pagmo::population population(problem, evaluator, static_cast<pagmo::population::size_type>(o.population),
-                               o.seed);
-  for (int g = 0; g < o.generations; ++g) {
-    population = algorithm.evolve(population);
-    if (o.on_generation) {
-      double best = 0.0;
-      for (const auto& f : population.get_f()) {
-        if (f[0] <= 1.0) best = std::max(best, 1.0 - f[0]);
-      }
-      o.on_generation(g + 1, o.generations, best);
-    }
-  }
-
+  // NSGA-II lives in a plugin (pagmo2, Boost and TBB are loaded only here: internal/nsga2_plugin.h).
+  static const auto run = [] {
+    std::string error;
+    std::vector<std::string> dirs;
+#ifdef THRUSTSPACE_PLUGIN_DIRS
+    for (const char* dir : {THRUSTSPACE_PLUGIN_DIRS}) dirs.push_back(dir);
+#endif
+    void* entry = geom::plugin_entry(internal::kNsga2PluginFile, internal::kNsga2PluginEntry,
+                                     reinterpret_cast<const void*>(&check_optimizer_options), dirs, error);
+    return std::make_pair(reinterpret_cast<internal::Nsga2Entry>(entry), error);
+  }();
+  if (run.first == nullptr) throw std::runtime_error("optimize_layout: " + run.second);
   OptimizerResult result;
-  result.evaluations = population.get_problem().get_fevals();
-  std::vector<pagmo::vector_double> xs = population.get_x();
-  std::vector<pagmo::vector_double> fs = population.get_f();
-
-  // Polish: (1+1)-ES with the 1/5 success rule on the continuous variables of the most reliable
-  // feasible member (ties: the lowest thrust), accepting only moves that keep its reliability.
-  if (o.polish_evaluations > 0) {
-    std::size_t best = fs.size();
-    for (std::size_t k = 0; k < fs.size(); ++k) {
-      if (fs[k][0] <= 1.0 && (best == fs.size() || fs[k] < fs[best])) best = k;
-    }
-    if (best < fs.size()) {
-      std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + 7);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      pagmo::vector_double x = xs[best], f = fs[best];
-      double sigma = 0.05;
-      int successes = 0;
-      const auto [lo, hi] = udp.get_bounds();
-      for (int k = 1; k <= o.polish_evaluations; ++k) {
-        pagmo::vector_double y = x;
-        for (int v = 0; v < 3 * o.thrusters; ++v) {
-          y[v] = std::clamp(y[v] + sigma * normal(rng), lo[v], hi[v]);
-        }
-        const pagmo::vector_double g = udp.fitness(y);
-        ++result.polish_evaluations;
-        if (g[0] <= f[0] && g[1] < f[1]) {
-          x = y, f = g;
-          ++successes;
-        }
-        if (k % 20 == 0) {
-          sigma *= successes > 4 ? 1.5 : 0.7;
-          sigma = std::clamp(sigma, 1e-6, 0.5);
-          successes = 0;
-        }
-      }
-      xs.push_back(x);
-      fs.push_back(f);
-    }
-  }
-
-  std::vector<pagmo::vector_double> feasible_f;
-  std::vector<std::size_t> feasible_index;
-  for (std::size_t k = 0; k < fs.size(); ++k) {
-    if (fs[k][0] <= 1.0) {
-      feasible_f.push_back(fs[k]);
-      feasible_index.push_back(k);
-      result.feasible_points.emplace_back(1.0 - fs[k][0], fs[k][1]);
-    }
-  }
-  result.feasible_in_final_population = static_cast<int>(feasible_f.size());
-  if (feasible_f.empty()) return result;
-  const auto front = pagmo::non_dominated_front_2d(feasible_f);
-  std::vector<std::size_t> chosen;
-  for (auto k : front) chosen.push_back(feasible_index[k]);
-  std::sort(chosen.begin(), chosen.end(), [&](std::size_t a, std::size_t b) {
-    return fs[a] != fs[b] ? fs[a] < fs[b] : xs[a] < xs[b];
-  });
-  std::set<pagmo::vector_double> seen;
-  for (std::size_t k : chosen) {
-    if (!seen.insert(fs[k]).second) continue;  // one layout per objective pair
-    const Evaluation e = Evaluate(xs[k], o);
-    OptimizedLayout out;
-    out.variables = xs[k];
-    out.layout = layout_from_variables(xs[k], o);
-    out.redundancy_level = e.redundancy_level;
-    out.active_states_by_failures = e.active;
-    for (uint64_t a : e.active) out.active_states += a;
-    out.reliability = e.reliability;
-    out.required_thrust_N = *e.required_thrust_N;
-    for (geom::Thruster& t : out.layout.thrusters) t.max_thrust_N = out.required_thrust_N;
-    result.front.push_back(std::move(out));
-  }
+  std::exception_ptr failure;
+  run.first(o, result, failure);
+  if (failure) std::rethrow_exception(failure);
   return result;
 }
 

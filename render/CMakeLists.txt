@@ -16,7 +16,6 @@ add_library(thrustspace_render
 )
 thrustspace_library(thrustspace_render render)
 target_link_libraries(thrustspace_render PUBLIC thrustspace::geom PRIVATE PkgConfig::CAIRO)
-target_link_libraries(thrustspace_render PRIVATE ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   # A plugin loaded on the first 3-D figure (render/internal/osmesa_renderer.h), so that OSMesa and
   # the LLVM behind it are loaded only by the commands that draw in 3-D.
@@ -31,12 +30,14 @@ if(OSMESA_FOUND)
 else()
   message(STATUS "thrustspace: no OSMesa - 3-D figures off (install libosmesa6-dev)")
 endif()
-# Whatever draws 3-D figures builds the plugin with it (the plugin links the render library, so
-# the render library itself cannot depend on it).
-function(thrustspace_needs_renderer target)
-  if(TARGET thrustspace_osmesa)
-    add_dependencies(${target} thrustspace_osmesa)
-  endif()
+# Whatever may read a scene, draw in 3-D or optimise builds the plugins with it (a plugin links the
+# library that loads it, so that library itself cannot depend on it).
+function(thrustspace_needs_plugins target)
+  foreach(plugin IN ITEMS thrustspace_osmesa thrustspace_nsga2 thrustspace_assimp)
+    if(TARGET ${plugin})
+      add_dependencies(${target} ${plugin})
+    endif()
+  endforeach()
 endfunction()
 # Tests and benchmarks ask whether 3-D figures are built.
 set(THRUSTSPACE_HAS_OSMESA ${OSMESA_FOUND} CACHE INTERNAL "OSMesa found")

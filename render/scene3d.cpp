@@ -1,13 +1,11 @@
 #include "render/scene3d.h"
 
-#include <dlfcn.h>
-
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include "geom/plugin.h"
 #include "render/internal/osmesa_renderer.h"
 
 namespace thrustspace::render {
@@ -33,47 +31,25 @@ View3d view_named(const std::string& name) {
 
 namespace {
 
-// The OSMesa plugin, loaded once on first use and never unloaded. Looked for beside the library
-// that holds this function (the shared render library, or the executable it is linked into), then
-// in the install tree's and the build tree's library folders.
+// The OSMesa plugin, loaded once on first use and never unloaded (geom/plugin.h).
 struct OsMesaPlugin {
   Renderer3d* (*make)() = nullptr;
   std::string error;
 };
 
 [[maybe_unused]] OsMesaPlugin LoadOsMesaPlugin() {
-  std::vector<std::filesystem::path> candidates;
-  Dl_info self{};
-  if (::dladdr(reinterpret_cast<void*>(&make_renderer3d), &self) != 0 && self.dli_fname != nullptr) {
-    candidates.push_back(std::filesystem::path(self.dli_fname).parent_path() /
-                         internal::kOsMesaPluginFile);
-  }
+  std::vector<std::string> dirs;
 #ifdef THRUSTSPACE_OSMESA_PLUGIN_DIRS
-  for (const char* dir : {THRUSTSPACE_OSMESA_PLUGIN_DIRS}) {
-    candidates.push_back(std::filesystem::path(dir) / internal::kOsMesaPluginFile);
-  }
+  for (const char* dir : {THRUSTSPACE_OSMESA_PLUGIN_DIRS}) dirs.push_back(dir);
 #endif
   OsMesaPlugin plugin;
-  for (const std::filesystem::path& path : candidates) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) continue;
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) {
-      plugin.error = "the 3-D renderer " + path.string() + " does not load: " + ::dlerror();
-      return plugin;
-    }
-    void* entry = ::dlsym(handle, internal::kOsMesaPluginEntry);
-    if (entry == nullptr) {
-      plugin.error = "the 3-D renderer " + path.string() + " has no " + internal::kOsMesaPluginEntry;
-      return plugin;
-    }
-    plugin.make = reinterpret_cast<Renderer3d* (*)()>(entry);
+  void* entry = geom::plugin_entry(internal::kOsMesaPluginFile, internal::kOsMesaPluginEntry,
+                                   reinterpret_cast<const void*>(&make_renderer3d), dirs, plugin.error);
+  if (entry == nullptr) {
+    plugin.error += " - 3-D figures are off";
     return plugin;
   }
-  std::string looked;
-  for (const std::filesystem::path& path : candidates) looked += (looked.empty() ? "" : ", ") + path.string();
-  plugin.error = "the 3-D renderer plugin " + std::string(internal::kOsMesaPluginFile) +
-                 " is missing (looked for " + looked + ") - 3-D figures are off";
+  plugin.make = reinterpret_cast<Renderer3d* (*)()>(entry);
   return plugin;
 }
 

@@ -6,6 +6,9 @@ add_library(thrustspace_test_support INTERFACE)
 target_include_directories(thrustspace_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(thrustspace_test_support INTERFACE
   THRUSTSPACE_LAYOUTS_DIR="${PROJECT_SOURCE_DIR}/layouts")
+# Every test may read a scene, draw or optimise: the plugins are built before it (followed through
+# this interface library).
+thrustspace_needs_plugins(thrustspace_test_support)
 
 # Every file in layouts/ is listed here once; tests/geom/layouts_test.cpp fails when a file in the
 # folder is missing from this list, so no layout escapes the CLI run below.

@@ -150,7 +150,8 @@ bool Deserialise(const std::string& bytes, const DpProblem& problem, DpPolicy& p
   }
   std::sort(allowed.begin(), allowed.end());
   for (float value : table) {
-    if (!std::binary_search(allowed.begin(), allowed.end(), value)) return false;
+    // (NaN compares equivalent to everything in a binary search: check it first.)
+    if (!std::isfinite(value) || !std::binary_search(allowed.begin(), allowed.end(), value)) return false;
   }
   policy = DpPolicy(problem, std::move(g1), std::move(g2), std::move(table));
   return true;

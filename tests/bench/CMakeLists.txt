@@ -21,7 +21,7 @@ add_executable(render_bench render_bench.cpp)
 thrustspace_module(render_bench)
 target_link_libraries(render_bench PRIVATE thrustspace::render thrustspace_test_support
   benchmark::benchmark)
-thrustspace_needs_renderer(render_bench)
+thrustspace_needs_plugins(render_bench)
 add_executable(report_bench report_bench.cpp)
 thrustspace_module(report_bench)
 target_link_libraries(report_bench PRIVATE thrustspace_test_support benchmark::benchmark)
@@ -35,3 +35,19 @@ target_link_libraries(six_dof_bench PRIVATE thrustspace::sim thrustspace_test_su
 # The start-up benchmark script, once as a smoke so that it cannot rot (no timing asserted).
 add_test(NAME bench.startup_smoke
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/startup_bench.sh" "$<TARGET_FILE:thrustspace>" 1)
+
+# Every benchmark binary runs once in the Release suite as a smoke test, on its cheapest case, so
+# that none can rot unnoticed (no timing asserted; BENCHMARKS.md has the real runs). The report and
+# the 6-DOF policies take tens of seconds per iteration: those two only list their cases.
+foreach(smoke IN ITEMS "ams_bench:BM_ExactAttainableSet/8$" "audit_bench:BM_AuditFullConfig1$"
+                       "reliability_bench:BM_CutSetReliability/24$" "alloc_bench:BM_Allocate/pinv$"
+                       "sim_bench:BM_Simulate400s/lp_config3" "render_bench:BM_AmsFigure/512$")
+  string(REPLACE ":" ";" parts "${smoke}")
+  list(GET parts 0 bench)
+  list(GET parts 1 filter)
+  add_test(NAME bench.${bench}_smoke
+    COMMAND ${bench} "--benchmark_filter=${filter}" --benchmark_min_time=0.01)
+endforeach()
+foreach(bench IN ITEMS report_bench six_dof_bench)
+  add_test(NAME bench.${bench}_smoke COMMAND ${bench} --benchmark_list_tests=true)
+endforeach()

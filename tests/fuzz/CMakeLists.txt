@@ -1,6 +1,7 @@
 add_library(thrustspace_fuzz_targets STATIC fuzz_targets.cpp)
 thrustspace_module(thrustspace_fuzz_targets)
 target_link_libraries(thrustspace_fuzz_targets PUBLIC thrustspace::geom thrustspace::sim)
+thrustspace_needs_plugins(thrustspace_fuzz_targets)
 
 # Replays tests/fuzz/regressions/ and the seed layouts in every test run.
 add_executable(fuzz_regression_tests fuzz_regression_test.cpp)

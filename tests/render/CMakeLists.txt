@@ -8,5 +8,5 @@ target_link_libraries(render_tests PRIVATE
   thrustspace::render thrustspace_test_support GTest::gmock GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE
   THRUSTSPACE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
-thrustspace_needs_renderer(render_tests)
+thrustspace_needs_plugins(render_tests)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
