@@ -2,6 +2,7 @@
 
 #include <bdd.h>
 
+#include <algorithm>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -26,9 +27,9 @@ void Prepare(int variables) {
     bdd_error_hook(OnError);
     bdd_gbc_hook(nullptr);  // no garbage-collection chatter on stdout
     bdd_setmaxincrease(1 << 22);
-    // A bound on the node table (20 bytes a node: 400 MB), so that a layout whose cut-set
-    // function has no small BDD is refused instead of growing without end.
-    bdd_setmaxnodenum(kMaxBddNodes);
+    // A bound on the node table (20 bytes a node: 80 MB), so that memory stays bounded between
+    // the function-size checks of the constructor.
+    bdd_setmaxnodenum(kMaxBddTableNodes);
     ready = true;
   }
   if (bdd_varnum() < variables) bdd_setvarnum(variables);
@@ -40,8 +41,8 @@ void Check(const char* what) {
     g_error = 0;
     if (code == BDD_NODENUM || code == BDD_MEMORY) {
       bdd_gbc();  // give the table back for the next layout
-      throw BddTooLarge(std::string("the cut-set BDD needs more than ") + std::to_string(kMaxBddNodes) +
-                        " nodes (" + what + ")");
+      throw BddTooLarge(std::string("BuDDy's node table is full (") + std::to_string(kMaxBddTableNodes) +
+                        " nodes) " + what);
     }
     throw std::runtime_error(std::string("BuDDy ") + what + ": " + bdd_errstring(code));
   }
@@ -54,11 +55,20 @@ CutSetBdd::CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_set
   std::lock_guard<std::mutex> guard(Lock());
   Prepare(std::max(thrusters, 1));
   bdd failed = bddfalse;
-  for (const std::vector<int>& cut : cut_sets) {
+  for (std::size_t k = 0; k < cut_sets.size(); ++k) {
+    std::vector<int> cut = cut_sets[k];
+    std::sort(cut.begin(), cut.end());
     bdd all = bddtrue;
-    for (int i : cut) all &= bdd_ithvar(i);
+    // From the last variable up, so that each conjunction only adds a node on top (linear).
+    for (auto i = cut.rbegin(); i != cut.rend(); ++i) all &= bdd_ithvar(*i);
     failed |= all;
     Check("building the cut-set function");
+    const int size = bdd_nodecount(failed);
+    if (size > kMaxBddNodes) {
+      throw BddTooLarge("its diagram passed " + std::to_string(kMaxBddNodes) + " nodes (" +
+                        std::to_string(size) + ") after " + std::to_string(k + 1) + " of the " +
+                        std::to_string(cut_sets.size()) + " cut sets");
+    }
   }
   // Compile to arrays in post-order, so that evaluation needs neither BuDDy nor its lock.
   const int root = failed.id();

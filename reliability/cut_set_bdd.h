@@ -5,8 +5,15 @@
 
 namespace thrustspace::reliability {
 
-// Beyond this many BDD nodes (about 400 MB) the construction stops with BddTooLarge.
-inline constexpr int kMaxBddNodes = 20000000;
+// Beyond this many nodes in the failure function's diagram the construction stops with BddTooLarge.
+// The bound is on the function itself (checked after every cut set is added, so the work before a
+// refusal is bounded too: a 200-thruster random layout, 3,088 cut sets of ~98 thrusters, is refused
+// after ~200 of them, in seconds), and it is deterministic: it does not depend on what BuDDy's
+// shared table held before. Paper layouts need tens of nodes; structured 44-64 thruster layouts
+// thousands.
+inline constexpr int kMaxBddNodes = 500000;
+// BuDDy's node table (20 bytes a node) is capped too, for the garbage between collections.
+inline constexpr int kMaxBddTableNodes = 8 * kMaxBddNodes;
 struct BddTooLarge : std::length_error {
   using std::length_error::length_error;
 };

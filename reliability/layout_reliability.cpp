@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <string>
 
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -100,7 +103,35 @@ double MeanTimeToFailure(const std::function<double(double)>& reliability_at, do
   return sum;
 }
 
+std::string BracketText(std::pair<double, double> bracket) {
+  // 3 significant digits move a value by at most 0.5 %, inside the 1 % outward margin.
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "proven without the diagram: the layout unreliability lies in [%.3g, %.3g] (its "
+                "most probable cut set; the union bound over all of them)",
+                bracket.first, bracket.second);
+  return text;
+}
+
 }  // namespace
+
+std::pair<double, double> unreliability_bracket(const std::vector<std::vector<int>>& cut_sets,
+                                                const std::vector<double>& q) {
+  // Long double products: no underflow above ~1e-4900; a term below that is covered by adding
+  // the smallest long double to each.
+  long double lower = 0.0L, upper = 0.0L;
+  for (const std::vector<int>& cut : cut_sets) {
+    long double product = 1.0L;
+    for (int i : cut) product *= q.at(i);
+    lower = std::max(lower, product);
+    upper += product + std::numeric_limits<long double>::denorm_min();
+  }
+  // To double: round the lower bound down and the upper bound up, beside the 1 % margins.
+  const double low = std::nextafter(static_cast<double>(lower * 0.99L), 0.0);
+  const double high = std::min(1.0, std::nextafter(static_cast<double>(upper * 1.01L), 2.0) +
+                                        std::numeric_limits<double>::denorm_min());
+  return {std::max(0.0, low), high};
+}
 
 LayoutReliability layout_reliability(const geom::Layout& layout, const ReliabilityOptions& options) {
   LayoutReliability out;
@@ -134,7 +165,8 @@ LayoutReliability layout_reliability(const geom::Layout& layout, const Reliabili
                            "a layout whose cut-set function has a BDD of at most " +
                                std::to_string(kMaxBddNodes) + " nodes",
                            std::to_string(out.minimal_cut_sets.size()) + " minimal cut sets: " +
-                               error.what());
+                               error.what() + "; " +
+                               BracketText(unreliability_bracket(out.minimal_cut_sets, q)));
   }
   const CutSetBdd& bdd = *built;
   out.bdd_nodes = bdd.nodes();

@@ -56,4 +56,12 @@ struct LayoutReliability {
 // than kMaxEnumerationThrusters thrusters.
 LayoutReliability layout_reliability(const geom::Layout& layout, const ReliabilityOptions& options);
 
+// A proven bracket on P(some minimal cut set has failed entirely) that needs no diagram: the most
+// probable cut set's probability below, the union bound (sum over cut sets, capped at 1) above,
+// for independent failure probabilities q indexed by thruster. Each bound is rounded outward by
+// 1 % so that it holds despite the rounding of the products. Used in the refusal of a layout whose
+// diagram is too large.
+std::pair<double, double> unreliability_bracket(const std::vector<std::vector<int>>& cut_sets,
+                                                const std::vector<double>& q);
+
 }  // namespace thrustspace::reliability

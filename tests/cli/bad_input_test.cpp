@@ -262,5 +262,28 @@ TEST(BadInput, EveryCaseExitsCleanlyWithFileFieldAndExpectation) {
   }
 }
 
+// Issue 25 item 6, through a sidecar: the deep chain is reached by `import.mesh` of a JSON layout,
+// and the refusal names the scene file it is in.
+TEST(BadInput, SidecarImportOfADeepSceneIsRefusedNamingTheScene) {
+  const TempDir dir;
+  const std::string scene = dir.Write("deep.gltf", DeepGltf(20000));
+  const std::string collada = dir.Write("deep.dae", DeepCollada(10000));
+  for (const std::string& mesh : {std::string("deep.gltf"), std::string("deep.dae")}) {
+    SCOPED_TRACE(mesh);
+    const std::string sidecar = dir.Write("sidecar.json", R"({"format": "thrustspace-layout/1",
+      "name": "sidecar", "import": {"mesh": ")" + mesh + R"(", "thrust_axis": "-z"}})");
+    const std::string out = dir.File("out.jsonl");
+    for (const std::string& command : {"info '" + sidecar + "'",
+                                       "audit '" + sidecar + "' --jsonl '" + out + "'"}) {
+      const CliResult r = RunIn(dir, command);
+      EXPECT_EQ(r.exit_code, 3) << r.err;
+      EXPECT_THAT(r.err, HasSubstr("expected a node hierarchy at most 256 levels deep"));
+      EXPECT_THAT(r.err, HasSubstr(mesh == "deep.gltf" ? scene : collada));
+      EXPECT_TRUE(r.out.empty()) << r.out;
+      EXPECT_FALSE(fs::exists(out));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

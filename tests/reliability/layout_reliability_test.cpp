@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -229,6 +230,46 @@ TEST(CutSetBdd, GradientIsTheBirnbaumDifference) {
     EXPECT_NEAR(gradient[i], bdd.failure_probability(failed) - bdd.failure_probability(works),
                 1e-15);
   }
+}
+
+// Issue 25 item 8: 200 thrusters used to run the BDD construction without end. Now the diagram's
+// size is bounded as it is built, and the refusal carries a proven bracket on the answer.
+TEST(LayoutReliability, TwoHundredRandomThrustersAreRefusedWithAProvenBracket) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Eigen::Vector3d> columns;
+  for (int i = 0; i < 200; ++i) columns.emplace_back(normal(rng), normal(rng), normal(rng));
+  const geom::Layout layout = MatrixLayout(columns, {1e-4});
+  ReliabilityOptions options;
+  options.method = Method::kCutSets;
+  EXPECT_THAT([&] { layout_reliability(layout, options); },
+              ::testing::ThrowsMessage<geom::InputError>(::testing::AllOf(
+                  ::testing::HasSubstr("at most 500000 nodes"), ::testing::HasSubstr("cut sets"),
+                  ::testing::HasSubstr("unreliability lies in ["))));
+}
+
+// The bracket of that refusal, against the exact diagram on random small cut-set families.
+TEST(LayoutReliability, UnreliabilityBracketHoldsTheExactValue) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> probability(0.0, 0.3);
+  std::uniform_int_distribution<int> size(1, 4), member(0, 7), count(1, 12);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::vector<int>> cuts(count(rng));
+    for (auto& cut : cuts) {
+      const int k = size(rng);
+      for (int j = 0; j < k; ++j) cut.push_back(member(rng));
+      std::sort(cut.begin(), cut.end());
+      cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+    }
+    std::vector<double> q(8);
+    for (double& x : q) x = probability(rng);
+    const double exact = CutSetBdd(8, cuts).failure_probability(q);
+    const auto [low, high] = unreliability_bracket(cuts, q);
+    EXPECT_LE(low, exact) << "trial " << trial;
+    EXPECT_GE(high, exact) << "trial " << trial;
+  }
+  // Tiny products do not round the upper bound to zero.
+  EXPECT_GT(unreliability_bracket({{0, 1, 2, 3}}, {1e-90, 1e-90, 1e-90, 1e-90}).second, 0.0);
 }
 
 }  // namespace
