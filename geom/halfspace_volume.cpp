@@ -1,4 +1,5 @@
 #include "geom/halfspace_volume.h"
+#include "geom/internal/fast_hull.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Gmpq.h>
@@ -13,10 +14,65 @@
 #include <vector>
 
 namespace thrustspace::geom {
+namespace {
+
+using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+internal::FastHull Hull(const std::vector<Fast::Point_3>& points) {
+  CGAL::Surface_mesh<Fast::Point_3> mesh;
+  CGAL::convex_hull_3(points.begin(), points.end(), mesh);
+  internal::FastHull hull;
+  std::vector<int> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
+  for (const auto v : mesh.vertices()) {
+    const Fast::Point_3& p = mesh.point(v);
+    index[v.idx()] = static_cast<int>(hull.vertices.size());
+    hull.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  std::vector<int> polygon;
+  for (const auto face : mesh.faces()) {
+    polygon.clear();
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) {
+      polygon.push_back(index[v.idx()]);
+    }
+    // CGAL's hull faces are triangles; a larger polygon would enter as a fan.
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+      hull.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
+    }
+  }
+  return hull;
+}
+
+// Six times the signed volume of a closed triangulated hull, exactly (a fan from each face).
+CGAL::Gmpq SixVolume(const internal::FastHull& hull) {
+  CGAL::Gmpq six_volume = 0;
+  for (const std::array<int, 3>& face : hull.faces) {
+    std::array<std::array<CGAL::Gmpq, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& p = hull.vertices[face[k]];
+      c[k] = {CGAL::Gmpq(p.x()), CGAL::Gmpq(p.y()), CGAL::Gmpq(p.z())};
+    }
+    const auto& a = c[0];
+    const auto& b = c[1];
+    const auto& d = c[2];
+    six_volume += a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                  a[2] * (b[0] * d[1] - b[1] * d[0]);
+  }
+  return six_volume;
+}
+
+}  // namespace
+
+namespace internal {
+FastHull fast_convex_hull(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<Fast::Point_3> cgal;
+  cgal.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) cgal.emplace_back(p.x(), p.y(), p.z());
+  return Hull(cgal);
+}
+}  // namespace internal
 
 double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                      const Eigen::Ref<const Eigen::VectorXd>& b) {
-  using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
   const int k = static_cast<int>(a.rows());
   const double scale = b.cwiseAbs().maxCoeff();
   std::vector<Fast::Point_3> vertices;
@@ -25,19 +81,13 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
     // hull of the dual points a_k / b_k (a vertex x satisfies q . x = 1 for its facet's points q).
     std::vector<Fast::Point_3> dual;
     for (int i = 0; i < k; ++i) dual.emplace_back(a(i, 0) / b[i], a(i, 1) / b[i], a(i, 2) / b[i]);
-    CGAL::Surface_mesh<Fast::Point_3> dual_hull;
-    CGAL::convex_hull_3(dual.begin(), dual.end(), dual_hull);
-    if (dual_hull.number_of_faces() == 0) return 0.0;  // flat dual: unbounded polytope
-    for (const auto face : dual_hull.faces()) {
+    const internal::FastHull dual_hull = Hull(dual);
+    if (dual_hull.faces.empty()) return 0.0;  // flat dual: unbounded polytope
+    for (const std::array<int, 3>& face : dual_hull.faces) {
       Eigen::Matrix3d m;
-      int row = 0;
-      for (const auto v : CGAL::vertices_around_face(dual_hull.halfedge(face), dual_hull)) {
-        if (row == 3) break;
-        const Fast::Point_3& q = dual_hull.point(v);
-        m.row(row++) << q.x(), q.y(), q.z();
-      }
+      for (int row = 0; row < 3; ++row) m.row(row) = dual_hull.vertices[face[row]].transpose();
       const Eigen::FullPivLU<Eigen::Matrix3d> lu(m);
-      if (row < 3 || !lu.isInvertible()) continue;
+      if (!lu.isInvertible()) continue;
       const Eigen::Vector3d x = lu.solve(Eigen::Vector3d::Ones());
       vertices.emplace_back(x[0], x[1], x[2]);
     }
@@ -77,24 +127,9 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
   std::vector<Fast::Point_3> separated;
   for (const auto& [key, p] : clusters) separated.push_back(p);
   if (separated.size() < 4) return 0.0;
-  CGAL::Surface_mesh<Fast::Point_3> hull;
-  CGAL::convex_hull_3(separated.begin(), separated.end(), hull);
-  if (hull.number_of_faces() == 0) return 0.0;
-  CGAL::Gmpq six_volume = 0;
-  for (const auto face : hull.faces()) {
-    std::vector<std::array<CGAL::Gmpq, 3>> corner;
-    for (const auto v : CGAL::vertices_around_face(hull.halfedge(face), hull)) {
-      const Fast::Point_3& p = hull.point(v);
-      corner.push_back({CGAL::Gmpq(p.x()), CGAL::Gmpq(p.y()), CGAL::Gmpq(p.z())});
-    }
-    for (std::size_t k = 1; k + 1 < corner.size(); ++k) {  // a fan: exact, any triangulation
-      const auto& a = corner[0];
-      const auto& b = corner[k];
-      const auto& c = corner[k + 1];
-      six_volume += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                    a[2] * (b[0] * c[1] - b[1] * c[0]);
-    }
-  }
+  const internal::FastHull hull = Hull(separated);
+  if (hull.faces.empty()) return 0.0;
+  const CGAL::Gmpq six_volume = SixVolume(hull);
   return std::abs(CGAL::to_double(six_volume / 6));
 }
 

@@ -1,14 +1,13 @@
 #include "geom/polytope_check.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <Eigen/LU>
+#include <CGAL/Exact_rational.h>
 #include <CGAL/Gmpq.h>
 
 #include <algorithm>
@@ -20,6 +19,7 @@
 
 #include "geom/internal/exact_attainable_set.h"
 #include "geom/internal/fast_attainable_set.h"
+#include "geom/internal/fast_hull.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -125,7 +125,6 @@ std::set<Triple> HullVertices(const std::vector<Triple>& corners, int dimension,
 
 int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
                              bool exact) {
-  using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
   if (exact) {
     const internal::RationalMatrix columns = internal::exact_effectiveness(layout, options.space);
     std::vector<int> live;
@@ -158,20 +157,18 @@ int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& o
                    columns.col(i));
   }
   const uint64_t count = uint64_t{1} << live.size();
-  std::vector<Fast::Point_3> points;
+  std::vector<Eigen::Vector3d> points;
   points.reserve(count);
-  points.emplace_back(point[0], point[1], point[2]);
+  points.push_back(point);
   uint64_t gray = 0;
   for (uint64_t k = 1; k < count; ++k) {
     const int bit = __builtin_ctzll(k);
     const bool up = !((gray >> bit) & 1);
     gray ^= uint64_t{1} << bit;
     point += up ? step[bit] : Eigen::Vector3d(-step[bit]);
-    points.emplace_back(point[0], point[1], point[2]);
+    points.push_back(point);
   }
-  CGAL::Surface_mesh<Fast::Point_3> hull;
-  CGAL::convex_hull_3(points.begin(), points.end(), hull);
-  return static_cast<int>(hull.number_of_vertices());
+  return static_cast<int>(internal::fast_convex_hull(points).vertices.size());
 }
 
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
@@ -216,7 +213,13 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
         const Point& r = mesh.point(face[(j + 2) % k]);
         planar_convex = CGAL::orientation(p, q, r, p + outward) == CGAL::POSITIVE;
       }
-      if (mesh.add_face(face) == Mesh::null_face()) {
+      // The facet enters the mesh as a fan of triangles (valid for the convex polygon checked
+      // just above): PMP::volume needs triangles, and a fan needs no triangulation package.
+      bool fits = true;
+      for (std::size_t t = 1; t + 1 < k && fits; ++t) {
+        fits = mesh.add_face(face[0], face[t], face[t + 1]) != Mesh::null_face();
+      }
+      if (!fits) {
         fail("a facet polygon does not fit the mesh (non-manifold)");
         break;
       }
@@ -226,7 +229,6 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
     check.mesh_closed = CGAL::is_closed(mesh);
     if (!*check.mesh_closed) fail("facet polygons do not close");
     if (*check.mesh_closed) {
-      CGAL::Polygon_mesh_processing::triangulate_faces(mesh);
       const mpq_class volume = ToMpq(CGAL::exact(CGAL::Polygon_mesh_processing::volume(mesh)));
       check.mesh_volume_matches = volume == exact.volume;
       if (!*check.mesh_volume_matches) {

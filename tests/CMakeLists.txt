@@ -31,7 +31,11 @@ target_compile_definitions(thrustspace_test_support INTERFACE
 add_subdirectory(geom)
 add_subdirectory(reliability)
 add_subdirectory(alloc)
-add_subdirectory(render)
+# The figure library's own tests run in the Release suite only: under the sanitizers, figures are
+# reached the way hostile input reaches them, through the CLI's render tests (cli_tests).
+if(NOT THRUSTSPACE_SANITIZE)
+  add_subdirectory(render)
+endif()
 add_subdirectory(cli)
 add_subdirectory(fuzz)
 add_subdirectory(property)

@@ -1,8 +1,11 @@
 #include "alloc/sim/dp_policy.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -174,6 +177,36 @@ void WriteAtomically(const std::string& path, const std::string& bytes) {
   std::filesystem::rename(temporary, path, ignored);
   if (ignored) std::filesystem::remove(temporary, ignored);
 }
+
+// An exclusive flock(2) on a lock file beside a cache entry, held for the object's lifetime; it
+// blocks until another holder releases it (no polling, no timeout).
+class CacheLock {
+ public:
+  explicit CacheLock(const std::string& path) {
+    std::error_code ignored;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ignored);
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd_ >= 0) {
+      int rc;
+      do {
+        rc = ::flock(fd_, LOCK_EX);
+      } while (rc != 0 && errno == EINTR);
+      if (rc != 0) {
+        ::close(fd_);
+        fd_ = -1;
+      }
+    }
+  }
+  ~CacheLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  CacheLock(const CacheLock&) = delete;
+  CacheLock& operator=(const CacheLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -380,22 +413,36 @@ DpPolicy cached_dp_policy(const DpProblem& problem, const std::string& dir, int 
   const std::size_t head = std::strlen(kCacheMagic) + problem.key().size() + 1;
   const std::size_t n = static_cast<std::size_t>(problem.points);
   const std::size_t expected = head + 8 + 16 * n + 4 * n * n + 8;
-  std::error_code error;
-  if (std::filesystem::is_regular_file(path, error) &&
-      std::filesystem::file_size(path, error) == expected && !error) {
+  const auto try_load = [&](DpPolicy& policy) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error) ||
+        std::filesystem::file_size(path, error) != expected || error) {
+      return false;
+    }
     std::ifstream in(path, std::ios::binary);
     std::string bytes(expected, '\0');
-    if (in.read(bytes.data(), static_cast<std::streamsize>(expected))) {
-      DpPolicy policy;
-      if (Deserialise(bytes, problem, policy)) {
-        if (loaded) *loaded = true;
-        if (progress) progress(1.0);
-        return policy;
-      }
+    return static_cast<bool>(in.read(bytes.data(), static_cast<std::streamsize>(expected))) &&
+           Deserialise(bytes, problem, policy);
+  };
+  DpPolicy policy;
+  if (!try_load(policy)) {
+    // Two processes (or threads) that need the same missing policy compute it once: the second
+    // waits on the first's lock and then reads its file. Without a writable cache folder there is
+    // no lock and each computes its own.
+    // The lock file goes once the entry is written, still under the lock: a waiter then holds a
+    // lock on the removed file and finds the entry written; at worst (an unwritable entry) a
+    // later caller computes the policy again. Nothing is left in the cache folder but entries.
+    const std::string lock_path = path + ".lock";
+    const CacheLock lock(lock_path);
+    if (!lock.held() || !try_load(policy)) {
+      policy = dp_policy(problem, threads, progress);
+      WriteAtomically(path, Serialise(policy));
+      if (lock.held()) ::unlink(lock_path.c_str());
+      return policy;
     }
   }
-  DpPolicy policy = dp_policy(problem, threads, progress);
-  WriteAtomically(path, Serialise(policy));
+  if (loaded) *loaded = true;
+  if (progress) progress(1.0);
   return policy;
 }
 

@@ -36,5 +36,7 @@ if(NOT THRUSTSPACE_SANITIZE)
     sim/simulation_test.cpp
     sim/six_dof_test.cpp
   )
-  gtest_discover_tests(sim_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+  # COST: ctest starts the most expensive tests first (a fresh build has no timing history), so
+  # that two cores are not left with one long test at the end.
+  gtest_discover_tests(sim_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long COST 200)
 endif()

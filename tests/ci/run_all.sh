@@ -59,16 +59,39 @@ sanitizer_tests() {
     ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE long
 }
 fuzz_smoke() {
-  # target and its seed folders (tests/fuzz/README.md)
+  # target and its seed folders (tests/fuzz/README.md); one libFuzzer process per core at a time,
+  # each with its log, all waited for (a crash fails the stage and prints its log).
   local -a targets=("layout_json_fuzzer layouts" "scene_fuzzer tests/fuzz/scene-seeds"
                     "scenario_fuzzer alloc/sim/scenarios tests/fuzz/scenario-seeds" "fail_expression_fuzzer tests/fuzz/fail-seeds")
-  local entry target
+  local entry target seeds failed=0
+  local -a running=()
+  run_fuzzer() {
+    mkdir -p "build-asan/corpus/$1"
+    LSAN_OPTIONS=$lsan "build-asan/tests/fuzz/$1" -max_total_time="$fuzz_seconds" \
+      "build-asan/corpus/$1" "${@:2}" > "build-asan/fuzz-$1.log" 2>&1
+  }
+  finish() {  # wait for one running target; report it
+    local name=$1 pid=$2
+    if wait "$pid"; then
+      echo "fuzz smoke: $name: $(grep -Eo 'Done [0-9]+ runs in [0-9]+ second\(s\)' "build-asan/fuzz-$name.log" || echo done)"
+    else
+      echo "fuzz smoke: $name FAILED:" >&2
+      cat "build-asan/fuzz-$name.log" >&2
+      failed=1
+    fi
+  }
   for entry in "${targets[@]}"; do
     read -r target seeds <<< "$entry"
-    mkdir -p "build-asan/corpus/$target"
-    LSAN_OPTIONS=$lsan "build-asan/tests/fuzz/$target" -max_total_time="$fuzz_seconds" \
-      "build-asan/corpus/$target" $seeds
+    # shellcheck disable=SC2086
+    run_fuzzer "$target" $seeds &
+    running+=("$target $!")
+    if [ "${#running[@]}" -ge "$jobs" ]; then
+      finish ${running[0]}
+      running=("${running[@]:1}")
+    fi
   done
+  for entry in "${running[@]}"; do finish $entry; done
+  return "$failed"
 }
 
 stage "release build" release_build

@@ -42,7 +42,7 @@ if(NOT THRUSTSPACE_SANITIZE)
     simulate_test.cpp
     simulate_6dof_test.cpp
   )
-  gtest_discover_tests(cli_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+  gtest_discover_tests(cli_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long COST 100)
 endif()
 
 # Every reference layout runs through the CLI, human-readable and --json.

@@ -6,5 +6,5 @@ if(NOT THRUSTSPACE_SANITIZE)
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
             -DLAYOUT=${PROJECT_SOURCE_DIR}/layouts/ghobadi2020-config3.json
             "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-  set_tests_properties(install.consumer_project PROPERTIES LABELS "install" TIMEOUT 600)
+  set_tests_properties(install.consumer_project PROPERTIES LABELS "install" TIMEOUT 600 COST 150)
 endif()

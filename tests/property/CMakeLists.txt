@@ -4,4 +4,4 @@ thrustspace_module(property_tests)
 target_include_directories(property_tests PRIVATE "${GLPK_INCLUDE_DIR}")
 target_link_libraries(property_tests PRIVATE thrustspace::geom thrustspace_test_support
   "${GLPK_LIBRARY}" GTest::gtest_main)
-gtest_discover_tests(property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
+gtest_discover_tests(property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500 COST 300)

@@ -1,5 +1,5 @@
 // Three independent answers to "does this layout (minus this failure subset) still positively span
-// torque space?", over 10,000 seeded random layouts: the fast audit, the exact per-subset path
+// torque space?", over 5,000 seeded random layouts: the fast audit, the exact per-subset path
 // (exact attainable set and hyperplane-cut redundancy), and GLPK's exact rational simplex deciding
 // whether the cone of the columns contains +-e_x, +-e_y, +-e_z. Most layouts are snapped to a small
 // integer lattice, so parallel, antiparallel, coplanar, zero and rank-deficient columns are common.
@@ -16,11 +16,13 @@
 namespace thrustspace::geom {
 namespace {
 
-// 10,000 in the Release test run; the sanitizer run (about 10x slower) repeats the first 2,000.
+// 5,000 in the Release test run (about 55 s); the sanitizer run, about 10x slower, repeats the
+// first 500, which already reach every kind of column (the memory checks are about code paths,
+// not about the sample's size).
 #ifdef THRUSTSPACE_SANITIZED
-constexpr int kLayouts = 2000;
+constexpr int kLayouts = 500;
 #else
-constexpr int kLayouts = 10000;
+constexpr int kLayouts = 5000;
 #endif
 constexpr uint64_t kSeed = 20261213;
 

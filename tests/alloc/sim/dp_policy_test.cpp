@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <tuple>
 
 #include "geom/input_error.h"
@@ -306,6 +307,35 @@ TEST(DpPolicy, BadParametersNameTheField) {
   p.r = 0.0;
   EXPECT_THAT([&] { dp_policy(p); },
               ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("r")));
+}
+
+// Two callers that need the same missing policy compute it once: the second waits on the first's
+// lock file and reads its entry (the tests' six-DoF runs share one cache across processes). Which
+// one computes depends on the schedule; that exactly one does, does not. The lock file is gone
+// afterwards.
+TEST(DpPolicy, ConcurrentCallersComputeAMissingPolicyOnce) {
+  const testing::TempDir dir;
+  DpProblem p = Small();
+  p.points = 300;
+  bool loaded[2] = {true, true};
+  std::vector<float> tables[2];
+  {
+    std::vector<std::thread> callers;
+    for (int k = 0; k < 2; ++k) {
+      callers.emplace_back([&, k] {
+        tables[k] = cached_dp_policy(p, dir.File("cache"), 1, {}, &loaded[k]).table();
+      });
+    }
+    for (std::thread& t : callers) t.join();
+  }
+  EXPECT_EQ(int(loaded[0]) + int(loaded[1]), 1);
+  EXPECT_EQ(tables[0], tables[1]);
+  int entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.File("cache"))) {
+    EXPECT_EQ(e.path().extension(), ".bin") << e.path();
+    ++entries;
+  }
+  EXPECT_EQ(entries, 1);
 }
 
 }  // namespace
