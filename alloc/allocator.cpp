@@ -128,7 +128,7 @@ std::unique_ptr<Allocator> make_allocator(const std::string& name, const Allocat
   if (name == "qp") return internal::make_qp(problem, options);
   if (name == "enum") return internal::make_enum(problem, options);
   if (name == "direct") return internal::make_direct(problem);
-  throw geom::InputError("--allocator", "", "one of pinv, rpi, direct, lp, qp, enum",
+  throw geom::InputError("make_allocator(name)", "", "one of pinv, rpi, direct, lp, qp, enum",
                          "\"" + name + "\"");
 }
 

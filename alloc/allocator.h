@@ -71,7 +71,7 @@ struct AllocatorOptions {
 };
 
 // Names: pinv, rpi, direct, lp, qp, enum. Throws geom::InputError for an unknown name (naming
-// "--allocator") or a problem the allocator cannot take (enum on too many thrusters).
+// `make_allocator(name)`) or a problem the allocator cannot take (enum on too many thrusters).
 std::unique_ptr<Allocator> make_allocator(const std::string& name,
                                           const AllocationProblem& problem,
                                           const AllocatorOptions& options = {});

@@ -74,7 +74,7 @@ class Enumeration final : public Allocator {
     if (combinations > options.enum_max_combinations) {
       char limit[32];
       std::snprintf(limit, sizeof limit, "%.3g", options.enum_max_combinations);
-      throw geom::InputError("--allocator enum", "",
+      throw geom::InputError("make_allocator(\"enum\")", "",
                              std::string("independent groups of thrusters small enough to search "
                                          "(at most ") +
                                  limit + " quantised commands in all)",

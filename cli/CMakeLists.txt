@@ -12,6 +12,7 @@ add_executable(thrustspace
   ams.cpp
   atomic_file.cpp
   audit.cpp
+  field_flags.cpp
   figures.cpp
   info.cpp
   layout_options.cpp
@@ -26,6 +27,7 @@ add_executable(thrustspace
   render.cpp
   simulate.cpp
   simulate_6dof.cpp
+  shared_options.cpp
   "${THRUSTSPACE_VERSION_CPP}"
 )
 add_dependencies(thrustspace thrustspace_version)

@@ -14,6 +14,7 @@
 #include "cli/plots.h"
 #include "cli/layout_options.h"
 #include "cli/progress.h"
+#include "cli/shared_options.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
 
@@ -135,7 +136,9 @@ std::vector<AllocatorRow> AllocatorReaches(const geom::Layout& layout, geom::Spa
     try {
       row.reach = alloc::allocator_reach(name, problem, ams, samples, allocator_options);
     } catch (const geom::InputError& error) {
-      row.skipped = error.what();
+      // Why this allocator has no row, in the library's words without its option names (no flag
+      // chose the allocators of a comparison).
+      row.skipped = "expected " + error.expected() + ", found " + error.found();
     }
     rows.push_back(row);
   }
@@ -184,8 +187,7 @@ void RunCompare(const CompareOptions& o) {
 
   // Worst case per number of failures, and the required thrust per allocator.
   const int n = layout.size();
-  std::optional<double> sphere = o.sphere;
-  if (!sphere && space == geom::Space::kTorque) sphere = layout.mission.required_torque_Nm;
+  const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;
   const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
   const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
   json worst = json::array();
@@ -285,10 +287,10 @@ void AddAllocCommand(CLI::App& app) {
   command->add_option("--torque", o->torque, "desired torque X,Y,Z [N·m]");
   command->add_option("--force", o->force, "desired force X,Y,Z [N]");
   command->add_option("--wrench", o->wrench, "desired wrench Fx,Fy,Fz,Mx,My,Mz");
-  command->add_option("--fail", o->fail, "failed thrusters by id, comma-separated");
+  AddFailOption(command, o->fail);
   command->add_option("--cost", o->cost,
                       "lp: cost per thruster c1,...,cn (default all 1: minimum fuel)");
-  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  AddJsonFlag(command, o->json);
   command->callback([o] { RunAlloc(*o); });
 }
 
@@ -298,24 +300,22 @@ void AddCompareCommand(CLI::App& app) {
       "compare", "allocators by the part of the attainable set they reach; worst case after "
                  "failures; required thrust per allocator");
   o->layout.AddTo(*command);
-  command->add_option("--fail", o->fail, "failed thrusters by id, comma-separated");
-  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
-      ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  AddFailOption(command, o->fail);
+  AddSpaceOption(command, o->space);
   command->add_option("--max-failures", o->max_failures,
                       "also the worst volume ratio per number of failures up to K (0 to 64)")
       ->check(CLI::Range(0, 64));
   command->add_option("--tolerate", o->tolerate,
                       "failures the required thrust must survive (default mission redundancy)")
       ->check(CLI::Range(0, 64));
-  command->add_option("--sphere", o->sphere, "required sphere (default mission torque)")
-      ->check(CLI::PositiveNumber);
+  AddSphereOption(command, o->sphere);
   command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
   command->add_option("--samples", o->samples, "directions for sampled sets (default 2000, at most 100000)")
       ->check(CLI::Range(8, 100000));
   command->add_option("--sweep-samples", o->sweep_samples,
                       "directions per failure subset in the sweep (default 200, at most 100000)")
       ->check(CLI::Range(8, 100000));
-  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  AddJsonFlag(command, o->json);
   command->callback([o] { RunCompare(*o); });
 }
 

@@ -7,6 +7,7 @@
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/shared_options.h"
 #include "geom/attainable_set.h"
 #include "geom/polytope_check.h"
 #include "geom/redundancy.h"
@@ -25,10 +26,9 @@ struct SetOptions {
 
   void AddTo(CLI::App& command) {
     layout.AddTo(command);
-    command.add_option("--fail", fail, "failed thrusters by id, comma-separated (e.g. 1,8)");
-    command.add_option("--space", space, "torque, force or wrench (default torque)")
-        ->check(CLI::IsMember({"torque", "force", "wrench"}));
-    command.add_flag("--json", json, "print one JSON object on stdout");
+    AddFailOption(&command, fail);
+    AddSpaceOption(&command, space);
+    AddJsonFlag(&command, json);
   }
 };
 
@@ -43,27 +43,25 @@ const char* Unit(geom::Space space) {
 
 struct AmsOptions {
   SetOptions set;
+  bool strict = false;
   std::optional<double> sphere;
   double force_scale_m = 1.0;
   bool vertices = false;
   bool verify = false;
 };
 
-void RunAms(const AmsOptions& o) {
+// Returns the exit code: 1 with --strict when the required sphere is not covered.
+int RunAms(const AmsOptions& o) {
   const geom::Layout layout = o.set.layout.Load();
   geom::AttainableSetOptions options;
   options.space = geom::parse_space(o.set.space, "--space");
   options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
   options.force_scale_m = o.force_scale_m;
-  std::string sphere_source = "none";
-  if (o.sphere) {
-    options.sphere_radius = o.sphere;
-    sphere_source = "--sphere";
-  } else if (options.space == geom::Space::kTorque && layout.mission.required_torque_Nm) {
-    options.sphere_radius = layout.mission.required_torque_Nm;
-    sphere_source = "mission.required_torque_Nm";
-  }
+  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
+  options.sphere_radius = sphere.radius;
+  const std::string& sphere_source = sphere.source;
   const geom::AttainableSet set = geom::attainable_set(layout, options);
+  const int verdict = o.strict && set.sphere_covered && !*set.sphere_covered ? 1 : 0;
   std::optional<geom::PolytopeCheck> check;
   if (o.verify) {
     check = geom::check_attainable_set(layout, options);
@@ -110,7 +108,7 @@ void RunAms(const AmsOptions& o) {
                                 {"hull", Optional(check->hull_matches)}};
     }
     std::cout << with_check.dump(2) << "\n";
-    return;
+    return verdict;
   }
   const char* unit = Unit(set.space);
   std::cout << "attainable " << geom::space_name(set.space) << " set of " << layout.name << " ("
@@ -158,13 +156,17 @@ void RunAms(const AmsOptions& o) {
                   IdList(layout, f.at_min).c_str(), IdList(layout, f.free).c_str());
     }
   }
+  return verdict;
 }
 
-void RunRedundancy(const SetOptions& o) {
+// Returns the exit code: 1 with --strict when the mission's redundancy level is not met.
+int RunRedundancy(const SetOptions& o, bool strict) {
   const geom::Layout layout = o.layout.Load();
   const geom::Space space = geom::parse_space(o.space, "--space");
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
   const geom::Redundancy r = geom::redundancy(layout, space, failed);
+  const bool asked = layout.mission.redundancy_level && space == geom::Space::kTorque;
+  const int verdict = strict && asked && r.level < *layout.mission.redundancy_level ? 1 : 0;
   if (o.json) {
     json critical = json::array();
     for (const geom::CriticalHyperplane& h : r.critical) {
@@ -184,7 +186,7 @@ void RunRedundancy(const SetOptions& o) {
                       {"critical_hyperplanes", critical},
                       {"minimal_cut_sets", cuts}};
     std::cout << out.dump(2) << "\n";
-    return;
+    return verdict;
   }
   std::cout << "redundancy of " << layout.name << " in " << geom::space_name(space) << " space"
             << (failed.empty() ? "" : " after failing " + IdList(layout, failed)) << "\n";
@@ -193,7 +195,7 @@ void RunRedundancy(const SetOptions& o) {
   std::cout << "  redundancy level " << r.level
             << (r.positively_spanning ? " (positively spanning)" : " (NOT positively spanning)")
             << "\n";
-  if (r.level >= 0 && layout.mission.redundancy_level && space == geom::Space::kTorque) {
+  if (r.level >= 0 && asked) {
     std::cout << "  mission asks for " << *layout.mission.redundancy_level << ": "
               << (r.level >= *layout.mission.redundancy_level ? "met" : "NOT met") << "\n";
   }
@@ -209,20 +211,18 @@ void RunRedundancy(const SetOptions& o) {
   std::cout << "  minimal cut sets (" << r.minimal_cut_sets.size() << "):";
   for (const auto& cut : r.minimal_cut_sets) std::cout << " " << IdList(layout, cut);
   std::cout << "\n";
+  return verdict;
 }
 
 }  // namespace
 
-void AddAmsCommand(CLI::App& app) {
+void AddAmsCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<AmsOptions>();
   CLI::App* command = app.add_subcommand(
       "ams", "the exact attainable set (zonotope): volume, facets, vertices, inscribed radius, "
              "required-sphere coverage");
   options->set.AddTo(*command);
-  command->add_option("--sphere", options->sphere,
-                      "required sphere radius [N·m or N] (default: mission.required_torque_Nm "
-                      "in torque space)")
-      ->check(CLI::PositiveNumber);
+  AddSphereOption(command, options->sphere);
   command->add_option("--force-scale", options->force_scale_m,
                       "wrench space: metres that force rows are multiplied by, so force and "
                       "torque share N·m (default 1)");
@@ -230,16 +230,21 @@ void AddAmsCommand(CLI::App& app) {
   command->add_flag("--verify", options->verify,
                     "cross-check exactly: closed-form volume, CGAL mesh of the facets, and (up to "
                     "14 thrusters) CGAL's hull of all corner images; exit 4 on any difference");
-  command->callback([options] { RunAms(*options); });
+  AddStrictFlag(command, options->strict, "the required sphere is not covered");
+  command->callback([options, &exit_code] { exit_code = RunAms(*options); });
 }
 
-void AddRedundancyCommand(CLI::App& app) {
+void AddRedundancyCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<SetOptions>();
+  auto strict = std::make_shared<bool>(false);
   CLI::App* command = app.add_subcommand(
       "redundancy", "Crawford's hyperplane-cut test, exact: redundancy level, critical "
                     "hyperplanes, minimal cut sets");
   options->AddTo(*command);
-  command->callback([options] { RunRedundancy(*options); });
+  AddStrictFlag(command, *strict, "the mission's redundancy level is not met");
+  command->callback([options, strict, &exit_code] {
+    exit_code = RunRedundancy(*options, *strict);
+  });
 }
 
 }  // namespace thrustspace::cli

@@ -17,6 +17,7 @@
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
 #include "cli/progress.h"
+#include "cli/shared_options.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
@@ -241,10 +242,7 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
 }
 
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
-  const geom::Layout layout = geom::load_layout(path, o.scene);
-  for (const std::string& warning : layout.warnings) {
-    std::cerr << "warning: " << path << ": " << warning << "\n";
-  }
+  const geom::Layout layout = LoadLayout(path, o.scene);
   geom::AuditOptions options;
   options.space = geom::parse_space(o.space, "--space");
   options.max_failures = o.max_failures;
@@ -253,15 +251,9 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   options.threads = o.threads;
   options.cancel = SignalCancelFlag();
   options.allow_long_runs = o.allow_long;
-  std::string sphere_source = "none";
-  if (o.sphere) {
-    options.sphere_radius = o.sphere;
-    sphere_source = "--sphere";
-  } else if (options.space == geom::Space::kTorque && layout.mission.required_torque_Nm &&
-             *layout.mission.required_torque_Nm > 0.0) {
-    options.sphere_radius = layout.mission.required_torque_Nm;
-    sphere_source = "mission.required_torque_Nm";
-  }
+  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
+  options.sphere_radius = sphere.radius;
+  const std::string& sphere_source = sphere.source;
 
   // Two outputs naming one file would interleave: refuse before any work.
   const std::vector<std::pair<std::string, std::string>> outputs = {
@@ -371,18 +363,11 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                       "one or more layouts (JSON or scene files) or folders of them; several "
                       "write one JSON summary line each")
       ->required();
-  command->add_option("--thruster-prefix", o->scene.thruster_prefix, "scene files: node prefix");
-  command->add_option("--thrust-axis", o->scene.thrust_axis, "scene files: local thrust axis")
-      ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z"}));
-  command->add_option("--mesh-scale", o->scene.mesh_scale, "scene files: metres per unit");
-  command->add_option("--snap-grid", o->scene.snap_grid_m, "scene files: snap grid [m]");
+  AddSceneOptions(*command, o->scene);
   command->add_option("--max-failures", o->max_failures,
                       "only subsets of at most K failed thrusters (default: all 2^n)");
-  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
-      ->check(CLI::IsMember({"torque", "force", "wrench"}));
-  command->add_option("--sphere", o->sphere,
-                      "required sphere radius (default mission.required_torque_Nm in torque space)")
-      ->check(CLI::PositiveNumber);
+  AddSpaceOption(command, o->space);
+  AddSphereOption(command, o->sphere);
   command->add_option("--tolerate", o->tolerate,
                       "failures the required-thrust sizing must survive (default: the mission's "
                       "redundancy level)");
@@ -390,7 +375,7 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--jsonl", o->jsonl, "write one JSON object per subset to this file");
   command->add_option("--csv", o->csv, "write one CSV row per subset to this file");
   command->add_option("--plot", o->plot, "write the active states by number of failures as a PNG bar chart");
-  command->add_option("--threads", o->threads, "worker threads (default: all cores)");
+  AddThreadsOption(command, o->threads, "the failure subsets");
   command->add_flag("--allow-long", o->allow_long,
                     "run an audit estimated at more than an hour (refused by default)");
   command->add_flag("--verify", o->verify,
@@ -398,9 +383,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--verify-sample", o->verify_sample,
                       "with --verify: check N seeded random subsets instead of all");
   command->add_option("--seed", o->seed, "seed of --verify-sample (default 1)");
-  command->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
-  command->add_flag("--strict", o->strict,
-                    "exit 1 when the mission's redundancy level or sphere is not met");
+  AddJsonFlag(command, o->json, "the summary as one JSON object");
+  AddStrictFlag(command, o->strict, "the mission's redundancy level or sphere is not met");
   command->callback([o, &exit_code] { exit_code = RunAudit(*o); });
 }
 

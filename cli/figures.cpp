@@ -52,12 +52,10 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
   if (o.space == geom::Space::kWrench) {
     throw geom::InputError("--space", "", "torque or force (a figure is 3-D)", "wrench");
   }
-  std::optional<double> sphere = o.sphere_radius;
-  if (!sphere && o.space == geom::Space::kTorque) sphere = layout.mission.required_torque_Nm;
   geom::AttainableSetOptions ams_options;
   ams_options.space = o.space;
   ams_options.failed = o.failed;
-  ams_options.sphere_radius = sphere && *sphere > 0.0 ? sphere : std::nullopt;
+  ams_options.sphere_radius = o.sphere_radius;
   const geom::AttainableSet ams = geom::attainable_set(layout, ams_options);
   std::optional<geom::AttainableSet> nominal;
   if (!o.failed.empty()) {

@@ -8,6 +8,7 @@
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/shared_options.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/effectiveness.h"
 
@@ -193,7 +194,7 @@ void AddInfoCommand(CLI::App& app) {
       "info", "layout summary: ids, bounds, effectiveness matrices, exact ranks, algebraic "
               "feasibility (positive null vector)");
   options->layout.AddTo(*command);
-  command->add_flag("--json", options->json, "print one JSON object on stdout");
+  AddJsonFlag(command, options->json);
   command->callback([options] { RunInfo(*options); });
 }
 

@@ -6,9 +6,7 @@
 
 namespace thrustspace::cli {
 
-void LayoutOptions::AddTo(CLI::App& command) {
-  command.add_option("LAYOUT", path, "layout: a thrustspace-layout/1 JSON file or a scene file")
-      ->required();
+void AddSceneOptions(CLI::App& command, geom::SceneOptions& scene) {
   command.add_option("--thruster-prefix", scene.thruster_prefix,
                      "scene files: node-name prefix of thruster nodes (default \"thruster\")");
   command
@@ -22,12 +20,20 @@ void LayoutOptions::AddTo(CLI::App& command) {
                      "snapped to, undoing single-precision noise (default 1e-6; 0 = off)");
 }
 
-geom::Layout LayoutOptions::Load() const {
+geom::Layout LoadLayout(const std::string& path, const geom::SceneOptions& scene) {
   geom::Layout layout = geom::load_layout(path, scene);
   for (const std::string& warning : layout.warnings) {
     std::cerr << "warning: " << path << ": " << warning << "\n";
   }
   return layout;
 }
+
+void LayoutOptions::AddTo(CLI::App& command) {
+  command.add_option("LAYOUT", path, "layout: a thrustspace-layout/1 JSON file or a scene file")
+      ->required();
+  AddSceneOptions(command, scene);
+}
+
+geom::Layout LayoutOptions::Load() const { return LoadLayout(path, scene); }
 
 }  // namespace thrustspace::cli

@@ -8,7 +8,12 @@
 
 namespace thrustspace::cli {
 
-// The LAYOUT positional and the scene flags every layout-reading command shares.
+// The scene flags every layout-reading command shares (one help text each).
+void AddSceneOptions(CLI::App& command, geom::SceneOptions& scene);
+// Loads a layout or scene; prints its load warnings to stderr. Throws geom::InputError.
+geom::Layout LoadLayout(const std::string& path, const geom::SceneOptions& scene);
+
+// The LAYOUT positional and the scene flags.
 struct LayoutOptions {
   std::string path;
   geom::SceneOptions scene;

@@ -8,6 +8,7 @@
 #include "cli/alloc.h"
 #include "cli/ams.h"
 #include "cli/audit.h"
+#include "cli/field_flags.h"
 #include "cli/info.h"
 #include "cli/optimize.h"
 #include "cli/output_guard.h"
@@ -48,17 +49,18 @@ int main(int argc, char** argv) {
     thrustspace::cli::SetProgressMode(quiet ? ProgressMode::kOff
                                             : progress ? ProgressMode::kOn : ProgressMode::kAuto);
   });
+  // Commands that print a verdict set the exit code (1 with --strict when it is not met).
+  int exit_code = 0;
   thrustspace::cli::AddInfoCommand(app);
-  thrustspace::cli::AddAmsCommand(app);
-  thrustspace::cli::AddRedundancyCommand(app);
+  thrustspace::cli::AddAmsCommand(app, exit_code);
+  thrustspace::cli::AddRedundancyCommand(app, exit_code);
   thrustspace::cli::AddAllocCommand(app);
   thrustspace::cli::AddCompareCommand(app);
   thrustspace::cli::AddMissionSizeCommand(app);
-  thrustspace::cli::AddReliabilityCommand(app);
+  thrustspace::cli::AddReliabilityCommand(app, exit_code);
   thrustspace::cli::AddRenderCommands(app);
-  thrustspace::cli::AddReportCommand(app);
+  thrustspace::cli::AddReportCommand(app, exit_code);
   thrustspace::cli::AddOptimizeCommand(app);
-  int exit_code = 0;
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddSimulate6DofCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(error);
     return code == 0 ? 0 : kExitUsage;
   } catch (const thrustspace::geom::InputError& error) {
-    std::cerr << "error: " << error.what() << "\n";
+    std::cerr << "error: " << thrustspace::cli::AsCommandLineError(error).what() << "\n";
     return kExitInvalidInput;
   } catch (const std::filesystem::filesystem_error& error) {
     // A path the system refuses (too long, a component not a folder, no permission): the

@@ -11,6 +11,7 @@
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
 #include "cli/progress.h"
+#include "cli/shared_options.h"
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -259,7 +260,7 @@ void AddOptimizeCommand(CLI::App& app) {
   command->add_option("--population", p.population, "population (default 500; a multiple of 4)");
   command->add_option("--generations", p.generations, "generations (default 25)");
   command->add_option("--seed", p.seed, "random seed (default 1): same seed, same front");
-  command->add_option("--threads", p.threads, "evaluation threads (default 0: all)");
+  AddThreadsOption(command, p.threads, "the layout evaluations");
   command->add_option("--polish", p.polish_evaluations,
                       "evaluations of the thrust polish after NSGA-II (default 4000; 0: none)");
   command->add_option("--failure-rate", p.failure_rate_per_s, "per thruster [1/s] (default 1e-4)");
@@ -267,7 +268,7 @@ void AddOptimizeCommand(CLI::App& app) {
   command->add_option("--reference", o->reference,
                       std::string("layout to compare with (default ") + kDefaultReference + ")");
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
-  command->add_flag("--json", o->json, "print front.json on stdout");
+  AddJsonFlag(command, o->json, "front.json");
   command->callback([o] { RunOptimize(*o); });
 }
 

@@ -8,6 +8,7 @@
 #include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/shared_options.h"
 #include "reliability/layout_reliability.h"
 #include "reliability/mission_sizing.h"
 
@@ -65,6 +66,7 @@ void RunMissionSize(const MissionSizeOptions& o) {
 
 struct ReliabilityCommandOptions {
   LayoutOptions layout;
+  bool strict = false;
   std::optional<double> duration_s;
   std::string method = "auto";
   std::string space = "torque";
@@ -74,7 +76,8 @@ struct ReliabilityCommandOptions {
   bool json = false;
 };
 
-void RunReliability(const ReliabilityCommandOptions& o) {
+// Returns the exit code: 1 with --strict when the mission's target reliability is not met.
+int RunReliability(const ReliabilityCommandOptions& o) {
   const geom::Layout layout = o.layout.Load();
   reliability::ReliabilityOptions options;
   options.space = geom::parse_space(o.space, "--space");
@@ -91,6 +94,8 @@ void RunReliability(const ReliabilityCommandOptions& o) {
     options.curve_points = std::max(options.curve_points, 101);
   }
   const reliability::LayoutReliability r = reliability::layout_reliability(layout, options);
+  const std::optional<double>& target = layout.mission.target_reliability;
+  const int verdict = o.strict && target && r.layout_reliability < *target ? 1 : 0;
   if (plot) {
     const std::string png = ReliabilityCurvePng(layout.name, r);
     plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
@@ -134,7 +139,7 @@ void RunReliability(const ReliabilityCommandOptions& o) {
       out["target_met"] = r.layout_reliability >= *layout.mission.target_reliability;
     }
     std::cout << out.dump(2) << "\n";
-    return;
+    return verdict;
   }
   std::printf("reliability of %s over %g s (%s space, %s method)\n", layout.name.c_str(),
               r.duration_s, geom::space_name(options.space), r.method.c_str());
@@ -168,6 +173,7 @@ void RunReliability(const ReliabilityCommandOptions& o) {
                 r.importance[k].birnbaum);
   }
   std::printf("%s\n", r.importance.size() > 12 ? " ..." : "");
+  return verdict;
 }
 
 }  // namespace
@@ -182,11 +188,11 @@ void AddMissionSizeCommand(CLI::App& app) {
   command->add_option("--failure-rate", o->failure_rate_per_s, "thruster failure rate [1/s]")
       ->required();
   command->add_option("--target", o->target, "desired reliability of the thrusters")->required();
-  command->add_flag("--json", o->json, "print one JSON object on stdout");
+  AddJsonFlag(command, o->json);
   command->callback([o] { RunMissionSize(*o); });
 }
 
-void AddReliabilityCommand(CLI::App& app) {
+void AddReliabilityCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReliabilityCommandOptions>();
   CLI::App* command = app.add_subcommand(
       "reliability", "layout reliability (active-state enumeration or cut sets + BDD), R(t), "
@@ -195,14 +201,14 @@ void AddReliabilityCommand(CLI::App& app) {
   command->add_option("--duration", o->duration_s, "mission duration [s] (default mission.duration_s)");
   command->add_option("--method", o->method, "auto, enumeration or cut-sets (default auto)")
       ->check(CLI::IsMember({"auto", "enumeration", "cut-sets"}));
-  command->add_option("--space", o->space, "torque, force or wrench (default torque)")
-      ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  AddSpaceOption(command, o->space);
   command->add_option("--curve", o->curve, "write R(t) on [0, duration] as CSV to this file");
   command->add_option("--plot", o->plot, "write R(t) as a PNG plot to this file");
   command->add_option("--points", o->points, "samples of R(t) (default 101)")
       ->check(CLI::Range(2, 1000000));
-  command->add_flag("--json", o->json, "print one JSON object on stdout");
-  command->callback([o] { RunReliability(*o); });
+  AddJsonFlag(command, o->json);
+  AddStrictFlag(command, o->strict, "the mission's target reliability is not met");
+  command->callback([o, &exit_code] { exit_code = RunReliability(*o); });
 }
 
 }  // namespace thrustspace::cli

@@ -9,6 +9,6 @@ void AddMissionSizeCommand(CLI::App& app);
 
 // `thrustspace reliability LAYOUT [--duration S] [--method auto|enumeration|cut-sets]
 // [--space S] [--curve FILE] [--points N] [--json]`.
-void AddReliabilityCommand(CLI::App& app);
+void AddReliabilityCommand(CLI::App& app, int& exit_code);
 
 }  // namespace thrustspace::cli

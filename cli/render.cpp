@@ -5,9 +5,11 @@
 #include <memory>
 #include <optional>
 
+#include "alloc/allocator.h"
 #include "cli/atomic_file.h"
 #include "cli/figures.h"
 #include "cli/layout_options.h"
+#include "cli/shared_options.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -45,7 +47,7 @@ void AddCommonFlags(CLI::App* command, RenderOptions& o) {
   command->add_option("--out", o.out, "PNG file to write (atomically)")->required();
   command->add_option("--view", o.view, "iso (default), x, y, z, -x, -y, -z or AZIMUTH,ELEVATION [deg]");
   command->add_option("--size", o.size, "image size WIDTHxHEIGHT [px] (default 1024x1024)");
-  command->add_flag("--json", o.json, "print a JSON summary of the figure written on stdout");
+  AddJsonFlag(command, o.json, "a JSON summary of the figure written");
 }
 
 }  // namespace
@@ -55,14 +57,11 @@ void AddRenderCommands(CLI::App& app) {
   CLI::App* render = app.add_subcommand(
       "render", "figure of the attainable set against the required sphere (OSMesa, off-screen PNG)");
   AddCommonFlags(render, *o);
-  render->add_option("--fail", o->fail, "failed thruster ids: their set shaded, the nominal one as a wireframe");
+  AddFailOption(render, o->fail, "their set shaded, the nominal one as a wireframe");
   render->add_option("--allocator", o->allocator, "draw this allocator's set inside the AMS")
-      ->check(CLI::IsMember({"pinv", "rpi", "direct", "lp", "qp"}));
-  render->add_option("--sphere", o->sphere,
-                     "required sphere radius (default: mission.required_torque_Nm; 0: none)")
-      ->check(CLI::NonNegativeNumber);
-  render->add_option("--space", o->space, "torque (default) or force")
-      ->check(CLI::IsMember({"torque", "force"}));
+      ->check(CLI::IsMember(alloc::allocator_names()));
+  AddSphereOption(render, o->sphere);
+  AddSpaceOption(render, o->space, /*three_d=*/true);
   render->callback([o] {
     const auto [w, h] = ParseSize(o->size, "--size");
     const render::View3d view = ParseView(o->view, "--view");
@@ -71,24 +70,17 @@ void AddRenderCommands(CLI::App& app) {
     options.space = o->space == "force" ? geom::Space::kForce : geom::Space::kTorque;
     options.failed = geom::thruster_indices(layout, o->fail, "--fail");
     options.allocator = o->allocator;
-    options.sphere_radius = o->sphere;
+    options.sphere_radius = ResolveSphere(o->sphere, layout, options.space).radius;
     options.view = view;
     options.width_px = w;
     options.height_px = h;
-    if (o->sphere && *o->sphere == 0.0) options.sphere_radius = -1.0;  // none
     nlohmann::json failed = nlohmann::json::array();
     for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
-    // The sphere drawn: --sphere, else the mission's in torque space; 0 draws none.
-    double sphere = 0.0;
-    if (o->sphere) {
-      sphere = *o->sphere;
-    } else if (options.space == geom::Space::kTorque) {
-      sphere = layout.mission.required_torque_Nm.value_or(0.0);
-    }
     Write(*o, layout, "render", AmsFigurePng(layout, options), w, h,
           {{"space", o->space}, {"failed", failed},
            {"allocator", o->allocator ? nlohmann::json(*o->allocator) : nlohmann::json()},
-           {"sphere_radius", sphere > 0.0 ? nlohmann::json(sphere) : nlohmann::json()}});
+           {"sphere_radius", options.sphere_radius ? nlohmann::json(*options.sphere_radius)
+                                                   : nlohmann::json()}});
   });
 
   auto l = std::make_shared<RenderOptions>();

@@ -9,6 +9,7 @@
 
 #include "alloc/sim/simulation.h"
 #include "cli/alloc.h"
+#include "cli/field_flags.h"
 #include "cli/figures.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
@@ -16,6 +17,7 @@
 #include "cli/plots.h"
 #include "cli/progress.h"
 #include "cli/simulate.h"
+#include "cli/shared_options.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -33,6 +35,7 @@ struct ReportOptions {
   int samples = 400;
   std::string size = "900x900";
   bool json = false;
+  bool strict = false;
 };
 
 std::string Fixed(double v, int digits = 6) {
@@ -144,6 +147,9 @@ int RunReport(const ReportOptions& o) {
   }
   OutputFolder folder(o.out, "--out");
   const int n = layout.size();
+  // Every verdict the report states (redundancy level, target reliability, the simulation's):
+  // with --strict, one that is not met makes the exit code 1, after the report is written.
+  bool all_met = true;
   json report = {{"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
   std::vector<Section> sections;
   std::vector<std::string> figures;
@@ -190,9 +196,9 @@ int RunReport(const ReportOptions& o) {
   // --- audit ---
   Step("audit of the failure subsets");
   geom::AuditOptions audit_options;
-  const std::optional<double> sphere = layout.mission.required_torque_Nm && *layout.mission.required_torque_Nm > 0
-                                           ? layout.mission.required_torque_Nm
-                                           : std::nullopt;
+  // The report is of the torque space, where the mission's sphere applies (the one rule of
+  // cli/shared_options.h, as every command applies it).
+  const std::optional<double> sphere = ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius;
   audit_options.sphere_radius = sphere;
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
@@ -200,6 +206,7 @@ int RunReport(const ReportOptions& o) {
   const geom::AuditSummary audit = geom::audit(layout, audit_options);
   Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
   const int required_level = layout.mission.redundancy_level.value_or(-1);
+  if (required_level >= 0 && audit.redundancy_level < required_level) all_met = false;
   audit_section.paragraphs.push_back(
       "Redundancy level " + std::to_string(audit.redundancy_level) +
       (required_level >= 0 ? (audit.redundancy_level >= required_level ? " (mission asks " +
@@ -240,6 +247,7 @@ int RunReport(const ReportOptions& o) {
   if (renderer) {
     Step("attainable-set figures");
     AmsFigureOptions ams_options;
+    ams_options.sphere_radius = sphere;
     ams_options.view = iso;
     ams_options.width_px = width;
     ams_options.height_px = height;
@@ -260,6 +268,9 @@ int RunReport(const ReportOptions& o) {
   Section reliability_section{"Reliability", {}, {}, {}};
   try {
     const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
+    if (layout.mission.target_reliability && r.layout_reliability < *layout.mission.target_reliability) {
+      all_met = false;
+    }
     reliability_section.paragraphs.push_back(
         "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
         " s (" + r.method + "; thruster reliability " + Fixed(r.thruster_reliability.front()) + ")" +
@@ -275,8 +286,9 @@ int RunReport(const ReportOptions& o) {
                              {"duration_s", r.duration_s},
                              {"mttf_s", r.mttf_s}};
   } catch (const geom::InputError& error) {
-    reliability_section.paragraphs.push_back(std::string("Skipped: ") + error.what());
-    report["reliability"] = {{"skipped", error.what()}};
+    const std::string why = AsCommandLineError(error).what();
+    reliability_section.paragraphs.push_back("Skipped: " + why);
+    report["reliability"] = {{"skipped", why}};
   }
   sections.push_back(reliability_section);
 
@@ -303,6 +315,7 @@ int RunReport(const ReportOptions& o) {
              "The share of the AMS each allocator reaches.");
   if (renderer && ams.origin_interior) {
     AmsFigureOptions reach_options;
+    reach_options.sphere_radius = sphere;
     reach_options.view = iso;
     reach_options.width_px = width;
     reach_options.height_px = height;
@@ -319,6 +332,7 @@ int RunReport(const ReportOptions& o) {
     try {
       const alloc::sim::Scenario scenario;
       const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
+      if (!r.passed) all_met = false;
       sim_section.paragraphs.push_back(
           "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
           r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
@@ -330,8 +344,9 @@ int RunReport(const ReportOptions& o) {
       folder.Add("simulation.csv", SimulationCsv(r));
       report["simulation"] = SimulationSummaryJson(r, {"simulation.csv"});
     } catch (const geom::InputError& error) {
-      sim_section.paragraphs.push_back(std::string("Skipped: ") + error.what());
-      report["simulation"] = {{"skipped", error.what()}};
+      const std::string why = AsCommandLineError(error).what();
+      sim_section.paragraphs.push_back("Skipped: " + why);
+      report["simulation"] = {{"skipped", why}};
     }
   } else {
     sim_section.paragraphs.push_back("Skipped: the layout has no spacecraft.inertia_kgm2.");
@@ -355,12 +370,12 @@ int RunReport(const ReportOptions& o) {
     std::printf("report of %s: %s/report.html (with report.md, report.json and %zu figures)\n",
                 layout.name.c_str(), o.out.c_str(), figures.size());
   }
-  return 0;
+  return o.strict && !all_met ? 1 : 0;
 }
 
 }  // namespace
 
-void AddReportCommand(CLI::App& app) {
+void AddReportCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* command = app.add_subcommand(
       "report", "the main job: info, audit, reliability, allocators and the simulation, as "
@@ -369,8 +384,11 @@ void AddReportCommand(CLI::App& app) {
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
   command->add_option("--samples", o->samples, "directions per sampled allocator set (default 400)");
   command->add_option("--size", o->size, "3-D figure size WIDTHxHEIGHT [px] (default 900x900)");
-  command->add_flag("--json", o->json, "print {report, figures} as JSON on stdout");
-  command->callback([o] { RunReport(*o); });
+  AddJsonFlag(command, o->json, "{report, figures} as JSON");
+  AddStrictFlag(command, o->strict,
+                "a verdict of the report (redundancy level, target reliability, simulation) is "
+                "not met; the report is written either way");
+  command->callback([o, &exit_code] { exit_code = RunReport(*o); });
 }
 
 }  // namespace thrustspace::cli

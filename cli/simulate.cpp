@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "alloc/allocator.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
 #include "cli/json_util.h"
@@ -13,6 +14,7 @@
 #include "cli/output_folder.h"
 #include "cli/plots.h"
 #include "cli/progress.h"
+#include "cli/shared_options.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -172,11 +174,11 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
                       "scenario file (thrustspace-scenario/1, alloc/sim/README.md); default: "
                       "paper 1's manoeuvre (0,0,0) -> (10,20,-15) deg yaw, pitch, roll")
       ->check(CLI::ExistingFile);
-  command->add_option("--fail", options->fail, "failed thruster ids, e.g. 1,8 (overrides the scenario)");
+  AddFailOption(command, options->fail, "overrides the scenario");
   command->add_option("--fail-at", options->fail_at, "time the failures start [s] (default 0)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--allocator", options->allocator, "allocator (default lp, as in paper 1)")
-      ->check(CLI::IsMember({"pinv", "rpi", "direct", "lp", "qp", "enum"}));
+      ->check(CLI::IsMember(alloc::allocator_names()));
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
       ->check(CLI::IsMember({"pwpf", "pwm"}));
   command->add_option("--duration", options->duration,
@@ -185,8 +187,8 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-9, 1e6));
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();
-  command->add_flag("--json", options->json, "print the summary as JSON on stdout");
-  command->add_flag("--strict", options->strict, "exit 1 when the verdict is fail");
+  AddJsonFlag(command, options->json, "the summary as JSON");
+  AddStrictFlag(command, options->strict, "the verdict is fail");
   command->callback([options, &exit_code] { exit_code = RunSimulate(*options); });
 }
 

@@ -11,6 +11,7 @@
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
 #include "cli/progress.h"
+#include "cli/shared_options.h"
 #include "geom/input_error.h"
 #include "render/plot.h"
 
@@ -283,21 +284,18 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
                       "scenario file (thrustspace-scenario-6dof/1, alloc/sim/README.md); default: "
                       "paper 2's nominal case, rho0 = (-10, 10, 10) m, theta0 = (30, 30, -30) deg")
       ->check(CLI::ExistingFile);
-  command->add_option("--fail", options->fail,
-                      "failed thruster ids, e.g. 4 (paper 2's u5); overrides the scenario");
+  AddFailOption(command, options->fail, "overrides the scenario (paper 2's u5 is id 4)");
   command->add_option("--duration", options->duration, "simulated time [s] (default 500); longer than the settling hold "
                       "(settling.hold_s, 30 s by default)")
       ->check(CLI::Range(1e-3, 1e5));
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
                       "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");
-  command->add_option("--threads", options->threads,
-                      "threads for computing the policies (default: all cores)")
-      ->check(CLI::Range(0, 256));
+  AddThreadsOption(command, options->threads, "computing the policies");
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();
-  command->add_flag("--json", options->json, "print the summary as JSON on stdout");
-  command->add_flag("--strict", options->strict, "exit 1 when the verdict is fail");
+  AddJsonFlag(command, options->json, "the summary as JSON");
+  AddStrictFlag(command, options->strict, "the verdict is fail");
   command->callback([options, &exit_code] { exit_code = Run(*options); });
 }
 

@@ -342,11 +342,11 @@ Parts PartsOf(const Integer& x) {
 
 void CheckOptions(const AttainableSetOptions& options) {
   if (!std::isfinite(options.force_scale_m) || !(options.force_scale_m > 0.0)) {
-    throw InputError("--force-scale", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
+    throw InputError("AttainableSetOptions::force_scale_m", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
   }
   if (options.sphere_radius &&
       (!std::isfinite(*options.sphere_radius) || !(*options.sphere_radius > 0.0))) {
-    throw InputError("--sphere", "", "a radius > 0", std::to_string(*options.sphere_radius));
+    throw InputError("AttainableSetOptions::sphere_radius", "", "a radius > 0", std::to_string(*options.sphere_radius));
   }
 }
 

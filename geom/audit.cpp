@@ -480,7 +480,7 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
                      std::to_string(n));
   }
   if (options.max_failures && *options.max_failures < 0) {
-    throw InputError("--max-failures", "", "a number of failures >= 0",
+    throw InputError("AuditOptions::max_failures", "", "a number of failures >= 0",
                      std::to_string(*options.max_failures));
   }
   const bool full = !options.max_failures || *options.max_failures >= n;
@@ -493,9 +493,10 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
       std::snprintf(found, sizeof found,
                     "%.3g subsets of at most %d failures of %d thrusters, about %.2g hours",
                     work.subsets, *options.max_failures, n, work.estimated_seconds / 3600.0);
-      throw InputError("--max-failures", "",
-                       "an audit estimated at most one hour (--max-failures " +
-                           std::to_string(smaller) + " fits; --allow-long runs it anyway)",
+      throw InputError("AuditOptions::max_failures", "",
+                       "an audit estimated at most one hour (AuditOptions::max_failures " +
+                           std::to_string(smaller) +
+                           " fits; AuditOptions::allow_long_runs runs it anyway)",
                        found);
     }
   }
@@ -507,9 +508,9 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
       char found[160];
       std::snprintf(found, sizeof found, "%.3g subsets of at most %d failures of %d thrusters",
                     sizing.subsets, tolerate, n);
-      throw InputError("--tolerate", "",
-                       "a thrust sizing of at most 1e7 subsets and about an hour (--allow-long "
-                       "runs it anyway)",
+      throw InputError("AuditOptions::tolerate", "",
+                       "a thrust sizing of at most 1e7 subsets and about an hour "
+                       "(AuditOptions::allow_long_runs runs it anyway)",
                        found);
     }
   }
@@ -517,7 +518,8 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
     throw InputError(layout.source, "",
                      "at most " + std::to_string(kMaxFullEnumerationThrusters) +
                          " thrusters for a full enumeration of 2^n failure subsets (use "
-                         "--max-failures K, or `thrustspace reliability` for the cut-set method)",
+                         "AuditOptions::max_failures K, or reliability::layout_reliability for "
+                         "the cut-set method)",
                      std::to_string(n) + " thrusters");
   }
   if (options.space == Space::kWrench && n > 24) {
@@ -532,7 +534,7 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
     }
   }
   if (options.tolerate && *options.tolerate < 0) {
-    throw InputError("--tolerate", "", "a number of failures >= 0",
+    throw InputError("AuditOptions::tolerate", "", "a number of failures >= 0",
                      std::to_string(*options.tolerate));
   }
 }

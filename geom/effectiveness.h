@@ -12,7 +12,8 @@ enum class Space { kTorque, kForce, kWrench };
 
 const char* space_name(Space space);  // "torque", "force", "wrench"
 int dimension(Space space);           // 3, 3, 6
-// Parses "torque", "force" or "wrench"; throws InputError naming `source` (e.g. "--space").
+// Parses "torque", "force" or "wrench"; throws InputError naming `source` (the caller's name for
+// the text).
 Space parse_space(const std::string& text, const std::string& source);
 
 // True when the layout has columns in `space`: torque always; force and wrench only when every

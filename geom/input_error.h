@@ -8,7 +8,9 @@ namespace thrustspace::geom {
 // Bad input: a file, a field or a value that does not meet its contract.
 // The message reads "SOURCE: FIELD: expected EXPECTED, found FOUND", e.g.
 //   layouts/x.json: thrusters[3].max_thrust_N: expected a number > min_thrust_N (0), found -1
-// `source` is the file (or "<text>" / "--flag"), `field` the JSON path or node name.
+// `source` is the file (or "<text>"), `field` the JSON path or node name. A library's own option
+// is named as `Struct::member` (e.g. AuditOptions::max_failures) or `function(parameter)`, never
+// as a command-line flag: the CLI maps these names to its flags in one table (cli/field_flags.h).
 class InputError : public std::runtime_error {
  public:
   InputError(std::string source, std::string field, std::string expected, std::string found);

@@ -17,79 +17,103 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// --- duplicate keys -------------------------------------------------------------------------
+// --- a linear, bounded DOM builder ---------------------------------------------------------
 
-// nlohmann::json keeps the last of duplicate keys silently; a parser callback catches them with
-// the JSON path of the second occurrence.
-class DuplicateKeyCheck {
+// nlohmann's SAX interface, building the value as json_sax_dom_parser does (each value written
+// where the enclosing container expects it), with the checks of JsonParseLimits on the way.
+class BoundedDomBuilder {
  public:
-  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+  BoundedDomBuilder(std::string source, const JsonParseLimits& limits)
+      : source_(std::move(source)), limits_(limits) {}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-        BeginElement();
-        BeginNesting();
-        frames_.push_back(Frame{false, -1, {}, {}});
-        break;
-      case json::parse_event_t::array_start:
-        BeginElement();
-        BeginNesting();
-        frames_.push_back(Frame{true, -1, {}, {}});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& frame = frames_.back();
-        frame.key = parsed.get<std::string>();
-        if (!frame.keys.insert(frame.key).second) {
-          throw InputError(source_, Path(), "each key once in an object",
-                           "\"" + frame.key + "\" a second time");
-        }
-        break;
-      }
-      case json::parse_event_t::value:
-        BeginElement();
-        break;
+  json Take() { return std::move(root_); }
+
+  bool null() { return Value(nullptr); }
+  bool boolean(bool value) { return Value(value); }
+  bool number_integer(json::number_integer_t value) { return Value(value); }
+  bool number_unsigned(json::number_unsigned_t value) { return Value(value); }
+  bool number_float(json::number_float_t value, const std::string&) { return Value(value); }
+  bool string(json::string_t& value) { return Value(std::move(value)); }
+  bool binary(json::binary_t& value) { return Value(json::binary(std::move(value))); }
+
+  bool start_object(std::size_t) { return Open(json::object(), false); }
+  bool start_array(std::size_t) { return Open(json::array(), true); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+
+  bool key(json::string_t& key) {
+    Frame& frame = frames_.back();
+    frame.key = key;
+    if (limits_.unique_keys && frame.value->contains(key)) {
+      throw InputError(source_, Path(), "each key once in an object",
+                       "\"" + frame.key + "\" a second time");
     }
+    slot_ = &(*frame.value)[key];
     return true;
+  }
+
+  template <class Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& error) {
+    throw error;
   }
 
  private:
   struct Frame {
+    json* value;
     bool is_array;
-    int index;
-    std::set<std::string> keys;
-    std::string key;
+    std::size_t index;  // entries so far (arrays)
+    std::string key;    // the current key (objects)
   };
 
-  // Arrays longer than any input needs (a layout holds at most kMaxThrusters thrusters) are
-  // refused while parsing, before a huge file is turned into a huge DOM.
-  void BeginElement() {
-    if (!frames_.empty() && frames_.back().is_array && ++frames_.back().index >= kMaxThrusters) {
-      throw InputError(source_, Path(), "an array of at most " + std::to_string(kMaxThrusters) +
-                                            " entries (a layout has at most that many thrusters)",
-                       "more");
+  // Where the next value goes: the root, the end of the open array, or the key just read.
+  json* Place(json&& value) {
+    if (frames_.empty()) {
+      root_ = std::move(value);
+      return &root_;
     }
+    Frame& frame = frames_.back();
+    if (frame.is_array) {
+      if (++frame.index > limits_.max_array_entries) {
+        throw InputError(source_, Path(), "an array of at most " +
+                                              std::to_string(limits_.max_array_entries) +
+                                              " entries (a layout has at most that many thrusters)",
+                         "more");
+      }
+      frame.value->push_back(std::move(value));
+      return &frame.value->back();
+    }
+    *slot_ = std::move(value);
+    return slot_;
+  }
+
+  bool Value(json&& value) {
+    Place(std::move(value));
+    return true;
   }
 
   // Deep nesting is refused while parsing: no input needs more than a few levels, and every later
   // walk of the value (destruction, dump) is then bounded.
-  void BeginNesting() {
+  bool Open(json&& empty, bool is_array) {
+    json* placed = Place(std::move(empty));
     if (static_cast<int>(frames_.size()) >= kMaxJsonDepth) {
-      throw InputError(source_, Path(), "JSON nested at most " + std::to_string(kMaxJsonDepth) +
-                                            " levels deep",
+      throw InputError(source_, Path(), limits_.what + " nested at most " +
+                                            std::to_string(kMaxJsonDepth) + " levels deep",
                        "deeper nesting");
     }
+    frames_.push_back(Frame{placed, is_array, 0, {}});
+    return true;
+  }
+
+  bool Close() {
+    frames_.pop_back();
+    return true;
   }
 
   std::string Path() const {
     std::string path;
     for (const Frame& frame : frames_) {
       if (frame.is_array) {
-        path += "[" + std::to_string(frame.index) + "]";
+        path += "[" + std::to_string(frame.index == 0 ? 0 : frame.index - 1) + "]";
       } else {
         if (!path.empty()) path += ".";
         path += frame.key;
@@ -99,6 +123,9 @@ class DuplicateKeyCheck {
   }
 
   std::string source_;
+  const JsonParseLimits& limits_;
+  json root_;
+  json* slot_ = nullptr;
   std::vector<Frame> frames_;
 };
 
@@ -148,9 +175,20 @@ std::string read_text_file(const std::string& path) {
   return text;
 }
 
+json parse_json_limited(const char* first, const char* last, const std::string& source,
+                        const JsonParseLimits& limits) {
+  BoundedDomBuilder builder(source, limits);
+  json::sax_parse(first, last, &builder);
+  return builder.Take();
+}
+
 json parse_json(const std::string& text, const std::string& source) {
+  JsonParseLimits limits;
+  // Arrays longer than any input needs (a layout holds at most kMaxThrusters thrusters) are
+  // refused while parsing, before a huge file is turned into a huge DOM.
+  limits.max_array_entries = kMaxThrusters;
   try {
-    return json::parse(text, DuplicateKeyCheck(source));
+    return parse_json_limited(text.data(), text.data() + text.size(), source, limits);
   } catch (const json::exception& error) {
     // e.g. "parse error at line 3, column 5: syntax error while parsing value - ..."
     std::string what = error.what();

@@ -25,6 +25,20 @@ inline constexpr int kMaxJsonDepth = 64;
 // Parses JSON text; throws InputError for malformed text or a key given twice in one object.
 nlohmann::json parse_json(const std::string& text, const std::string& source);
 
+// What parse_json_limited refuses while it parses (InputError naming `source` and the JSON path):
+// nesting deeper than kMaxJsonDepth, arrays longer than `max_array_entries`, and (with
+// `unique_keys`) a key given twice in one object. The DOM is built by a SAX handler in one linear
+// pass (nlohmann's callback parser rescans the enclosing container at every object's end, which
+// is quadratic in an array of objects: a glTF of 20,000 nodes took seconds, 100,000 minutes).
+struct JsonParseLimits {
+  std::size_t max_array_entries = static_cast<std::size_t>(-1);
+  bool unique_keys = true;
+  std::string what = "JSON";  // in the depth message: "glTF JSON nested at most 64 levels deep"
+};
+// Malformed text throws nlohmann::json::parse_error, for the caller to word.
+nlohmann::json parse_json_limited(const char* first, const char* last, const std::string& source,
+                                  const JsonParseLimits& limits);
+
 // A value as a short text for messages: `"abc" (string)`, `1e400 (number)`.
 std::string describe_json(const nlohmann::json& value);
 

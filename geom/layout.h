@@ -101,7 +101,8 @@ struct Layout {
 };
 
 // The thruster indices named by a comma-separated id list ("1,8"); "" names none. Throws
-// InputError naming `source` (e.g. "--fail") for an unknown or repeated id.
+// InputError naming `source` (the caller's name for the list: a file and field, or a flag) for
+// an unknown or repeated id.
 std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
                                   const std::string& source);
 

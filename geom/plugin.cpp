@@ -7,7 +7,11 @@
 namespace thrustspace::geom {
 
 void* plugin_entry(const std::string& file, const char* entry, const void* anchor,
-                   const std::vector<std::string>& dirs, std::string& error) {
+                   std::string& error) {
+  std::vector<std::string> dirs;
+#ifdef THRUSTSPACE_PLUGIN_DIRS
+  for (const char* dir : {THRUSTSPACE_PLUGIN_DIRS}) dirs.push_back(dir);
+#endif
   std::vector<std::filesystem::path> candidates;
   Dl_info self{};
   if (::dladdr(anchor, &self) != 0 && self.dli_fname != nullptr) {

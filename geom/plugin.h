@@ -10,10 +10,11 @@ namespace thrustspace::geom {
 // optimiser (pagmo2, Boost, TBB). A plugin file lives beside the shared library that uses it, in
 // the build tree and in the install tree alike.
 //
-// Looks for `file` beside the library (or executable) that contains `anchor`, then in each of
-// `dirs`; loads it once (never unloaded) and returns the address of its extern "C" symbol `entry`.
-// Returns null with `error` saying what was looked for and why it failed.
+// Looks for `file` beside the library (or executable) that contains `anchor`, then in the install
+// tree's and the build tree's library folders (as configured); loads it once (never unloaded) and
+// returns the address of its extern "C" symbol `entry`. Returns null with `error` saying what was
+// looked for and why it failed.
 void* plugin_entry(const std::string& file, const char* entry, const void* anchor,
-                   const std::vector<std::string>& dirs, std::string& error);
+                   std::string& error);
 
 }  // namespace thrustspace::geom

@@ -50,12 +50,8 @@ namespace {
 internal::SceneEntry SceneReaderEntry() {
   static const auto entry = [] {
     std::string error;
-    std::vector<std::string> dirs;
-#ifdef THRUSTSPACE_PLUGIN_DIRS
-    for (const char* dir : {THRUSTSPACE_PLUGIN_DIRS}) dirs.push_back(dir);
-#endif
     void* address = plugin_entry(internal::kScenePluginFile, internal::kScenePluginEntry,
-                                 reinterpret_cast<const void*>(&body_mesh_from_file), dirs, error);
+                                 reinterpret_cast<const void*>(&body_mesh_from_file), error);
     return std::make_pair(reinterpret_cast<internal::SceneEntry>(address), error);
   }();
   if (entry.first == nullptr) throw std::runtime_error("scene files: " + entry.second);

@@ -17,6 +17,4 @@ add_library(thrustspace_nsga2 MODULE internal/nsga2_optimizer.cpp)
 thrustspace_module(thrustspace_nsga2)
 set_target_properties(thrustspace_nsga2 PROPERTIES PREFIX "lib")
 target_link_libraries(thrustspace_nsga2 PRIVATE thrustspace_reliability Pagmo::pagmo TBB::tbb)
-target_compile_definitions(thrustspace_reliability PRIVATE
-  "THRUSTSPACE_PLUGIN_DIRS=\"${CMAKE_INSTALL_FULL_LIBDIR}\",\"${CMAKE_LIBRARY_OUTPUT_DIRECTORY}\"")
 install(TARGETS thrustspace_nsga2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

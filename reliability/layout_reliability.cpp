@@ -139,15 +139,16 @@ LayoutReliability layout_reliability(const geom::Layout& layout, const Reliabili
       options.duration_s ? options.duration_s : layout.mission.duration_s;
   if (!duration) {
     throw geom::InputError(layout.source, "mission.duration_s",
-                           "a mission duration [s] (or --duration)", "nothing");
+                           "a mission duration [s] (or ReliabilityOptions::duration_s)", "nothing");
   }
   if (!std::isfinite(*duration) || !(*duration > 0.0)) {
-    throw geom::InputError("--duration", "", "a duration > 0 [s]", std::to_string(*duration));
+    throw geom::InputError("ReliabilityOptions::duration_s", "", "a duration > 0 [s]",
+                           std::to_string(*duration));
   }
   out.duration_s = *duration;
   const int n = layout.size();
   if (options.method == Method::kEnumeration && n > kMaxEnumerationThrusters) {
-    throw geom::InputError("--method", "",
+    throw geom::InputError("ReliabilityOptions::method", "",
                            "cut-sets for more than " + std::to_string(kMaxEnumerationThrusters) +
                                " thrusters (2^n states)",
                            "enumeration with " + std::to_string(n) + " thrusters");

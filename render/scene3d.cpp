@@ -38,13 +38,9 @@ struct OsMesaPlugin {
 };
 
 [[maybe_unused]] OsMesaPlugin LoadOsMesaPlugin() {
-  std::vector<std::string> dirs;
-#ifdef THRUSTSPACE_OSMESA_PLUGIN_DIRS
-  for (const char* dir : {THRUSTSPACE_OSMESA_PLUGIN_DIRS}) dirs.push_back(dir);
-#endif
   OsMesaPlugin plugin;
   void* entry = geom::plugin_entry(internal::kOsMesaPluginFile, internal::kOsMesaPluginEntry,
-                                   reinterpret_cast<const void*>(&make_renderer3d), dirs, plugin.error);
+                                   reinterpret_cast<const void*>(&make_renderer3d), plugin.error);
   if (entry == nullptr) {
     plugin.error += " - 3-D figures are off";
     return plugin;

@@ -1,7 +1,11 @@
 #include "alloc/sim/scenario.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "alloc/allocator.h"
 #include "geom/input_error.h"
 #include "geom/json_reader.h"
 
@@ -103,7 +107,16 @@ Scenario scenario_from_json_text(const std::string& text, const std::string& sou
   Read(in, root, "", "step_s", s.step_s);
   Read(in, root, "", "output_interval_s", s.output_interval_s);
   Read(in, root, "", "min_on_time_s", s.modulator.min_on_time_s);
-  if (root.contains("allocator")) s.allocator = in.String(root.at("allocator"), "allocator");
+  if (root.contains("allocator")) {
+    s.allocator = in.String(root.at("allocator"), "allocator");
+    // Checked here, so that a bad name is reported as this file's field (not as a flag).
+    const std::vector<std::string> names = allocator_names();
+    if (std::find(names.begin(), names.end(), s.allocator) == names.end()) {
+      std::string list;
+      for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+      in.Fail("allocator", "one of " + list, geom::describe_json(root.at("allocator")));
+    }
+  }
   if (root.contains("control")) s.control = in.Boolean(root.at("control"), "control");
   if (root.contains("gains")) {
     const json& g = root.at("gains");

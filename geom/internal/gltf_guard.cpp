@@ -151,15 +151,11 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
 // glTF JSON, parsed with its nesting bounded (assimp's own JSON reader recurses).
 json ParseBounded(const std::string& path, const std::string& field, const char* first, const char* last,
                   const std::string& what) {
-  const auto bounded = [&](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxJsonDepth) {
-      throw InputError(path, field, "glTF JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep",
-                       "deeper nesting");
-    }
-    return true;
-  };
+  JsonParseLimits limits;
+  limits.unique_keys = false;  // as assimp reads it
+  limits.what = "glTF JSON";
   try {
-    return json::parse(first, last, bounded);
+    return parse_json_limited(first, last, path, limits);
   } catch (const json::exception&) {
     throw InputError(path, field, what, "text that does not parse");
   }

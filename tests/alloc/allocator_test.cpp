@@ -240,7 +240,7 @@ TEST(Allocators, UnknownNameAndSpaces) {
   const geom::Layout layout = Load("ghobadi2020-config3.json");
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   EXPECT_THAT([&] { make_allocator("magic", problem); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("--allocator")));
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("make_allocator(name)")));
   EXPECT_THROW(allocation_problem(layout, geom::Space::kForce), geom::InputError);
 }
 

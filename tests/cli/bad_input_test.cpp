@@ -285,5 +285,22 @@ TEST(BadInput, SidecarImportOfADeepSceneIsRefusedNamingTheScene) {
   }
 }
 
+// Issue 17: a library names its own field, never a flag the user did not give. A scenario file
+// with a bad allocator is this file's "allocator" field; the same name given as a flag is the flag.
+TEST(BadInput, ABadAllocatorIsNamedWhereItWasGiven) {
+  const TempDir dir;
+  const std::string scenario = dir.Write("s.json", R"({"format": "thrustspace-scenario/1",
+    "allocator": "bogus"})");
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  CliResult r = RunIn(dir, "simulate '" + layout + "' --scenario '" + scenario + "' --out out");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(scenario + ": allocator: expected one of pinv, rpi, direct, lp, qp, enum"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("--allocator")));
+  EXPECT_FALSE(fs::exists(dir.File("out")));
+  r = RunIn(dir, "alloc '" + layout + "' --torque=0.1,0,0 --allocator bogus");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("--allocator"));
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

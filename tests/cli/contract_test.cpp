@@ -1,8 +1,12 @@
 // The CLI contract that holds for every command (DESIGN.md): --json everywhere, --version with the
-// commit, the global progress flags.
+// commit, the global progress flags; one vocabulary (issue 17): shared flags with one help text,
+// --strict wherever a verdict is printed, one required-sphere rule.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <map>
 #include <regex>
 #include <set>
 
@@ -63,6 +67,110 @@ TEST(CliContract, ProgressFlagsAreGlobalAndExclusive) {
   const CliResult both = RunIn(dir, "info " + layout + " --progress --quiet");
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_THAT(both.err, HasSubstr("excludes"));
+}
+
+// The help entry of `flag` in `command --help`: everything from the flag to the next option,
+// whitespace collapsed (CLI11 puts a long text on the line after the value type).
+std::string HelpOf(const TempDir& dir, const std::string& command, const std::string& flag) {
+  const CliResult help = RunIn(dir, command + " --help");
+  const std::size_t at = help.out.find("\n  " + flag);
+  if (at == std::string::npos) return "";
+  std::size_t end = help.out.find("\n  -", at + 1);
+  const std::size_t blank = help.out.find("\n\n", at + 1);
+  if (blank < end) end = blank;
+  std::string entry = help.out.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
+  entry = std::regex_replace(entry, std::regex("\\s+"), " ");
+  return entry;
+}
+
+TEST(CliContract, SharedFlagsHaveOneHelpText) {
+  const TempDir dir;
+  const std::map<std::string, std::vector<std::string>> shared = {
+      {"--fail", {"ams", "redundancy", "alloc", "compare"}},
+      {"--space", {"ams", "redundancy", "compare", "audit", "reliability"}},
+      {"--sphere", {"ams", "audit", "compare", "render"}},
+      {"--threads", {"audit", "optimize", "simulate-6dof"}},
+  };
+  for (const auto& [flag, commands] : shared) {
+    const std::string first = HelpOf(dir, commands[0], flag);
+    EXPECT_FALSE(first.empty()) << commands[0] << " " << flag;
+    for (const std::string& command : commands) {
+      const std::string text = HelpOf(dir, command, flag);
+      // --threads names its work; the rest of the text is the same.
+      if (flag == "--threads") {
+        EXPECT_THAT(text, HasSubstr("(default 0: one per core)")) << command;
+      } else {
+        EXPECT_EQ(text, first) << command << " " << flag;
+      }
+    }
+  }
+  EXPECT_THAT(HelpOf(dir, "ams", "--sphere"), HasSubstr("0: none"));
+}
+
+TEST(CliContract, EveryCommandThatPrintsAVerdictTakesStrict) {
+  const TempDir dir;
+  for (const char* command :
+       {"ams", "redundancy", "reliability", "audit", "simulate", "simulate-6dof", "report"}) {
+    EXPECT_FALSE(HelpOf(dir, command, "--strict").empty()) << command;
+  }
+}
+
+// config3 with its mission changed.
+std::string Config3With(const TempDir& dir, const std::string& name, const nlohmann::json& mission) {
+  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
+  nlohmann::json layout = nlohmann::json::parse(in);
+  for (const auto& [key, value] : mission.items()) layout["mission"][key] = value;
+  return dir.Write(name, layout.dump(2));
+}
+
+TEST(CliContract, StrictExitsOneWhenTheVerdictIsNotMet) {
+  const TempDir dir;
+  const std::string config3 = "'" + LayoutPath("ghobadi2020-config3.json") + "'";
+  // ams: a sphere the set does not cover.
+  EXPECT_EQ(RunIn(dir, "ams " + config3 + " --sphere 100").exit_code, 0);
+  const CliResult ams = RunIn(dir, "ams " + config3 + " --sphere 100 --strict");
+  EXPECT_EQ(ams.exit_code, 1);
+  EXPECT_THAT(ams.out, HasSubstr("NOT covered"));
+  EXPECT_EQ(RunIn(dir, "ams " + config3 + " --sphere 0.01 --strict").exit_code, 0);
+  // redundancy and reliability: a mission asking more than config3 gives.
+  const std::string demanding =
+      "'" + Config3With(dir, "demanding.json", {{"redundancy_level", 5}, {"target_reliability", 0.999999999}}) + "'";
+  EXPECT_EQ(RunIn(dir, "redundancy " + demanding).exit_code, 0);
+  EXPECT_EQ(RunIn(dir, "redundancy " + demanding + " --strict").exit_code, 1);
+  EXPECT_EQ(RunIn(dir, "redundancy " + config3 + " --strict").exit_code, 0);
+  EXPECT_EQ(RunIn(dir, "reliability " + demanding).exit_code, 0);
+  const CliResult reliability = RunIn(dir, "reliability " + demanding + " --strict --json");
+  EXPECT_EQ(reliability.exit_code, 1);
+  EXPECT_NO_THROW((void)nlohmann::json::parse(reliability.out));  // the answer is still printed
+  EXPECT_EQ(RunIn(dir, "reliability " + config3 + " --strict").exit_code, 0);
+}
+
+// Issue 17: with mission.required_torque_Nm 0 (valid: no sphere), every command agrees there is no
+// sphere; --sphere 0 says the same.
+TEST(CliContract, ZeroRequiredTorqueIsNoSphereEverywhere) {
+  const TempDir dir;
+  const std::string zero = "'" + Config3With(dir, "zero.json", {{"required_torque_Nm", 0}}) + "'";
+  const CliResult ams = RunIn(dir, "ams " + zero + " --json");
+  ASSERT_EQ(ams.exit_code, 0) << ams.err;
+  EXPECT_EQ(nlohmann::json::parse(ams.out)["sphere_source"], "none");
+  EXPECT_TRUE(nlohmann::json::parse(ams.out)["sphere_radius"].is_null());
+  const std::string config3 = "'" + LayoutPath("ghobadi2020-config3.json") + "'";
+  const CliResult flag = RunIn(dir, "ams " + config3 + " --sphere 0 --json");
+  ASSERT_EQ(flag.exit_code, 0) << flag.err;
+  EXPECT_TRUE(nlohmann::json::parse(flag.out)["sphere_radius"].is_null());
+  const CliResult audit = RunIn(dir, "audit " + zero + " --json");
+  ASSERT_EQ(audit.exit_code, 0) << audit.err;
+  EXPECT_TRUE(nlohmann::json::parse(audit.out)["sphere_radius"].is_null());
+  const CliResult compare = RunIn(dir, "compare " + zero + " --samples 200");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_THAT(compare.out, ::testing::Not(HasSubstr("for 0 after")));
+  const CliResult compare_json = RunIn(dir, "compare " + zero + " --samples 200 --json");
+  EXPECT_TRUE(nlohmann::json::parse(compare_json.out)["sphere_radius"].is_null());
+#ifdef THRUSTSPACE_HAS_OSMESA
+  const CliResult render = RunIn(dir, "render " + zero + " --size 64x64 --out z.png --json");
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  EXPECT_TRUE(nlohmann::json::parse(render.out)["sphere_radius"].is_null());
+#endif
 }
 
 }  // namespace

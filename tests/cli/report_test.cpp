@@ -103,6 +103,25 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
   EXPECT_EQ(report["audit"]["redundancy_level"], 0);
 }
 
+// --strict: a verdict of the report not met (here the mission's redundancy level 1 of a layout
+// with level 0) exits 1, after the whole report is written; met or not asked, 0.
+TEST(ReportCommand, StrictExitsOneAfterWritingWhenAVerdictIsNotMet) {
+  const TempDir dir;
+  const std::string layout = dir.Write(
+      "six.json",
+      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+          "mission": {"redundancy_level": 1},
+          "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
+                        {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
+                        {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
+  CliResult r = RunIn(dir, "report '" + layout + "' --out '" + dir.File("lax") + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = RunIn(dir, "report '" + layout + "' --strict --out '" + dir.File("strict") + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_TRUE(fs::exists(dir.File("strict/report.html")));
+  EXPECT_THAT(ReadBytes(dir.File("strict/report.md")), HasSubstr("NOT met"));
+}
+
 // Issue 25: a failed re-run into an existing report folder (an injected write or rename fault, a
 // signal in the middle) leaves the previous report exactly as it was.
 TEST(ReportCommand, PreviousReportSurvivesInjectedFaults) {

@@ -208,7 +208,7 @@ TEST(Audit, GuardRails) {
     big.thrusters.push_back(GeometricThruster(std::to_string(i), {1, 0, 0}, {0, 1, 0}));
   }
   EXPECT_THAT([&] { audit(big, {}); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("--max-failures")));
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("AuditOptions::max_failures")));
   AuditOptions limited;
   limited.max_failures = 1;
   EXPECT_EQ(audit(big, limited).subsets_checked, 32u);

@@ -84,20 +84,20 @@ TEST(LayoutOptimizer, UnreachableRedundancyGivesAnEmptyFront) {
   EXPECT_EQ(r.feasible_in_final_population, 0);
 }
 
-TEST(LayoutOptimizer, BadOptionsNameTheFlag) {
+TEST(LayoutOptimizer, BadOptionsNameTheirField) {
   using E = geom::InputError;
   OptimizerOptions o = Small(1);
   o.population = 50;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("--population: expected a multiple of 4")));
+  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::population: expected a multiple of 4")));
   o = Small(1);
   o.thrusters = 30;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("--thrusters")));
+  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::thrusters")));
   o = Small(1);
   o.redundancy = 5;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("--redundancy")));
+  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::redundancy")));
   o = Small(1);
   o.sphere_radius_Nm = 0.0;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("--sphere")));
+  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::sphere_radius_Nm")));
 }
 
 }  // namespace

@@ -201,7 +201,7 @@ TEST(LayoutReliability, MissingValuesNameTheField) {
   ReliabilityOptions enumerate;
   enumerate.method = Method::kEnumeration;
   EXPECT_THAT([&] { layout_reliability(ChannelLayout(5), enumerate); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("--method")));
+              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("ReliabilityOptions::method")));
 }
 
 TEST(CutSetBdd, DisjointAndOverlappingCutSets) {

@@ -1,0 +1,61 @@
+#include "cli/shared_options.h"
+
+#include <cmath>
+
+namespace thrustspace::cli {
+
+void AddFailOption(CLI::App* command, std::string& fail, const std::string& effect) {
+  command->add_option("--fail", fail,
+                      "failed thrusters by id, comma-separated (e.g. 1,8)" +
+                          (effect.empty() ? std::string() : "; " + effect));
+}
+
+void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect) {
+  command->add_option("--fail", fail, "failed thrusters by id, comma-separated (e.g. 1,8); " + effect);
+}
+
+void AddSpaceOption(CLI::App* command, std::string& space, bool three_d) {
+  if (three_d) {
+    command->add_option("--space", space, "torque (default) or force")
+        ->check(CLI::IsMember({"torque", "force"}));
+  } else {
+    command->add_option("--space", space, "torque (default), force or wrench")
+        ->check(CLI::IsMember({"torque", "force", "wrench"}));
+  }
+}
+
+void AddJsonFlag(CLI::App* command, bool& json, const std::string& what) {
+  command->add_flag("--json", json, "print " + what + " on stdout (nothing else there)");
+}
+
+void AddThreadsOption(CLI::App* command, int& threads, const std::string& work) {
+  command->add_option("--threads", threads, "worker threads for " + work + " (default 0: one per core)")
+      ->check(CLI::Range(0, 1024));
+}
+
+void AddStrictFlag(CLI::App* command, bool& strict, const std::string& verdict) {
+  command->add_flag("--strict", strict, "exit 1 when " + verdict);
+}
+
+void AddSphereOption(CLI::App* command, std::optional<double>& sphere) {
+  command
+      ->add_option("--sphere", sphere,
+                   "required sphere radius [N·m, or N in force space]; 0: none (default: "
+                   "mission.required_torque_Nm in torque space)")
+      ->check(CLI::Range(0.0, 1e12));
+}
+
+RequiredSphere ResolveSphere(const std::optional<double>& flag, const geom::Layout& layout,
+                             geom::Space space) {
+  if (flag) {
+    if (*flag > 0.0) return {flag, "--sphere"};
+    return {std::nullopt, "none"};
+  }
+  const std::optional<double>& mission = layout.mission.required_torque_Nm;
+  if (space == geom::Space::kTorque && mission && *mission > 0.0) {
+    return {mission, "mission.required_torque_Nm"};
+  }
+  return {std::nullopt, "none"};
+}
+
+}  // namespace thrustspace::cli
