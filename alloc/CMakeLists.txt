@@ -5,6 +5,7 @@ add_library(thrustspace_alloc
   allocator.cpp
   attainable.cpp
   box_qp.cpp
+  compare.cpp
   direct.cpp
   enumeration.cpp
   lp.cpp

@@ -36,9 +36,12 @@ AllocationProblem allocation_problem(const geom::Layout& layout, geom::Space spa
 
 const char* status_name(AllocationStatus status) {
   switch (status) {
-    case AllocationStatus::kExact: return "exact";
-    case AllocationStatus::kSaturated: return "saturated";
-    case AllocationStatus::kInfeasible: return "infeasible";
+    case AllocationStatus::kExact:
+      return "exact";
+    case AllocationStatus::kSaturated:
+      return "saturated";
+    case AllocationStatus::kInfeasible:
+      return "infeasible";
   }
   return "?";
 }
@@ -54,8 +57,8 @@ Allocation finish(const AllocationProblem& problem, const Eigen::VectorXd& thrus
   a.residual = desired - a.achieved;
   // Relative to the desired vector, with a floor far below anything the layout can produce, so
   // that a tiny demand is not "reached" by doing nothing.
-  const double floor = 1e-6 * problem.columns.cwiseAbs().maxCoeff() *
-                       problem.max_thrust_N.cwiseAbs().maxCoeff();
+  const double floor =
+      1e-6 * problem.columns.cwiseAbs().maxCoeff() * problem.max_thrust_N.cwiseAbs().maxCoeff();
   const bool exact = a.residual.norm() <= kExactTolerance * std::max(floor, desired.norm());
   a.status = exact ? AllocationStatus::kExact : AllocationStatus::kSaturated;
   if (!exact) a.why = why.empty() ? "the desired vector is beyond this allocator's reach" : why;

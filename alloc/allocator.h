@@ -35,11 +35,11 @@ const char* status_name(AllocationStatus status);  // "exact", "saturated", "inf
 
 // One allocation: thrust always within [min_i, max_i] and 0 on failed thrusters.
 struct Allocation {
-  Eigen::VectorXd thrust_N;   // n
-  Eigen::VectorXd achieved;   // D: columns * thrust
-  Eigen::VectorXd residual;   // D: desired - achieved
+  Eigen::VectorXd thrust_N;  // n
+  Eigen::VectorXd achieved;  // D: columns * thrust
+  Eigen::VectorXd residual;  // D: desired - achieved
   AllocationStatus status = AllocationStatus::kExact;
-  std::string why;            // for saturated and infeasible
+  std::string why;  // for saturated and infeasible
 };
 
 // Tolerance deciding "exact": |residual| <= kExactTolerance * max(|desired|, 1e-6 x the largest
@@ -56,14 +56,14 @@ class Allocator {
 };
 
 struct AllocatorOptions {
-  Eigen::VectorXd lp_cost;          // lp: cost per thruster (default all 1: minimum fuel)
+  Eigen::VectorXd lp_cost;  // lp: cost per thruster (default all 1: minimum fuel)
   // qp: min w |W_u (T - T_d)|^2 + |W_v (B T - M)|^2. A tiny w prefers the thrust nearest T_d among
   // exact solutions and keeps the problem strictly convex; w is relative to the columns' scale.
   double qp_thrust_weight = 1e-10;
   Eigen::VectorXd qp_thrust_weights;    // W_u diagonal, per thruster (default all 1)
   Eigen::VectorXd qp_preferred_thrust;  // T_d, per thruster [N] (default 0)
   Eigen::VectorXd qp_axis_weights;      // W_v diagonal, per axis (default all 1)
-  int enum_levels = 20;             // enum: steps per thruster in a firing window (10 ms of 200 ms)
+  int enum_levels = 20;  // enum: steps per thruster in a firing window (10 ms of 200 ms)
   double enum_max_combinations = 2e6;  // enum: refuse larger searches (each call visits them all)
   // enum: error weight per axis (D; default all 1): minimises sum_r w_r (B T - M)_r^2. Paper 2's
   // W' = diag(1, W_mf) of a channel is weights 1 on force rows and W_mf / d^2 on torque rows.
@@ -72,8 +72,7 @@ struct AllocatorOptions {
 
 // Names: pinv, rpi, direct, lp, qp, enum. Throws geom::InputError for an unknown name (naming
 // `make_allocator(name)`) or a problem the allocator cannot take (enum on too many thrusters).
-std::unique_ptr<Allocator> make_allocator(const std::string& name,
-                                          const AllocationProblem& problem,
+std::unique_ptr<Allocator> make_allocator(const std::string& name, const AllocationProblem& problem,
                                           const AllocatorOptions& options = {});
 
 std::vector<std::string> allocator_names();

@@ -49,8 +49,9 @@ class Direct final : public Allocator {
     if (!interior_) {
       Allocation a = finish(problem_, zero_, desired);
       a.status = AllocationStatus::kInfeasible;
-      a.why = "the attainable set does not contain the origin in its interior (not positively "
-              "spanning): direct allocation needs it";
+      a.why =
+          "the attainable set does not contain the origin in its interior (not positively "
+          "spanning): direct allocation needs it";
       return a;
     }
     const Eigen::VectorXd d = desired / size;

@@ -21,7 +21,7 @@ class Enumeration final : public Allocator {
       : problem_(problem), levels_(std::max(1, options.enum_levels)) {
     const int d = problem.dimension();
     weights_ = options.enum_axis_weights.size() == d ? options.enum_axis_weights
-                                                      : Eigen::VectorXd::Ones(d);
+                                                     : Eigen::VectorXd::Ones(d);
     for (int r = 0; r < d; ++r) {
       if (!(std::isfinite(weights_[r]) && weights_[r] >= 0.0)) {
         throw geom::InputError("enum allocator", "axis weight " + std::to_string(r),
@@ -177,7 +177,8 @@ class Enumeration final : public Allocator {
 
 }  // namespace
 
-std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem, const AllocatorOptions& options) {
+std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem,
+                                     const AllocatorOptions& options) {
   return std::make_unique<Enumeration>(problem, options);
 }
 

@@ -4,10 +4,9 @@
 // (Durham's LP formulation of direct allocation), with a tiny fuel cost as tie-break.
 #include <glpk.h>
 
-#include <cstdio>
-
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstdio>
 #include <mutex>
 
 #include "alloc/internal/allocators.h"
@@ -79,7 +78,8 @@ class Lp final : public Allocator {
       why = "beyond the attainable set: the direction kept at scale " +
             std::to_string(glp_get_col_prim(scaled_, m + 1));
     }
-    const Eigen::VectorXd target = why.empty() ? Eigen::VectorXd(desired) : Eigen::VectorXd(live_.columns * t);
+    const Eigen::VectorXd target =
+        why.empty() ? Eigen::VectorXd(desired) : Eigen::VectorXd(live_.columns * t);
     Polish(t, target);
     Eigen::VectorXd thrust = Eigen::VectorXd::Zero(problem_.thrusters());
     for (int k = 0; k < m; ++k) thrust[live_.index[k]] = t[k];
@@ -150,7 +150,8 @@ class Lp final : public Allocator {
 
 }  // namespace
 
-std::unique_ptr<Allocator> make_lp(const AllocationProblem& problem, const AllocatorOptions& options) {
+std::unique_ptr<Allocator> make_lp(const AllocationProblem& problem,
+                                   const AllocatorOptions& options) {
   return std::make_unique<Lp>(problem, options);
 }
 

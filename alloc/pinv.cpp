@@ -10,14 +10,14 @@ namespace {
 
 class Pinv final : public Allocator {
  public:
-  explicit Pinv(const AllocationProblem& problem) : problem_(problem), live_(live_columns(problem)) {
+  explicit Pinv(const AllocationProblem& problem)
+      : problem_(problem), live_(live_columns(problem)) {
     rank_ = geom::exact_rank(live_.columns);
     inverse_ = pseudo_inverse(live_.columns, rank_);
     std::vector<bool> two_sided;
     for (int k = 0; k < live_.min.size(); ++k) two_sided.push_back(live_.min[k] < 0.0);
-    const auto n = live_.columns.cols() > 0
-                       ? geom::positive_null_vector(live_.columns, two_sided)
-                       : std::nullopt;
+    const auto n = live_.columns.cols() > 0 ? geom::positive_null_vector(live_.columns, two_sided)
+                                            : std::nullopt;
     if (n) null_ = *n;
   }
   const char* name() const override { return "pinv"; }

@@ -22,10 +22,10 @@ class Qp final : public Allocator {
       }
       return given;
     };
-    const Eigen::VectorXd wu = pick(options.qp_thrust_weights, problem.thrusters(), 1.0,
-                                    "qp_thrust_weights");
-    const Eigen::VectorXd td = pick(options.qp_preferred_thrust, problem.thrusters(), 0.0,
-                                    "qp_preferred_thrust");
+    const Eigen::VectorXd wu =
+        pick(options.qp_thrust_weights, problem.thrusters(), 1.0, "qp_thrust_weights");
+    const Eigen::VectorXd td =
+        pick(options.qp_preferred_thrust, problem.thrusters(), 0.0, "qp_preferred_thrust");
     axis_ = pick(options.qp_axis_weights, d, 1.0, "qp_axis_weights").array().square();
     Eigen::VectorXd wu2(m);
     preferred_.resize(m);
@@ -63,7 +63,8 @@ class Qp final : public Allocator {
 
 }  // namespace
 
-std::unique_ptr<Allocator> make_qp(const AllocationProblem& problem, const AllocatorOptions& options) {
+std::unique_ptr<Allocator> make_qp(const AllocationProblem& problem,
+                                   const AllocatorOptions& options) {
   return std::make_unique<Qp>(problem, options);
 }
 

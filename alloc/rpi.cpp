@@ -10,7 +10,8 @@ namespace {
 
 class Rpi final : public Allocator {
  public:
-  explicit Rpi(const AllocationProblem& problem) : problem_(problem), live_(live_columns(problem)) {}
+  explicit Rpi(const AllocationProblem& problem)
+      : problem_(problem), live_(live_columns(problem)) {}
   const char* name() const override { return "rpi"; }
 
   Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const override {

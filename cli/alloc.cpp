@@ -11,8 +11,8 @@
 #include "alloc/attainable.h"
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
-#include "cli/plots.h"
 #include "cli/layout_options.h"
+#include "cli/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -117,37 +117,9 @@ struct CompareOptions {
 
 }  // namespace
 
-std::vector<AllocatorRow> AllocatorReaches(const geom::Layout& layout, geom::Space space,
-                         const std::vector<int>& failed, int samples,
-                         geom::AttainableSet* ams_out) {
-  geom::AttainableSetOptions options;
-  options.space = space;
-  options.failed = failed;
-  options.vertices = false;
-  const geom::AttainableSet ams = geom::attainable_set(layout, options);
-  if (ams_out) *ams_out = ams;
-  const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
-  std::vector<AllocatorRow> rows;
-  // Sampling calls an allocator ~40 times per direction: keep enum's search small here.
-  alloc::AllocatorOptions allocator_options;
-  allocator_options.enum_max_combinations = 5000;
-  for (const std::string& name : alloc::allocator_names()) {
-    AllocatorRow row{name, std::nullopt, ""};
-    try {
-      row.reach = alloc::allocator_reach(name, problem, ams, samples, allocator_options);
-    } catch (const geom::InputError& error) {
-      // Why this allocator has no row, in the library's words without its option names (no flag
-      // chose the allocators of a comparison).
-      row.skipped = "expected " + error.expected() + ", found " + error.found();
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json AllocatorRowsJson(const std::vector<AllocatorRow>& rows) {
+nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow>& rows) {
   json out = json::array();
-  for (const AllocatorRow& row : rows) {
+  for (const alloc::AllocatorComparisonRow& row : rows) {
     if (!row.reach) {
       out.push_back({{"name", row.name}, {"skipped", row.skipped}});
       continue;
@@ -172,8 +144,10 @@ void RunCompare(const CompareOptions& o) {
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
   std::unique_ptr<AtomicFile> plot;
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
-  geom::AttainableSet ams;
-  const std::vector<AllocatorRow> nominal = AllocatorReaches(layout, space, failed, o.samples, &ams);
+  const alloc::AllocatorComparison comparison =
+      alloc::compare_allocators(layout, space, failed, o.samples);
+  const geom::AttainableSet& ams = comparison.ams;
+  const std::vector<alloc::AllocatorComparisonRow>& nominal = comparison.rows;
   if (plot) {
     const std::string png = AllocatorRatiosPng(layout.name, nominal);
     plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
@@ -205,8 +179,9 @@ void RunCompare(const CompareOptions& o) {
         if ((mask >> i) & 1) f.push_back(i);
       }
       const int k = __builtin_popcountll(mask);
-      const std::vector<AllocatorRow> rows = AllocatorReaches(unit, space, f, o.sweep_samples, nullptr);
-      for (const AllocatorRow& row : rows) {
+      const std::vector<alloc::AllocatorComparisonRow> rows =
+          alloc::compare_allocators(unit, space, f, o.sweep_samples).rows;
+      for (const alloc::AllocatorComparisonRow& row : rows) {
         if (!row.reach) continue;
         auto& per = by_size[k];
         const auto it = per.find(row.name);
@@ -230,7 +205,8 @@ void RunCompare(const CompareOptions& o) {
         for (int i = 0; i < n; ++i) {
           if ((value.second >> i) & 1) ids.push_back(i);
         }
-        list.push_back({{"name", name}, {"worst_volume_ratio", value.first}, {"failed", Ids(layout, ids)}});
+        list.push_back(
+            {{"name", name}, {"worst_volume_ratio", value.first}, {"failed", Ids(layout, ids)}});
       }
       entry["allocators"] = list;
       worst.push_back(entry);
@@ -255,7 +231,7 @@ void RunCompare(const CompareOptions& o) {
               layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
               ams.volume, ams.inscribed_radius);
   std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
-  for (const AllocatorRow& row : nominal) {
+  for (const alloc::AllocatorComparisonRow& row : nominal) {
     if (!row.reach) {
       std::printf("  %-7s  not applicable: %s\n", row.name.c_str(), row.skipped.c_str());
       continue;
@@ -263,7 +239,8 @@ void RunCompare(const CompareOptions& o) {
     const alloc::AllocatorReach& r = *row.reach;
     std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
                 r.inscribed_radius, r.method.c_str());
-    if (r.samples > 0) std::printf(" (%d directions, volume error %.2g)", r.samples, r.volume_error);
+    if (r.samples > 0)
+      std::printf(" (%d directions, volume error %.2g)", r.samples, r.volume_error);
     if (sphere && smallest_radius.count(row.name)) {
       const double radius = smallest_radius[row.name];
       if (radius > 0.0) {
@@ -280,7 +257,8 @@ void RunCompare(const CompareOptions& o) {
 
 void AddAllocCommand(CLI::App& app) {
   auto o = std::make_shared<AllocOptions>();
-  CLI::App* command = app.add_subcommand("alloc", "one allocation of a desired torque, force or wrench");
+  CLI::App* command =
+      app.add_subcommand("alloc", "one allocation of a desired torque, force or wrench");
   o->layout.AddTo(*command);
   command->add_option("--allocator", o->allocator, "pinv, rpi, direct, lp, qp or enum (default lp)")
       ->check(CLI::IsMember(alloc::allocator_names()));
@@ -297,23 +275,29 @@ void AddAllocCommand(CLI::App& app) {
 void AddCompareCommand(CLI::App& app) {
   auto o = std::make_shared<CompareOptions>();
   CLI::App* command = app.add_subcommand(
-      "compare", "allocators by the part of the attainable set they reach; worst case after "
-                 "failures; required thrust per allocator");
+      "compare",
+      "allocators by the part of the attainable set they reach; worst case after "
+      "failures; required thrust per allocator");
   o->layout.AddTo(*command);
   AddFailOption(command, o->fail);
   AddSpaceOption(command, o->space);
-  command->add_option("--max-failures", o->max_failures,
-                      "also the worst volume ratio per number of failures up to K (0 to 64)")
+  command
+      ->add_option("--max-failures", o->max_failures,
+                   "also the worst volume ratio per number of failures up to K (0 to 64)")
       ->check(CLI::Range(0, 64));
-  command->add_option("--tolerate", o->tolerate,
-                      "failures the required thrust must survive (default mission redundancy)")
+  command
+      ->add_option("--tolerate", o->tolerate,
+                   "failures the required thrust must survive (default mission redundancy)")
       ->check(CLI::Range(0, 64));
   AddSphereOption(command, o->sphere);
   command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
-  command->add_option("--samples", o->samples, "directions for sampled sets (default 2000, at most 100000)")
+  command
+      ->add_option("--samples", o->samples,
+                   "directions for sampled sets (default 2000, at most 100000)")
       ->check(CLI::Range(8, 100000));
-  command->add_option("--sweep-samples", o->sweep_samples,
-                      "directions per failure subset in the sweep (default 200, at most 100000)")
+  command
+      ->add_option("--sweep-samples", o->sweep_samples,
+                   "directions per failure subset in the sweep (default 200, at most 100000)")
       ->check(CLI::Range(8, 100000));
   AddJsonFlag(command, o->json);
   command->callback([o] { RunCompare(*o); });

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "alloc/attainable.h"
+#include "alloc/compare.h"
 #include "geom/attainable_set.h"
 #include "geom/layout.h"
 
@@ -18,18 +18,8 @@ void AddAllocCommand(CLI::App& app);
 // `thrustspace compare LAYOUT [--fail IDS] [--max-failures K] [--samples N] [--json]`.
 void AddCompareCommand(CLI::App& app);
 
-// One allocator's reach, or why it does not apply.
-struct AllocatorRow {
-  std::string name;
-  std::optional<alloc::AllocatorReach> reach;
-  std::string skipped;
-};
-
-// Every allocator's reach on the layout minus `failed` (`samples` directions where sampled); the
-// AMS (without vertices) into ams_out when given.
-std::vector<AllocatorRow> AllocatorReaches(const geom::Layout& layout, geom::Space space,
-                                           const std::vector<int>& failed, int samples,
-                                           geom::AttainableSet* ams_out);
-nlohmann::json AllocatorRowsJson(const std::vector<AllocatorRow>& rows);
+// The comparison's rows as the JSON of `compare --json` and report.json (the comparison itself is
+// alloc::compare_allocators, alloc/compare.h).
+nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow>& rows);
 
 }  // namespace thrustspace::cli

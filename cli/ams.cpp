@@ -34,9 +34,12 @@ struct SetOptions {
 
 const char* Unit(geom::Space space) {
   switch (space) {
-    case geom::Space::kTorque: return "N·m";
-    case geom::Space::kForce: return "N";
-    case geom::Space::kWrench: return "N·m (force scaled)";
+    case geom::Space::kTorque:
+      return "N·m";
+    case geom::Space::kForce:
+      return "N";
+    case geom::Space::kWrench:
+      return "N·m (force scaled)";
   }
   return "";
 }
@@ -92,9 +95,8 @@ int RunAms(const AmsOptions& o) {
                       {"sphere_radius", Optional(set.sphere_radius)},
                       {"sphere_covered", Optional(set.sphere_covered)},
                       {"sphere_source", sphere_source},
-                      {"force_scale_m", set.space == geom::Space::kWrench
-                                            ? json(set.force_scale_m)
-                                            : json(nullptr)},
+                      {"force_scale_m",
+                       set.space == geom::Space::kWrench ? json(set.force_scale_m) : json(nullptr)},
                       {"facet_count", set.facets.size()},
                       {"vertex_count", set.vertices.cols()},
                       {"facets", facets},
@@ -112,8 +114,9 @@ int RunAms(const AmsOptions& o) {
   }
   const char* unit = Unit(set.space);
   std::cout << "attainable " << geom::space_name(set.space) << " set of " << layout.name << " ("
-            << layout.size() << " thrusters; failed: "
-            << (set.failed.empty() ? "none" : IdList(layout, set.failed)) << ")\n";
+            << layout.size()
+            << " thrusters; failed: " << (set.failed.empty() ? "none" : IdList(layout, set.failed))
+            << ")\n";
   std::cout << "  dimension " << set.dimension << " of " << set.ambient_dimension << "; "
             << set.generators << " distinct generator directions; " << set.facets.size()
             << " facets, " << set.vertices.cols() << " vertices\n";
@@ -200,8 +203,8 @@ int RunRedundancy(const SetOptions& o, bool strict) {
               << (r.level >= *layout.mission.redundancy_level ? "met" : "NOT met") << "\n";
   }
   const std::size_t shown = std::min<std::size_t>(r.critical.size(), 12);
-  std::cout << "  critical hyperplanes (" << r.critical.size() << "; weak side has "
-            << r.level + 1 << " thrusters):\n";
+  std::cout << "  critical hyperplanes (" << r.critical.size() << "; weak side has " << r.level + 1
+            << " thrusters):\n";
   for (std::size_t k = 0; k < shown; ++k) {
     const geom::CriticalHyperplane& h = r.critical[k];
     std::cout << "    spanned by " << IdList(layout, h.in_plane) << ", weak side "
@@ -219,8 +222,9 @@ int RunRedundancy(const SetOptions& o, bool strict) {
 void AddAmsCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<AmsOptions>();
   CLI::App* command = app.add_subcommand(
-      "ams", "the exact attainable set (zonotope): volume, facets, vertices, inscribed radius, "
-             "required-sphere coverage");
+      "ams",
+      "the exact attainable set (zonotope): volume, facets, vertices, inscribed radius, "
+      "required-sphere coverage");
   options->set.AddTo(*command);
   AddSphereOption(command, options->sphere);
   command->add_option("--force-scale", options->force_scale_m,
@@ -237,14 +241,14 @@ void AddAmsCommand(CLI::App& app, int& exit_code) {
 void AddRedundancyCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<SetOptions>();
   auto strict = std::make_shared<bool>(false);
-  CLI::App* command = app.add_subcommand(
-      "redundancy", "Crawford's hyperplane-cut test, exact: redundancy level, critical "
-                    "hyperplanes, minimal cut sets");
+  CLI::App* command =
+      app.add_subcommand("redundancy",
+                         "Crawford's hyperplane-cut test, exact: redundancy level, critical "
+                         "hyperplanes, minimal cut sets");
   options->AddTo(*command);
   AddStrictFlag(command, *strict, "the mission's redundancy level is not met");
-  command->callback([options, strict, &exit_code] {
-    exit_code = RunRedundancy(*options, *strict);
-  });
+  command->callback(
+      [options, strict, &exit_code] { exit_code = RunRedundancy(*options, *strict); });
 }
 
 }  // namespace thrustspace::cli

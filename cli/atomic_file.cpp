@@ -64,7 +64,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const mode_t mask = ::umask(0);
   ::umask(mask);
   struct stat existing {};
-  ::fchmod(fd, ::stat(target_.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : (0666 & ~mask));
+  ::fchmod(fd,
+           ::stat(target_.c_str(), &existing) == 0 ? (existing.st_mode & 07777) : (0666 & ~mask));
   ::close(fd);
   stream_.open(temporary_, std::ios::binary | std::ios::trunc);
   if (!stream_) {

@@ -12,21 +12,21 @@
 #include <stdexcept>
 
 #include "cli/atomic_file.h"
-#include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
+#include "cli/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
+#include "geom/json_reader.h"
 #include "geom/layout_json.h"
 
 namespace thrustspace::cli {
 namespace {
 
 using nlohmann::json;
-
 
 struct AuditCommandOptions {
   std::vector<std::string> layouts;
@@ -83,12 +83,9 @@ std::vector<std::string> Expand(const std::vector<std::string>& paths) {
 }
 
 json RecordJson(const geom::Layout& layout, const geom::SubsetRecord& r) {
-  return {{"failed", Ids(layout, Indices(r.failed))},
-          {"active", r.active},
-          {"redundancy_level", r.redundancy_level},
-          {"ams_volume", r.ams_volume},
-          {"inscribed_radius", r.inscribed_radius},
-          {"covered", Optional(r.covered)}};
+  return {{"failed", Ids(layout, Indices(r.failed))}, {"active", r.active},
+          {"redundancy_level", r.redundancy_level},   {"ams_volume", r.ams_volume},
+          {"inscribed_radius", r.inscribed_radius},   {"covered", Optional(r.covered)}};
 }
 
 std::string RecordCsv(const geom::Layout& layout, const geom::SubsetRecord& r) {
@@ -108,8 +105,8 @@ struct Verification {
 };
 
 Verification Verify(const geom::Layout& layout, const geom::AuditOptions& options,
-                    const std::vector<geom::SubsetRecord>& records,
-                    std::optional<uint64_t> sample, unsigned seed) {
+                    const std::vector<geom::SubsetRecord>& records, std::optional<uint64_t> sample,
+                    unsigned seed) {
   Verification v;
   const geom::SubsetRecord nominal = geom::exact_subset_record(layout, options, 0);
   std::vector<std::size_t> picks(records.size());
@@ -167,7 +164,8 @@ json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
               {"tolerate", s.tolerate},
               {"required_thrust_N", Optional(s.required_thrust_N)},
               {"exact_fallbacks", s.exact_fallbacks}};
-  if (s.covered_states_by_failures) out["covered_states_by_failures"] = *s.covered_states_by_failures;
+  if (s.covered_states_by_failures)
+    out["covered_states_by_failures"] = *s.covered_states_by_failures;
   if (verification) {
     out["verified"] = {{"checked", verification->checked},
                        {"mismatches", verification->mismatches}};
@@ -214,7 +212,8 @@ void PrintSummary(const geom::Layout& layout, const geom::AuditOptions& options,
               static_cast<unsigned long long>(s.subsets_checked));
   std::printf("  minimal cut sets (%zu):", s.minimal_cut_sets.size());
   const std::size_t shown = std::min<std::size_t>(s.minimal_cut_sets.size(), 24);
-  for (std::size_t k = 0; k < shown; ++k) std::printf(" %s", IdList(layout, s.minimal_cut_sets[k]).c_str());
+  for (std::size_t k = 0; k < shown; ++k)
+    std::printf(" %s", IdList(layout, s.minimal_cut_sets[k]).c_str());
   if (shown < s.minimal_cut_sets.size()) std::printf(" ... (--json lists all)");
   std::printf("\n");
   if (options.sphere_radius) {
@@ -222,9 +221,10 @@ void PrintSummary(const geom::Layout& layout, const geom::AuditOptions& options,
       std::printf("  required common max thrust for the sphere after any %d failures: %.6g N\n",
                   s.tolerate, *s.required_thrust_N);
     } else {
-      std::printf("  required common max thrust after any %d failures: none suffices (a subset of "
-                  "that size leaves the layout inactive)\n",
-                  s.tolerate);
+      std::printf(
+          "  required common max thrust after any %d failures: none suffices (a subset of "
+          "that size leaves the layout inactive)\n",
+          s.tolerate);
     }
   }
 }
@@ -275,7 +275,8 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   if (!o.csv.empty()) {
     csv = std::make_unique<AtomicFile>(o.csv);
-    csv->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
+    csv->stream()
+        << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
   }
   std::vector<geom::SubsetRecord> kept;
   if (jsonl || csv || o.verify) {
@@ -307,8 +308,8 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
               << verification->mismatches << " mismatches\n";
     if (verification->mismatches > 0) {
       throw std::logic_error("audit --verify: fast and exact paths differ on " +
-                             std::to_string(verification->mismatches) + " subsets; first: " +
-                             verification->first);
+                             std::to_string(verification->mismatches) +
+                             " subsets; first: " + verification->first);
     }
   }
   if (plot) {
@@ -357,11 +358,13 @@ int RunAudit(const AuditCommandOptions& o) {
 void AddAuditCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<AuditCommandOptions>();
   CLI::App* command = app.add_subcommand(
-      "audit", "every failure subset: active, redundancy level, volume and inscribed radius of "
-               "the remainder, sphere coverage; cut sets and required thrust");
-  command->add_option("LAYOUT", o->layouts,
-                      "one or more layouts (JSON or scene files) or folders of them; several "
-                      "write one JSON summary line each")
+      "audit",
+      "every failure subset: active, redundancy level, volume and inscribed radius of "
+      "the remainder, sphere coverage; cut sets and required thrust");
+  command
+      ->add_option("LAYOUT", o->layouts,
+                   "one or more layouts (JSON or scene files) or folders of them; several "
+                   "write one JSON summary line each")
       ->required();
   AddSceneOptions(*command, o->scene);
   command->add_option("--max-failures", o->max_failures,
@@ -374,7 +377,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--force-scale", o->force_scale_m, "wrench space: force row scale [m]");
   command->add_option("--jsonl", o->jsonl, "write one JSON object per subset to this file");
   command->add_option("--csv", o->csv, "write one CSV row per subset to this file");
-  command->add_option("--plot", o->plot, "write the active states by number of failures as a PNG bar chart");
+  command->add_option("--plot", o->plot,
+                      "write the active states by number of failures as a PNG bar chart");
   AddThreadsOption(command, o->threads, "the failure subsets");
   command->add_flag("--allow-long", o->allow_long,
                     "run an audit estimated at more than an hour (refused by default)");

@@ -81,7 +81,8 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
     figure.title += " - " + *o.allocator + " reaches nothing (origin not interior)";
   } else if (o.allocator) {
     const alloc::AllocationProblem problem = alloc::allocation_problem(layout, o.space, o.failed);
-    const std::unique_ptr<alloc::Allocator> allocator = alloc::make_allocator(*o.allocator, problem);
+    const std::unique_ptr<alloc::Allocator> allocator =
+        alloc::make_allocator(*o.allocator, problem);
     const render::Mesh3d sphere_mesh = render::unit_sphere(3);
     std::vector<Eigen::Vector3d> directions;
     for (Eigen::Index i = 0; i < sphere_mesh.vertices.rows(); ++i) {

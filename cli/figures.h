@@ -23,7 +23,8 @@ struct AmsFigureOptions {
   geom::Space space = geom::Space::kTorque;
   std::vector<int> failed;
   std::optional<std::string> allocator;  // draw this allocator's set inside the AMS
-  std::optional<double> sphere_radius;   // resolved by the caller (cli/shared_options.h); empty: none
+  std::optional<double>
+      sphere_radius;  // resolved by the caller (cli/shared_options.h); empty: none
   render::View3d view;
   int width_px = 1024, height_px = 1024;
 };

@@ -101,8 +101,9 @@ void PrintMatrix(const geom::Layout& layout, const SpaceSummary& s) {
   const char* unit = s.space == geom::Space::kTorque  ? "N·m/N"
                      : s.space == geom::Space::kForce ? "N/N"
                                                       : "force rows N/N, torque rows N·m/N";
-  std::cout << "\n" << geom::space_name(s.space) << " matrix [" << unit << "], " << s.matrix.rows()
-            << " x " << s.matrix.cols() << ":\n    id";
+  std::cout << "\n"
+            << geom::space_name(s.space) << " matrix [" << unit << "], " << s.matrix.rows() << " x "
+            << s.matrix.cols() << ":\n    id";
   for (const geom::Thruster& t : layout.thrusters) std::printf("%10s", t.id.c_str());
   std::cout << "\n";
   for (int r = 0; r < s.matrix.rows(); ++r) {
@@ -191,8 +192,9 @@ void RunInfo(const InfoOptions& options) {
 void AddInfoCommand(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* command = app.add_subcommand(
-      "info", "layout summary: ids, bounds, effectiveness matrices, exact ranks, algebraic "
-              "feasibility (positive null vector)");
+      "info",
+      "layout summary: ids, bounds, effectiveness matrices, exact ranks, algebraic "
+      "feasibility (positive null vector)");
   options->layout.AddTo(*command);
   AddJsonFlag(command, options->json);
   command->callback([options] { RunInfo(*options); });

@@ -42,12 +42,14 @@ int main(int argc, char** argv) {
   bool progress = false;
   bool quiet = false;
   app.add_flag("--progress", progress, "show progress on stderr even when it is not a terminal");
-  app.add_flag("--quiet", quiet, "no progress on stderr, even on a terminal")->excludes("--progress");
+  app.add_flag("--quiet", quiet, "no progress on stderr, even on a terminal")
+      ->excludes("--progress");
   app.fallthrough();
   app.parse_complete_callback([&] {
     using thrustspace::cli::ProgressMode;
-    thrustspace::cli::SetProgressMode(quiet ? ProgressMode::kOff
-                                            : progress ? ProgressMode::kOn : ProgressMode::kAuto);
+    thrustspace::cli::SetProgressMode(quiet      ? ProgressMode::kOff
+                                      : progress ? ProgressMode::kOn
+                                                 : ProgressMode::kAuto);
   });
   // Commands that print a verdict set the exit code (1 with --strict when it is not met).
   int exit_code = 0;
@@ -76,7 +78,8 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& error) {
     // A path the system refuses (too long, a component not a folder, no permission): the
     // input named it, so it is invalid input, not an internal error.
-    std::cerr << "error: " << (error.path1().empty() ? std::string("a path") : error.path1().string())
+    std::cerr << "error: "
+              << (error.path1().empty() ? std::string("a path") : error.path1().string())
               << ": expected a usable path, found \"" << error.code().message() << "\"\n";
     return kExitInvalidInput;
   } catch (const std::exception& error) {

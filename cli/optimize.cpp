@@ -40,14 +40,15 @@ json LayoutFile(const geom::Layout& layout, const std::string& name, const std::
                 double isp_s) {
   json thrusters = json::array();
   for (const geom::Thruster& t : layout.thrusters) {
-    thrusters.push_back({{"id", t.id},
-                         {"position_m", Vector(*t.r_TB_B_m)},
-                         {"direction", Vector(*t.u_T_B)}});
+    thrusters.push_back(
+        {{"id", t.id}, {"position_m", Vector(*t.r_TB_B_m)}, {"direction", Vector(*t.u_T_B)}});
   }
   json mission = json::object();
   if (layout.mission.duration_s) mission["duration_s"] = *layout.mission.duration_s;
-  if (layout.mission.required_torque_Nm) mission["required_torque_Nm"] = *layout.mission.required_torque_Nm;
-  if (layout.mission.redundancy_level) mission["redundancy_level"] = *layout.mission.redundancy_level;
+  if (layout.mission.required_torque_Nm)
+    mission["required_torque_Nm"] = *layout.mission.required_torque_Nm;
+  if (layout.mission.redundancy_level)
+    mission["redundancy_level"] = *layout.mission.redundancy_level;
   return {{"format", "thrustspace-layout/1"},
           {"name", name},
           {"description", description},
@@ -155,7 +156,9 @@ int RunOptimize(const OptimizeOptions& o) {
         Number(o.optimizer.sphere_radius_Nm) + " N·m sphere after any " +
         std::to_string(o.optimizer.redundancy) + " failures.";
     folder.Add(file, LayoutFile(f.layout, std::string("optimized-") + std::to_string(k + 1),
-                                description, 72.0).dump(2) + "\n");
+                                description, 72.0)
+                             .dump(2) +
+                         "\n");
     front.push_back({{"file", file},
                      {"redundancy_level", f.redundancy_level},
                      {"active_states", f.active_states},
@@ -179,11 +182,11 @@ int RunOptimize(const OptimizeOptions& o) {
               {"polish_evaluations", result.polish_evaluations},
               {"feasible_in_final_population", result.feasible_in_final_population},
               {"front", front}};
-  render::LineFigure plot{"Pareto front - " + std::to_string(o.optimizer.thrusters) +
-                              " thrusters, redundancy >= " + std::to_string(o.optimizer.redundancy) +
-                              ", seed " + std::to_string(o.optimizer.seed),
-                          "required thrust for the sphere after K failures [N]",
-                          {render::Panel{"layout unreliability 1 - R", {cloud, front_series}, std::nullopt, {}}}};
+  render::LineFigure plot{
+      "Pareto front - " + std::to_string(o.optimizer.thrusters) + " thrusters, redundancy >= " +
+          std::to_string(o.optimizer.redundancy) + ", seed " + std::to_string(o.optimizer.seed),
+      "required thrust for the sphere after K failures [N]",
+      {render::Panel{"layout unreliability 1 - R", {cloud, front_series}, std::nullopt, {}}}};
   plot.height_px = 560;
   if (reference) {
     out["reference"] = {{"name", reference->name},
@@ -194,8 +197,11 @@ int RunOptimize(const OptimizeOptions& o) {
                         {"required_thrust_N", Optional(reference->required_thrust_N)},
                         {"ams_volume", reference->ams_volume}};
     if (reference->required_thrust_N) {
-      plot.panels[0].series.push_back(render::Series{reference->name, {*reference->required_thrust_N},
-                                                     {1.0 - reference->reliability}, false, true});
+      plot.panels[0].series.push_back(render::Series{reference->name,
+                                                     {*reference->required_thrust_N},
+                                                     {1.0 - reference->reliability},
+                                                     false,
+                                                     true});
     }
   }
   if (front_series.x.empty()) {
@@ -205,17 +211,19 @@ int RunOptimize(const OptimizeOptions& o) {
   folder.Add("front.json", out.dump(2) + "\n");
 
   std::ostringstream md;
-  md << "# Layout optimisation: " << o.optimizer.thrusters << " thrusters, redundancy >= "
-     << o.optimizer.redundancy << "\n\n"
+  md << "# Layout optimisation: " << o.optimizer.thrusters
+     << " thrusters, redundancy >= " << o.optimizer.redundancy << "\n\n"
      << "NSGA-II (pagmo2), population " << o.optimizer.population << ", " << o.optimizer.generations
      << " generations, seed " << o.optimizer.seed << ": " << result.evaluations
      << " evaluations, then " << result.polish_evaluations
-     << " to lower the most reliable layout's required thrust. Thrusters on a cylinder of radius " << Number(o.optimizer.radius_m)
-     << " m at z = +-" << Number(o.optimizer.z_arm_m) << " m. Required thrust: the exact common max "
+     << " to lower the most reliable layout's required thrust. Thrusters on a cylinder of radius "
+     << Number(o.optimizer.radius_m) << " m at z = +-" << Number(o.optimizer.z_arm_m)
+     << " m. Required thrust: the exact common max "
      << "thrust covering the " << Number(o.optimizer.sphere_radius_Nm) << " N·m sphere after any "
      << o.optimizer.redundancy << " failures. Reliability over " << Number(o.optimizer.duration_s)
      << " s at " << Number(o.optimizer.failure_rate_per_s) << " failures/s per thruster.\n\n"
-     << "| layout | redundancy | active states (by failures) | all | reliability | required thrust [N] | AMS volume at that thrust [(N·m)³] |\n"
+     << "| layout | redundancy | active states (by failures) | all | reliability | required thrust "
+        "[N] | AMS volume at that thrust [(N·m)³] |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (std::size_t k = 0; k < result.front.size() && k < 5; ++k) {
     const auto& f = result.front[k];
@@ -238,8 +246,10 @@ int RunOptimize(const OptimizeOptions& o) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, front.png, summary.md, front-NN.json}\n",
-              result.front.size(), result.evaluations, o.out.c_str());
+  std::printf(
+      "optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, front.png, "
+      "summary.md, front-NN.json}\n",
+      result.front.size(), result.evaluations, o.out.c_str());
   std::cout << md.str().substr(md.str().find("| layout"));
   return 0;
 }
@@ -249,11 +259,13 @@ int RunOptimize(const OptimizeOptions& o) {
 void AddOptimizeCommand(CLI::App& app) {
   auto o = std::make_shared<OptimizeOptions>();
   CLI::App* command = app.add_subcommand(
-      "optimize", "search thruster layouts (paper 1's GA, NSGA-II from pagmo2) for reliability and "
-                  "required thrust under a hard redundancy constraint");
+      "optimize",
+      "search thruster layouts (paper 1's GA, NSGA-II from pagmo2) for reliability and "
+      "required thrust under a hard redundancy constraint");
   auto& p = o->optimizer;
   command->add_option("--thrusters", p.thrusters, "number of thrusters N")->required();
-  command->add_option("--redundancy", p.redundancy, "required exact redundancy level K (default 2)");
+  command->add_option("--redundancy", p.redundancy,
+                      "required exact redundancy level K (default 2)");
   command->add_option("--sphere", p.sphere_radius_Nm, "required torque sphere [N·m] (default 0.1)");
   command->add_option("--radius", p.radius_m, "cylinder radius [m] (default 0.3, paper 1 Table 2)");
   command->add_option("--z-arm", p.z_arm_m, "axial position +-z [m] (default 0.3)");
@@ -267,7 +279,8 @@ void AddOptimizeCommand(CLI::App& app) {
   command->add_option("--duration", p.duration_s, "mission duration [s] (default 400)");
   command->add_option("--reference", o->reference,
                       std::string("layout to compare with (default ") + kDefaultReference + ")");
-  command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
+  command->add_option("--out", o->out, "output folder (created; its parent must exist)")
+      ->required();
   AddJsonFlag(command, o->json, "front.json");
   command->callback([o] { RunOptimize(*o); });
 }

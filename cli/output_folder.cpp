@@ -109,7 +109,8 @@ std::vector<std::string> OutputFolder::Commit() {
   const bool replacing = fs::is_directory(target);
   std::set<std::string> names;
   for (const auto& [name, bytes] : files_) names.insert(name);
-  const std::vector<fs::path> kept = replacing ? KeptEntries(target, names, path_) : std::vector<fs::path>{};
+  const std::vector<fs::path> kept =
+      replacing ? KeptEntries(target, names, path_) : std::vector<fs::path>{};
 
   // 1. The new folder, complete, beside the old one.
   std::string pattern = (parent / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
@@ -174,9 +175,11 @@ std::vector<std::string> OutputFolder::Commit() {
   return written;
 }
 
-std::vector<std::string> OutputPaths(const std::string& dir, const std::vector<std::string>& names) {
+std::vector<std::string> OutputPaths(const std::string& dir,
+                                     const std::vector<std::string>& names) {
   std::vector<std::string> paths;
-  for (const std::string& name : names) paths.push_back((std::filesystem::path(dir) / name).string());
+  for (const std::string& name : names)
+    paths.push_back((std::filesystem::path(dir) / name).string());
   return paths;
 }
 

@@ -9,10 +9,11 @@ namespace thrustspace::cli {
 // A command's output folder, written as one transaction: files are collected in memory, then
 // Commit() writes all of them into a new temporary folder beside the target and only when every
 // one is complete swaps it with the old folder in one atomic rename (Linux RENAME_EXCHANGE). Until
-// that moment the old folder is untouched, so a full disk, an error or a signal (cli/output_guard.h)
-// leaves the previous run's files exactly as they were and no temporaries. Files of the old folder
-// that this command does not write are kept (hard-linked into the new one); anything else in the
-// way (a folder or a device where an output or another entry is) is refused before any work.
+// that moment the old folder is untouched, so a full disk, an error or a signal
+// (cli/output_guard.h) leaves the previous run's files exactly as they were and no temporaries.
+// Files of the old folder that this command does not write are kept (hard-linked into the new one);
+// anything else in the way (a folder or a device where an output or another entry is) is refused
+// before any work.
 class OutputFolder {
  public:
   // Throws geom::InputError naming `flag` when the parent folder is missing or `path` is a file.

@@ -64,7 +64,8 @@ void InstallSignalGuard() {
 
 TemporaryPath::TemporaryPath(const std::string& path, bool is_folder) {
   if (path.size() >= kPathBytes) {
-    throw std::length_error("temporary path longer than " + std::to_string(kPathBytes - 1) + " bytes");
+    throw std::length_error("temporary path longer than " + std::to_string(kPathBytes - 1) +
+                            " bytes");
   }
   for (int i = 0; i < kSlots; ++i) {
     int expected = kFree;

@@ -5,7 +5,8 @@
 
 namespace thrustspace::cli {
 
-// What guards the CLI's outputs against signals and what lets tests inject faults into writing them.
+// What guards the CLI's outputs against signals and what lets tests inject faults into writing
+// them.
 //
 // Temporaries: every temporary file or folder an output is written to is registered here until it
 // is renamed into place or removed. SIGINT, SIGTERM and SIGHUP remove every registered temporary

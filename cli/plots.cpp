@@ -42,9 +42,11 @@ std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::Simul
   for (int k = 0; k < 3; ++k) {
     render::Panel panel{std::string(axis[k]) + " [deg]", {}, std::nullopt, {}};
     panel.series.push_back(Component(axis[k], t, h.euler_deg, k));
-    panel.series.push_back(render::Series{
-        "target", {t.front(), t.back()},
-        {scenario.target_euler_deg[k], scenario.target_euler_deg[k]}, true});
+    panel.series.push_back(
+        render::Series{"target",
+                       {t.front(), t.back()},
+                       {scenario.target_euler_deg[k], scenario.target_euler_deg[k]},
+                       true});
     euler.panels.push_back(panel);
   }
   out.emplace_back("euler.png", render::line_plot_png(euler));
@@ -59,8 +61,8 @@ std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::Simul
   out.emplace_back("rates.png", render::line_plot_png(rates));
 
   render::LineFigure error{Title(r, "Attitude error"), "time [s]", {}};
-  render::Panel error_panel{"error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt,
-                            {r.band_deg}};
+  render::Panel error_panel{
+      "error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt, {r.band_deg}};
   error.panels.push_back(error_panel);
   render::Panel torque_panel{"torque [N m]", {}, std::nullopt, {}};
   for (int k = 0; k < 3; ++k) {
@@ -73,13 +75,13 @@ std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::Simul
   render::LineFigure fuel{Title(r, "Propellant used"), "time [s]", {}};
   std::vector<double> grams(h.propellant_kg.size());
   for (std::size_t i = 0; i < grams.size(); ++i) grams[i] = 1000.0 * h.propellant_kg[i];
-  fuel.panels.push_back(render::Panel{"propellant [g]", {{"propellant", t, grams, false}},
-                                      std::nullopt, {}});
+  fuel.panels.push_back(
+      render::Panel{"propellant [g]", {{"propellant", t, grams, false}}, std::nullopt, {}});
   fuel.height_px = 420;
   out.emplace_back("propellant.png", render::line_plot_png(fuel));
 
-  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
-                               std::max(r.duration_s, r.step_s), {}};
+  render::RasterFigure firings{
+      Title(r, "Thruster firings"), "time [s]", 0.0, std::max(r.duration_s, r.step_s), {}};
   for (const sim::ThrusterUse& use : r.thrusters) {
     firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
   }
@@ -106,7 +108,8 @@ std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary&
   return render::bar_chart_png(f);
 }
 
-std::string ReliabilityCurvePng(const std::string& layout, const reliability::LayoutReliability& r) {
+std::string ReliabilityCurvePng(const std::string& layout,
+                                const reliability::LayoutReliability& r) {
   render::Series curve{"layout R(t)", {}, {}, false};
   for (const auto& [t, value] : r.curve) {
     curve.x.push_back(t);
@@ -114,8 +117,9 @@ std::string ReliabilityCurvePng(const std::string& layout, const reliability::La
   }
   render::Series single{"one thruster e^(-lambda t)", {}, {}, true};
   if (!r.thruster_reliability.empty() && r.duration_s > 0.0) {
-    const double lambda = -std::log(*std::min_element(r.thruster_reliability.begin(),
-                                                      r.thruster_reliability.end())) / r.duration_s;
+    const double lambda =
+        -std::log(*std::min_element(r.thruster_reliability.begin(), r.thruster_reliability.end())) /
+        r.duration_s;
     for (double t : curve.x) {
       single.x.push_back(t);
       single.y.push_back(std::exp(-lambda * t));
@@ -124,18 +128,20 @@ std::string ReliabilityCurvePng(const std::string& layout, const reliability::La
   char title[160];
   std::snprintf(title, sizeof title, "Reliability over the mission - %s (R = %.6f at %.0f s, %s)",
                 layout.c_str(), r.layout_reliability, r.duration_s, r.method.c_str());
-  render::LineFigure f{title, "time [s]", {render::Panel{"reliability", {curve, single}, std::nullopt, {}}}};
+  render::LineFigure f{
+      title, "time [s]", {render::Panel{"reliability", {curve, single}, std::nullopt, {}}}};
   f.height_px = 460;
   return render::line_plot_png(f);
 }
 
-std::string AllocatorRatiosPng(const std::string& layout, const std::vector<AllocatorRow>& rows) {
+std::string AllocatorRatiosPng(const std::string& layout,
+                               const std::vector<alloc::AllocatorComparisonRow>& rows) {
   render::BarFigure f;
   f.title = "Share of the attainable set each allocator reaches - " + layout;
   f.x_label = "allocator";
   f.y_label = "volume ratio";
   render::BarSeries ratio{"attainable volume / AMS volume", {}};
-  for (const AllocatorRow& row : rows) {
+  for (const alloc::AllocatorComparisonRow& row : rows) {
     if (!row.reach) continue;
     f.categories.push_back(row.name);
     ratio.values.push_back(row.reach->volume_ratio);

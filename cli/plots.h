@@ -4,9 +4,9 @@
 #include <utility>
 #include <vector>
 
+#include "alloc/compare.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
-#include "cli/alloc.h"
 #include "geom/audit.h"
 #include "reliability/layout_reliability.h"
 
@@ -19,9 +19,10 @@ std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary&
 // R(t) over the mission.
 std::string ReliabilityCurvePng(const std::string& layout, const reliability::LayoutReliability& r);
 // Attainable-volume ratio of every applicable allocator.
-std::string AllocatorRatiosPng(const std::string& layout, const std::vector<AllocatorRow>& rows);
+std::string AllocatorRatiosPng(const std::string& layout,
+                               const std::vector<alloc::AllocatorComparisonRow>& rows);
 // The simulation's plots: (file name, bytes) for euler, rates, error, propellant and firings.
-std::vector<std::pair<std::string, std::string>> SimulationPngs(const alloc::sim::SimulationResult& r,
-                                                                const alloc::sim::Scenario& scenario);
+std::vector<std::pair<std::string, std::string>> SimulationPngs(
+    const alloc::sim::SimulationResult& r, const alloc::sim::Scenario& scenario);
 
 }  // namespace thrustspace::cli

@@ -23,7 +23,9 @@ void ProgressStep(const std::string& command, const std::string& what);
 class Progress {
  public:
   explicit Progress(std::string label, std::string unit = "")
-      : label_(std::move(label)), unit_(std::move(unit)), start_(std::chrono::steady_clock::now()),
+      : label_(std::move(label)),
+        unit_(std::move(unit)),
+        start_(std::chrono::steady_clock::now()),
         enabled_(ProgressShown()) {}
   void Update(uint64_t done, uint64_t total) {
     if (!enabled_) return;
@@ -32,7 +34,8 @@ class Progress {
     if (elapsed < 1.0 || (done < total && elapsed - last_ < 0.5)) return;
     last_ = elapsed;
     shown_ = true;
-    const double fraction = static_cast<double>(done) / static_cast<double>(std::max<uint64_t>(total, 1));
+    const double fraction =
+        static_cast<double>(done) / static_cast<double>(std::max<uint64_t>(total, 1));
     const double eta = done > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     const int width = 30;
     const int filled = std::clamp(static_cast<int>(width * fraction), 0, width);

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "cli/atomic_file.h"
-#include "cli/plots.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/plots.h"
 #include "cli/shared_options.h"
 #include "reliability/layout_reliability.h"
 #include "reliability/mission_sizing.h"
@@ -48,7 +48,8 @@ void RunMissionSize(const MissionSizeOptions& o) {
   }
   std::printf("mission sizing (paper 1, Eqs. 1-7): D = %d, %g s, failure rate %g /s, target %g\n",
               o.dimensions, o.duration_s, o.failure_rate_per_s, o.target);
-  std::printf("  thruster reliability e^(-lambda t)        %.6f  (Eq. 2)\n", s.thruster_reliability);
+  std::printf("  thruster reliability e^(-lambda t)        %.6f  (Eq. 2)\n",
+              s.thruster_reliability);
   std::printf("  series reliability of %d thrusters         %.6f  (Eq. 1)\n", 2 * o.dimensions,
               s.series_reliability);
   std::printf("  required reliability per channel          %.6f  (Eq. 3; 1 - %.3g)\n",
@@ -59,7 +60,8 @@ void RunMissionSize(const MissionSizeOptions& o) {
   }
   std::printf("  thrusters per channel m                   %d         (Eq. 4)\n",
               s.thrusters_per_channel);
-  std::printf("  redundancy level n_r                      %d         (Eq. 5)\n", s.redundancy_level);
+  std::printf("  redundancy level n_r                      %d         (Eq. 5)\n",
+              s.redundancy_level);
   std::printf("  n_max (one channel per thruster)          %d        (Eq. 6)\n", s.n_max);
   std::printf("  n_min (Crawford)                          %d         (Eq. 7)\n", s.n_min);
 }
@@ -162,7 +164,8 @@ int RunReliability(const ReliabilityCommandOptions& o) {
   }
   if (r.active_states_by_failures) {
     std::printf("  active states by failures:");
-    for (uint64_t a : *r.active_states_by_failures) std::printf(" %llu", static_cast<unsigned long long>(a));
+    for (uint64_t a : *r.active_states_by_failures)
+      std::printf(" %llu", static_cast<unsigned long long>(a));
     std::printf("\n");
   }
   std::printf("  minimal cut sets %zu (BDD of %d nodes)\n", r.minimal_cut_sets.size(), r.bdd_nodes);
@@ -194,11 +197,13 @@ void AddMissionSizeCommand(CLI::App& app) {
 
 void AddReliabilityCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReliabilityCommandOptions>();
-  CLI::App* command = app.add_subcommand(
-      "reliability", "layout reliability (active-state enumeration or cut sets + BDD), R(t), "
-                     "MTTF, Birnbaum importance");
+  CLI::App* command =
+      app.add_subcommand("reliability",
+                         "layout reliability (active-state enumeration or cut sets + BDD), R(t), "
+                         "MTTF, Birnbaum importance");
   o->layout.AddTo(*command);
-  command->add_option("--duration", o->duration_s, "mission duration [s] (default mission.duration_s)");
+  command->add_option("--duration", o->duration_s,
+                      "mission duration [s] (default mission.duration_s)");
   command->add_option("--method", o->method, "auto, enumeration or cut-sets (default auto)")
       ->check(CLI::IsMember({"auto", "enumeration", "cut-sets"}));
   AddSpaceOption(command, o->space);

@@ -1,8 +1,8 @@
 #include "cli/render.h"
 
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "alloc/allocator.h"
@@ -34,10 +34,9 @@ void Write(const RenderOptions& o, const geom::Layout& layout, const std::string
   file.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   file.Commit();
   if (!o.json) return;
-  nlohmann::json summary = {{"command", command},     {"layout", layout.name},
-                            {"file", o.out},          {"bytes", bytes.size()},
-                            {"width_px", width_px},   {"height_px", height_px},
-                            {"view", o.view}};
+  nlohmann::json summary = {
+      {"command", command},   {"layout", layout.name},  {"file", o.out}, {"bytes", bytes.size()},
+      {"width_px", width_px}, {"height_px", height_px}, {"view", o.view}};
   summary.update(extra);
   std::cout << summary.dump(2) << "\n";
 }
@@ -45,7 +44,8 @@ void Write(const RenderOptions& o, const geom::Layout& layout, const std::string
 void AddCommonFlags(CLI::App* command, RenderOptions& o) {
   o.layout.AddTo(*command);
   command->add_option("--out", o.out, "PNG file to write (atomically)")->required();
-  command->add_option("--view", o.view, "iso (default), x, y, z, -x, -y, -z or AZIMUTH,ELEVATION [deg]");
+  command->add_option("--view", o.view,
+                      "iso (default), x, y, z, -x, -y, -z or AZIMUTH,ELEVATION [deg]");
   command->add_option("--size", o.size, "image size WIDTHxHEIGHT [px] (default 1024x1024)");
   AddJsonFlag(command, o.json, "a JSON summary of the figure written");
 }
@@ -55,7 +55,8 @@ void AddCommonFlags(CLI::App* command, RenderOptions& o) {
 void AddRenderCommands(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* render = app.add_subcommand(
-      "render", "figure of the attainable set against the required sphere (OSMesa, off-screen PNG)");
+      "render",
+      "figure of the attainable set against the required sphere (OSMesa, off-screen PNG)");
   AddCommonFlags(render, *o);
   AddFailOption(render, o->fail, "their set shaded, the nominal one as a wireframe");
   render->add_option("--allocator", o->allocator, "draw this allocator's set inside the AMS")
@@ -77,10 +78,11 @@ void AddRenderCommands(CLI::App& app) {
     nlohmann::json failed = nlohmann::json::array();
     for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
     Write(*o, layout, "render", AmsFigurePng(layout, options), w, h,
-          {{"space", o->space}, {"failed", failed},
+          {{"space", o->space},
+           {"failed", failed},
            {"allocator", o->allocator ? nlohmann::json(*o->allocator) : nlohmann::json()},
-           {"sphere_radius", options.sphere_radius ? nlohmann::json(*options.sphere_radius)
-                                                   : nlohmann::json()}});
+           {"sphere_radius",
+            options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}});
   });
 
   auto l = std::make_shared<RenderOptions>();

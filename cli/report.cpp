@@ -16,8 +16,8 @@
 #include "cli/output_folder.h"
 #include "cli/plots.h"
 #include "cli/progress.h"
-#include "cli/simulate.h"
 #include "cli/shared_options.h"
+#include "cli/simulate.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -55,8 +55,8 @@ std::vector<int> MaskIndices(uint64_t mask, int n) {
 // What the report found, section by section, as Markdown (the HTML is rendered from the same rows).
 struct Section {
   std::string title;
-  std::vector<std::string> paragraphs;                // plain text
-  std::vector<std::vector<std::string>> table;        // first row: header
+  std::vector<std::string> paragraphs;                       // plain text
+  std::vector<std::vector<std::string>> table;               // first row: header
   std::vector<std::pair<std::string, std::string>> figures;  // file, caption
 };
 
@@ -64,11 +64,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -143,14 +152,16 @@ int RunReport(const ReportOptions& o) {
   const geom::Layout layout = o.layout.Load();
   const auto [width, height] = ParseSize(o.size, "--size");
   if (o.samples < 50 || o.samples > 100000) {
-    throw geom::InputError("--samples", "", "a direction count in [50, 100000]", std::to_string(o.samples));
+    throw geom::InputError("--samples", "", "a direction count in [50, 100000]",
+                           std::to_string(o.samples));
   }
   OutputFolder folder(o.out, "--out");
   const int n = layout.size();
   // Every verdict the report states (redundancy level, target reliability, the simulation's):
   // with --strict, one that is not met makes the exit code 1, after the report is written.
   bool all_met = true;
-  json report = {{"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
+  json report = {
+      {"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
   std::vector<Section> sections;
   std::vector<std::string> figures;
   const auto add_figure = [&](Section& section, const std::string& file, std::string bytes,
@@ -164,26 +175,29 @@ int RunReport(const ReportOptions& o) {
 
   // --- info ---
   Step("layout");
-  const geom::AlgebraicFeasibility feasibility = geom::algebraic_feasibility(layout, geom::Space::kTorque);
+  const geom::AlgebraicFeasibility feasibility =
+      geom::algebraic_feasibility(layout, geom::Space::kTorque);
   Section info{"Layout", {}, {}, {}};
   info.paragraphs.push_back(layout.description.empty() ? "(no description)" : layout.description);
-  info.paragraphs.push_back(std::to_string(n) + " thrusters (" +
-                            (layout.is_geometric() ? "geometric form" : "matrix form") +
-                            "); torque matrix rank " + std::to_string(feasibility.rank) + " of 3; " +
-                            (feasibility.is_positively_spanning
-                                 ? "positively spanning (paper 1's algebraic test): every torque direction is reachable."
-                                 : "NOT positively spanning: some torque directions are unreachable."));
+  info.paragraphs.push_back(
+      std::to_string(n) + " thrusters (" +
+      (layout.is_geometric() ? "geometric form" : "matrix form") + "); torque matrix rank " +
+      std::to_string(feasibility.rank) + " of 3; " +
+      (feasibility.is_positively_spanning
+           ? "positively spanning (paper 1's algebraic test): every torque direction is reachable."
+           : "NOT positively spanning: some torque directions are unreachable."));
   info.table.push_back({"id", "max thrust [N]", "min thrust [N]", "Isp [s]", "failure rate [1/s]"});
   for (const geom::Thruster& t : layout.thrusters) {
     info.table.push_back({t.id, Fixed(t.max_thrust_N), Fixed(t.min_thrust_N),
                           t.isp_s ? Fixed(*t.isp_s) : "-",
                           t.failure_rate_per_s ? Fixed(*t.failure_rate_per_s) : "-"});
   }
-  report["info"] = {{"thrusters", n},
-                    {"ids", layout.ids()},
-                    {"rank", feasibility.rank},
-                    {"positively_spanning", feasibility.is_positively_spanning},
-                    {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
+  report["info"] = {
+      {"thrusters", n},
+      {"ids", layout.ids()},
+      {"rank", feasibility.rank},
+      {"positively_spanning", feasibility.is_positively_spanning},
+      {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
   if (renderer) {
     Step("layout figure");
     add_figure(info, "layout.png", LayoutFigurePng(layout, iso, width, height),
@@ -198,7 +212,8 @@ int RunReport(const ReportOptions& o) {
   geom::AuditOptions audit_options;
   // The report is of the torque space, where the mission's sphere applies (the one rule of
   // cli/shared_options.h, as every command applies it).
-  const std::optional<double> sphere = ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius;
+  const std::optional<double> sphere =
+      ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius;
   audit_options.sphere_radius = sphere;
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
@@ -209,11 +224,11 @@ int RunReport(const ReportOptions& o) {
   if (required_level >= 0 && audit.redundancy_level < required_level) all_met = false;
   audit_section.paragraphs.push_back(
       "Redundancy level " + std::to_string(audit.redundancy_level) +
-      (required_level >= 0 ? (audit.redundancy_level >= required_level ? " (mission asks " +
-                                                                             std::to_string(required_level) + ": met)"
-                                                                       : " (mission asks " +
-                                                                             std::to_string(required_level) + ": NOT met)")
-                           : "") +
+      (required_level >= 0
+           ? (audit.redundancy_level >= required_level
+                  ? " (mission asks " + std::to_string(required_level) + ": met)"
+                  : " (mission asks " + std::to_string(required_level) + ": NOT met)")
+           : "") +
       "; " + std::to_string(audit.subsets_checked) + " failure subsets checked exactly; " +
       std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets.");
   std::string cuts;
@@ -227,13 +242,15 @@ int RunReport(const ReportOptions& o) {
                                        " N·m sphere after any " + std::to_string(audit.tolerate) +
                                        " failures: " + Fixed(*audit.required_thrust_N) + " N.");
   }
-  audit_section.table.push_back({"failures", "subsets", "active", "worst inscribed radius [N·m]", "worst subset"});
+  audit_section.table.push_back(
+      {"failures", "subsets", "active", "worst inscribed radius [N·m]", "worst subset"});
   for (std::size_t k = 0; k < audit.subsets_by_failures.size(); ++k) {
     if (audit.subsets_by_failures[k] == 0) continue;
     const geom::WorstRadius& w = audit.worst_inscribed_radius_by_failures[k];
     audit_section.table.push_back({std::to_string(k), std::to_string(audit.subsets_by_failures[k]),
                                    std::to_string(audit.active_states_by_failures[k]),
-                                   Fixed(w.inscribed_radius), IdList(layout, MaskIndices(w.failed, n))});
+                                   Fixed(w.inscribed_radius),
+                                   IdList(layout, MaskIndices(w.failed, n))});
   }
   json cut_ids = json::array();
   for (const auto& cut : audit.minimal_cut_sets) cut_ids.push_back(Ids(layout, cut));
@@ -242,8 +259,9 @@ int RunReport(const ReportOptions& o) {
                      {"active_states_by_failures", audit.active_states_by_failures},
                      {"minimal_cut_sets", cut_ids},
                      {"required_thrust_N", Optional(audit.required_thrust_N)}};
-  add_figure(audit_section, "active-states.png", ActiveStatesPng(layout.name, audit),
-             "Failure subsets and the active ones (still positively spanning) by number of failures.");
+  add_figure(
+      audit_section, "active-states.png", ActiveStatesPng(layout.name, audit),
+      "Failure subsets and the active ones (still positively spanning) by number of failures.");
   if (renderer) {
     Step("attainable-set figures");
     AmsFigureOptions ams_options;
@@ -252,12 +270,14 @@ int RunReport(const ReportOptions& o) {
     ams_options.width_px = width;
     ams_options.height_px = height;
     add_figure(audit_section, "ams.png", AmsFigurePng(layout, ams_options),
-               "The attainable torque set against the required sphere (red: parts of the sphere outside).");
+               "The attainable torque set against the required sphere (red: parts of the sphere "
+               "outside).");
     if (audit.worst_inscribed_radius_by_failures.size() > 2 && n >= 2) {
       ams_options.failed = MaskIndices(audit.worst_inscribed_radius_by_failures[2].failed, n);
-      add_figure(audit_section, "ams-worst-double-failure.png", AmsFigurePng(layout, ams_options),
-                 "The worst double failure " + IdList(layout, ams_options.failed) +
-                     " (smallest inscribed radius): its set shaded, the nominal one as a wireframe.");
+      add_figure(
+          audit_section, "ams-worst-double-failure.png", AmsFigurePng(layout, ams_options),
+          "The worst double failure " + IdList(layout, ams_options.failed) +
+              " (smallest inscribed radius): its set shaded, the nominal one as a wireframe.");
       report["audit"]["worst_double_failure"] = Ids(layout, ams_options.failed);
     }
   }
@@ -268,14 +288,17 @@ int RunReport(const ReportOptions& o) {
   Section reliability_section{"Reliability", {}, {}, {}};
   try {
     const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
-    if (layout.mission.target_reliability && r.layout_reliability < *layout.mission.target_reliability) {
+    if (layout.mission.target_reliability &&
+        r.layout_reliability < *layout.mission.target_reliability) {
       all_met = false;
     }
     reliability_section.paragraphs.push_back(
         "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
-        " s (" + r.method + "; thruster reliability " + Fixed(r.thruster_reliability.front()) + ")" +
+        " s (" + r.method + "; thruster reliability " + Fixed(r.thruster_reliability.front()) +
+        ")" +
         (layout.mission.target_reliability
-             ? (r.layout_reliability >= *layout.mission.target_reliability ? "; target " : "; NOT the target ") +
+             ? (r.layout_reliability >= *layout.mission.target_reliability ? "; target "
+                                                                           : "; NOT the target ") +
                    Fixed(*layout.mission.target_reliability)
              : "") +
         ". Mean time to failure " + Fixed(r.mttf_s) + " s.");
@@ -294,19 +317,24 @@ int RunReport(const ReportOptions& o) {
 
   // --- compare ---
   Step("allocators (" + std::to_string(o.samples) + " directions each)");
-  geom::AttainableSet ams;
-  const std::vector<AllocatorRow> rows = AllocatorReaches(layout, geom::Space::kTorque, {}, o.samples, &ams);
+  const alloc::AllocatorComparison comparison =
+      alloc::compare_allocators(layout, geom::Space::kTorque, {}, o.samples);
+  const geom::AttainableSet& ams = comparison.ams;
+  const std::vector<alloc::AllocatorComparisonRow>& rows = comparison.rows;
   Section compare_section{"Allocators", {}, {}, {}};
-  compare_section.paragraphs.push_back("AMS volume " + Fixed(ams.volume) + " (N·m)³, inscribed radius " +
-                                       Fixed(ams.inscribed_radius) + " N·m. Each allocator's set: the part " +
+  compare_section.paragraphs.push_back("AMS volume " + Fixed(ams.volume) +
+                                       " (N·m)³, inscribed radius " + Fixed(ams.inscribed_radius) +
+                                       " N·m. Each allocator's set: the part " +
                                        "of the AMS it reaches without saturating.");
-  compare_section.table.push_back({"allocator", "volume", "ratio", "inscribed radius [N·m]", "method"});
-  for (const AllocatorRow& row : rows) {
+  compare_section.table.push_back(
+      {"allocator", "volume", "ratio", "inscribed radius [N·m]", "method"});
+  for (const alloc::AllocatorComparisonRow& row : rows) {
     if (!row.reach) {
       compare_section.table.push_back({row.name, "-", "-", "-", "not applicable"});
       continue;
     }
-    compare_section.table.push_back({row.name, Fixed(row.reach->volume), Fixed(row.reach->volume_ratio, 4),
+    compare_section.table.push_back({row.name, Fixed(row.reach->volume),
+                                     Fixed(row.reach->volume_ratio, 4),
                                      Fixed(row.reach->inscribed_radius), row.reach->method});
   }
   report["allocators"] = AllocatorRowsJson(rows);
@@ -321,7 +349,8 @@ int RunReport(const ReportOptions& o) {
     reach_options.height_px = height;
     reach_options.allocator = "pinv";
     add_figure(compare_section, "ams-pinv.png", AmsFigurePng(layout, reach_options),
-               "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised inverse reaches.");
+               "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised "
+               "inverse reaches.");
   }
   sections.push_back(compare_section);
 
@@ -335,11 +364,13 @@ int RunReport(const ReportOptions& o) {
       if (!r.passed) all_met = false;
       sim_section.paragraphs.push_back(
           "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
-          r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
-          Fixed(r.propellant_kg) + " kg, total impulse " + Fixed(r.total_impulse_Ns) +
-          " N·s; propulsion mass estimate " + Fixed(r.mass.total_kg, 4) + " kg.");
+          r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason +
+          ". Propellant " + Fixed(r.propellant_kg) + " kg, total impulse " +
+          Fixed(r.total_impulse_Ns) + " N·s; propulsion mass estimate " +
+          Fixed(r.mass.total_kg, 4) + " kg.");
       for (auto& [name, bytes] : SimulationPngs(r, scenario)) {
-        add_figure(sim_section, "simulation-" + name, std::move(bytes), "Simulation: " + name.substr(0, name.size() - 4));
+        add_figure(sim_section, "simulation-" + name, std::move(bytes),
+                   "Simulation: " + name.substr(0, name.size() - 4));
       }
       folder.Add("simulation.csv", SimulationCsv(r));
       report["simulation"] = SimulationSummaryJson(r, {"simulation.csv"});
@@ -378,11 +409,14 @@ int RunReport(const ReportOptions& o) {
 void AddReportCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* command = app.add_subcommand(
-      "report", "the main job: info, audit, reliability, allocators and the simulation, as "
-                "report.html, report.md and report.json with PNG figures in one folder");
+      "report",
+      "the main job: info, audit, reliability, allocators and the simulation, as "
+      "report.html, report.md and report.json with PNG figures in one folder");
   o->layout.AddTo(*command);
-  command->add_option("--out", o->out, "output folder (created; its parent must exist)")->required();
-  command->add_option("--samples", o->samples, "directions per sampled allocator set (default 400)");
+  command->add_option("--out", o->out, "output folder (created; its parent must exist)")
+      ->required();
+  command->add_option("--samples", o->samples,
+                      "directions per sampled allocator set (default 400)");
   command->add_option("--size", o->size, "3-D figure size WIDTHxHEIGHT [px] (default 900x900)");
   AddJsonFlag(command, o->json, "{report, figures} as JSON");
   AddStrictFlag(command, o->strict,

@@ -11,7 +11,8 @@ void AddFailOption(CLI::App* command, std::string& fail, const std::string& effe
 }
 
 void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect) {
-  command->add_option("--fail", fail, "failed thrusters by id, comma-separated (e.g. 1,8); " + effect);
+  command->add_option("--fail", fail,
+                      "failed thrusters by id, comma-separated (e.g. 1,8); " + effect);
 }
 
 void AddSpaceOption(CLI::App* command, std::string& space, bool three_d) {
@@ -29,7 +30,9 @@ void AddJsonFlag(CLI::App* command, bool& json, const std::string& what) {
 }
 
 void AddThreadsOption(CLI::App* command, int& threads, const std::string& work) {
-  command->add_option("--threads", threads, "worker threads for " + work + " (default 0: one per core)")
+  command
+      ->add_option("--threads", threads,
+                   "worker threads for " + work + " (default 0: one per core)")
       ->check(CLI::Range(0, 1024));
 }
 

@@ -41,7 +41,8 @@ struct SimulateOptions {
 std::string SimulationCsv(const sim::SimulationResult& r) {
   std::ostringstream out;
   out << "time_s,q_w,q_x,q_y,q_z,yaw_deg,pitch_deg,roll_deg,p_radps,q_radps,r_radps,error_deg,"
-         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,torque_mean_x_Nm,torque_mean_y_Nm,"
+         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,torque_mean_x_Nm,torque_mean_"
+         "y_Nm,"
          "torque_mean_z_Nm";
   for (const sim::ThrusterUse& t : r.thrusters) out << ",thrust_mean_" << t.id << "_N";
   out << ",propellant_kg\n";
@@ -67,7 +68,8 @@ std::string SimulationCsv(const sim::SimulationResult& r) {
   return out.str();
 }
 
-nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r, const std::vector<std::string>& files) {
+nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r,
+                                     const std::vector<std::string>& files) {
   json thrusters = json::array();
   for (const sim::ThrusterUse& t : r.thrusters) {
     thrusters.push_back({{"id", t.id},
@@ -114,7 +116,8 @@ namespace {
 
 int RunSimulate(const SimulateOptions& o) {
   const geom::Layout layout = o.layout.Load();
-  sim::Scenario scenario = o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
+  sim::Scenario scenario =
+      o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
   if (o.fail) {
     scenario.failed_ids.clear();
     for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
@@ -152,12 +155,14 @@ int RunSimulate(const SimulateOptions& o) {
   std::printf("  final error:      %.4g deg (max %.4g deg)\n", r.final_error_deg, r.max_error_deg);
   std::printf("  propellant:       %.6g kg\n", r.propellant_kg);
   std::printf("  total impulse:    %.6g N s\n", r.total_impulse_Ns);
-  std::printf("  propulsion mass:  %d x %.3g kg thrusters + %.4g kg propellant + %.3g kg tank + "
-              "%.3g kg other = %.4g kg\n",
-              r.mass.thrusters, r.mass.thruster_unit_mass_kg, r.mass.propellant_kg, r.mass.tank_kg,
-              r.mass.other_kg, r.mass.total_kg);
-  std::printf("  wrote %s/{simulation.csv, summary.json, euler, rates, error, propellant, firings .png}\n",
-              o.out.c_str());
+  std::printf(
+      "  propulsion mass:  %d x %.3g kg thrusters + %.4g kg propellant + %.3g kg tank + "
+      "%.3g kg other = %.4g kg\n",
+      r.mass.thrusters, r.mass.thruster_unit_mass_kg, r.mass.propellant_kg, r.mass.tank_kg,
+      r.mass.other_kg, r.mass.total_kg);
+  std::printf(
+      "  wrote %s/{simulation.csv, summary.json, euler, rates, error, propellant, firings .png}\n",
+      o.out.c_str());
   return o.strict && !r.passed ? 1 : 0;
 }
 
@@ -170,9 +175,10 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
       "closed-loop attitude manoeuvre (paper 1): PD law, allocator, PWPF modulator, on/off "
       "thrusters, failures; writes a CSV, PNG plots and a pass/fail verdict");
   options->layout.AddTo(*command);
-  command->add_option("--scenario", options->scenario,
-                      "scenario file (thrustspace-scenario/1, alloc/sim/README.md); default: "
-                      "paper 1's manoeuvre (0,0,0) -> (10,20,-15) deg yaw, pitch, roll")
+  command
+      ->add_option("--scenario", options->scenario,
+                   "scenario file (thrustspace-scenario/1, alloc/sim/README.md); default: "
+                   "paper 1's manoeuvre (0,0,0) -> (10,20,-15) deg yaw, pitch, roll")
       ->check(CLI::ExistingFile);
   AddFailOption(command, options->fail, "overrides the scenario");
   command->add_option("--fail-at", options->fail_at, "time the failures start [s] (default 0)")
@@ -181,9 +187,11 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember(alloc::allocator_names()));
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
       ->check(CLI::IsMember({"pwpf", "pwm"}));
-  command->add_option("--duration", options->duration,
-                      "simulated time [s] (default: the layout's mission.duration_s, else 400); at most 1e7 "
-                      "integration steps: 1e5 s at the default 10 ms step")
+  command
+      ->add_option(
+          "--duration", options->duration,
+          "simulated time [s] (default: the layout's mission.duration_s, else 400); at most 1e7 "
+          "integration steps: 1e5 s at the default 10 ms step")
       ->check(CLI::Range(1e-9, 1e6));
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();

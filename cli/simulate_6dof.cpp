@@ -33,8 +33,8 @@ struct Simulate6DofOptions {
   bool strict = false;
 };
 
-const char* const kPngs[] = {"position.png", "attitude.png", "forces.png", "firings.png",
-                             "w_mf.png", "trajectory.png"};
+const char* const kPngs[] = {"position.png", "attitude.png", "forces.png",
+                             "firings.png",  "w_mf.png",     "trajectory.png"};
 
 std::string Title(const sim::SixDofResult& r, const std::string& what) {
   std::string title = what + " - " + r.layout + ", " + r.scenario;
@@ -55,8 +55,8 @@ render::Series Component(const std::string& name, const std::vector<double>& t,
 
 int Run(const Simulate6DofOptions& o) {
   const geom::Layout layout = o.layout.Load();
-  sim::SixDofScenario scenario = o.scenario.empty() ? sim::SixDofScenario{}
-                                                    : sim::six_dof_scenario_from_json_file(o.scenario);
+  sim::SixDofScenario scenario =
+      o.scenario.empty() ? sim::SixDofScenario{} : sim::six_dof_scenario_from_json_file(o.scenario);
   if (o.fail) {
     scenario.failed_ids.clear();
     for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
@@ -94,8 +94,8 @@ int Run(const Simulate6DofOptions& o) {
   if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !r.passed ? 1 : 0;
   const std::string failed = JoinIds(r.failed_ids);
   const bool nominal = failed.empty();
-  std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(), r.duration_s,
-              nominal ? "" : (", failed {" + failed + "}").c_str());
+  std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(),
+              r.duration_s, nominal ? "" : (", failed {" + failed + "}").c_str());
   std::printf("  verdict:            %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
   if (r.settling_time_s) {
     std::printf("  settling time:      %.1f s%s\n", *r.settling_time_s,
@@ -112,15 +112,17 @@ int Run(const Simulate6DofOptions& o) {
               r.total_impulse_Ns, r.impulse_to_settling_Ns,
               nominal ? " (paper 2 Table 4, nominal: 2.03 N s)" : "");
   std::printf("  steady-state error: %.3g cm position, %.3g deg attitude (max after settling)\n",
-              100.0 * r.max_position_error_after_settling_m, r.max_attitude_error_after_settling_deg);
+              100.0 * r.max_position_error_after_settling_m,
+              r.max_attitude_error_after_settling_deg);
   std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
   for (const sim::PolicyUse& p : r.policies) {
     std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
                 p.seconds);
   }
-  std::printf("  wrote %s/{simulation.csv, summary.json, position, attitude, forces, firings, w_mf, "
-              "trajectory .png}\n",
-              o.out.c_str());
+  std::printf(
+      "  wrote %s/{simulation.csv, summary.json, position, attitude, forces, firings, w_mf, "
+      "trajectory .png}\n",
+      o.out.c_str());
   return o.strict && !r.passed ? 1 : 0;
 }
 
@@ -130,7 +132,8 @@ std::string SixDofCsv(const sim::SixDofResult& r) {
   std::ostringstream out;
   out << "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q_w,q_x,q_y,q_z,theta1_deg,theta2_deg,theta3_deg,"
          "w1_radps,w2_radps,w3_radps,force_command_x_N,force_command_y_N,force_command_z_N,"
-         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,force_mean_x_N,force_mean_y_N,"
+         "torque_command_x_Nm,torque_command_y_Nm,torque_command_z_Nm,force_mean_x_N,force_mean_y_"
+         "N,"
          "force_mean_z_N,torque_mean_x_Nm,torque_mean_y_Nm,torque_mean_z_Nm,w_mf,impulse_Ns\n";
   const sim::SixDofHistory& h = r.history;
   char cell[48];
@@ -214,38 +217,45 @@ std::vector<std::pair<std::string, std::string>> SixDofPngs(const sim::SixDofRes
                                             {-band, band}});
   }
   render::Panel velocity{"velocity [m/s]", {}, std::nullopt, {}};
-  for (int k = 0; k < 3; ++k) velocity.series.push_back(Component(std::string("v") + axis[k], t, h.velocity_mps, k));
+  for (int k = 0; k < 3; ++k)
+    velocity.series.push_back(Component(std::string("v") + axis[k], t, h.velocity_mps, k));
   position.panels.push_back(velocity);
   out.emplace_back("position.png", render::line_plot_png(position));
 
-  render::LineFigure attitude{Title(r, "Attitude relative to RSW (Eq. 16 angles) and rates"),
-                              "time [s]", {}};
+  render::LineFigure attitude{
+      Title(r, "Attitude relative to RSW (Eq. 16 angles) and rates"), "time [s]", {}};
   for (int k = 0; k < 3; ++k) {
     const double band = r.channels.size() == 6 ? r.channels[3 + k].band : 0.0;
     const std::string name = "theta" + std::to_string(k + 1);
-    attitude.panels.push_back(render::Panel{name + " [deg]", {Component(name, t, h.angles_deg, k)},
-                                            std::nullopt, {-band, band}});
+    attitude.panels.push_back(render::Panel{
+        name + " [deg]", {Component(name, t, h.angles_deg, k)}, std::nullopt, {-band, band}});
   }
   render::Panel rates{"rate [deg/s]", {}, std::nullopt, {}};
   for (int k = 0; k < 3; ++k) {
-    rates.series.push_back(Component("w" + std::to_string(k + 1), t, h.rate_radps, k, 180.0 / M_PI));
+    rates.series.push_back(
+        Component("w" + std::to_string(k + 1), t, h.rate_radps, k, 180.0 / M_PI));
   }
   attitude.panels.push_back(rates);
   out.emplace_back("attitude.png", render::line_plot_png(attitude));
 
-  render::LineFigure forces{Title(r, "Thruster force and torque in the body frame"), "time [s]", {}};
-  render::Panel force{"force [N]", {}, std::nullopt, {}}, torque{"torque [N m]", {}, std::nullopt, {}};
+  render::LineFigure forces{
+      Title(r, "Thruster force and torque in the body frame"), "time [s]", {}};
+  render::Panel force{"force [N]", {}, std::nullopt, {}},
+      torque{"torque [N m]", {}, std::nullopt, {}};
   for (int k = 0; k < 3; ++k) {
-    force.series.push_back(Component(std::string("F") + axis[k] + " (interval mean)", t, h.force_B_N, k));
-    torque.series.push_back(Component(std::string("M") + axis[k] + " (interval mean)", t, h.torque_B_Nm, k));
+    force.series.push_back(
+        Component(std::string("F") + axis[k] + " (interval mean)", t, h.force_B_N, k));
+    torque.series.push_back(
+        Component(std::string("M") + axis[k] + " (interval mean)", t, h.torque_B_Nm, k));
   }
   render::Panel command{"policy force [N]", {}, std::nullopt, {}};
-  for (int k = 0; k < 3; ++k) command.series.push_back(Component(std::string("F*") + axis[k], t, h.force_command_N, k));
+  for (int k = 0; k < 3; ++k)
+    command.series.push_back(Component(std::string("F*") + axis[k], t, h.force_command_N, k));
   forces.panels = {force, torque, command};
   out.emplace_back("forces.png", render::line_plot_png(forces));
 
-  render::RasterFigure firings{Title(r, "Thruster firings"), "time [s]", 0.0,
-                               std::max(r.duration_s, 1e-3), {}};
+  render::RasterFigure firings{
+      Title(r, "Thruster firings"), "time [s]", 0.0, std::max(r.duration_s, 1e-3), {}};
   for (const sim::SixDofThrusterUse& use : r.thrusters) {
     firings.rows.push_back(render::RasterRow{"thruster " + use.id, use.firings});
   }
@@ -253,8 +263,8 @@ std::vector<std::pair<std::string, std::string>> SixDofPngs(const sim::SixDofRes
 
   render::LineFigure weight{Title(r, "Allocator weight W_mf and impulse"), "time [s]", {}};
   weight.panels.push_back(render::Panel{"W_mf", {{"W_mf", t, h.w_mf, false}}, std::nullopt, {}});
-  weight.panels.push_back(render::Panel{"impulse [N s]", {{"total impulse", t, h.impulse_Ns, false}},
-                                        std::nullopt, {}});
+  weight.panels.push_back(render::Panel{
+      "impulse [N s]", {{"total impulse", t, h.impulse_Ns, false}}, std::nullopt, {}});
   out.emplace_back("w_mf.png", render::line_plot_png(weight));
 
   // Paper 2 Figs. 16 and 21: the path in two RSW planes.
@@ -280,13 +290,16 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
       "policies per channel, enum allocation with W_mf, pulse modulation, coupled translation and "
       "rotation on the ISS orbit; writes a CSV, PNG plots and a pass/fail verdict");
   options->layout.AddTo(*command);
-  command->add_option("--scenario", options->scenario,
-                      "scenario file (thrustspace-scenario-6dof/1, alloc/sim/README.md); default: "
-                      "paper 2's nominal case, rho0 = (-10, 10, 10) m, theta0 = (30, 30, -30) deg")
+  command
+      ->add_option("--scenario", options->scenario,
+                   "scenario file (thrustspace-scenario-6dof/1, alloc/sim/README.md); default: "
+                   "paper 2's nominal case, rho0 = (-10, 10, 10) m, theta0 = (30, 30, -30) deg")
       ->check(CLI::ExistingFile);
   AddFailOption(command, options->fail, "overrides the scenario (paper 2's u5 is id 4)");
-  command->add_option("--duration", options->duration, "simulated time [s] (default 500); longer than the settling hold "
-                      "(settling.hold_s, 30 s by default)")
+  command
+      ->add_option("--duration", options->duration,
+                   "simulated time [s] (default 500); longer than the settling hold "
+                   "(settling.hold_s, 30 s by default)")
       ->check(CLI::Range(1e-3, 1e5));
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "

@@ -100,13 +100,14 @@ AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space) {
   return out;
 }
 
-std::optional<Eigen::VectorXd> positive_null_vector(const Eigen::Ref<const Eigen::MatrixXd>& columns,
-                                                    const std::vector<bool>& two_sided) {
+std::optional<Eigen::VectorXd> positive_null_vector(
+    const Eigen::Ref<const Eigen::MatrixXd>& columns, const std::vector<bool>& two_sided) {
   internal::RationalMatrix b(static_cast<int>(columns.rows()), static_cast<int>(columns.cols()));
   for (int r = 0; r < b.rows; ++r) {
     for (int c = 0; c < b.cols; ++c) b(r, c) = Rational(columns(r, c));
   }
-  if (std::all_of(two_sided.begin(), two_sided.end(), [](bool t) { return t; })) return std::nullopt;
+  if (std::all_of(two_sided.begin(), two_sided.end(), [](bool t) { return t; }))
+    return std::nullopt;
   const std::optional<std::vector<Rational>> x = PositiveNullVector(b, two_sided);
   if (!x) return std::nullopt;
   Eigen::VectorXd v(b.cols);

@@ -37,7 +37,7 @@ AlgebraicFeasibility algebraic_feasibility(const Layout& layout, Space space);
 
 // The same positive null vector for any matrix of doubles (taken exactly): strictly positive on
 // the columns not marked two-sided, normalised to max |component| 1; empty when none exists.
-std::optional<Eigen::VectorXd> positive_null_vector(const Eigen::Ref<const Eigen::MatrixXd>& columns,
-                                                    const std::vector<bool>& two_sided);
+std::optional<Eigen::VectorXd> positive_null_vector(
+    const Eigen::Ref<const Eigen::MatrixXd>& columns, const std::vector<bool>& two_sided);
 
 }  // namespace thrustspace::geom

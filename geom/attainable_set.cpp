@@ -159,8 +159,8 @@ class Builder {
       IntegerVector end = z_.base;
       for (int k = 0; k < 3; ++k) end[k] += generators_[0][k];
       out_.vertices.push_back(end);
-      measure = std::sqrt(
-          to_double(mpq_class(dot(generators_[0], generators_[0]), z_.scale * z_.scale)));
+      measure =
+          std::sqrt(to_double(mpq_class(dot(generators_[0], generators_[0]), z_.scale * z_.scale)));
       return;
     }
     Hyperplane h;
@@ -173,8 +173,8 @@ class Builder {
     Integer area = 0;  // sum_{a<b} w_a w_b |n . (p_a x p_b)|
     for (int a = 0; a < classes_; ++a) {
       for (int b = a + 1; b < classes_; ++b) {
-        area += z_.weight[a] * z_.weight[b] *
-                abs(Triple(z_.direction[a], z_.direction[b], h.normal));
+        area +=
+            z_.weight[a] * z_.weight[b] * abs(Triple(z_.direction[a], z_.direction[b], h.normal));
       }
     }
     measure = to_double(mpq_class(area, z_.scale * z_.scale)) /
@@ -305,9 +305,9 @@ class Builder {
   ExactAttainableSet& out_;
   int classes_;
   std::vector<IntegerVector> generators_;
-  IntegerVector total_;       // sum of all generators
-  IntegerVector center2_;     // 2 D center
-  IntegerVector signed_sum_;  // S_P of the current plane
+  IntegerVector total_;                         // sum of all generators
+  IntegerVector center2_;                       // 2 D center
+  IntegerVector signed_sum_;                    // S_P of the current plane
   IntegerVector off_plane_ = IntegerVector(3);  // sum of G_c off the current plane
   IntegerVector point_ = IntegerVector(3);      // the walk's current vertex
   std::unordered_map<uint64_t, int> small_index_;
@@ -342,11 +342,13 @@ Parts PartsOf(const Integer& x) {
 
 void CheckOptions(const AttainableSetOptions& options) {
   if (!std::isfinite(options.force_scale_m) || !(options.force_scale_m > 0.0)) {
-    throw InputError("AttainableSetOptions::force_scale_m", "", "a length > 0 [m]", std::to_string(options.force_scale_m));
+    throw InputError("AttainableSetOptions::force_scale_m", "", "a length > 0 [m]",
+                     std::to_string(options.force_scale_m));
   }
   if (options.sphere_radius &&
       (!std::isfinite(*options.sphere_radius) || !(*options.sphere_radius > 0.0))) {
-    throw InputError("AttainableSetOptions::sphere_radius", "", "a radius > 0", std::to_string(*options.sphere_radius));
+    throw InputError("AttainableSetOptions::sphere_radius", "", "a radius > 0",
+                     std::to_string(*options.sphere_radius));
   }
 }
 

@@ -14,19 +14,19 @@ namespace thrustspace::geom {
 
 struct AttainableSetOptions {
   Space space = Space::kTorque;
-  std::vector<int> failed;                    // thruster indices that produce no thrust
+  std::vector<int> failed;  // thruster indices that produce no thrust
   // [m] wrench space only: force rows are multiplied by this length so that force and torque
   // share the unit N·m; distances (inscribed radius, facet offsets) are in that scaled space.
   double force_scale_m = 1.0;
-  std::optional<double> sphere_radius;        // [N·m or N] required sphere to test, > 0
-  bool vertices = true;                       // 3-D: compute vertices and facet polygons
+  std::optional<double> sphere_radius;  // [N·m or N] required sphere to test, > 0
+  bool vertices = true;                 // 3-D: compute vertices and facet polygons
 };
 
 // One facet of a full-dimensional attainable set: { x : normal . x = offset } ∩ Z. A view into the
 // AttainableSet it came from (valid while that set lives; copy the spans out to keep them longer).
 struct AttainableFacet {
   Eigen::Map<const Eigen::VectorXd> normal;  // unit outward normal, ambient dimension
-  double offset = 0.0;       // [N·m, N] signed distance of the facet plane from the origin
+  double offset = 0.0;            // [N·m, N] signed distance of the facet plane from the origin
   std::span<const int> at_max;    // thrusters at max_thrust_N on every point of the facet
   std::span<const int> at_min;    // thrusters at min_thrust_N
   std::span<const int> free;      // thrusters that vary along the facet (columns in its plane)
@@ -87,7 +87,7 @@ class FacetList {
   int dimension_ = 3;
   std::vector<double> normals_;  // dimension per facet
   std::vector<double> offsets_;
-  std::vector<int> indices_;     // every facet's at_max, at_min, free, vertices, concatenated
+  std::vector<int> indices_;  // every facet's at_max, at_min, free, vertices, concatenated
   std::vector<std::array<int, 5>> starts_;  // per facet: at_max, at_min, free, vertices, end
 };
 
@@ -97,17 +97,17 @@ class FacetList {
 struct AttainableSet {
   Space space = Space::kTorque;
   int ambient_dimension = 3;
-  int dimension = 0;             // affine dimension: the rank of the live columns
-  int generators = 0;            // distinct column directions after merging
+  int dimension = 0;   // affine dimension: the rank of the live columns
+  int generators = 0;  // distinct column directions after merging
   std::vector<int> failed;
-  double force_scale_m = 1.0;    // wrench only
+  double force_scale_m = 1.0;  // wrench only
   // 3-D: ambient_dimension x V. For dimension 2 the polygon in order, 1 the two ends, 0 the point.
   Eigen::MatrixXd vertices;
-  FacetList facets;              // only when dimension == ambient_dimension
-  double volume = 0.0;           // ambient-dimensional volume; 0 when flat
-  double measure = 0.0;          // dimension-dimensional measure: volume, area, length (0 for a point)
+  FacetList facets;      // only when dimension == ambient_dimension
+  double volume = 0.0;   // ambient-dimensional volume; 0 when flat
+  double measure = 0.0;  // dimension-dimensional measure: volume, area, length (0 for a point)
   bool origin_interior = false;
-  double inscribed_radius = 0.0; // largest ball about the origin inside Z; 0 unless interior
+  double inscribed_radius = 0.0;  // largest ball about the origin inside Z; 0 unless interior
   std::optional<double> sphere_radius;
   std::optional<bool> sphere_covered;  // exact: sphere_radius <= inscribed radius
 };

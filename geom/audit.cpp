@@ -1,12 +1,11 @@
 #include "geom/audit.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
-#include <cstdio>
 #include <bit>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -58,8 +57,8 @@ struct Model {
   // instead: V = sum over D-subsets S of classes of |det(q_S)| prod_{c in S} W_c, W_c the summed
   // width ((max - min) |col_i|) of the class's live thrusters along its unit direction q_c.
   bool by_class = false;
-  std::vector<int> class_of;               // per thruster, -1 for a zero column
-  std::vector<int64_t> class_width;        // per thruster: its width along q_c (fixed point)
+  std::vector<int> class_of;         // per thruster, -1 for a zero column
+  std::vector<int64_t> class_width;  // per thruster: its width along q_c (fixed point)
   FixedPoint width_scale;
   std::vector<std::pair<std::vector<int>, double>> class_terms;  // (classes, |det(q_S)|)
   int classes = 0;
@@ -210,9 +209,9 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
           }
           const double term = std::abs(det) * width[i] * width[j] * width[k];
           total += term;
-          for (const auto& [a, b, c] : {std::array{i, j, k}, std::array{i, k, j},
-                                       std::array{j, i, k}, std::array{j, k, i},
-                                       std::array{k, i, j}, std::array{k, j, i}}) {
+          for (const auto& [a, b, c] :
+               {std::array{i, j, k}, std::array{i, k, j}, std::array{j, i, k}, std::array{j, k, i},
+                std::array{k, i, j}, std::array{k, j, i}}) {
             terms[(static_cast<std::size_t>(a) * model.n + b) * model.n + c] = term;
           }
         }
@@ -220,7 +219,8 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
     }
     model.volume_scale = FixedPoint::For(total);
     model.triple.resize(terms.size());
-    for (std::size_t k = 0; k < terms.size(); ++k) model.triple[k] = model.volume_scale.Of(terms[k]);
+    for (std::size_t k = 0; k < terms.size(); ++k)
+      model.triple[k] = model.volume_scale.Of(terms[k]);
   } else {
     std::vector<std::pair<uint64_t, double>> terms;
     std::vector<int> pick(d);
@@ -331,7 +331,8 @@ class State {
       support_[k] += sign * s[k];
       count_[k] += sign * p[k];
     }
-    if (m_.by_class && m_.class_of[i] >= 0) class_weight_[m_.class_of[i]] += sign * m_.class_width[i];
+    if (m_.by_class && m_.class_of[i] >= 0)
+      class_weight_[m_.class_of[i]] += sign * m_.class_width[i];
   }
 
   // Thruster i becomes live (revive) or failed; failed_ is updated bit by bit.
@@ -347,7 +348,8 @@ class State {
     if (m_.dimension == 3) {
       for (uint64_t b = others; b != 0; b &= b - 1) {
         const int j = std::countr_zero(b);
-        for (uint64_t c = b & (b - 1); c != 0; c &= c - 1) delta += Triple(i, j, std::countr_zero(c));
+        for (uint64_t c = b & (b - 1); c != 0; c &= c - 1)
+          delta += Triple(i, j, std::countr_zero(c));
       }
     } else {
       const uint64_t bit = uint64_t{1} << i;
@@ -488,7 +490,8 @@ void CheckAuditable(const Layout& layout, const AuditOptions& options) {
     const AuditWork work = audit_work_estimate(n, options.max_failures);
     if (work.estimated_seconds > kMaxAuditEstimate_s) {
       int smaller = *options.max_failures;
-      while (smaller > 0 && audit_work_estimate(n, smaller).estimated_seconds > kMaxAuditEstimate_s) --smaller;
+      while (smaller > 0 && audit_work_estimate(n, smaller).estimated_seconds > kMaxAuditEstimate_s)
+        --smaller;
       char found[200];
       std::snprintf(found, sizeof found,
                     "%.3g subsets of at most %d failures of %d thrusters, about %.2g hours",
@@ -661,7 +664,8 @@ SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& optio
 std::string compare_records(const SubsetRecord& fast, const SubsetRecord& exact,
                             double nominal_volume, double nominal_radius) {
   std::ostringstream out;
-  if (fast.active != exact.active) out << "active " << fast.active << " vs " << exact.active << "; ";
+  if (fast.active != exact.active)
+    out << "active " << fast.active << " vs " << exact.active << "; ";
   if (fast.redundancy_level != exact.redundancy_level) {
     out << "redundancy level " << fast.redundancy_level << " vs " << exact.redundancy_level << "; ";
   }
@@ -744,8 +748,7 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
   while (current && current->first < total) {
     for (std::thread& w : current->workers) w.join();
     const bool stop = options.cancel && options.cancel->load();
-    std::unique_ptr<Batch> next =
-        !stop && current->last < total ? launch(current->last) : nullptr;
+    std::unique_ptr<Batch> next = !stop && current->last < total ? launch(current->last) : nullptr;
     for (std::size_t t = 0; t < current->workers.size(); ++t) {
       const Partial& p = current->parts[t];
       for (int f = 0; f <= n; ++f) {

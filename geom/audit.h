@@ -12,7 +12,7 @@
 
 namespace thrustspace::geom {
 
-inline constexpr int kMaxAuditThrusters = 64;        // subsets are 64-bit masks
+inline constexpr int kMaxAuditThrusters = 64;            // subsets are 64-bit masks
 inline constexpr int kMaxFullEnumerationThrusters = 30;  // beyond: --max-failures is required
 // A bounded audit is refused up front when its estimated time exceeds this (AuditOptions::
 // allow_long_runs lifts it): the estimate is subsets x n^3 ns, the measured cost of one subset of
@@ -25,8 +25,8 @@ struct AuditOptions {
   std::optional<double> sphere_radius;  // [N·m or N] the required sphere to test per subset
   // Failures to tolerate for the required-thrust sizing; the mission's redundancy level when unset.
   std::optional<int> tolerate;
-  double force_scale_m = 1.0;           // wrench space: see AttainableSetOptions
-  int threads = 0;                      // 0: one per hardware thread
+  double force_scale_m = 1.0;  // wrench space: see AttainableSetOptions
+  int threads = 0;             // 0: one per hardware thread
   // Called with consecutive runs of subset records that together cover every subset once, in a
   // deterministic order (by number of failures, then lexicographic, when max_failures is set;
   // otherwise in Gray-code order of the masks, 0, 1, 3, 2, 6, ...), from the calling thread.
@@ -49,9 +49,9 @@ AuditWork audit_work_estimate(int thrusters, std::optional<int> max_failures);
 struct SubsetRecord {
   uint64_t failed = 0;
   int failures = 0;
-  bool active = false;         // the remaining columns positively span the space
-  int redundancy_level = -1;   // of the remainder
-  double ams_volume = 0.0;     // of the remainder's attainable set
+  bool active = false;        // the remaining columns positively span the space
+  int redundancy_level = -1;  // of the remainder
+  double ams_volume = 0.0;    // of the remainder's attainable set
   double inscribed_radius = 0.0;
   std::optional<bool> covered;  // sphere_radius <= inscribed radius (exact decision)
 };
@@ -66,8 +66,8 @@ struct AuditSummary {
   int thrusters = 0;
   uint64_t subsets_checked = 0;
   int redundancy_level = -1;
-  std::vector<uint64_t> active_states_by_failures;   // index k: subsets of k failures left active
-  std::vector<uint64_t> subsets_by_failures;         // index k: subsets of k failures checked
+  std::vector<uint64_t> active_states_by_failures;  // index k: subsets of k failures left active
+  std::vector<uint64_t> subsets_by_failures;        // index k: subsets of k failures checked
   std::vector<std::vector<int>> minimal_cut_sets;
   std::vector<WorstRadius> worst_inscribed_radius_by_failures;
   std::vector<double> smallest_volume_by_failures;  // index k: the least remainder AMS volume

@@ -9,9 +9,12 @@ namespace thrustspace::geom {
 
 const char* space_name(Space space) {
   switch (space) {
-    case Space::kTorque: return "torque";
-    case Space::kForce: return "force";
-    case Space::kWrench: return "wrench";
+    case Space::kTorque:
+      return "torque";
+    case Space::kForce:
+      return "force";
+    case Space::kWrench:
+      return "wrench";
   }
   return "?";
 }

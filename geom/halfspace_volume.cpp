@@ -1,5 +1,4 @@
 #include "geom/halfspace_volume.h"
-#include "geom/internal/fast_hull.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Gmpq.h>
@@ -12,6 +11,8 @@
 #include <cmath>
 #include <map>
 #include <vector>
+
+#include "geom/internal/fast_hull.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -120,9 +121,10 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
   std::sort(vertices.begin(), vertices.end());
   std::map<std::array<long long, 3>, Fast::Point_3> clusters;
   for (const Fast::Point_3& p : vertices) {
-    clusters.emplace(std::array<long long, 3>{std::llround(p.x() / grid), std::llround(p.y() / grid),
-                                              std::llround(p.z() / grid)},
-                     p);
+    clusters.emplace(
+        std::array<long long, 3>{std::llround(p.x() / grid), std::llround(p.y() / grid),
+                                 std::llround(p.z() / grid)},
+        p);
   }
   std::vector<Fast::Point_3> separated;
   for (const auto& [key, p] : clusters) separated.push_back(p);

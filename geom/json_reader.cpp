@@ -1,9 +1,10 @@
 #include "geom/json_reader.h"
 
+#include <cctype>
 #include <cmath>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -74,9 +75,9 @@ class BoundedDomBuilder {
     Frame& frame = frames_.back();
     if (frame.is_array) {
       if (++frame.index > limits_.max_array_entries) {
-        throw InputError(source_, Path(), "an array of at most " +
-                                              std::to_string(limits_.max_array_entries) +
-                                              " entries (a layout has at most that many thrusters)",
+        throw InputError(source_, Path(),
+                         "an array of at most " + std::to_string(limits_.max_array_entries) +
+                             " entries (a layout has at most that many thrusters)",
                          "more");
       }
       frame.value->push_back(std::move(value));
@@ -96,9 +97,10 @@ class BoundedDomBuilder {
   bool Open(json&& empty, bool is_array) {
     json* placed = Place(std::move(empty));
     if (static_cast<int>(frames_.size()) >= kMaxJsonDepth) {
-      throw InputError(source_, Path(), limits_.what + " nested at most " +
-                                            std::to_string(kMaxJsonDepth) + " levels deep",
-                       "deeper nesting");
+      throw InputError(
+          source_, Path(),
+          limits_.what + " nested at most " + std::to_string(kMaxJsonDepth) + " levels deep",
+          "deeper nesting");
     }
     frames_.push_back(Frame{placed, is_array, 0, {}});
     return true;
@@ -134,7 +136,8 @@ class BoundedDomBuilder {
 // Never recursive: containers are described by their size, strings cut before they are dumped.
 std::string describe_json(const json& value) {
   if (value.is_array()) {
-    return value.empty() ? "[] (array)" : "an array of " + std::to_string(value.size()) + " entries";
+    return value.empty() ? "[] (array)"
+                         : "an array of " + std::to_string(value.size()) + " entries";
   }
   if (value.is_object()) {
     return value.empty() ? "{} (object)" : "an object of " + std::to_string(value.size()) + " keys";
@@ -142,7 +145,8 @@ std::string describe_json(const json& value) {
   std::string text;
   if (value.is_string()) {
     const std::string& s = value.get_ref<const std::string&>();
-    text = json(s.size() > 60 ? s.substr(0, 57) : s).dump(-1, ' ', false, json::error_handler_t::replace);
+    text = json(s.size() > 60 ? s.substr(0, 57) : s)
+               .dump(-1, ' ', false, json::error_handler_t::replace);
     if (s.size() > 60) text += "...";
   } else {
     text = value.dump();
@@ -167,12 +171,19 @@ std::string read_text_file(const std::string& path) {
   while (file.read(buffer, sizeof buffer) || file.gcount() > 0) {
     text.append(buffer, static_cast<std::size_t>(file.gcount()));
     if (text.size() > kMaxInputFileBytes) {
-      throw InputError(path, "", "an input file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
-                       "a larger file");
+      throw InputError(
+          path, "", "an input file of at most " + std::to_string(kMaxInputFileBytes >> 20) + " MiB",
+          "a larger file");
     }
   }
   if (file.bad()) throw InputError(path, "", "a readable file", "a read error");
   return text;
+}
+
+std::string lowercase_extension(const std::string& path) {
+  std::string extension = fs::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
 }
 
 json parse_json_limited(const char* first, const char* last, const std::string& source,

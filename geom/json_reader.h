@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thrustspace::geom {
 
@@ -16,6 +15,10 @@ namespace thrustspace::geom {
 
 // The whole file as text; throws InputError naming the path when it cannot be read.
 std::string read_text_file(const std::string& path);
+
+// A path's extension in lower case, with its dot (".glb"), or "": what kind of file a loader
+// takes it for (layouts, scenes and their guards alike).
+std::string lowercase_extension(const std::string& path);
 
 // Input files are read whole, so their size is bounded: a layout of kMaxThrusters thrusters is a
 // few MB. Nesting is bounded too, so that no recursive walk of a value can overflow the stack.

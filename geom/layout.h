@@ -30,7 +30,8 @@ inline constexpr std::size_t kMaxIdLength = 64;
 //  - geometric: position r_TB_B_m and unit force direction u_T_B (the force on the spacecraft,
 //    opposite the exhaust); its torque column is (r_TB_B_m - c) x u_T_B;
 //  - matrix: torque_arm_m, the torque column itself [N·m per N] (a published configuration
-//    matrix); u_T_B may accompany it (`force_direction` in the file) and then gives the force column.
+//    matrix); u_T_B may accompany it (`force_direction` in the file) and then gives the force
+//    column.
 struct Thruster {
   std::string id;                               // unique within the layout
   std::optional<Eigen::Vector3d> r_TB_B_m;      // [m] geometric form only
@@ -81,14 +82,14 @@ struct Spacecraft {
 struct Layout {
   std::string name;
   std::string description;
-  std::string source;                                         // file it was read from
+  std::string source;                                          // file it was read from
   Eigen::Vector3d center_of_mass_m = Eigen::Vector3d::Zero();  // [m] c, in B
   ThrusterDefaults defaults;
   Mission mission;
   Spacecraft spacecraft;
   std::vector<Thruster> thrusters;
-  BodyMesh body;                        // the spacecraft body: scene meshes or spacecraft.mesh
-  std::vector<std::string> warnings;    // said while loading (snapped values, ignored metadata)
+  BodyMesh body;                      // the spacecraft body: scene meshes or spacecraft.mesh
+  std::vector<std::string> warnings;  // said while loading (snapped values, ignored metadata)
 
   int size() const { return static_cast<int>(thrusters.size()); }
   std::vector<std::string> ids() const;
@@ -96,7 +97,7 @@ struct Layout {
   int index_of(const std::string& id) const;
   // True when every thruster has a force direction, so force and wrench spaces exist.
   bool has_force_directions() const;
-  bool is_geometric() const;  // every thruster in geometric form
+  bool is_geometric() const;    // every thruster in geometric form
   bool is_matrix_form() const;  // every thruster in matrix form
 };
 

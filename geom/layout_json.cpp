@@ -1,9 +1,9 @@
 #include "geom/layout_json.h"
 
 #include <Eigen/Cholesky>
-#include <cstdio>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "geom/input_error.h"
-#include "geom/json_reader.h"
 #include "geom/internal/thruster_values.h"
+#include "geom/json_reader.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -111,12 +111,14 @@ Eigen::Matrix3d ReadInertia(const Reader& in, const json& value, const std::stri
     in.Fail(path, "a positive definite inertia matrix", describe_json(value));
   }
   // Physical range: what a simulation can integrate without overflow or a stiff blow-up.
-  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
   if (!(moments.maxCoeff() <= kMaxInertia_kgm2 && moments.minCoeff() >= kMinInertia_kgm2 &&
         moments.minCoeff() >= 1e-9 * moments.maxCoeff())) {
     in.Fail(path,
             "principal moments in [1e-9, 1e9] kg·m², the smallest at least 1e-9 of the largest",
-            "moments " + internal::describe(moments.minCoeff()) + " to " + internal::describe(moments.maxCoeff()));
+            "moments " + internal::describe(moments.minCoeff()) + " to " +
+                internal::describe(moments.maxCoeff()));
   }
   return inertia;
 }
@@ -126,8 +128,10 @@ Spacecraft ReadSpacecraft(const Reader& in, const json& value) {
   in.Object(value, path, {"mass_kg", "inertia_kgm2", "mesh"});
   Spacecraft spacecraft;
   spacecraft.mass_kg = in.OptionalNumber(value, path, "mass_kg");
-  if (spacecraft.mass_kg && !(*spacecraft.mass_kg >= kMinMass_kg && *spacecraft.mass_kg <= kMaxMass_kg)) {
-    in.Fail("spacecraft.mass_kg", "a mass in [1e-3, 1e7] [kg]", internal::describe(*spacecraft.mass_kg));
+  if (spacecraft.mass_kg &&
+      !(*spacecraft.mass_kg >= kMinMass_kg && *spacecraft.mass_kg <= kMaxMass_kg)) {
+    in.Fail("spacecraft.mass_kg", "a mass in [1e-3, 1e7] [kg]",
+            internal::describe(*spacecraft.mass_kg));
   }
   if (value.contains("inertia_kgm2")) {
     spacecraft.inertia_kgm2 = ReadInertia(in, value.at("inertia_kgm2"), "spacecraft.inertia_kgm2");
@@ -170,7 +174,9 @@ void CheckText(const Reader& in, const std::string& text, const std::string& fie
     if ((c < 0x20 && !(lines && (c == '\n' || c == '\t'))) || c == 0x7f) {
       char code[16];
       std::snprintf(code, sizeof code, "\\x%02x", c);
-      in.Fail(field, std::string("text without control characters") + (lines ? " (line breaks and tabs are fine)" : ""),
+      in.Fail(field,
+              std::string("text without control characters") +
+                  (lines ? " (line breaks and tabs are fine)" : ""),
               std::string("the character ") + code + " at position " + std::to_string(k));
     }
   }
@@ -183,8 +189,8 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
             {"id", "position_m", "direction", "torque_arm_m", "force_direction", "max_thrust_N",
              "min_thrust_N", "isp_s", "failure_rate_per_s"});
   Thruster thruster;
-  thruster.id = value.contains("id") ? in.String(value.at("id"), path + ".id")
-                                     : std::to_string(index + 1);
+  thruster.id =
+      value.contains("id") ? in.String(value.at("id"), path + ".id") : std::to_string(index + 1);
   internal::check_id(thruster.id, in.source(), path + ".id");
 
   const bool has_position = value.contains("position_m");
@@ -196,9 +202,9 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
             "both forms in one thruster");
   }
   if (value.contains("force_direction") && !has_arm) {
-    in.Fail(path + ".force_direction", "force_direction only beside torque_arm_m",
-            has_direction ? "it beside direction (use direction alone)"
-                          : "it without torque_arm_m");
+    in.Fail(
+        path + ".force_direction", "force_direction only beside torque_arm_m",
+        has_direction ? "it beside direction (use direction alone)" : "it without torque_arm_m");
   }
   if (has_arm) {
     thruster.torque_arm_m = Coordinates(in, value.at("torque_arm_m"), path + ".torque_arm_m");
@@ -251,15 +257,16 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
   in.Object(root, "",
             {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
              "spacecraft", "thrusters", "import"});
-  if (!root.contains("format")) in.Fail("format", std::string("\"") + kLayoutFormat + "\"", "nothing");
+  if (!root.contains("format"))
+    in.Fail("format", std::string("\"") + kLayoutFormat + "\"", "nothing");
   if (in.String(root.at("format"), "format") != kLayoutFormat) {
     in.Fail("format", std::string("\"") + kLayoutFormat + "\"", describe_json(root.at("format")));
   }
 
   Layout layout;
   layout.source = source;
-  layout.name = root.contains("name") ? in.String(root.at("name"), "name")
-                                      : fs::path(source).stem().string();
+  layout.name =
+      root.contains("name") ? in.String(root.at("name"), "name") : fs::path(source).stem().string();
   if (root.contains("name")) CheckText(in, layout.name, "name", 200, false);
   if (root.contains("description")) {
     layout.description = in.String(root.at("description"), "description");
@@ -319,15 +326,10 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
                                scene_overrides);
 }
 
-std::string lowercase_extension(const std::string& path) {
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
 Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
   if (lowercase_extension(path) == ".json") return layout_from_json_file(path, scene_options);
-  if (!fs::exists(path)) throw InputError(path, "", "a layout file (.json or a scene)", "no such file");
+  if (!fs::exists(path))
+    throw InputError(path, "", "a layout file (.json or a scene)", "no such file");
   return layout_from_scene(path, scene_options);
 }
 

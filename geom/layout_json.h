@@ -19,11 +19,7 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
 
 // The same from text: `source` names it in messages, `base_dir` resolves relative paths.
 Layout layout_from_json_text(const std::string& text, const std::string& source,
-                             const std::string& base_dir,
-                             const SceneOptions& scene_overrides = {});
-
-// A path's extension in lower case, with its dot (".glb"), or "".
-std::string lowercase_extension(const std::string& path);
+                             const std::string& base_dir, const SceneOptions& scene_overrides = {});
 
 // A JSON layout (by extension .json) or a scene file (anything else assimp reads).
 Layout load_layout(const std::string& path, const SceneOptions& scene_options = {});

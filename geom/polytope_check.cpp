@@ -1,21 +1,20 @@
 #include "geom/polytope_check.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Gmpq.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <Eigen/LU>
-#include <CGAL/Exact_rational.h>
-#include <CGAL/Gmpq.h>
-
 #include <algorithm>
 #include <array>
-#include <map>
-#include <stdexcept>
 #include <cstring>
+#include <map>
 #include <set>
+#include <stdexcept>
 
 #include "geom/internal/exact_attainable_set.h"
 #include "geom/internal/fast_attainable_set.h"
@@ -106,7 +105,8 @@ std::set<Triple> HullVertices(const std::vector<Triple>& corners, int dimension,
     std::vector<Point2> hull;
     CGAL::convex_hull_2(projected.begin(), projected.end(), std::back_inserter(hull));
     std::set<Triple> out;
-    for (const Point2& p : hull) out.insert(lift.at({ToMpq(CGAL::exact(p.x())), ToMpq(CGAL::exact(p.y()))}));
+    for (const Point2& p : hull)
+      out.insert(lift.at({ToMpq(CGAL::exact(p.x())), ToMpq(CGAL::exact(p.y()))}));
     return out;
   }
   std::vector<Point> points;
@@ -262,9 +262,7 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
 namespace {
 
 std::string CompareSets(const AttainableSet& x, const AttainableSet& y) {
-  const auto same_bits = [](double a, double b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-  };
+  const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   if (x.space != y.space || x.ambient_dimension != y.ambient_dimension ||
       x.dimension != y.dimension || x.generators != y.generators || x.failed != y.failed ||
       !same_bits(x.force_scale_m, y.force_scale_m)) {

@@ -22,7 +22,7 @@ struct PolytopeCheck {
   std::optional<bool> facets_planar_convex;  // 3-D full-dimensional only
   std::optional<bool> hull_matches;          // 3-D with few enough live thrusters
   int hull_vertices = 0;
-  std::string message;                       // what differed, empty when all passed
+  std::string message;  // what differed, empty when all passed
 
   bool ok() const { return message.empty(); }
 };
@@ -32,8 +32,7 @@ struct PolytopeCheck {
 // `exact`, the corner images are exact rationals and the hull uses CGAL's exact kernel (the same
 // exact polytope as attainable_set); without, double coordinates with exact predicates (faster,
 // but the hull of rounded points). Returns the number of hull vertices. For benchmarks; n <= 24.
-int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options,
-                             bool exact);
+int corner_hull_vertex_count(const Layout& layout, const AttainableSetOptions& options, bool exact);
 
 PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOptions& options,
                                    int max_hull_thrusters = 14);

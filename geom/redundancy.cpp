@@ -10,9 +10,9 @@
 namespace thrustspace::geom {
 namespace {
 
+using internal::Bits;
 using internal::Hyperplane;
 using internal::IntegerVector;
-using internal::Bits;
 
 }  // namespace
 
@@ -60,7 +60,8 @@ Redundancy redundancy(const Layout& layout, Space space, const std::vector<int>&
         if (side < 0) {
           for (auto& x : normal) x = -x;
         }
-        out.critical.push_back({internal::unit_double(normal), internal::members(plane), internal::members(weak)});
+        out.critical.push_back(
+            {internal::unit_double(normal), internal::members(plane), internal::members(weak)});
       }
       candidates.insert(std::move(weak));
     }

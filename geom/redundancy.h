@@ -28,8 +28,8 @@ struct Redundancy {
   int rank = 0;
   int level = -1;
   bool positively_spanning = false;
-  int hyperplanes = 0;                           // distinct hyperplanes checked
-  std::vector<CriticalHyperplane> critical;      // those whose weak side has level + 1 thrusters
+  int hyperplanes = 0;                             // distinct hyperplanes checked
+  std::vector<CriticalHyperplane> critical;        // those whose weak side has level + 1 thrusters
   std::vector<std::vector<int>> minimal_cut_sets;  // thruster indices, by size then lexicographic
 };
 

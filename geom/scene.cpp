@@ -38,7 +38,8 @@ void CheckSceneFile(const std::string& path) {
   }
   const auto size = fs::file_size(path, error);
   if (!error && static_cast<double>(size) > internal::kMaxGltfBytes) {
-    throw InputError(path, "", "a scene file of at most 1e9 bytes", std::to_string(size) + " bytes");
+    throw InputError(path, "", "a scene file of at most 1e9 bytes",
+                     std::to_string(size) + " bytes");
   }
 }
 
@@ -58,8 +59,8 @@ internal::SceneEntry SceneReaderEntry() {
   return entry.first;
 }
 
-Layout ReadScene(const std::string& path, const SceneOptions& options, const ThrusterDefaults& defaults,
-                 bool meshes_only) {
+Layout ReadScene(const std::string& path, const SceneOptions& options,
+                 const ThrusterDefaults& defaults, bool meshes_only) {
   CheckSceneFile(path);
   Layout out;
   std::exception_ptr failure;

@@ -41,8 +41,8 @@ void Check(const char* what) {
     g_error = 0;
     if (code == BDD_NODENUM || code == BDD_MEMORY) {
       bdd_gbc();  // give the table back for the next layout
-      throw BddTooLarge(std::string("BuDDy's node table is full (") + std::to_string(kMaxBddTableNodes) +
-                        " nodes) " + what);
+      throw BddTooLarge(std::string("BuDDy's node table is full (") +
+                        std::to_string(kMaxBddTableNodes) + " nodes) " + what);
     }
     throw std::runtime_error(std::string("BuDDy ") + what + ": " + bdd_errstring(code));
   }

@@ -25,17 +25,17 @@ namespace thrustspace::reliability {
 // layouts only.
 struct OptimizerOptions {
   int thrusters = 8;
-  int redundancy = 2;              // K
-  double sphere_radius_Nm = 0.1;   // [N·m] required torque sphere
-  double radius_m = 0.3;           // [m] cylinder radius (paper 1 Table 2)
-  double z_arm_m = 0.3;            // [m] axial position +-z (paper 1 Table 2)
+  int redundancy = 2;             // K
+  double sphere_radius_Nm = 0.1;  // [N·m] required torque sphere
+  double radius_m = 0.3;          // [m] cylinder radius (paper 1 Table 2)
+  double z_arm_m = 0.3;           // [m] axial position +-z (paper 1 Table 2)
   double failure_rate_per_s = 1e-4;
   double duration_s = 400.0;
-  int population = 500;            // a multiple of 4, >= 8 (NSGA-II)
+  int population = 500;  // a multiple of 4, >= 8 (NSGA-II)
   int generations = 25;
-  double crossover = 0.8;          // paper 1 Table 3's crossover fraction
+  double crossover = 0.8;  // paper 1 Table 3's crossover fraction
   unsigned seed = 1;
-  int threads = 0;                 // 0: all hardware threads
+  int threads = 0;  // 0: all hardware threads
   // After NSGA-II: a seeded (1+1) evolution strategy on the angles of the most reliable front
   // layout, lowering its required thrust without losing reliability or redundancy, for this many
   // evaluations (0: none). The front is rebuilt from the population and the polished layouts.
@@ -45,18 +45,18 @@ struct OptimizerOptions {
 };
 
 struct OptimizedLayout {
-  geom::Layout layout;                     // geometric form, every max thrust = required_thrust_N
-  std::vector<double> variables;           // theta, alpha, beta per thruster, then the z sides
+  geom::Layout layout;            // geometric form, every max thrust = required_thrust_N
+  std::vector<double> variables;  // theta, alpha, beta per thruster, then the z sides
   int redundancy_level = -1;
   std::vector<uint64_t> active_states_by_failures;
-  uint64_t active_states = 0;              // all of them
+  uint64_t active_states = 0;  // all of them
   double reliability = 0.0;
-  double required_thrust_N = 0.0;          // [N]
+  double required_thrust_N = 0.0;  // [N]
 };
 
 struct OptimizerResult {
   std::vector<OptimizedLayout> front;  // non-dominated, feasible, by reliability (best first)
-  unsigned long long evaluations = 0;         // NSGA-II's
+  unsigned long long evaluations = 0;  // NSGA-II's
   unsigned long long polish_evaluations = 0;  // the polish's
   int feasible_in_final_population = 0;
   // (reliability, required thrust [N]) of every feasible final member, for the trade-off plot.

@@ -133,7 +133,8 @@ std::pair<double, double> unreliability_bracket(const std::vector<std::vector<in
   return {std::max(0.0, low), high};
 }
 
-LayoutReliability layout_reliability(const geom::Layout& layout, const ReliabilityOptions& options) {
+LayoutReliability layout_reliability(const geom::Layout& layout,
+                                     const ReliabilityOptions& options) {
   LayoutReliability out;
   const std::optional<double> duration =
       options.duration_s ? options.duration_s : layout.mission.duration_s;
@@ -165,8 +166,8 @@ LayoutReliability layout_reliability(const geom::Layout& layout, const Reliabili
     throw geom::InputError(layout.source, "",
                            "a layout whose cut-set function has a BDD of at most " +
                                std::to_string(kMaxBddNodes) + " nodes",
-                           std::to_string(out.minimal_cut_sets.size()) + " minimal cut sets: " +
-                               error.what() + "; " +
+                           std::to_string(out.minimal_cut_sets.size()) +
+                               " minimal cut sets: " + error.what() + "; " +
                                BracketText(unreliability_bracket(out.minimal_cut_sets, q)));
   }
   const CutSetBdd& bdd = *built;
@@ -201,13 +202,13 @@ LayoutReliability layout_reliability(const geom::Layout& layout, const Reliabili
   // Largest first; values equal to rounding (symmetric thrusters) keep thruster order.
   std::stable_sort(out.importance.begin(), out.importance.end(),
                    [](const ThrusterImportance& a, const ThrusterImportance& b) {
-                     const double tie = 1e-12 * std::max(std::abs(a.birnbaum), std::abs(b.birnbaum));
+                     const double tie =
+                         1e-12 * std::max(std::abs(a.birnbaum), std::abs(b.birnbaum));
                      return a.birnbaum > b.birnbaum + tie;
                    });
   for (int k = 0; k < options.curve_points; ++k) {
-    const double t = options.curve_points == 1
-                         ? out.duration_s
-                         : out.duration_s * k / (options.curve_points - 1);
+    const double t = options.curve_points == 1 ? out.duration_s
+                                               : out.duration_s * k / (options.curve_points - 1);
     out.curve.emplace_back(t, reliability_at(t));
   }
   return out;

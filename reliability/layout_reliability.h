@@ -13,14 +13,14 @@ namespace thrustspace::reliability {
 
 enum class Method { kAuto, kEnumeration, kCutSets };
 
-inline constexpr int kMaxEnumerationThrusters = 24;  // 2^n states
+inline constexpr int kMaxEnumerationThrusters = 24;   // 2^n states
 inline constexpr int kAutoEnumerationThrusters = 16;  // kAuto enumerates up to here
 
 struct ReliabilityOptions {
   geom::Space space = geom::Space::kTorque;
   std::optional<double> duration_s;  // [s] default: mission.duration_s
   Method method = Method::kAuto;
-  int curve_points = 101;            // R(t) samples on [0, duration]; 0 for none
+  int curve_points = 101;  // R(t) samples on [0, duration]; 0 for none
 };
 
 struct ThrusterImportance {
@@ -32,9 +32,9 @@ struct ThrusterImportance {
 // (the remaining columns positively span the space), with exponential lives at each thruster's own
 // failure_rate_per_s.
 struct LayoutReliability {
-  std::string method;                          // "enumeration" or "cut-sets"
+  std::string method;  // "enumeration" or "cut-sets"
   double duration_s = 0.0;
-  std::vector<double> thruster_reliability;    // e^(-lambda_i t), per thruster
+  std::vector<double> thruster_reliability;  // e^(-lambda_i t), per thruster
   double layout_reliability = 0.0;
   double layout_unreliability = 0.0;  // 1 - R from the cut sets, with all its digits near R = 1
   std::vector<std::vector<int>> minimal_cut_sets;

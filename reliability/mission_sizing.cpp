@@ -19,19 +19,20 @@ std::string Text(double value) {
 MissionSizing mission_sizing(int dimensions, double duration_s, double failure_rate_per_s,
                              double target_reliability) {
   if (dimensions < 1 || dimensions > 1000) {
-    throw geom::InputError("mission_sizing(dimensions)", "", "a number of controlled dimensions >= 1",
-                           std::to_string(dimensions));
+    throw geom::InputError("mission_sizing(dimensions)", "",
+                           "a number of controlled dimensions >= 1", std::to_string(dimensions));
   }
   if (!std::isfinite(duration_s) || !(duration_s > 0.0)) {
-    throw geom::InputError("mission_sizing(duration_s)", "", "a duration > 0 [s]", Text(duration_s));
+    throw geom::InputError("mission_sizing(duration_s)", "", "a duration > 0 [s]",
+                           Text(duration_s));
   }
   if (!std::isfinite(failure_rate_per_s) || failure_rate_per_s < 0.0) {
     throw geom::InputError("mission_sizing(failure_rate_per_s)", "", "a failure rate >= 0 [1/s]",
                            Text(failure_rate_per_s));
   }
   if (!(target_reliability > 0.0 && target_reliability < 1.0)) {
-    throw geom::InputError("mission_sizing(target_reliability)", "", "a reliability strictly between 0 and 1",
-                           Text(target_reliability));
+    throw geom::InputError("mission_sizing(target_reliability)", "",
+                           "a reliability strictly between 0 and 1", Text(target_reliability));
   }
   const int channels = 2 * dimensions;  // a positive and a negative channel per dimension
   MissionSizing out;
@@ -48,9 +49,11 @@ MissionSizing mission_sizing(int dimensions, double duration_s, double failure_r
     out.thrusters_per_channel = 1;
   } else if (!(unreliability < 1.0)) {
     out.sized = false;
-    out.why = "a thruster is certain to fail within the duration (reliability e^(-lambda t) = 0 "
-              "for lambda t = " + Text(failure_rate_per_s * duration_s) +
-              "): no number of thrusters per channel reaches the target";
+    out.why =
+        "a thruster is certain to fail within the duration (reliability e^(-lambda t) = 0 "
+        "for lambda t = " +
+        Text(failure_rate_per_s * duration_s) +
+        "): no number of thrusters per channel reaches the target";
     return out;
   } else {
     const double bound = std::log(out.required_thruster_unreliability) / std::log(unreliability);

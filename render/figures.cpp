@@ -19,9 +19,9 @@ bool Inside(const geom::AttainableSet& set, const Eigen::Vector3d& p) {
 }
 
 Colour Palette(std::size_t k) {
-  static const Colour colours[] = {{0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451},
-                                   {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
-                                   {0.600, 0.600, 0.100}, {0.200, 0.200, 0.200}};
+  static const Colour colours[] = {
+      {0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451}, {0.800, 0.475, 0.655},
+      {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914}, {0.600, 0.600, 0.100}, {0.200, 0.200, 0.200}};
   return colours[k % 8];
 }
 
@@ -118,7 +118,8 @@ Scene3d ams_scene(const AmsFigure& figure) {
   scene.axes.names = figure.axis_names;
   scene.axes.unit = figure.unit;
   Eigen::AlignedBox3d box;
-  for (Eigen::Index i = 0; i < ams.vertices.cols(); ++i) box.extend(Eigen::Vector3d(ams.vertices.col(i)));
+  for (Eigen::Index i = 0; i < ams.vertices.cols(); ++i)
+    box.extend(Eigen::Vector3d(ams.vertices.col(i)));
   if (figure.nominal) {
     for (Eigen::Index i = 0; i < figure.nominal->vertices.cols(); ++i) {
       box.extend(Eigen::Vector3d(figure.nominal->vertices.col(i)));
@@ -180,7 +181,8 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
       mesh.vertices = layout.body.vertices_m;
       mesh.triangles = layout.body.triangles;
       mesh.colour = {0.78, 0.78, 0.80, 0.55};
-      for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) body.extend(mesh.vertices.row(i).transpose());
+      for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+        body.extend(mesh.vertices.row(i).transpose());
       scene.meshes.push_back(std::move(mesh));
       scene.legend.push_back({"body (scene mesh)", {0.78, 0.78, 0.80, 1.0}});
     } else {
@@ -228,7 +230,8 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
       scene.meshes.push_back(arrow(Eigen::Vector3d::Zero(), to, longest / 40.0, Palette(i)));
       scene.labels.push_back({to * 1.12, layout.thrusters[i].id, {0.1, 0.1, 0.1, 1.0}});
     } else {
-      scene.labels.push_back({Eigen::Vector3d::Zero(), layout.thrusters[i].id + " (zero)", {0.1, 0.1, 0.1, 1.0}});
+      scene.labels.push_back(
+          {Eigen::Vector3d::Zero(), layout.thrusters[i].id + " (zero)", {0.1, 0.1, 0.1, 1.0}});
     }
     all.extend(to * 1.25);
   }

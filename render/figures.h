@@ -22,7 +22,7 @@ inline const Colour kSphereOutsideColour{0.88, 0.18, 0.14, 1.0};
 
 struct AmsFigure {
   std::string title;
-  const geom::AttainableSet* ams = nullptr;      // shaded (3-D torque or force sets)
+  const geom::AttainableSet* ams = nullptr;  // shaded (3-D torque or force sets)
   std::string ams_label = "attainable set";
   const geom::AttainableSet* nominal = nullptr;  // optional: drawn as a wireframe (failures)
   std::optional<double> sphere_radius;           // required sphere, coloured by coverage

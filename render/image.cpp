@@ -40,7 +40,8 @@ Image image_from_png(const std::string& bytes) {
   const unsigned char* data = cairo_image_surface_get_data(surface);
   image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
   for (int y = 0; y < image.height; ++y) {
-    const uint32_t* row = reinterpret_cast<const uint32_t*>(data + static_cast<std::size_t>(y) * stride);
+    const uint32_t* row =
+        reinterpret_cast<const uint32_t*>(data + static_cast<std::size_t>(y) * stride);
     for (int x = 0; x < image.width; ++x) {
       uint8_t* out = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
       out[0] = (row[x] >> 16) & 0xff;

@@ -18,8 +18,8 @@ Image image_from_png(const std::string& bytes);
 
 struct ImageDifference {
   bool same_size = false;
-  double mean_abs = 0.0;        // mean |a - b| over all channels [0, 255]
-  double fraction_over = 0.0;   // share of pixels with a channel differing by more than threshold
+  double mean_abs = 0.0;       // mean |a - b| over all channels [0, 255]
+  double fraction_over = 0.0;  // share of pixels with a channel differing by more than threshold
   int max_abs = 0;
 };
 

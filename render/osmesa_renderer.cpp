@@ -1,5 +1,7 @@
 // Off-screen OpenGL 1.x through OSMesa (Mesa's llvmpipe, no display), then a cairo overlay for the
 // text. Anti-aliasing: the scene is drawn at kSupersample x the size and box-filtered down.
+#include "render/internal/osmesa_renderer.h"
+
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
@@ -12,7 +14,6 @@
 #include <vector>
 
 #include "render/internal/canvas.h"
-#include "render/internal/osmesa_renderer.h"
 #include "render/plot.h"
 
 namespace thrustspace::render::internal {
@@ -57,7 +58,8 @@ Eigen::AlignedBox3d Bounds(const Scene3d& scene) {
 Camera MakeCamera(const Eigen::AlignedBox3d& box, const View3d& view, int width, int height) {
   const double az = view.azimuth_deg * M_PI / 180.0, el = view.elevation_deg * M_PI / 180.0;
   const Eigen::Vector3d eye(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-  const Eigen::Vector3d up = std::abs(std::sin(el)) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up =
+      std::abs(std::sin(el)) > 0.999 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d centre = box.center();
   const double radius = std::max(0.5 * box.diagonal().norm(), 1e-12);
   const Eigen::Vector3d f = -eye;
@@ -74,7 +76,8 @@ Camera MakeCamera(const Eigen::AlignedBox3d& box, const View3d& view, int width,
   // Fit the projected box corners (not the bounding sphere) with a margin for labels.
   double extent_x = 1e-12, extent_y = 1e-12;
   for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner(k & 1 ? box.max().x() : box.min().x(), k & 2 ? box.max().y() : box.min().y(),
+    const Eigen::Vector3d corner(k & 1 ? box.max().x() : box.min().x(),
+                                 k & 2 ? box.max().y() : box.min().y(),
                                  k & 4 ? box.max().z() : box.min().z());
     const Eigen::Vector3d d = corner - centre;
     extent_x = std::max(extent_x, std::abs(d.dot(s)));
@@ -111,7 +114,8 @@ void CheckMesh(const Mesh3d& m) {
 Eigen::MatrixX3d VertexNormals(const Mesh3d& m) {
   Eigen::MatrixX3d n = Eigen::MatrixX3d::Zero(m.vertices.rows(), 3);
   for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
-    const Eigen::Vector3d a = m.vertices.row(m.triangles(t, 0)), b = m.vertices.row(m.triangles(t, 1)),
+    const Eigen::Vector3d a = m.vertices.row(m.triangles(t, 0)),
+                          b = m.vertices.row(m.triangles(t, 1)),
                           c = m.vertices.row(m.triangles(t, 2));
     const Eigen::Vector3d face = (b - a).cross(c - a);
     for (int k = 0; k < 3; ++k) n.row(m.triangles(t, k)) += face.transpose();
@@ -220,7 +224,8 @@ AxisLabels Axes(const Scene3d& scene, const Eigen::AlignedBox3d& box, const Came
       axes.points.push_back(p);
       axes.points.push_back(p + out);
       char text[32];
-      std::snprintf(text, sizeof text, "%.*f", std::min(decimals, 6), std::abs(t) < 1e-12 * step ? 0.0 : t);
+      std::snprintf(text, sizeof text, "%.*f", std::min(decimals, 6),
+                    std::abs(t) < 1e-12 * step ? 0.0 : t);
       labels.ticks.emplace_back(p + 2.4 * out, text);
     }
     Eigen::Vector3d title = best + 5.0 * out;
@@ -280,7 +285,8 @@ class OsMesaRenderer final : public Renderer3d {
         for (int dy = 0; dy < kSupersample; ++dy) {
           const int gy = h - 1 - (y * kSupersample + dy);
           for (int dx = 0; dx < kSupersample; ++dx) {
-            const uint8_t* p = &pixels[(static_cast<std::size_t>(gy) * w + x * kSupersample + dx) * 4];
+            const uint8_t* p =
+                &pixels[(static_cast<std::size_t>(gy) * w + x * kSupersample + dx) * 4];
             for (int c = 0; c < 3; ++c) sum[c] += p[c];
           }
         }
@@ -325,7 +331,8 @@ class OsMesaRenderer final : public Renderer3d {
 
     std::vector<Eigen::MatrixX3d> normals;
     normals.reserve(scene.meshes.size());
-    for (const Mesh3d& m : scene.meshes) normals.push_back(m.smooth ? VertexNormals(m) : Eigen::MatrixX3d());
+    for (const Mesh3d& m : scene.meshes)
+      normals.push_back(m.smooth ? VertexNormals(m) : Eigen::MatrixX3d());
 
     // Opaque meshes, pushed back a little so that edges drawn on them stay visible.
     glEnable(GL_LIGHTING);
@@ -346,8 +353,11 @@ class OsMesaRenderer final : public Renderer3d {
       const Mesh3d& m = scene.meshes[k];
       if (!Translucent(m)) continue;
       for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
-        const Eigen::Vector3d centroid = (m.vertices.row(m.triangles(t, 0)) + m.vertices.row(m.triangles(t, 1)) +
-                                          m.vertices.row(m.triangles(t, 2))).transpose() / 3.0;
+        const Eigen::Vector3d centroid =
+            (m.vertices.row(m.triangles(t, 0)) + m.vertices.row(m.triangles(t, 1)) +
+             m.vertices.row(m.triangles(t, 2)))
+                .transpose() /
+            3.0;
         sorted.push_back({&m, &normals[k], static_cast<int>(t), camera.Depth(centroid)});
       }
     }
@@ -374,7 +384,8 @@ class OsMesaRenderer final : public Renderer3d {
     for (const auto& [p, text] : axes.titles) {
       const Eigen::Vector2d px = camera.Pixel(p);
       const double half = 0.5 * TextWidth(cr, text, kLabelSize) + 6.0;  // keep it inside the image
-      Text(cr, text, std::clamp(px.x(), half, width - half), px.y(), kLabelSize, Align::kCentre, true);
+      Text(cr, text, std::clamp(px.x(), half, width - half), px.y(), kLabelSize, Align::kCentre,
+           true);
     }
     for (const Label3d& label : scene.labels) {
       const Eigen::Vector2d px = camera.Pixel(label.position);
@@ -387,7 +398,8 @@ class OsMesaRenderer final : public Renderer3d {
     Text(cr, scene.title, width / 2.0, 24, kTitleSize, Align::kCentre, true);
     if (scene.legend.empty()) return;
     double text_width = 0.0;
-    for (const LegendItem& item : scene.legend) text_width = std::max(text_width, TextWidth(cr, item.text, kTickSize));
+    for (const LegendItem& item : scene.legend)
+      text_width = std::max(text_width, TextWidth(cr, item.text, kTickSize));
     const double row = 20.0, x = 14.0, y = 46.0;
     cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
     cairo_rectangle(cr, x, y, text_width + 44.0, row * scene.legend.size() + 8.0);

@@ -4,14 +4,14 @@
 
 #include <cairo.h>
 
-#include "render/internal/canvas.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
 #include <stdexcept>
+
+#include "render/internal/canvas.h"
 
 namespace thrustspace::render {
 namespace {
@@ -88,8 +88,8 @@ void YGrid(cairo_t* cr, const Box& box, const Scale& ys) {
 void Frame(cairo_t* cr, const Box& box) {
   cairo_set_line_width(cr, 1.0);
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  cairo_rectangle(cr, std::round(box.left) + 0.5, std::round(box.top) + 0.5,
-                  std::round(box.width), std::round(box.height));
+  cairo_rectangle(cr, std::round(box.left) + 0.5, std::round(box.top) + 0.5, std::round(box.width),
+                  std::round(box.height));
   cairo_stroke(cr);
 }
 
@@ -104,7 +104,8 @@ void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string
             const std::vector<bool>& dashed, const std::vector<bool>& markers = {}) {
   if (entries.empty()) return;
   double width = 0.0;
-  for (const auto& [name, unused] : entries) width = std::max(width, TextWidth(cr, name, kTickSize));
+  for (const auto& [name, unused] : entries)
+    width = std::max(width, TextWidth(cr, name, kTickSize));
   const double row = 18.0;
   const double w = width + 44.0;
   const double h = row * entries.size() + 8.0;

@@ -11,8 +11,8 @@ namespace thrustspace::render {
 // (atomically). The same input gives the same bytes.
 
 struct Series {
-  std::string name;        // legend entry; empty hides it from the legend
-  std::vector<double> x;   // same length as y
+  std::string name;       // legend entry; empty hides it from the legend
+  std::vector<double> x;  // same length as y
   std::vector<double> y;
   bool dashed = false;
   bool markers = false;  // points as dots instead of a line (a scatter plot)
@@ -20,7 +20,7 @@ struct Series {
 
 // One axes box; a figure stacks panels vertically and they share the x axis.
 struct Panel {
-  std::string y_label;                              // with the unit: "yaw [deg]"
+  std::string y_label;  // with the unit: "yaw [deg]"
   std::vector<Series> series;
   std::optional<std::pair<double, double>> y_range;  // fixed range; automatic otherwise
   std::vector<double> y_marks;                       // horizontal reference lines (bands)

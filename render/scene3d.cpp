@@ -25,8 +25,10 @@ View3d view_named(const std::string& name) {
       std::isfinite(view.azimuth_deg) && std::abs(view.elevation_deg) <= 90.0) {
     return view;
   }
-  throw std::invalid_argument("a view: iso, x, y, z, -x, -y, -z or AZIMUTH,ELEVATION in degrees "
-                              "(elevation within +-90), not \"" + name + "\"");
+  throw std::invalid_argument(
+      "a view: iso, x, y, z, -x, -y, -z or AZIMUTH,ELEVATION in degrees "
+      "(elevation within +-90), not \"" +
+      name + "\"");
 }
 
 namespace {
@@ -74,9 +76,9 @@ Mesh3d unit_sphere(int subdivisions) {
     throw std::invalid_argument("sphere subdivisions must be 0..6");
   }
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (Eigen::Vector3d& p : v) p.normalize();
   std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
@@ -116,9 +118,11 @@ Mesh3d arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radi
              const Colour& colour) {
   const Eigen::Vector3d axis = to - from;
   const double length = axis.norm();
-  if (!(length > 0.0) || !(radius > 0.0)) throw std::invalid_argument("an arrow needs a length and a radius");
+  if (!(length > 0.0) || !(radius > 0.0))
+    throw std::invalid_argument("an arrow needs a length and a radius");
   const Eigen::Vector3d w = axis / length;
-  const Eigen::Vector3d helper = std::abs(w.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d helper =
+      std::abs(w.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d u = w.cross(helper).normalized(), v = w.cross(u);
   const int sides = 24;
   const double head = std::min(0.3 * length, 6.0 * radius);
@@ -126,8 +130,8 @@ Mesh3d arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radi
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<int, 3>> faces;
   // Rings: shaft start, shaft end, head base (wider); then tip and the two cap centres.
-  for (const auto& [centre, r] : {std::pair{from, radius}, std::pair{neck, radius},
-                                  std::pair{neck, 2.5 * radius}}) {
+  for (const auto& [centre, r] :
+       {std::pair{from, radius}, std::pair{neck, radius}, std::pair{neck, 2.5 * radius}}) {
     for (int k = 0; k < sides; ++k) {
       const double a = 2.0 * M_PI * k / sides;
       points.push_back(centre + r * (std::cos(a) * u + std::sin(a) * v));
@@ -153,7 +157,8 @@ Mesh3d arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double radi
   mesh.vertices.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (std::size_t i = 0; i < points.size(); ++i) mesh.vertices.row(i) = points[i].transpose();
   mesh.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t i = 0; i < faces.size(); ++i) mesh.triangles.row(i) << faces[i][0], faces[i][1], faces[i][2];
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    mesh.triangles.row(i) << faces[i][0], faces[i][1], faces[i][2];
   return mesh;
 }
 

@@ -22,8 +22,8 @@ class TempDir {
     for (char& c : name) {
       if (c == '/') c = '_';
     }
-    path_ = std::filesystem::temp_directory_path() / ("thrustspace_" + name + "_" +
-                                                      std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("thrustspace_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

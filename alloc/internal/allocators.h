@@ -10,9 +10,12 @@ namespace thrustspace::alloc::internal {
 std::unique_ptr<Allocator> make_pinv(const AllocationProblem& problem);
 std::unique_ptr<Allocator> make_rpi(const AllocationProblem& problem);
 std::unique_ptr<Allocator> make_direct(const AllocationProblem& problem);
-std::unique_ptr<Allocator> make_lp(const AllocationProblem& problem, const AllocatorOptions& options);
-std::unique_ptr<Allocator> make_qp(const AllocationProblem& problem, const AllocatorOptions& options);
-std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem, const AllocatorOptions& options);
+std::unique_ptr<Allocator> make_lp(const AllocationProblem& problem,
+                                   const AllocatorOptions& options);
+std::unique_ptr<Allocator> make_qp(const AllocationProblem& problem,
+                                   const AllocatorOptions& options);
+std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem,
+                                     const AllocatorOptions& options);
 
 // The pseudo-inverse of `columns` keeping exactly `rank` singular values (rank decided exactly by
 // the caller), m x D.

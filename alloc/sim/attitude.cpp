@@ -31,8 +31,8 @@ Derivative Rates(const Eigen::Vector4d& q, const Eigen::Vector3d& w, const Eigen
 }  // namespace
 
 AttitudeState attitude_step(const AttitudeState& state, const Eigen::Matrix3d& inertia_kgm2,
-                            const Eigen::Matrix3d& inverse_inertia, const Eigen::Vector3d& torque_B_Nm,
-                            double step_s) {
+                            const Eigen::Matrix3d& inverse_inertia,
+                            const Eigen::Vector3d& torque_B_Nm, double step_s) {
   const Eigen::Vector4d q = Coefficients(state.q_NB);
   const Eigen::Vector3d& w = state.omega_BN_B_radps;
   const double h = step_s;
@@ -51,7 +51,8 @@ AttitudeState attitude_step(const AttitudeState& state, const Eigen::Matrix3d& i
   return next;
 }
 
-Eigen::Vector3d angular_momentum_N(const AttitudeState& state, const Eigen::Matrix3d& inertia_kgm2) {
+Eigen::Vector3d angular_momentum_N(const AttitudeState& state,
+                                   const Eigen::Matrix3d& inertia_kgm2) {
   return state.q_NB.toRotationMatrix() * (inertia_kgm2 * state.omega_BN_B_radps);
 }
 

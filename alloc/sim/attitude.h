@@ -16,8 +16,8 @@ struct AttitudeState {
 // One fixed RK4 step of I w' + w x (I w) = M and q' = q (x) (0, w) / 2, with M constant over the
 // step; the quaternion is renormalised afterwards. inertia_kgm2 is symmetric positive definite.
 AttitudeState attitude_step(const AttitudeState& state, const Eigen::Matrix3d& inertia_kgm2,
-                            const Eigen::Matrix3d& inverse_inertia, const Eigen::Vector3d& torque_B_Nm,
-                            double step_s);
+                            const Eigen::Matrix3d& inverse_inertia,
+                            const Eigen::Vector3d& torque_B_Nm, double step_s);
 
 // Angular momentum in N [N·m·s]: R(q_NB) I w.
 Eigen::Vector3d angular_momentum_N(const AttitudeState& state, const Eigen::Matrix3d& inertia_kgm2);

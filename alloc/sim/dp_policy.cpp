@@ -96,8 +96,8 @@ std::string CacheFile(const DpProblem& p, const std::string& dir) {
   std::string name;
   for (char c : p.name) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
   const std::string key = p.key();
-  return (std::filesystem::path(dir) / ("dp-" + name + "-" + Hex(Fnv1a(key.data(), key.size())) +
-                                        ".bin"))
+  return (std::filesystem::path(dir) /
+          ("dp-" + name + "-" + Hex(Fnv1a(key.data(), key.size())) + ".bin"))
       .string();
 }
 
@@ -154,7 +154,8 @@ bool Deserialise(const std::string& bytes, const DpProblem& problem, DpPolicy& p
   std::sort(allowed.begin(), allowed.end());
   for (float value : table) {
     // (NaN compares equivalent to everything in a binary search: check it first.)
-    if (!std::isfinite(value) || !std::binary_search(allowed.begin(), allowed.end(), value)) return false;
+    if (!std::isfinite(value) || !std::binary_search(allowed.begin(), allowed.end(), value))
+      return false;
   }
   policy = DpPolicy(problem, std::move(g1), std::move(g2), std::move(table));
   return true;
@@ -215,11 +216,20 @@ std::string DpProblem::key() const {
   // file of an earlier version is ever reused.
   std::string k = "dp-v2";
   const std::pair<const char*, double> fields[] = {
-      {"state1_max", state1_max}, {"state2_max", state2_max}, {"points", double(points)},
-      {"smallest_fraction", smallest_fraction}, {"actions", double(actions)},
-      {"action_min", action_min}, {"action_max", action_max}, {"gain", gain}, {"q1", q1},
-      {"q2", q2}, {"r", r}, {"angle", angle ? 1.0 : 0.0},
-      {"sine", angle && angle_error == AngleError::kSine ? 1.0 : 0.0}, {"horizon_s", horizon_s},
+      {"state1_max", state1_max},
+      {"state2_max", state2_max},
+      {"points", double(points)},
+      {"smallest_fraction", smallest_fraction},
+      {"actions", double(actions)},
+      {"action_min", action_min},
+      {"action_max", action_max},
+      {"gain", gain},
+      {"q1", q1},
+      {"q2", q2},
+      {"r", r},
+      {"angle", angle ? 1.0 : 0.0},
+      {"sine", angle && angle_error == AngleError::kSine ? 1.0 : 0.0},
+      {"horizon_s", horizon_s},
       {"step_s", step_s}};
   for (const auto& [name, value] : fields) k += std::string(" ") + name + "=" + Number(value);
   return k;
@@ -244,8 +254,8 @@ void check_dp_problem(const DpProblem& p) {
   Require(std::isfinite(p.q2) && p.q2 >= 0.0, p, "q2", "a weight >= 0", p.q2);
   Require(std::isfinite(p.r) && p.r > 0.0, p, "r", "a weight > 0", p.r);
   Require(std::isfinite(p.step_s) && p.step_s > 0.0, p, "step_s", "a positive step [s]", p.step_s);
-  Require(std::isfinite(p.horizon_s) && p.horizon_s >= p.step_s && p.horizon_s / p.step_s <= 1e5,
-          p, "horizon_s", "a horizon of 1 to 1e5 steps [s]", p.horizon_s);
+  Require(std::isfinite(p.horizon_s) && p.horizon_s >= p.step_s && p.horizon_s / p.step_s <= 1e5, p,
+          "horizon_s", "a horizon of 1 to 1e5 steps [s]", p.horizon_s);
   // Resource guards: the precomputed tables take 4 bytes per (state, action) pair, and every
   // stage visits each pair once (about 1 ns each).
   const double pairs = static_cast<double>(p.points) * p.points * p.actions;
@@ -335,7 +345,7 @@ DpPolicy dp_policy(const DpProblem& p, int threads, const std::function<void(dou
   }
   std::vector<double> cost1(n1), cost2(n2), cost_u(na);
   for (int i = 0; i < n1; ++i) {
-    const double e = !p.angle ? g1[i]
+    const double e = !p.angle                             ? g1[i]
                      : p.angle_error == AngleError::kSine ? std::sin(g1[i])
                                                           : 2.0 * std::sin(g1[i] / 2.0);
     cost1[i] = 0.5 * p.q1 * e * e;

@@ -19,24 +19,24 @@ enum class AngleError {
 };
 
 struct DpProblem {
-  std::string name;              // for messages and the cache file name ("position", "attitude-x")
-  double state1_max = 40.0;      // grid over [-state1_max, state1_max] [m or rad]
-  double state2_max = 1.5;       // grid over [-state2_max, state2_max] [m/s or rad/s]
-  int points = 700;              // per state, logarithmically spaced (paper: 700)
+  std::string name;          // for messages and the cache file name ("position", "attitude-x")
+  double state1_max = 40.0;  // grid over [-state1_max, state1_max] [m or rad]
+  double state2_max = 1.5;   // grid over [-state2_max, state2_max] [m/s or rad/s]
+  int points = 700;          // per state, logarithmically spaced (paper: 700)
   // The smallest |grid value| as a fraction of the range: the positive half is
   // max * geomspace(smallest_fraction, 1, points / 2) and the negative half its mirror.
   double smallest_fraction = 1e-4;
-  int actions = 41;              // linearly spaced in [action_min, action_max]; the one nearest 0 is 0
-  double action_min = -1.0;      // [N or N·m]
-  double action_max = 1.0;       // [N or N·m]
-  double gain = 1.0;             // [1/kg or 1/(kg·m²)]
+  int actions = 41;          // linearly spaced in [action_min, action_max]; the one nearest 0 is 0
+  double action_min = -1.0;  // [N or N·m]
+  double action_max = 1.0;   // [N or N·m]
+  double gain = 1.0;         // [1/kg or 1/(kg·m²)]
   double q1 = 1.0;
   double q2 = 1.0;
   double r = 1.0;
-  bool angle = false;            // s1 is an angle: the cost uses angle_error(s1) instead of s1
+  bool angle = false;  // s1 is an angle: the cost uses angle_error(s1) instead of s1
   AngleError angle_error = AngleError::kHalfAngleSine;
-  double horizon_s = 500.0;      // [s] T_final
-  double step_s = 1.0;           // [s] Δt
+  double horizon_s = 500.0;  // [s] T_final
+  double step_s = 1.0;       // [s] Δt
 
   // The parameters as one line of text: the cache key and the file's self-description.
   std::string key() const;
@@ -76,9 +76,9 @@ std::vector<double> dp_grid(double max, int points, double smallest_fraction);
 std::vector<double> dp_actions(double min, double max, int count);
 
 // Computes the policy by the paper's algorithm: the next states of every (state, action) pair by
-// one RK4 step and their interpolation brackets and weights, and the stage costs, are computed once;
-// then horizon_s / step_s backward steps of J = min_u {g + J_prev(next)} (Eq. 23), each spread over
-// `threads` threads (0: hardware concurrency). Bitwise the same for any thread count.
+// one RK4 step and their interpolation brackets and weights, and the stage costs, are computed
+// once; then horizon_s / step_s backward steps of J = min_u {g + J_prev(next)} (Eq. 23), each
+// spread over `threads` threads (0: hardware concurrency). Bitwise the same for any thread count.
 // `progress` receives the fraction done.
 DpPolicy dp_policy(const DpProblem& problem, int threads = 0,
                    const std::function<void(double)>& progress = {});

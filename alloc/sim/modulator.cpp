@@ -12,7 +12,8 @@ const char* modulator_name(ModulatorKind kind) {
 Modulator::Modulator(const ModulatorSettings& settings, int thrusters, double step_s)
     : settings_(settings),
       decay_(std::exp(-step_s / settings.pwpf.tm_s)),
-      min_on_steps_(std::max(1, static_cast<int>(std::ceil(settings.min_on_time_s / step_s - 1e-9)))),
+      min_on_steps_(
+          std::max(1, static_cast<int>(std::ceil(settings.min_on_time_s / step_s - 1e-9)))),
       period_steps_(std::max(1, static_cast<int>(std::lround(settings.pwm.period_s / step_s)))),
       filter_(thrusters, 0.0),
       on_steps_left_(thrusters, 0),

@@ -14,10 +14,10 @@ namespace thrustspace::alloc::sim {
 // Paper 1 Table 7 (after Krovel 2005): pre-filter Km / (Tm s + 1) on r - u, Schmitt trigger on at
 // u_on, off at u_off.
 struct PwpfParameters {
-  double km = 4.5;     // [-] pre-filter gain
-  double tm_s = 0.15;  // [s] pre-filter time constant
-  double u_on = 0.45;  // [-] trigger on level
-  double u_off = 0.15; // [-] trigger off level, < u_on
+  double km = 4.5;      // [-] pre-filter gain
+  double tm_s = 0.15;   // [s] pre-filter time constant
+  double u_on = 0.45;   // [-] trigger on level
+  double u_off = 0.15;  // [-] trigger off level, < u_on
 };
 
 // Plain pulse-width modulation: every period the thruster fires for r x period, rounded to whole
@@ -49,12 +49,12 @@ class Modulator {
 
  private:
   ModulatorSettings settings_;
-  double decay_;          // exp(-step / Tm)
+  double decay_;  // exp(-step / Tm)
   int min_on_steps_;
   int period_steps_;
   long long step_count_ = 0;
-  std::vector<double> filter_;     // PWPF pre-filter state
-  std::vector<int> on_steps_left_; // steps this pulse must still last (min on-time, PWM width)
+  std::vector<double> filter_;      // PWPF pre-filter state
+  std::vector<int> on_steps_left_;  // steps this pulse must still last (min on-time, PWM width)
   std::vector<bool> on_;
   std::vector<int> pulses_;
 };

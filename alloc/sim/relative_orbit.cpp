@@ -48,7 +48,8 @@ Eigen::Vector3d omega_RI_I(const TargetState& t) {
 }
 
 Eigen::Vector3d relative_acceleration_R(const OrbitalElements& o, const TargetState& t,
-                                        const Eigen::Vector3d& rho, const Eigen::Vector3d& rho_dot) {
+                                        const Eigen::Vector3d& rho,
+                                        const Eigen::Vector3d& rho_dot) {
   const double r = t.r_I_m.norm();
   const double h = t.r_I_m.cross(t.v_I_mps).norm();
   const double vr = t.v_I_mps.dot(t.r_I_m);

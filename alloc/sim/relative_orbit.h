@@ -20,8 +20,8 @@ struct OrbitalElements {
 };
 
 struct TargetState {
-  Eigen::Vector3d r_I_m;     // [m] target position in I
-  Eigen::Vector3d v_I_mps;   // [m/s] target velocity in I
+  Eigen::Vector3d r_I_m;    // [m] target position in I
+  Eigen::Vector3d v_I_mps;  // [m/s] target velocity in I
 };
 
 // Two-body (Kepler) position and velocity of the target at time t_s after epoch.

@@ -88,8 +88,8 @@ Scenario scenario_from_json_text(const std::string& text, const std::string& sou
   const json root = geom::parse_json(text, source);
   in.Object(root, "",
             {"format", "name", "description", "initial_euler_deg", "target_euler_deg",
-             "initial_rate_radps", "duration_s", "step_s", "output_interval_s", "allocator", "gains",
-             "modulator", "min_on_time_s", "failures", "verdict", "mass", "control"});
+             "initial_rate_radps", "duration_s", "step_s", "output_interval_s", "allocator",
+             "gains", "modulator", "min_on_time_s", "failures", "verdict", "mass", "control"});
   if (!root.contains("format")) {
     in.Fail("format", std::string("\"") + kScenarioFormat + "\"", "nothing");
   }

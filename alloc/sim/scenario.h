@@ -34,12 +34,12 @@ struct MassInputs {
 // (yaw, pitch, roll), Table 6 gains, Table 7 PWPF, the lp allocator, 10 ms steps.
 struct Scenario {
   std::string name = "ghobadi2020-manoeuvre";
-  Eigen::Vector3d initial_euler_deg = Eigen::Vector3d::Zero();         // [deg] yaw, pitch, roll
+  Eigen::Vector3d initial_euler_deg = Eigen::Vector3d::Zero();            // [deg] yaw, pitch, roll
   Eigen::Vector3d target_euler_deg = Eigen::Vector3d(10.0, 20.0, -15.0);  // [deg]
-  Eigen::Vector3d initial_rate_radps = Eigen::Vector3d::Zero();        // [rad/s] p, q, r
-  std::optional<double> duration_s;   // [s]; unset: the layout's mission.duration_s, else 400
-  double step_s = 0.01;               // [s] integration and control step
-  double output_interval_s = 0.1;     // [s] between rows of the time history
+  Eigen::Vector3d initial_rate_radps = Eigen::Vector3d::Zero();           // [rad/s] p, q, r
+  std::optional<double> duration_s;  // [s]; unset: the layout's mission.duration_s, else 400
+  double step_s = 0.01;              // [s] integration and control step
+  double output_interval_s = 0.1;    // [s] between rows of the time history
   std::string allocator = "lp";
   PdGains gains;
   ModulatorSettings modulator;

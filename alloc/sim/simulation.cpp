@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "alloc/allocator.h"
-#include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/attitude.h"
+#include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/modulator.h"
 #include "alloc/sim/pd_control.h"
 #include "geom/effectiveness.h"
@@ -27,7 +27,8 @@ struct Loop {
   std::vector<bool> failed;
 };
 
-Loop MakeLoop(const geom::Layout& layout, const Scenario& scenario, const std::vector<int>& failed) {
+Loop MakeLoop(const geom::Layout& layout, const Scenario& scenario,
+              const std::vector<int>& failed) {
   Loop loop;
   const int n = layout.size();
   loop.max_thrust_N.resize(n);
@@ -51,8 +52,8 @@ Loop MakeLoop(const geom::Layout& layout, const Scenario& scenario, const std::v
   loop.columns = nominal.columns;
   loop.nominal = make_allocator(scenario.allocator, nominal);
   if (!failed.empty()) {
-    loop.degraded =
-        make_allocator(scenario.allocator, allocation_problem(layout, geom::Space::kTorque, failed));
+    loop.degraded = make_allocator(scenario.allocator,
+                                   allocation_problem(layout, geom::Space::kTorque, failed));
   }
   loop.failed.assign(n, false);
   for (int i : failed) loop.failed[i] = true;
@@ -91,10 +92,11 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   const Eigen::Matrix3d inertia = *layout.spacecraft.inertia_kgm2;
   const Eigen::Matrix3d inverse_inertia = inertia.inverse();
   if (layout.size() > kMaxSimulationThrusters) {
-    throw geom::InputError(layout.source, "thrusters",
-                           "at most " + std::to_string(kMaxSimulationThrusters) +
-                               " thrusters for the closed-loop simulation (one allocation per step)",
-                           std::to_string(layout.size()) + " thrusters");
+    throw geom::InputError(
+        layout.source, "thrusters",
+        "at most " + std::to_string(kMaxSimulationThrusters) +
+            " thrusters for the closed-loop simulation (one allocation per step)",
+        std::to_string(layout.size()) + " thrusters");
   }
   const std::vector<int> failed = internal::failed_thruster_indices(layout, scenario.failed_ids);
   const Loop loop = MakeLoop(layout, scenario, failed);
@@ -108,7 +110,8 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
                            "at most 1e7 steps (lengthen step_s or shorten duration_s)",
                            std::to_string(steps) + " steps");
   }
-  const long long output_every = std::max<long long>(1, std::llround(scenario.output_interval_s / h));
+  const long long output_every =
+      std::max<long long>(1, std::llround(scenario.output_interval_s / h));
   const long long failure_step = std::llround(scenario.failure_time_s / h);
 
   SimulationResult r;
@@ -124,7 +127,8 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   for (int i = 0; i < n; ++i) r.thrusters[i].id = layout.thrusters[i].id;
 
   AttitudeState state;
-  state.q_NB = Eigen::Quaterniond(dcm_from_euler_321(scenario.initial_euler_deg * kDegree).transpose());
+  state.q_NB =
+      Eigen::Quaterniond(dcm_from_euler_321(scenario.initial_euler_deg * kDegree).transpose());
   state.omega_BN_B_radps = scenario.initial_rate_radps;
   const Eigen::Matrix3d dcm_TN = dcm_from_euler_321(scenario.target_euler_deg * kDegree);
 
@@ -157,10 +161,11 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
     if (error_deg > scenario.verdict.divergence_deg || rate > scenario.verdict.max_rate_radps ||
         !std::isfinite(error_deg)) {
       diverged = true;
-      divergence = error_deg > scenario.verdict.divergence_deg
-                       ? Format("divergence: the attitude error reached %.1f deg at t = %.2f s",
-                                error_deg, t)
-                       : Format("divergence: the body rate reached %.3g rad/s at t = %.2f s", rate, t);
+      divergence =
+          error_deg > scenario.verdict.divergence_deg
+              ? Format("divergence: the attitude error reached %.1f deg at t = %.2f s", error_deg,
+                       t)
+              : Format("divergence: the body rate reached %.3g rad/s at t = %.2f s", rate, t);
     }
 
     Eigen::Vector3d command = Eigen::Vector3d::Zero();
@@ -171,9 +176,15 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
         command = pd_torque_Nm(dcm_BN, dcm_TN, state.omega_BN_B_radps, scenario.gains);
         const Allocation a = (failures_active ? *loop.degraded : *loop.nominal).allocate(command);
         switch (a.status) {
-          case AllocationStatus::kExact: ++r.allocations_exact; break;
-          case AllocationStatus::kSaturated: ++r.allocations_saturated; break;
-          case AllocationStatus::kInfeasible: ++r.allocations_infeasible; break;
+          case AllocationStatus::kExact:
+            ++r.allocations_exact;
+            break;
+          case AllocationStatus::kSaturated:
+            ++r.allocations_saturated;
+            break;
+          case AllocationStatus::kInfeasible:
+            ++r.allocations_infeasible;
+            break;
         }
         for (int i = 0; i < n; ++i) fraction[i] = a.thrust_N[i] / loop.max_thrust_N[i];
       }
@@ -234,9 +245,10 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
       allocations ? double(r.allocations_saturated + r.allocations_infeasible) / allocations : 0.0;
   const std::string saturation =
       short_share >= 0.01
-          ? Format("; the allocator could not give the commanded torque in %.0f %% of the steps "
-                   "(saturation)",
-                   100.0 * short_share)
+          ? Format(
+                "; the allocator could not give the commanded torque in %.0f %% of the steps "
+                "(saturation)",
+                100.0 * short_share)
           : "";
   if (diverged) {
     r.passed = false;
@@ -257,13 +269,15 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
     const double held = end_time - *r.settling_time_s;
     if (held < scenario.verdict.hold_s) {
       r.passed = false;
-      r.reason = Format("settled too late: inside the %.3g deg band only for the last %.3g s "
-                        "(needs %.3g s)",
-                        scenario.verdict.band_deg, held, scenario.verdict.hold_s);
+      r.reason = Format(
+          "settled too late: inside the %.3g deg band only for the last %.3g s "
+          "(needs %.3g s)",
+          scenario.verdict.band_deg, held, scenario.verdict.hold_s);
     } else {
       r.passed = true;
-      r.reason = Format("settled inside the %.3g deg band at t = %.2f s and stayed there for %.1f s",
-                        scenario.verdict.band_deg, *r.settling_time_s, held);
+      r.reason =
+          Format("settled inside the %.3g deg band at t = %.2f s and stayed there for %.1f s",
+                 scenario.verdict.band_deg, *r.settling_time_s, held);
     }
   }
   r.mass = propulsion_mass(n, loop.max_thrust_N.maxCoeff(), propellant, scenario.mass);

@@ -16,23 +16,23 @@ namespace thrustspace::alloc::sim {
 // Sampled every scenario.output_interval_s (and at the last step).
 struct TimeHistory {
   std::vector<double> time_s;
-  std::vector<Eigen::Vector4d> q_NB;             // (w, x, y, z)
-  std::vector<Eigen::Vector3d> euler_deg;        // [deg] yaw, pitch, roll
-  std::vector<Eigen::Vector3d> omega_radps;      // [rad/s] p, q, r
-  std::vector<double> error_deg;                 // [deg] rotation angle body -> target
+  std::vector<Eigen::Vector4d> q_NB;               // (w, x, y, z)
+  std::vector<Eigen::Vector3d> euler_deg;          // [deg] yaw, pitch, roll
+  std::vector<Eigen::Vector3d> omega_radps;        // [rad/s] p, q, r
+  std::vector<double> error_deg;                   // [deg] rotation angle body -> target
   std::vector<Eigen::Vector3d> torque_command_Nm;  // [N·m] PD output
   std::vector<Eigen::Vector3d> torque_applied_Nm;  // [N·m] from the thrusters, mean over the
                                                    // interval ending at this row (0 at t = 0)
-  std::vector<Eigen::VectorXd> thrust_N;  // [N] per thruster, mean over the same interval
-  std::vector<double> propellant_kg;             // [kg] used so far
+  std::vector<Eigen::VectorXd> thrust_N;           // [N] per thruster, mean over the same interval
+  std::vector<double> propellant_kg;               // [kg] used so far
 };
 
 struct ThrusterUse {
   std::string id;
   int pulses = 0;
-  double on_time_s = 0.0;     // [s]
-  double impulse_Ns = 0.0;    // [N·s]
-  double propellant_kg = 0.0; // [kg]
+  double on_time_s = 0.0;                          // [s]
+  double impulse_Ns = 0.0;                         // [N·s]
+  double propellant_kg = 0.0;                      // [kg]
   std::vector<std::pair<double, double>> firings;  // [s] on intervals [start, end)
 };
 
@@ -47,17 +47,17 @@ struct SimulationResult {
   double failure_time_s = 0.0;  // [s]
 
   bool passed = false;
-  std::string reason;                      // why it passed or failed, one sentence
-  std::optional<double> settling_time_s;   // [s] from which the error stays inside the band
-  double band_deg = 0.0;                   // [deg]
-  double final_error_deg = 0.0;            // [deg]
-  double max_error_deg = 0.0;              // [deg]
+  std::string reason;                         // why it passed or failed, one sentence
+  std::optional<double> settling_time_s;      // [s] from which the error stays inside the band
+  double band_deg = 0.0;                      // [deg]
+  double final_error_deg = 0.0;               // [deg]
+  double max_error_deg = 0.0;                 // [deg]
   double max_error_after_settling_deg = 0.0;  // [deg]
-  double max_rate_radps = 0.0;             // [rad/s]
-  double propellant_kg = 0.0;              // [kg]
-  double total_impulse_Ns = 0.0;           // [N·s]
+  double max_rate_radps = 0.0;                // [rad/s]
+  double propellant_kg = 0.0;                 // [kg]
+  double total_impulse_Ns = 0.0;              // [N·s]
   int steps = 0;
-  int allocations_exact = 0;               // allocator statuses over all steps
+  int allocations_exact = 0;  // allocator statuses over all steps
   int allocations_saturated = 0;
   int allocations_infeasible = 0;
   PropulsionMass mass;

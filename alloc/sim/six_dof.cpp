@@ -239,15 +239,18 @@ std::vector<SixDofChannel> six_dof_channels(const geom::Layout& layout) {
     channels.push_back(c);
   }
   if (channels.size() != 3) refuse(std::to_string(channels.size()) + " channels");
-  std::sort(channels.begin(), channels.end(),
-            [](const SixDofChannel& a, const SixDofChannel& b) { return a.force_axis < b.force_axis; });
+  std::sort(channels.begin(), channels.end(), [](const SixDofChannel& a, const SixDofChannel& b) {
+    return a.force_axis < b.force_axis;
+  });
   return channels;
 }
 
 std::vector<DpProblem> six_dof_policy_problems(const geom::Layout& layout,
                                                const SixDofScenario& scenario) {
   check_six_dof_scenario(scenario, "scenario");
-  return Plan(layout, scenario, six_dof_channels(layout), internal::failed_thruster_indices(layout, scenario.failed_ids)).problems;
+  return Plan(layout, scenario, six_dof_channels(layout),
+              internal::failed_thruster_indices(layout, scenario.failed_ids))
+      .problems;
 }
 
 SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& s,
@@ -342,7 +345,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   std::vector<Tracker> trackers(6);
   const Eigen::Vector3d theta0 = eq16_angles_rad(Eigen::Vector4d(q_RB.w(), qv.x(), qv.y(), qv.z()));
   for (int c = 0; c < 6; ++c) {
-    const double initial = c < 3 ? std::abs(s.initial_position_m[c]) : std::abs(theta0[c - 3]) / kDegree;
+    const double initial =
+        c < 3 ? std::abs(s.initial_position_m[c]) : std::abs(theta0[c - 3]) / kDegree;
     const double floor = c < 3 ? s.settling.position_floor_m : s.settling.attitude_floor_deg;
     trackers[c].band = std::max(s.settling.fraction * initial, floor);
   }
@@ -378,7 +382,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     h.rate_radps.push_back(RateRelativeToRsw(target, state));
     h.force_command_N.push_back(force_command);
     h.torque_command_Nm.push_back(torque_command);
-    h.force_B_N.push_back(sum_count ? Eigen::Vector3d(force_sum / sum_count) : Eigen::Vector3d::Zero());
+    h.force_B_N.push_back(sum_count ? Eigen::Vector3d(force_sum / sum_count)
+                                    : Eigen::Vector3d::Zero());
     h.torque_B_Nm.push_back(sum_count ? Eigen::Vector3d(torque_sum / sum_count)
                                       : Eigen::Vector3d::Zero());
     h.w_mf.push_back(w_mf);
@@ -427,9 +432,10 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
       desired << force_command, torque_command;
       const Allocation a = allocator_for(w_mf).allocate(desired);
       for (int i = 0; i < n; ++i) {
-        on_steps[i] = problem.max_thrust_N[i] > 0.0
-                          ? static_cast<int>(std::lround(a.thrust_N[i] / problem.max_thrust_N[i] * levels))
-                          : 0;
+        on_steps[i] =
+            problem.max_thrust_N[i] > 0.0
+                ? static_cast<int>(std::lround(a.thrust_N[i] / problem.max_thrust_N[i] * levels))
+                : 0;
       }
     }
     // Pulse modulation: thruster i is on for the first on_steps[i] steps of the period.
@@ -463,7 +469,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     // Settling and divergence.
     const TargetState target_next = target_state(plant.orbit, t_next);
     const Eigen::Quaterniond q = AttitudeRelativeToRsw(target_next, x);
-    const Eigen::Vector3d theta = eq16_angles_rad(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())) / kDegree;
+    const Eigen::Vector3d theta =
+        eq16_angles_rad(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())) / kDegree;
     std::array<double, 6> e{};
     for (int c = 0; c < 6; ++c) {
       e[c] = c < 3 ? std::abs(x.rho[c]) : std::abs(theta[c - 3]);

@@ -16,9 +16,9 @@ namespace thrustspace::alloc::sim {
 // One channel of a SPHERES-type layout (paper 2 Eq. 9): the thrusters whose wrench columns touch
 // one force axis and one torque axis only, in back-to-back pairs.
 struct SixDofChannel {
-  int force_axis = 0;        // body axis of its force (0 x, 1 y, 2 z)
-  int torque_axis = 0;       // body axis of its torque
-  double lever_arm_m = 0.0;  // [m] d: |torque| / |force| of its thrusters
+  int force_axis = 0;          // body axis of its force (0 x, 1 y, 2 z)
+  int torque_axis = 0;         // body axis of its torque
+  double lever_arm_m = 0.0;    // [m] d: |torque| / |force| of its thrusters
   std::vector<int> thrusters;  // layout indices
 };
 
@@ -29,39 +29,39 @@ std::vector<SixDofChannel> six_dof_channels(const geom::Layout& layout);
 // Sampled every scenario.output_interval_s (and at the end).
 struct SixDofHistory {
   std::vector<double> time_s;
-  std::vector<Eigen::Vector3d> position_m;       // [m] rho in RSW
-  std::vector<Eigen::Vector3d> velocity_mps;     // [m/s] in RSW
-  std::vector<Eigen::Vector4d> q_RB;             // (w, x, y, z): body relative to RSW, w >= 0
-  std::vector<Eigen::Vector3d> angles_deg;       // [deg] theta_i = 2 asin(q_i) (Eq. 16)
-  std::vector<Eigen::Vector3d> rate_radps;       // [rad/s] body rate relative to RSW, in B
-  std::vector<Eigen::Vector3d> force_command_N;  // [N] policy F* in B (the current period's)
+  std::vector<Eigen::Vector3d> position_m;         // [m] rho in RSW
+  std::vector<Eigen::Vector3d> velocity_mps;       // [m/s] in RSW
+  std::vector<Eigen::Vector4d> q_RB;               // (w, x, y, z): body relative to RSW, w >= 0
+  std::vector<Eigen::Vector3d> angles_deg;         // [deg] theta_i = 2 asin(q_i) (Eq. 16)
+  std::vector<Eigen::Vector3d> rate_radps;         // [rad/s] body rate relative to RSW, in B
+  std::vector<Eigen::Vector3d> force_command_N;    // [N] policy F* in B (the current period's)
   std::vector<Eigen::Vector3d> torque_command_Nm;  // [N·m] policy M* in B
-  std::vector<Eigen::Vector3d> force_B_N;        // [N] thruster force in B, mean over the interval
-  std::vector<Eigen::Vector3d> torque_B_Nm;      // [N·m] thruster torque, mean over the interval
-  std::vector<double> w_mf;                      // allocator weight of the current period
-  std::vector<double> impulse_Ns;                // [N·s] used so far
+  std::vector<Eigen::Vector3d> force_B_N;    // [N] thruster force in B, mean over the interval
+  std::vector<Eigen::Vector3d> torque_B_Nm;  // [N·m] thruster torque, mean over the interval
+  std::vector<double> w_mf;                  // allocator weight of the current period
+  std::vector<double> impulse_Ns;            // [N·s] used so far
 };
 
 struct SixDofThrusterUse {
   std::string id;
   int pulses = 0;
-  double on_time_s = 0.0;   // [s]
-  double impulse_Ns = 0.0;  // [N·s]
+  double on_time_s = 0.0;                          // [s]
+  double impulse_Ns = 0.0;                         // [N·s]
   std::vector<std::pair<double, double>> firings;  // [s] on intervals [start, end)
 };
 
 // Per channel: "x", "y", "z" (position, RSW) and "theta1" .. "theta3" (attitude).
 struct ChannelSettling {
   std::string name;
-  double band = 0.0;                       // [m or deg]
-  std::optional<double> settling_time_s;   // [s] entered the band for good (held >= hold_s)
-  double final_error = 0.0;                // [m or deg]
-  double max_error_after_settling = 0.0;   // [m or deg]
+  double band = 0.0;                      // [m or deg]
+  std::optional<double> settling_time_s;  // [s] entered the band for good (held >= hold_s)
+  double final_error = 0.0;               // [m or deg]
+  double max_error_after_settling = 0.0;  // [m or deg]
 };
 
 struct PolicyUse {
-  std::string name;   // "position", "attitude-1", "failed-position-y", ...
-  bool loaded = false;  // from the cache
+  std::string name;      // "position", "attitude-1", "failed-position-y", ...
+  bool loaded = false;   // from the cache
   double seconds = 0.0;  // computing or loading [s]
 };
 
@@ -72,17 +72,17 @@ struct SixDofResult {
   double duration_s = 0.0;  // [s] simulated
   bool passed = false;
   std::string reason;
-  std::vector<ChannelSettling> channels;   // x, y, z, theta1, theta2, theta3
-  std::optional<double> settling_time_s;   // [s] the latest channel's, when all settled
-  double total_impulse_Ns = 0.0;           // [N·s] over the whole run
+  std::vector<ChannelSettling> channels;  // x, y, z, theta1, theta2, theta3
+  std::optional<double> settling_time_s;  // [s] the latest channel's, when all settled
+  double total_impulse_Ns = 0.0;          // [N·s] over the whole run
   // [N·s] up to 10 s after the overall settling time (paper 2's way of reporting Table 4), or the
   // whole run when it did not settle.
   double impulse_to_settling_Ns = 0.0;
-  double max_position_error_after_settling_m = 0.0;  // [m] max |rho_i| after settling
+  double max_position_error_after_settling_m = 0.0;    // [m] max |rho_i| after settling
   double max_attitude_error_after_settling_deg = 0.0;  // [deg] max |theta_i| after settling
-  double final_position_error_m = 0.0;     // [m] |rho| at the end
-  double final_attitude_error_deg = 0.0;   // [deg] rotation angle body-RSW at the end
-  int w_mf_switches = 0;                   // changes of W_mf during the run
+  double final_position_error_m = 0.0;                 // [m] |rho| at the end
+  double final_attitude_error_deg = 0.0;               // [deg] rotation angle body-RSW at the end
+  int w_mf_switches = 0;                               // changes of W_mf during the run
   std::vector<PolicyUse> policies;
   SixDofHistory history;
   std::vector<SixDofThrusterUse> thrusters;

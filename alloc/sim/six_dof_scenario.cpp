@@ -72,8 +72,8 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   Require(s.duration_s / s.step_s <= 1e7, source, "duration_s",
           "at most 1e7 steps of step_s (a longer run would take hours)", s.duration_s);
   const double periods = s.control_period_s / s.step_s;
-  Require(s.control_period_s >= s.step_s && std::abs(periods - std::round(periods)) < 1e-9,
-          source, "control_period_s", "a whole number of steps [s]", s.control_period_s);
+  Require(s.control_period_s >= s.step_s && std::abs(periods - std::round(periods)) < 1e-9, source,
+          "control_period_s", "a whole number of steps [s]", s.control_period_s);
   const double window = s.firing_window_s / s.step_s;
   Require(s.firing_window_s >= s.step_s && s.firing_window_s <= s.control_period_s &&
               std::abs(window - std::round(window)) < 1e-9 && window <= 200,
@@ -90,9 +90,9 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   Check(s.attitude, source, "attitude");
   Check(s.failed_position, source, "failed_position");
   Check(s.failed_attitude, source, "failed_attitude");
-  for (const auto& [v, field] : {std::pair{s.w_mf, "w_mf"}, std::pair{s.w_mf_failure, "w_mf_failure"},
-                                 std::pair{s.w_mf_suspend, "w_mf_suspend"},
-                                 std::pair{s.w_mf_hold, "w_mf_hold"}}) {
+  for (const auto& [v, field] :
+       {std::pair{s.w_mf, "w_mf"}, std::pair{s.w_mf_failure, "w_mf_failure"},
+        std::pair{s.w_mf_suspend, "w_mf_suspend"}, std::pair{s.w_mf_hold, "w_mf_hold"}}) {
     Require(v > 0.0 && v <= 1e6, source, field, "a weight in (0, 1e6]", v);
   }
   Require(s.hold_distance_m >= 0.0 && s.hold_distance_m <= 1e4, source, "hold_distance_m",
@@ -122,7 +122,8 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   Require(o.semi_major_axis_m * (1.0 - o.eccentricity) > 6.4e6, source, "orbit.eccentricity",
           "a perigee above the Earth's surface (a (1 - e) > 6.4e6 m)", o.eccentricity);
   for (const auto& [v, field] :
-       {std::pair{o.inclination_deg, "orbit.inclination_deg"}, std::pair{o.raan_deg, "orbit.raan_deg"},
+       {std::pair{o.inclination_deg, "orbit.inclination_deg"},
+        std::pair{o.raan_deg, "orbit.raan_deg"},
         std::pair{o.argument_of_perigee_deg, "orbit.argument_of_perigee_deg"},
         std::pair{o.true_anomaly_deg, "orbit.true_anomaly_deg"}}) {
     Require(std::abs(v) <= 360.0, source, field, "an angle within 360 deg", v);
@@ -134,12 +135,12 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
           r.position_floor_m);
   Require(r.attitude_floor_deg > 0.0, source, "settling.attitude_floor_deg", "a band > 0 [deg]",
           r.attitude_floor_deg);
-  Require(r.hold_s >= 0.0 && r.hold_s < s.duration_s, source, "settling.hold_s",
-          "a time in [0, duration_s) [s], shorter than the run (duration_s = " +
-              Number(s.duration_s) +
-              " s): a run shorter than the settling hold cannot settle; lengthen the run or "
-              "shorten settling.hold_s",
-          r.hold_s);
+  Require(
+      r.hold_s >= 0.0 && r.hold_s < s.duration_s, source, "settling.hold_s",
+      "a time in [0, duration_s) [s], shorter than the run (duration_s = " + Number(s.duration_s) +
+          " s): a run shorter than the settling hold cannot settle; lengthen the run or "
+          "shorten settling.hold_s",
+      r.hold_s);
   Require(r.divergence_distance_m > 0.0, source, "settling.divergence_distance_m",
           "a distance > 0 [m]", r.divergence_distance_m);
   Require(r.divergence_rate_radps > 0.0, source, "settling.divergence_rate_radps",
@@ -150,12 +151,35 @@ SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const st
   const geom::JsonReader in(source);
   const json root = geom::parse_json(text, source);
   in.Object(root, "",
-            {"format", "name", "description", "initial_position_m", "initial_velocity_mps",
-             "initial_angles_deg", "initial_rate_radps", "duration_s", "step_s",
-             "control_period_s", "firing_window_s", "output_interval_s", "orbit", "grid_points",
-             "smallest_fraction", "actions", "position", "attitude", "failed_position",
-             "failed_attitude", "failures", "w_mf", "w_mf_failure", "w_mf_suspend",
-             "switch_margin_m", "w_mf_hold", "hold_distance_m", "settling", "control",
+            {"format",
+             "name",
+             "description",
+             "initial_position_m",
+             "initial_velocity_mps",
+             "initial_angles_deg",
+             "initial_rate_radps",
+             "duration_s",
+             "step_s",
+             "control_period_s",
+             "firing_window_s",
+             "output_interval_s",
+             "orbit",
+             "grid_points",
+             "smallest_fraction",
+             "actions",
+             "position",
+             "attitude",
+             "failed_position",
+             "failed_attitude",
+             "failures",
+             "w_mf",
+             "w_mf_failure",
+             "w_mf_suspend",
+             "switch_margin_m",
+             "w_mf_hold",
+             "hold_distance_m",
+             "settling",
+             "control",
              "attitude_error"});
   if (!root.contains("format")) {
     in.Fail("format", std::string("\"") + kSixDofScenarioFormat + "\"", "nothing");

@@ -26,9 +26,9 @@ struct DpChannelSettings {
 // some time to the end, for at least hold_s (the 2 % settling band of the paper's Table 4).
 struct SettlingRule {
   double fraction = 0.02;
-  double position_floor_m = 0.1;     // [m]
-  double attitude_floor_deg = 1.0;   // [deg]
-  double hold_s = 30.0;              // [s]
+  double position_floor_m = 0.1;          // [m]
+  double attitude_floor_deg = 1.0;        // [deg]
+  double hold_s = 30.0;                   // [s]
   double divergence_distance_m = 1000.0;  // [m] the run stops as failed beyond it
   double divergence_rate_radps = 5.0;     // [rad/s]
 };
@@ -42,11 +42,11 @@ struct SixDofScenario {
   Eigen::Vector3d initial_velocity_mps = Eigen::Vector3d::Zero();           // [m/s] in RSW
   Eigen::Vector3d initial_angles_deg = Eigen::Vector3d(30.0, 30.0, -30.0);  // [deg] theta_i
   Eigen::Vector3d initial_rate_radps = Eigen::Vector3d::Zero();  // [rad/s] body rel. RSW, in B
-  double duration_s = 500.0;        // [s]
-  double step_s = 0.01;             // [s] integration step = minimum pulse time (10 ms)
-  double control_period_s = 1.0;    // [s] Δt of the policies
-  double firing_window_s = 0.2;     // [s] thrusting allowed at the start of each period
-  double output_interval_s = 0.1;   // [s] rows of the time history
+  double duration_s = 500.0;                                     // [s]
+  double step_s = 0.01;            // [s] integration step = minimum pulse time (10 ms)
+  double control_period_s = 1.0;   // [s] Δt of the policies
+  double firing_window_s = 0.2;    // [s] thrusting allowed at the start of each period
+  double output_interval_s = 0.1;  // [s] rows of the time history
   OrbitalElements orbit;
 
   int grid_points = 700;            // per state (Table 2 text: 700 log-spaced points)
@@ -64,7 +64,7 @@ struct SixDofScenario {
   AngleError attitude_error = AngleError::kHalfAngleSine;
 
   std::vector<std::string> failed_ids;  // failed for the whole run (known to the controller)
-  double w_mf = 1.0;             // W_mf with all thrusters operative (section 4.1)
+  double w_mf = 1.0;                    // W_mf with all thrusters operative (section 4.1)
   // With a failed thruster (section 3.3): W_mf approaching from the side with two operative
   // thrusters (paper: 0.93; its per-failure tuning may need another value, alloc/sim/README.md) ...
   double w_mf_failure = 0.93;

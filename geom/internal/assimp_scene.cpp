@@ -1,7 +1,5 @@
 // The scene reader (assimp), built as the plugin libthrustspace_assimp.so so that assimp and its
 // dependencies are loaded only when a scene is read (geom/internal/scene_plugin.h).
-#include "geom/scene.h"
-
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -16,10 +14,11 @@
 #include <vector>
 
 #include "geom/input_error.h"
-#include "geom/layout_json.h"
 #include "geom/internal/gltf_guard.h"
 #include "geom/internal/scene_plugin.h"
 #include "geom/internal/thruster_values.h"
+#include "geom/json_reader.h"
+#include "geom/scene.h"
 
 namespace thrustspace::geom {
 namespace {
@@ -43,9 +42,9 @@ Resolved Resolve(const SceneOptions& options, const std::string& source) {
   if (out.prefix.empty()) throw InputError(source, "thruster_prefix", "a non-empty prefix", "\"\"");
   const std::string axis = options.thrust_axis.value_or(kDefaultThrustAxis);
   static const std::map<std::string, Eigen::Vector3d> kAxes = {
-      {"+x", Eigen::Vector3d::UnitX()},  {"-x", -Eigen::Vector3d::UnitX()},
-      {"+y", Eigen::Vector3d::UnitY()},  {"-y", -Eigen::Vector3d::UnitY()},
-      {"+z", Eigen::Vector3d::UnitZ()},  {"-z", -Eigen::Vector3d::UnitZ()}};
+      {"+x", Eigen::Vector3d::UnitX()}, {"-x", -Eigen::Vector3d::UnitX()},
+      {"+y", Eigen::Vector3d::UnitY()}, {"-y", -Eigen::Vector3d::UnitY()},
+      {"+z", Eigen::Vector3d::UnitZ()}, {"-z", -Eigen::Vector3d::UnitZ()}};
   const auto it = kAxes.find(axis);
   if (it == kAxes.end()) {
     throw InputError(source, "thrust_axis", "one of +x -x +y -y +z -z", "\"" + axis + "\"");
@@ -105,8 +104,9 @@ class SceneReader {
     Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
 
     if (layout_.thrusters.empty()) {
-      throw InputError(path_, "", "at least one node whose name starts with \"" +
-                                      options_.prefix + "\" (see --thruster-prefix)",
+      throw InputError(path_, "",
+                       "at least one node whose name starts with \"" + options_.prefix +
+                           "\" (see --thruster-prefix)",
                        "none among " + std::to_string(node_count_) + " nodes");
     }
     std::map<std::string, std::string> owner;
@@ -144,10 +144,10 @@ class SceneReader {
 
   void Visit(const aiNode* node, const Eigen::Matrix4d& parent, bool in_thruster, int depth) {
     if (depth > internal::kMaxSceneDepth) {  // formats without a pre-check (FBX, ...)
-      throw InputError(path_, NodeField(node->mName.C_Str()),
-                       "a node hierarchy at most " + std::to_string(internal::kMaxSceneDepth) +
-                           " levels deep",
-                       "deeper nesting");
+      throw InputError(
+          path_, NodeField(node->mName.C_Str()),
+          "a node hierarchy at most " + std::to_string(internal::kMaxSceneDepth) + " levels deep",
+          "deeper nesting");
     }
     ++node_count_;
     const Eigen::Matrix4d world = parent * ToEigen(node->mTransformation);
@@ -173,12 +173,14 @@ class SceneReader {
         const Eigen::Vector3d vertex = options_.scale * at.head<3>();
         // Body vertices are checked like thruster positions: finite, within the input limits.
         if (!vertex.allFinite() || vertex.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
-          throw InputError(path_, NodeField(node->mName.C_Str()) + " mesh " + std::to_string(k) +
-                                      " vertex " + std::to_string(v),
+          throw InputError(path_,
+                           NodeField(node->mName.C_Str()) + " mesh " + std::to_string(k) +
+                               " vertex " + std::to_string(v),
                            "a finite position within " + internal::describe(kMaxCoordinate_m) +
                                " m of the origin",
-                           "(" + internal::describe(vertex.x()) + ", " + internal::describe(vertex.y()) +
-                               ", " + internal::describe(vertex.z()) + ")");
+                           "(" + internal::describe(vertex.x()) + ", " +
+                               internal::describe(vertex.y()) + ", " +
+                               internal::describe(vertex.z()) + ")");
         }
         body.vertices_m.row(first + v) = vertex.transpose();
       }
@@ -232,8 +234,9 @@ class SceneReader {
     }
 
     if (raw_position.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
-      throw InputError(path_, field, "a position within 1e6 m of the origin (after --mesh-scale)",
-                       "a component of " + std::to_string(raw_position.cwiseAbs().maxCoeff()) + " m");
+      throw InputError(
+          path_, field, "a position within 1e6 m of the origin (after --mesh-scale)",
+          "a component of " + std::to_string(raw_position.cwiseAbs().maxCoeff()) + " m");
     }
     if (layout_.thrusters.size() >= static_cast<std::size_t>(kMaxThrusters)) {
       throw InputError(path_, field, "at most " + std::to_string(kMaxThrusters) + " thruster nodes",
@@ -251,7 +254,8 @@ class SceneReader {
     std::optional<std::string> id;
     ReadMetadata(node, field, given, id);
     thruster.id = id ? *id : DefaultId(name);
-    internal::check_id(thruster.id, path_, field + (id ? " extras.id" : " (the id its name gives)"));
+    internal::check_id(thruster.id, path_,
+                       field + (id ? " extras.id" : " (the id its name gives)"));
     internal::apply_values(thruster, given, defaults_,
                            {path_, field + " extras.", "the sidecar layout's defaults"});
     layout_.thrusters.push_back(std::move(thruster));
@@ -317,11 +321,16 @@ class SceneReader {
 
   static std::optional<double> Number(const aiMetadataEntry& entry) {
     switch (entry.mType) {
-      case AI_DOUBLE: return *static_cast<const double*>(entry.mData);
-      case AI_FLOAT: return *static_cast<const float*>(entry.mData);
-      case AI_INT32: return *static_cast<const int32_t*>(entry.mData);
-      case AI_UINT64: return static_cast<double>(*static_cast<const uint64_t*>(entry.mData));
-      default: return std::nullopt;
+      case AI_DOUBLE:
+        return *static_cast<const double*>(entry.mData);
+      case AI_FLOAT:
+        return *static_cast<const float*>(entry.mData);
+      case AI_INT32:
+        return *static_cast<const int32_t*>(entry.mData);
+      case AI_UINT64:
+        return static_cast<double>(*static_cast<const uint64_t*>(entry.mData));
+      default:
+        return std::nullopt;
     }
   }
 
@@ -340,9 +349,11 @@ class SceneReader {
 
 }  // namespace thrustspace::geom
 
-extern "C" void thrustspace_read_scene(const std::string& path, const thrustspace::geom::SceneOptions& options,
-                                       const thrustspace::geom::ThrusterDefaults& defaults, bool meshes_only,
-                                       thrustspace::geom::Layout& out, std::exception_ptr& failure) {
+extern "C" void thrustspace_read_scene(const std::string& path,
+                                       const thrustspace::geom::SceneOptions& options,
+                                       const thrustspace::geom::ThrusterDefaults& defaults,
+                                       bool meshes_only, thrustspace::geom::Layout& out,
+                                       std::exception_ptr& failure) {
   using namespace thrustspace::geom;
   try {
     SceneReader reader(path, Resolve(options, path), defaults);

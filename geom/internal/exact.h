@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geom/effectiveness.h"
+#include "geom/internal/exact_double.h"
 #include "geom/layout.h"
 
 namespace thrustspace::geom::internal {
@@ -32,8 +33,7 @@ RationalMatrix exact_effectiveness(const Layout& layout, Space space);
 // Rank by exact Gaussian elimination.
 int rank(RationalMatrix matrix);
 
-// The one exact-to-double boundary: the nearest double (ties to even) of a GMP rational.
-double to_double(mpq_srcptr value);
+// The one exact-to-double boundary (geom/internal/exact_double.h), and for CGAL's rationals.
 inline double to_double(const Rational& value) { return to_double(value.mpq()); }
 
 }  // namespace thrustspace::geom::internal

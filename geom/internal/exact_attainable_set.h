@@ -15,12 +15,12 @@ struct ExactFacet {
   // The facet plane is normal . x = support / (2 * scale); support > 0 iff the origin is strictly
   // inside this facet's half-space.
   Integer support;
-  std::vector<int> vertices;  // indices into ExactAttainableSet::vertices (3-D)
+  std::vector<int> vertices;            // indices into ExactAttainableSet::vertices (3-D)
   std::vector<signed char> class_sign;  // sign of normal . p_c for every class
 };
 
 struct ExactAttainableSet {
-  RationalMatrix columns{0, 0};      // the live layout's columns (after force scaling)
+  RationalMatrix columns{0, 0};  // the live layout's columns (after force scaling)
   IntegerZonotope zonotope;
   int dimension = 0;
   std::vector<IntegerVector> vertices;  // x = vertex / zonotope.scale

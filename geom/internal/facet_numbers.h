@@ -45,8 +45,7 @@ inline void unit_normal(const Parts* parts, int dimension, double* out, double& 
 
 // support / (2 scale |n|) from the parts of support and scale and |n| as unit_normal gives it,
 // without overflow; a few ulps from the exact quotient.
-inline double facet_distance(Parts support, double norm_mantissa, long norm_exponent,
-                             Parts scale) {
+inline double facet_distance(Parts support, double norm_mantissa, long norm_exponent, Parts scale) {
   if (support.mantissa == 0.0) return 0.0;
   return scaled(support.mantissa / (2 * norm_mantissa * scale.mantissa),
                 support.exponent - norm_exponent - scale.exponent);

@@ -30,17 +30,16 @@
 #include <emmintrin.h>
 #endif
 
+#include "geom/internal/exact_double.h"
 #include "geom/internal/facet_numbers.h"
 #include "geom/internal/wide_int.h"
 
 namespace thrustspace::geom::internal {
 
-// The one exact-to-double boundary, defined in exact.cpp (declared here: exact.h pulls in CGAL).
-double to_double(mpq_srcptr value);
-
 namespace {
 
-constexpr int kMaxGenerators = 1500;  // > kMaxClasses3: beyond that the GMP engine refuses the layout
+constexpr int kMaxGenerators =
+    1500;  // > kMaxClasses3: beyond that the GMP engine refuses the layout
 
 using U128 = UInt128;
 
@@ -135,15 +134,15 @@ bool Vector(const Eigen::Vector3d& v, Dyadic* d) {
 struct Input {
   int n = 0;
   int s = 0;
-  std::vector<std::array<Int128, 3>> p;        // primitive direction per class (first non-zero > 0)
-  std::vector<Wide<4>> w;                        // weight per class, at scale 2^s
-  std::vector<std::array<Wide<6>, 3>> g;         // G_c = w_c p_c
-  std::array<Wide<6>, 3> base{};                 // base point at scale 2^s
-  std::vector<int> class_of;                     // per thruster: class, -1 for a zero column
-  std::vector<signed char> orientation;          // per thruster: col_i = lambda_i p_c, sign(lambda_i)
+  std::vector<std::array<Int128, 3>> p;   // primitive direction per class (first non-zero > 0)
+  std::vector<Wide<4>> w;                 // weight per class, at scale 2^s
+  std::vector<std::array<Wide<6>, 3>> g;  // G_c = w_c p_c
+  std::array<Wide<6>, 3> base{};          // base point at scale 2^s
+  std::vector<int> class_of;              // per thruster: class, -1 for a zero column
+  std::vector<signed char> orientation;   // per thruster: col_i = lambda_i p_c, sign(lambda_i)
   std::vector<bool> failed;
-  int bits_p = 0;                                // the largest bit length of any p_c component
-  int bits_g = 0;                                // ... of any G_c or base term component
+  int bits_p = 0;  // the largest bit length of any p_c component
+  int bits_g = 0;  // ... of any G_c or base term component
 };
 
 // The exact column of thruster i as P 2^k (P integer, not necessarily primitive).
@@ -183,7 +182,8 @@ bool Read(const Layout& layout, const AttainableSetOptions& options, Input& in) 
   in.failed = failure_mask(layout, options.failed);
   in.class_of.assign(n, -1);
   in.orientation.assign(n, 0);
-  // Per class before scaling: weight W 2^ew, base term B 2^eb (vector; zero when the lower end is 0).
+  // Per class before scaling: weight W 2^ew, base term B 2^eb (vector; zero when the lower end is
+  // 0).
   struct Raw {
     Wide<4> weight;
     int ew = 0;
@@ -200,7 +200,9 @@ bool Read(const Layout& layout, const AttainableSetOptions& options, Input& in) 
     if (!Column(layout, options.space, i, P, k)) return false;
     if (P[0] == 0 && P[1] == 0 && P[2] == 0) continue;  // a zero column: free on every facet
     const U128 g = Gcd(Gcd(Abs(P[0]), Abs(P[1])), Abs(P[2]));
-    const int o = P[0] != 0 ? (P[0] > 0 ? 1 : -1) : P[1] != 0 ? (P[1] > 0 ? 1 : -1) : (P[2] > 0 ? 1 : -1);
+    const int o = P[0] != 0   ? (P[0] > 0 ? 1 : -1)
+                  : P[1] != 0 ? (P[1] > 0 ? 1 : -1)
+                              : (P[2] > 0 ? 1 : -1);
     std::array<Int128, 3> p;
     for (int r = 0; r < 3; ++r) {
       const U128 q = g == 1 ? Abs(P[r]) : Abs(P[r]) / g;
@@ -214,7 +216,8 @@ bool Read(const Layout& layout, const AttainableSetOptions& options, Input& in) 
     // Width max - min, and the lower end along p_c: min for lambda > 0, max for lambda < 0.
     const Thruster& t = layout.thrusters[i];
     Dyadic bounds[2];
-    if (!Decompose(t.max_thrust_N, bounds[0]) || !Decompose(t.min_thrust_N, bounds[1])) return false;
+    if (!Decompose(t.max_thrust_N, bounds[0]) || !Decompose(t.min_thrust_N, bounds[1]))
+      return false;
     Int128 ends[2];
     int et = 0;
     if (!Integers(bounds, 2, 100, ends, et) || ends[0] <= ends[1]) return false;
@@ -405,8 +408,8 @@ class Engine {
     bool interior = true;
     Wide<kV2> volume{};
     const Parts scale_parts{0.5, 1 - in_.s};  // scale = 2^-s
-    std::size_t f = 0;         // facet
-    std::size_t position = 0;  // in the index storage
+    std::size_t f = 0;                        // facet
+    std::size_t position = 0;                 // in the index storage
     for (int a = 0; a < m_; ++a) {
       Wide<kV1> inner{};
       const double u[3] = {soa_[0][a], soa_[1][a], soa_[2][a]};
@@ -441,12 +444,12 @@ class Engine {
           const __m128d sign_bit = _mm_set1_pd(-0.0);
           const __m128d zero = _mm_setzero_pd();
           for (int c = 0; c < m_; c += 2) {
-            const __m128d d = _mm_add_pd(
-                _mm_add_pd(_mm_mul_pd(n0, _mm_loadu_pd(qx + c)), _mm_mul_pd(n1, _mm_loadu_pd(qy + c))),
-                _mm_mul_pd(n2, _mm_loadu_pd(qz + c)));
-            const __m128d permanent = _mm_add_pd(
-                _mm_add_pd(_mm_mul_pd(b0, _mm_loadu_pd(ax + c)), _mm_mul_pd(b1, _mm_loadu_pd(ay + c))),
-                _mm_mul_pd(b2, _mm_loadu_pd(az + c)));
+            const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(n0, _mm_loadu_pd(qx + c)),
+                                                    _mm_mul_pd(n1, _mm_loadu_pd(qy + c))),
+                                         _mm_mul_pd(n2, _mm_loadu_pd(qz + c)));
+            const __m128d permanent = _mm_add_pd(_mm_add_pd(_mm_mul_pd(b0, _mm_loadu_pd(ax + c)),
+                                                            _mm_mul_pd(b1, _mm_loadu_pd(ay + c))),
+                                                 _mm_mul_pd(b2, _mm_loadu_pd(az + c)));
             const int pos = _mm_movemask_pd(_mm_cmpgt_pd(d, zero));
             const int sure = _mm_movemask_pd(_mm_cmpgt_pd(
                 _mm_andnot_pd(sign_bit, d), _mm_add_pd(_mm_mul_pd(relative, permanent), absolute)));
@@ -459,9 +462,9 @@ class Engine {
           const double d = nd[0] * qx[c] + nd[1] * qy[c] + nd[2] * qz[c];
           const double permanent = bound[0] * ax[c] + bound[1] * ay[c] + bound[2] * az[c];
           positive |= static_cast<uint64_t>(d > 0) << c;
-          unsure |= static_cast<uint64_t>(!(std::abs(d) > kFilterRelative * permanent +
-                                             kFilterAbsolute))
-                    << c;
+          unsure |=
+              static_cast<uint64_t>(!(std::abs(d) > kFilterRelative * permanent + kFilterAbsolute))
+              << c;
         }
 #endif
         unsure &= off_plane;
@@ -559,7 +562,8 @@ class Engine {
           }
           if (with_vertices) {
             const uint64_t bits = side > 0 ? positive : ~positive & OffPlane(a, b);
-            Polygon(a, b, side, bits, sum, off, out, table, vertices, ids + (starts[3] - starts[0]));
+            Polygon(a, b, side, bits, sum, off, out, table, vertices,
+                    ids + (starts[3] - starts[0]));
           }
           starts[4] = starts[3] + corners;
           position = static_cast<std::size_t>(starts[4]);
@@ -723,7 +727,7 @@ class Engine {
   std::vector<signed char> thruster_orientation_;
   std::vector<unsigned char> thruster_used_;
   int chunks_ = 0;
-  std::vector<Vec> subset_;                 // chunk * 16 + mask -> sum of G_c over the mask
+  std::vector<Vec> subset_;  // chunk * 16 + mask -> sum of G_c over the mask
   Vec base_, total_, center2_;
 };
 

@@ -9,7 +9,6 @@
 
 #include "geom/input_error.h"
 #include "geom/json_reader.h"
-#include "geom/layout_json.h"
 
 namespace thrustspace::geom::internal {
 namespace {
@@ -35,10 +34,17 @@ double DataUriBytes(const std::string& uri) {
 
 int ComponentBytes(int type) {
   switch (type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
-    default: return 4;
+    case 5120:
+    case 5121:
+      return 1;
+    case 5122:
+    case 5123:
+      return 2;
+    case 5125:
+    case 5126:
+      return 4;
+    default:
+      return 4;
   }
 }
 
@@ -55,7 +61,8 @@ int Components(const std::string& type) {
 void CheckConfined(const std::string& path, const std::string& field, const std::string& uri);
 
 void CheckJson(const json& g, const std::string& path, double bin_bytes) {
-  const auto fail = [&](const std::string& field, const std::string& expected, const std::string& found) {
+  const auto fail = [&](const std::string& field, const std::string& expected,
+                        const std::string& found) {
     throw InputError(path, field, expected, found);
   };
   if (!g.is_object()) fail("", "a glTF JSON object", g.type_name());
@@ -67,7 +74,9 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       const std::string field = "buffers[" + std::to_string(k) + "].byteLength";
       if (!b.is_object() || !b.contains("byteLength") || !b["byteLength"].is_number() ||
           b["byteLength"].get<double>() < 0.0) {
-        fail(field, "a byte length >= 0", b.is_object() && b.contains("byteLength") ? describe_json(b["byteLength"]) : "nothing");
+        fail(
+            field, "a byte length >= 0",
+            b.is_object() && b.contains("byteLength") ? describe_json(b["byteLength"]) : "nothing");
       }
       const double length = b["byteLength"].get<double>();
       double available = bin_bytes;
@@ -87,7 +96,8 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       }
       if (available >= 0.0 && (length > available || length > kMaxGltfBytes)) {
         char found[96];
-        std::snprintf(found, sizeof found, "%.0f bytes declared, %.0f available", length, available);
+        std::snprintf(found, sizeof found, "%.0f bytes declared, %.0f available", length,
+                      available);
         fail(field, "at most the bytes behind the buffer (" + where + ")", found);
       }
       buffer_bytes.push_back(length);
@@ -98,7 +108,8 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       const json& image = g["images"][k];
       if (image.is_object() && image.contains("uri") && image["uri"].is_string()) {
         const std::string uri = image["uri"].get<std::string>();
-        if (uri.rfind("data:", 0) != 0) CheckConfined(path, "images[" + std::to_string(k) + "].uri", uri);
+        if (uri.rfind("data:", 0) != 0)
+          CheckConfined(path, "images[" + std::to_string(k) + "].uri", uri);
       }
     }
   }
@@ -110,9 +121,12 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
       double length = 0.0, offset = 0.0;
       int buffer = -1;
       if (v.is_object()) {
-        if (v.contains("byteLength") && v["byteLength"].is_number()) length = v["byteLength"].get<double>();
-        if (v.contains("byteOffset") && v["byteOffset"].is_number()) offset = v["byteOffset"].get<double>();
-        if (v.contains("buffer") && v["buffer"].is_number_integer()) buffer = v["buffer"].get<int>();
+        if (v.contains("byteLength") && v["byteLength"].is_number())
+          length = v["byteLength"].get<double>();
+        if (v.contains("byteOffset") && v["byteOffset"].is_number())
+          offset = v["byteOffset"].get<double>();
+        if (v.contains("buffer") && v["buffer"].is_number_integer())
+          buffer = v["buffer"].get<int>();
       }
       if (buffer < 0 || buffer >= static_cast<int>(buffer_bytes.size()) || length < 0.0 ||
           offset < 0.0 || offset + length > buffer_bytes[buffer]) {
@@ -125,32 +139,39 @@ void CheckJson(const json& g, const std::string& path, double bin_bytes) {
     for (std::size_t k = 0; k < g["accessors"].size(); ++k) {
       const json& a = g["accessors"][k];
       const std::string field = "accessors[" + std::to_string(k) + "].count";
-      if (!a.is_object() || !a.contains("count") || !a["count"].is_number() || a["count"].get<double>() < 0.0 ||
-          a["count"].get<double>() > 1e8) {
-        fail(field, "a count in [0, 1e8]", a.is_object() && a.contains("count") ? describe_json(a["count"]) : "nothing");
+      if (!a.is_object() || !a.contains("count") || !a["count"].is_number() ||
+          a["count"].get<double>() < 0.0 || a["count"].get<double>() > 1e8) {
+        fail(field, "a count in [0, 1e8]",
+             a.is_object() && a.contains("count") ? describe_json(a["count"]) : "nothing");
       }
       const double count = a["count"].get<double>();
       const int component = a.contains("componentType") && a["componentType"].is_number_integer()
                                 ? ComponentBytes(a["componentType"].get<int>())
                                 : 4;
-      const int components = a.contains("type") && a["type"].is_string() ? Components(a["type"].get<std::string>()) : 16;
+      const int components = a.contains("type") && a["type"].is_string()
+                                 ? Components(a["type"].get<std::string>())
+                                 : 16;
       if (a.contains("bufferView") && a["bufferView"].is_number_integer()) {
         const int view = a["bufferView"].get<int>();
-        const double offset = a.contains("byteOffset") && a["byteOffset"].is_number() ? a["byteOffset"].get<double>() : 0.0;
+        const double offset = a.contains("byteOffset") && a["byteOffset"].is_number()
+                                  ? a["byteOffset"].get<double>()
+                                  : 0.0;
         if (view < 0 || view >= static_cast<int>(view_bytes.size()) ||
             offset + count * component * components > view_bytes[view] + 1e-9) {
-          fail(field, "elements that fit their buffer view", std::to_string(static_cast<long long>(count)));
+          fail(field, "elements that fit their buffer view",
+               std::to_string(static_cast<long long>(count)));
         }
       } else if (count * component * components > kMaxGltfBytes) {
-        fail(field, "an accessor of at most 1e9 bytes", std::to_string(static_cast<long long>(count)));
+        fail(field, "an accessor of at most 1e9 bytes",
+             std::to_string(static_cast<long long>(count)));
       }
     }
   }
 }
 
 // glTF JSON, parsed with its nesting bounded (assimp's own JSON reader recurses).
-json ParseBounded(const std::string& path, const std::string& field, const char* first, const char* last,
-                  const std::string& what) {
+json ParseBounded(const std::string& path, const std::string& field, const char* first,
+                  const char* last, const std::string& what) {
   JsonParseLimits limits;
   limits.unique_keys = false;  // as assimp reads it
   limits.what = "glTF JSON";
@@ -178,7 +199,8 @@ void CheckNodes(const json& g, const std::string& path) {
     if (!children.is_array()) continue;
     for (const json& c : children) {
       const std::string field = "nodes[" + std::to_string(k) + "].children";
-      if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<long long>() >= static_cast<long long>(n)) {
+      if (!c.is_number_integer() || c.get<long long>() < 0 ||
+          c.get<long long>() >= static_cast<long long>(n)) {
         throw InputError(path, field, "indices of existing nodes", describe_json(c));
       }
       const std::size_t child = c.get<std::size_t>();
@@ -199,16 +221,18 @@ void CheckNodes(const json& g, const std::string& path) {
       chain.push_back(at);
       at = static_cast<std::size_t>(parent[at]);
       if (chain.size() > n) {
-        throw InputError(path, "nodes", "a tree without cycles", "a cycle through node " + std::to_string(k));
+        throw InputError(path, "nodes", "a tree without cycles",
+                         "a cycle through node " + std::to_string(k));
       }
     }
     int d = depth[at] == 0 ? 1 : depth[at];
     depth[at] = d;
     for (auto it = chain.rbegin(); it != chain.rend(); ++it) depth[*it] = ++d;
     if (d > kMaxSceneDepth) {
-      throw InputError(path, "nodes[" + std::to_string(k) + "]",
-                       "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
-                       std::to_string(d) + " levels");
+      throw InputError(
+          path, "nodes[" + std::to_string(k) + "]",
+          "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
+          std::to_string(d) + " levels");
     }
   }
 }
@@ -216,12 +240,14 @@ void CheckNodes(const json& g, const std::string& path) {
 // An external resource must lie inside the scene's folder: no absolute path, no way out by "..",
 // no link leading elsewhere.
 void CheckConfined(const std::string& path, const std::string& field, const std::string& uri) {
-  const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  const fs::path folder =
+      fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
   std::error_code error;
   const fs::path root = fs::weakly_canonical(fs::absolute(folder, error), error);
   const fs::path target = fs::weakly_canonical(fs::absolute(folder / uri, error), error);
   const auto [end, at] = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
-  if (fs::path(uri).is_absolute() || uri.find(':') != std::string::npos || end != root.end() || error) {
+  if (fs::path(uri).is_absolute() || uri.find(':') != std::string::npos || end != root.end() ||
+      error) {
     throw InputError(path, field, "a file inside the scene's folder",
                      "\"" + uri.substr(0, 80) + "\"");
   }
@@ -249,8 +275,10 @@ void check_scene_structure(const std::string& path) {
       if (text[end - 1] != '/') deepest = std::max(deepest, ++depth);
     }
     if (deepest > kMaxSceneDepth) {
-      throw InputError(path, "node", "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
-                       "deeper nesting");
+      throw InputError(
+          path, "node",
+          "a node hierarchy at most " + std::to_string(kMaxSceneDepth) + " levels deep",
+          "deeper nesting");
     }
   }
 }
@@ -260,7 +288,8 @@ void check_gltf_resources(const std::string& path) {
   const auto size = fs::file_size(path, error);
   if (error) return;  // assimp reports the missing file
   if (static_cast<double>(size) > kMaxGltfBytes) {
-    throw InputError(path, "", "a scene file of at most 1e9 bytes", std::to_string(size) + " bytes");
+    throw InputError(path, "", "a scene file of at most 1e9 bytes",
+                     std::to_string(size) + " bytes");
   }
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -270,10 +299,14 @@ void check_gltf_resources(const std::string& path) {
   json g;
   double bin_bytes = 0.0;
   if (binary) {
-    if (bytes.size() < 20) throw InputError(path, "", "a binary glTF of at least 20 bytes", std::to_string(bytes.size()) + " bytes");
-    if (Word(bytes, 4) != 2) throw InputError(path, "header.version", "2", std::to_string(Word(bytes, 4)));
+    if (bytes.size() < 20)
+      throw InputError(path, "", "a binary glTF of at least 20 bytes",
+                       std::to_string(bytes.size()) + " bytes");
+    if (Word(bytes, 4) != 2)
+      throw InputError(path, "header.version", "2", std::to_string(Word(bytes, 4)));
     if (Word(bytes, 8) != bytes.size()) {
-      throw InputError(path, "header.length", "the file size (" + std::to_string(bytes.size()) + " bytes)",
+      throw InputError(path, "header.length",
+                       "the file size (" + std::to_string(bytes.size()) + " bytes)",
                        std::to_string(Word(bytes, 8)));
     }
     const uint32_t json_length = Word(bytes, 12);
@@ -290,7 +323,8 @@ void check_gltf_resources(const std::string& path) {
       }
       bin_bytes = bin_length;
     }
-    g = ParseBounded(path, "chunk[0]", bytes.data() + 20, bytes.data() + next, "a well-formed JSON chunk");
+    g = ParseBounded(path, "chunk[0]", bytes.data() + 20, bytes.data() + next,
+                     "a well-formed JSON chunk");
   } else {
     g = ParseBounded(path, "", bytes.data(), bytes.data() + bytes.size(), "well-formed glTF JSON");
   }

@@ -22,8 +22,7 @@ std::string Key(const IntegerVector& v) {
 // The primitive integer direction of a non-zero rational vector and the factor: q = lambda p.
 IntegerVector PrimitiveDirection(const std::vector<mpq_class>& q, mpq_class& lambda) {
   Integer common = 1;
-  for (const mpq_class& x : q) mpz_lcm(common.get_mpz_t(), common.get_mpz_t(),
-                                       x.get_den_mpz_t());
+  for (const mpq_class& x : q) mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), x.get_den_mpz_t());
   IntegerVector p(q.size());
   for (std::size_t k = 0; k < q.size(); ++k) {
     p[k] = q[k].get_num() * (common / q[k].get_den());
@@ -76,7 +75,8 @@ Approximation Approximate(const IntegerVector& p) {
   }
   Approximation a;
   for (int k = 0; k < 3; ++k) {
-    a.q[k] = sgn(p[k]) == 0 ? 0.0 : std::ldexp(mantissas[k], static_cast<int>(exponents[k] - largest));
+    a.q[k] =
+        sgn(p[k]) == 0 ? 0.0 : std::ldexp(mantissas[k], static_cast<int>(exponents[k] - largest));
     a.magnitude[k] = std::abs(a.q[k]);
   }
   return a;
@@ -200,8 +200,8 @@ IntegerVector IntegerZonotope::generator(int c) const {
 
 Integer dot(const IntegerVector& a, const IntegerVector& b) {
   Integer sum = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) mpz_addmul(sum.get_mpz_t(), a[k].get_mpz_t(),
-                                                        b[k].get_mpz_t());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    mpz_addmul(sum.get_mpz_t(), a[k].get_mpz_t(), b[k].get_mpz_t());
   return sum;
 }
 
@@ -259,7 +259,8 @@ void check_enumerable(const IntegerZonotope& z, const Layout& layout) {
                      "at most " + std::to_string(limit) + " distinct column directions in " +
                          std::to_string(z.dimension) +
                          "-D for the exact hyperplane enumeration (time and memory grow as m^" +
-                         (z.dimension == 3 ? "3" : "6") + "); merge identical thrusters or split the layout",
+                         (z.dimension == 3 ? "3" : "6") +
+                         "); merge identical thrusters or split the layout",
                      std::to_string(z.classes()) + " directions");
   }
 }
@@ -424,8 +425,8 @@ mpq_class closed_form_volume(const RationalMatrix& columns, const Layout& layout
     for (int j = 0; j < d; ++j) {
       const int i = live[pick[j]];
       for (int r = 0; r < d; ++r) rows[j][r] = to_mpq(columns(r, i));
-      product *= mpq_class(layout.thrusters[i].max_thrust_N) -
-                 mpq_class(layout.thrusters[i].min_thrust_N);
+      product *=
+          mpq_class(layout.thrusters[i].max_thrust_N) - mpq_class(layout.thrusters[i].min_thrust_N);
     }
     volume += abs(rational_determinant(std::move(rows))) * product;
     if (!next_combination(pick, m)) break;

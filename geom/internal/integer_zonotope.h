@@ -53,9 +53,9 @@ IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& la
 
 // A hyperplane through the origin, n . x = 0, spanned by dimension-1 independent directions.
 struct Hyperplane {
-  IntegerVector normal;            // n != 0 (primitive in 6-D; p_a x p_b of its first pair in 3-D)
-  std::vector<signed char> sign;   // sign of n . p_c for every direction c, exact
-  std::vector<int> in_plane;       // the c with n . p_c = 0, ascending
+  IntegerVector normal;           // n != 0 (primitive in 6-D; p_a x p_b of its first pair in 3-D)
+  std::vector<signed char> sign;  // sign of n . p_c for every direction c, exact
+  std::vector<int> in_plane;      // the c with n . p_c = 0, ascending
 };
 
 // Calls `visit` once for every distinct hyperplane spanned by dimension-1 linearly independent

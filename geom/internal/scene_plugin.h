@@ -10,14 +10,16 @@
 // body_mesh_from_file load it on first use, so that commands on JSON layouts never load assimp and
 // its dependencies. Its one entry point reads `path` (the layout, or with `meshes_only` its meshes
 // into out.body); an exception comes back through `failure`.
-extern "C" void thrustspace_read_scene(const std::string& path, const thrustspace::geom::SceneOptions& options,
-                                       const thrustspace::geom::ThrusterDefaults& defaults, bool meshes_only,
-                                       thrustspace::geom::Layout& out, std::exception_ptr& failure);
+extern "C" void thrustspace_read_scene(const std::string& path,
+                                       const thrustspace::geom::SceneOptions& options,
+                                       const thrustspace::geom::ThrusterDefaults& defaults,
+                                       bool meshes_only, thrustspace::geom::Layout& out,
+                                       std::exception_ptr& failure);
 
 namespace thrustspace::geom::internal {
 
-using SceneEntry = void (*)(const std::string&, const SceneOptions&, const ThrusterDefaults&, bool, Layout&,
-                            std::exception_ptr&);
+using SceneEntry = void (*)(const std::string&, const SceneOptions&, const ThrusterDefaults&, bool,
+                            Layout&, std::exception_ptr&);
 inline constexpr const char* kScenePluginFile = "libthrustspace_assimp.so";
 inline constexpr const char* kScenePluginEntry = "thrustspace_read_scene";
 

@@ -29,7 +29,9 @@ struct Wide {
     Wide r;
     const uint64_t fill = x < 0 ? ~uint64_t{0} : 0;
     for (int k = 0; k < N; ++k) {
-      r.limb[k] = k == 0 ? static_cast<uint64_t>(x) : k == 1 ? static_cast<uint64_t>(x >> 64) : fill;
+      r.limb[k] = k == 0   ? static_cast<uint64_t>(x)
+                  : k == 1 ? static_cast<uint64_t>(x >> 64)
+                           : fill;
     }
     return r;
   }
@@ -180,7 +182,8 @@ template <int N>
 inline Wide<N> halved(const Wide<N>& a) {
   Wide<N> r;
   for (int k = 0; k < N; ++k) {
-    r.limb[k] = (a.limb[k] >> 1) | (k + 1 < N ? a.limb[k + 1] << 63 : (a.limb[k] & (uint64_t{1} << 63)));
+    r.limb[k] =
+        (a.limb[k] >> 1) | (k + 1 < N ? a.limb[k + 1] << 63 : (a.limb[k] & (uint64_t{1} << 63)));
   }
   return r;
 }

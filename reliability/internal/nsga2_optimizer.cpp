@@ -1,16 +1,16 @@
 // The NSGA-II layout search of optimize_layout (reliability/layout_optimizer.h), built as the
 // plugin libthrustspace_nsga2.so so that pagmo2, Boost and TBB are loaded only when it runs.
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
 #include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/batch_evaluators/thread_bfe.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/multi_objective.hpp>
-#include <tbb/global_control.h>
-
-#include <algorithm>
-#include <cmath>
-#include <memory>
 #include <random>
 #include <set>
 
@@ -20,7 +20,6 @@
 
 namespace thrustspace::reliability {
 namespace {
-
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -43,8 +42,8 @@ Evaluation Evaluate(const std::vector<double>& x, const OptimizerOptions& o) {
   Evaluation e;
   e.redundancy_level = s.redundancy_level;
   e.active = s.active_states_by_failures;
-  e.reliability = reliability_from_active_states(
-      e.active, o.thrusters, std::exp(-o.failure_rate_per_s * o.duration_s));
+  e.reliability = reliability_from_active_states(e.active, o.thrusters,
+                                                 std::exp(-o.failure_rate_per_s * o.duration_s));
   e.required_thrust_N = s.required_thrust_N;
   for (int k = 0; k <= o.redundancy && k < static_cast<int>(e.active.size()); ++k) {
     e.small_subsets += s.subsets_by_failures[k];
@@ -89,11 +88,10 @@ struct LayoutProblem {
 
 }  // namespace
 OptimizerResult Nsga2(const OptimizerOptions& o) {
-
   std::unique_ptr<tbb::global_control> threads;
   if (o.threads > 0) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                   static_cast<std::size_t>(o.threads));
+                                                    static_cast<std::size_t>(o.threads));
   }
   LayoutProblem udp;
   udp.options = o;
@@ -103,8 +101,8 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
   // Paper 1 Table 3: crossover fraction 0.8; mutation one variable per individual on average.
   pagmo::nsga2 algorithm(1u, o.crossover, 10.0, 1.0 / (4.0 * o.thrusters), 20.0, o.seed);
   algorithm.set_bfe(evaluator);
-  pagmo::population population(problem, evaluator, static_cast<pagmo::population::size_type>(o.population),
-                               o.seed);
+  pagmo::population population(problem, evaluator,
+                               static_cast<pagmo::population::size_type>(o.population), o.seed);
   for (int g = 0; g < o.generations; ++g) {
     population = algorithm.evolve(population);
     if (o.on_generation) {
@@ -194,9 +192,9 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
 
 }  // namespace thrustspace::reliability
 
-extern "C" void thrustspace_nsga2_optimize(const thrustspace::reliability::OptimizerOptions& options,
-                                           thrustspace::reliability::OptimizerResult& result,
-                                           std::exception_ptr& failure) {
+extern "C" void thrustspace_nsga2_optimize(
+    const thrustspace::reliability::OptimizerOptions& options,
+    thrustspace::reliability::OptimizerResult& result, std::exception_ptr& failure) {
   try {
     result = thrustspace::reliability::Nsga2(options);
   } catch (...) {

@@ -8,9 +8,9 @@
 // loads it on first use, so that no other command loads pagmo2, Boost.Serialization and TBB (whose
 // start-up alone took a quarter of `thrustspace info`). Its one entry point runs the search; an
 // exception comes back through `failure`.
-extern "C" void thrustspace_nsga2_optimize(const thrustspace::reliability::OptimizerOptions& options,
-                                           thrustspace::reliability::OptimizerResult& result,
-                                           std::exception_ptr& failure);
+extern "C" void thrustspace_nsga2_optimize(
+    const thrustspace::reliability::OptimizerOptions& options,
+    thrustspace::reliability::OptimizerResult& result, std::exception_ptr& failure);
 
 namespace thrustspace::reliability::internal {
 

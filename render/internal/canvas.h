@@ -21,10 +21,12 @@ struct Rgb {
 
 // Colour-blind-safe palette (Okabe-Ito), then greys.
 inline const Rgb kPalette[] = {{0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451},
-                        {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
-                        {0.941, 0.894, 0.259}, {0.000, 0.000, 0.000}};
+                               {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
+                               {0.941, 0.894, 0.259}, {0.000, 0.000, 0.000}};
 
-inline Rgb PaletteColour(std::size_t k) { return kPalette[k % (sizeof(kPalette) / sizeof(kPalette[0]))]; }
+inline Rgb PaletteColour(std::size_t k) {
+  return kPalette[k % (sizeof(kPalette) / sizeof(kPalette[0]))];
+}
 
 using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
 using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
@@ -65,7 +67,7 @@ enum class Align { kLeft, kCentre, kRight };
 
 // Text with its anchor at (x, y): horizontally by `align`, vertically centred.
 inline void Text(cairo_t* cr, const std::string& text, double x, double y, double size, Align align,
-          bool bold = false, double angle = 0.0) {
+                 bool bold = false, double angle = 0.0) {
   cairo_save(cr);
   cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
@@ -74,8 +76,9 @@ inline void Text(cairo_t* cr, const std::string& text, double x, double y, doubl
   cairo_text_extents(cr, text.c_str(), &e);
   cairo_translate(cr, x, y);
   cairo_rotate(cr, angle);
-  const double dx = align == Align::kLeft ? 0.0 : align == Align::kCentre ? -e.x_advance / 2
-                                                                          : -e.x_advance;
+  const double dx = align == Align::kLeft     ? 0.0
+                    : align == Align::kCentre ? -e.x_advance / 2
+                                              : -e.x_advance;
   cairo_move_to(cr, dx, size * 0.36);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   cairo_show_text(cr, text.c_str());

@@ -30,7 +30,8 @@ void ExpectInBounds(const AllocationProblem& p, const Allocation& a) {
 }
 
 // Random torques inside the AMS: a random direction scaled to a random fraction of the boundary.
-std::vector<Eigen::VectorXd> InsideTorques(const geom::AttainableSet& ams, int count, unsigned seed) {
+std::vector<Eigen::VectorXd> InsideTorques(const geom::AttainableSet& ams, int count,
+                                           unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> fraction(0.0, 0.999);
@@ -48,7 +49,8 @@ std::vector<Eigen::VectorXd> InsideTorques(const geom::AttainableSet& ams, int c
   return out;
 }
 
-class ReproducesInsideTheAms : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
+class ReproducesInsideTheAms
+    : public ::testing::TestWithParam<std::tuple<const char*, const char*>> {};
 
 TEST_P(ReproducesInsideTheAms, NominalAndAfterFailures) {
   const auto [file, name] = GetParam();
@@ -73,11 +75,11 @@ TEST_P(ReproducesInsideTheAms, NominalAndAfterFailures) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    PaperLayouts, ReproducesInsideTheAms,
-    ::testing::Combine(::testing::Values("ghobadi2020-config1.json", "ghobadi2020-config2.json",
-                                         "ghobadi2020-config3.json"),
-                       ::testing::Values("direct", "lp")));
+INSTANTIATE_TEST_SUITE_P(PaperLayouts, ReproducesInsideTheAms,
+                         ::testing::Combine(::testing::Values("ghobadi2020-config1.json",
+                                                              "ghobadi2020-config2.json",
+                                                              "ghobadi2020-config3.json"),
+                                            ::testing::Values("direct", "lp")));
 
 TEST(Allocators, NoneEverLeavesTheBoundsOrUsesAFailedThruster) {
   const geom::Layout layout = Load("ghobadi2020-config3.json");
@@ -162,8 +164,10 @@ TEST(Allocators, EnumOnOneSpheresChannel) {
   EXPECT_EQ(b.thrust_N[0], 0.0);
   // Coupled groups too many to search are refused with a clear message (config 3: 21^8).
   EXPECT_THAT(
-      [&] { make_allocator("enum", allocation_problem(Load("ghobadi2020-config3.json"),
-                                                      geom::Space::kTorque)); },
+      [&] {
+        make_allocator("enum",
+                       allocation_problem(Load("ghobadi2020-config3.json"), geom::Space::kTorque));
+      },
       ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
 }
 
@@ -188,16 +192,16 @@ TEST(Allocators, EnumSearchesSpheresChannelsAsIndependentBlocks) {
       channel.thrusters.push_back(spheres.thrusters[members[k]]);
       if (members[k] == 9) failed.push_back(k);
     }
-    const Allocation b = make_allocator("enum", allocation_problem(channel, geom::Space::kWrench,
-                                                                   failed),
-                                        options)
-                             ->allocate(wrench);
+    const Allocation b =
+        make_allocator("enum", allocation_problem(channel, geom::Space::kWrench, failed), options)
+            ->allocate(wrench);
     for (int k = 0; k < 4; ++k) EXPECT_EQ(a.thrust_N[members[k]], b.thrust_N[k]) << members[k];
   }
   EXPECT_EQ(a.thrust_N[9], 0.0);
   // A brute-force check of one channel: no level pair has a smaller weighted error.
   const double w = options.enum_axis_weights[4];
-  const double best = std::pow(a.achieved[0] - wrench[0], 2) + w * std::pow(a.achieved[4] - wrench[4], 2);
+  const double best =
+      std::pow(a.achieved[0] - wrench[0], 2) + w * std::pow(a.achieved[4] - wrench[4], 2);
   for (int p = -20; p <= 20; ++p) {
     for (int q = -20; q <= 20; ++q) {
       const double f = 0.12 * (p + q) / 20.0;
@@ -239,8 +243,9 @@ TEST(Allocators, LpCostAndQpWeightsSteerTheSolution) {
 TEST(Allocators, UnknownNameAndSpaces) {
   const geom::Layout layout = Load("ghobadi2020-config3.json");
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
-  EXPECT_THAT([&] { make_allocator("magic", problem); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("make_allocator(name)")));
+  EXPECT_THAT(
+      [&] { make_allocator("magic", problem); },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("make_allocator(name)")));
   EXPECT_THROW(allocation_problem(layout, geom::Space::kForce), geom::InputError);
 }
 

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "alloc/compare.h"
 #include "geom/layout_json.h"
 #include "tests/test_support.h"
 
@@ -43,7 +44,8 @@ TEST(AllocatorReach, PinvExactPolytopeAgreesWithSamplingWithinOnePercent) {
     const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
     const AllocatorReach exact = allocator_reach("pinv", problem, ams);
     EXPECT_EQ(exact.method, "exact polytope");
-    const AllocatorReach sampled = sampled_reach(*make_allocator("pinv", problem), problem, ams, 2000);
+    const AllocatorReach sampled =
+        sampled_reach(*make_allocator("pinv", problem), problem, ams, 2000);
     EXPECT_NEAR(sampled.volume, exact.volume, 0.01 * exact.volume);
     EXPECT_NEAR(sampled.inscribed_radius, exact.inscribed_radius, 0.02 * exact.inscribed_radius);
   }
@@ -104,8 +106,46 @@ TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {
   geom::AttainableSetOptions options;
   options.failed = {config2.index_of("1"), config2.index_of("8")};
   const geom::AttainableSet ams = geom::attainable_set(config2, options);
-  const AllocationProblem problem = allocation_problem(config2, geom::Space::kTorque, options.failed);
+  const AllocationProblem problem =
+      allocation_problem(config2, geom::Space::kTorque, options.failed);
   EXPECT_EQ(allocator_reach("lp", problem, ams, 50).volume, 0.0);
+}
+
+// The comparison (alloc/compare.h): one row per allocator, in allocator_names() order, against
+// the exact set; each row is what allocator_reach gives alone; a row that cannot apply says why in
+// the library's words, naming no option.
+TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
+  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 400);
+  EXPECT_EQ(c.ams.volume, geom::attainable_set(layout, {}).volume);
+  ASSERT_EQ(c.rows.size(), allocator_names().size());
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    EXPECT_EQ(c.rows[k].name, allocator_names()[k]);
+    if (c.rows[k].name == "enum" || !c.rows[k].reach) continue;
+    EXPECT_EQ(c.rows[k].reach->volume, allocator_reach(c.rows[k].name, problem, c.ams, 400).volume)
+        << c.rows[k].name;
+  }
+  // 24 independent thrusters: more enumeration commands than a comparison searches.
+  std::vector<Eigen::Vector3d> columns;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  geom::Layout many;
+  many.source = "many";
+  for (int i = 0; i < 24; ++i) {
+    geom::Thruster t;
+    t.id = std::to_string(i + 1);
+    t.torque_arm_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t.max_thrust_N = 1;
+    many.thrusters.push_back(t);
+  }
+  const AllocatorComparison big = compare_allocators(many, geom::Space::kTorque, {}, 50);
+  for (const AllocatorComparisonRow& row : big.rows) {
+    if (row.name != "enum") continue;
+    EXPECT_FALSE(row.reach);
+    EXPECT_THAT(row.skipped, ::testing::StartsWith("expected "));
+    EXPECT_THAT(row.skipped, ::testing::Not(::testing::HasSubstr("make_allocator")));
+  }
 }
 
 }  // namespace

@@ -3,21 +3,20 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
-#include "tests/bench/random_layout.h"
-
 #include <random>
 
 #include "geom/attainable_set.h"
 #include "geom/polytope_check.h"
 #include "geom/redundancy.h"
+#include "tests/bench/random_layout.h"
 
 namespace thrustspace::geom {
 namespace {
 
 using bench::RandomLayout;
 
-// What attainable_set does: the fixed-width fast path for these generic layouts ("limbs": 10 P + G of
-// the instantiation, 0 if the GMP engine answered), bit for bit the GMP engine's result.
+// What attainable_set does: the fixed-width fast path for these generic layouts ("limbs": 10 P + G
+// of the instantiation, 0 if the GMP engine answered), bit for bit the GMP engine's result.
 void BM_ExactAttainableSet(benchmark::State& state) {
   const Layout layout = RandomLayout(static_cast<int>(state.range(0)), 42);
   int facets = 0;

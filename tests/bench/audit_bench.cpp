@@ -3,13 +3,12 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
-#include "tests/bench/random_layout.h"
-
 #include <cmath>
 #include <random>
 
 #include "geom/audit.h"
 #include "geom/layout_json.h"
+#include "tests/bench/random_layout.h"
 
 namespace thrustspace::geom {
 namespace {

@@ -3,11 +3,10 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
-#include "tests/bench/random_layout.h"
-
 #include <random>
 
 #include "reliability/layout_reliability.h"
+#include "tests/bench/random_layout.h"
 
 namespace thrustspace::reliability {
 namespace {

@@ -45,7 +45,10 @@ void BM_LinePlot40000Points(benchmark::State& state) {
     s.x.push_back(i * 0.01);
     s.y.push_back(std::sin(i * 0.001) + 0.01 * std::sin(i * 0.7));
   }
-  const LineFigure figure{"t", "time [s]", {Panel{"a", {s}, std::nullopt, {}}, Panel{"b", {s}, std::nullopt, {}}, Panel{"c", {s}, std::nullopt, {}}}};
+  const LineFigure figure{"t",
+                          "time [s]",
+                          {Panel{"a", {s}, std::nullopt, {}}, Panel{"b", {s}, std::nullopt, {}},
+                           Panel{"c", {s}, std::nullopt, {}}}};
   for (auto _ : state) benchmark::DoNotOptimize(line_plot_png(figure).size());
 }
 BENCHMARK(BM_LinePlot40000Points)->Unit(benchmark::kMillisecond);

@@ -11,7 +11,8 @@
 namespace {
 
 void BM_ReportConfig3(benchmark::State& state) {
-  const std::string out = (std::filesystem::temp_directory_path() / "thrustspace_report_bench").string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "thrustspace_report_bench").string();
   const std::string command = std::string("'") + THRUSTSPACE_CLI + "' report '" +
                               THRUSTSPACE_LAYOUTS_DIR + "/ghobadi2020-config3.json' --out '" + out +
                               "' > /dev/null 2>&1";

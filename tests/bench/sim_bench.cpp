@@ -11,7 +11,8 @@ namespace thrustspace::alloc::sim {
 namespace {
 
 void BM_Simulate400s(benchmark::State& state, const char* allocator, const char* config) {
-  const geom::Layout layout = geom::load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/" + config);
+  const geom::Layout layout =
+      geom::load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/" + config);
   Scenario scenario;
   scenario.allocator = allocator;
   for (auto _ : state) {

@@ -3,10 +3,10 @@
 //   build/tests/bench/six_dof_bench
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "alloc/sim/six_dof.h"
 #include "geom/layout_json.h"

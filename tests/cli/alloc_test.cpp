@@ -10,16 +10,16 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 TEST(AllocCommand, KeysAndExactTorque) {
   const TempDir dir;
   for (const char* allocator : {"pinv", "rpi", "direct", "lp", "qp"}) {
     SCOPED_TRACE(allocator);
-    const CliResult r = RunIn(dir, "alloc '" + LayoutPath("ghobadi2020-config3.json") +
-                                       "' --allocator " + allocator +
-                                       " --torque 0.1,0.05,-0.02 --json");
+    const CliResult r =
+        RunIn(dir, "alloc '" + LayoutPath("ghobadi2020-config3.json") + "' --allocator " +
+                       allocator + " --torque 0.1,0.05,-0.02 --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json a = json::parse(r.out);
     EXPECT_EQ(a["status"], "exact");
@@ -32,8 +32,8 @@ TEST(AllocCommand, KeysAndExactTorque) {
 TEST(AllocCommand, SaturatedAndFailuresAndBadVectors) {
   const TempDir dir;
   const std::string layout = LayoutPath("ghobadi2020-config2.json");
-  const json far =
-      json::parse(RunIn(dir, "alloc '" + layout + "' --allocator direct --torque 9,0,0 --json").out);
+  const json far = json::parse(
+      RunIn(dir, "alloc '" + layout + "' --allocator direct --torque 9,0,0 --json").out);
   EXPECT_EQ(far["status"], "saturated");
   const json failed = json::parse(
       RunIn(dir, "alloc '" + layout + "' --allocator lp --torque 0.01,0,0 --fail 2 --json").out);
@@ -66,7 +66,8 @@ TEST(CompareCommand, PinvIsTheSmallestOnConfig3) {
   EXPECT_EQ(pinv, smallest);
   // Paper 1 sized its thrusters on the generalised inverse's set, the smallest: pinv needs the
   // most thrust for the 0.1 N·m sphere after two failures.
-  EXPECT_GT(c["required_thrust_N"]["pinv"].get<double>(), c["required_thrust_N"]["lp"].get<double>());
+  EXPECT_GT(c["required_thrust_N"]["pinv"].get<double>(),
+            c["required_thrust_N"]["lp"].get<double>());
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 json RunJson(const TempDir& dir, const std::string& arguments, int expected_exit = 0) {
   const CliResult result = RunIn(dir, arguments);
@@ -51,8 +51,8 @@ TEST(AmsCommand, FailureSubsetByIdsAndVerify) {
 
 TEST(AmsCommand, WrenchSpaceWithForceScale) {
   const TempDir dir;
-  const json ams = RunJson(dir, "ams '" + LayoutPath("spheres.json") +
-                                    "' --space wrench --force-scale 0.1 --json");
+  const json ams = RunJson(
+      dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --force-scale 0.1 --json");
   EXPECT_EQ(ams["ambient_dimension"], 6);
   EXPECT_EQ(ams["dimension"], 6);
   EXPECT_EQ(ams["force_scale_m"], 0.1);
@@ -62,17 +62,16 @@ TEST(AmsCommand, WrenchSpaceWithForceScale) {
 
 TEST(AmsCommand, MatrixFormLayoutHasNoForceSpace) {
   const TempDir dir;
-  const CliResult result =
-      RunCli("ams '" + LayoutPath("ghobadi2020-config1.json") + "' --space force",
-             dir.File("stderr.txt"));
+  const CliResult result = RunCli(
+      "ams '" + LayoutPath("ghobadi2020-config1.json") + "' --space force", dir.File("stderr.txt"));
   EXPECT_EQ(result.exit_code, 3);
   EXPECT_THAT(result.err, HasSubstr("force_direction"));
 }
 
 TEST(AmsCommand, UnknownFailIdExits3NamingTheFlag) {
   const TempDir dir;
-  const CliResult result = RunCli(
-      "ams '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,9", dir.File("stderr.txt"));
+  const CliResult result = RunCli("ams '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,9",
+                                  dir.File("stderr.txt"));
   EXPECT_EQ(result.exit_code, 3);
   EXPECT_THAT(result.err, HasSubstr("--fail"));
   EXPECT_THAT(result.err, HasSubstr("\"9\""));
@@ -91,11 +90,11 @@ TEST(AmsCommand, HumanReadableSummary) {
 
 TEST(RedundancyCommand, PaperLevelsAndCutSets) {
   const TempDir dir;
-  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config1.json") + "' --json")
-                ["redundancy_level"],
+  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config1.json") +
+                             "' --json")["redundancy_level"],
             2);
-  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config3.json") + "' --json")
-                ["redundancy_level"],
+  EXPECT_EQ(RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config3.json") +
+                             "' --json")["redundancy_level"],
             2);
   const json config2 =
       RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --json");
@@ -110,8 +109,8 @@ TEST(RedundancyCommand, PaperLevelsAndCutSets) {
 
 TEST(RedundancyCommand, AfterFailures) {
   const TempDir dir;
-  const json after = RunJson(
-      dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,8 --json");
+  const json after =
+      RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,8 --json");
   EXPECT_EQ(after["redundancy_level"], -1);
   EXPECT_EQ(after["positively_spanning"], false);
 }

@@ -15,8 +15,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 std::vector<std::string> Lines(const std::string& path) {
   std::ifstream file(path);
@@ -30,10 +30,10 @@ TEST(AuditCommand, Config3SummaryKeysAndTable9) {
   const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json s = json::parse(r.out);
-  for (const char* key : {"thrusters", "subsets_checked", "redundancy_level",
-                          "active_states_by_failures", "minimal_cut_sets",
-                          "worst_inscribed_radius_by_failures", "required_thrust_N",
-                          "covered_states_by_failures"}) {
+  for (const char* key :
+       {"thrusters", "subsets_checked", "redundancy_level", "active_states_by_failures",
+        "minimal_cut_sets", "worst_inscribed_radius_by_failures", "required_thrust_N",
+        "covered_states_by_failures"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
   EXPECT_EQ(s["active_states_by_failures"], json({1, 8, 28, 40, 20, 0, 0, 0, 0}));
@@ -50,8 +50,8 @@ TEST(AuditCommand, PerSubsetJsonlAndCsv) {
   const TempDir dir;
   const std::string jsonl = dir.File("subsets.jsonl");
   const std::string csv = dir.File("subsets.csv");
-  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' --jsonl '" +
-                                   jsonl + "' --csv '" + csv + "'");
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") +
+                                     "' --jsonl '" + jsonl + "' --csv '" + csv + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> lines = Lines(jsonl);
   ASSERT_EQ(lines.size(), 256u);
@@ -89,7 +89,7 @@ TEST(AuditCommand, VerifyAllSubsetsAndASample) {
   EXPECT_EQ(json::parse(all.out)["verified"]["mismatches"], 0);
   EXPECT_THAT(all.err, HasSubstr("0 mismatches"));
   const CliResult sample = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config1.json") +
-                                        "' --verify --verify-sample 40 --seed 3 --json");
+                                          "' --verify --verify-sample 40 --seed 3 --json");
   ASSERT_EQ(sample.exit_code, 0) << sample.err;
   EXPECT_EQ(json::parse(sample.out)["verified"]["checked"], 40);
 }
@@ -97,7 +97,7 @@ TEST(AuditCommand, VerifyAllSubsetsAndASample) {
 TEST(AuditCommand, BatchOfLayoutsAndFolders) {
   const TempDir dir;
   const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' '" +
-                                   LayoutPath("ghobadi2020-config3.json") + "'");
+                                     LayoutPath("ghobadi2020-config3.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::vector<json> summaries;
@@ -131,9 +131,11 @@ TEST(AuditCommand, GuardRailForLargeLayouts) {
     thrusters += std::string(i ? "," : "") + "{\"torque_arm_m\": [" + std::to_string(i % 3 == 0) +
                  ", " + std::to_string(i % 3 == 1) + ", " + std::to_string(i % 3 == 2) + "]}";
   }
-  const std::string layout = dir.Write(
-      "big.json", "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
-                  "\"thrusters\": [" + thrusters + "]}");
+  const std::string layout =
+      dir.Write("big.json",
+                "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                "\"thrusters\": [" +
+                    thrusters + "]}");
   const CliResult refused = RunIn(dir, "audit '" + layout + "'");
   EXPECT_EQ(refused.exit_code, 3);
   EXPECT_THAT(refused.err, HasSubstr("--max-failures"));
@@ -144,7 +146,7 @@ TEST(AuditCommand, GuardRailForLargeLayouts) {
 TEST(AuditCommand, BadOutputPathExits3WithoutWork) {
   const TempDir dir;
   const CliResult r = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") +
-                                   "' --jsonl /nonexistent/folder/out.jsonl");
+                                     "' --jsonl /nonexistent/folder/out.jsonl");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.err, HasSubstr("/nonexistent/folder/out.jsonl"));
   EXPECT_TRUE(r.out.empty());
@@ -154,7 +156,7 @@ TEST(AuditCommand, BatchRefusesPerSubsetFiles) {
   const TempDir dir;
   const CliResult r =
       RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config2.json") + "' '" +
-                   LayoutPath("ghobadi2020-config3.json") + "' --jsonl '" + dir.File("x") + "'");
+                     LayoutPath("ghobadi2020-config3.json") + "' --jsonl '" + dir.File("x") + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir.File("x")));
 }
@@ -169,9 +171,11 @@ TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
                  ", " + std::to_string(std::sin(a) * std::cos(b)) + ", " +
                  std::to_string(std::sin(a) * std::sin(b)) + "]}";
   }
-  const std::string layout = dir.Write(
-      "long.json", "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
-                   "\"thrusters\": [" + thrusters + "]}");
+  const std::string layout =
+      dir.Write("long.json",
+                "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                "\"thrusters\": [" +
+                    thrusters + "]}");
   const std::string out = dir.File("out.jsonl");
   // The sign that the handler is in place is the temporary output file, created after it (a
   // background job of a non-interactive sh starts with SIGINT ignored until the audit installs its
@@ -180,7 +184,9 @@ TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
   const std::string script = "'" + std::string(THRUSTSPACE_CLI) + "' audit '" + layout +
                              "' --jsonl '" + out + "' 2>'" + dir.File("err") +
                              "' & pid=$!; while kill -0 $pid 2>/dev/null && "
-                             "[ -z \"$(ls -a '" + dir.path().string() + "' | grep -F .tmp.)\" ]; do sleep 0.01; done; "
+                             "[ -z \"$(ls -a '" +
+                             dir.path().string() +
+                             "' | grep -F .tmp.)\" ]; do sleep 0.01; done; "
                              "kill -INT $pid; wait $pid; echo $?";
   FILE* pipe = ::popen(script.c_str(), "r");  // popen runs the script with sh
   ASSERT_NE(pipe, nullptr);

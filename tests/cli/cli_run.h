@@ -22,13 +22,15 @@ struct CliResult {
 inline CliResult RunCli(const std::string& arguments, const std::string& err_file,
                         const std::string& environment = "") {
   const std::string command = (environment.empty() ? "" : "env " + environment + " ") + "'" +
-                              THRUSTSPACE_CLI + "' " + arguments + " 2> '" + err_file + "'; exit $?";
+                              THRUSTSPACE_CLI + "' " + arguments + " 2> '" + err_file +
+                              "'; exit $?";
   CliResult result;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer;
   std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
   const int status = ::pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream err(err_file);

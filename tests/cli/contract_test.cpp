@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 
@@ -37,7 +37,8 @@ TEST(CliContract, EveryCommandTakesJson) {
   const TempDir dir;
   const std::set<std::string> commands = Commands(dir);
   EXPECT_GE(commands.size(), 14u);
-  for (const char* expected : {"info", "ams", "audit", "render", "render-layout", "report", "simulate-6dof"}) {
+  for (const char* expected :
+       {"info", "ams", "audit", "render", "render-layout", "report", "simulate-6dof"}) {
     EXPECT_TRUE(commands.count(expected)) << expected;
   }
   for (const std::string& command : commands) {
@@ -78,7 +79,8 @@ std::string HelpOf(const TempDir& dir, const std::string& command, const std::st
   std::size_t end = help.out.find("\n  -", at + 1);
   const std::size_t blank = help.out.find("\n\n", at + 1);
   if (blank < end) end = blank;
-  std::string entry = help.out.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
+  std::string entry =
+      help.out.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
   entry = std::regex_replace(entry, std::regex("\\s+"), " ");
   return entry;
 }
@@ -116,7 +118,8 @@ TEST(CliContract, EveryCommandThatPrintsAVerdictTakesStrict) {
 }
 
 // config3 with its mission changed.
-std::string Config3With(const TempDir& dir, const std::string& name, const nlohmann::json& mission) {
+std::string Config3With(const TempDir& dir, const std::string& name,
+                        const nlohmann::json& mission) {
   std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
   nlohmann::json layout = nlohmann::json::parse(in);
   for (const auto& [key, value] : mission.items()) layout["mission"][key] = value;
@@ -134,7 +137,10 @@ TEST(CliContract, StrictExitsOneWhenTheVerdictIsNotMet) {
   EXPECT_EQ(RunIn(dir, "ams " + config3 + " --sphere 0.01 --strict").exit_code, 0);
   // redundancy and reliability: a mission asking more than config3 gives.
   const std::string demanding =
-      "'" + Config3With(dir, "demanding.json", {{"redundancy_level", 5}, {"target_reliability", 0.999999999}}) + "'";
+      "'" +
+      Config3With(dir, "demanding.json",
+                  {{"redundancy_level", 5}, {"target_reliability", 0.999999999}}) +
+      "'";
   EXPECT_EQ(RunIn(dir, "redundancy " + demanding).exit_code, 0);
   EXPECT_EQ(RunIn(dir, "redundancy " + demanding + " --strict").exit_code, 1);
   EXPECT_EQ(RunIn(dir, "redundancy " + config3 + " --strict").exit_code, 0);

@@ -31,8 +31,10 @@ TEST(Determinism, AuditRenderAndReportTwiceGiveTheSameBytes) {
     fs::create_directories(d);
     ASSERT_EQ(RunIn(dir, "audit '" + config1 + "' --jsonl '" + d + "/audit.jsonl'").exit_code, 0);
 #ifdef THRUSTSPACE_HAS_OSMESA
-    ASSERT_EQ(RunIn(dir, "render '" + config3 + "' --fail 2,3 --allocator lp --size 400x400 --out '" +
-                             d + "/ams.png'").exit_code, 0);
+    ASSERT_EQ(RunIn(dir, "render '" + config3 +
+                             "' --fail 2,3 --allocator lp --size 400x400 --out '" + d + "/ams.png'")
+                  .exit_code,
+              0);
 #endif
     ASSERT_EQ(RunIn(dir, "report '" + config3 + "' --out '" + d + "/report'").exit_code, 0);
   }

@@ -13,7 +13,8 @@ namespace thrustspace::testing {
 inline std::map<std::string, std::string> Snapshot(const std::string& folder) {
   std::map<std::string, std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.is_regular_file()) files[entry.path().filename().string()] = ReadBytes(entry.path().string());
+    if (entry.is_regular_file())
+      files[entry.path().filename().string()] = ReadBytes(entry.path().string());
   }
   return files;
 }

@@ -11,8 +11,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 json InfoJson(const TempDir& dir, const std::string& layout) {
   const CliResult result = RunIn(dir, "info '" + LayoutPath(layout) + "' --json");
@@ -22,9 +22,9 @@ json InfoJson(const TempDir& dir, const std::string& layout) {
 
 TEST(InfoCommand, PaperConfigurationsHaveRank3AndAnAllEqualPositiveNullVector) {
   const TempDir dir;
-  for (const auto& [file, n] : {std::pair{"ghobadi2020-config1.json", 18},
-                                std::pair{"ghobadi2020-config2.json", 8},
-                                std::pair{"ghobadi2020-config3.json", 8}}) {
+  for (const auto& [file, n] :
+       {std::pair{"ghobadi2020-config1.json", 18}, std::pair{"ghobadi2020-config2.json", 8},
+        std::pair{"ghobadi2020-config3.json", 8}}) {
     SCOPED_TRACE(file);
     const json info = InfoJson(dir, file);
     EXPECT_EQ(info["thrusters"], n);
@@ -64,8 +64,7 @@ TEST(InfoCommand, HumanReadableSummaryNamesTheTest) {
 
 TEST(InfoCommand, InvalidInputExits3WithFileAndFieldOnStderr) {
   const TempDir dir;
-  const std::string bad = dir.Write(
-      "bad.json", R"({"format": "thrustspace-layout/1",
+  const std::string bad = dir.Write("bad.json", R"({"format": "thrustspace-layout/1",
                       "thrusters": [{"torque_arm_m": [1, 0, 0], "max_thrust_N": 1},
                                     {"torque_arm_m": [0, 1, 0], "max_thrust_N": "x"},
                                     {"torque_arm_m": [0, 0, 1], "max_thrust_N": 1},
@@ -125,8 +124,8 @@ TEST(InfoCommand, SceneFlagsReachTheLoader) {
       "scenes": [{"nodes": [0]}],
       "nodes": [{"name": "jet7", "translation": [300, 0, 0], "extras": {"max_thrust_N": 1}}]})");
   const CliResult result = RunIn(dir, "info '" + scene +
-                                        "' --json --thruster-prefix jet --thrust-axis -y "
-                                        "--mesh-scale 0.001");
+                                          "' --json --thruster-prefix jet --thrust-axis -y "
+                                          "--mesh-scale 0.001");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const json info = json::parse(result.out);
   EXPECT_EQ(info["ids"][0], "7");

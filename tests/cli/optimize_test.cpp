@@ -11,16 +11,18 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
   const TempDir dir;
   const std::string out = dir.File("opt");
-  const CliResult r = RunIn(dir, "optimize --thrusters 8 --redundancy 2 --population 100 --generations 20 "
-                                 "--polish 100 --seed 5 --threads 2 --reference '" +
-                                     LayoutPath("ghobadi2020-config3.json") + "' --out '" + out + "' --json");
+  const CliResult r =
+      RunIn(dir,
+            "optimize --thrusters 8 --redundancy 2 --population 100 --generations 20 "
+            "--polish 100 --seed 5 --threads 2 --reference '" +
+                LayoutPath("ghobadi2020-config3.json") + "' --out '" + out + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json front = json::parse(r.out);
   EXPECT_EQ(json::parse(ReadBytes(out + "/front.json")), front);
@@ -39,14 +41,16 @@ TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
     EXPECT_EQ(a["active_states_by_failures"], member["active_states_by_failures"]);
     EXPECT_GE(a["redundancy_level"].get<int>(), 2);
     // At the written max thrust (= the required thrust) the sphere is just covered.
-    EXPECT_NEAR(a["required_thrust_N"].get<double>(), member["required_thrust_N"].get<double>(), 1e-9);
+    EXPECT_NEAR(a["required_thrust_N"].get<double>(), member["required_thrust_N"].get<double>(),
+                1e-9);
   }
 }
 
 TEST(OptimizeCommand, BadFlags) {
   const TempDir dir;
   const std::string out = dir.File("opt");
-  for (const char* flags : {"--thrusters 8 --population 30", "--thrusters 40", "--thrusters 8 --redundancy 6"}) {
+  for (const char* flags :
+       {"--thrusters 8 --population 30", "--thrusters 40", "--thrusters 8 --redundancy 6"}) {
     const CliResult r = RunIn(dir, std::string("optimize ") + flags + " --out '" + out + "'");
     EXPECT_EQ(r.exit_code, 3) << flags;
     EXPECT_THAT(r.err, HasSubstr("expected")) << flags;
@@ -60,14 +64,17 @@ TEST(OptimizeCommand, BadFlags) {
 // three different seeds.
 TEST(OptimizeCommand, PaperBudgetFinds97ActiveStatesFromThreeSeeds) {
 #ifdef THRUSTSPACE_SANITIZED
-  GTEST_SKIP() << "3 x 13,000 layout evaluations: run in the Release test job, not under the sanitizers";
+  GTEST_SKIP()
+      << "3 x 13,000 layout evaluations: run in the Release test job, not under the sanitizers";
 #endif
   const TempDir dir;
   for (int seed : {1, 2, 3}) {
     SCOPED_TRACE(seed);
-    const CliResult r = RunIn(dir, "optimize --thrusters 8 --redundancy 2 --population 500 "
-                                   "--generations 25 --polish 0 --seed " + std::to_string(seed) +
-                                       " --out '" + dir.File("s" + std::to_string(seed)) + "' --json");
+    const CliResult r = RunIn(dir,
+                              "optimize --thrusters 8 --redundancy 2 --population 500 "
+                              "--generations 25 --polish 0 --seed " +
+                                  std::to_string(seed) + " --out '" +
+                                  dir.File("s" + std::to_string(seed)) + "' --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json front = json::parse(r.out);
     ASSERT_FALSE(front["front"].empty());

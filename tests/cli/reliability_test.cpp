@@ -11,8 +11,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 TEST(MissionSizeCommand, Paper1Numbers) {
   const TempDir dir;
@@ -58,13 +58,16 @@ TEST(ReliabilityCommand, PaperConfigurationsAndKeys) {
 TEST(ReliabilityCommand, MethodsAgreeAndCurveFile) {
   const TempDir dir;
   const std::string layout = LayoutPath("ghobadi2020-config3.json");
-  const json e = json::parse(RunIn(dir, "reliability '" + layout + "' --method enumeration --json").out);
-  const json c = json::parse(RunIn(dir, "reliability '" + layout + "' --method cut-sets --json").out);
+  const json e =
+      json::parse(RunIn(dir, "reliability '" + layout + "' --method enumeration --json").out);
+  const json c =
+      json::parse(RunIn(dir, "reliability '" + layout + "' --method cut-sets --json").out);
   EXPECT_EQ(e["method"], "enumeration");
   EXPECT_EQ(c["method"], "cut-sets");
   EXPECT_NEAR(e["layout_reliability"].get<double>(), c["layout_reliability"].get<double>(), 1e-12);
   const std::string curve = dir.File("r.csv");
-  ASSERT_EQ(RunIn(dir, "reliability '" + layout + "' --curve '" + curve + "' --points 5").exit_code, 0);
+  ASSERT_EQ(RunIn(dir, "reliability '" + layout + "' --curve '" + curve + "' --points 5").exit_code,
+            0);
   std::ifstream file(curve);
   std::vector<std::string> lines;
   for (std::string line; std::getline(file, line);) lines.push_back(line);

@@ -38,41 +38,49 @@ TEST(RenderCommand, WritesTheFigureDeterministically) {
   const std::string layout = LayoutPath("ghobadi2020-config2.json");
   const std::string a = dir.File("a.png"), b = dir.File("b.png");
   for (const std::string& out : {a, b}) {
-    const CliResult r = RunIn(dir, "render '" + layout + "' --fail 1,8 --allocator lp --sphere 0.1 "
-                                   "--view 30,20 --size 640x480 --out '" + out + "'");
+    const CliResult r = RunIn(dir, "render '" + layout +
+                                       "' --fail 1,8 --allocator lp --sphere 0.1 "
+                                       "--view 30,20 --size 640x480 --out '" +
+                                       out + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(PngSize(ReadBytes(a)), (std::pair{640, 480}));
   EXPECT_EQ(ReadBytes(a), ReadBytes(b));  // same command, same bytes
-  const CliResult nominal =
-      RunIn(dir, "render '" + LayoutPath("ghobadi2020-config3.json") + "' --allocator pinv --out '" +
-                     dir.File("c.png") + "'");
+  const CliResult nominal = RunIn(dir, "render '" + LayoutPath("ghobadi2020-config3.json") +
+                                           "' --allocator pinv --out '" + dir.File("c.png") + "'");
   ASSERT_EQ(nominal.exit_code, 0) << nominal.err;
   EXPECT_EQ(PngSize(ReadBytes(dir.File("c.png"))), (std::pair{1024, 1024}));
   for (const char* view : {"x", "-y", "z"}) {
     EXPECT_EQ(RunIn(dir, "render '" + layout + "' --view " + view + " --size 200x200 --out '" +
-                             dir.File("v.png") + "'").exit_code, 0) << view;
+                             dir.File("v.png") + "'")
+                  .exit_code,
+              0)
+        << view;
   }
 }
 
 TEST(RenderCommand, LayoutFigureForGeometricSceneAndMatrixLayouts) {
   SKIP_WITHOUT_OSMESA();
   const TempDir dir;
-  for (const char* name : {"example-bus.json", "example-bus.gltf", "spheres.json", "ghobadi2020-config1.json"}) {
+  for (const char* name :
+       {"example-bus.json", "example-bus.gltf", "spheres.json", "ghobadi2020-config1.json"}) {
     SCOPED_TRACE(name);
     const std::string out = dir.File(std::string(name) + ".png");
-    const CliResult r = RunIn(dir, "render-layout '" + LayoutPath(name) + "' --size 400x300 --out '" + out + "'");
+    const CliResult r =
+        RunIn(dir, "render-layout '" + LayoutPath(name) + "' --size 400x300 --out '" + out + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(PngSize(ReadBytes(out)), (std::pair{400, 300}));
   }
 }
 
-// Like every command, both take --json: a summary of the figure written, and nothing else on stdout.
+// Like every command, both take --json: a summary of the figure written, and nothing else on
+// stdout.
 TEST(RenderCommand, JsonSummariesOfWhatWasWritten) {
   SKIP_WITHOUT_OSMESA();
   const TempDir dir;
-  const CliResult r = RunIn(dir, "render '" + LayoutPath("ghobadi2020-config2.json") +
-                                     "' --fail 1,8 --size 320x240 --json --out '" + dir.File("a.png") + "'");
+  const CliResult r =
+      RunIn(dir, "render '" + LayoutPath("ghobadi2020-config2.json") +
+                     "' --fail 1,8 --size 320x240 --json --out '" + dir.File("a.png") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json a = nlohmann::json::parse(r.out);
   EXPECT_EQ(a["command"], "render");
@@ -83,8 +91,8 @@ TEST(RenderCommand, JsonSummariesOfWhatWasWritten) {
   EXPECT_EQ(a["failed"], nlohmann::json::parse(R"(["1", "8"])"));
   EXPECT_EQ(a["sphere_radius"], 0.1);  // mission.required_torque_Nm
   EXPECT_EQ(a["space"], "torque");
-  const CliResult l = RunIn(dir, "render-layout '" + LayoutPath("spheres.json") + "' --size 200x200 --json --out '" +
-                                     dir.File("l.png") + "'");
+  const CliResult l = RunIn(dir, "render-layout '" + LayoutPath("spheres.json") +
+                                     "' --size 200x200 --json --out '" + dir.File("l.png") + "'");
   ASSERT_EQ(l.exit_code, 0) << l.err;
   const nlohmann::json b = nlohmann::json::parse(l.out);
   EXPECT_EQ(b["command"], "render-layout");
@@ -115,7 +123,8 @@ TEST(RenderCommand, BadFlagsExitWithoutOutput) {
     EXPECT_THAT(r.err, HasSubstr(c.message));
     EXPECT_FALSE(fs::exists(out));
   }
-  const CliResult missing = RunIn(dir, "render '" + layout + "' --out '" + dir.File("no/x.png") + "'");
+  const CliResult missing =
+      RunIn(dir, "render '" + layout + "' --out '" + dir.File("no/x.png") + "'");
 #ifdef THRUSTSPACE_HAS_OSMESA
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_THAT(missing.err, HasSubstr("expected an output path in an existing folder"));

@@ -14,8 +14,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 std::string Report(const TempDir& dir, const std::string& layout, const std::string& name) {
@@ -38,7 +38,8 @@ TEST(ReportCommand, NoProgressInACapturedLogUnlessAsked) {
   const CliResult silenced =
       RunIn(dir, "--progress report '" + layout + "' --out '" + dir.File("b") + "' --quiet");
   EXPECT_EQ(silenced.exit_code, 2) << "--progress and --quiet exclude each other";
-  const CliResult asked = RunIn(dir, "--progress report '" + layout + "' --out '" + dir.File("c") + "'");
+  const CliResult asked =
+      RunIn(dir, "--progress report '" + layout + "' --out '" + dir.File("c") + "'");
   ASSERT_EQ(asked.exit_code, 0) << asked.err;
   EXPECT_THAT(asked.err, HasSubstr("report: layout\n"));
 }
@@ -49,13 +50,15 @@ TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   const json report = json::parse(ReadBytes(out + "/report.json"));
   EXPECT_EQ(report["format"], "thrustspace-report/1");
   EXPECT_EQ(report["audit"]["redundancy_level"], 2);
-  EXPECT_EQ(report["audit"]["active_states_by_failures"], json::parse("[1, 8, 28, 40, 20, 0, 0, 0, 0]"));
+  EXPECT_EQ(report["audit"]["active_states_by_failures"],
+            json::parse("[1, 8, 28, 40, 20, 0, 0, 0, 0]"));
   EXPECT_NEAR(report["reliability"]["layout_reliability"].get<double>(), 0.999105, 5e-7);
   EXPECT_EQ(report["simulation"]["verdict"], "pass");
   EXPECT_EQ(report["allocators"].size(), 6u);
-  std::vector<std::string> expected = {"active-states.png", "reliability.png", "allocators.png",
-                                       "simulation-euler.png", "simulation-rates.png",
-                                       "simulation-propellant.png", "simulation-firings.png"};
+  std::vector<std::string> expected = {"active-states.png",     "reliability.png",
+                                       "allocators.png",        "simulation-euler.png",
+                                       "simulation-rates.png",  "simulation-propellant.png",
+                                       "simulation-firings.png"};
 #ifdef THRUSTSPACE_HAS_OSMESA
   for (const char* f : {"layout.png", "ams.png", "ams-worst-double-failure.png", "ams-pinv.png"}) {
     expected.push_back(f);
@@ -66,11 +69,14 @@ TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   const std::string md = ReadBytes(out + "/report.md");
   for (const std::string& f : expected) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
-    EXPECT_NE(std::find(report["figures"].begin(), report["figures"].end(), f), report["figures"].end()) << f;
+    EXPECT_NE(std::find(report["figures"].begin(), report["figures"].end(), f),
+              report["figures"].end())
+        << f;
     EXPECT_THAT(html, HasSubstr("src=\"" + f + "\""));
     EXPECT_THAT(md, HasSubstr("](" + f + ")"));
   }
-  for (const auto& f : report["figures"]) EXPECT_TRUE(fs::exists(out + "/" + f.get<std::string>())) << f;
+  for (const auto& f : report["figures"])
+    EXPECT_TRUE(fs::exists(out + "/" + f.get<std::string>())) << f;
   EXPECT_THAT(md, HasSubstr("Redundancy level 2 (mission asks 2: met)"));
 }
 
@@ -89,9 +95,9 @@ TEST(ReportCommand, SameInputSameBytes) {
 
 TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
   const TempDir dir;
-  const std::string layout = dir.Write(
-      "bare.json",
-      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+  const std::string layout =
+      dir.Write("bare.json",
+                R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
           "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
                         {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
                         {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
@@ -107,9 +113,9 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
 // with level 0) exits 1, after the whole report is written; met or not asked, 0.
 TEST(ReportCommand, StrictExitsOneAfterWritingWhenAVerdictIsNotMet) {
   const TempDir dir;
-  const std::string layout = dir.Write(
-      "six.json",
-      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+  const std::string layout =
+      dir.Write("six.json",
+                R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
           "mission": {"redundancy_level": 1},
           "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
                         {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
@@ -132,11 +138,12 @@ TEST(ReportCommand, PreviousReportSurvivesInjectedFaults) {
   const std::map<std::string, std::string> before = Snapshot(target);
   const int files = static_cast<int>(before.size());
   ASSERT_GE(files, 10);
-  for (const std::string& fault : {std::string("write:1"), "write:" + std::to_string(files), std::string("rename:1"),
-                                   "signal:" + std::to_string(files / 2)}) {
+  for (const std::string& fault :
+       {std::string("write:1"), "write:" + std::to_string(files), std::string("rename:1"),
+        "signal:" + std::to_string(files / 2)}) {
     SCOPED_TRACE(fault);
-    const CliResult r =
-        RunIn(dir, "report " + config3 + " --out '" + target + "'", "THRUSTSPACE_INJECT_FAULT=" + fault);
+    const CliResult r = RunIn(dir, "report " + config3 + " --out '" + target + "'",
+                              "THRUSTSPACE_INJECT_FAULT=" + fault);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_EQ(Snapshot(target), before) << "report.html would point at missing figures";
     EXPECT_TRUE(Temporaries(dir.path().string()).empty());
@@ -151,7 +158,9 @@ TEST(ReportCommand, BadOutputFolderLeavesNothing) {
   EXPECT_THAT(r.err, HasSubstr("--out: expected an output folder whose parent exists"));
   EXPECT_FALSE(fs::exists(dir.File("missing")));
   EXPECT_EQ(RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
-                           dir.File("r") + "' --samples 3").exit_code, 3);
+                           dir.File("r") + "' --samples 3")
+                .exit_code,
+            3);
   EXPECT_FALSE(fs::exists(dir.File("r")));
 }
 
@@ -169,7 +178,9 @@ std::string ImagesLoaded(const TempDir& dir, const std::string& html) {
   if (pipe) ::pclose(pipe);
   const std::string key = "data-images-loaded=\"";
   const std::size_t at = dom.find(key);
-  return at == std::string::npos ? "" : dom.substr(at + key.size(), dom.find('"', at + key.size()) - at - key.size());
+  return at == std::string::npos
+             ? ""
+             : dom.substr(at + key.size(), dom.find('"', at + key.size()) - at - key.size());
 }
 #endif
 

@@ -13,8 +13,8 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 #ifdef THRUSTSPACE_SANITIZED
@@ -26,10 +26,11 @@ constexpr int kCoarsePoints = 100;
 std::string CoarseScenario(const TempDir& dir, const std::string& extra = "",
                            int points = kCoarsePoints) {
   static int count = 0;
-  return dir.Write("coarse" + std::to_string(++count) + ".json",
-                   R"({"format": "thrustspace-scenario-6dof/1", "name": "coarse", "grid_points": )" +
-                       std::to_string(points) + R"(, "duration_s": 40, "settling": {"hold_s": 5})" +
-                       extra + "}");
+  return dir.Write(
+      "coarse" + std::to_string(++count) + ".json",
+      R"({"format": "thrustspace-scenario-6dof/1", "name": "coarse", "grid_points": )" +
+          std::to_string(points) + R"(, "duration_s": 40, "settling": {"hold_s": 5})" + extra +
+          "}");
 }
 
 TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
@@ -69,10 +70,9 @@ TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
   EXPECT_EQ(rows, 401);  // every 0.1 s over 40 s, and t = 0
   // The policies were cached: a second run loads them and gives the same bytes.
   const std::string again = dir.File("again");
-  const CliResult second = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") +
-                                          "' --scenario '" + CoarseScenario(dir) +
-                                          "' --fail 9 --policy-cache '" + dir.File("cache") +
-                                          "' --out '" + again + "'");
+  const CliResult second = RunIn(
+      dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" + CoarseScenario(dir) +
+               "' --fail 9 --policy-cache '" + dir.File("cache") + "' --out '" + again + "'");
   ASSERT_EQ(second.exit_code, 0) << second.err;
   EXPECT_THAT(second.out, HasSubstr("loaded"));
   EXPECT_EQ(ReadBytes(out + "/simulation.csv"), ReadBytes(again + "/simulation.csv"));
@@ -81,10 +81,10 @@ TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
 
 TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
   const TempDir dir;
-  const CliResult r = RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
-                                     CoarseScenario(dir) + "' --policy-cache '" +
-                                     THRUSTSPACE_TEST_POLICY_CACHE + "' --strict --out '" +
-                                     dir.File("run") + "'");
+  const CliResult r =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                     CoarseScenario(dir) + "' --policy-cache '" + THRUSTSPACE_TEST_POLICY_CACHE +
+                     "' --strict --out '" + dir.File("run") + "'");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.out, HasSubstr("verdict:            fail"));
 }
@@ -101,16 +101,20 @@ TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
       {spheres + " --fail 12", "12"},
       {spheres + " --scenario '" + CoarseScenario(dir, R"(, "w_mf": 0)") + "'", "w_mf"},
       {spheres + " --scenario '" + CoarseScenario(dir, R"(, "speed": 1)") + "'", "speed"},
-      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "initial_angles_deg": [170, 170, 170])") + "'",
+      {spheres + " --scenario '" +
+           CoarseScenario(dir, R"(, "initial_angles_deg": [170, 170, 170])") + "'",
        "initial_angles_deg"},
-      {spheres + " --scenario '" + CoarseScenario(dir, "", 7) + "'", "grid_points: expected an even"},
+      {spheres + " --scenario '" + CoarseScenario(dir, "", 7) + "'",
+       "grid_points: expected an even"},
       {spheres + " --scenario '" + CoarseScenario(dir, "", 3000) + "'", "400 MB"},
-      {spheres + " --scenario '" + CoarseScenario(dir, R"(, "position": {"horizon_s": 90000})", 400) + "'",
+      {spheres + " --scenario '" +
+           CoarseScenario(dir, R"(, "position": {"horizon_s": 90000})", 400) + "'",
        "shorter horizon"},
   };
   for (const Case& c : cases) {
     const std::string out = dir.File("never");
-    const CliResult r = RunIn(dir, "simulate-6dof " + c.args + " --policy-cache '' --out '" + out + "'");
+    const CliResult r =
+        RunIn(dir, "simulate-6dof " + c.args + " --policy-cache '' --out '" + out + "'");
     EXPECT_EQ(r.exit_code, 3) << c.args << "\n" << r.err;
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
     EXPECT_FALSE(fs::exists(out)) << c.args;
@@ -121,22 +125,25 @@ TEST(Simulate6DofCommand, SpheresIsUnderActuatedAfterAnySingleFailure) {
   // Why this controller exists: in wrench space SPHERES positively spans with all twelve
   // thrusters but with none of the twelve single failures (redundancy level 0).
   const TempDir dir;
-  const CliResult ams = RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  const CliResult ams =
+      RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --json");
   ASSERT_EQ(ams.exit_code, 0) << ams.err;
   EXPECT_EQ(json::parse(ams.out)["origin_interior"], true);
   for (int failed = 0; failed < 12; ++failed) {
-    const CliResult one = RunIn(dir, "ams '" + LayoutPath("spheres.json") +
-                                         "' --space wrench --json --fail " + std::to_string(failed));
+    const CliResult one =
+        RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --json --fail " +
+                       std::to_string(failed));
     ASSERT_EQ(one.exit_code, 0) << one.err;
     const json a = json::parse(one.out);
     EXPECT_EQ(a["origin_interior"], false) << failed;
     EXPECT_EQ(a["inscribed_radius"], 0.0) << failed;
   }
-  const CliResult level = RunIn(dir, "redundancy '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  const CliResult level =
+      RunIn(dir, "redundancy '" + LayoutPath("spheres.json") + "' --space wrench --json");
   ASSERT_EQ(level.exit_code, 0) << level.err;
   EXPECT_EQ(json::parse(level.out)["redundancy_level"], 0);
-  const CliResult audit = RunIn(dir, "audit '" + LayoutPath("spheres.json") +
-                                         "' --space wrench --max-failures 1 --json");
+  const CliResult audit = RunIn(
+      dir, "audit '" + LayoutPath("spheres.json") + "' --space wrench --max-failures 1 --json");
   ASSERT_EQ(audit.exit_code, 0) << audit.err;
   const json s = json::parse(audit.out);
   EXPECT_EQ(s["redundancy_level"], 0);

@@ -13,15 +13,15 @@
 namespace thrustspace::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 TEST(SimulateCommand, WritesCsvPlotsAndSummary) {
   const TempDir dir;
   const std::string out = dir.File("run");
-  const CliResult r = RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
-                                     "' --out '" + out + "' --json");
+  const CliResult r = RunIn(
+      dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" + out + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json summary = json::parse(r.out);  // stdout is one JSON object and nothing else
   for (const char* key : {"verdict", "settling_time_s", "final_error_deg", "propellant_kg",
@@ -69,10 +69,9 @@ TEST(SimulateCommand, ScenarioFileAndFlagsOverride) {
   const std::string scenario = dir.Write("s.json", R"({"format": "thrustspace-scenario/1",
     "name": "short", "duration_s": 60, "target_euler_deg": [5, 0, 0], "allocator": "qp",
     "failures": {"ids": ["2"], "at_s": 10}})");
-  const CliResult r =
-      RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config1.json") + "' --scenario '" +
-                     scenario + "' --allocator rpi --modulator pwm --out '" + dir.File("run") +
-                     "' --json");
+  const CliResult r = RunIn(
+      dir, "simulate '" + LayoutPath("ghobadi2020-config1.json") + "' --scenario '" + scenario +
+               "' --allocator rpi --modulator pwm --out '" + dir.File("run") + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json summary = json::parse(r.out);
   EXPECT_EQ(summary["scenario"], "short");
@@ -91,21 +90,21 @@ TEST(SimulateCommand, BadInputExits3WithoutOutput) {
   struct Case {
     std::string arguments, message;
   };
-  const std::string no_inertia = dir.Write(
-      "no-inertia.json",
-      R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1, "isp_s": 70},
+  const std::string no_inertia =
+      dir.Write("no-inertia.json",
+                R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1, "isp_s": 70},
           "thrusters": [{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
                         {"torque_arm_m": [0, 1, 0]}, {"torque_arm_m": [0, -1, 0]},
                         {"torque_arm_m": [0, 0, 1]}, {"torque_arm_m": [0, 0, -1]}]})");
   const std::string bad_scenario =
       dir.Write("bad.json", R"({"format": "thrustspace-scenario/1", "modulator": {"u_off": 2}})");
-  for (const Case& c : std::vector<Case>{
-           {"'" + layout + "' --fail 1,99 --out '" + out + "'", "--fail"},
-           {"'" + no_inertia + "' --out '" + out + "'", "spacecraft.inertia_kgm2"},
-           {"'" + layout + "' --scenario '" + bad_scenario + "' --out '" + out + "'",
-            "bad.json: modulator.u_off: expected a level in [0, u_on)"},
-           {"'" + layout + "' --out '" + dir.File("missing/run") + "'",
-            "expected an output folder whose parent exists"}}) {
+  for (const Case& c :
+       std::vector<Case>{{"'" + layout + "' --fail 1,99 --out '" + out + "'", "--fail"},
+                         {"'" + no_inertia + "' --out '" + out + "'", "spacecraft.inertia_kgm2"},
+                         {"'" + layout + "' --scenario '" + bad_scenario + "' --out '" + out + "'",
+                          "bad.json: modulator.u_off: expected a level in [0, u_on)"},
+                         {"'" + layout + "' --out '" + dir.File("missing/run") + "'",
+                          "expected an output folder whose parent exists"}}) {
     SCOPED_TRACE(c.arguments);
     const CliResult r = RunIn(dir, "simulate " + c.arguments);
     EXPECT_EQ(r.exit_code, 3) << r.err;
@@ -113,7 +112,8 @@ TEST(SimulateCommand, BadInputExits3WithoutOutput) {
     EXPECT_FALSE(fs::exists(out));
     EXPECT_TRUE(r.out.empty());
   }
-  EXPECT_EQ(RunIn(dir, "simulate '" + layout + "' --allocator magic --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(RunIn(dir, "simulate '" + layout + "' --allocator magic --out '" + out + "'").exit_code,
+            2);
   EXPECT_EQ(RunIn(dir, "simulate '" + layout + "'").exit_code, 2);  // --out is required
   for (const char* flag : {"--duration -5", "--duration 0", "--fail-at -1", "--modulator bang"}) {
     const CliResult r = RunIn(dir, "simulate '" + layout + "' " + flag + " --out '" + out + "'");

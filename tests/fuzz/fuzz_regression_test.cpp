@@ -60,7 +60,8 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
     ++replayed;
   }
   std::vector<fs::path> scenarios = Files(THRUSTSPACE_SCENARIOS_DIR);
-  for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "scenario-seeds")) scenarios.push_back(file);
+  for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "scenario-seeds"))
+    scenarios.push_back(file);
   for (const fs::path& file : scenarios) {
     SCOPED_TRACE(file.string());
     const std::string bytes = ReadBytes(file);
@@ -70,7 +71,8 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
   for (const fs::path& file : Files(fs::path(THRUSTSPACE_FUZZ_DIR) / "fail-seeds")) {
     SCOPED_TRACE(file.string());
     const std::string bytes = ReadBytes(file);
-    EXPECT_NO_THROW(fail_expression_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    EXPECT_NO_THROW(
+        fail_expression_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
     ++replayed;
   }
   EXPECT_GT(replayed, 16);

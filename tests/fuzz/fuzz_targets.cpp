@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "alloc/sim/scenario.h"
+#include "alloc/sim/six_dof_scenario.h"
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
@@ -12,8 +14,6 @@
 #include "geom/layout_json.h"
 #include "geom/redundancy.h"
 #include "geom/scene.h"
-#include "alloc/sim/scenario.h"
-#include "alloc/sim/six_dof_scenario.h"
 
 namespace thrustspace::fuzz {
 namespace {
@@ -86,7 +86,8 @@ void scenario_input(const uint8_t* data, std::size_t size) {
   } catch (const geom::InputError&) {
   }
   try {
-    const alloc::sim::SixDofScenario scenario = alloc::sim::six_dof_scenario_from_json_text(text, "<fuzz>");
+    const alloc::sim::SixDofScenario scenario =
+        alloc::sim::six_dof_scenario_from_json_text(text, "<fuzz>");
     alloc::sim::check_six_dof_scenario(scenario, "<fuzz>");
   } catch (const geom::InputError&) {
   }
@@ -118,7 +119,8 @@ void fail_expression_input(const uint8_t* data, std::size_t size) {
     }
     std::vector<bool> seen(layout.size(), false);
     for (int i : indices) {
-      if (i < 0 || i >= layout.size() || seen[i]) throw std::logic_error("--fail gave a bad or repeated index");
+      if (i < 0 || i >= layout.size() || seen[i])
+        throw std::logic_error("--fail gave a bad or repeated index");
       seen[i] = true;
       if (text.find(layout.thrusters[i].id) == std::string::npos) {
         throw std::logic_error("--fail named a thruster the text does not contain");

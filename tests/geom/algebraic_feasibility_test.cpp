@@ -111,16 +111,15 @@ TEST(AlgebraicFeasibility, ZeroLeverAndDuplicateThrustersDoNotBreakTheTest) {
 TEST(AlgebraicFeasibility, RankIsExactNotATolerance) {
   // The tetrahedron squashed to z = +-1e-300: singular values 1 and 1e-300, so any tolerance on
   // them calls it rank 2; exactly it is rank 3 and still positively spans (a + b + c + d = 0).
-  const Layout squashed =
-      MatrixLayout({{1, 0, 0}, {0, 1, 0}, {-1, -1, 1e-300}, {0, 0, -1e-300}});
+  const Layout squashed = MatrixLayout({{1, 0, 0}, {0, 1, 0}, {-1, -1, 1e-300}, {0, 0, -1e-300}});
   const AlgebraicFeasibility f = algebraic_feasibility(squashed, Space::kTorque);
   EXPECT_EQ(f.rank, 3);
   EXPECT_TRUE(f.is_positively_spanning);
 
   // Doubling is exact in binary, so these columns are exactly parallel: rank 1 ...
-  EXPECT_EQ(algebraic_feasibility(MatrixLayout({{0.1, 0.2, 0.3}, {0.2, 0.4, 0.6}}), Space::kTorque)
-                .rank,
-            1);
+  EXPECT_EQ(
+      algebraic_feasibility(MatrixLayout({{0.1, 0.2, 0.3}, {0.2, 0.4, 0.6}}), Space::kTorque).rank,
+      1);
   // ... while 3 * 0.1 is not 0.3 in binary: the given doubles are not parallel, rank 2.
   EXPECT_EQ(algebraic_feasibility(MatrixLayout({{0.1, 0.2, 0.3}, {0.1 * 3, 0.2 * 3, 0.3 * 3}}),
                                   Space::kTorque)

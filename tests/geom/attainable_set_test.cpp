@@ -81,8 +81,8 @@ TEST(AttainableSet, Config3CoversTheMissionSphereAndConfig2LosesItWithoutThruste
 
 TEST(AttainableSet, SphereOnTheBoundaryIsCoveredExactly) {
   // Opposite unit columns with 0.5 N: the cube [-0.5, 0.5]^3, inscribed radius exactly 0.5.
-  const Layout layout = MatrixLayout(
-      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}, 0.0, 0.5);
+  const Layout layout =
+      MatrixLayout({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}, 0.0, 0.5);
   AttainableSetOptions options;
   options.sphere_radius = 0.5;
   EXPECT_TRUE(*attainable_set(layout, options).sphere_covered);

@@ -43,13 +43,11 @@ void ExpectFastMatchesExact(const Layout& layout, AuditOptions options, uint64_t
 
 TEST(Audit, PaperTable9Configurations2And3) {
   const AuditSummary c2 = audit(Load("ghobadi2020-config2.json"), {});
-  EXPECT_EQ(c2.active_states_by_failures,
-            (std::vector<uint64_t>{1, 8, 16, 8, 2, 0, 0, 0, 0}));
+  EXPECT_EQ(c2.active_states_by_failures, (std::vector<uint64_t>{1, 8, 16, 8, 2, 0, 0, 0, 0}));
   EXPECT_EQ(c2.subsets_checked, 256u);
   EXPECT_EQ(c2.redundancy_level, 1);
   const AuditSummary c3 = audit(Load("ghobadi2020-config3.json"), {});
-  EXPECT_EQ(c3.active_states_by_failures,
-            (std::vector<uint64_t>{1, 8, 28, 40, 20, 0, 0, 0, 0}));
+  EXPECT_EQ(c3.active_states_by_failures, (std::vector<uint64_t>{1, 8, 28, 40, 20, 0, 0, 0, 0}));
   EXPECT_EQ(c3.redundancy_level, 2);
 }
 
@@ -207,8 +205,8 @@ TEST(Audit, GuardRails) {
   for (int i = 0; i < 31; ++i) {
     big.thrusters.push_back(GeometricThruster(std::to_string(i), {1, 0, 0}, {0, 1, 0}));
   }
-  EXPECT_THAT([&] { audit(big, {}); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("AuditOptions::max_failures")));
+  EXPECT_THAT([&] { audit(big, {}); }, ::testing::ThrowsMessage<InputError>(
+                                           ::testing::HasSubstr("AuditOptions::max_failures")));
   AuditOptions limited;
   limited.max_failures = 1;
   EXPECT_EQ(audit(big, limited).subsets_checked, 32u);

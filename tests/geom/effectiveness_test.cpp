@@ -11,8 +11,8 @@
 namespace thrustspace::geom {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::GeometricThruster;
+using ::testing::HasSubstr;
 using testing::MatrixLayout;
 
 TEST(EffectivenessMatrix, TorqueColumnIsLeverArmAboutCentreOfMassCrossDirection) {
@@ -66,7 +66,8 @@ TEST(EffectivenessMatrix, EntriesAreTheExactValueRoundedOnce) {
   Layout layout;
   layout.thrusters = {GeometricThruster("1", {0, 0.3, 0.1}, {0, 3, 1})};
   const Eigen::Vector3d u = *layout.thrusters[0].u_T_B;
-  const __float128 exact = static_cast<__float128>(0.3) * u[2] - static_cast<__float128>(0.1) * u[1];
+  const __float128 exact =
+      static_cast<__float128>(0.3) * u[2] - static_cast<__float128>(0.1) * u[1];
   const double expected = static_cast<double>(exact);
   EXPECT_NE(expected, 0.0);
   EXPECT_EQ(effectiveness_matrix(layout, Space::kTorque)(0, 0), expected);

@@ -5,8 +5,8 @@
 #include <mpfr.h>
 
 #include <algorithm>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <random>
 
 #include "geom/attainable_set.h"
@@ -135,8 +135,8 @@ TEST(FastAttainableSet, GeometricLayoutsInTorqueAndForceSpace) {
 }
 
 TEST(FastAttainableSet, ZeroColumnsAreFreeOnEveryFacetAndFailedOnesAbsent) {
-  const Layout layout = MatrixLayout({{0.3, 0.1, -0.2}, {0, 0, 0}, {-0.1, 0.25, 0.05},
-                                      {0.05, -0.15, 0.3}, {0.2, 0.2, 0.2}});
+  const Layout layout = MatrixLayout(
+      {{0.3, 0.1, -0.2}, {0, 0, 0}, {-0.1, 0.25, 0.05}, {0.05, -0.15, 0.3}, {0.2, 0.2, 0.2}});
   AttainableSetOptions options;
   options.failed = {4};
   ExpectFastAndIdentical(layout, options);
@@ -153,15 +153,15 @@ TEST(FastAttainableSet, ZeroColumnsAreFreeOnEveryFacetAndFailedOnesAbsent) {
 TEST(FastAttainableSet, DegenerateLayoutsAreLeftToTheGmpEngine) {
   // Dyadic columns, so that the sums below are exact and the degeneracies real.
   const Eigen::Vector3d a(0.375, 0.125, -0.25), b(-0.125, 0.25, 0.0625), c(0.0625, -0.1875, 0.375);
-  ExpectFastAndIdentical(MatrixLayout({a, b, c}));                // generic: taken
-  ExpectDeclined(MatrixLayout({a, b, c, 2 * a}));                 // parallel
-  ExpectDeclined(MatrixLayout({a, b, c, -a}));                    // antiparallel
-  ExpectDeclined(MatrixLayout({a, b, c, a}));                     // duplicated
-  ExpectDeclined(MatrixLayout({a, b, c, a + b}));                 // three in one plane
-  ExpectDeclined(MatrixLayout({a, b, a + b, a - 2 * b}));         // rank 2
-  ExpectDeclined(MatrixLayout({a, 2 * a, -a}));                   // rank 1
-  ExpectDeclined(MatrixLayout({a, b}));                           // fewer than three generators
-  ExpectDeclined(MatrixLayout({a, b, c, {3e-30, 0.2, 0.1}}));     // beyond the fixed widths
+  ExpectFastAndIdentical(MatrixLayout({a, b, c}));             // generic: taken
+  ExpectDeclined(MatrixLayout({a, b, c, 2 * a}));              // parallel
+  ExpectDeclined(MatrixLayout({a, b, c, -a}));                 // antiparallel
+  ExpectDeclined(MatrixLayout({a, b, c, a}));                  // duplicated
+  ExpectDeclined(MatrixLayout({a, b, c, a + b}));              // three in one plane
+  ExpectDeclined(MatrixLayout({a, b, a + b, a - 2 * b}));      // rank 2
+  ExpectDeclined(MatrixLayout({a, 2 * a, -a}));                // rank 1
+  ExpectDeclined(MatrixLayout({a, b}));                        // fewer than three generators
+  ExpectDeclined(MatrixLayout({a, b, c, {3e-30, 0.2, 0.1}}));  // beyond the fixed widths
   AttainableSetOptions wrench;
   wrench.space = Space::kWrench;
   std::mt19937 rng(3);
@@ -222,7 +222,8 @@ TEST(WideInt, ArithmeticAndConversionsMatchGmp) {
   mpfr_t f;
   mpfr_init2(f, 53);
   for (int trial = 0; trial < 20000; ++trial) {
-    const int bits_a = 1 + static_cast<int>(rng() % 190), bits_b = 1 + static_cast<int>(rng() % 190);
+    const int bits_a = 1 + static_cast<int>(rng() % 190),
+              bits_b = 1 + static_cast<int>(rng() % 190);
     const Wide<3> a = RandomWide<3>(rng, bits_a);
     const Wide<3> b = RandomWide<3>(rng, bits_b);
     ToMpz(x, a);

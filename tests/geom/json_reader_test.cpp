@@ -20,11 +20,16 @@ using ::testing::ThrowsMessage;
 json RandomValue(std::mt19937& rng, int depth) {
   std::uniform_int_distribution<int> kind(0, depth > 5 ? 4 : 6), count(0, 5), small(-1000, 1000);
   switch (kind(rng)) {
-    case 0: return nullptr;
-    case 1: return small(rng) > 0;
-    case 2: return small(rng);
-    case 3: return small(rng) / 7.0;
-    case 4: return "s" + std::to_string(small(rng));
+    case 0:
+      return nullptr;
+    case 1:
+      return small(rng) > 0;
+    case 2:
+      return small(rng);
+    case 3:
+      return small(rng) / 7.0;
+    case 4:
+      return "s" + std::to_string(small(rng));
     case 5: {
       json a = json::array();
       for (int k = count(rng); k > 0; --k) a.push_back(RandomValue(rng, depth + 1));
@@ -51,14 +56,16 @@ TEST(JsonReader, SameValueAsNlohmannOnRandomDocuments) {
   }
   // Arrays of objects, the shape that nlohmann's callback parser made quadratic.
   json nodes = json::array();
-  for (int k = 0; k < 20000; ++k) nodes.push_back({{"name", "n" + std::to_string(k)}, {"children", {k + 1}}});
+  for (int k = 0; k < 20000; ++k)
+    nodes.push_back({{"name", "n" + std::to_string(k)}, {"children", {k + 1}}});
   const std::string text = json{{"nodes", nodes}}.dump();
   EXPECT_EQ(Parse(text), json::parse(text));
 }
 
 TEST(JsonReader, RefusalsNameThePath) {
-  EXPECT_THAT([] { Parse(R"({"a": {"b": 1, "b": 2}})"); },
-              ThrowsMessage<InputError>(HasSubstr("t.json: a.b: expected each key once in an object")));
+  EXPECT_THAT(
+      [] { Parse(R"({"a": {"b": 1, "b": 2}})"); },
+      ThrowsMessage<InputError>(HasSubstr("t.json: a.b: expected each key once in an object")));
   JsonParseLimits duplicates_allowed;
   duplicates_allowed.unique_keys = false;
   EXPECT_EQ(Parse(R"({"b": 1, "b": 2})", duplicates_allowed)["b"], 2);

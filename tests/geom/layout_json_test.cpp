@@ -84,16 +84,15 @@ TEST(LayoutJson, TwoSidedActuatorAndOwnValuesOverrideDefaults) {
 }
 
 TEST(LayoutJson, MatrixFormWithForceDirectionHasForceSpace) {
-  const Layout layout = Parse(Valid(
-      R"([{"torque_arm_m": [0, 0, 0.3], "force_direction": [0, 2, 0]}])"));
+  const Layout layout =
+      Parse(Valid(R"([{"torque_arm_m": [0, 0, 0.3], "force_direction": [0, 2, 0]}])"));
   EXPECT_TRUE(layout.has_force_directions());
   EXPECT_EQ(*layout.thrusters[0].u_T_B, Eigen::Vector3d(0, 1, 0));
 }
 
 TEST(LayoutJson, MissionSpacecraftAndCentreOfMass) {
-  const Layout layout = Parse(Valid(
-      R"([{"torque_arm_m": [1, 0, 0]}])",
-      R"("center_of_mass_m": [0.01, 0, -0.02],
+  const Layout layout = Parse(Valid(R"([{"torque_arm_m": [1, 0, 0]}])",
+                                    R"("center_of_mass_m": [0.01, 0, -0.02],
          "mission": {"duration_s": 400, "required_torque_Nm": 0.1, "target_reliability": 0.995,
                      "redundancy_level": 2},
          "spacecraft": {"mass_kg": 150, "inertia_kgm2": [[9, 0.1, 0], [0.1, 13, 0], [0, 0, 13]]},)"));
@@ -119,8 +118,7 @@ TEST(LayoutJson, NameDefaultsToFileStemAndMessagesNameTheFile) {
 
 TEST(LayoutJson, SpacecraftMeshIsLoadedRelativeToTheLayout) {
   const testing::TempDir dir;
-  dir.Write("box.obj",
-            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  dir.Write("box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
   const std::string path = dir.Write(
       "l.json", Valid(R"([{"torque_arm_m": [1, 0, 0]}])", R"("spacecraft": {"mesh": "box.obj"},)"));
   const Layout layout = layout_from_json_file(path);
@@ -162,14 +160,13 @@ INSTANTIATE_TEST_SUITE_P(
     Catalogue, LayoutJsonBadInput,
     ::testing::Values(
         BadCase{"truncated", Valid().substr(0, 80), "well-formed JSON", "parse error"},
-        BadCase{"nan_literal", One(R"("torque_arm_m": [NaN, 0, 0])"), "well-formed JSON",
-                "line"},
+        BadCase{"nan_literal", One(R"("torque_arm_m": [NaN, 0, 0])"), "well-formed JSON", "line"},
         BadCase{"infinity_overflow", One(R"("torque_arm_m": [1e400, 0, 0])"), "well-formed JSON",
                 "overflow"},
         BadCase{"root_not_object", "[1, 2]", "expected an object", "array"},
         BadCase{"format_missing", R"({"thrusters": []})", "format", "thrustspace-layout/1"},
-        BadCase{"format_wrong", R"({"format": "thrustspace-layout/2", "thrusters": []})",
-                "format", "thrustspace-layout/1"},
+        BadCase{"format_wrong", R"({"format": "thrustspace-layout/2", "thrusters": []})", "format",
+                "thrustspace-layout/1"},
         BadCase{"unknown_top_key", Valid("[{" + kArm + "}]", R"("mision": {},)"), "mision",
                 "one of the keys"},
         BadCase{"duplicate_top_key", Valid("[{" + kArm + "}]", R"("name": "again",)"), "name",
@@ -216,9 +213,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "defaults.max_thrust", "one of the keys"},
         BadCase{"direction_zero", One(R"("position_m": [1, 0, 0], "direction": [0, 0, 0])"),
                 "thrusters[0].direction", "non-zero length"},
-        BadCase{"direction_two_components",
-                One(R"("position_m": [1, 0, 0], "direction": [0, 1])"), "thrusters[0].direction",
-                "an array of 3 numbers"},
+        BadCase{"direction_two_components", One(R"("position_m": [1, 0, 0], "direction": [0, 1])"),
+                "thrusters[0].direction", "an array of 3 numbers"},
         BadCase{"direction_component_string",
                 One(R"("position_m": [1, 0, 0], "direction": [0, "1", 0])"),
                 "thrusters[0].direction[1]", "a number"},
@@ -242,28 +238,30 @@ INSTANTIATE_TEST_SUITE_P(
                 "thrusters[0].force_direction", "non-zero length"},
         BadCase{"torque_arm_null", One(R"("torque_arm_m": null)"), "thrusters[0].torque_arm_m",
                 "an array of 3 numbers"},
-        BadCase{"duplicate_id",
-                Valid(R"([{"id": "7", "torque_arm_m": [1,0,0]}, {"id": "7", "torque_arm_m": [0,1,0]}])"),
-                "thrusters[1].id", "a unique id (thrusters[0] has it already)"},
+        BadCase{
+            "duplicate_id",
+            Valid(
+                R"([{"id": "7", "torque_arm_m": [1,0,0]}, {"id": "7", "torque_arm_m": [0,1,0]}])"),
+            "thrusters[1].id", "a unique id (thrusters[0] has it already)"},
         BadCase{"id_not_string", One(R"("id": 3, "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
                 "a string"},
         BadCase{"id_empty", One(R"("id": "", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
                 "an id of 1 to 64 letters"},
-        BadCase{"id_with_comma", One(R"("id": "1,2", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
-                "no commas, quotes"},
-        BadCase{"id_with_quote", One(R"("id": "a\"b", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
-                "no commas, quotes"},
-        BadCase{"id_with_newline", One(R"("id": "a\nb", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
-                "\\x0a"},
-        BadCase{"id_with_nul", One(R"("id": "a\u0000b", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
-                "\\x00"},
-        BadCase{"id_with_colon", One(R"("id": "3:on", "torque_arm_m": [1, 0, 0])"), "thrusters[0].id",
-                "colons"},
+        BadCase{"id_with_comma", One(R"("id": "1,2", "torque_arm_m": [1, 0, 0])"),
+                "thrusters[0].id", "no commas, quotes"},
+        BadCase{"id_with_quote", One(R"("id": "a\"b", "torque_arm_m": [1, 0, 0])"),
+                "thrusters[0].id", "no commas, quotes"},
+        BadCase{"id_with_newline", One(R"("id": "a\nb", "torque_arm_m": [1, 0, 0])"),
+                "thrusters[0].id", "\\x0a"},
+        BadCase{"id_with_nul", One(R"("id": "a\u0000b", "torque_arm_m": [1, 0, 0])"),
+                "thrusters[0].id", "\\x00"},
+        BadCase{"id_with_colon", One(R"("id": "3:on", "torque_arm_m": [1, 0, 0])"),
+                "thrusters[0].id", "colons"},
         BadCase{"centre_of_mass_short", Valid("[{" + kArm + "}]", R"("center_of_mass_m": [0, 0],)"),
                 "center_of_mass_m", "an array of 3 numbers"},
         BadCase{"mission_duration_zero",
-                Valid("[{" + kArm + "}]", R"("mission": {"duration_s": 0},)"),
-                "mission.duration_s", "a duration > 0"},
+                Valid("[{" + kArm + "}]", R"("mission": {"duration_s": 0},)"), "mission.duration_s",
+                "a duration > 0"},
         BadCase{"mission_reliability_above_one",
                 Valid("[{" + kArm + "}]", R"("mission": {"target_reliability": 1.5},)"),
                 "mission.target_reliability", "strictly between 0 and 1"},
@@ -271,26 +269,31 @@ INSTANTIATE_TEST_SUITE_P(
                 Valid("[{" + kArm + "}]", R"("mission": {"redundancy_level": 1.5},)"),
                 "mission.redundancy_level", "an integer"},
         BadCase{"mission_unknown_key",
-                Valid("[{" + kArm + "}]", R"("mission": {"duration": 400},)"),
-                "mission.duration", "one of the keys"},
+                Valid("[{" + kArm + "}]", R"("mission": {"duration": 400},)"), "mission.duration",
+                "one of the keys"},
         BadCase{"spacecraft_mass_negative",
                 Valid("[{" + kArm + "}]", R"("spacecraft": {"mass_kg": -150},)"),
                 "spacecraft.mass_kg", "a mass in [1e-3, 1e7]"},
         BadCase{"spacecraft_mass_absurd",
                 Valid("[{" + kArm + "}]", R"("spacecraft": {"mass_kg": 1e300},)"),
                 "spacecraft.mass_kg", "a mass in [1e-3, 1e7]"},
-        BadCase{"inertia_huge",
-                Valid("[{" + kArm + "}]",
-                      R"("spacecraft": {"inertia_kgm2": [[1e308, 0, 0], [0, 1e308, 0], [0, 0, 1e308]]},)"),
-                "spacecraft.inertia_kgm2", "principal moments in [1e-9, 1e9]"},
-        BadCase{"inertia_tiny",
-                Valid("[{" + kArm + "}]",
-                      R"("spacecraft": {"inertia_kgm2": [[1e-300, 0, 0], [0, 1e-300, 0], [0, 0, 1e-300]]},)"),
-                "spacecraft.inertia_kgm2", "principal moments in [1e-9, 1e9]"},
-        BadCase{"inertia_ill_conditioned",
-                Valid("[{" + kArm + "}]",
-                      R"("spacecraft": {"inertia_kgm2": [[1e6, 0, 0], [0, 1e6, 0], [0, 0, 1e-6]]},)"),
-                "spacecraft.inertia_kgm2", "the smallest at least 1e-9 of the largest"},
+        BadCase{
+            "inertia_huge",
+            Valid(
+                "[{" + kArm + "}]",
+                R"("spacecraft": {"inertia_kgm2": [[1e308, 0, 0], [0, 1e308, 0], [0, 0, 1e308]]},)"),
+            "spacecraft.inertia_kgm2", "principal moments in [1e-9, 1e9]"},
+        BadCase{
+            "inertia_tiny",
+            Valid(
+                "[{" + kArm + "}]",
+                R"("spacecraft": {"inertia_kgm2": [[1e-300, 0, 0], [0, 1e-300, 0], [0, 0, 1e-300]]},)"),
+            "spacecraft.inertia_kgm2", "principal moments in [1e-9, 1e9]"},
+        BadCase{
+            "inertia_ill_conditioned",
+            Valid("[{" + kArm + "}]",
+                  R"("spacecraft": {"inertia_kgm2": [[1e6, 0, 0], [0, 1e6, 0], [0, 0, 1e-6]]},)"),
+            "spacecraft.inertia_kgm2", "the smallest at least 1e-9 of the largest"},
         BadCase{"nested_deeply",
                 Valid("[{" + kArm + "}]", "\"description\": " + std::string(100000, '[') +
                                               std::string(100000, ']') + ","),

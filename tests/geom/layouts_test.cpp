@@ -26,7 +26,8 @@ TEST(ReferenceLayouts, EveryFileInTheFolderIsListedForTheCliRun) {
   std::sort(on_disk.begin(), on_disk.end());
   std::vector<std::string> listed = testing::ListedLayouts();
   std::sort(listed.begin(), listed.end());
-  EXPECT_EQ(on_disk, listed) << "add new layouts to THRUSTSPACE_LAYOUT_FILES in tests/CMakeLists.txt";
+  EXPECT_EQ(on_disk, listed)
+      << "add new layouts to THRUSTSPACE_LAYOUT_FILES in tests/CMakeLists.txt";
 }
 
 TEST(ReferenceLayouts, EveryListedFileLoadsWithADescription) {
@@ -47,9 +48,9 @@ TEST(ReferenceLayouts, PaperConfigurationsCarryThePaperValues) {
     int thrusters;
     double max_thrust_N;
   };
-  for (const Expect& e : {Expect{"ghobadi2020-config1.json", 18, 0.7},
-                          Expect{"ghobadi2020-config2.json", 8, 0.5},
-                          Expect{"ghobadi2020-config3.json", 8, 2.8}}) {
+  for (const Expect& e :
+       {Expect{"ghobadi2020-config1.json", 18, 0.7}, Expect{"ghobadi2020-config2.json", 8, 0.5},
+        Expect{"ghobadi2020-config3.json", 8, 2.8}}) {
     SCOPED_TRACE(e.file);
     const Layout layout = load_layout(testing::LayoutPath(e.file));
     ASSERT_EQ(layout.size(), e.thrusters);

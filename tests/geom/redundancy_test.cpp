@@ -126,8 +126,8 @@ TEST_P(RedundancyRandom, LevelAndCutSetsMatchBruteForceOverSubsets) {
   int smallest = n + 1;
   std::vector<std::vector<int>> defeating;
   for (uint64_t mask = 0; mask < (uint64_t{1} << n); ++mask) {
-    const bool spans = algebraic_feasibility(Without(layout, mask), Space::kTorque)
-                           .is_positively_spanning;
+    const bool spans =
+        algebraic_feasibility(Without(layout, mask), Space::kTorque).is_positively_spanning;
     if (!spans) {
       smallest = std::min(smallest, __builtin_popcountll(mask));
       defeating.push_back(Subset(mask, n));
@@ -157,8 +157,8 @@ TEST(Redundancy, WrenchRandomLayoutsMatchTheAlgebraicTestPerSubset) {
     }
     const Redundancy r = redundancy(layout, Space::kWrench);
     for (uint64_t mask = 0; mask < (uint64_t{1} << layout.size()); mask += 7) {
-      const bool spans = algebraic_feasibility(Without(layout, mask), Space::kWrench)
-                             .is_positively_spanning;
+      const bool spans =
+          algebraic_feasibility(Without(layout, mask), Space::kWrench).is_positively_spanning;
       EXPECT_EQ(spans, !ContainsACutSet(r.minimal_cut_sets, mask)) << trial << " " << mask;
     }
   }
@@ -166,8 +166,8 @@ TEST(Redundancy, WrenchRandomLayoutsMatchTheAlgebraicTestPerSubset) {
 
 TEST(Redundancy, DegenerateLayouts) {
   // Rank 2: nothing reaches out of the plane; the empty set already defeats it.
-  const Redundancy flat = redundancy(MatrixLayout({{1, 0, 0}, {0, 1, 0}, {-1, -1, 0}}),
-                                     Space::kTorque);
+  const Redundancy flat =
+      redundancy(MatrixLayout({{1, 0, 0}, {0, 1, 0}, {-1, -1, 0}}), Space::kTorque);
   EXPECT_EQ(flat.rank, 2);
   EXPECT_EQ(flat.level, -1);
   EXPECT_EQ(flat.minimal_cut_sets, (std::vector<std::vector<int>>{{}}));
@@ -182,8 +182,14 @@ TEST(Redundancy, DegenerateLayouts) {
   EXPECT_EQ(two_sided.level, 0);
   EXPECT_EQ(two_sided.minimal_cut_sets, (std::vector<std::vector<int>>{{0}, {1}, {2}}));
   // Duplicates and a zero-lever thruster: the duplicate adds a level, the zero column nothing.
-  Layout doubled = MatrixLayout({{1, 1, 1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}, {1, 1, 1},
-                                 {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}});
+  Layout doubled = MatrixLayout({{1, 1, 1},
+                                 {-1, -1, 1},
+                                 {-1, 1, -1},
+                                 {1, -1, -1},
+                                 {1, 1, 1},
+                                 {-1, -1, 1},
+                                 {-1, 1, -1},
+                                 {1, -1, -1}});
   doubled.thrusters.push_back(GeometricThruster("zero", {1, 0, 0}, {1, 0, 0}));
   EXPECT_EQ(redundancy(doubled, Space::kTorque).level, 1);
 }

@@ -18,15 +18,14 @@
 namespace thrustspace::geom {
 namespace {
 
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
-using nlohmann::json;
 
 const double kHalf = std::sqrt(0.5);  // sin 45°, cos 45°
 
 std::string Base64(const std::string& bytes) {
-  static const char* kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
     unsigned value = static_cast<unsigned char>(bytes[i]) << 16;
@@ -64,21 +63,19 @@ std::string Gltf(json nodes, int box_node = -1) {
     gltf["nodes"][box_node]["mesh"] = 0;
     gltf["meshes"] = json::array(
         {{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}})}}});
-    gltf["buffers"] = json::array({{{"byteLength", bytes.size()},
-                                    {"uri", "data:application/octet-stream;base64," +
-                                                Base64(bytes)}}});
+    gltf["buffers"] =
+        json::array({{{"byteLength", bytes.size()},
+                      {"uri", "data:application/octet-stream;base64," + Base64(bytes)}}});
     gltf["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 96}},
                                        {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 72}}});
-    gltf["accessors"] = json::array({{{"bufferView", 0},
-                                      {"componentType", 5126},
-                                      {"count", 8},
-                                      {"type", "VEC3"},
-                                      {"min", {-0.5, -0.5, -0.5}},
-                                      {"max", {0.5, 0.5, 0.5}}},
-                                     {{"bufferView", 1},
-                                      {"componentType", 5123},
-                                      {"count", 36},
-                                      {"type", "SCALAR"}}});
+    gltf["accessors"] = json::array(
+        {{{"bufferView", 0},
+          {"componentType", 5126},
+          {"count", 8},
+          {"type", "VEC3"},
+          {"min", {-0.5, -0.5, -0.5}},
+          {"max", {0.5, 0.5, 0.5}}},
+         {{"bufferView", 1}, {"componentType", 5123}, {"count", 36}, {"type", "SCALAR"}}});
   }
   return gltf.dump(1);
 }
@@ -124,9 +121,9 @@ TEST(Scene, RotatedParentNodeGivesHandComputedWorldValues) {
   const testing::TempDir dir;
   // Child: at (0.3, 0, 0.3), rotated +90° about x, so its +z points along -y; the parent's +90°
   // about z then takes position to (0, 0.3, 0.3) and -y to +x.
-  const std::string path = dir.Write(
-      "bus.gltf", Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf},
-                                 {{"max_thrust_N", 0.5}})})));
+  const std::string path =
+      dir.Write("bus.gltf", Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf},
+                                           {{"max_thrust_N", 0.5}})})));
   const Layout layout = layout_from_scene(path, {});
   ASSERT_EQ(layout.size(), 1);
   const Thruster& t = layout.thrusters[0];
@@ -139,9 +136,9 @@ TEST(Scene, RotatedParentNodeGivesHandComputedWorldValues) {
 
 TEST(Scene, WithoutSnappingSinglePrecisionNoiseShows) {
   const testing::TempDir dir;
-  const std::string path = dir.Write(
-      "bus.gltf", Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf},
-                                 {{"max_thrust_N", 0.5}})})));
+  const std::string path =
+      dir.Write("bus.gltf", Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf},
+                                           {{"max_thrust_N", 0.5}})})));
   const Thruster t = layout_from_scene(path, NoSnap()).thrusters[0];
   // The noise that would make exact geometry see a non-degenerate layout: about 1e-8, not 0.
   EXPECT_NE((*t.r_TB_B_m)[0], 0.0);
@@ -155,8 +152,8 @@ TEST(Scene, SnapRestoresCanonicalDiagonalDirections) {
   // +z rotated by 45° about x points along (0, -1, 1)/sqrt 2.
   const double s = std::sin(M_PI / 8), c = std::cos(M_PI / 8);
   const std::string path = dir.Write(
-      "d.gltf", Gltf(json::array({Node("thruster_1", {0.1, 0.2, 0.3}, {s, 0, 0, c},
-                                       {{"max_thrust_N", 1}})})));
+      "d.gltf", Gltf(json::array(
+                    {Node("thruster_1", {0.1, 0.2, 0.3}, {s, 0, 0, c}, {{"max_thrust_N", 1}})})));
   const Thruster t = layout_from_scene(path, {}).thrusters[0];
   EXPECT_EQ(*t.u_T_B, unit_direction({0, -1, 1}));
   EXPECT_EQ(*t.r_TB_B_m, Eigen::Vector3d(0.1, 0.2, 0.3));
@@ -164,9 +161,9 @@ TEST(Scene, SnapRestoresCanonicalDiagonalDirections) {
 
 TEST(Scene, SnapThatMovesMoreThanFloatNoiseWarns) {
   const testing::TempDir dir;
-  const std::string path = dir.Write(
-      "w.gltf", Gltf(json::array({Node("thruster_1", {0.1234564, 0, 0.05}, {0, 0, 0, 1},
-                                       {{"max_thrust_N", 1}})})));
+  const std::string path =
+      dir.Write("w.gltf", Gltf(json::array({Node("thruster_1", {0.1234564, 0, 0.05}, {0, 0, 0, 1},
+                                                 {{"max_thrust_N", 1}})})));
   const Layout layout = layout_from_scene(path, {});
   EXPECT_EQ((*layout.thrusters[0].r_TB_B_m)[0], 0.123456);
   ASSERT_EQ(layout.warnings.size(), 1u);
@@ -181,13 +178,15 @@ TEST(Scene, SnapThatMovesMoreThanFloatNoiseWarns) {
 
 TEST(Scene, MetadataFromExtrasAndDefaults) {
   const testing::TempDir dir;
-  const std::string path = dir.Write(
-      "m.gltf",
-      Gltf(json::array({{{"name", "root"}, {"children", {1, 2}}},
-                        Node("thruster_a", {1, 0, 0}, {0, 0, 0, 1},
-                             {{"id", "A1"}, {"max_thrust_N", 2}, {"min_thrust_N", -2},
-                              {"isp_s", 220.5}, {"failure_rate_per_s", 1e-5}}),
-                        Node("thruster_b", {-1, 0, 0})})));
+  const std::string path =
+      dir.Write("m.gltf", Gltf(json::array({{{"name", "root"}, {"children", {1, 2}}},
+                                            Node("thruster_a", {1, 0, 0}, {0, 0, 0, 1},
+                                                 {{"id", "A1"},
+                                                  {"max_thrust_N", 2},
+                                                  {"min_thrust_N", -2},
+                                                  {"isp_s", 220.5},
+                                                  {"failure_rate_per_s", 1e-5}}),
+                                            Node("thruster_b", {-1, 0, 0})})));
   ThrusterDefaults defaults;
   defaults.max_thrust_N = 0.7;
   defaults.isp_s = 72;
@@ -267,8 +266,7 @@ TEST(Scene, SidecarJsonImportsTheSceneWithItsDefaultsAndMission) {
   // A command-line flag overrides the import's value.
   SceneOptions flags;
   flags.thrust_axis = "+z";
-  EXPECT_EQ(*layout_from_json_file(sidecar, flags).thrusters[1].u_T_B,
-            Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(*layout_from_json_file(sidecar, flags).thrusters[1].u_T_B, Eigen::Vector3d(0, 0, 1));
 }
 
 TEST(Scene, ExampleBusSceneAndEquivalentJsonGiveIdenticalMatrices) {
@@ -288,8 +286,8 @@ TEST(Scene, ExampleBusSceneAndEquivalentJsonGiveIdenticalMatrices) {
   EXPECT_EQ(*sidecar.thrusters[0].isp_s, *json_form.thrusters[0].isp_s);
 }
 
-// Binary glTF, FBX and COLLADA go through the same node walk: convert a glTF with assimp's exporter and
-// read it back. assimp 5.2's binary FBX exporter fails its own assertion (SceneCombiner) and
+// Binary glTF, FBX and COLLADA go through the same node walk: convert a glTF with assimp's exporter
+// and read it back. assimp 5.2's binary FBX exporter fails its own assertion (SceneCombiner) and
 // writes a file its importer rejects, so the FBX case uses its ASCII FBX exporter ("fbxa"); that
 // exporter also drops the root node's own transform, so the rotated "bus" sits under an identity
 // root here.
@@ -328,17 +326,17 @@ TEST(SceneBadInput, NoThrusterNodes) {
   const testing::TempDir dir;
   const std::string path = dir.Write("none.gltf", Gltf(json::array({Node("bus")})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
-              ThrowsMessage<InputError>(::testing::AllOf(
-                  HasSubstr("none.gltf"), HasSubstr("starts with \"thruster\""),
-                  HasSubstr("none among 1 nodes"))));
+              ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("none.gltf"),
+                                                         HasSubstr("starts with \"thruster\""),
+                                                         HasSubstr("none among 1 nodes"))));
 }
 
 TEST(SceneBadInput, CorruptBinaryGltf) {
   const testing::TempDir dir;
   const std::string path = dir.Write("bad.glb", std::string("glTF\x02\0\0\0garbage", 15));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
-              ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("bad.glb"),
-                                                         HasSubstr("expected a binary glTF of at least 20 bytes"))));
+              ThrowsMessage<InputError>(::testing::AllOf(
+                  HasSubstr("bad.glb"), HasSubstr("expected a binary glTF of at least 20 bytes"))));
 }
 
 TEST(SceneBadInput, MissingFile) {
@@ -349,8 +347,8 @@ TEST(SceneBadInput, MissingFile) {
 TEST(SceneBadInput, UnknownExtrasKeyInGltf) {
   const testing::TempDir dir;
   const std::string path = dir.Write(
-      "k.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1},
-                                       {{"max_thrust", 1}})})));
+      "k.gltf",
+      Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust", 1}})})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(HasSubstr("node \"thruster_1\" extras.max_thrust")));
 }
@@ -358,15 +356,16 @@ TEST(SceneBadInput, UnknownExtrasKeyInGltf) {
 TEST(SceneBadInput, WrongExtrasTypeAndValue) {
   const testing::TempDir dir;
   const std::string text_path = dir.Write(
-      "t.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1},
-                                       {{"max_thrust_N", "much"}})})));
+      "t.gltf",
+      Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", "much"}})})));
   EXPECT_THAT([&] { layout_from_scene(text_path, {}); },
               ThrowsMessage<InputError>(HasSubstr("extras.max_thrust_N: expected a number")));
   const std::string negative_path = dir.Write(
-      "n.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1},
-                                       {{"max_thrust_N", -1}})})));
-  EXPECT_THAT([&] { layout_from_scene(negative_path, {}); },
-              ThrowsMessage<InputError>(HasSubstr("extras.max_thrust_N: expected a thrust in (0, 1e6]")));
+      "n.gltf",
+      Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", -1}})})));
+  EXPECT_THAT(
+      [&] { layout_from_scene(negative_path, {}); },
+      ThrowsMessage<InputError>(HasSubstr("extras.max_thrust_N: expected a thrust in (0, 1e6]")));
 }
 
 TEST(SceneBadInput, MissingMaxThrust) {
@@ -379,10 +378,11 @@ TEST(SceneBadInput, MissingMaxThrust) {
 TEST(SceneBadInput, DuplicateIdsNameBothNodes) {
   const testing::TempDir dir;
   const std::string path = dir.Write(
-      "d.gltf", Gltf(json::array({{{"name", "root"}, {"children", {1, 2}}},
-                                  Node("thruster_1", {1, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}}),
-                                  Node("thruster_2", {0, 1, 0}, {0, 0, 0, 1},
-                                       {{"max_thrust_N", 1}, {"id", "1"}})})));
+      "d.gltf",
+      Gltf(json::array(
+          {{{"name", "root"}, {"children", {1, 2}}},
+           Node("thruster_1", {1, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}}),
+           Node("thruster_2", {0, 1, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}, {"id", "1"}})})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("node \"thruster_2\""),
                                                          HasSubstr("node \"thruster_1\" has it"))));
@@ -394,15 +394,15 @@ TEST(SceneBadInput, NonInvertibleTransform) {
   node["scale"] = {1, 1, 0};
   const std::string path = dir.Write("s.gltf", Gltf(json::array({node})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
-              ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("node \"thruster_1\""),
-                                                         HasSubstr("invertible"))));
+              ThrowsMessage<InputError>(
+                  ::testing::AllOf(HasSubstr("node \"thruster_1\""), HasSubstr("invertible"))));
 }
 
 TEST(SceneBadInput, BadOptions) {
   const testing::TempDir dir;
   const std::string path = dir.Write(
-      "o.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1},
-                                       {{"max_thrust_N", 1}})})));
+      "o.gltf",
+      Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}})})));
   SceneOptions axis;
   axis.thrust_axis = "z";
   EXPECT_THAT([&] { layout_from_scene(path, axis); },

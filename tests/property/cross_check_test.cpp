@@ -120,7 +120,8 @@ TEST(CrossCheck, FastAuditExactPathAndLpAgreeOnRandomLayouts) {
     for (std::size_t k : chosen) {
       const SubsetRecord& fast = records[k];
       const SubsetRecord exact = exact_subset_record(layout, options, fast.failed);
-      const std::string diff = compare_records(fast, exact, nominal.ams_volume, nominal.inscribed_radius);
+      const std::string diff =
+          compare_records(fast, exact, nominal.ams_volume, nominal.inscribed_radius);
       ++subsets_fast_vs_exact;
       if (!diff.empty()) {
         ++mismatches;
@@ -152,8 +153,10 @@ TEST(CrossCheck, FastAuditExactPathAndLpAgreeOnRandomLayouts) {
   // The sample is not degenerate: both outcomes are common.
   EXPECT_GT(active_seen, kLayouts / 10);
   EXPECT_GT(inactive_seen, kLayouts / 10);
-  std::printf("cross-checked %d layouts: %ld subsets fast vs exact, %ld against the LP (%ld active, "
-              "%ld not)\n", kLayouts, subsets_fast_vs_exact, subsets_vs_lp, active_seen, inactive_seen);
+  std::printf(
+      "cross-checked %d layouts: %ld subsets fast vs exact, %ld against the LP (%ld active, "
+      "%ld not)\n",
+      kLayouts, subsets_fast_vs_exact, subsets_vs_lp, active_seen, inactive_seen);
 }
 
 }  // namespace

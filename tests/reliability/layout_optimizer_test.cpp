@@ -28,16 +28,16 @@ OptimizerOptions Small(unsigned seed) {
 
 TEST(LayoutOptimizer, ReliabilityFromActiveStatesIsPaperEquations23And24) {
   const double r = std::exp(-1e-4 * 400.0);
-  EXPECT_NEAR(reliability_from_active_states({1, 8, 16, 8, 2}, 8, r), 0.9829762, 5e-8);   // Eq. 23
+  EXPECT_NEAR(reliability_from_active_states({1, 8, 16, 8, 2}, 8, r), 0.9829762, 5e-8);    // Eq. 23
   EXPECT_NEAR(reliability_from_active_states({1, 8, 28, 40, 20}, 8, r), 0.9991049, 5e-8);  // Eq. 24
 }
 
 TEST(LayoutOptimizer, VariablesMapToTheCylinderOfTableTwo) {
   OptimizerOptions o = Small(1);
   std::vector<double> x(4 * o.thrusters, 0.0);
-  x[0] = M_PI / 2;        // thruster 1 at theta = 90 deg
-  x[1] = M_PI / 2;        // pushing straight up (alpha = 90 deg)
-  x[3 * o.thrusters] = 1; // on the +z side
+  x[0] = M_PI / 2;         // thruster 1 at theta = 90 deg
+  x[1] = M_PI / 2;         // pushing straight up (alpha = 90 deg)
+  x[3 * o.thrusters] = 1;  // on the +z side
   const geom::Layout layout = layout_from_variables(x, o);
   ASSERT_EQ(layout.size(), 8);
   EXPECT_NEAR((*layout.thrusters[0].r_TB_B_m - Eigen::Vector3d(0, 0.3, 0.3)).norm(), 0.0, 1e-15);
@@ -88,16 +88,21 @@ TEST(LayoutOptimizer, BadOptionsNameTheirField) {
   using E = geom::InputError;
   OptimizerOptions o = Small(1);
   o.population = 50;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::population: expected a multiple of 4")));
+  EXPECT_THAT(
+      [&] { optimize_layout(o); },
+      ThrowsMessage<E>(HasSubstr("OptimizerOptions::population: expected a multiple of 4")));
   o = Small(1);
   o.thrusters = 30;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::thrusters")));
+  EXPECT_THAT([&] { optimize_layout(o); },
+              ThrowsMessage<E>(HasSubstr("OptimizerOptions::thrusters")));
   o = Small(1);
   o.redundancy = 5;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::redundancy")));
+  EXPECT_THAT([&] { optimize_layout(o); },
+              ThrowsMessage<E>(HasSubstr("OptimizerOptions::redundancy")));
   o = Small(1);
   o.sphere_radius_Nm = 0.0;
-  EXPECT_THAT([&] { optimize_layout(o); }, ThrowsMessage<E>(HasSubstr("OptimizerOptions::sphere_radius_Nm")));
+  EXPECT_THAT([&] { optimize_layout(o); },
+              ThrowsMessage<E>(HasSubstr("OptimizerOptions::sphere_radius_Nm")));
 }
 
 }  // namespace

@@ -184,8 +184,7 @@ TEST(LayoutReliability, SpheresInWrenchSpaceIsASeriesSystem) {
   ReliabilityOptions options;
   options.space = geom::Space::kWrench;
   options.duration_s = 400;
-  EXPECT_NEAR(layout_reliability(spheres, options).layout_reliability, std::exp(-12 * 0.04),
-              1e-14);
+  EXPECT_NEAR(layout_reliability(spheres, options).layout_reliability, std::exp(-12 * 0.04), 1e-14);
 }
 
 TEST(LayoutReliability, MissingValuesNameTheField) {
@@ -196,12 +195,14 @@ TEST(LayoutReliability, MissingValuesNameTheField) {
               ::testing::ThrowsMessage<geom::InputError>(
                   ::testing::HasSubstr("thrusters[0].failure_rate_per_s")));
   for (geom::Thruster& t : spheres.thrusters) t.failure_rate_per_s = 1e-4;
-  EXPECT_THAT([&] { layout_reliability(spheres, {}); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission.duration_s")));
+  EXPECT_THAT(
+      [&] { layout_reliability(spheres, {}); },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission.duration_s")));
   ReliabilityOptions enumerate;
   enumerate.method = Method::kEnumeration;
   EXPECT_THAT([&] { layout_reliability(ChannelLayout(5), enumerate); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("ReliabilityOptions::method")));
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("ReliabilityOptions::method")));
 }
 
 TEST(CutSetBdd, DisjointAndOverlappingCutSets) {

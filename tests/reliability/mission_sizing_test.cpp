@@ -69,13 +69,17 @@ TEST(MissionSizing, CertainFailureHasNoCountAndTargetsNearOneKeepTheirDigits) {
 
 TEST(MissionSizing, BadFlagsNameTheFlag) {
   EXPECT_THAT([] { mission_sizing(0, 400, 1e-4, 0.995); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission_sizing(dimensions)")));
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("mission_sizing(dimensions)")));
   EXPECT_THAT([] { mission_sizing(3, -1, 1e-4, 0.995); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission_sizing(duration_s)")));
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("mission_sizing(duration_s)")));
   EXPECT_THAT([] { mission_sizing(3, 400, -1e-4, 0.995); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission_sizing(failure_rate_per_s)")));
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("mission_sizing(failure_rate_per_s)")));
   EXPECT_THAT([] { mission_sizing(3, 400, 1e-4, 1.0); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("mission_sizing(target_reliability)")));
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("mission_sizing(target_reliability)")));
 }
 
 }  // namespace

@@ -35,8 +35,10 @@ LineFigure Sine(int points) {
     s.x.push_back(i * 0.01);
     s.y.push_back(std::sin(i * 0.01));
   }
-  return LineFigure{"a title", "time [s]",
-                    {Panel{"y [m]", {s}, std::nullopt, {0.5}}, Panel{"z [m]", {s}, std::pair{-2.0, 2.0}, {}}}};
+  return LineFigure{
+      "a title",
+      "time [s]",
+      {Panel{"y [m]", {s}, std::nullopt, {0.5}}, Panel{"z [m]", {s}, std::pair{-2.0, 2.0}, {}}}};
 }
 
 TEST(Plot, LinePlotIsADeterministicPngOfTheAskedSize) {
@@ -51,12 +53,18 @@ TEST(Plot, LinePlotIsADeterministicPngOfTheAskedSize) {
 }
 
 TEST(Plot, RasterAndBarChart) {
-  RasterFigure raster{"firings", "time [s]", 0.0, 10.0,
+  RasterFigure raster{"firings",
+                      "time [s]",
+                      0.0,
+                      10.0,
                       {RasterRow{"1", {{0.0, 1.0}, {2.0, 2.01}}}, RasterRow{"2", {}}}};
   const std::string r = raster_png(raster);
   ASSERT_TRUE(IsPng(r));
   EXPECT_EQ(PngSize(r).second, 44u + 28 * 2 + 60);
-  BarFigure bars{"active states", "failures", "states", {"0", "1", "2"},
+  BarFigure bars{"active states",
+                 "failures",
+                 "states",
+                 {"0", "1", "2"},
                  {BarSeries{"config 3", {1, 8, 28}}, BarSeries{"config 2", {1, 8, 16}}}};
   const std::string b = bar_chart_png(bars);
   ASSERT_TRUE(IsPng(b));
@@ -73,7 +81,8 @@ TEST(Plot, InconsistentDataIsRefused) {
   EXPECT_THAT([&] { line_plot_png(nan); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("not finite")));
   EXPECT_THROW(line_plot_png(LineFigure{}), std::invalid_argument);
-  EXPECT_THROW(raster_png(RasterFigure{"", "", 1.0, 1.0, {RasterRow{"1", {}}}}), std::invalid_argument);
+  EXPECT_THROW(raster_png(RasterFigure{"", "", 1.0, 1.0, {RasterRow{"1", {}}}}),
+               std::invalid_argument);
   EXPECT_THROW(bar_chart_png(BarFigure{"", "", "", {"a"}, {BarSeries{"s", {1, 2}}}}),
                std::invalid_argument);
 }

@@ -36,18 +36,21 @@ void ExpectGolden(const std::string& png, const std::string& name) {
     GTEST_SKIP() << "golden image rewritten: " << golden;
   }
   ASSERT_TRUE(fs::exists(golden)) << golden;
-  const ImageDifference d = image_difference(image_from_png(png), image_from_png(ReadBytes(golden)));
-  const bool ok = d.same_size && d.mean_abs <= kGoldenMeanAbs && d.fraction_over <= kGoldenFractionOver;
+  const ImageDifference d =
+      image_difference(image_from_png(png), image_from_png(ReadBytes(golden)));
+  const bool ok =
+      d.same_size && d.mean_abs <= kGoldenMeanAbs && d.fraction_over <= kGoldenFractionOver;
   if (!ok) {
     const std::string actual = (fs::current_path() / ("actual-" + name)).string();
     std::ofstream(actual, std::ios::binary) << png;
     ADD_FAILURE() << name << ": mean |diff| " << d.mean_abs << ", pixels over threshold "
-                  << d.fraction_over << " (max " << d.max_abs << "); actual image saved as " << actual;
+                  << d.fraction_over << " (max " << d.max_abs << "); actual image saved as "
+                  << actual;
   }
 }
 
-#define REQUIRE_RENDERER(renderer)                                 \
-  const std::unique_ptr<Renderer3d> renderer = make_renderer3d();  \
+#define REQUIRE_RENDERER(renderer)                                \
+  const std::unique_ptr<Renderer3d> renderer = make_renderer3d(); \
   if (!renderer) GTEST_SKIP() << renderer3d_unavailable_reason()
 
 Scene3d Config2FailedScene() {
@@ -75,7 +78,8 @@ TEST(Scene3d, Views) {
   EXPECT_EQ(v.elevation_deg, -30.0);
   for (const char* bad : {"top", "1,2,3", "10,95", "10,", ""}) {
     EXPECT_THAT([&] { view_named(bad); },
-                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("iso, x, y, z"))) << bad;
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("iso, x, y, z")))
+        << bad;
   }
 }
 
@@ -121,8 +125,9 @@ TEST(Scene3d, GoldenToleranceSeesARealChange) {
   const Scene3d scene = Config2FailedScene();
   Scene3d moved = scene;
   moved.meshes.front().vertices *= 1.5;  // a larger sphere
-  const ImageDifference d = image_difference(image_from_png(renderer->png(scene, View3d{}, 320, 320)),
-                                             image_from_png(renderer->png(moved, View3d{}, 320, 320)));
+  const ImageDifference d =
+      image_difference(image_from_png(renderer->png(scene, View3d{}, 320, 320)),
+                       image_from_png(renderer->png(moved, View3d{}, 320, 320)));
   EXPECT_TRUE(d.same_size);
   EXPECT_GT(d.fraction_over, 5 * kGoldenFractionOver);  // well outside the golden tolerance
 }

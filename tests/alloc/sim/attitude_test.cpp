@@ -28,7 +28,8 @@ TEST(Attitude, TorqueFreeMomentumConservedOver400Seconds) {
   double worst_momentum = 0.0, worst_energy = 0.0;
   for (int k = 0; k < 40000; ++k) {  // 400 s at the default 10 ms
     s = attitude_step(s, inertia, inverse, Eigen::Vector3d::Zero(), 0.01);
-    worst_momentum = std::max(worst_momentum, (angular_momentum_N(s, inertia) - h0).norm() / h0.norm());
+    worst_momentum =
+        std::max(worst_momentum, (angular_momentum_N(s, inertia) - h0).norm() / h0.norm());
     worst_energy = std::max(
         worst_energy,
         std::abs(0.5 * s.omega_BN_B_radps.dot(inertia * s.omega_BN_B_radps) - energy0) / energy0);
@@ -66,8 +67,10 @@ TEST(Attitude, EulerRoundTripAndSequence) {
   }
   // Yaw alone is a frame rotation about z: the N x axis seen from B.
   const Eigen::Matrix3d yaw = dcm_from_euler_321(Eigen::Vector3d(30 * kDegree, 0, 0));
-  EXPECT_NEAR((yaw * Eigen::Vector3d::UnitX() -
-               Eigen::Vector3d(std::cos(M_PI / 6), -std::sin(M_PI / 6), 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(
+      (yaw * Eigen::Vector3d::UnitX() - Eigen::Vector3d(std::cos(M_PI / 6), -std::sin(M_PI / 6), 0))
+          .norm(),
+      0.0, 1e-15);
 }
 
 TEST(Attitude, BodyRatesMatchPaperEquation14) {
@@ -80,12 +83,13 @@ TEST(Attitude, BodyRatesMatchPaperEquation14) {
   s.q_NB = Eigen::Quaterniond(dcm_from_euler_321(start).transpose());
   s.omega_BN_B_radps = Eigen::Vector3d(0.01, -0.02, 0.015);
   const double h = 1e-4;
-  const AttitudeState next = attitude_step(s, inertia, inertia.inverse(), Eigen::Vector3d::Zero(), h);
+  const AttitudeState next =
+      attitude_step(s, inertia, inertia.inverse(), Eigen::Vector3d::Zero(), h);
   const AttitudeState previous =
       attitude_step(s, inertia, inertia.inverse(), Eigen::Vector3d::Zero(), -h);
-  const Eigen::Vector3d rates =
-      (euler_321_from_dcm(next.q_NB.toRotationMatrix().transpose()) -
-       euler_321_from_dcm(previous.q_NB.toRotationMatrix().transpose())) / (2 * h);
+  const Eigen::Vector3d rates = (euler_321_from_dcm(next.q_NB.toRotationMatrix().transpose()) -
+                                 euler_321_from_dcm(previous.q_NB.toRotationMatrix().transpose())) /
+                                (2 * h);
   const double psi_dot = rates[0], theta_dot = rates[1], phi_dot = rates[2];
   const double theta = start[1], phi = start[2];
   const Eigen::Vector3d w = s.omega_BN_B_radps;
@@ -96,9 +100,11 @@ TEST(Attitude, BodyRatesMatchPaperEquation14) {
 
 TEST(Attitude, RotationAngle) {
   EXPECT_DOUBLE_EQ(rotation_angle_rad(Eigen::Matrix3d::Identity()), 0.0);
-  const Eigen::Matrix3d small = Eigen::AngleAxisd(1e-7, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d small =
+      Eigen::AngleAxisd(1e-7, Eigen::Vector3d::UnitY()).toRotationMatrix();
   EXPECT_NEAR(rotation_angle_rad(small), 1e-7, 1e-15);
-  const Eigen::Matrix3d big = Eigen::AngleAxisd(3.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d big =
+      Eigen::AngleAxisd(3.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   EXPECT_NEAR(rotation_angle_rad(big), 3.0, 1e-12);
 }
 

@@ -36,7 +36,8 @@ DpProblem Small() {
   return p;
 }
 
-// Bilinear interpolation of a row-major (i * n2 + j) table, states clamped: the paper's J*(S1', S2').
+// Bilinear interpolation of a row-major (i * n2 + j) table, states clamped: the paper's J*(S1',
+// S2').
 double Interpolate(const std::vector<double>& g1, const std::vector<double>& g2,
                    const std::vector<double>& table, double x, double v) {
   auto bracket = [](const std::vector<double>& g, double s, int& a, double& w) {
@@ -172,10 +173,10 @@ TEST(DpPolicy, AttitudeCostVanishesAtWholeTurnsOnly) {
   p.angle = true;
   p.horizon_s = 200.0;
   const DpPolicy policy = dp_policy(p);
-  EXPECT_LT(policy.action(0.5, 0.0), 0.0);                  // back toward 0
-  EXPECT_GT(policy.action(2.0 * M_PI - 0.5, 0.0), 0.0);     // on to 2 pi
-  EXPECT_LT(policy.action(-2.0 * M_PI + 0.5, 0.0), 0.0);    // on to -2 pi
-  EXPECT_LT(policy.action(M_PI - 0.3, 0.0), 0.0);           // upside down is no goal: back to 0
+  EXPECT_LT(policy.action(0.5, 0.0), 0.0);                // back toward 0
+  EXPECT_GT(policy.action(2.0 * M_PI - 0.5, 0.0), 0.0);   // on to 2 pi
+  EXPECT_LT(policy.action(-2.0 * M_PI + 0.5, 0.0), 0.0);  // on to -2 pi
+  EXPECT_LT(policy.action(M_PI - 0.3, 0.0), 0.0);         // upside down is no goal: back to 0
   // Eq. 18 as printed, e = sin(theta), is zero at half a turn too: there the policy makes the
   // upside-down attitude a second goal and pushes on to pi.
   p.angle_error = AngleError::kSine;
@@ -191,7 +192,8 @@ TEST(DpPolicy, CacheStoresReloadsAndRejectsDamagedFiles) {
   const DpPolicy first = cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);
   EXPECT_FALSE(loaded);
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir.File("cache"))) files.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(dir.File("cache")))
+    files.push_back(e.path());
   ASSERT_EQ(files.size(), 1u);
   EXPECT_THAT(files[0].filename().string(), ::testing::StartsWith("dp-small-"));
   const DpPolicy second = cached_dp_policy(p, dir.File("cache"), 0, {}, &loaded);

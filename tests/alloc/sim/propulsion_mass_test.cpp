@@ -13,9 +13,9 @@ TEST(PropulsionMass, ReproducesPaperFigure17) {
     int thrusters;
     double thrust_N, fuel_kg, thrusters_kg, tank_kg, other_kg, total_kg;
   };
-  for (const Row& row : {Row{18, 0.7, 0.253, 2.34, 0.8, 4.0, 7.393},
-                         Row{8, 0.5, 0.179, 0.96, 0.8, 2.0, 3.939},
-                         Row{8, 2.8, 0.599, 1.6, 1.5, 2.0, 5.699}}) {
+  for (const Row& row :
+       {Row{18, 0.7, 0.253, 2.34, 0.8, 4.0, 7.393}, Row{8, 0.5, 0.179, 0.96, 0.8, 2.0, 3.939},
+        Row{8, 2.8, 0.599, 1.6, 1.5, 2.0, 5.699}}) {
     SCOPED_TRACE(row.thrust_N);
     const PropulsionMass m = propulsion_mass(row.thrusters, row.thrust_N, row.fuel_kg);
     EXPECT_NEAR(m.thrusters_kg, row.thrusters_kg, 1e-9);

@@ -56,9 +56,12 @@ TEST(Scenario, BadInputNamesFileAndField) {
     };
   };
   using E = geom::InputError;
-  EXPECT_THAT(bad(R"(, "stepp_s": 1)"), ThrowsMessage<E>(HasSubstr("bad.json: stepp_s: expected one of the keys")));
-  EXPECT_THAT(bad(R"(, "step_s": 0)"), ThrowsMessage<E>(HasSubstr("step_s: expected a step in (0, 1]")));
-  EXPECT_THAT(bad(R"(, "step_s": "fast")"), ThrowsMessage<E>(HasSubstr("step_s: expected a number")));
+  EXPECT_THAT(bad(R"(, "stepp_s": 1)"),
+              ThrowsMessage<E>(HasSubstr("bad.json: stepp_s: expected one of the keys")));
+  EXPECT_THAT(bad(R"(, "step_s": 0)"),
+              ThrowsMessage<E>(HasSubstr("step_s: expected a step in (0, 1]")));
+  EXPECT_THAT(bad(R"(, "step_s": "fast")"),
+              ThrowsMessage<E>(HasSubstr("step_s: expected a number")));
   EXPECT_THAT(bad(R"(, "target_euler_deg": [1, 2])"),
               ThrowsMessage<E>(HasSubstr("target_euler_deg: expected an array of 3 numbers")));
   EXPECT_THAT(bad(R"(, "modulator": {"u_on": 0.1, "u_off": 0.2})"),
@@ -71,7 +74,8 @@ TEST(Scenario, BadInputNamesFileAndField) {
               ThrowsMessage<E>(HasSubstr("failures.ids[0]: expected a string")));
   EXPECT_THAT(bad(R"(, "output_interval_s": 0.001)"),
               ThrowsMessage<E>(HasSubstr("output_interval_s: expected an interval >= step_s")));
-  EXPECT_THAT(bad(R"(, "control": 1)"), ThrowsMessage<E>(HasSubstr("control: expected true or false")));
+  EXPECT_THAT(bad(R"(, "control": 1)"),
+              ThrowsMessage<E>(HasSubstr("control: expected true or false")));
   EXPECT_THAT(bad(R"(, "step_s": 0.01, "step_s": 0.02)"),
               ThrowsMessage<E>(HasSubstr("each key once")));
   EXPECT_THAT([] { scenario_from_json_text(R"({"format": "thrustspace-layout/1"})", "x.json"); },

@@ -145,8 +145,9 @@ TEST(Simulation, MissingInputsAreNamed) {
   using E = geom::InputError;
   geom::Layout no_inertia = Config(1);
   no_inertia.spacecraft.inertia_kgm2.reset();
-  EXPECT_THAT([&] { simulate(no_inertia, Scenario{}); },
-              ThrowsMessage<E>(HasSubstr("spacecraft.inertia_kgm2: expected the spacecraft's inertia")));
+  EXPECT_THAT(
+      [&] { simulate(no_inertia, Scenario{}); },
+      ThrowsMessage<E>(HasSubstr("spacecraft.inertia_kgm2: expected the spacecraft's inertia")));
   geom::Layout no_isp = Config(1);
   no_isp.thrusters[4].isp_s.reset();
   EXPECT_THAT([&] { simulate(no_isp, Scenario{}); },

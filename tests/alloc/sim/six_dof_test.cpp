@@ -50,8 +50,9 @@ TEST(SixDof, SpheresSplitsIntoThreeChannels) {
   EXPECT_EQ(c[2].thrusters, (std::vector<int>{4, 5, 10, 11}));
   for (const SixDofChannel& ch : c) EXPECT_NEAR(ch.lever_arm_m, 0.0965, 1e-12);
   // A coupled layout is refused with a message that says what is expected.
-  EXPECT_THAT([] { six_dof_channels(geom::load_layout(testing::LayoutPath("ghobadi2020-config3.json"))); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("SPHERES-type")));
+  EXPECT_THAT(
+      [] { six_dof_channels(geom::load_layout(testing::LayoutPath("ghobadi2020-config3.json"))); },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("SPHERES-type")));
 }
 
 TEST(SixDof, FailureBoundsFollowTheOperativeThrusters) {
@@ -103,8 +104,9 @@ TEST(SixDof, ShippedScenarioFilesReadAsDocumented) {
             R"({"format": "thrustspace-scenario-6dof/1", "attitude_error": "cos"})", "s.json");
       },
       ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("s.json: attitude_error")));
-  EXPECT_THAT([] { six_dof_scenario_from_json_text(R"({"format": "thrustspace-scenario/1"})", "s.json"); },
-              ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("format")));
+  EXPECT_THAT(
+      [] { six_dof_scenario_from_json_text(R"({"format": "thrustspace-scenario/1"})", "s.json"); },
+      ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("format")));
   EXPECT_THAT(
       [] {
         six_dof_scenario_from_json_text(
@@ -186,7 +188,8 @@ TEST(SixDof, ApproachSideDecidesTheAllocatorWeight) {
 TEST(SixDof, SameInputSameResult) {
   // The second run computes its policies afresh (no cache): same bytes as the first, cached.
   const SixDofScenario s = Coarse(40.0);
-  const SixDofResult a = simulate_six_dof(Spheres(), s, Cached()), b = simulate_six_dof(Spheres(), s);
+  const SixDofResult a = simulate_six_dof(Spheres(), s, Cached()),
+                     b = simulate_six_dof(Spheres(), s);
   ASSERT_EQ(a.history.position_m.size(), b.history.position_m.size());
   EXPECT_EQ(a.history.position_m.back(), b.history.position_m.back());
   EXPECT_EQ(a.total_impulse_Ns, b.total_impulse_Ns);
@@ -198,11 +201,12 @@ TEST(SixDof, NominalManoeuvreSettlesNearPaperTable4) {
   // Table 4: settling 238.5 s, total impulse 2.03 N s (to 10 s after settling), steady-state
   // errors 14.01 cm and 0.52 deg.
   const SixDofResult r = simulate_six_dof(Spheres(), SixDofScenario{}, Cached());
-  std::printf("nominal: %s; settling %.1f s, impulse %.3f N s to settling + 10 s (%.3f N s in "
-              "500 s), steady-state %.1f cm / %.2f deg\n",
-              r.reason.c_str(), r.settling_time_s.value_or(-1), r.impulse_to_settling_Ns,
-              r.total_impulse_Ns, 100 * r.max_position_error_after_settling_m,
-              r.max_attitude_error_after_settling_deg);
+  std::printf(
+      "nominal: %s; settling %.1f s, impulse %.3f N s to settling + 10 s (%.3f N s in "
+      "500 s), steady-state %.1f cm / %.2f deg\n",
+      r.reason.c_str(), r.settling_time_s.value_or(-1), r.impulse_to_settling_Ns,
+      r.total_impulse_Ns, 100 * r.max_position_error_after_settling_m,
+      r.max_attitude_error_after_settling_deg);
   EXPECT_TRUE(r.passed) << r.reason;
   ASSERT_TRUE(r.settling_time_s);
   EXPECT_GT(*r.settling_time_s, 100.0);
@@ -226,7 +230,8 @@ TEST(SixDof, LostMinusYThrusterApproachesFromTheGoodSide) {
   s.duration_s = 1000.0;
   const SixDofResult r = simulate_six_dof(Spheres(), s, Cached());
   std::printf("failure u10: %s; settling %.1f s, impulse %.3f N s, W_mf switches %d\n",
-              r.reason.c_str(), r.settling_time_s.value_or(-1), r.total_impulse_Ns, r.w_mf_switches);
+              r.reason.c_str(), r.settling_time_s.value_or(-1), r.total_impulse_Ns,
+              r.w_mf_switches);
   EXPECT_TRUE(r.passed) << r.reason;
   EXPECT_GE(r.w_mf_switches, 1);
   EXPECT_EQ(r.history.w_mf.front(), s.w_mf_failure);  // at rest: nothing to brake yet

@@ -1,4 +1,5 @@
-// Loads a layout and prints its exact attainable torque set's volume, through the installed package.
+// Loads a layout and prints its exact attainable torque set's volume, through the installed
+// package.
 #include <cstdio>
 #include <exception>
 
@@ -14,7 +15,8 @@ int main(int argc, char** argv) {
   try {
     const thrustspace::geom::Layout layout = thrustspace::geom::load_layout(argv[1]);
     const thrustspace::geom::AttainableSet set = thrustspace::geom::attainable_set(layout, {});
-    std::printf("%s: %d thrusters, AMS volume %.10g\n", layout.name.c_str(), layout.size(), set.volume);
+    std::printf("%s: %d thrusters, AMS volume %.10g\n", layout.name.c_str(), layout.size(),
+                set.volume);
   } catch (const thrustspace::geom::InputError& error) {
     std::fprintf(stderr, "error: %s\n", error.what());
     return 3;

@@ -1,0 +1,21 @@
+# ctest: a module's internal/ headers are included only by that module and its tests (the repo
+# root is an include folder for every target, so the compiler does not enforce it).
+# Input: SOURCE_DIR.
+set(offenders "")
+file(GLOB_RECURSE sources RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/*.cpp" "${SOURCE_DIR}/*.h")
+list(FILTER sources EXCLUDE REGEX "^build")
+foreach(source IN LISTS sources)
+  file(STRINGS "${SOURCE_DIR}/${source}" lines REGEX "^#include \"[a-z/_]*/internal/")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^#include \"([a-z/_]*)/internal/.*" "\\1" owner "${line}")
+    string(FIND "${source}" "${owner}/" in_module)
+    string(FIND "${source}" "tests/${owner}/" in_tests)
+    if(NOT in_module EQUAL 0 AND NOT in_tests EQUAL 0)
+      string(APPEND offenders "\n  ${source}: ${line}")
+    endif()
+  endforeach()
+endforeach()
+if(offenders)
+  message(FATAL_ERROR "internal headers included outside their module:${offenders}")
+endif()
+message(STATUS "internal headers stay in their modules")
