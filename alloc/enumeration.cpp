@@ -72,16 +72,17 @@ class Enumeration final : public Allocator {
       combinations += count;
     }
     if (combinations > options.enum_max_combinations) {
-      char limit[32];
+      // The count as a double ("%.4g"): it can pass any integer type (5e31 for 24 thrusters).
+      char limit[32], found[32];
       std::snprintf(limit, sizeof limit, "%.3g", options.enum_max_combinations);
+      std::snprintf(found, sizeof found, "%.4g", combinations);
       throw geom::InputError("make_allocator(\"enum\")", "",
                              std::string("independent groups of thrusters small enough to search "
                                          "(at most ") +
                                  limit + " quantised commands in all)",
-                             std::to_string(static_cast<long long>(combinations)) +
-                                 " combinations for " + std::to_string(groups.size()) +
-                                 " thruster groups in " + std::to_string(blocks_.size()) +
-                                 " independent blocks");
+                             std::string(found) + " combinations for " +
+                                 std::to_string(groups.size()) + " thruster groups in " +
+                                 std::to_string(blocks_.size()) + " independent blocks");
     }
   }
   const char* name() const override { return "enum"; }

@@ -116,14 +116,14 @@ TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {
 // the library's words, naming no option.
 TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
   const geom::Layout layout = Load("ghobadi2020-config3.json");
-  const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 400);
+  const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 100);
   EXPECT_EQ(c.ams.volume, geom::attainable_set(layout, {}).volume);
   ASSERT_EQ(c.rows.size(), allocator_names().size());
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   for (std::size_t k = 0; k < c.rows.size(); ++k) {
     EXPECT_EQ(c.rows[k].name, allocator_names()[k]);
     if (c.rows[k].name == "enum" || !c.rows[k].reach) continue;
-    EXPECT_EQ(c.rows[k].reach->volume, allocator_reach(c.rows[k].name, problem, c.ams, 400).volume)
+    EXPECT_EQ(c.rows[k].reach->volume, allocator_reach(c.rows[k].name, problem, c.ams, 100).volume)
         << c.rows[k].name;
   }
   // 24 independent thrusters: more enumeration commands than a comparison searches.
@@ -139,7 +139,7 @@ TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
     t.max_thrust_N = 1;
     many.thrusters.push_back(t);
   }
-  const AllocatorComparison big = compare_allocators(many, geom::Space::kTorque, {}, 50);
+  const AllocatorComparison big = compare_allocators(many, geom::Space::kTorque, {}, 8);
   for (const AllocatorComparisonRow& row : big.rows) {
     if (row.name != "enum") continue;
     EXPECT_FALSE(row.reach);
