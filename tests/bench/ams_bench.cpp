@@ -3,9 +3,11 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "geom/attainable_set.h"
+#include "geom/json_reader.h"
 #include "geom/polytope_check.h"
 #include "geom/redundancy.h"
 #include "tests/bench/random_layout.h"
@@ -68,6 +70,33 @@ void BM_CornerHullDouble(benchmark::State& state) {
   state.counters["vertices"] = vertices;
 }
 BENCHMARK(BM_CornerHullDouble)->DenseRange(8, 20, 2)->Unit(benchmark::kMillisecond);
+
+// JSON input (issue 25): an array of N small objects, the shape of a glTF's nodes. Baseline:
+// nlohmann's callback parser (what every loader used before), which rescans the enclosing array
+// at each object's end; ours: parse_json_limited, one SAX pass.
+std::string NodeArray(int n) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (int k = 0; k < n; ++k) nodes.push_back({{"name", "n" + std::to_string(k)}});
+  return nlohmann::json{{"nodes", nodes}}.dump();
+}
+
+void BM_JsonCallbackParser(benchmark::State& state) {
+  const std::string text = NodeArray(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    auto keep = [](int, nlohmann::json::parse_event_t, nlohmann::json&) { return true; };
+    benchmark::DoNotOptimize(nlohmann::json::parse(text, keep));
+  }
+}
+BENCHMARK(BM_JsonCallbackParser)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_JsonLimitedParser(benchmark::State& state) {
+  const std::string text = NodeArray(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        parse_json_limited(text.data(), text.data() + text.size(), "bench", JsonParseLimits{}));
+  }
+}
+BENCHMARK(BM_JsonLimitedParser)->Arg(20000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace thrustspace::geom
