@@ -38,9 +38,14 @@ constexpr FieldFlag kFieldFlags[] = {
     {"mission_sizing(duration_s)", "--duration"},
     {"mission_sizing(failure_rate_per_s)", "--failure-rate"},
     {"mission_sizing(target_reliability)", "--target"},
+    {"SceneOptions::thruster_prefix", "--thruster-prefix"},
+    {"SceneOptions::snap_grid_m", "--snap-grid"},
+    {"SceneOptions::mesh_scale", "--mesh-scale"},
 };
 
-std::string Reword(std::string text) {
+}  // namespace
+
+std::string AsCommandLineText(std::string text) {
   for (const FieldFlag& entry : kFieldFlags) {
     for (std::size_t at = text.find(entry.field); at != std::string::npos;
          at = text.find(entry.field, at + entry.flag.size())) {
@@ -50,11 +55,9 @@ std::string Reword(std::string text) {
   return text;
 }
 
-}  // namespace
-
 geom::InputError AsCommandLineError(const geom::InputError& error) {
-  return geom::InputError(Reword(error.source()), Reword(error.field()), Reword(error.expected()),
-                          Reword(error.found()));
+  return geom::InputError(AsCommandLineText(error.source()), AsCommandLineText(error.field()),
+                          AsCommandLineText(error.expected()), AsCommandLineText(error.found()));
 }
 
 }  // namespace thrustspace::cli

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -10,5 +12,7 @@ namespace thrustspace::cli {
 // name in its source, field, expectation and finding replaced by its flag. Errors about files
 // (a layout, a scenario) pass unchanged.
 geom::InputError AsCommandLineError(const geom::InputError& error);
+// The same rewording for any text a library gives (a load warning).
+std::string AsCommandLineText(std::string text);
 
 }  // namespace thrustspace::cli

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "cli/field_flags.h"
 #include "geom/layout_json.h"
 
 namespace thrustspace::cli {
@@ -23,7 +24,7 @@ void AddSceneOptions(CLI::App& command, geom::SceneOptions& scene) {
 geom::Layout LoadLayout(const std::string& path, const geom::SceneOptions& scene) {
   geom::Layout layout = geom::load_layout(path, scene);
   for (const std::string& warning : layout.warnings) {
-    std::cerr << "warning: " << path << ": " << warning << "\n";
+    std::cerr << "warning: " << path << ": " << AsCommandLineText(warning) << "\n";
   }
   return layout;
 }

@@ -90,23 +90,29 @@ class SceneReader {
   SceneReader(std::string path, Resolved options, const ThrusterDefaults& defaults)
       : path_(std::move(path)), options_(std::move(options)), defaults_(defaults) {}
 
-  Layout Read() {
+  // The guards, then assimp's import; the scene lives as long as `importer`.
+  const aiScene* Import(Assimp::Importer& importer, const char* expected) {
     internal::check_gltf_resources(path_);
     internal::check_scene_structure(path_);
-    Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
     if (scene == nullptr || scene->mRootNode == nullptr) {
-      throw InputError(path_, "", "a scene file assimp can read (glTF, FBX, COLLADA, ...)",
-                       "\"" + std::string(importer.GetErrorString()) + "\"");
+      throw InputError(path_, "", expected, "\"" + std::string(importer.GetErrorString()) + "\"");
     }
     scene_ = scene;
+    return scene;
+  }
+
+  Layout Read() {
+    Assimp::Importer importer;
+    const aiScene* scene =
+        Import(importer, "a scene file assimp can read (glTF, FBX, COLLADA, ...)");
     strict_metadata_ = IsGltf(path_);
     Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
 
     if (layout_.thrusters.empty()) {
       throw InputError(path_, "",
                        "at least one node whose name starts with \"" + options_.prefix +
-                           "\" (see --thruster-prefix)",
+                           "\" (SceneOptions::thruster_prefix)",
                        "none among " + std::to_string(node_count_) + " nodes");
     }
     std::map<std::string, std::string> owner;
@@ -125,15 +131,8 @@ class SceneReader {
   }
 
   BodyMesh ReadMeshesOnly() {
-    internal::check_gltf_resources(path_);
-    internal::check_scene_structure(path_);
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path_, aiProcess_Triangulate | aiProcess_SortByPType);
-    if (scene == nullptr || scene->mRootNode == nullptr) {
-      throw InputError(path_, "", "a mesh file assimp can read",
-                       "\"" + std::string(importer.GetErrorString()) + "\"");
-    }
-    scene_ = scene;
+    const aiScene* scene = Import(importer, "a mesh file assimp can read");
     meshes_only_ = true;
     Visit(scene->mRootNode, Eigen::Matrix4d::Identity(), false, 1);
     return std::move(layout_.body);
@@ -208,10 +207,10 @@ class SceneReader {
       snapped[k] = Snap(raw[k], grid);
       const double change = std::abs(snapped[k] - raw[k]);
       if (change > kFloatNoise * noise_scale) {
-        layout_.warnings.push_back(what + " " + "xyz"[k] + " = " + internal::describe(raw[k]) +
-                                   " snapped to " + internal::describe(snapped[k]) + " (moved " +
-                                   internal::describe(change) + unit +
-                                   ", more than single-precision noise; --snap-grid 0 keeps it)");
+        layout_.warnings.push_back(
+            what + " " + "xyz"[k] + " = " + internal::describe(raw[k]) + " snapped to " +
+            internal::describe(snapped[k]) + " (moved " + internal::describe(change) + unit +
+            ", more than single-precision noise; SceneOptions::snap_grid_m 0 keeps it)");
       }
     }
     return snapped;
@@ -235,7 +234,7 @@ class SceneReader {
 
     if (raw_position.cwiseAbs().maxCoeff() > kMaxCoordinate_m) {
       throw InputError(
-          path_, field, "a position within 1e6 m of the origin (after --mesh-scale)",
+          path_, field, "a position within 1e6 m of the origin (after SceneOptions::mesh_scale)",
           "a component of " + std::to_string(raw_position.cwiseAbs().maxCoeff()) + " m");
     }
     if (layout_.thrusters.size() >= static_cast<std::size_t>(kMaxThrusters)) {
