@@ -84,7 +84,12 @@ endfunction()
 # private dependencies, which stay in their few .cpp files). `kind`: library, cli, test, or
 # cli-test (tests that only run the executable: no Eigen).
 function(thrustspace_pch target kind)
-  if(NOT kind STREQUAL "library")
+  if(kind STREQUAL "cli-test")
+    # Tests that only run the executable and read its output: nothing in them is worth
+    # optimising, and -O0 compiles their GoogleTest and JSON code about 30 % faster than -O1
+    # (also under the sanitizers, whose -O1 it follows).
+    target_compile_options(${target} PRIVATE -O0)
+  elseif(NOT kind STREQUAL "library")
     # The CLI and the tests spend their time in the libraries (built with the build type's -O3):
     # -O1 compiles them in about half the time on the 2-core CI machine.
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)

@@ -147,7 +147,8 @@ TEST(CliContract, StrictExitsOneWhenTheVerdictIsNotMet) {
   EXPECT_EQ(RunIn(dir, "reliability " + demanding).exit_code, 0);
   const CliResult reliability = RunIn(dir, "reliability " + demanding + " --strict --json");
   EXPECT_EQ(reliability.exit_code, 1);
-  EXPECT_NO_THROW((void)nlohmann::json::parse(reliability.out));  // the answer is still printed
+  // The answer is still printed.
+  EXPECT_TRUE(nlohmann::json::accept(reliability.out)) << reliability.out;
   EXPECT_EQ(RunIn(dir, "reliability " + config3 + " --strict").exit_code, 0);
 }
 

@@ -17,14 +17,26 @@ else()  # not a git checkout (a tarball): every source under the module folders
   list(FILTER sources EXCLUDE REGEX "^build")
 endif()
 list(FILTER sources EXCLUDE REGEX "^tests/fuzz/regressions/|^$")
+# One clang-format process for every file (one per file took 26 s of the suite): it names each
+# file that differs in its "FILE:LINE:COL: error: code should be clang-formatted" lines.
+execute_process(COMMAND "${CLANG_FORMAT}" --dry-run -Werror ${sources}
+                WORKING_DIRECTORY "${SOURCE_DIR}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
 set(unformatted "")
-foreach(source IN LISTS sources)
-  execute_process(COMMAND "${CLANG_FORMAT}" --dry-run -Werror "${source}"
-                  WORKING_DIRECTORY "${SOURCE_DIR}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-  if(NOT rc EQUAL 0)
-    string(APPEND unformatted "\n  ${source}")
+if(NOT rc EQUAL 0)
+  string(REGEX MATCHALL "[^\n:]+:[0-9]+:[0-9]+: error: code should be clang-formatted" hits "${err}")
+  set(files "")
+  foreach(hit IN LISTS hits)
+    string(REGEX REPLACE ":[0-9]+:[0-9]+: error:.*" "" file "${hit}")
+    list(APPEND files "${file}")
+  endforeach()
+  list(REMOVE_DUPLICATES files)
+  foreach(file IN LISTS files)
+    string(APPEND unformatted "\n  ${file}")
+  endforeach()
+  if(NOT files)  # it failed for another reason (a file it cannot read): say so
+    message(FATAL_ERROR "clang-format failed (${rc}):\n${err}")
   endif()
-endforeach()
+endif()
 if(unformatted)
   message(FATAL_ERROR "sources that differ from .clang-format (clang-format -i FILE):${unformatted}")
 endif()
