@@ -55,10 +55,14 @@ class Allocator {
   virtual Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const = 0;
 };
 
+inline constexpr double kLexicographicThrustWeight = 1e-6;
+
 struct AllocatorOptions {
   Eigen::VectorXd lp_cost;  // lp: cost per thruster (default all 1: minimum fuel)
   // qp: min w |W_u (T - T_d)|^2 + |W_v (B T - M)|^2. A tiny w prefers the thrust nearest T_d among
   // exact solutions and keeps the problem strictly convex; w is relative to the columns' scale.
+  // Up to kLexicographicThrustWeight, w only breaks ties: qp then returns the exact w -> 0 limit
+  // (least residual first, then the least |W_u (T - T_d)|) and reaches the whole attainable set.
   double qp_thrust_weight = 1e-10;
   Eigen::VectorXd qp_thrust_weights;    // W_u diagonal, per thruster (default all 1)
   Eigen::VectorXd qp_preferred_thrust;  // T_d, per thruster [N] (default 0)

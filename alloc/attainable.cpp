@@ -1,6 +1,8 @@
 #include "alloc/attainable.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "alloc/internal/allocators.h"
@@ -45,42 +47,126 @@ bool Reaches(const Allocator& allocator, const Eigen::VectorXd& m) {
   return allocator.allocate(m).status == AllocationStatus::kExact;
 }
 
-double RadialReach(const Allocator& allocator, const geom::AttainableSet& ams,
-                   const Eigen::VectorXd& d) {
+// Along d: `low` reached (or 0), `high` shown not reached (or the AMS boundary, beyond which
+// nothing is attainable). Bisection to `steps` halvings.
+struct Radial {
+  double low = 0.0, high = 0.0;
+};
+Radial RadialReach(const Allocator& allocator, const geom::AttainableSet& ams,
+                   const Eigen::VectorXd& d, int steps) {
   const double outer = AmsRadius(ams, d);
-  if (Reaches(allocator, outer * (1.0 - 1e-9) * d)) return outer;
-  double low = 0.0, high = outer;
-  for (int k = 0; k < 40 && high - low > 1e-12 * outer; ++k) {
-    const double mid = 0.5 * (low + high);
-    (Reaches(allocator, mid * d) ? low : high) = mid;
+  if (Reaches(allocator, outer * (1.0 - 1e-9) * d)) return {outer * (1.0 - 1e-9), outer};
+  Radial r{0.0, outer * (1.0 - 1e-9)};
+  for (int k = 0; k < steps && r.high - r.low > 1e-12 * outer; ++k) {
+    const double mid = 0.5 * (r.low + r.high);
+    (Reaches(allocator, mid * d) ? r.low : r.high) = mid;
   }
-  return low;
+  return r;
 }
 
-double BallVolumeFactor(int dimension) {
-  // Volume = (|S^{D-1}| / D) mean(rho^D): |S^2| = 4 pi, |S^5| = pi^3.
-  return dimension == 3 ? 4.0 * M_PI / 3.0 : std::pow(M_PI, 3) / 6.0;
+// Directions along which a bracket's radius is bounded from above: a tenth of the samples.
+int RadiusDirections(int samples) { return std::clamp(samples / 10, 20, 200); }
+
+double BallVolume(int dimension, double radius) {
+  // 3-D: 4/3 pi r^3; 6-D: pi^3/6 r^6.
+  return (dimension == 3 ? 4.0 * M_PI / 3.0 : std::pow(M_PI, 3) / 6.0) *
+         std::pow(radius, dimension);
 }
 
-double SampledVolume(const Allocator& allocator, const geom::AttainableSet& ams, int dimension,
-                     int samples, double* inscribed) {
-  double sum = 0.0;
-  double smallest = HUGE_VAL;
-  for (const Eigen::VectorXd& d : Directions(dimension, samples)) {
-    const double r = RadialReach(allocator, ams, d);
-    sum += std::pow(r, dimension);
-    smallest = std::min(smallest, r);
+AllocatorReach Exact(const std::string& name, const std::string& method, double volume,
+                     double radius, const geom::AttainableSet& ams) {
+  AllocatorReach out;
+  out.allocator = name;
+  out.method = method;
+  out.volume = out.volume_upper = std::min(volume, ams.volume);
+  out.volume_ratio = out.volume_ratio_upper =
+      ams.volume > 0.0 ? std::min(1.0, out.volume / ams.volume) : 0.0;
+  out.inscribed_radius = out.inscribed_radius_upper = std::min(radius, ams.inscribed_radius);
+  return out;
+}
+
+// A bracket from proven parts: `inner` volume of certified reached polytopes, `outer` the AMS
+// minus certified unreached ones, `radius_lower` a proven ball; the radius's upper bound from
+// demands shown unreached along sampled directions.
+AllocatorReach Bracket(const std::string& name, const Allocator& allocator,
+                       const geom::AttainableSet& ams, int dimension, double inner, double outer,
+                       double radius_lower, int directions) {
+  AllocatorReach out;
+  out.allocator = name;
+  out.method = "bracket";
+  out.samples = directions;
+  double radius_upper = ams.inscribed_radius;
+  for (const Eigen::VectorXd& d : Directions(dimension, directions)) {
+    radius_upper = std::min(radius_upper, RadialReach(allocator, ams, d, 30).high);
   }
-  if (inscribed) *inscribed = smallest;
-  return BallVolumeFactor(dimension) * sum / samples;
+  out.inscribed_radius = std::min(radius_lower, radius_upper);
+  out.inscribed_radius_upper = radius_upper;
+  out.volume = std::min(std::max(inner, BallVolume(dimension, out.inscribed_radius)), ams.volume);
+  out.volume_upper = std::clamp(outer, out.volume, ams.volume);
+  if (ams.volume > 0.0) {
+    out.volume_ratio = std::min(1.0, out.volume / ams.volume);
+    out.volume_ratio_upper = std::clamp(out.volume_upper / ams.volume, out.volume_ratio, 1.0);
+  }
+  return out;
 }
 
-// pinv's set { M : exists alpha >= 0, min <= P M + alpha N <= max } as half-spaces a . M <= b,
-// when every entry of N is >= 0 (one-sided thrusters). Empty when it is not such a polytope.
-bool PinvHalfspaces(const AllocationProblem& problem, Eigen::MatrixXd& a, Eigen::VectorXd& b) {
+// Half-spaces a . M <= b, for a set that is their intersection; rows that vanish are dropped
+// (their bound holds or fails for every M alike).
+struct Halfspaces {
+  int dimension = 0;
+  std::vector<double> entries;  // row-major, `dimension` per row
+  std::vector<double> bounds;
+  std::vector<double> norms;
+
+  std::size_t size() const { return bounds.size(); }
+  Eigen::Map<const Eigen::VectorXd> Row(std::size_t k) const {
+    return Eigen::Map<const Eigen::VectorXd>(entries.data() + k * dimension, dimension);
+  }
+  void Add(const Eigen::VectorXd& a, double b, double scale) {
+    const double norm = a.norm();
+    if (norm <= 1e-13 * scale) return;
+    dimension = static_cast<int>(a.size());
+    entries.insert(entries.end(), a.data(), a.data() + a.size());
+    bounds.push_back(b);
+    norms.push_back(norm);
+  }
+  bool Contains(const Eigen::VectorXd& x) const {
+    for (std::size_t k = 0; k < size(); ++k) {
+      if (Row(k).dot(x) > bounds[k]) return false;
+    }
+    return true;
+  }
+  double BallRadius() const {  // of the largest ball about the origin inside (<= 0: none)
+    double r = HUGE_VAL;
+    for (std::size_t k = 0; k < size(); ++k) r = std::min(r, bounds[k] / norms[k]);
+    return r;
+  }
+  double DistanceLowerBound() const {  // from the origin, when outside: the farthest violated
+    double d = 0.0;
+    for (std::size_t k = 0; k < size(); ++k) d = std::max(d, -bounds[k] / norms[k]);
+    return d;
+  }
+  // 3-D volume, with `inside` strictly inside every half-space (shifted there, so the dual hull
+  // applies); -1 when `inside` is not strictly inside.
+  double Volume(const Eigen::Vector3d& inside) const {
+    Eigen::MatrixXd a(size(), 3);
+    Eigen::VectorXd b(size());
+    for (std::size_t k = 0; k < size(); ++k) {
+      a.row(k) = Row(k).transpose();
+      b[k] = bounds[k] - Row(k).dot(inside);
+      if (!(b[k] > 1e-12 * norms[k] * (1.0 + inside.norm()))) return -1.0;
+    }
+    return geom::halfspace_intersection_volume(a, b);
+  }
+};
+
+// pinv's set { M : exists alpha >= 0, min <= P M + alpha N <= max } as half-spaces, when every
+// entry of N is >= 0 and positive only on one-sided thrusters (then it is that intersection).
+bool PinvHalfspaces(const AllocationProblem& problem, Halfspaces& out) {
   const internal::LiveColumns live = internal::live_columns(problem);
-  if (problem.dimension() != 3 || geom::exact_rank(live.columns) < 3) return false;
-  const Eigen::MatrixXd p = internal::pseudo_inverse(live.columns, 3);
+  const int d = problem.dimension();
+  if (geom::exact_rank(live.columns) < d) return false;
+  const Eigen::MatrixXd p = internal::pseudo_inverse(live.columns, d);
   std::vector<bool> two_sided;
   for (int k = 0; k < live.min.size(); ++k) two_sided.push_back(live.min[k] < 0.0);
   const auto null = geom::positive_null_vector(live.columns, two_sided);
@@ -89,35 +175,191 @@ bool PinvHalfspaces(const AllocationProblem& problem, Eigen::MatrixXd& a, Eigen:
   for (int k = 0; k < m; ++k) {
     if (n[k] < 0.0 || (n[k] > 0.0 && live.min[k] < 0.0)) return false;
   }
-  std::vector<Eigen::Vector3d> rows;
-  std::vector<double> bounds;
+  const double scale = 1.0 + p.norm();
   for (int j = 0; j < m; ++j) {
-    const Eigen::Vector3d pj = p.row(j).transpose();
+    const Eigen::VectorXd pj = p.row(j).transpose();
     if (n[j] == 0.0) {
-      rows.push_back(pj), bounds.push_back(live.max[j]);    // P_j M <= max_j
-      rows.push_back(-pj), bounds.push_back(-live.min[j]);  // P_j M >= min_j
+      out.Add(pj, live.max[j], scale);    // P_j M <= max_j
+      out.Add(-pj, -live.min[j], scale);  // P_j M >= min_j
       continue;
     }
-    rows.push_back(pj), bounds.push_back(live.max[j]);  // alpha = 0 keeps T_j <= max_j
+    out.Add(pj, live.max[j], scale);  // alpha = 0 keeps T_j <= max_j
     for (int i = 0; i < m; ++i) {
       if (i == j || n[i] <= 0.0) continue;
       // (min_i - P_i M) / N_i <= (max_j - P_j M) / N_j
-      rows.push_back(pj / n[j] - p.row(i).transpose() / n[i]);
-      bounds.push_back(live.max[j] / n[j] - live.min[i] / n[i]);
+      out.Add(pj / n[j] - p.row(i).transpose() / n[i], live.max[j] / n[j] - live.min[i] / n[i],
+              scale);
     }
   }
-  // Rows that vanish (identical rows of P) bound nothing.
-  std::vector<int> keep;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (rows[k].norm() > 1e-14 * (1.0 + p.norm())) keep.push_back(static_cast<int>(k));
+  return out.size() > 0 && out.BallRadius() > 0.0;
+}
+
+// rpi's saturation pattern at M (which thrusters each round saturates, and at which bound), the
+// polytope of every demand with that pattern, and whether it ends reached: the same decisions
+// as the allocator (alloc/rpi.cpp) with each round's solution affine in M.
+struct RpiPiece {
+  std::string key;
+  Halfspaces region;
+  bool reached = false;
+};
+struct FreeInverse {
+  int rank = 0;
+  Eigen::MatrixXd inverse;
+};
+using InverseCache = std::map<std::vector<bool>, FreeInverse>;
+RpiPiece TraceRpi(const internal::LiveColumns& live, const Eigen::VectorXd& demand,
+                  InverseCache& cache) {
+  const int m = static_cast<int>(live.index.size());
+  const int d = static_cast<int>(live.columns.rows());
+  RpiPiece piece;
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(m);
+  std::vector<bool> fixed(m, false);
+  for (int round = 0; round <= m; ++round) {
+    std::vector<int> free;
+    Eigen::VectorXd offset = Eigen::VectorXd::Zero(d);  // sum of the fixed columns' thrust
+    for (int k = 0; k < m; ++k) {
+      if (fixed[k]) {
+        offset += live.columns.col(k) * t[k];
+      } else {
+        free.push_back(k);
+      }
+    }
+    if (free.empty()) break;
+    auto entry = cache.find(fixed);
+    if (entry == cache.end()) {
+      Eigen::MatrixXd b(d, free.size());
+      for (std::size_t j = 0; j < free.size(); ++j) b.col(j) = live.columns.col(free[j]);
+      const int r = geom::exact_rank(b);
+      entry = cache.emplace(fixed, FreeInverse{r, internal::pseudo_inverse(b, r)}).first;
+    }
+    const int rank = entry->second.rank;
+    const Eigen::MatrixXd& p = entry->second.inverse;
+    const Eigen::VectorXd solution = p * (demand - offset);
+    const double scale = 1.0 + p.norm();
+    bool violated = false;
+    for (std::size_t j = 0; j < free.size(); ++j) {
+      const int k = free[j];
+      const Eigen::VectorXd a = p.row(j).transpose();
+      const double shift = a.dot(offset);  // T_k = a . M - shift
+      if (solution[j] < live.min[k]) {
+        piece.region.Add(a, live.min[k] + shift, scale);
+        t[k] = live.min[k];
+        piece.key += "-" + std::to_string(k);
+      } else if (solution[j] > live.max[k]) {
+        piece.region.Add(-a, -(live.max[k] + shift), scale);
+        t[k] = live.max[k];
+        piece.key += "+" + std::to_string(k);
+      } else {
+        piece.region.Add(a, live.max[k] + shift, scale);
+        piece.region.Add(-a, -(live.min[k] + shift), scale);
+        t[k] = solution[j];
+        continue;
+      }
+      fixed[k] = true;
+      violated = true;
+    }
+    piece.key += "|";
+    if (!violated) {
+      piece.reached = rank == d;
+      return piece;
+    }
   }
-  a.resize(keep.size(), 3);
-  b.resize(keep.size());
-  for (std::size_t k = 0; k < keep.size(); ++k) {
-    a.row(k) = rows[keep[k]].transpose();
-    b[k] = bounds[keep[k]];
+  piece.reached = false;  // every thruster saturated: a residual except on a null set
+  return piece;
+}
+
+// rpi in 3-D: the finite union of pattern polytopes, found from `samples` demands uniform in the
+// AMS. Each piece found is verified by the allocator at the demand that found it; their volumes
+// are exact (up to round-off). Complete when reached + unreached pieces fill the AMS.
+AllocatorReach RpiReach(const AllocationProblem& problem, const geom::AttainableSet& ams,
+                        int samples) {
+  const std::unique_ptr<Allocator> rpi = make_allocator("rpi", problem);
+  const internal::LiveColumns live = internal::live_columns(problem);
+  const int d = problem.dimension();
+  double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
+  int pieces = 0;
+  std::map<std::string, bool> seen;
+  if (d == 3) {
+    // The AMS's bounding box, for uniform demands by rejection.
+    Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();
+    for (int k = 0; k < live.columns.cols(); ++k) {
+      for (int r = 0; r < 3; ++r) {
+        const double a = live.columns(r, k) * live.min[k], b = live.columns(r, k) * live.max[k];
+        low[r] += std::min(a, b);
+        high[r] += std::max(a, b);
+      }
+    }
+    InverseCache inverses;
+    std::mt19937_64 rng(20261218);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto inside = [&](const Eigen::Vector3d& x) {
+      for (const geom::AttainableFacet& f : ams.facets) {
+        if (!(f.normal.dot(x) < f.offset)) return false;
+      }
+      return true;
+    };
+    // Demands inside a piece already found are skipped before tracing, so the budget goes to
+    // the part not yet covered; it stops once the pieces fill the AMS.
+    // (Largest first: a uniform demand most likely falls in a large piece.)
+    std::vector<std::pair<double, Halfspaces>> found;
+    const auto covered = [&](const Eigen::Vector3d& x) {
+      const Eigen::VectorXd v = x;
+      for (const auto& entry : found) {
+        if (entry.second.Contains(v)) return true;
+      }
+      return false;
+    };
+    for (int drawn = 0, tries = 0; drawn < samples && tries < 100 * samples; ++tries) {
+      if (inner + unreached >= ams.volume * (1.0 - 1e-9)) break;
+      Eigen::Vector3d x;
+      for (int r = 0; r < 3; ++r) x[r] = low[r] + (high[r] - low[r]) * unit(rng);
+      if (!inside(x) || covered(x)) continue;
+      ++drawn;
+      RpiPiece piece = TraceRpi(live, x, inverses);
+      if (seen.count(piece.key)) continue;
+      if (piece.reached != Reaches(*rpi, x)) continue;  // not as modelled: left undiscovered
+      if (!piece.reached) {
+        for (const geom::AttainableFacet& f : ams.facets) {
+          piece.region.Add(Eigen::VectorXd(f.normal), f.offset, 1.0);
+        }
+      }
+      const double volume = piece.region.Volume(x);
+      if (volume < 0.0) continue;
+      seen[piece.key] = piece.reached;
+      const auto at = std::upper_bound(
+          found.begin(), found.end(), volume,
+          [](double v, const std::pair<double, Halfspaces>& entry) { return v > entry.first; });
+      found.insert(at, {volume, piece.region});
+      ++pieces;
+      if (piece.reached) {
+        inner += volume;
+        if (piece.region.BallRadius() > 0.0)
+          origin_ball = std::max(origin_ball, piece.region.BallRadius());
+      } else {
+        unreached += volume;
+        radius_lower = std::min(radius_lower, piece.region.DistanceLowerBound());
+      }
+    }
   }
-  return (b.array() > 0.0).all();
+  const bool complete = d == 3 && inner + unreached >= ams.volume * (1.0 - 1e-9);
+  // The ball about the origin avoids every unreached piece (complete), or lies in one reached
+  // piece around the origin.
+  const double ball =
+      complete ? std::max(origin_ball, std::min(radius_lower, ams.inscribed_radius)) : origin_ball;
+  AllocatorReach out =
+      Bracket("rpi", *rpi, ams, d, inner, ams.volume - unreached, ball, RadiusDirections(samples));
+  out.pieces = pieces;
+  if (complete) {
+    out.method = "exact";
+    out.volume = out.volume_upper = std::min(inner, ams.volume);
+    out.volume_ratio = out.volume_ratio_upper = ams.volume > 0 ? out.volume / ams.volume : 0.0;
+    if (out.inscribed_radius_upper - out.inscribed_radius <= 1e-9 * ams.inscribed_radius) {
+      out.inscribed_radius_upper = out.inscribed_radius;
+    }
+    // The radius stays a bracket where the nearest unreached point is closer than the bound.
+    if (!out.exact()) out.method = "bracket";
+  }
+  return out;
 }
 
 }  // namespace
@@ -127,55 +369,39 @@ std::vector<double> reach_radii(const Allocator& allocator, const geom::Attainab
   std::vector<double> radii(directions.size(), 0.0);
   if (!ams.origin_interior) return radii;
   for (std::size_t k = 0; k < directions.size(); ++k) {
-    radii[k] = RadialReach(allocator, ams, Eigen::VectorXd(directions[k]));
+    radii[k] = RadialReach(allocator, ams, Eigen::VectorXd(directions[k]), 40).low;
   }
   return radii;
-}
-
-AllocatorReach sampled_reach(const Allocator& allocator, const AllocationProblem& problem,
-                             const geom::AttainableSet& ams, int samples) {
-  AllocatorReach out;
-  out.allocator = allocator.name();
-  out.method = "sampled";
-  out.samples = samples;
-  if (!ams.origin_interior || ams.dimension < problem.dimension()) return out;
-  const int d = problem.dimension();
-  out.volume = SampledVolume(allocator, ams, d, samples, &out.inscribed_radius);
-  // A reach that bisection drove to its floor is no reach at all.
-  if (out.inscribed_radius < 1e-9 * ams.inscribed_radius) out.inscribed_radius = 0.0;
-  const double half = SampledVolume(allocator, ams, d, std::max(1, samples / 2), nullptr);
-  out.volume_error = std::abs(out.volume - half);
-  out.volume_ratio = ams.volume > 0.0 ? out.volume / ams.volume : 0.0;
-  return out;
 }
 
 AllocatorReach allocator_reach(const std::string& name, const AllocationProblem& problem,
                                const geom::AttainableSet& ams, int samples,
                                const AllocatorOptions& options) {
-  if (problem.live().empty()) {  // every thruster failed: the set is the origin alone
-    AllocatorReach out;
-    out.allocator = name;
-    out.method = "exact (no live thrusters)";
+  if (name == "enum") return Exact(name, "finite set", 0.0, 0.0, ams);
+  const std::unique_ptr<Allocator> allocator = make_allocator(name, problem, options);
+  if (problem.live().empty() || !ams.origin_interior || ams.dimension < problem.dimension()) {
+    // Nothing, or a set that does not surround the origin: no ball and (flat) no volume.
+    AllocatorReach out = Exact(name, "exact", 0.0, 0.0, ams);
+    out.volume = out.volume_upper = out.volume_ratio = out.volume_ratio_upper = 0.0;
     return out;
   }
+  const int d = problem.dimension();
+  if (name == "lp" || name == "direct" ||
+      (name == "qp" && options.qp_thrust_weight <= kLexicographicThrustWeight)) {
+    return Exact(name, "exact (= AMS)", ams.volume, ams.inscribed_radius, ams);
+  }
   if (name == "pinv") {
-    Eigen::MatrixXd a;
-    Eigen::VectorXd b;
-    if (PinvHalfspaces(problem, a, b)) {
-      AllocatorReach out;
-      out.allocator = name;
-      out.method = "exact polytope";
-      out.volume = geom::halfspace_intersection_volume(a, b);
-      out.volume_ratio = ams.volume > 0.0 ? out.volume / ams.volume : 0.0;
-      out.inscribed_radius = HUGE_VAL;
-      for (int k = 0; k < a.rows(); ++k) {
-        out.inscribed_radius = std::min(out.inscribed_radius, b[k] / a.row(k).norm());
-      }
+    Halfspaces h;
+    if (PinvHalfspaces(problem, h)) {
+      const double radius = h.BallRadius();
+      if (d == 3) return Exact(name, "exact", h.Volume(Eigen::Vector3d::Zero()), radius, ams);
+      AllocatorReach out = Bracket(name, *allocator, ams, d, 0.0, ams.volume, radius, 0);
+      out.inscribed_radius = out.inscribed_radius_upper = std::min(radius, ams.inscribed_radius);
       return out;
     }
   }
-  const std::unique_ptr<Allocator> allocator = make_allocator(name, problem, options);
-  return sampled_reach(*allocator, problem, ams, samples);
+  if (name == "rpi") return RpiReach(problem, ams, samples);
+  return Bracket(name, *allocator, ams, d, 0.0, ams.volume, 0.0, RadiusDirections(samples));
 }
 
 }  // namespace thrustspace::alloc

@@ -1,6 +1,8 @@
 // rpi: the redistributed (cascaded) pseudo-inverse: saturate the violators, remove them, re-solve
 // for the rest (Bordignon; Durham's "cascaded generalised inverse").
 #include <algorithm>
+#include <map>
+#include <mutex>
 
 #include "alloc/internal/allocators.h"
 #include "geom/effectiveness.h"
@@ -29,9 +31,7 @@ class Rpi final : public Allocator {
         }
       }
       if (free.empty()) break;
-      Eigen::MatrixXd b(live_.columns.rows(), free.size());
-      for (std::size_t j = 0; j < free.size(); ++j) b.col(j) = live_.columns.col(free[j]);
-      const Eigen::VectorXd solution = pseudo_inverse(b, geom::exact_rank(b)) * rest;
+      const Eigen::VectorXd solution = Inverse(fixed, free) * rest;
       bool violated = false;
       for (std::size_t j = 0; j < free.size(); ++j) {
         const int k = free[j];
@@ -50,8 +50,24 @@ class Rpi final : public Allocator {
   }
 
  private:
+  // The pseudo-inverse of the free columns, by free set: computed once (its rank is decided
+  // exactly, which costs rational arithmetic), then shared by every later call.
+  const Eigen::MatrixXd& Inverse(const std::vector<bool>& fixed,
+                                 const std::vector<int>& free) const {
+    const std::lock_guard<std::mutex> guard(lock_);
+    auto it = inverses_.find(fixed);
+    if (it == inverses_.end()) {
+      Eigen::MatrixXd b(live_.columns.rows(), free.size());
+      for (std::size_t j = 0; j < free.size(); ++j) b.col(j) = live_.columns.col(free[j]);
+      it = inverses_.emplace(fixed, pseudo_inverse(b, geom::exact_rank(b))).first;
+    }
+    return it->second;  // std::map: references stay valid as entries are added
+  }
+
   const AllocationProblem problem_;
   LiveColumns live_;
+  mutable std::mutex lock_;
+  mutable std::map<std::vector<bool>, Eigen::MatrixXd> inverses_;
 };
 
 }  // namespace

@@ -125,13 +125,25 @@ nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow
       continue;
     }
     const alloc::AllocatorReach& r = *row.reach;
-    out.push_back({{"name", row.name},
-                   {"attainable_volume", r.volume},
-                   {"volume_ratio", r.volume_ratio},
-                   {"inscribed_radius", r.inscribed_radius},
-                   {"method", r.method},
-                   {"samples", r.samples},
-                   {"volume_error", r.volume_error}});
+    json entry = {{"name", row.name}, {"method", r.method}};
+    if (r.exact()) {
+      entry["attainable_volume"] = r.volume;
+      entry["volume_ratio"] = r.volume_ratio;
+      entry["inscribed_radius"] = r.inscribed_radius;
+    } else {  // a bracket: no point value, the proven bounds
+      entry["attainable_volume"] = nullptr;
+      entry["volume_ratio"] = nullptr;
+      entry["inscribed_radius"] = nullptr;
+      entry["volume_lower"] = r.volume;
+      entry["volume_upper"] = r.volume_upper;
+      entry["volume_ratio_lower"] = r.volume_ratio;
+      entry["volume_ratio_upper"] = r.volume_ratio_upper;
+      entry["inscribed_radius_lower"] = r.inscribed_radius;
+      entry["inscribed_radius_upper"] = r.inscribed_radius_upper;
+      entry["samples"] = r.samples;
+    }
+    if (r.pieces > 0) entry["pieces"] = r.pieces;
+    out.push_back(entry);
   }
   return out;
 }
@@ -165,12 +177,22 @@ void RunCompare(const CompareOptions& o) {
   const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
   const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
   json worst = json::array();
-  std::map<std::string, double> smallest_radius;
+  struct RadiusBracket {
+    double lower = HUGE_VAL, upper = HUGE_VAL;
+  };
+  std::map<std::string, RadiusBracket> smallest_radius;
   if (sweep > 0 && n <= geom::kMaxAuditThrusters) {
     // At unit common max thrust for the sizing (bounds [m_i, 1], m_i = min_i / max_i).
     const geom::Layout unit = geom::unit_thrust_layout(layout);
     const std::vector<uint64_t> subsets = geom::audit_subsets(n, sweep);
-    std::map<int, std::map<std::string, std::pair<double, uint64_t>>> by_size;
+    // Per number of failures and allocator: the worst subset by the proven lower ratio, and the
+    // worst upper bound (for a bracket the worst subset lies between the two).
+    struct Worst {
+      double lower = HUGE_VAL, upper = HUGE_VAL;
+      uint64_t mask = 0;
+      bool exact = true;
+    };
+    std::map<int, std::map<std::string, Worst>> by_size;
     std::size_t done = 0;
     Progress progress("compare", "failure subsets");
     for (uint64_t mask : subsets) {
@@ -183,14 +205,15 @@ void RunCompare(const CompareOptions& o) {
           alloc::compare_allocators(unit, space, f, o.sweep_samples).rows;
       for (const alloc::AllocatorComparisonRow& row : rows) {
         if (!row.reach) continue;
-        auto& per = by_size[k];
-        const auto it = per.find(row.name);
-        if (it == per.end() || row.reach->volume_ratio < it->second.first) {
-          per[row.name] = {row.reach->volume_ratio, mask};
-        }
+        const alloc::AllocatorReach& r = *row.reach;
+        Worst& w = by_size[k][row.name];
+        if (r.volume_ratio < w.lower) w.lower = r.volume_ratio, w.mask = mask;
+        w.upper = std::min(w.upper, r.volume_ratio_upper);
+        w.exact = w.exact && r.exact();
         if (k <= tolerate) {
-          auto [it, inserted] = smallest_radius.emplace(row.name, row.reach->inscribed_radius);
-          if (!inserted) it->second = std::min(it->second, row.reach->inscribed_radius);
+          RadiusBracket& b = smallest_radius[row.name];
+          b.lower = std::min(b.lower, r.inscribed_radius);
+          b.upper = std::min(b.upper, r.inscribed_radius_upper);
         }
       }
       progress.Update(++done, subsets.size());
@@ -200,23 +223,40 @@ void RunCompare(const CompareOptions& o) {
       if (k > o.max_failures.value_or(0)) continue;
       json entry = {{"failures", k}};
       json list = json::array();
-      for (const auto& [name, value] : per) {
+      for (const auto& [name, w] : per) {
         std::vector<int> ids;
         for (int i = 0; i < n; ++i) {
-          if ((value.second >> i) & 1) ids.push_back(i);
+          if ((w.mask >> i) & 1) ids.push_back(i);
         }
-        list.push_back(
-            {{"name", name}, {"worst_volume_ratio", value.first}, {"failed", Ids(layout, ids)}});
+        json item = {{"name", name}, {"failed", Ids(layout, ids)}};
+        if (w.exact && w.lower == w.upper) {
+          item["worst_volume_ratio"] = w.lower;
+        } else {
+          item["worst_volume_ratio"] = nullptr;
+          item["worst_volume_ratio_lower"] = w.lower;
+          item["worst_volume_ratio_upper"] = w.upper;
+        }
+        list.push_back(item);
       }
       entry["allocators"] = list;
       worst.push_back(entry);
     }
   }
   out["worst_by_failures"] = worst;
+  // The thrust that covers the sphere after any `tolerate` failures: sphere / worst radius. For a
+  // bracket of the radius, [sphere / upper, sphere / lower]: enough at the upper end (null when
+  // no ball is proven), necessary at the lower.
   json required = json::object();
   if (sphere) {
     for (const auto& [name, radius] : smallest_radius) {
-      required[name] = radius > 0.0 ? json(*sphere / radius) : json(nullptr);
+      const json enough = radius.lower > 0.0 ? json(*sphere / radius.lower) : json(nullptr);
+      if (radius.lower == radius.upper) {
+        required[name] = enough;
+      } else {
+        required[name] = {
+            {"lower", radius.upper > 0.0 ? json(*sphere / radius.upper) : json(nullptr)},
+            {"upper", enough}};
+      }
     }
   }
   out["required_thrust_N"] = required;
@@ -237,16 +277,30 @@ void RunCompare(const CompareOptions& o) {
       continue;
     }
     const alloc::AllocatorReach& r = *row.reach;
-    std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
-                r.inscribed_radius, r.method.c_str());
-    if (r.samples > 0)
-      std::printf(" (%d directions, volume error %.2g)", r.samples, r.volume_error);
+    if (r.exact()) {
+      std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
+                  r.inscribed_radius, r.method.c_str());
+    } else {
+      std::printf(
+          "  %-7s %14s %8s %12s  bracket: volume [%.6g, %.6g], ratio [%.4f, %.4f], "
+          "radius [%.6g, %.6g]",
+          row.name.c_str(), "-", "-", "-", r.volume, r.volume_upper, r.volume_ratio,
+          r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper);
+    }
+    if (r.pieces > 0) std::printf(" (%d saturation patterns)", r.pieces);
     if (sphere && smallest_radius.count(row.name)) {
-      const double radius = smallest_radius[row.name];
-      if (radius > 0.0) {
-        std::printf("; %.4g N for %g after any %d failures", *sphere / radius, *sphere, tolerate);
-      } else {
+      const RadiusBracket& radius = smallest_radius[row.name];
+      if (radius.lower == radius.upper && radius.lower > 0.0) {
+        std::printf("; %.6g N for %g after any %d failures", *sphere / radius.lower, *sphere,
+                    tolerate);
+      } else if (radius.lower == radius.upper) {
         std::printf("; no thrust suffices after %d failures", tolerate);
+      } else if (radius.lower > 0.0) {
+        std::printf("; [%.6g, %.6g] N for %g after any %d failures", *sphere / radius.upper,
+                    *sphere / radius.lower, *sphere, tolerate);
+      } else {
+        std::printf("; at least %.6g N for %g after any %d failures (no ball proven)",
+                    radius.upper > 0.0 ? *sphere / radius.upper : HUGE_VAL, *sphere, tolerate);
       }
     }
     std::printf("\n");

@@ -140,17 +140,21 @@ std::string AllocatorRatiosPng(const std::string& layout,
   f.title = "Share of the attainable set each allocator reaches - " + layout;
   f.x_label = "allocator";
   f.y_label = "volume ratio";
-  render::BarSeries ratio{"attainable volume / AMS volume", {}};
+  // Two bars per allocator, equal where its set is exact: the proven lower and upper bounds.
+  render::BarSeries lower{"volume / AMS volume, proven lower bound", {}};
+  render::BarSeries upper{"proven upper bound", {}};
   for (const alloc::AllocatorComparisonRow& row : rows) {
     if (!row.reach) continue;
     f.categories.push_back(row.name);
-    ratio.values.push_back(row.reach->volume_ratio);
+    lower.values.push_back(row.reach->volume_ratio);
+    upper.values.push_back(row.reach->volume_ratio_upper);
   }
   if (f.categories.empty()) {
     f.categories.push_back("none");
-    ratio.values.push_back(0.0);
+    lower.values.push_back(0.0);
+    upper.values.push_back(0.0);
   }
-  f.series = {ratio};
+  f.series = {lower, upper};
   return render::bar_chart_png(f);
 }
 

@@ -316,7 +316,7 @@ int RunReport(const ReportOptions& o) {
   sections.push_back(reliability_section);
 
   // --- compare ---
-  Step("allocators (" + std::to_string(o.samples) + " directions each)");
+  Step("allocators (" + std::to_string(o.samples) + " samples where a set is bracketed)");
   const alloc::AllocatorComparison comparison =
       alloc::compare_allocators(layout, geom::Space::kTorque, {}, o.samples);
   const geom::AttainableSet& ams = comparison.ams;
@@ -333,9 +333,15 @@ int RunReport(const ReportOptions& o) {
       compare_section.table.push_back({row.name, "-", "-", "-", "not applicable"});
       continue;
     }
-    compare_section.table.push_back({row.name, Fixed(row.reach->volume),
-                                     Fixed(row.reach->volume_ratio, 4),
-                                     Fixed(row.reach->inscribed_radius), row.reach->method});
+    const alloc::AllocatorReach& r = *row.reach;
+    const auto value = [&](double lower, double upper, int digits) {
+      return lower == upper ? Fixed(lower, digits)
+                            : "[" + Fixed(lower, digits) + ", " + Fixed(upper, digits) + "]";
+    };
+    compare_section.table.push_back({row.name, value(r.volume, r.volume_upper, 6),
+                                     value(r.volume_ratio, r.volume_ratio_upper, 4),
+                                     value(r.inscribed_radius, r.inscribed_radius_upper, 6),
+                                     r.method});
   }
   report["allocators"] = AllocatorRowsJson(rows);
   report["ams"] = {{"volume", ams.volume}, {"inscribed_radius", ams.inscribed_radius}};

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <random>
 
 #include "alloc/compare.h"
@@ -33,25 +34,119 @@ Reaches All(const geom::Layout& layout, int samples) {
   return out;
 }
 
-TEST(AllocatorReach, PinvExactPolytopeAgreesWithSamplingWithinOnePercent) {
-  for (const char* file :
-       {"ghobadi2020-config1.json", "ghobadi2020-config2.json", "ghobadi2020-config3.json"}) {
-    SCOPED_TRACE(file);
-    const geom::Layout layout = Load(file);
-    geom::AttainableSetOptions options;
-    options.vertices = false;
-    const geom::AttainableSet ams = geom::attainable_set(layout, options);
+// Three two-sided thrusters, torque columns (1,0,0), (0,1,0) and (0,0,0.01) [m], bounds [-1, 1] N:
+// the AMS is the box 2 x 2 x 0.02 N·m, arms 100:1 (issue 18).
+geom::Layout IllConditioned() {
+  geom::Layout l;
+  l.source = "ill-conditioned";
+  const Eigen::Vector3d arms[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 0.01}};
+  for (int i = 0; i < 3; ++i) {
+    geom::Thruster t;
+    t.id = std::to_string(i + 1);
+    t.torque_arm_m = arms[i];
+    t.min_thrust_N = -1;
+    t.max_thrust_N = 1;
+    l.thrusters.push_back(t);
+  }
+  return l;
+}
+
+// A demand reproduced to 1e-9 of its size, with status exact.
+void ExpectReproduced(const Allocator& allocator, const Eigen::VectorXd& m,
+                      const std::string& what) {
+  const Allocation a = allocator.allocate(m);
+  EXPECT_EQ(a.status, AllocationStatus::kExact) << what << " " << m.transpose() << ": " << a.why;
+  EXPECT_LE(a.residual.norm(), 1e-9 * std::max(m.norm(), 1e-300)) << what << " " << m.transpose();
+}
+
+TEST(AllocatorReach, LpDirectAndQpReproduceEveryAmsVertexAndRandomFacetPoints) {
+  // The proof behind "exact (= AMS)", per layout: the AMS's vertices and points spread over
+  // every facet (random convex combinations of its polygon) are reproduced to 1e-9.
+  std::vector<geom::Layout> layouts = {IllConditioned()};
+  for (const char* file : {"ghobadi2020-config1.json", "ghobadi2020-config2.json",
+                           "ghobadi2020-config3.json", "spheres.json", "example-bus.json"}) {
+    layouts.push_back(Load(file));
+  }
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const geom::Layout& layout : layouts) {
+    SCOPED_TRACE(layout.source);
+    const geom::AttainableSet ams = geom::attainable_set(layout, {});
     const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
-    const AllocatorReach exact = allocator_reach("pinv", problem, ams);
-    EXPECT_EQ(exact.method, "exact polytope");
-    const AllocatorReach sampled =
-        sampled_reach(*make_allocator("pinv", problem), problem, ams, 2000);
-    EXPECT_NEAR(sampled.volume, exact.volume, 0.01 * exact.volume);
-    EXPECT_NEAR(sampled.inscribed_radius, exact.inscribed_radius, 0.02 * exact.inscribed_radius);
+    for (const char* name : {"lp", "direct", "qp"}) {
+      const std::unique_ptr<Allocator> allocator = make_allocator(name, problem);
+      EXPECT_EQ(allocator_reach(name, problem, ams).method, "exact (= AMS)");
+      for (int v = 0; v < ams.vertices.cols(); ++v) {
+        ExpectReproduced(*allocator, ams.vertices.col(v), std::string(name) + " vertex");
+      }
+      for (const geom::AttainableFacet& f : ams.facets) {
+        Eigen::Vector3d point = Eigen::Vector3d::Zero();
+        double total = 0.0;
+        for (int v : f.vertices) {
+          const double w = unit(rng);
+          point += w * ams.vertices.col(v);
+          total += w;
+        }
+        ExpectReproduced(*allocator, point / total, std::string(name) + " facet point");
+      }
+    }
   }
 }
 
-TEST(AllocatorReach, PinvIsTheSmallestAndStrictlyInsideForCoupledLayouts) {
+TEST(AllocatorReach, QpIsTheExactMinimumNormSolutionOnIllConditionedArms) {
+  // Issue 18: qp answered 0.49999967 N, "saturated", where 0.5 N is exact.
+  const AllocationProblem problem = allocation_problem(IllConditioned(), geom::Space::kTorque);
+  const Allocation a = make_allocator("qp", problem)->allocate(Eigen::Vector3d(0, 0, 0.005));
+  EXPECT_EQ(a.status, AllocationStatus::kExact);
+  EXPECT_NEAR(a.thrust_N[2], 0.5, 1e-15);
+  // Arms 1000:1, and five random two-sided layouts: where B+ M is within the bounds, qp is B+ M
+  // (minimum norm). (One-sided layouts: tests/alloc/box_qp_test.cpp, against CGAL's exact QP.)
+  geom::Layout wide = IllConditioned();
+  wide.thrusters[2].torque_arm_m = Eigen::Vector3d(0, 0, 0.001);
+  std::vector<geom::Layout> layouts = {wide};
+  std::mt19937 shapes(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int k = 0; k < 5; ++k) {
+    geom::Layout l = IllConditioned();
+    l.source = "random two-sided " + std::to_string(k);
+    for (int i = 0; i < 5; ++i) {
+      geom::Thruster t = l.thrusters[0];
+      t.id = std::to_string(10 + i);
+      l.thrusters.push_back(t);
+    }
+    for (geom::Thruster& t : l.thrusters) {
+      t.torque_arm_m = Eigen::Vector3d(gauss(shapes), gauss(shapes), 0.001 * gauss(shapes));
+    }
+    layouts.push_back(l);
+  }
+  for (const geom::Layout& layout : layouts) {
+    SCOPED_TRACE(layout.source);
+    const AllocationProblem p = allocation_problem(layout, geom::Space::kTorque);
+    const Eigen::MatrixXd pinv = p.columns.completeOrthogonalDecomposition().pseudoInverse();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    int inside = 0;
+    for (int k = 0; k < 200; ++k) {
+      Eigen::VectorXd t(p.thrusters());
+      for (int i = 0; i < t.size(); ++i) {
+        const double f = 0.3 + 0.4 * std::abs(std::tanh(normal(rng)));
+        t[i] = p.min_thrust_N[i] + (p.max_thrust_N[i] - p.min_thrust_N[i]) * f;
+      }
+      const Eigen::VectorXd demand = p.columns * t;
+      const Eigen::VectorXd least = pinv * demand;
+      const bool within = ((least - p.min_thrust_N).array() > 0).all() &&
+                          ((p.max_thrust_N - least).array() > 0).all();
+      if (!within) continue;
+      ++inside;
+      const Allocation q = make_allocator("qp", p)->allocate(demand);
+      EXPECT_EQ(q.status, AllocationStatus::kExact);
+      EXPECT_LE((q.thrust_N - least).norm(), 1e-9 * least.norm()) << demand.transpose();
+    }
+    EXPECT_GT(inside, 20);
+  }
+}
+
+TEST(AllocatorReach, PinvIsExactAndTheSmallestForCoupledLayouts) {
   // Configurations 2 and 3 couple the axes: pinv reaches only part of the AMS. Configuration 1
   // has one channel per direction, where B+ M plus the all-ones null vector is the minimum-fuel
   // solution itself: pinv reaches the whole cube (computed, ratio 1).
@@ -62,9 +157,15 @@ TEST(AllocatorReach, PinvIsTheSmallestAndStrictlyInsideForCoupledLayouts) {
     SCOPED_TRACE(file);
     const Reaches r = All(Load(file), 600);
     const AllocatorReach& pinv = r.by_name.at("pinv");
+    EXPECT_EQ(pinv.method, "exact");
     EXPECT_NEAR(pinv.volume_ratio, ratio, 1e-4);
     for (const auto& [name, reach] : r.by_name) {
-      EXPECT_LE(pinv.volume, reach.volume + reach.volume_error + 1e-9 * r.ams.volume) << name;
+      EXPECT_LE(reach.volume_ratio, reach.volume_ratio_upper) << name;
+      EXPECT_LE(reach.volume_ratio_upper, 1.0) << name;
+      EXPECT_LE(reach.inscribed_radius, reach.inscribed_radius_upper) << name;
+      EXPECT_LE(reach.inscribed_radius_upper, r.ams.inscribed_radius) << name;
+      if (name == "rpi") continue;  // rpi clamps instead of lifting by N: not comparable
+      EXPECT_LE(pinv.volume, reach.volume_upper + 1e-9 * r.ams.volume) << name;
     }
     if (ratio < 1.0) {
       EXPECT_LT(pinv.volume, 0.9 * r.ams.volume);
@@ -72,33 +173,67 @@ TEST(AllocatorReach, PinvIsTheSmallestAndStrictlyInsideForCoupledLayouts) {
   }
 }
 
-TEST(AllocatorReach, DirectAndLpReachTheWholeAms) {
-  // Shown, not assumed: along every sampled direction they reach the AMS boundary itself.
-  for (const char* file : {"ghobadi2020-config2.json", "ghobadi2020-config3.json"}) {
+// Every allocator's reported set against 10,000 demands uniform in the AMS (rejection in its
+// bounding box): the share met lies within the proven bracket (four standard deviations of the
+// binomial count), and for exact sets the polytope decides each demand.
+TEST(AllocatorReach, RandomDemandsFallWithinEveryReportedSet) {
+  for (const char* file :
+       {"ghobadi2020-config2.json", "ghobadi2020-config3.json", "spheres.json"}) {
     SCOPED_TRACE(file);
-    const Reaches r = All(Load(file), 600);
-    const AllocationProblem problem = allocation_problem(Load(file), geom::Space::kTorque);
-    std::mt19937 rng(4);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    for (const char* name : {"direct", "lp"}) {
-      const AllocatorReach& reach = r.by_name.at(name);
-      EXPECT_NEAR(reach.volume_ratio, 1.0, 0.01) << name;
-      // The sampled inscribed radius is an upper bound of the true one: at most 1% above.
-      EXPECT_GE(reach.inscribed_radius, r.ams.inscribed_radius * (1 - 1e-9)) << name;
-      EXPECT_LE(reach.inscribed_radius, r.ams.inscribed_radius * 1.01) << name;
+    const geom::Layout layout = Load(file);
+    const geom::AttainableSet ams = geom::attainable_set(layout, {});
+    const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+    const Eigen::Vector3d low = ams.vertices.rowwise().minCoeff(),
+                          high = ams.vertices.rowwise().maxCoeff();
+    std::mt19937 rng(10000);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Eigen::Vector3d> demands;
+    while (demands.size() < 10000) {
+      Eigen::Vector3d x;
+      for (int r = 0; r < 3; ++r) x[r] = low[r] + (high[r] - low[r]) * unit(rng);
+      bool inside = true;
+      for (const geom::AttainableFacet& f : ams.facets) {
+        inside = inside && f.normal.dot(x) < f.offset;
+      }
+      if (inside) demands.push_back(x);
+    }
+    for (const char* name : {"pinv", "rpi", "direct", "lp", "qp"}) {
+      const AllocatorReach reach = allocator_reach(name, problem, ams);
       const std::unique_ptr<Allocator> allocator = make_allocator(name, problem);
-      for (int k = 0; k < 200; ++k) {
-        Eigen::Vector3d d(normal(rng), normal(rng), normal(rng));
-        d.normalize();
-        double boundary = HUGE_VAL;
-        for (const geom::AttainableFacet& f : r.ams.facets) {
-          if (f.normal.dot(d) > 0) boundary = std::min(boundary, f.offset / f.normal.dot(d));
+      int met = 0;
+      for (const Eigen::Vector3d& m : demands) {
+        met += allocator->allocate(m).status == AllocationStatus::kExact;
+        if (m.norm() < reach.inscribed_radius * (1 - 1e-9)) {
+          EXPECT_EQ(allocator->allocate(m).status, AllocationStatus::kExact) << name;
         }
-        EXPECT_EQ(allocator->allocate((1 - 1e-9) * boundary * d).status, AllocationStatus::kExact)
-            << name << " " << d.transpose();
+      }
+      const double n = static_cast<double>(demands.size());
+      const double share = met / n;
+      const double sigma = std::sqrt(std::max(share * (1 - share), 1.0 / n) / n);
+      SCOPED_TRACE(name);
+      EXPECT_GE(share, reach.volume_ratio - 4 * sigma);
+      EXPECT_LE(share, reach.volume_ratio_upper + 4 * sigma);
+      if (reach.method == "exact (= AMS)") {
+        EXPECT_EQ(met, static_cast<int>(demands.size()));
       }
     }
   }
+}
+
+TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
+  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::AttainableSet ams = geom::attainable_set(layout, {});
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const AllocatorReach rpi = allocator_reach("rpi", problem, ams, 2000);
+  std::printf("rpi on config 3: %s, %d patterns, volume [%.9g, %.9g], radius [%.9g, %.9g]\n",
+              rpi.method.c_str(), rpi.pieces, rpi.volume, rpi.volume_upper, rpi.inscribed_radius,
+              rpi.inscribed_radius_upper);
+  EXPECT_GT(rpi.pieces, 1);
+  EXPECT_LE(rpi.volume_upper - rpi.volume, 0.05 * ams.volume);
+  // More demands can only find more patterns: the bracket tightens or stays.
+  const AllocatorReach more = allocator_reach("rpi", problem, ams, 8000);
+  EXPECT_GE(more.volume, rpi.volume - 1e-9 * ams.volume);
+  EXPECT_LE(more.volume_upper, rpi.volume_upper + 1e-9 * ams.volume);
 }
 
 TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {
@@ -123,7 +258,8 @@ TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
   for (std::size_t k = 0; k < c.rows.size(); ++k) {
     EXPECT_EQ(c.rows[k].name, allocator_names()[k]);
     if (c.rows[k].name == "enum" || !c.rows[k].reach) continue;
-    EXPECT_EQ(c.rows[k].reach->volume, allocator_reach(c.rows[k].name, problem, c.ams, 100).volume)
+    EXPECT_EQ(c.rows[k].reach->volume_upper,
+              allocator_reach(c.rows[k].name, problem, c.ams, 100).volume_upper)
         << c.rows[k].name;
   }
   // 24 independent thrusters: more enumeration commands than a comparison searches.
@@ -139,12 +275,13 @@ TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
     t.max_thrust_N = 1;
     many.thrusters.push_back(t);
   }
+  // 24 thrusters: enum's finitely many commands reach a set of zero volume, said so (no cap).
   const AllocatorComparison big = compare_allocators(many, geom::Space::kTorque, {}, 8);
   for (const AllocatorComparisonRow& row : big.rows) {
     if (row.name != "enum") continue;
-    EXPECT_FALSE(row.reach);
-    EXPECT_THAT(row.skipped, ::testing::StartsWith("expected "));
-    EXPECT_THAT(row.skipped, ::testing::Not(::testing::HasSubstr("make_allocator")));
+    ASSERT_TRUE(row.reach);
+    EXPECT_EQ(row.reach->method, "finite set");
+    EXPECT_EQ(row.reach->volume, 0.0);
   }
 }
 

@@ -76,5 +76,46 @@ TEST(BoxQp, QpAllocatorMatchesTheExactSolverOnConfig3) {
   }
 }
 
+// min |T|^2 subject to B T = M and the bounds, exactly (CGAL, Gmpzf): the minimum-norm
+// solution among those within the bounds, the limit qp returns for an attainable M.
+Eigen::VectorXd ExactMinimumNorm(const AllocationProblem& p, const Eigen::VectorXd& m) {
+  const int n = p.thrusters();
+  CGAL::Quadratic_program<double> qp(CGAL::EQUAL, true, 0, true, 0);
+  for (int i = 0; i < n; ++i) {
+    qp.set_l(i, true, p.min_thrust_N[i]);
+    qp.set_u(i, true, p.max_thrust_N[i]);
+    qp.set_d(i, i, 2.0);  // x'x
+    for (int r = 0; r < p.dimension(); ++r) qp.set_a(i, r, p.columns(r, i));
+  }
+  for (int r = 0; r < p.dimension(); ++r) qp.set_b(r, m[r]);
+  const auto solution = CGAL::solve_quadratic_program(qp, CGAL::Gmpzf());
+  EXPECT_TRUE(solution.is_optimal());
+  Eigen::VectorXd x(n);
+  int k = 0;
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
+    x[k++] = CGAL::to_double(*it);
+  }
+  return x;
+}
+
+TEST(BoxQp, QpAllocatorIsTheExactMinimumNormSolutionOnConfig2) {
+  // Issue 18: qp's thrusts differed from it by 1.4e-6 (relative); now to 1e-9.
+  const geom::Layout layout =
+      geom::load_layout(thrustspace::testing::LayoutPath("ghobadi2020-config2.json"));
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const std::unique_ptr<Allocator> qp = make_allocator("qp", problem);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 30; ++k) {
+    Eigen::VectorXd t(problem.thrusters());
+    for (int i = 0; i < t.size(); ++i) t[i] = problem.max_thrust_N[i] * unit(rng);
+    const Eigen::VectorXd m = problem.columns * t;
+    const Eigen::VectorXd exact = ExactMinimumNorm(problem, m);
+    const Allocation a = qp->allocate(m);
+    EXPECT_EQ(a.status, AllocationStatus::kExact);
+    EXPECT_LE((a.thrust_N - exact).norm(), 1e-9 * exact.norm()) << m.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace thrustspace::alloc

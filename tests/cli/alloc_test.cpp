@@ -44,30 +44,97 @@ TEST(AllocCommand, SaturatedAndFailuresAndBadVectors) {
   EXPECT_EQ(RunIn(dir, "alloc '" + layout + "' --allocator nope --torque 1,2,3").exit_code, 2);
 }
 
-TEST(CompareCommand, PinvIsTheSmallestOnConfig3) {
+// The reproductions of issue 18, with its commands.
+TEST(CompareCommand, ExactSetsAndRequiredThrustAgreeWithAudit) {
   const TempDir dir;
-  const CliResult r = RunIn(dir, "compare '" + LayoutPath("ghobadi2020-config3.json") +
-                                     "' --samples 400 --sweep-samples 40 --json");
+  const std::string config3 = LayoutPath("ghobadi2020-config3.json");
+  // qp's residual was ~1e-11 and it said "saturated".
+  const json qp = json::parse(
+      RunIn(dir, "alloc '" + config3 + "' --allocator qp --torque=0,0,0.001 --fail 2,3 --json")
+          .out);
+  EXPECT_EQ(qp["status"], "exact");
+  const CliResult r = RunIn(dir, "compare '" + config3 + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json c = json::parse(r.out);
-  EXPECT_GT(c["ams_volume"].get<double>(), 10.0);
+  const json audit = json::parse(RunIn(dir, "audit '" + config3 + "' --json").out);
   double pinv = 0, smallest = 1e300;
   for (const json& a : c["allocators"]) {
-    if (!a.contains("attainable_volume")) {
-      EXPECT_EQ(a["name"], "enum");  // too many combinations for 8 independent thrusters
+    SCOPED_TRACE(a.dump());
+    const std::string name = a["name"];
+    if (name == "enum") {
+      EXPECT_EQ(a["method"], "finite set");  // compared, not ruled out by a cap
       continue;
     }
-    if (a["name"] == "pinv") {
+    if (a["method"] == "bracket") {
+      EXPECT_LE(a["volume_lower"].get<double>(), a["volume_upper"].get<double>());
+      EXPECT_LE(a["volume_ratio_upper"].get<double>(), 1.0);
+      EXPECT_TRUE(a["attainable_volume"].is_null());
+      continue;
+    }
+    if (name == "pinv") {
       pinv = a["attainable_volume"];
-      EXPECT_EQ(a["method"], "exact polytope");
+      EXPECT_EQ(a["method"], "exact");
+    } else {
+      EXPECT_EQ(a["method"], "exact (= AMS)");
+      EXPECT_EQ(a["attainable_volume"], c["ams_volume"]);
+      EXPECT_EQ(a["volume_ratio"], 1.0);
+      // One tool, one answer: the same double as audit's.
+      EXPECT_EQ(c["required_thrust_N"][name], audit["required_thrust_N"]);
     }
     smallest = std::min(smallest, a["attainable_volume"].get<double>());
   }
   EXPECT_EQ(pinv, smallest);
   // Paper 1 sized its thrusters on the generalised inverse's set, the smallest: pinv needs the
   // most thrust for the 0.1 N·m sphere after two failures.
-  EXPECT_GT(c["required_thrust_N"]["pinv"].get<double>(),
-            c["required_thrust_N"]["lp"].get<double>());
+  EXPECT_GT(c["required_thrust_N"]["pinv"].get<double>(), audit["required_thrust_N"].get<double>());
+}
+
+TEST(CompareCommand, NoRatioAboveOneNoRadiusAboveTheAms) {
+  const TempDir dir;
+  for (const char* file : {"ghobadi2020-config2.json", "spheres.json"}) {
+    for (const char* space : {"torque", "wrench"}) {
+      if (std::string(file) != "spheres.json" && std::string(space) == "wrench") continue;
+      SCOPED_TRACE(std::string(file) + " " + space);
+      const CliResult r = RunIn(
+          dir, "compare '" + LayoutPath(file) + "' --space " + space + " --tolerate 0 --json");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const json c = json::parse(r.out);
+      const double radius = c["ams_inscribed_radius"];
+      for (const json& a : c["allocators"]) {
+        SCOPED_TRACE(a.dump());
+        const bool bracket = a["method"] == "bracket";
+        const double ratio = bracket ? a["volume_ratio_upper"] : a["volume_ratio"];
+        const double r_in = bracket ? a["inscribed_radius_upper"] : a["inscribed_radius"];
+        EXPECT_LE(ratio, 1.0);
+        EXPECT_LE(r_in, radius);
+        if (a["name"] == "direct") {  // the whole attainable set, 6-D too (it said 0.49)
+          EXPECT_EQ(a["method"], "exact (= AMS)");
+          EXPECT_EQ(a["volume_ratio"], 1.0);
+        }
+      }
+    }
+  }
+}
+
+TEST(CompareCommand, QpIsExactOnIllConditionedArms) {
+  // Arms (1,0,0), (0,1,0), (0,0,0.01) m, two-sided [-1, 1] N: the AMS is 2 x 2 x 0.02 N·m.
+  const TempDir dir;
+  const std::string layout = dir.Write("thin.json", R"({
+    "format": "thrustspace-layout/1", "name": "thin",
+    "defaults": {"max_thrust_N": 1, "min_thrust_N": -1},
+    "thrusters": [{"id": "1", "torque_arm_m": [1, 0, 0]},
+                  {"id": "2", "torque_arm_m": [0, 1, 0]},
+                  {"id": "3", "torque_arm_m": [0, 0, 0.01]}]})");
+  const json a = json::parse(
+      RunIn(dir, "alloc '" + layout + "' --allocator qp --torque=0,0,0.005 --json").out);
+  EXPECT_EQ(a["status"], "exact");
+  EXPECT_NEAR(a["thrust_N"][2].get<double>(), 0.5, 1e-15);
+  const json c = json::parse(RunIn(dir, "compare '" + layout + "' --json").out);
+  for (const json& row : c["allocators"]) {
+    if (row["name"] != "qp") continue;
+    EXPECT_EQ(row["volume_ratio"], 1.0);
+    EXPECT_NEAR(row["inscribed_radius"].get<double>(), 0.01, 1e-15);
+  }
 }
 
 }  // namespace
