@@ -231,7 +231,12 @@ TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
   EXPECT_GT(rpi.pieces, 1);
   EXPECT_LE(rpi.volume_upper - rpi.volume, 0.05 * ams.volume);
   // More demands can only find more patterns: the bracket tightens or stays.
-  const AllocatorReach more = allocator_reach("rpi", problem, ams, 8000);
+#ifdef THRUSTSPACE_SANITIZED
+  const int more_samples = 3000;  // each demand is traced and allocated: ten times slower here
+#else
+  const int more_samples = 8000;
+#endif
+  const AllocatorReach more = allocator_reach("rpi", problem, ams, more_samples);
   EXPECT_GE(more.volume, rpi.volume - 1e-9 * ams.volume);
   EXPECT_LE(more.volume_upper, rpi.volume_upper + 1e-9 * ams.volume);
 }
