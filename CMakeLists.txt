@@ -94,6 +94,12 @@ function(thrustspace_pch target kind)
     # -O1 compiles them in about half the time on the 2-core CI machine.
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   endif()
+  if(kind MATCHES "test")
+    # Test files in batches of four (a unity build): GoogleTest's and JSON's templates are then
+    # instantiated once per batch instead of once per file. Helpers a file would share with
+    # another live in tests/*_support.h; every other file-local name is unique per target.
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  endif()
   # A precompiled header costs about one translation unit to build: worth it from six on.
   get_target_property(sources ${target} SOURCES)
   list(LENGTH sources source_count)

@@ -8,16 +8,13 @@
 #include "geom/attainable_set.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
+#include "tests/layout_support.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::alloc {
 namespace {
 
 constexpr double kReproduce = 1e-9;  // [N·m] torque reproduced by direct and lp
-
-geom::Layout Load(const std::string& name) {
-  return geom::load_layout(thrustspace::testing::LayoutPath(name));
-}
 
 void ExpectInBounds(const AllocationProblem& p, const Allocation& a) {
   for (int i = 0; i < p.thrusters(); ++i) {
@@ -54,7 +51,7 @@ class ReproducesInsideTheAms
 
 TEST_P(ReproducesInsideTheAms, NominalAndAfterFailures) {
   const auto [file, name] = GetParam();
-  const geom::Layout layout = Load(file);
+  const geom::Layout layout = thrustspace::testing::LoadLayout(file);
   // Nominal, and after every single failure that leaves the origin interior.
   std::vector<std::vector<int>> subsets = {{}};
   for (int i = 0; i < layout.size(); ++i) subsets.push_back({i});
@@ -82,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(PaperLayouts, ReproducesInsideTheAms,
                                             ::testing::Values("direct", "lp")));
 
 TEST(Allocators, NoneEverLeavesTheBoundsOrUsesAFailedThruster) {
-  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   std::mt19937 rng(9);
   std::normal_distribution<double> normal(0.0, 2.0);
   for (const std::vector<int>& failed : {std::vector<int>{}, {0}, {1, 4}, {0, 1, 2}}) {
@@ -103,7 +100,7 @@ TEST(Allocators, NoneEverLeavesTheBoundsOrUsesAFailedThruster) {
 }
 
 TEST(Allocators, DirectAndLpKeepTheDirectionWhenSaturated) {
-  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   const Eigen::Vector3d far(30.0, -10.0, 5.0);
   for (const char* name : {"direct", "lp"}) {
@@ -121,8 +118,8 @@ TEST(Allocators, DirectAndLpKeepTheDirectionWhenSaturated) {
 TEST(Allocators, PinvOffsetsByTheAllEqualNullVector) {
   // Config 3's columns sum to zero: pinv's thrust is B+ M plus the smallest multiple of all ones
   // that lifts every thruster to 0, so at least one thruster is exactly off.
-  const AllocationProblem problem =
-      allocation_problem(Load("ghobadi2020-config3.json"), geom::Space::kTorque);
+  const AllocationProblem problem = allocation_problem(
+      thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), geom::Space::kTorque);
   const Allocation a = make_allocator("pinv", problem)->allocate(Eigen::Vector3d(0.2, 0.1, -0.1));
   EXPECT_EQ(a.status, AllocationStatus::kExact);
   EXPECT_NEAR(a.thrust_N.minCoeff(), 0.0, 1e-15);
@@ -131,7 +128,7 @@ TEST(Allocators, PinvOffsetsByTheAllEqualNullVector) {
 TEST(Allocators, PinvDecidesRankExactly) {
   // Failing 5 of config 3's thrusters leaves 3 columns; one more leaves rank 2: an out-of-plane
   // torque is then reported, not amplified by a near-singular inverse.
-  const geom::Layout layout = Load("ghobadi2020-config1.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config1.json");
   // Config 1 without every +-z thruster: rank 2.
   const AllocationProblem problem =
       allocation_problem(layout, geom::Space::kTorque, {12, 13, 14, 15, 16, 17});
@@ -145,7 +142,7 @@ TEST(Allocators, PinvDecidesRankExactly) {
 TEST(Allocators, EnumOnOneSpheresChannel) {
   // Paper 2's channel x: thrusters 0, 1 (+x) and 6, 7 (-x) as two back-to-back pairs
   // (0 with 6, 1 with 7): 41 x 41 = 1681 commands.
-  geom::Layout spheres = Load("spheres.json");
+  geom::Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
   geom::Layout channel = spheres;
   channel.thrusters = {spheres.thrusters[0], spheres.thrusters[1], spheres.thrusters[6],
                        spheres.thrusters[7]};
@@ -165,8 +162,9 @@ TEST(Allocators, EnumOnOneSpheresChannel) {
   // Coupled groups too many to search are refused with a clear message (config 3: 21^8).
   EXPECT_THAT(
       [&] {
-        make_allocator("enum",
-                       allocation_problem(Load("ghobadi2020-config3.json"), geom::Space::kTorque));
+        make_allocator(
+            "enum", allocation_problem(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"),
+                                       geom::Space::kTorque));
       },
       ::testing::ThrowsMessage<geom::InputError>(::testing::HasSubstr("combinations")));
 }
@@ -174,7 +172,7 @@ TEST(Allocators, EnumOnOneSpheresChannel) {
 TEST(Allocators, EnumSearchesSpheresChannelsAsIndependentBlocks) {
   // The whole SPHERES wrench problem: three channels (Fx, My), (Fy, Mz), (Fz, Mx) of two pairs
   // each, searched one by one. The result must equal a search of each channel on its own.
-  const geom::Layout spheres = Load("spheres.json");
+  const geom::Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
   const AllocationProblem problem = allocation_problem(spheres, geom::Space::kWrench, {9});
   AllocatorOptions options;
   options.enum_axis_weights = Eigen::VectorXd::Ones(6);
@@ -220,8 +218,8 @@ TEST(Allocators, EnumSearchesSpheresChannelsAsIndependentBlocks) {
 TEST(Allocators, LpCostAndQpWeightsSteerTheSolution) {
   // Config 1 has three identical thrusters per channel: a high cost on thruster 1 moves +x torque
   // to thrusters 2 and 3; a preferred thrust pulls qp's solution toward it.
-  const AllocationProblem problem =
-      allocation_problem(Load("ghobadi2020-config1.json"), geom::Space::kTorque);
+  const AllocationProblem problem = allocation_problem(
+      thrustspace::testing::LoadLayout("ghobadi2020-config1.json"), geom::Space::kTorque);
   AllocatorOptions costly;
   costly.lp_cost = Eigen::VectorXd::Ones(18);
   costly.lp_cost[0] = 10.0;
@@ -241,7 +239,7 @@ TEST(Allocators, LpCostAndQpWeightsSteerTheSolution) {
 }
 
 TEST(Allocators, UnknownNameAndSpaces) {
-  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   EXPECT_THAT(
       [&] { make_allocator("magic", problem); },
@@ -250,7 +248,7 @@ TEST(Allocators, UnknownNameAndSpaces) {
 }
 
 TEST(Allocators, NotPositivelySpanningIsInfeasibleForDirect) {
-  const geom::Layout config2 = Load("ghobadi2020-config2.json");
+  const geom::Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   const AllocationProblem problem = allocation_problem(
       config2, geom::Space::kTorque, {config2.index_of("1"), config2.index_of("8")});
   const Allocation a = make_allocator("direct", problem)->allocate(Eigen::Vector3d(0.01, 0, 0));

@@ -11,6 +11,7 @@
 #include "geom/layout_json.h"
 #include "geom/polytope_check.h"
 #include "tests/geom/layout_builders.h"
+#include "tests/layout_support.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::geom {
@@ -21,8 +22,6 @@ using testing::MatrixLayout;
 
 constexpr double kRelative = 1e-12;  // [-] conversion of exact values to double
 
-Layout Load(const std::string& name) { return load_layout(thrustspace::testing::LayoutPath(name)); }
-
 void ExpectChecksPass(const Layout& layout, const AttainableSetOptions& options = {}) {
   const PolytopeCheck check = check_attainable_set(layout, options);
   EXPECT_TRUE(check.ok()) << check.message;
@@ -31,7 +30,8 @@ void ExpectChecksPass(const Layout& layout, const AttainableSetOptions& options 
 
 TEST(AttainableSet, Config1IsACubeOfHalfWidth063) {
   // Three thrusters of 0.7 N at 0.3 m per direction: each axis spans [-0.63, 0.63] N·m.
-  const AttainableSet set = attainable_set(Load("ghobadi2020-config1.json"));
+  const AttainableSet set =
+      attainable_set(thrustspace::testing::LoadLayout("ghobadi2020-config1.json"));
   EXPECT_EQ(set.dimension, 3);
   EXPECT_EQ(set.generators, 3);
   EXPECT_EQ(set.facets.size(), 6u);
@@ -51,7 +51,7 @@ TEST(AttainableSet, PaperConfigurationsAgreeWithClosedFormMeshAndHull) {
   for (const char* file :
        {"ghobadi2020-config1.json", "ghobadi2020-config2.json", "ghobadi2020-config3.json"}) {
     SCOPED_TRACE(file);
-    const Layout layout = Load(file);
+    const Layout layout = thrustspace::testing::LoadLayout(file);
     const PolytopeCheck check = check_attainable_set(layout, {}, 18);
     EXPECT_TRUE(check.ok()) << check.message;
     EXPECT_TRUE(check.hull_matches.value_or(false));
@@ -62,13 +62,14 @@ TEST(AttainableSet, PaperConfigurationsAgreeWithClosedFormMeshAndHull) {
 TEST(AttainableSet, Config3CoversTheMissionSphereAndConfig2LosesItWithoutThrusters1And8) {
   AttainableSetOptions sphere;
   sphere.sphere_radius = 0.1;
-  const AttainableSet config3 = attainable_set(Load("ghobadi2020-config3.json"), sphere);
+  const AttainableSet config3 =
+      attainable_set(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), sphere);
   EXPECT_TRUE(*config3.sphere_covered);
   EXPECT_EQ(config3.facets.size(), 56u);  // 28 planes of generator pairs, two sides each
 
   // Paper 1, Fig. 9: configuration 2 after failing thrusters 1 and 8 no longer contains the
   // origin in its interior.
-  const Layout config2 = Load("ghobadi2020-config2.json");
+  const Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   AttainableSetOptions failed = sphere;
   failed.failed = {config2.index_of("1"), config2.index_of("8")};
   const AttainableSet broken = attainable_set(config2, failed);
@@ -234,7 +235,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, AttainableSetRandom, ::testing::Range(0, 120));
 // --- wrench space (6-D) ---------------------------------------------------------------------
 
 TEST(AttainableSetWrench, SpheresIsAParallelotopeMatchingItsInverse) {
-  const Layout layout = Load("spheres.json");
+  const Layout layout = thrustspace::testing::LoadLayout("spheres.json");
   for (double scale : {1.0, 0.1}) {
     SCOPED_TRACE(scale);
     AttainableSetOptions options;
@@ -283,7 +284,7 @@ TEST(AttainableSetWrench, RandomGeometricLayoutsMatchTheSixDimensionalClosedForm
 }
 
 TEST(AttainableSetWrench, SpheresLosesFullActuationAfterOneFailure) {
-  const Layout layout = Load("spheres.json");
+  const Layout layout = thrustspace::testing::LoadLayout("spheres.json");
   AttainableSetOptions options;
   options.space = Space::kWrench;
   options.failed = {0};

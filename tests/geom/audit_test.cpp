@@ -8,6 +8,7 @@
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "tests/geom/layout_builders.h"
+#include "tests/layout_support.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::geom {
@@ -15,8 +16,6 @@ namespace {
 
 using testing::GeometricThruster;
 using testing::MatrixLayout;
-
-Layout Load(const std::string& name) { return load_layout(thrustspace::testing::LayoutPath(name)); }
 
 uint64_t Mask(const Layout& layout, std::initializer_list<const char*> ids) {
   uint64_t mask = 0;
@@ -42,17 +41,17 @@ void ExpectFastMatchesExact(const Layout& layout, AuditOptions options, uint64_t
 }
 
 TEST(Audit, PaperTable9Configurations2And3) {
-  const AuditSummary c2 = audit(Load("ghobadi2020-config2.json"), {});
+  const AuditSummary c2 = audit(thrustspace::testing::LoadLayout("ghobadi2020-config2.json"), {});
   EXPECT_EQ(c2.active_states_by_failures, (std::vector<uint64_t>{1, 8, 16, 8, 2, 0, 0, 0, 0}));
   EXPECT_EQ(c2.subsets_checked, 256u);
   EXPECT_EQ(c2.redundancy_level, 1);
-  const AuditSummary c3 = audit(Load("ghobadi2020-config3.json"), {});
+  const AuditSummary c3 = audit(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), {});
   EXPECT_EQ(c3.active_states_by_failures, (std::vector<uint64_t>{1, 8, 28, 40, 20, 0, 0, 0, 0}));
   EXPECT_EQ(c3.redundancy_level, 2);
 }
 
 TEST(Audit, Config1HasSevenToTheSixActiveStates) {
-  const AuditSummary c1 = audit(Load("ghobadi2020-config1.json"), {});
+  const AuditSummary c1 = audit(thrustspace::testing::LoadLayout("ghobadi2020-config1.json"), {});
   EXPECT_EQ(c1.subsets_checked, 262144u);
   EXPECT_EQ(c1.active_states_by_failures,
             (std::vector<uint64_t>{1, 18, 153, 810, 2970, 7938, 15849, 23814, 26730, 21870, 12393,
@@ -64,7 +63,7 @@ TEST(Audit, Config1HasSevenToTheSixActiveStates) {
 }
 
 TEST(Audit, Config2DiesWithoutThrusters1And8AndConfig3SurvivesEveryDoubleFailure) {
-  const Layout config2 = Load("ghobadi2020-config2.json");
+  const Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   AuditOptions options;
   std::vector<SubsetRecord> records;
   options.on_records = [&](const std::vector<SubsetRecord>& batch) {
@@ -79,7 +78,8 @@ TEST(Audit, Config2DiesWithoutThrusters1And8AndConfig3SurvivesEveryDoubleFailure
 
   AuditOptions doubles;
   doubles.max_failures = 2;
-  const AuditSummary c3 = audit(Load("ghobadi2020-config3.json"), doubles);
+  const AuditSummary c3 =
+      audit(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), doubles);
   EXPECT_EQ(c3.subsets_checked, 1u + 8u + 28u);
   EXPECT_EQ(c3.active_states_by_failures, (std::vector<uint64_t>{1, 8, 28}));
 }
@@ -87,18 +87,19 @@ TEST(Audit, Config2DiesWithoutThrusters1And8AndConfig3SurvivesEveryDoubleFailure
 TEST(Audit, FastPathMatchesTheExactPathOnEverySubsetOfConfigs2And3) {
   AuditOptions options;
   options.sphere_radius = 0.1;
-  ExpectFastMatchesExact(Load("ghobadi2020-config2.json"), options);
-  ExpectFastMatchesExact(Load("ghobadi2020-config3.json"), options);
+  ExpectFastMatchesExact(thrustspace::testing::LoadLayout("ghobadi2020-config2.json"), options);
+  ExpectFastMatchesExact(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), options);
 }
 
 TEST(Audit, FastPathMatchesTheExactPathOnASampleOfConfig1) {
   AuditOptions options;
   options.sphere_radius = 0.1;
-  ExpectFastMatchesExact(Load("ghobadi2020-config1.json"), options, 4099);
+  ExpectFastMatchesExact(thrustspace::testing::LoadLayout("ghobadi2020-config1.json"), options,
+                         4099);
 }
 
 TEST(Audit, RecordsComeInDeterministicOrderWhateverTheThreads) {
-  const Layout layout = Load("ghobadi2020-config3.json");
+  const Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   std::vector<uint64_t> one, four;
   AuditOptions a;
   a.threads = 1;
@@ -117,7 +118,7 @@ TEST(Audit, RecordsComeInDeterministicOrderWhateverTheThreads) {
 }
 
 TEST(Audit, SmallestVolumeByFailuresStartsAtTheNominalAms) {
-  const Layout config3 = Load("ghobadi2020-config3.json");
+  const Layout config3 = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const AuditSummary s = audit(config3, {});
   const SubsetRecord nominal = exact_subset_record(config3, {}, 0);
   EXPECT_NEAR(s.smallest_volume_by_failures[0], nominal.ams_volume, 1e-12 * nominal.ams_volume);
@@ -130,7 +131,8 @@ TEST(Audit, SmallestVolumeByFailuresStartsAtTheNominalAms) {
 TEST(Audit, WorstRadiusAndCoverage) {
   AuditOptions options;
   options.sphere_radius = 0.1;
-  const AuditSummary c3 = audit(Load("ghobadi2020-config3.json"), options);
+  const AuditSummary c3 =
+      audit(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), options);
   ASSERT_TRUE(c3.covered_states_by_failures.has_value());
   // Every double failure leaves config 3 covering the 0.1 N·m sphere (2.8 N thrusters).
   EXPECT_EQ((*c3.covered_states_by_failures)[2], 28u);
@@ -144,22 +146,25 @@ TEST(Audit, RequiredThrustIsTheExactWorstCaseRadiusAtUnitThrust) {
   // the worst inscribed radius is 0.3 * 1 N, so 0.1 N·m needs 1/3 N.
   AuditOptions options;
   options.sphere_radius = 0.1;
-  const AuditSummary c1 = audit(Load("ghobadi2020-config1.json"), options);
+  const AuditSummary c1 =
+      audit(thrustspace::testing::LoadLayout("ghobadi2020-config1.json"), options);
   EXPECT_EQ(c1.tolerate, 2);
   ASSERT_TRUE(c1.required_thrust_N.has_value());
   EXPECT_NEAR(*c1.required_thrust_N, 0.1 / 0.3, 1e-12);
   // Config 2 cannot tolerate two failures at any thrust.
-  EXPECT_FALSE(audit(Load("ghobadi2020-config2.json"), options).required_thrust_N.has_value());
+  EXPECT_FALSE(audit(thrustspace::testing::LoadLayout("ghobadi2020-config2.json"), options)
+                   .required_thrust_N.has_value());
   // Tolerating one failure it can.
   AuditOptions one = options;
   one.tolerate = 1;
-  EXPECT_TRUE(audit(Load("ghobadi2020-config2.json"), one).required_thrust_N.has_value());
+  EXPECT_TRUE(audit(thrustspace::testing::LoadLayout("ghobadi2020-config2.json"), one)
+                  .required_thrust_N.has_value());
 }
 
 TEST(Audit, RequiredThrustMatchesExhaustiveScaling) {
   // The sized thrust just covers the sphere for the worst subset: scale config 3 to it and the
   // audit's coverage count over <= 2 failures is complete, while 1% less thrust is not.
-  Layout layout = Load("ghobadi2020-config3.json");
+  Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   AuditOptions options;
   options.sphere_radius = 0.1;
   const double thrust = *audit(layout, options).required_thrust_N;
@@ -192,7 +197,7 @@ TEST(Audit, WrenchSpaceSpheresFailsOnEverySingleFailure) {
   AuditOptions options;
   options.space = Space::kWrench;
   options.max_failures = 2;
-  const Layout spheres = Load("spheres.json");
+  const Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
   const AuditSummary s = audit(spheres, options);
   EXPECT_EQ(s.active_states_by_failures, (std::vector<uint64_t>{1, 0, 0}));
   EXPECT_EQ(s.redundancy_level, 0);

@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 
 constexpr const char* kSource = "bad.json";
 
-Layout Parse(const std::string& text, const std::string& base_dir = "") {
+Layout ParseLayout(const std::string& text, const std::string& base_dir = "") {
   return layout_from_json_text(text, kSource, base_dir);
 }
 
@@ -32,7 +32,7 @@ std::string Valid(const std::string& thrusters = R"([
 }
 
 TEST(LayoutJson, ReadsBothFormsWithDefaults) {
-  const Layout layout = Parse(Valid());
+  const Layout layout = ParseLayout(Valid());
   ASSERT_EQ(layout.size(), 2);
   EXPECT_EQ(layout.name, "t");
   const Thruster& a = layout.thrusters[0];
@@ -52,13 +52,14 @@ TEST(LayoutJson, ReadsBothFormsWithDefaults) {
 }
 
 TEST(LayoutJson, DefaultIdsFollowFileOrder) {
-  const Layout layout = Parse(Valid(R"([{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
+  const Layout layout =
+      ParseLayout(Valid(R"([{"torque_arm_m": [1, 0, 0]}, {"torque_arm_m": [-1, 0, 0]},
                                         {"torque_arm_m": [0, 1, 0]}])"));
   EXPECT_EQ(layout.ids(), (std::vector<std::string>{"1", "2", "3"}));
 }
 
 TEST(LayoutJson, NormalisesDirectionsExactlyForAxesAndTinyOrHugeVectors) {
-  const Layout layout = Parse(Valid(R"([
+  const Layout layout = ParseLayout(Valid(R"([
       {"position_m": [0, 0, 1], "direction": [0, 0, 7]},
       {"position_m": [0, 0, 1], "direction": [3e-308, 0, 0]},
       {"position_m": [0, 0, 1], "direction": [1e308, -1e308, 0]}])"));
@@ -68,13 +69,14 @@ TEST(LayoutJson, NormalisesDirectionsExactlyForAxesAndTinyOrHugeVectors) {
   EXPECT_DOUBLE_EQ(diagonal.norm(), 1.0);
   EXPECT_EQ(diagonal[0], -diagonal[1]);
   // Below the smallest normal double a direction is noise, not a choice: refused (issue 11).
-  EXPECT_THAT([] { Parse(Valid(R"([{"position_m": [0, 0, 1], "direction": [5e-324, 0, 0]}])")); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
-                  "thrusters[0].direction: expected a direction with a component of normal size")));
+  EXPECT_THAT(
+      [] { ParseLayout(Valid(R"([{"position_m": [0, 0, 1], "direction": [5e-324, 0, 0]}])")); },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+          "thrusters[0].direction: expected a direction with a component of normal size")));
 }
 
 TEST(LayoutJson, TwoSidedActuatorAndOwnValuesOverrideDefaults) {
-  const Layout layout = Parse(Valid(
+  const Layout layout = ParseLayout(Valid(
       R"([{"torque_arm_m": [1, 0, 0], "min_thrust_N": -2, "max_thrust_N": 2, "isp_s": 200}])"));
   const Thruster& t = layout.thrusters[0];
   EXPECT_TRUE(t.is_two_sided());
@@ -85,14 +87,14 @@ TEST(LayoutJson, TwoSidedActuatorAndOwnValuesOverrideDefaults) {
 
 TEST(LayoutJson, MatrixFormWithForceDirectionHasForceSpace) {
   const Layout layout =
-      Parse(Valid(R"([{"torque_arm_m": [0, 0, 0.3], "force_direction": [0, 2, 0]}])"));
+      ParseLayout(Valid(R"([{"torque_arm_m": [0, 0, 0.3], "force_direction": [0, 2, 0]}])"));
   EXPECT_TRUE(layout.has_force_directions());
   EXPECT_EQ(*layout.thrusters[0].u_T_B, Eigen::Vector3d(0, 1, 0));
 }
 
 TEST(LayoutJson, MissionSpacecraftAndCentreOfMass) {
-  const Layout layout = Parse(Valid(R"([{"torque_arm_m": [1, 0, 0]}])",
-                                    R"("center_of_mass_m": [0.01, 0, -0.02],
+  const Layout layout = ParseLayout(Valid(R"([{"torque_arm_m": [1, 0, 0]}])",
+                                          R"("center_of_mass_m": [0.01, 0, -0.02],
          "mission": {"duration_s": 400, "required_torque_Nm": 0.1, "target_reliability": 0.995,
                      "redundancy_level": 2},
          "spacecraft": {"mass_kg": 150, "inertia_kgm2": [[9, 0.1, 0], [0.1, 13, 0], [0, 0, 13]]},)"));
@@ -117,7 +119,7 @@ TEST(LayoutJson, NameDefaultsToFileStemAndMessagesNameTheFile) {
 }
 
 TEST(LayoutJson, SpacecraftMeshIsLoadedRelativeToTheLayout) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   dir.Write("box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
   const std::string path = dir.Write(
       "l.json", Valid(R"([{"torque_arm_m": [1, 0, 0]}])", R"("spacecraft": {"mesh": "box.obj"},)"));
@@ -142,7 +144,7 @@ class LayoutJsonBadInput : public ::testing::TestWithParam<BadCase> {};
 TEST_P(LayoutJsonBadInput, NamesFileFieldAndExpectation) {
   const BadCase& c = GetParam();
   try {
-    Parse(c.text);
+    ParseLayout(c.text);
     FAIL() << "no error for " << c.name;
   } catch (const InputError& error) {
     const std::string message = error.what();

@@ -24,16 +24,16 @@ TEST(ReferenceLayouts, EveryFileInTheFolderIsListedForTheCliRun) {
     if (entry.is_regular_file() && name != "README.md") on_disk.push_back(name);
   }
   std::sort(on_disk.begin(), on_disk.end());
-  std::vector<std::string> listed = testing::ListedLayouts();
+  std::vector<std::string> listed = thrustspace::testing::ListedLayouts();
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(on_disk, listed)
       << "add new layouts to THRUSTSPACE_LAYOUT_FILES in tests/CMakeLists.txt";
 }
 
 TEST(ReferenceLayouts, EveryListedFileLoadsWithADescription) {
-  for (const std::string& name : testing::ListedLayouts()) {
+  for (const std::string& name : thrustspace::testing::ListedLayouts()) {
     SCOPED_TRACE(name);
-    const Layout layout = load_layout(testing::LayoutPath(name));
+    const Layout layout = load_layout(thrustspace::testing::LayoutPath(name));
     EXPECT_GT(layout.size(), 0);
     EXPECT_TRUE(layout.warnings.empty());
     if (name.ends_with(".json")) {
@@ -52,7 +52,7 @@ TEST(ReferenceLayouts, PaperConfigurationsCarryThePaperValues) {
        {Expect{"ghobadi2020-config1.json", 18, 0.7}, Expect{"ghobadi2020-config2.json", 8, 0.5},
         Expect{"ghobadi2020-config3.json", 8, 2.8}}) {
     SCOPED_TRACE(e.file);
-    const Layout layout = load_layout(testing::LayoutPath(e.file));
+    const Layout layout = load_layout(thrustspace::testing::LayoutPath(e.file));
     ASSERT_EQ(layout.size(), e.thrusters);
     for (const Thruster& t : layout.thrusters) {
       EXPECT_EQ(t.max_thrust_N, e.max_thrust_N);
@@ -85,7 +85,7 @@ TEST(ReferenceLayouts, TheFormatDocumentationsWorkedExamplesLoad) {
     if (block.find("\"format\"") == std::string::npos) continue;  // a fragment
     if (block.find("\"import\"") != std::string::npos) {
       // The sidecar is the shipped file: compare the block's keys with it.
-      const Layout shipped = load_layout(testing::LayoutPath("example-bus.json"));
+      const Layout shipped = load_layout(thrustspace::testing::LayoutPath("example-bus.json"));
       const Layout shown = layout_from_json_text(
           std::regex_replace(block, std::regex("example-bus.gltf"),
                              std::string(THRUSTSPACE_LAYOUTS_DIR) + "/example-bus.gltf"),

@@ -10,6 +10,7 @@
 #include "geom/attainable_set.h"
 #include "geom/layout_json.h"
 #include "tests/geom/layout_builders.h"
+#include "tests/layout_support.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::geom {
@@ -18,8 +19,6 @@ namespace {
 using ::testing::Contains;
 using testing::GeometricThruster;
 using testing::MatrixLayout;
-
-Layout Load(const std::string& name) { return load_layout(thrustspace::testing::LayoutPath(name)); }
 
 std::vector<int> Subset(uint64_t mask, int n) {
   std::vector<int> out;
@@ -56,25 +55,30 @@ std::vector<int> ActiveStates(const Layout& layout, const Redundancy& r) {
 }
 
 TEST(Redundancy, PaperLevels) {
-  EXPECT_EQ(redundancy(Load("ghobadi2020-config1.json"), Space::kTorque).level, 2);
-  EXPECT_EQ(redundancy(Load("ghobadi2020-config3.json"), Space::kTorque).level, 2);
-  const Layout config2 = Load("ghobadi2020-config2.json");
+  EXPECT_EQ(redundancy(thrustspace::testing::LoadLayout("ghobadi2020-config1.json"), Space::kTorque)
+                .level,
+            2);
+  EXPECT_EQ(redundancy(thrustspace::testing::LoadLayout("ghobadi2020-config3.json"), Space::kTorque)
+                .level,
+            2);
+  const Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   const Redundancy r2 = redundancy(config2, Space::kTorque);
   EXPECT_EQ(r2.level, 1);
   // Paper 1, Fig. 9: failing thrusters 1 and 8 defeats configuration 2.
   EXPECT_THAT(r2.minimal_cut_sets,
               Contains(std::vector<int>{config2.index_of("1"), config2.index_of("8")}));
   // Paper 2: any single failure leaves SPHERES under-actuated in 6-DOF.
-  const Redundancy spheres = redundancy(Load("spheres.json"), Space::kWrench);
+  const Redundancy spheres =
+      redundancy(thrustspace::testing::LoadLayout("spheres.json"), Space::kWrench);
   EXPECT_EQ(spheres.level, 0);
   EXPECT_EQ(spheres.minimal_cut_sets.size(), 12u);
-  EXPECT_EQ(redundancy(Load("spheres.json"), Space::kTorque).level, 1);
+  EXPECT_EQ(redundancy(thrustspace::testing::LoadLayout("spheres.json"), Space::kTorque).level, 1);
 }
 
 TEST(Redundancy, PaperTable9ActiveStatesOfConfigurations2And3) {
   // Paper 1, Table 9: active states by number of failed thrusters, 0..4 (none beyond).
-  const Layout config2 = Load("ghobadi2020-config2.json");
-  const Layout config3 = Load("ghobadi2020-config3.json");
+  const Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
+  const Layout config3 = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   EXPECT_EQ(ActiveStates(config2, redundancy(config2, Space::kTorque)),
             (std::vector<int>{1, 8, 16, 8, 2, 0, 0, 0, 0}));
   EXPECT_EQ(ActiveStates(config3, redundancy(config3, Space::kTorque)),
@@ -82,7 +86,7 @@ TEST(Redundancy, PaperTable9ActiveStatesOfConfigurations2And3) {
 }
 
 TEST(Redundancy, CriticalHyperplanesExplainTheLevel) {
-  const Layout config2 = Load("ghobadi2020-config2.json");
+  const Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   const Redundancy r = redundancy(config2, Space::kTorque);
   ASSERT_FALSE(r.critical.empty());
   const Eigen::MatrixXd b = effectiveness_matrix(config2, Space::kTorque);
@@ -98,7 +102,7 @@ TEST(Redundancy, CriticalHyperplanesExplainTheLevel) {
 TEST(Redundancy, CutSetsPerSubsetTestAndAlgebraicLpAgreeOnEverySubset) {
   for (const char* file : {"ghobadi2020-config2.json", "ghobadi2020-config3.json"}) {
     SCOPED_TRACE(file);
-    const Layout layout = Load(file);
+    const Layout layout = thrustspace::testing::LoadLayout(file);
     const Redundancy nominal = redundancy(layout, Space::kTorque);
     for (uint64_t mask = 0; mask < (uint64_t{1} << layout.size()); ++mask) {
       const bool defeated = ContainsACutSet(nominal.minimal_cut_sets, mask);

@@ -118,7 +118,7 @@ SceneOptions NoSnap() {
 }
 
 TEST(Scene, RotatedParentNodeGivesHandComputedWorldValues) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   // Child: at (0.3, 0, 0.3), rotated +90° about x, so its +z points along -y; the parent's +90°
   // about z then takes position to (0, 0.3, 0.3) and -y to +x.
   const std::string path =
@@ -135,7 +135,7 @@ TEST(Scene, RotatedParentNodeGivesHandComputedWorldValues) {
 }
 
 TEST(Scene, WithoutSnappingSinglePrecisionNoiseShows) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path =
       dir.Write("bus.gltf", Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf},
                                            {{"max_thrust_N", 0.5}})})));
@@ -148,7 +148,7 @@ TEST(Scene, WithoutSnappingSinglePrecisionNoiseShows) {
 }
 
 TEST(Scene, SnapRestoresCanonicalDiagonalDirections) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   // +z rotated by 45° about x points along (0, -1, 1)/sqrt 2.
   const double s = std::sin(M_PI / 8), c = std::cos(M_PI / 8);
   const std::string path = dir.Write(
@@ -160,7 +160,7 @@ TEST(Scene, SnapRestoresCanonicalDiagonalDirections) {
 }
 
 TEST(Scene, SnapThatMovesMoreThanFloatNoiseWarns) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path =
       dir.Write("w.gltf", Gltf(json::array({Node("thruster_1", {0.1234564, 0, 0.05}, {0, 0, 0, 1},
                                                  {{"max_thrust_N", 1}})})));
@@ -177,7 +177,7 @@ TEST(Scene, SnapThatMovesMoreThanFloatNoiseWarns) {
 }
 
 TEST(Scene, MetadataFromExtrasAndDefaults) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path =
       dir.Write("m.gltf", Gltf(json::array({{{"name", "root"}, {"children", {1, 2}}},
                                             Node("thruster_a", {1, 0, 0}, {0, 0, 0, 1},
@@ -206,7 +206,7 @@ TEST(Scene, MetadataFromExtrasAndDefaults) {
 }
 
 TEST(Scene, PrefixAxisAndScaleFlags) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   // A millimetre scene whose nozzles push along local -x, named rcs*.
   const std::string path = dir.Write(
       "mm.gltf", Gltf(json::array({{{"name", "root"}, {"children", {1, 2}}},
@@ -224,7 +224,7 @@ TEST(Scene, PrefixAxisAndScaleFlags) {
 }
 
 TEST(Scene, BodyMeshExcludesThrusterSubtreesAndIsInWorldCoordinates) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   json nodes = json::array({{{"name", "root"}, {"children", {1, 2}}},
                             Node("body", {0, 0, 2}),
                             Node("thruster_1", {1, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}})});
@@ -247,7 +247,7 @@ TEST(Scene, BodyMeshExcludesThrusterSubtreesAndIsInWorldCoordinates) {
 }
 
 TEST(Scene, SidecarJsonImportsTheSceneWithItsDefaultsAndMission) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   dir.Write("bus.gltf",
             Gltf(Bus({Node("thruster_1", {0.3, 0, 0.3}), Node("thruster_2", {-0.3, 0, 0.3})})));
   const std::string sidecar = dir.Write("bus.json", R"({
@@ -295,7 +295,7 @@ class SceneFormats : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SceneFormats, OtherFormatsThroughTheSameCode) {
   const std::string format = GetParam();
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string gltf = dir.Write(
       "bus.gltf", Gltf(Wrapped(Bus({Node("thruster_1", {0.3, 0, 0.3}, {kHalf, 0, 0, kHalf}),
                                     Node("thruster_2", {-0.2, 0.1, 0.3})}))));
@@ -323,7 +323,7 @@ INSTANTIATE_TEST_SUITE_P(Exported, SceneFormats, ::testing::Values("collada", "f
 // --- bad scenes: each names the file and the node -------------------------------------------
 
 TEST(SceneBadInput, NoThrusterNodes) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write("none.gltf", Gltf(json::array({Node("bus")})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("none.gltf"),
@@ -332,7 +332,7 @@ TEST(SceneBadInput, NoThrusterNodes) {
 }
 
 TEST(SceneBadInput, CorruptBinaryGltf) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write("bad.glb", std::string("glTF\x02\0\0\0garbage", 15));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(::testing::AllOf(
@@ -345,7 +345,7 @@ TEST(SceneBadInput, MissingFile) {
 }
 
 TEST(SceneBadInput, UnknownExtrasKeyInGltf) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write(
       "k.gltf",
       Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust", 1}})})));
@@ -354,7 +354,7 @@ TEST(SceneBadInput, UnknownExtrasKeyInGltf) {
 }
 
 TEST(SceneBadInput, WrongExtrasTypeAndValue) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string text_path = dir.Write(
       "t.gltf",
       Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", "much"}})})));
@@ -369,14 +369,14 @@ TEST(SceneBadInput, WrongExtrasTypeAndValue) {
 }
 
 TEST(SceneBadInput, MissingMaxThrust) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write("m.gltf", Gltf(json::array({Node("thruster_1")})));
   EXPECT_THAT([&] { layout_from_scene(path, {}); },
               ThrowsMessage<InputError>(HasSubstr("node \"thruster_1\" extras.max_thrust_N")));
 }
 
 TEST(SceneBadInput, DuplicateIdsNameBothNodes) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write(
       "d.gltf",
       Gltf(json::array(
@@ -389,7 +389,7 @@ TEST(SceneBadInput, DuplicateIdsNameBothNodes) {
 }
 
 TEST(SceneBadInput, NonInvertibleTransform) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   json node = Node("thruster_1", {1, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}});
   node["scale"] = {1, 1, 0};
   const std::string path = dir.Write("s.gltf", Gltf(json::array({node})));
@@ -399,7 +399,7 @@ TEST(SceneBadInput, NonInvertibleTransform) {
 }
 
 TEST(SceneBadInput, BadOptions) {
-  const testing::TempDir dir;
+  const thrustspace::testing::TempDir dir;
   const std::string path = dir.Write(
       "o.gltf",
       Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, {{"max_thrust_N", 1}})})));
