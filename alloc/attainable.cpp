@@ -1,6 +1,7 @@
 #include "alloc/attainable.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <random>
@@ -363,6 +364,77 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
 }
 
 }  // namespace
+
+namespace {
+
+// The icosahedron's vertices on the unit sphere, subdivided `level` times (each triangle into
+// four, midpoints pushed out to the sphere): vertices and triangles.
+void Icosphere(int level, std::vector<Eigen::Vector3d>& vertices,
+               std::vector<std::array<int, 3>>& triangles) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+              {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  for (Eigen::Vector3d& v : vertices) v.normalize();
+  triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+               {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+               {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<int, int>, int> middle;
+    const auto mid = [&](int a, int b) {
+      const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+      const auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      vertices.push_back((vertices[a] + vertices[b]).normalized());
+      return middle[key] = static_cast<int>(vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> finer;
+    for (const auto& [a, b, c] : triangles) {
+      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      finer.push_back({a, ab, ca});
+      finer.push_back({b, bc, ab});
+      finer.push_back({c, ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    triangles.swap(finer);
+  }
+}
+
+// A bound on the distance from any point of the unit sphere to the nearest net vertex: a point x
+// of the sphere in the cone of triangle T lies |x - y| <= 1 - h_T from its radial projection y
+// onto T's plane (h_T: the plane's distance from the centre), and y is within T's circumradius
+// of a vertex of T. Rounded up by a relative 1e-12 for the arithmetic.
+double NetCoveringRadius(const std::vector<Eigen::Vector3d>& v,
+                         const std::vector<std::array<int, 3>>& triangles) {
+  double worst = 0.0;
+  for (const auto& [a, b, c] : triangles) {
+    const Eigen::Vector3d ab = v[b] - v[a], ac = v[c] - v[a];
+    const Eigen::Vector3d n = ab.cross(ac);
+    const double h = std::abs(n.normalized().dot(v[a]));
+    const double circumradius = ab.norm() * ac.norm() * (v[c] - v[b]).norm() / (2.0 * n.norm());
+    worst = std::max(worst, 1.0 - h + circumradius);
+  }
+  return worst * (1.0 + 1e-12);
+}
+
+}  // namespace
+
+void enum_covering_radius(const AllocationProblem& problem, double sphere_radius,
+                          const AllocatorOptions& options, AllocatorReach& reach, int level) {
+  if (problem.dimension() != 3 || !(sphere_radius > 0.0)) return;
+  AllocatorOptions o = options;
+  o.enum_axis_weights = Eigen::VectorXd();  // the Euclidean nearest command
+  const std::unique_ptr<Allocator> allocator = make_allocator("enum", problem, o);
+  std::vector<Eigen::Vector3d> net;
+  std::vector<std::array<int, 3>> triangles;
+  Icosphere(level, net, triangles);
+  double farthest = 0.0;
+  for (const Eigen::Vector3d& u : net) {
+    farthest = std::max(farthest, allocator->allocate(sphere_radius * u).residual.norm());
+  }
+  reach.covering_radius = farthest;
+  reach.covering_radius_upper = farthest + sphere_radius * NetCoveringRadius(net, triangles);
+  reach.samples = static_cast<int>(net.size());
+}
 
 std::vector<double> reach_radii(const Allocator& allocator, const geom::AttainableSet& ams,
                                 const std::vector<Eigen::Vector3d>& directions) {

@@ -28,6 +28,12 @@ struct AllocatorReach {
   double volume_ratio_upper = 0.0;  // in [volume_ratio, 1]
   double inscribed_radius = 0.0;    // largest ball about the origin reached everywhere (lower)
   double inscribed_radius_upper = 0.0;
+  // enum ("finite set"), given a required sphere: its covering radius, the farthest a demand on
+  // the sphere is from the nearest command enum reaches, in [covering_radius, _upper] (negative:
+  // not computed). Proven: the lower end is attained at a net point, the upper adds the net's
+  // own covering radius (the distance to the nearest command is 1-Lipschitz).
+  double covering_radius = -1.0;
+  double covering_radius_upper = -1.0;
   int pieces = 0;   // rpi: saturation patterns found (polytopes)
   int samples = 0;  // demands tried to find them, or to bound the radius from above
 
@@ -42,6 +48,14 @@ struct AllocatorReach {
 AllocatorReach allocator_reach(const std::string& name, const AllocationProblem& problem,
                                const geom::AttainableSet& ams, int samples = 2000,
                                const AllocatorOptions& options = {});
+
+// enum's covering radius of the sphere of radius `sphere_radius` about the origin (3-D): each
+// vertex of an icosphere net (10 x 4^level + 2 points) is allocated, the largest residual is the
+// lower bound and the net's covering radius (bounded per triangle) is added for the upper.
+// Fills covering_radius and covering_radius_upper of `reach`. Throws InputError where enum
+// cannot take the problem (make_allocator).
+void enum_covering_radius(const AllocationProblem& problem, double sphere_radius,
+                          const AllocatorOptions& options, AllocatorReach& reach, int level = 5);
 
 // Distance from the origin to the edge of what the allocator reaches along each unit direction
 // (bisection up to the AMS boundary, 1e-12 relative): the radial surface used to draw its set.

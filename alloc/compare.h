@@ -16,8 +16,11 @@ namespace thrustspace::alloc {
 struct AllocatorComparisonRow {
   std::string name;
   std::optional<AllocatorReach> reach;
-  std::string skipped;
+  std::string skipped;  // why there is no reach, or (with one) what of it was not computed
 };
+
+// The most commands per enum call a comparison searches for the covering radius.
+inline constexpr double kCoveringMaxCombinations = 20000;
 
 struct AllocatorComparison {
   geom::AttainableSet ams;  // the layout's attainable set minus `failed` (no vertex list)
@@ -28,7 +31,9 @@ struct AllocatorComparison {
 // against the exact attainable set. Sampling calls an allocator ~40 times per direction, so the
 // enumeration allocator's search is kept to 5,000 combinations here; where it (or any allocator)
 // cannot take the problem, its row says why instead of failing the comparison.
+// With `sphere_radius` (3-D), enum's row also gets its covering radius of that sphere.
 AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space space,
-                                       const std::vector<int>& failed, int samples);
+                                       const std::vector<int>& failed, int samples,
+                                       std::optional<double> sphere_radius = std::nullopt);
 
 }  // namespace thrustspace::alloc

@@ -42,9 +42,6 @@ class Pinv final : public Allocator {
                       : "beyond the generalised inverse's reach: clipped");
   }
 
-  // For the exact attainable set: T = P M + alpha N.
-  const Eigen::MatrixXd& inverse() const { return inverse_; }
-
  private:
   const AllocationProblem problem_;
   LiveColumns live_;

@@ -58,8 +58,6 @@ class Qp final : public Allocator {
     return finish(problem_, thrust, desired, "least-squares residual at the thrust bounds");
   }
 
-  const Eigen::MatrixXd& hessian() const { return h_; }
-
  private:
   // The regularised problem's minimiser is biased by w: 0.49999967 N instead of 0.5 N on a column
   // 100 times shorter than the others. For w -> 0 the objective is lexicographic: B T = M first,

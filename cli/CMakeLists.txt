@@ -13,14 +13,12 @@ add_executable(thrustspace
   atomic_file.cpp
   audit.cpp
   field_flags.cpp
-  figures.cpp
   info.cpp
   layout_options.cpp
   optimize.cpp
   main.cpp
   output_folder.cpp
   output_guard.cpp
-  plots.cpp
   progress.cpp
   reliability.cpp
   report.cpp
@@ -28,6 +26,9 @@ add_executable(thrustspace
   simulate.cpp
   simulate_6dof.cpp
   shared_options.cpp
+  present/allocators.cpp
+  present/figures.cpp
+  present/plots.cpp
   "${THRUSTSPACE_VERSION_CPP}"
 )
 add_dependencies(thrustspace thrustspace_version)

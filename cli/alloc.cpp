@@ -12,7 +12,8 @@
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
-#include "cli/plots.h"
+#include "cli/present/allocators.h"
+#include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -109,46 +110,11 @@ struct CompareOptions {
   std::optional<int> max_failures;
   std::optional<int> tolerate;
   std::optional<double> sphere;
-  int samples = 2000;
+  int samples = kDefaultSamples;
   int sweep_samples = 200;
   std::string plot;
   bool json = false;
 };
-
-}  // namespace
-
-nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow>& rows) {
-  json out = json::array();
-  for (const alloc::AllocatorComparisonRow& row : rows) {
-    if (!row.reach) {
-      out.push_back({{"name", row.name}, {"skipped", row.skipped}});
-      continue;
-    }
-    const alloc::AllocatorReach& r = *row.reach;
-    json entry = {{"name", row.name}, {"method", r.method}};
-    if (r.exact()) {
-      entry["attainable_volume"] = r.volume;
-      entry["volume_ratio"] = r.volume_ratio;
-      entry["inscribed_radius"] = r.inscribed_radius;
-    } else {  // a bracket: no point value, the proven bounds
-      entry["attainable_volume"] = nullptr;
-      entry["volume_ratio"] = nullptr;
-      entry["inscribed_radius"] = nullptr;
-      entry["volume_lower"] = r.volume;
-      entry["volume_upper"] = r.volume_upper;
-      entry["volume_ratio_lower"] = r.volume_ratio;
-      entry["volume_ratio_upper"] = r.volume_ratio_upper;
-      entry["inscribed_radius_lower"] = r.inscribed_radius;
-      entry["inscribed_radius_upper"] = r.inscribed_radius_upper;
-      entry["samples"] = r.samples;
-    }
-    if (r.pieces > 0) entry["pieces"] = r.pieces;
-    out.push_back(entry);
-  }
-  return out;
-}
-
-namespace {
 
 void RunCompare(const CompareOptions& o) {
   const geom::Layout layout = o.layout.Load();
@@ -156,8 +122,9 @@ void RunCompare(const CompareOptions& o) {
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
   std::unique_ptr<AtomicFile> plot;
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
+  const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;
   const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, space, failed, o.samples);
+      alloc::compare_allocators(layout, space, failed, o.samples, sphere);
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& nominal = comparison.rows;
   if (plot) {
@@ -173,7 +140,6 @@ void RunCompare(const CompareOptions& o) {
 
   // Worst case per number of failures, and the required thrust per allocator.
   const int n = layout.size();
-  const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;
   const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
   const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
   json worst = json::array();
@@ -197,9 +163,7 @@ void RunCompare(const CompareOptions& o) {
     Progress progress("compare", "failure subsets");
     for (uint64_t mask : subsets) {
       std::vector<int> f = failed;
-      for (int i = 0; i < n; ++i) {
-        if ((mask >> i) & 1) f.push_back(i);
-      }
+      for (int i : geom::mask_indices(mask, n)) f.push_back(i);
       const int k = __builtin_popcountll(mask);
       const std::vector<alloc::AllocatorComparisonRow> rows =
           alloc::compare_allocators(unit, space, f, o.sweep_samples).rows;
@@ -210,7 +174,7 @@ void RunCompare(const CompareOptions& o) {
         if (r.volume_ratio < w.lower) w.lower = r.volume_ratio, w.mask = mask;
         w.upper = std::min(w.upper, r.volume_ratio_upper);
         w.exact = w.exact && r.exact();
-        if (k <= tolerate) {
+        if (k <= tolerate && r.method != "finite set") {  // enum: its covering radius instead
           RadiusBracket& b = smallest_radius[row.name];
           b.lower = std::min(b.lower, r.inscribed_radius);
           b.upper = std::min(b.upper, r.inscribed_radius_upper);
@@ -224,11 +188,7 @@ void RunCompare(const CompareOptions& o) {
       json entry = {{"failures", k}};
       json list = json::array();
       for (const auto& [name, w] : per) {
-        std::vector<int> ids;
-        for (int i = 0; i < n; ++i) {
-          if ((w.mask >> i) & 1) ids.push_back(i);
-        }
-        json item = {{"name", name}, {"failed", Ids(layout, ids)}};
+        json item = {{"name", name}, {"failed", Ids(layout, geom::mask_indices(w.mask, n))}};
         if (w.exact && w.lower == w.upper) {
           item["worst_volume_ratio"] = w.lower;
         } else {
@@ -288,6 +248,11 @@ void RunCompare(const CompareOptions& o) {
           r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper);
     }
     if (r.pieces > 0) std::printf(" (%d saturation patterns)", r.pieces);
+    if (r.covering_radius >= 0.0) {
+      std::printf("; covering radius of the %g sphere [%.6g, %.6g] (%d demands on it)", *sphere,
+                  r.covering_radius, r.covering_radius_upper, r.samples);
+    }
+    if (!row.skipped.empty()) std::printf(" (%s)", row.skipped.c_str());
     if (sphere && smallest_radius.count(row.name)) {
       const RadiusBracket& radius = smallest_radius[row.name];
       if (radius.lower == radius.upper && radius.lower > 0.0) {
@@ -345,13 +310,11 @@ void AddCompareCommand(CLI::App& app) {
       ->check(CLI::Range(0, 64));
   AddSphereOption(command, o->sphere);
   command->add_option("--plot", o->plot, "write the allocators' volume ratios as a PNG bar chart");
+  AddSamplesOption(command, o->samples);
   command
-      ->add_option("--samples", o->samples,
-                   "directions for sampled sets (default 2000, at most 100000)")
-      ->check(CLI::Range(8, 100000));
-  command
-      ->add_option("--sweep-samples", o->sweep_samples,
-                   "directions per failure subset in the sweep (default 200, at most 100000)")
+      ->add_option(
+          "--sweep-samples", o->sweep_samples,
+          "demands per failure subset in the sweep, as --samples (default 200, 8 to 100000)")
       ->check(CLI::Range(8, 100000));
   AddJsonFlag(command, o->json);
   command->callback([o] { RunCompare(*o); });

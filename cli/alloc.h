@@ -18,8 +18,4 @@ void AddAllocCommand(CLI::App& app);
 // `thrustspace compare LAYOUT [--fail IDS] [--max-failures K] [--samples N] [--json]`.
 void AddCompareCommand(CLI::App& app);
 
-// The comparison's rows as the JSON of `compare --json` and report.json (the comparison itself is
-// alloc::compare_allocators, alloc/compare.h).
-nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow>& rows);
-
 }  // namespace thrustspace::cli

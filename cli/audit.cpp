@@ -15,7 +15,7 @@
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
-#include "cli/plots.h"
+#include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -48,14 +48,6 @@ struct AuditCommandOptions {
   bool strict = false;
 };
 
-std::vector<int> Indices(uint64_t mask) {
-  std::vector<int> out;
-  for (int i = 0; i < 64; ++i) {
-    if ((mask >> i) & 1) out.push_back(i);
-  }
-  return out;
-}
-
 // Files named on the command line, with each directory replaced by its layout files, sorted.
 std::vector<std::string> Expand(const std::vector<std::string>& paths) {
   std::vector<std::string> out;
@@ -83,14 +75,18 @@ std::vector<std::string> Expand(const std::vector<std::string>& paths) {
 }
 
 json RecordJson(const geom::Layout& layout, const geom::SubsetRecord& r) {
-  return {{"failed", Ids(layout, Indices(r.failed))}, {"active", r.active},
-          {"redundancy_level", r.redundancy_level},   {"ams_volume", r.ams_volume},
-          {"inscribed_radius", r.inscribed_radius},   {"covered", Optional(r.covered)}};
+  return {{"failed", Ids(layout, geom::mask_indices(r.failed))},
+          {"active", r.active},
+          {"redundancy_level", r.redundancy_level},
+          {"ams_volume", r.ams_volume},
+          {"inscribed_radius", r.inscribed_radius},
+          {"covered", Optional(r.covered)}};
 }
 
 std::string RecordCsv(const geom::Layout& layout, const geom::SubsetRecord& r) {
   std::string ids;
-  for (int i : Indices(r.failed)) ids += (ids.empty() ? "" : " ") + layout.thrusters[i].id;
+  for (int i : geom::mask_indices(r.failed))
+    ids += (ids.empty() ? "" : " ") + layout.thrusters[i].id;
   char numbers[96];
   std::snprintf(numbers, sizeof numbers, "%.17g,%.17g", r.ams_volume, r.inscribed_radius);
   return "\"" + ids + "\"," + std::to_string(r.failures) + "," + (r.active ? "true" : "false") +
@@ -126,7 +122,7 @@ Verification Verify(const geom::Layout& layout, const geom::AuditOptions& option
     if (!diff.empty()) {
       ++v.mismatches;
       if (v.first.empty()) {
-        v.first = "subset " + IdList(layout, Indices(records[k].failed)) + ": " + diff;
+        v.first = "subset " + IdList(layout, geom::mask_indices(records[k].failed)) + ": " + diff;
       }
     }
     progress.Update(v.checked, picks.size());
@@ -143,7 +139,7 @@ json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
   for (const geom::WorstRadius& w : s.worst_inscribed_radius_by_failures) {
     worst.push_back({{"failures", w.failures},
                      {"inscribed_radius", w.inscribed_radius},
-                     {"failed", Ids(layout, Indices(w.failed))}});
+                     {"failed", Ids(layout, geom::mask_indices(w.failed))}});
   }
   json cuts = json::array();
   for (const auto& cut : s.minimal_cut_sets) cuts.push_back(Ids(layout, cut));
@@ -195,7 +191,7 @@ void PrintSummary(const geom::Layout& layout, const geom::AuditOptions& options,
       if (w.failures == static_cast<int>(k)) {
         char text[64];
         std::snprintf(text, sizeof text, "%.6g ", w.inscribed_radius);
-        worst = text + IdList(layout, Indices(w.failed));
+        worst = text + IdList(layout, geom::mask_indices(w.failed));
       }
     }
     std::printf("  %8zu %10llu %10llu %10s  %s\n", k,

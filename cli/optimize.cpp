@@ -103,11 +103,7 @@ std::optional<Reference> LoadReference(const OptimizeOptions& o) {
   return r;
 }
 
-std::string Number(double v, int digits = 6) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
-}
+std::string Number(double v, int digits = 6) { return geom::format_number(v, digits); }
 
 std::string Counts(const std::vector<uint64_t>& counts) {
   std::string out;

@@ -7,7 +7,7 @@
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
-#include "cli/plots.h"
+#include "cli/present/plots.h"
 #include "cli/shared_options.h"
 #include "reliability/layout_reliability.h"
 #include "reliability/mission_sizing.h"

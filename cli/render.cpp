@@ -7,8 +7,8 @@
 
 #include "alloc/allocator.h"
 #include "cli/atomic_file.h"
-#include "cli/figures.h"
 #include "cli/layout_options.h"
+#include "cli/present/figures.h"
 #include "cli/shared_options.h"
 #include "geom/input_error.h"
 
@@ -23,7 +23,7 @@ struct RenderOptions {
   std::optional<double> sphere;
   std::string space = "torque";
   std::string view = "iso";
-  std::string size = "1024x1024";
+  std::string size = kDefaultFigureSize;
   bool json = false;
 };
 
@@ -46,7 +46,7 @@ void AddCommonFlags(CLI::App* command, RenderOptions& o) {
   command->add_option("--out", o.out, "PNG file to write (atomically)")->required();
   command->add_option("--view", o.view,
                       "iso (default), x, y, z, -x, -y, -z or AZIMUTH,ELEVATION [deg]");
-  command->add_option("--size", o.size, "image size WIDTHxHEIGHT [px] (default 1024x1024)");
+  AddFigureSizeOption(command, o.size);
   AddJsonFlag(command, o.json, "a JSON summary of the figure written");
 }
 

@@ -8,13 +8,13 @@
 #include <sstream>
 
 #include "alloc/sim/simulation.h"
-#include "cli/alloc.h"
 #include "cli/field_flags.h"
-#include "cli/figures.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
-#include "cli/plots.h"
+#include "cli/present/allocators.h"
+#include "cli/present/figures.h"
+#include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "cli/simulate.h"
@@ -32,25 +32,13 @@ using nlohmann::json;
 struct ReportOptions {
   LayoutOptions layout;
   std::string out;
-  int samples = 400;
-  std::string size = "900x900";
+  int samples = kDefaultSamples;
+  std::string size = kDefaultFigureSize;
   bool json = false;
   bool strict = false;
 };
 
-std::string Fixed(double v, int digits = 6) {
-  char text[48];
-  std::snprintf(text, sizeof text, "%.*g", digits, v);
-  return text;
-}
-
-std::vector<int> MaskIndices(uint64_t mask, int n) {
-  std::vector<int> out;
-  for (int i = 0; i < n; ++i) {
-    if ((mask >> i) & 1) out.push_back(i);
-  }
-  return out;
-}
+std::string Fixed(double v, int digits = 6) { return geom::format_number(v, digits); }
 
 // What the report found, section by section, as Markdown (the HTML is rendered from the same rows).
 struct Section {
@@ -147,32 +135,38 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
 
 void Step(const std::string& what) { ProgressStep("report", what); }
 
-int RunReport(const ReportOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  const geom::Layout layout = o.layout.Load();
-  const auto [width, height] = ParseSize(o.size, "--size");
-  if (o.samples < 50 || o.samples > 100000) {
-    throw geom::InputError("--samples", "", "a direction count in [50, 100000]",
-                           std::to_string(o.samples));
-  }
-  OutputFolder folder(o.out, "--out");
-  const int n = layout.size();
-  // Every verdict the report states (redundancy level, target reliability, the simulation's):
-  // with --strict, one that is not met makes the exit code 1, after the report is written.
-  bool all_met = true;
-  json report = {
-      {"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
-  std::vector<Section> sections;
-  std::vector<std::string> figures;
-  const auto add_figure = [&](Section& section, const std::string& file, std::string bytes,
-                              const std::string& caption) {
+// What every section of the report shares: the layout, the folder being written, the JSON, the
+// 3-D renderer (null without OSMesa) and the verdicts met so far.
+struct ReportContext {
+  const geom::Layout& layout;
+  OutputFolder& folder;
+  json& report;
+  std::vector<std::string>& figures;
+  std::unique_ptr<render::Renderer3d> renderer;
+  render::View3d iso;
+  int width = 0, height = 0;
+  std::optional<double> sphere;  // the mission's, in torque space
+  bool all_met = true;  // every verdict stated (redundancy, reliability target, simulation)
+
+  void AddFigure(Section& section, const std::string& file, std::string bytes,
+                 const std::string& caption) {
     folder.Add(file, std::move(bytes));
     section.figures.emplace_back(file, caption);
     figures.push_back(file);
-  };
-  const std::unique_ptr<render::Renderer3d> renderer = render::make_renderer3d();
-  const render::View3d iso = render::view_named("iso");
+  }
+};
 
+Section LayoutSection(ReportContext& c) {
+  const geom::Layout& layout = c.layout;
+  const int n = layout.size();
+  json& report = c.report;
+  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
+                               const std::string& caption) {
+    c.AddFigure(section, file, std::move(bytes), caption);
+  };
+  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
+  const render::View3d& iso = c.iso;
+  const int width = c.width, height = c.height;
   // --- info ---
   Step("layout");
   const geom::AlgebraicFeasibility feasibility =
@@ -205,15 +199,24 @@ int RunReport(const ReportOptions& o) {
   } else {
     info.paragraphs.push_back("3-D figures skipped: " + render::renderer3d_unavailable_reason());
   }
-  sections.push_back(info);
+  return info;
+}
 
+Section AuditSection(ReportContext& c) {
+  const geom::Layout& layout = c.layout;
+  const int n = layout.size();
+  json& report = c.report;
+  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
+                               const std::string& caption) {
+    c.AddFigure(section, file, std::move(bytes), caption);
+  };
+  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
+  const render::View3d& iso = c.iso;
+  const int width = c.width, height = c.height;
+  const std::optional<double>& sphere = c.sphere;
   // --- audit ---
   Step("audit of the failure subsets");
   geom::AuditOptions audit_options;
-  // The report is of the torque space, where the mission's sphere applies (the one rule of
-  // cli/shared_options.h, as every command applies it).
-  const std::optional<double> sphere =
-      ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius;
   audit_options.sphere_radius = sphere;
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
@@ -221,7 +224,7 @@ int RunReport(const ReportOptions& o) {
   const geom::AuditSummary audit = geom::audit(layout, audit_options);
   Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
   const int required_level = layout.mission.redundancy_level.value_or(-1);
-  if (required_level >= 0 && audit.redundancy_level < required_level) all_met = false;
+  if (required_level >= 0 && audit.redundancy_level < required_level) c.all_met = false;
   audit_section.paragraphs.push_back(
       "Redundancy level " + std::to_string(audit.redundancy_level) +
       (required_level >= 0
@@ -250,7 +253,7 @@ int RunReport(const ReportOptions& o) {
     audit_section.table.push_back({std::to_string(k), std::to_string(audit.subsets_by_failures[k]),
                                    std::to_string(audit.active_states_by_failures[k]),
                                    Fixed(w.inscribed_radius),
-                                   IdList(layout, MaskIndices(w.failed, n))});
+                                   IdList(layout, geom::mask_indices(w.failed, n))});
   }
   json cut_ids = json::array();
   for (const auto& cut : audit.minimal_cut_sets) cut_ids.push_back(Ids(layout, cut));
@@ -273,7 +276,8 @@ int RunReport(const ReportOptions& o) {
                "The attainable torque set against the required sphere (red: parts of the sphere "
                "outside).");
     if (audit.worst_inscribed_radius_by_failures.size() > 2 && n >= 2) {
-      ams_options.failed = MaskIndices(audit.worst_inscribed_radius_by_failures[2].failed, n);
+      ams_options.failed =
+          geom::mask_indices(audit.worst_inscribed_radius_by_failures[2].failed, n);
       add_figure(
           audit_section, "ams-worst-double-failure.png", AmsFigurePng(layout, ams_options),
           "The worst double failure " + IdList(layout, ams_options.failed) +
@@ -281,8 +285,16 @@ int RunReport(const ReportOptions& o) {
       report["audit"]["worst_double_failure"] = Ids(layout, ams_options.failed);
     }
   }
-  sections.push_back(audit_section);
+  return audit_section;
+}
 
+Section ReliabilitySection(ReportContext& c) {
+  const geom::Layout& layout = c.layout;
+  json& report = c.report;
+  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
+                               const std::string& caption) {
+    c.AddFigure(section, file, std::move(bytes), caption);
+  };
   // --- reliability ---
   Step("reliability");
   Section reliability_section{"Reliability", {}, {}, {}};
@@ -290,7 +302,7 @@ int RunReport(const ReportOptions& o) {
     const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
     if (layout.mission.target_reliability &&
         r.layout_reliability < *layout.mission.target_reliability) {
-      all_met = false;
+      c.all_met = false;
     }
     reliability_section.paragraphs.push_back(
         "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
@@ -313,12 +325,24 @@ int RunReport(const ReportOptions& o) {
     reliability_section.paragraphs.push_back("Skipped: " + why);
     report["reliability"] = {{"skipped", why}};
   }
-  sections.push_back(reliability_section);
+  return reliability_section;
+}
 
+Section AllocatorSection(ReportContext& c, int samples) {
+  const geom::Layout& layout = c.layout;
+  json& report = c.report;
+  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
+                               const std::string& caption) {
+    c.AddFigure(section, file, std::move(bytes), caption);
+  };
+  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
+  const render::View3d& iso = c.iso;
+  const int width = c.width, height = c.height;
+  const std::optional<double>& sphere = c.sphere;
   // --- compare ---
-  Step("allocators (" + std::to_string(o.samples) + " samples where a set is bracketed)");
+  Step("allocators (" + std::to_string(samples) + " samples where a set is bracketed)");
   const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, geom::Space::kTorque, {}, o.samples);
+      alloc::compare_allocators(layout, geom::Space::kTorque, {}, samples);
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& rows = comparison.rows;
   Section compare_section{"Allocators", {}, {}, {}};
@@ -358,8 +382,17 @@ int RunReport(const ReportOptions& o) {
                "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised "
                "inverse reaches.");
   }
-  sections.push_back(compare_section);
+  return compare_section;
+}
 
+Section SimulationSection(ReportContext& c) {
+  const geom::Layout& layout = c.layout;
+  json& report = c.report;
+  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
+                               const std::string& caption) {
+    c.AddFigure(section, file, std::move(bytes), caption);
+  };
+  OutputFolder& folder = c.folder;
   // --- simulate ---
   Section sim_section{"Closed-loop manoeuvre (paper 1)", {}, {}, {}};
   if (layout.spacecraft.inertia_kgm2) {
@@ -367,7 +400,7 @@ int RunReport(const ReportOptions& o) {
     try {
       const alloc::sim::Scenario scenario;
       const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
-      if (!r.passed) all_met = false;
+      if (!r.passed) c.all_met = false;
       sim_section.paragraphs.push_back(
           "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
           r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason +
@@ -389,7 +422,31 @@ int RunReport(const ReportOptions& o) {
     sim_section.paragraphs.push_back("Skipped: the layout has no spacecraft.inertia_kgm2.");
     report["simulation"] = {{"skipped", "no spacecraft.inertia_kgm2"}};
   }
-  sections.push_back(sim_section);
+  return sim_section;
+}
+
+int RunReport(const ReportOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const geom::Layout layout = o.layout.Load();
+  const auto [width, height] = ParseSize(o.size, "--size");
+  OutputFolder folder(o.out, "--out");
+  json report = {
+      {"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
+  std::vector<std::string> figures;
+  // The report is of the torque space, where the mission's sphere applies (the one rule of
+  // cli/shared_options.h, as every command applies it).
+  ReportContext c{layout,
+                  folder,
+                  report,
+                  figures,
+                  render::make_renderer3d(),
+                  render::view_named("iso"),
+                  width,
+                  height,
+                  ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius};
+  // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
+  const std::vector<Section> sections = {LayoutSection(c), AuditSection(c), ReliabilitySection(c),
+                                         AllocatorSection(c, o.samples), SimulationSection(c)};
 
   report["figures"] = figures;
   report["files"] = {"report.html", "report.md", "report.json"};
@@ -407,7 +464,7 @@ int RunReport(const ReportOptions& o) {
     std::printf("report of %s: %s/report.html (with report.md, report.json and %zu figures)\n",
                 layout.name.c_str(), o.out.c_str(), figures.size());
   }
-  return o.strict && !all_met ? 1 : 0;
+  return o.strict && !c.all_met ? 1 : 0;
 }
 
 }  // namespace
@@ -421,9 +478,8 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
   o->layout.AddTo(*command);
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")
       ->required();
-  command->add_option("--samples", o->samples,
-                      "directions per sampled allocator set (default 400)");
-  command->add_option("--size", o->size, "3-D figure size WIDTHxHEIGHT [px] (default 900x900)");
+  AddSamplesOption(command, o->samples);
+  AddFigureSizeOption(command, o->size);
   AddJsonFlag(command, o->json, "{report, figures} as JSON");
   AddStrictFlag(command, o->strict,
                 "a verdict of the report (redundancy level, target reliability, simulation) is "

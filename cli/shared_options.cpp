@@ -36,6 +36,21 @@ void AddThreadsOption(CLI::App* command, int& threads, const std::string& work) 
       ->check(CLI::Range(0, 1024));
 }
 
+void AddSamplesOption(CLI::App* command, int& samples) {
+  command
+      ->add_option("--samples", samples,
+                   "demands drawn where an allocator's set is bracketed (rpi's saturation "
+                   "patterns, the radius's upper bound; default " +
+                       std::to_string(kDefaultSamples) + ", 8 to 100000)")
+      ->check(CLI::Range(8, 100000));
+}
+
+void AddFigureSizeOption(CLI::App* command, std::string& size) {
+  command->add_option(
+      "--size", size,
+      std::string("3-D figure size WIDTHxHEIGHT [px] (default ") + kDefaultFigureSize + ")");
+}
+
 void AddStrictFlag(CLI::App* command, bool& strict, const std::string& verdict) {
   command->add_flag("--strict", strict, "exit 1 when " + verdict);
 }

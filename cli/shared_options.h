@@ -27,6 +27,15 @@ void AddJsonFlag(CLI::App* command, bool& json, const std::string& what = "one J
 // --threads N: worker threads for `work`, 0 (the default) for one per core, at most 1024.
 void AddThreadsOption(CLI::App* command, int& threads, const std::string& work);
 
+// --samples N: demands drawn to bracket an allocator's set (rpi's saturation patterns, the
+// radius's upper bound), one default and range for compare and report.
+inline constexpr int kDefaultSamples = 2000;
+void AddSamplesOption(CLI::App* command, int& samples);
+
+// --size WIDTHxHEIGHT: 3-D figure size [px], one default for render and report.
+inline constexpr const char* kDefaultFigureSize = "1024x1024";
+void AddFigureSizeOption(CLI::App* command, std::string& size);
+
 // --strict: exit 1 when `verdict` (the command still writes everything it writes without it).
 void AddStrictFlag(CLI::App* command, bool& strict, const std::string& verdict);
 

@@ -12,7 +12,7 @@
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
-#include "cli/plots.h"
+#include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/input_error.h"

@@ -5,6 +5,7 @@ add_library(thrustspace_geom
   effectiveness.cpp
   input_error.cpp
   internal/exact.cpp
+  internal/exact_attainable_set.cpp
   internal/fast_attainable_set.cpp
   internal/gltf_guard.cpp
   internal/integer_zonotope.cpp

@@ -392,7 +392,6 @@ class Auditor {
     State nominal(model_);
     nominal.Reset(0);
     nominal_radius_ = model_.support_scale.Value(nominal.MinSupport());
-    nominal_volume_ = nominal.Volume();
   }
 
   const Model& model() const { return model_; }
@@ -471,7 +470,6 @@ class Auditor {
   const AuditOptions& options_;
   Model model_;
   double nominal_radius_ = 0.0;
-  double nominal_volume_ = 0.0;
 };
 
 void CheckAuditable(const Layout& layout, const AuditOptions& options) {
@@ -597,9 +595,7 @@ std::optional<double> RequiredThrust(const Layout& layout, const AuditOptions& o
     AttainableSetOptions set;
     set.space = options.space;
     set.force_scale_m = options.force_scale_m;
-    for (int i = 0; i < layout.size(); ++i) {
-      if ((r.failed >> i) & 1) set.failed.push_back(i);
-    }
+    set.failed = mask_indices(r.failed, layout.size());
     const mpq_class q = internal::exact_attainable_set(unit, set).inscribed_radius_squared;
     if (sgn(best) < 0 || q < best) best = q;
   }
@@ -632,6 +628,14 @@ uint64_t limited_subset(int n, int bound, uint64_t k) {
   return mask;
 }
 
+std::vector<int> mask_indices(uint64_t mask, int n) {
+  std::vector<int> out;
+  for (int i = 0; i < n && i < 64; ++i) {
+    if ((mask >> i) & 1) out.push_back(i);
+  }
+  return out;
+}
+
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures) {
   if (max_failures && *max_failures < thrusters) return LimitedSubsets(thrusters, *max_failures);
   std::vector<uint64_t> out(uint64_t{1} << thrusters);
@@ -645,9 +649,7 @@ SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& optio
   set.space = options.space;
   set.force_scale_m = options.force_scale_m;
   set.sphere_radius = options.sphere_radius;
-  for (int i = 0; i < layout.size(); ++i) {
-    if ((failed >> i) & 1) set.failed.push_back(i);
-  }
+  set.failed = mask_indices(failed, layout.size());
   const AttainableSet ams = attainable_set(layout, set);
   const Redundancy red = redundancy(layout, options.space, set.failed);
   SubsetRecord r;

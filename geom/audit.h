@@ -98,6 +98,9 @@ SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& optio
 // The subsets `audit` visits, in its record order.
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures);
 
+// The thruster indices of a failure mask (bit i: thruster i failed), increasing, below `n`.
+std::vector<int> mask_indices(uint64_t mask, int n = 64);
+
 // The k-th subset of at most `max_failures` of `thrusters` in that order (by size, then by
 // increasing mask), without listing the ones before it (combinatorial number system).
 // Precondition: k < the number of such subsets.

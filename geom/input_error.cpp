@@ -1,5 +1,6 @@
 #include "geom/input_error.h"
 
+#include <cstdio>
 #include <utility>
 
 namespace thrustspace::geom {
@@ -22,5 +23,16 @@ InputError::InputError(std::string source, std::string field, std::string expect
       field_(std::move(field)),
       expected_(std::move(expected)),
       found_(std::move(found)) {}
+
+std::string format_number(double value, int significant) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*g", significant, value);
+  return text;
+}
+
+void require(bool ok, const std::string& source, const std::string& field,
+             const std::string& expected, double found) {
+  if (!ok) throw InputError(source, field, expected, format_number(found));
+}
 
 }  // namespace thrustspace::geom

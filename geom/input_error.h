@@ -27,4 +27,12 @@ class InputError : public std::runtime_error {
   std::string found_;
 };
 
+// A number as text with `significant` digits (printf %.*g): 17 round-trips a double, 9 reads
+// well in a message, 4 labels a figure. One formatter for every library and command.
+std::string format_number(double value, int significant = 9);
+
+// Throws InputError(source, field, expected, format_number(found)) unless `ok`.
+void require(bool ok, const std::string& source, const std::string& field,
+             const std::string& expected, double found);
+
 }  // namespace thrustspace::geom

@@ -6,15 +6,7 @@
 #include "geom/input_error.h"
 
 namespace thrustspace::reliability {
-namespace {
-
-std::string Text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 MissionSizing mission_sizing(int dimensions, double duration_s, double failure_rate_per_s,
                              double target_reliability) {
@@ -24,15 +16,16 @@ MissionSizing mission_sizing(int dimensions, double duration_s, double failure_r
   }
   if (!std::isfinite(duration_s) || !(duration_s > 0.0)) {
     throw geom::InputError("mission_sizing(duration_s)", "", "a duration > 0 [s]",
-                           Text(duration_s));
+                           geom::format_number(duration_s, 17));
   }
   if (!std::isfinite(failure_rate_per_s) || failure_rate_per_s < 0.0) {
     throw geom::InputError("mission_sizing(failure_rate_per_s)", "", "a failure rate >= 0 [1/s]",
-                           Text(failure_rate_per_s));
+                           geom::format_number(failure_rate_per_s, 17));
   }
   if (!(target_reliability > 0.0 && target_reliability < 1.0)) {
     throw geom::InputError("mission_sizing(target_reliability)", "",
-                           "a reliability strictly between 0 and 1", Text(target_reliability));
+                           "a reliability strictly between 0 and 1",
+                           geom::format_number(target_reliability, 17));
   }
   const int channels = 2 * dimensions;  // a positive and a negative channel per dimension
   MissionSizing out;
@@ -52,7 +45,7 @@ MissionSizing mission_sizing(int dimensions, double duration_s, double failure_r
     out.why =
         "a thruster is certain to fail within the duration (reliability e^(-lambda t) = 0 "
         "for lambda t = " +
-        Text(failure_rate_per_s * duration_s) +
+        geom::format_number(failure_rate_per_s * duration_s, 17) +
         "): no number of thrusters per channel reaches the target";
     return out;
   } else {
@@ -60,7 +53,8 @@ MissionSizing mission_sizing(int dimensions, double duration_s, double failure_r
     if (!(bound <= kMaxThrustersPerChannel)) {
       out.sized = false;
       out.why = "more than " + std::to_string(kMaxThrustersPerChannel) +
-                " thrusters per channel would be needed (Eq. 4 gives " + Text(bound) + ")";
+                " thrusters per channel would be needed (Eq. 4 gives " +
+                geom::format_number(bound, 17) + ")";
       return out;
     }
     // The smallest whole m >= bound; a bound that is a whole number up to rounding stays.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "geom/effectiveness.h"
+#include "geom/input_error.h"
 
 namespace thrustspace::render {
 namespace {
@@ -23,12 +24,6 @@ Colour Palette(std::size_t k) {
       {0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451}, {0.800, 0.475, 0.655},
       {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914}, {0.600, 0.600, 0.100}, {0.200, 0.200, 0.200}};
   return colours[k % 8];
-}
-
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
 }
 
 Mesh3d Box(const Eigen::AlignedBox3d& box, const Colour& colour) {
@@ -148,7 +143,7 @@ Scene3d ams_scene(const AmsFigure& figure) {
     }
     scene.meshes.push_back(std::move(sphere));
     const bool covered = ams.sphere_covered.value_or(!any_outside);
-    scene.legend.push_back({"required sphere R = " + Number(r) + " " + figure.unit +
+    scene.legend.push_back({"required sphere R = " + geom::format_number(r, 4) + " " + figure.unit +
                                 (covered ? " (covered)" : " (NOT covered)"),
                             kSphereInsideColour});
     if (any_outside) scene.legend.push_back({"sphere outside the set", kSphereOutsideColour});

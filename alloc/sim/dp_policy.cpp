@@ -27,19 +27,9 @@ constexpr double kWeightScale = 1.0 / 65535.0;
 constexpr double kMaxPairs = 1e8;
 constexpr double kMaxPairStages = 2e11;  // uint16 bracket indices and a bounded table size
 
-std::string Number(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
 void Require(bool ok, const DpProblem& p, const char* field, const std::string& expected,
              double found) {
-  if (!ok) {
-    char buffer[40];
-    std::snprintf(buffer, sizeof buffer, "%.9g", found);
-    throw geom::InputError("dp policy " + p.name, field, expected, buffer);
-  }
+  geom::require(ok, "dp policy " + p.name, field, expected, found);
 }
 
 // One RK4 step of s1' = s2, s2' = gain u with u held over the step (exact for this system; kept
@@ -231,7 +221,8 @@ std::string DpProblem::key() const {
       {"sine", angle && angle_error == AngleError::kSine ? 1.0 : 0.0},
       {"horizon_s", horizon_s},
       {"step_s", step_s}};
-  for (const auto& [name, value] : fields) k += std::string(" ") + name + "=" + Number(value);
+  for (const auto& [name, value] : fields)
+    k += std::string(" ") + name + "=" + geom::format_number(value, 17);
   return k;
 }
 

@@ -14,16 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Describe(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
-}
-
-void Require(bool ok, const std::string& source, const std::string& field,
-             const std::string& expected, double found) {
-  if (!ok) throw geom::InputError(source, field, expected, Describe(found));
-}
+using geom::require;
 
 void Read(const geom::JsonReader& in, const json& object, const std::string& path, const char* key,
           double& target) {
@@ -44,42 +35,42 @@ void Read(const geom::JsonReader& in, const json& object, const std::string& pat
 
 void check_scenario(const Scenario& s, const std::string& source) {
   if (s.duration_s) {
-    Require(*s.duration_s > 0.0 && *s.duration_s <= 1e6, source, "duration_s",
+    require(*s.duration_s > 0.0 && *s.duration_s <= 1e6, source, "duration_s",
             "a duration in (0, 1e6] [s]", *s.duration_s);
   }
-  Require(s.step_s > 0.0 && s.step_s <= 1.0, source, "step_s", "a step in (0, 1] [s]", s.step_s);
-  Require(s.output_interval_s >= s.step_s, source, "output_interval_s",
-          "an interval >= step_s (" + Describe(s.step_s) + ") [s]", s.output_interval_s);
+  require(s.step_s > 0.0 && s.step_s <= 1.0, source, "step_s", "a step in (0, 1] [s]", s.step_s);
+  require(s.output_interval_s >= s.step_s, source, "output_interval_s",
+          "an interval >= step_s (" + geom::format_number(s.step_s) + ") [s]", s.output_interval_s);
   for (int k = 0; k < 3; ++k) {
-    Require(s.gains.kp[k] >= 0.0, source, "gains.kp[" + std::to_string(k) + "]",
+    require(s.gains.kp[k] >= 0.0, source, "gains.kp[" + std::to_string(k) + "]",
             "a proportional gain >= 0", s.gains.kp[k]);
-    Require(s.gains.kd[k] <= 0.0, source, "gains.kd[" + std::to_string(k) + "]",
+    require(s.gains.kd[k] <= 0.0, source, "gains.kd[" + std::to_string(k) + "]",
             "a derivative gain <= 0 (paper 1's sign: negative damps)", s.gains.kd[k]);
   }
   const PwpfParameters& p = s.modulator.pwpf;
-  Require(p.km > 0.0, source, "modulator.km", "a gain > 0", p.km);
-  Require(p.tm_s > 0.0, source, "modulator.tm_s", "a time constant > 0 [s]", p.tm_s);
-  Require(p.u_on > 0.0, source, "modulator.u_on", "a level > 0", p.u_on);
-  Require(p.u_off >= 0.0 && p.u_off < p.u_on, source, "modulator.u_off",
-          "a level in [0, u_on) (u_on = " + Describe(p.u_on) + ")", p.u_off);
-  Require(s.modulator.pwm.period_s >= s.step_s, source, "modulator.period_s",
+  require(p.km > 0.0, source, "modulator.km", "a gain > 0", p.km);
+  require(p.tm_s > 0.0, source, "modulator.tm_s", "a time constant > 0 [s]", p.tm_s);
+  require(p.u_on > 0.0, source, "modulator.u_on", "a level > 0", p.u_on);
+  require(p.u_off >= 0.0 && p.u_off < p.u_on, source, "modulator.u_off",
+          "a level in [0, u_on) (u_on = " + geom::format_number(p.u_on) + ")", p.u_off);
+  require(s.modulator.pwm.period_s >= s.step_s, source, "modulator.period_s",
           "a PWM period >= step_s [s]", s.modulator.pwm.period_s);
-  Require(s.modulator.min_on_time_s >= 0.0 && s.modulator.min_on_time_s <= 10.0, source,
+  require(s.modulator.min_on_time_s >= 0.0 && s.modulator.min_on_time_s <= 10.0, source,
           "min_on_time_s", "a time in [0, 10] [s]", s.modulator.min_on_time_s);
-  Require(s.failure_time_s >= 0.0, source, "failures.at_s", "a time >= 0 [s]", s.failure_time_s);
-  Require(s.verdict.band_deg > 0.0, source, "verdict.band_deg", "a band > 0 [deg]",
+  require(s.failure_time_s >= 0.0, source, "failures.at_s", "a time >= 0 [s]", s.failure_time_s);
+  require(s.verdict.band_deg > 0.0, source, "verdict.band_deg", "a band > 0 [deg]",
           s.verdict.band_deg);
-  Require(s.verdict.hold_s >= 0.0, source, "verdict.hold_s", "a time >= 0 [s]", s.verdict.hold_s);
-  Require(s.verdict.divergence_deg > s.verdict.band_deg && s.verdict.divergence_deg <= 180.0,
+  require(s.verdict.hold_s >= 0.0, source, "verdict.hold_s", "a time >= 0 [s]", s.verdict.hold_s);
+  require(s.verdict.divergence_deg > s.verdict.band_deg && s.verdict.divergence_deg <= 180.0,
           source, "verdict.divergence_deg", "an angle in (band_deg, 180] [deg]",
           s.verdict.divergence_deg);
-  Require(s.verdict.max_rate_radps > 0.0, source, "verdict.max_rate_radps", "a rate > 0 [rad/s]",
+  require(s.verdict.max_rate_radps > 0.0, source, "verdict.max_rate_radps", "a rate > 0 [rad/s]",
           s.verdict.max_rate_radps);
   for (const auto& [value, field] :
        {std::pair{s.mass.thruster_unit_mass_kg, "mass.thruster_unit_mass_kg"},
         std::pair{s.mass.tank_mass_kg, "mass.tank_mass_kg"},
         std::pair{s.mass.other_mass_kg, "mass.other_mass_kg"}}) {
-    if (value) Require(*value >= 0.0, source, field, "a mass >= 0 [kg]", *value);
+    if (value) require(*value >= 0.0, source, field, "a mass >= 0 [kg]", *value);
   }
 }
 

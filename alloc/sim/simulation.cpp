@@ -80,17 +80,12 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
   return buffer;
 }
 
-}  // namespace
-
-SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
-                          const std::function<void(double)>& progress) {
-  check_scenario(scenario, "scenario");
+// The layout has what a closed-loop run needs: an inertia, and few enough thrusters.
+void CheckSimulable(const geom::Layout& layout) {
   if (!layout.spacecraft.inertia_kgm2) {
     throw geom::InputError(layout.source, "spacecraft.inertia_kgm2",
                            "the spacecraft's inertia matrix [kg·m²] for the simulation", "nothing");
   }
-  const Eigen::Matrix3d inertia = *layout.spacecraft.inertia_kgm2;
-  const Eigen::Matrix3d inverse_inertia = inertia.inverse();
   if (layout.size() > kMaxSimulationThrusters) {
     throw geom::InputError(
         layout.source, "thrusters",
@@ -98,6 +93,35 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
             " thrusters for the closed-loop simulation (one allocation per step)",
         std::to_string(layout.size()) + " thrusters");
   }
+}
+
+// A result naming what is simulated, before any step: layout, scenario, allocator, modulator,
+// failures, and one (empty) use record per thruster.
+SimulationResult ResultHeader(const geom::Layout& layout, const Scenario& scenario,
+                              const std::string& allocator, const std::vector<int>& failed,
+                              double h) {
+  SimulationResult r;
+  r.layout = layout.name;
+  r.scenario = scenario.name;
+  r.allocator = allocator;
+  r.modulator = modulator_name(scenario.modulator.kind);
+  r.step_s = h;
+  r.failure_time_s = scenario.failure_time_s;
+  for (int i : failed) r.failed_ids.push_back(layout.thrusters[i].id);
+  r.band_deg = scenario.verdict.band_deg;
+  r.thrusters.resize(layout.size());
+  for (int i = 0; i < layout.size(); ++i) r.thrusters[i].id = layout.thrusters[i].id;
+  return r;
+}
+
+}  // namespace
+
+SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
+                          const std::function<void(double)>& progress) {
+  check_scenario(scenario, "scenario");
+  CheckSimulable(layout);
+  const Eigen::Matrix3d inertia = *layout.spacecraft.inertia_kgm2;
+  const Eigen::Matrix3d inverse_inertia = inertia.inverse();
   const std::vector<int> failed = internal::failed_thruster_indices(layout, scenario.failed_ids);
   const Loop loop = MakeLoop(layout, scenario, failed);
   const int n = layout.size();
@@ -114,17 +138,7 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
       std::max<long long>(1, std::llround(scenario.output_interval_s / h));
   const long long failure_step = std::llround(scenario.failure_time_s / h);
 
-  SimulationResult r;
-  r.layout = layout.name;
-  r.scenario = scenario.name;
-  r.allocator = loop.nominal->name();
-  r.modulator = modulator_name(scenario.modulator.kind);
-  r.step_s = h;
-  r.failure_time_s = scenario.failure_time_s;
-  for (int i : failed) r.failed_ids.push_back(layout.thrusters[i].id);
-  r.band_deg = scenario.verdict.band_deg;
-  r.thrusters.resize(n);
-  for (int i = 0; i < n; ++i) r.thrusters[i].id = layout.thrusters[i].id;
+  SimulationResult r = ResultHeader(layout, scenario, loop.nominal->name(), failed, h);
 
   AttitudeState state;
   state.q_NB =

@@ -253,6 +253,63 @@ std::vector<DpProblem> six_dof_policy_problems(const geom::Layout& layout,
       .problems;
 }
 
+namespace {
+
+// The scenario's DP policies, from the cache or computed; their load times go into `result`.
+std::vector<DpPolicy> LoadPolicies(const PolicyPlan& plan, const SixDofScenario& s,
+                                   const SixDofOptions& options, SixDofResult& result) {
+  std::vector<DpPolicy> policies;
+  for (std::size_t k = 0; s.control && k < plan.problems.size(); ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    bool loaded = false;
+    auto progress = [&](double f) {
+      if (options.progress) options.progress("policies", (k + f) / plan.problems.size());
+    };
+    policies.push_back(cached_dp_policy(plan.problems[k], options.policy_cache_dir, options.threads,
+                                        progress, &loaded));
+    result.policies.push_back(
+        {plan.problems[k].name, loaded,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  }
+  return policies;
+}
+
+// The initial state: rho, rho_dot in RSW, the attitude from the Eq. 16 angles relative to RSW
+// (`q_RB` receives that relative attitude). Throws InputError for angles Eq. 16 cannot take.
+State InitialState(const SixDofScenario& s, Eigen::Quaterniond& q_RB) {
+  State x;
+  x.rho = s.initial_position_m;
+  x.rho_dot = s.initial_velocity_mps;
+  Eigen::Vector3d qv;
+  for (int i = 0; i < 3; ++i) qv[i] = std::sin(s.initial_angles_deg[i] * kDegree / 2.0);
+  if (qv.squaredNorm() > 1.0) {
+    throw geom::InputError("scenario", "initial_angles_deg",
+                           "Eq. 16 angles with sum sin^2(theta_i / 2) <= 1", "more");
+  }
+  q_RB = Eigen::Quaterniond(std::sqrt(1.0 - qv.squaredNorm()), qv.x(), qv.y(), qv.z());
+  const Eigen::Matrix3d dcm_IR = dcm_RI(target_state(s.orbit, 0.0)).transpose();
+  x.q_NB = Eigen::Quaterniond(dcm_IR * q_RB.toRotationMatrix());
+  x.q_NB.normalize();
+  const Eigen::Vector3d omega_RI = omega_RI_I(target_state(s.orbit, 0.0));
+  x.omega_B = s.initial_rate_radps + x.q_NB.conjugate() * omega_RI;
+  return x;
+}
+
+// Settling bands of x, y, z [m] then theta1..3 [deg]: the scenario's fraction of the initial
+// error, at least its floors.
+std::vector<Tracker> SettlingTrackers(const SixDofScenario& s, const Eigen::Vector3d& theta0) {
+  std::vector<Tracker> trackers(6);
+  for (int c = 0; c < 6; ++c) {
+    const double initial =
+        c < 3 ? std::abs(s.initial_position_m[c]) : std::abs(theta0[c - 3]) / kDegree;
+    const double floor = c < 3 ? s.settling.position_floor_m : s.settling.attitude_floor_deg;
+    trackers[c].band = std::max(s.settling.fraction * initial, floor);
+  }
+  return trackers;
+}
+
+}  // namespace
+
 SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& s,
                               const SixDofOptions& options) {
   check_six_dof_scenario(s, "scenario");
@@ -267,19 +324,7 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   for (int i : failed) result.failed_ids.push_back(layout.thrusters[i].id);
 
   // Policies (cached on disk by their parameters).
-  std::vector<DpPolicy> policies;
-  for (std::size_t k = 0; s.control && k < plan.problems.size(); ++k) {
-    const auto start = std::chrono::steady_clock::now();
-    bool loaded = false;
-    auto progress = [&](double f) {
-      if (options.progress) options.progress("policies", (k + f) / plan.problems.size());
-    };
-    policies.push_back(cached_dp_policy(plan.problems[k], options.policy_cache_dir, options.threads,
-                                        progress, &loaded));
-    result.policies.push_back(
-        {plan.problems[k].name, loaded,
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-  }
+  const std::vector<DpPolicy> policies = LoadPolicies(plan, s, options, result);
 
   // Allocation: enum over the wrench columns of the operative thrusters, one block per channel,
   // thrust scaled to the period's mean (u_max = duty x u_on), levels of one step each.
@@ -310,23 +355,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   for (int i = 0; i < n; ++i) u_on[i] = layout.thrusters[i].max_thrust_N;
 
   // Initial state: rho, rho_dot in RSW; the attitude from the Eq. 16 angles relative to RSW.
-  State x;
-  x.rho = s.initial_position_m;
-  x.rho_dot = s.initial_velocity_mps;
-  Eigen::Vector3d qv;
-  for (int i = 0; i < 3; ++i) qv[i] = std::sin(s.initial_angles_deg[i] * kDegree / 2.0);
-  if (qv.squaredNorm() > 1.0) {
-    throw geom::InputError("scenario", "initial_angles_deg",
-                           "Eq. 16 angles with sum sin^2(theta_i / 2) <= 1", "more");
-  }
-  const Eigen::Quaterniond q_RB(std::sqrt(1.0 - qv.squaredNorm()), qv.x(), qv.y(), qv.z());
-  {
-    const Eigen::Matrix3d dcm_IR = dcm_RI(target_state(s.orbit, 0.0)).transpose();
-    x.q_NB = Eigen::Quaterniond(dcm_IR * q_RB.toRotationMatrix());
-    x.q_NB.normalize();
-    const Eigen::Vector3d omega_RI = omega_RI_I(target_state(s.orbit, 0.0));
-    x.omega_B = s.initial_rate_radps + x.q_NB.conjugate() * omega_RI;
-  }
+  Eigen::Quaterniond q_RB;
+  State x = InitialState(s, q_RB);
 
   // Failure-side logic (section 3.3): per failed thruster, its body force axis and sign.
   struct FailedPush {
@@ -342,14 +372,8 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   bool good_side_reached = false;
 
   // Settling trackers: x, y, z [m] then theta1..3 [deg].
-  std::vector<Tracker> trackers(6);
-  const Eigen::Vector3d theta0 = eq16_angles_rad(Eigen::Vector4d(q_RB.w(), qv.x(), qv.y(), qv.z()));
-  for (int c = 0; c < 6; ++c) {
-    const double initial =
-        c < 3 ? std::abs(s.initial_position_m[c]) : std::abs(theta0[c - 3]) / kDegree;
-    const double floor = c < 3 ? s.settling.position_floor_m : s.settling.attitude_floor_deg;
-    trackers[c].band = std::max(s.settling.fraction * initial, floor);
-  }
+  std::vector<Tracker> trackers =
+      SettlingTrackers(s, eq16_angles_rad(Eigen::Vector4d(q_RB.w(), q_RB.x(), q_RB.y(), q_RB.z())));
 
   const long long steps = std::llround(s.duration_s / s.step_s);
   const long long per_period = std::llround(s.control_period_s / s.step_s);

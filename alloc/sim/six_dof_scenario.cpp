@@ -11,16 +11,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
-
-void Require(bool ok, const std::string& source, const std::string& field,
-             const std::string& expected, double found) {
-  if (!ok) throw geom::InputError(source, field, expected, Number(found));
-}
+using geom::require;
 
 void Read(const geom::JsonReader& in, const json& o, const std::string& path, const char* key,
           double& target) {
@@ -51,41 +42,41 @@ void Read(const geom::JsonReader& in, const json& o, const char* key, DpChannelS
 }
 
 void Check(const DpChannelSettings& c, const std::string& source, const std::string& path) {
-  Require(c.state1_max > 0.0 && c.state1_max <= 1e6, source, path + ".state1_max",
+  require(c.state1_max > 0.0 && c.state1_max <= 1e6, source, path + ".state1_max",
           "a range in (0, 1e6] [m or deg]", c.state1_max);
-  Require(c.state2_max > 0.0 && c.state2_max <= 1e6, source, path + ".state2_max",
+  require(c.state2_max > 0.0 && c.state2_max <= 1e6, source, path + ".state2_max",
           "a range in (0, 1e6] [m/s or rad/s]", c.state2_max);
-  Require(c.q1 >= 0.0 && c.q1 <= 1e12, source, path + ".q1", "a weight in [0, 1e12]", c.q1);
-  Require(c.q2 >= 0.0 && c.q2 <= 1e12, source, path + ".q2", "a weight in [0, 1e12]", c.q2);
-  Require(c.r > 0.0 && c.r <= 1e12, source, path + ".r", "a weight in (0, 1e12]", c.r);
-  Require(c.horizon_s > 0.0 && c.horizon_s <= 1e5, source, path + ".horizon_s",
+  require(c.q1 >= 0.0 && c.q1 <= 1e12, source, path + ".q1", "a weight in [0, 1e12]", c.q1);
+  require(c.q2 >= 0.0 && c.q2 <= 1e12, source, path + ".q2", "a weight in [0, 1e12]", c.q2);
+  require(c.r > 0.0 && c.r <= 1e12, source, path + ".r", "a weight in (0, 1e12]", c.r);
+  require(c.horizon_s > 0.0 && c.horizon_s <= 1e5, source, path + ".horizon_s",
           "a horizon in (0, 1e5] [s]", c.horizon_s);
 }
 
 }  // namespace
 
 void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) {
-  Require(s.duration_s > 0.0 && s.duration_s <= 1e5, source, "duration_s",
+  require(s.duration_s > 0.0 && s.duration_s <= 1e5, source, "duration_s",
           "a duration in (0, 1e5] [s]", s.duration_s);
-  Require(s.step_s >= 1e-4 && s.step_s <= 1.0, source, "step_s", "a step in [1e-4, 1] [s]",
+  require(s.step_s >= 1e-4 && s.step_s <= 1.0, source, "step_s", "a step in [1e-4, 1] [s]",
           s.step_s);
-  Require(s.duration_s / s.step_s <= 1e7, source, "duration_s",
+  require(s.duration_s / s.step_s <= 1e7, source, "duration_s",
           "at most 1e7 steps of step_s (a longer run would take hours)", s.duration_s);
   const double periods = s.control_period_s / s.step_s;
-  Require(s.control_period_s >= s.step_s && std::abs(periods - std::round(periods)) < 1e-9, source,
+  require(s.control_period_s >= s.step_s && std::abs(periods - std::round(periods)) < 1e-9, source,
           "control_period_s", "a whole number of steps [s]", s.control_period_s);
   const double window = s.firing_window_s / s.step_s;
-  Require(s.firing_window_s >= s.step_s && s.firing_window_s <= s.control_period_s &&
+  require(s.firing_window_s >= s.step_s && s.firing_window_s <= s.control_period_s &&
               std::abs(window - std::round(window)) < 1e-9 && window <= 200,
           source, "firing_window_s", "1 to 200 whole steps within control_period_s [s]",
           s.firing_window_s);
-  Require(s.output_interval_s >= s.step_s, source, "output_interval_s", "an interval >= step_s [s]",
+  require(s.output_interval_s >= s.step_s, source, "output_interval_s", "an interval >= step_s [s]",
           s.output_interval_s);
-  Require(s.grid_points >= 4 && s.grid_points <= 4000 && s.grid_points % 2 == 0, source,
+  require(s.grid_points >= 4 && s.grid_points <= 4000 && s.grid_points % 2 == 0, source,
           "grid_points", "an even number in [4, 4000]", s.grid_points);
-  Require(s.smallest_fraction > 0.0 && s.smallest_fraction < 1.0, source, "smallest_fraction",
+  require(s.smallest_fraction > 0.0 && s.smallest_fraction < 1.0, source, "smallest_fraction",
           "a fraction in (0, 1)", s.smallest_fraction);
-  Require(s.actions >= 3 && s.actions <= 255, source, "actions", "3 to 255 actions", s.actions);
+  require(s.actions >= 3 && s.actions <= 255, source, "actions", "3 to 255 actions", s.actions);
   Check(s.position, source, "position");
   Check(s.attitude, source, "attitude");
   Check(s.failed_position, source, "failed_position");
@@ -93,57 +84,57 @@ void check_six_dof_scenario(const SixDofScenario& s, const std::string& source) 
   for (const auto& [v, field] :
        {std::pair{s.w_mf, "w_mf"}, std::pair{s.w_mf_failure, "w_mf_failure"},
         std::pair{s.w_mf_suspend, "w_mf_suspend"}, std::pair{s.w_mf_hold, "w_mf_hold"}}) {
-    Require(v > 0.0 && v <= 1e6, source, field, "a weight in (0, 1e6]", v);
+    require(v > 0.0 && v <= 1e6, source, field, "a weight in (0, 1e6]", v);
   }
-  Require(s.hold_distance_m >= 0.0 && s.hold_distance_m <= 1e4, source, "hold_distance_m",
+  require(s.hold_distance_m >= 0.0 && s.hold_distance_m <= 1e4, source, "hold_distance_m",
           "a distance in [0, 1e4] [m]", s.hold_distance_m);
-  Require(s.switch_margin_m >= 0.0 && s.switch_margin_m <= 1e4, source, "switch_margin_m",
+  require(s.switch_margin_m >= 0.0 && s.switch_margin_m <= 1e4, source, "switch_margin_m",
           "a distance in [0, 1e4] [m]", s.switch_margin_m);
   for (int k = 0; k < 3; ++k) {
     const std::string i = "[" + std::to_string(k) + "]";
-    Require(std::abs(s.initial_position_m[k]) <= 1e4, source, "initial_position_m" + i,
+    require(std::abs(s.initial_position_m[k]) <= 1e4, source, "initial_position_m" + i,
             "a position within 1e4 m", s.initial_position_m[k]);
-    Require(std::abs(s.initial_velocity_mps[k]) <= 100.0, source, "initial_velocity_mps" + i,
+    require(std::abs(s.initial_velocity_mps[k]) <= 100.0, source, "initial_velocity_mps" + i,
             "a velocity within 100 m/s", s.initial_velocity_mps[k]);
-    Require(std::abs(s.initial_angles_deg[k]) <= 180.0, source, "initial_angles_deg" + i,
+    require(std::abs(s.initial_angles_deg[k]) <= 180.0, source, "initial_angles_deg" + i,
             "an Eq. 16 angle within 180 deg", s.initial_angles_deg[k]);
-    Require(std::abs(s.initial_rate_radps[k]) <= 10.0, source, "initial_rate_radps" + i,
+    require(std::abs(s.initial_rate_radps[k]) <= 10.0, source, "initial_rate_radps" + i,
             "a rate within 10 rad/s", s.initial_rate_radps[k]);
   }
   double sum = 0.0;
   for (int k = 0; k < 3; ++k) sum += std::pow(std::sin(s.initial_angles_deg[k] * M_PI / 360.0), 2);
-  Require(sum <= 1.0, source, "initial_angles_deg",
+  require(sum <= 1.0, source, "initial_angles_deg",
           "Eq. 16 angles of a rotation (sum of sin^2(theta_i / 2) <= 1)", sum);
   const OrbitalElements& o = s.orbit;
-  Require(o.semi_major_axis_m > 6.0e6 && o.semi_major_axis_m < 1e9, source,
+  require(o.semi_major_axis_m > 6.0e6 && o.semi_major_axis_m < 1e9, source,
           "orbit.semi_major_axis_m", "a semi-major axis in (6e6, 1e9) m", o.semi_major_axis_m);
-  Require(o.eccentricity >= 0.0 && o.eccentricity < 0.9, source, "orbit.eccentricity",
+  require(o.eccentricity >= 0.0 && o.eccentricity < 0.9, source, "orbit.eccentricity",
           "an eccentricity in [0, 0.9)", o.eccentricity);
-  Require(o.semi_major_axis_m * (1.0 - o.eccentricity) > 6.4e6, source, "orbit.eccentricity",
+  require(o.semi_major_axis_m * (1.0 - o.eccentricity) > 6.4e6, source, "orbit.eccentricity",
           "a perigee above the Earth's surface (a (1 - e) > 6.4e6 m)", o.eccentricity);
   for (const auto& [v, field] :
        {std::pair{o.inclination_deg, "orbit.inclination_deg"},
         std::pair{o.raan_deg, "orbit.raan_deg"},
         std::pair{o.argument_of_perigee_deg, "orbit.argument_of_perigee_deg"},
         std::pair{o.true_anomaly_deg, "orbit.true_anomaly_deg"}}) {
-    Require(std::abs(v) <= 360.0, source, field, "an angle within 360 deg", v);
+    require(std::abs(v) <= 360.0, source, field, "an angle within 360 deg", v);
   }
   const SettlingRule& r = s.settling;
-  Require(r.fraction > 0.0 && r.fraction < 1.0, source, "settling.fraction", "a fraction in (0, 1)",
+  require(r.fraction > 0.0 && r.fraction < 1.0, source, "settling.fraction", "a fraction in (0, 1)",
           r.fraction);
-  Require(r.position_floor_m > 0.0, source, "settling.position_floor_m", "a band > 0 [m]",
+  require(r.position_floor_m > 0.0, source, "settling.position_floor_m", "a band > 0 [m]",
           r.position_floor_m);
-  Require(r.attitude_floor_deg > 0.0, source, "settling.attitude_floor_deg", "a band > 0 [deg]",
+  require(r.attitude_floor_deg > 0.0, source, "settling.attitude_floor_deg", "a band > 0 [deg]",
           r.attitude_floor_deg);
-  Require(
-      r.hold_s >= 0.0 && r.hold_s < s.duration_s, source, "settling.hold_s",
-      "a time in [0, duration_s) [s], shorter than the run (duration_s = " + Number(s.duration_s) +
-          " s): a run shorter than the settling hold cannot settle; lengthen the run or "
-          "shorten settling.hold_s",
-      r.hold_s);
-  Require(r.divergence_distance_m > 0.0, source, "settling.divergence_distance_m",
+  require(r.hold_s >= 0.0 && r.hold_s < s.duration_s, source, "settling.hold_s",
+          "a time in [0, duration_s) [s], shorter than the run (duration_s = " +
+              geom::format_number(s.duration_s) +
+              " s): a run shorter than the settling hold cannot settle; lengthen the run or "
+              "shorten settling.hold_s",
+          r.hold_s);
+  require(r.divergence_distance_m > 0.0, source, "settling.divergence_distance_m",
           "a distance > 0 [m]", r.divergence_distance_m);
-  Require(r.divergence_rate_radps > 0.0, source, "settling.divergence_rate_radps",
+  require(r.divergence_rate_radps > 0.0, source, "settling.divergence_rate_radps",
           "a rate > 0 [rad/s]", r.divergence_rate_radps);
 }
 

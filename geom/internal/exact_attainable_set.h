@@ -33,6 +33,9 @@ struct ExactAttainableSet {
 
 ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options);
 
+// Throws InputError for options no attainable set takes (the checks both engines share).
+void check_attainable_set_options(const AttainableSetOptions& options);
+
 // The nearest double (ties to even) of a rational.
 inline double to_double(const mpq_class& q) { return to_double(q.get_mpq_t()); }
 

@@ -320,7 +320,6 @@ class Engine {
       : in_(in), options_(options), m_(static_cast<int>(in.p.size())) {
     p_.resize(m_);
     g_.resize(m_);
-    minus_g_.resize(m_);
     w_.resize(m_);
     for (auto& column : soa_) column.assign(m_ + 1, 0.0);  // padded for two at a time
     for (int c = 0; c < m_; ++c) {
@@ -328,7 +327,6 @@ class Engine {
       for (int k = 0; k < 3; ++k) {
         p_[c][k] = resize<P>(Wide<2>::from(in.p[c][k]));
         g_[c][k] = resize<G>(in.g[c][k]);
-        minus_g_[c][k] = negated(g_[c][k]);
         largest = std::max(largest, bit_length(p_[c][k]));
       }
       w_[c] = resize<G>(in.w[c]);
@@ -715,7 +713,6 @@ class Engine {
   int m_;
   std::vector<std::array<Wide<P>, 3>> p_;
   std::vector<Vec> g_;
-  std::vector<Vec> minus_g_;
   std::vector<Wide<G>> w_;
   std::array<std::vector<double>, 6> soa_;  // q_x, q_y, q_z, |q_x|, |q_y|, |q_z| per class
   std::vector<std::array<Wide<P + G>, 3>> center_cross_;  // |.| < 2 |p| |2 center|

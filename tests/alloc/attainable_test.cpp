@@ -8,14 +8,11 @@
 
 #include "alloc/compare.h"
 #include "geom/layout_json.h"
+#include "tests/layout_support.h"
 #include "tests/test_support.h"
 
 namespace thrustspace::alloc {
 namespace {
-
-geom::Layout Load(const std::string& name) {
-  return geom::load_layout(thrustspace::testing::LayoutPath(name));
-}
 
 struct Reaches {
   geom::AttainableSet ams;
@@ -65,7 +62,7 @@ TEST(AllocatorReach, LpDirectAndQpReproduceEveryAmsVertexAndRandomFacetPoints) {
   std::vector<geom::Layout> layouts = {IllConditioned()};
   for (const char* file : {"ghobadi2020-config1.json", "ghobadi2020-config2.json",
                            "ghobadi2020-config3.json", "spheres.json", "example-bus.json"}) {
-    layouts.push_back(Load(file));
+    layouts.push_back(thrustspace::testing::LoadLayout(file));
   }
   std::mt19937 rng(18);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -155,7 +152,7 @@ TEST(AllocatorReach, PinvIsExactAndTheSmallestForCoupledLayouts) {
                                                         {"ghobadi2020-config3.json", 0.5291}};
   for (const auto& [file, ratio] : expected_ratio) {
     SCOPED_TRACE(file);
-    const Reaches r = All(Load(file), 600);
+    const Reaches r = All(thrustspace::testing::LoadLayout(file), 600);
     const AllocatorReach& pinv = r.by_name.at("pinv");
     EXPECT_EQ(pinv.method, "exact");
     EXPECT_NEAR(pinv.volume_ratio, ratio, 1e-4);
@@ -180,7 +177,7 @@ TEST(AllocatorReach, RandomDemandsFallWithinEveryReportedSet) {
   for (const char* file :
        {"ghobadi2020-config2.json", "ghobadi2020-config3.json", "spheres.json"}) {
     SCOPED_TRACE(file);
-    const geom::Layout layout = Load(file);
+    const geom::Layout layout = thrustspace::testing::LoadLayout(file);
     const geom::AttainableSet ams = geom::attainable_set(layout, {});
     const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
     const Eigen::Vector3d low = ams.vertices.rowwise().minCoeff(),
@@ -221,7 +218,7 @@ TEST(AllocatorReach, RandomDemandsFallWithinEveryReportedSet) {
 }
 
 TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
-  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const geom::AttainableSet ams = geom::attainable_set(layout, {});
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   const AllocatorReach rpi = allocator_reach("rpi", problem, ams, 2000);
@@ -241,8 +238,41 @@ TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
   EXPECT_LE(more.volume_upper, rpi.volume_upper + 1e-9 * ams.volume);
 }
 
+TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsBracketedOnSpheres) {
+  // Paper 2's enum on SPHERES' torques (three blocks of 1681 commands): its reach is a finite set,
+  // measured by how far a demand on the sphere can be from the nearest command.
+  const geom::Layout layout = thrustspace::testing::LoadLayout("spheres.json");
+  const geom::AttainableSet ams = geom::attainable_set(layout, {});
+  const double radius = 0.5 * ams.inscribed_radius;
+  const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 50, radius);
+  const AllocatorComparisonRow& row = c.rows.back();
+  ASSERT_EQ(row.name, "enum");
+  ASSERT_TRUE(row.reach) << row.skipped;
+  EXPECT_TRUE(row.skipped.empty()) << row.skipped;
+  const AllocatorReach& e = *row.reach;
+  EXPECT_EQ(e.method, "finite set");
+  EXPECT_GT(e.covering_radius, 0.0);
+  EXPECT_LE(e.covering_radius, e.covering_radius_upper);
+  EXPECT_LT(e.covering_radius_upper, radius);  // the net is fine enough to say something
+  // No demand on the sphere is farther than the upper bound from enum's nearest command.
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const std::unique_ptr<Allocator> enumeration = make_allocator("enum", problem);
+  std::mt19937 rng(6);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double farthest = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d u =
+        Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * radius;
+    const double residual = enumeration->allocate(u).residual.norm();
+    EXPECT_LE(residual, e.covering_radius_upper * (1 + 1e-12));
+    farthest = std::max(farthest, residual);
+  }
+  std::printf("enum covering radius of the %.6g sphere: [%.6g, %.6g]; 3000 random demands: %.6g\n",
+              radius, e.covering_radius, e.covering_radius_upper, farthest);
+}
+
 TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {
-  const geom::Layout config2 = Load("ghobadi2020-config2.json");
+  const geom::Layout config2 = thrustspace::testing::LoadLayout("ghobadi2020-config2.json");
   geom::AttainableSetOptions options;
   options.failed = {config2.index_of("1"), config2.index_of("8")};
   const geom::AttainableSet ams = geom::attainable_set(config2, options);
@@ -255,7 +285,7 @@ TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {
 // the exact set; each row is what allocator_reach gives alone; a row that cannot apply says why in
 // the library's words, naming no option.
 TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
-  const geom::Layout layout = Load("ghobadi2020-config3.json");
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 100);
   EXPECT_EQ(c.ams.volume, geom::attainable_set(layout, {}).volume);
   ASSERT_EQ(c.rows.size(), allocator_names().size());

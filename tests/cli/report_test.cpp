@@ -157,10 +157,11 @@ TEST(ReportCommand, BadOutputFolderLeavesNothing) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.err, HasSubstr("--out: expected an output folder whose parent exists"));
   EXPECT_FALSE(fs::exists(dir.File("missing")));
-  EXPECT_EQ(RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
-                           dir.File("r") + "' --samples 3")
-                .exit_code,
-            3);
+  // --samples has one range for every command (cli/shared_options.h): a usage error, exit 2.
+  const CliResult few = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") +
+                                       "' --out '" + dir.File("r") + "' --samples 3");
+  EXPECT_EQ(few.exit_code, 2);
+  EXPECT_THAT(few.err, HasSubstr("--samples"));
   EXPECT_FALSE(fs::exists(dir.File("r")));
 }
 

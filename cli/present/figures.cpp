@@ -1,4 +1,4 @@
-#include "cli/figures.h"
+#include "cli/present/figures.h"
 
 #include <cstdio>
 #include <memory>
@@ -38,15 +38,7 @@ render::View3d ParseView(const std::string& text, const std::string& flag) {
   }
 }
 
-namespace {
-
-std::string Short(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) {
   if (o.space == geom::Space::kWrench) {
@@ -75,8 +67,9 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
   figure.ams_label = std::string(torque ? "attainable torque set" : "attainable force set") +
                      (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed));
   figure.title = std::string(torque ? "Attainable torque set" : "Attainable force set") + " - " +
-                 layout.name + failed + ": volume " + Short(ams.volume) + ", inscribed radius " +
-                 Short(ams.inscribed_radius) + " " + figure.unit;
+                 layout.name + failed + ": volume " + geom::format_number(ams.volume, 4) +
+                 ", inscribed radius " + geom::format_number(ams.inscribed_radius, 4) + " " +
+                 figure.unit;
   if (o.allocator && !ams.origin_interior) {
     figure.title += " - " + *o.allocator + " reaches nothing (origin not interior)";
   } else if (o.allocator) {

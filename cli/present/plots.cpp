@@ -1,4 +1,4 @@
-#include "cli/plots.h"
+#include "cli/present/plots.h"
 
 #include <algorithm>
 #include <cmath>
