@@ -147,26 +147,24 @@ struct ReportContext {
   int width = 0, height = 0;
   std::optional<double> sphere;  // the mission's, in torque space
   bool all_met = true;  // every verdict stated (redundancy, reliability target, simulation)
+  int n = layout.size();
 
-  void AddFigure(Section& section, const std::string& file, std::string bytes,
-                 const std::string& caption) {
+  void add_figure(Section& section, const std::string& file, std::string bytes,
+                  const std::string& caption) {
     folder.Add(file, std::move(bytes));
     section.figures.emplace_back(file, caption);
     figures.push_back(file);
   }
+
+  // The sections, in the report's order.
+  Section LayoutSection();
+  Section AuditSection();
+  Section ReliabilitySection();
+  Section AllocatorSection(int samples);
+  Section SimulationSection();
 };
 
-Section LayoutSection(ReportContext& c) {
-  const geom::Layout& layout = c.layout;
-  const int n = layout.size();
-  json& report = c.report;
-  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
-                               const std::string& caption) {
-    c.AddFigure(section, file, std::move(bytes), caption);
-  };
-  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
-  const render::View3d& iso = c.iso;
-  const int width = c.width, height = c.height;
+Section ReportContext::LayoutSection() {
   // --- info ---
   Step("layout");
   const geom::AlgebraicFeasibility feasibility =
@@ -202,18 +200,7 @@ Section LayoutSection(ReportContext& c) {
   return info;
 }
 
-Section AuditSection(ReportContext& c) {
-  const geom::Layout& layout = c.layout;
-  const int n = layout.size();
-  json& report = c.report;
-  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
-                               const std::string& caption) {
-    c.AddFigure(section, file, std::move(bytes), caption);
-  };
-  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
-  const render::View3d& iso = c.iso;
-  const int width = c.width, height = c.height;
-  const std::optional<double>& sphere = c.sphere;
+Section ReportContext::AuditSection() {
   // --- audit ---
   Step("audit of the failure subsets");
   geom::AuditOptions audit_options;
@@ -224,7 +211,7 @@ Section AuditSection(ReportContext& c) {
   const geom::AuditSummary audit = geom::audit(layout, audit_options);
   Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
   const int required_level = layout.mission.redundancy_level.value_or(-1);
-  if (required_level >= 0 && audit.redundancy_level < required_level) c.all_met = false;
+  if (required_level >= 0 && audit.redundancy_level < required_level) all_met = false;
   audit_section.paragraphs.push_back(
       "Redundancy level " + std::to_string(audit.redundancy_level) +
       (required_level >= 0
@@ -288,13 +275,7 @@ Section AuditSection(ReportContext& c) {
   return audit_section;
 }
 
-Section ReliabilitySection(ReportContext& c) {
-  const geom::Layout& layout = c.layout;
-  json& report = c.report;
-  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
-                               const std::string& caption) {
-    c.AddFigure(section, file, std::move(bytes), caption);
-  };
+Section ReportContext::ReliabilitySection() {
   // --- reliability ---
   Step("reliability");
   Section reliability_section{"Reliability", {}, {}, {}};
@@ -302,7 +283,7 @@ Section ReliabilitySection(ReportContext& c) {
     const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
     if (layout.mission.target_reliability &&
         r.layout_reliability < *layout.mission.target_reliability) {
-      c.all_met = false;
+      all_met = false;
     }
     reliability_section.paragraphs.push_back(
         "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
@@ -328,17 +309,7 @@ Section ReliabilitySection(ReportContext& c) {
   return reliability_section;
 }
 
-Section AllocatorSection(ReportContext& c, int samples) {
-  const geom::Layout& layout = c.layout;
-  json& report = c.report;
-  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
-                               const std::string& caption) {
-    c.AddFigure(section, file, std::move(bytes), caption);
-  };
-  const std::unique_ptr<render::Renderer3d>& renderer = c.renderer;
-  const render::View3d& iso = c.iso;
-  const int width = c.width, height = c.height;
-  const std::optional<double>& sphere = c.sphere;
+Section ReportContext::AllocatorSection(int samples) {
   // --- compare ---
   Step("allocators (" + std::to_string(samples) + " samples where a set is bracketed)");
   const alloc::AllocatorComparison comparison =
@@ -385,14 +356,7 @@ Section AllocatorSection(ReportContext& c, int samples) {
   return compare_section;
 }
 
-Section SimulationSection(ReportContext& c) {
-  const geom::Layout& layout = c.layout;
-  json& report = c.report;
-  const auto add_figure = [&c](Section& section, const std::string& file, std::string bytes,
-                               const std::string& caption) {
-    c.AddFigure(section, file, std::move(bytes), caption);
-  };
-  OutputFolder& folder = c.folder;
+Section ReportContext::SimulationSection() {
   // --- simulate ---
   Section sim_section{"Closed-loop manoeuvre (paper 1)", {}, {}, {}};
   if (layout.spacecraft.inertia_kgm2) {
@@ -400,7 +364,7 @@ Section SimulationSection(ReportContext& c) {
     try {
       const alloc::sim::Scenario scenario;
       const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
-      if (!r.passed) c.all_met = false;
+      if (!r.passed) all_met = false;
       sim_section.paragraphs.push_back(
           "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
           r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason +
@@ -445,8 +409,9 @@ int RunReport(const ReportOptions& o) {
                   height,
                   ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius};
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
-  const std::vector<Section> sections = {LayoutSection(c), AuditSection(c), ReliabilitySection(c),
-                                         AllocatorSection(c, o.samples), SimulationSection(c)};
+  const std::vector<Section> sections = {c.LayoutSection(), c.AuditSection(),
+                                         c.ReliabilitySection(), c.AllocatorSection(o.samples),
+                                         c.SimulationSection()};
 
   report["figures"] = figures;
   report["files"] = {"report.html", "report.md", "report.json"};

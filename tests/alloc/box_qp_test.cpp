@@ -15,6 +15,18 @@
 namespace thrustspace::alloc {
 namespace {
 
+// CGAL's exact solution of `qp` (n variables), as doubles.
+Eigen::VectorXd Solve(const CGAL::Quadratic_program<double>& qp, int n) {
+  const auto solution = CGAL::solve_quadratic_program(qp, CGAL::Gmpzf());
+  EXPECT_TRUE(solution.is_optimal());
+  Eigen::VectorXd x(n);
+  int k = 0;
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
+    x[k++] = CGAL::to_double(*it);
+  }
+  return x;
+}
+
 // min 1/2 x'Hx - g'x, l <= x <= u, exactly (inputs are doubles, exact type Gmpzf).
 Eigen::VectorXd ExactBoxQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& g,
                            const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
@@ -27,14 +39,7 @@ Eigen::VectorXd ExactBoxQp(const Eigen::MatrixXd& h, const Eigen::VectorXd& g,
     // CGAL minimises x'Dx + c'x and set_d takes entries of 2D: 2D = H gives 1/2 x'Hx - g'x.
     for (int j = 0; j <= i; ++j) qp.set_d(i, j, h(i, j));
   }
-  const auto solution = CGAL::solve_quadratic_program(qp, CGAL::Gmpzf());
-  EXPECT_TRUE(solution.is_optimal());
-  Eigen::VectorXd x(n);
-  int k = 0;
-  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
-    x[k++] = CGAL::to_double(*it);
-  }
-  return x;
+  return Solve(qp, n);
 }
 
 TEST(BoxQp, MatchesCgalsExactSolverOnRandomProblems) {
@@ -88,14 +93,7 @@ Eigen::VectorXd ExactMinimumNorm(const AllocationProblem& p, const Eigen::Vector
     for (int r = 0; r < p.dimension(); ++r) qp.set_a(i, r, p.columns(r, i));
   }
   for (int r = 0; r < p.dimension(); ++r) qp.set_b(r, m[r]);
-  const auto solution = CGAL::solve_quadratic_program(qp, CGAL::Gmpzf());
-  EXPECT_TRUE(solution.is_optimal());
-  Eigen::VectorXd x(n);
-  int k = 0;
-  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
-    x[k++] = CGAL::to_double(*it);
-  }
-  return x;
+  return Solve(qp, n);
 }
 
 TEST(BoxQp, QpAllocatorIsTheExactMinimumNormSolutionOnConfig2) {
