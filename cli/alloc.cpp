@@ -111,7 +111,8 @@ struct CompareOptions {
   std::optional<int> tolerate;
   std::optional<double> sphere;
   int samples = kDefaultSamples;
-  int sweep_samples = 200;
+  // Per failure subset of the sweep: rpi's required-thrust bracket needs its radius only.
+  int sweep_samples = 40;
   std::string plot;
   bool json = false;
 };
@@ -314,7 +315,7 @@ void AddCompareCommand(CLI::App& app) {
   command
       ->add_option(
           "--sweep-samples", o->sweep_samples,
-          "demands per failure subset in the sweep, as --samples (default 200, 8 to 100000)")
+          "demands per failure subset in the sweep, as --samples (default 40, 8 to 100000)")
       ->check(CLI::Range(8, 100000));
   AddJsonFlag(command, o->json);
   command->callback([o] { RunCompare(*o); });
