@@ -278,6 +278,11 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
   const internal::LiveColumns live = internal::live_columns(problem);
   const int d = problem.dimension();
   double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
+  // With every lower bound 0, rpi is positively homogeneous below the upper bounds: a demand
+  // left unreached by lower-bound saturations alone is unreached all the way down its ray, so
+  // no ball about the origin is reached (radius exactly 0).
+  const bool from_zero = (live.min.array() == 0.0).all();
+  bool zero_radius = false;
   int pieces = 0;
   std::map<std::string, bool> seen;
   if (d == 3) {
@@ -324,6 +329,9 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
           piece.region.Add(Eigen::VectorXd(f.normal), f.offset, 1.0);
         }
       }
+      if (from_zero && !piece.reached && piece.key.find('+') == std::string::npos) {
+        zero_radius = true;
+      }
       const double volume = piece.region.Volume(x);
       if (volume < 0.0) continue;
       seen[piece.key] = piece.reached;
@@ -350,6 +358,10 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
   AllocatorReach out =
       Bracket("rpi", *rpi, ams, d, inner, ams.volume - unreached, ball, RadiusDirections(samples));
   out.pieces = pieces;
+  if (zero_radius) {
+    out.inscribed_radius = out.inscribed_radius_upper = 0.0;
+    out.volume = std::min(inner, ams.volume);  // the ball bound no longer applies
+  }
   if (complete) {
     out.method = "exact";
     out.volume = out.volume_upper = std::min(inner, ams.volume);

@@ -238,6 +238,44 @@ TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
   EXPECT_LE(more.volume_upper, rpi.volume_upper + 1e-9 * ams.volume);
 }
 
+TEST(AllocatorReach, RpiRadiusIsProvenZeroWhereLowerBoundSaturationsAloneFail) {
+  // One-sided thrusters (every lower bound 0): below the upper bounds rpi is positively
+  // homogeneous, so a demand it misses with lower-bound saturations only is missed all the way
+  // down its ray. Config 3 after two failures has such subsets: radius exactly 0 (lower = upper),
+  // and the misses found along random directions persist at 1e-3 and 1e-6 of their size.
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
+  std::mt19937 rng(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int zero = 0, rays = 0;
+  for (int a = 0; a < layout.size(); ++a) {
+    for (int b = a + 1; b < layout.size(); ++b) {
+      geom::AttainableSetOptions options;
+      options.failed = {a, b};
+      const geom::AttainableSet ams = geom::attainable_set(layout, options);
+      if (!ams.origin_interior) continue;
+      const AllocationProblem problem =
+          allocation_problem(layout, geom::Space::kTorque, options.failed);
+      const AllocatorReach rpi = allocator_reach("rpi", problem, ams, 200);
+      EXPECT_LE(rpi.inscribed_radius, rpi.inscribed_radius_upper);
+      if (rpi.inscribed_radius_upper > 0.0) continue;
+      ++zero;
+      EXPECT_EQ(rpi.inscribed_radius, 0.0);
+      const std::unique_ptr<Allocator> allocator = make_allocator("rpi", problem);
+      for (int k = 0; k < 300; ++k) {
+        const Eigen::Vector3d m =
+            0.5 * ams.inscribed_radius *
+            Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+        if (allocator->allocate(m).status == AllocationStatus::kExact) continue;
+        ++rays;
+        EXPECT_NE(allocator->allocate(1e-3 * m).status, AllocationStatus::kExact);
+        EXPECT_NE(allocator->allocate(1e-6 * m).status, AllocationStatus::kExact);
+      }
+    }
+  }
+  EXPECT_GT(zero, 0);
+  EXPECT_GT(rays, 0);
+}
+
 TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsBracketedOnSpheres) {
   // Paper 2's enum on SPHERES' torques (three blocks of 1681 commands): its reach is a finite set,
   // measured by how far a demand on the sphere can be from the nearest command.
