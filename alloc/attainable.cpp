@@ -5,10 +5,12 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 
 #include "alloc/internal/allocators.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/halfspace_volume.h"
+#include "geom/icosphere.h"
 
 namespace thrustspace::alloc {
 namespace {
@@ -131,7 +133,7 @@ struct Halfspaces {
     bounds.push_back(b);
     norms.push_back(norm);
   }
-  bool Contains(const Eigen::VectorXd& x) const {
+  bool Contains(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     for (std::size_t k = 0; k < size(); ++k) {
       if (Row(k).dot(x) > bounds[k]) return false;
     }
@@ -284,7 +286,7 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
   const bool from_zero = (live.min.array() == 0.0).all();
   bool zero_radius = false;
   int pieces = 0;
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;  // the patterns found
   if (d == 3) {
     // The AMS's bounding box, for uniform demands by rejection.
     Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();
@@ -309,9 +311,8 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
     // (Largest first: a uniform demand most likely falls in a large piece.)
     std::vector<std::pair<double, Halfspaces>> found;
     const auto covered = [&](const Eigen::Vector3d& x) {
-      const Eigen::VectorXd v = x;
       for (const auto& entry : found) {
-        if (entry.second.Contains(v)) return true;
+        if (entry.second.Contains(x)) return true;
       }
       return false;
     };
@@ -334,7 +335,7 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
       }
       const double volume = piece.region.Volume(x);
       if (volume < 0.0) continue;
-      seen[piece.key] = piece.reached;
+      seen.insert(piece.key);
       const auto at = std::upper_bound(
           found.begin(), found.end(), volume,
           [](double v, const std::pair<double, Halfspaces>& entry) { return v > entry.first; });
@@ -379,38 +380,6 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
 
 namespace {
 
-// The icosahedron's vertices on the unit sphere, subdivided `level` times (each triangle into
-// four, midpoints pushed out to the sphere): vertices and triangles.
-void Icosphere(int level, std::vector<Eigen::Vector3d>& vertices,
-               std::vector<std::array<int, 3>>& triangles) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-              {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (Eigen::Vector3d& v : vertices) v.normalize();
-  triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-               {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-               {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < level; ++l) {
-    std::map<std::pair<int, int>, int> middle;
-    const auto mid = [&](int a, int b) {
-      const std::pair<int, int> key(std::min(a, b), std::max(a, b));
-      const auto it = middle.find(key);
-      if (it != middle.end()) return it->second;
-      vertices.push_back((vertices[a] + vertices[b]).normalized());
-      return middle[key] = static_cast<int>(vertices.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : triangles) {
-      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-      finer.push_back({a, ab, ca});
-      finer.push_back({b, bc, ab});
-      finer.push_back({c, ca, bc});
-      finer.push_back({ab, bc, ca});
-    }
-    triangles.swap(finer);
-  }
-}
-
 // A bound on the distance from any point of the unit sphere to the nearest net vertex: a point x
 // of the sphere in the cone of triangle T lies |x - y| <= 1 - h_T from its radial projection y
 // onto T's plane (h_T: the plane's distance from the centre), and y is within T's circumradius
@@ -436,15 +405,14 @@ void enum_covering_radius(const AllocationProblem& problem, double sphere_radius
   AllocatorOptions o = options;
   o.enum_axis_weights = Eigen::VectorXd();  // the Euclidean nearest command
   const std::unique_ptr<Allocator> allocator = make_allocator("enum", problem, o);
-  std::vector<Eigen::Vector3d> net;
-  std::vector<std::array<int, 3>> triangles;
-  Icosphere(level, net, triangles);
+  const geom::Icosphere sphere = geom::icosphere(level);
+  const std::vector<Eigen::Vector3d>& net = sphere.vertices;
   double farthest = 0.0;
   for (const Eigen::Vector3d& u : net) {
     farthest = std::max(farthest, allocator->allocate(sphere_radius * u).residual.norm());
   }
   reach.covering_radius = farthest;
-  reach.covering_radius_upper = farthest + sphere_radius * NetCoveringRadius(net, triangles);
+  reach.covering_radius_upper = farthest + sphere_radius * NetCoveringRadius(net, sphere.triangles);
   reach.samples = static_cast<int>(net.size());
 }
 

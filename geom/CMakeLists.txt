@@ -14,6 +14,7 @@ add_library(thrustspace_geom
   layout.cpp
   layout_json.cpp
   halfspace_volume.cpp
+  icosphere.cpp
   plugin.cpp
   polytope_check.cpp
   redundancy.cpp

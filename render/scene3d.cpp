@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geom/icosphere.h"
 #include "geom/plugin.h"
 #include "render/internal/osmesa_renderer.h"
 
@@ -72,45 +73,18 @@ std::unique_ptr<Renderer3d> make_renderer3d() {
 std::string renderer3d_unavailable_reason() { return Plugin().make ? "" : Plugin().error; }
 
 Mesh3d unit_sphere(int subdivisions) {
-  if (subdivisions < 0 || subdivisions > 6) {
-    throw std::invalid_argument("sphere subdivisions must be 0..6");
-  }
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (Eigen::Vector3d& p : v) p.normalize();
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int level = 0; level < subdivisions; ++level) {
-    std::map<std::pair<int, int>, int> middle;
-    const auto mid = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = middle.find(key);
-      if (it != middle.end()) return it->second;
-      v.push_back((v[a] + v[b]).normalized());
-      middle.emplace(key, static_cast<int>(v.size()) - 1);
-      return static_cast<int>(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    next.reserve(f.size() * 4);
-    for (const auto& [a, b, c] : f) {
-      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-      next.push_back({a, ab, ca});
-      next.push_back({b, bc, ab});
-      next.push_back({c, ca, bc});
-      next.push_back({ab, bc, ca});
-    }
-    f = std::move(next);
-  }
+  const geom::Icosphere sphere = geom::icosphere(subdivisions);
   Mesh3d mesh;
   mesh.smooth = true;
-  mesh.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
-  for (std::size_t i = 0; i < v.size(); ++i) mesh.vertices.row(i) = v[i].transpose();
-  mesh.triangles.resize(static_cast<Eigen::Index>(f.size()), 3);
-  for (std::size_t i = 0; i < f.size(); ++i) mesh.triangles.row(i) << f[i][0], f[i][1], f[i][2];
+  mesh.vertices.resize(static_cast<Eigen::Index>(sphere.vertices.size()), 3);
+  for (std::size_t i = 0; i < sphere.vertices.size(); ++i) {
+    mesh.vertices.row(i) = sphere.vertices[i].transpose();
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(sphere.triangles.size()), 3);
+  for (std::size_t i = 0; i < sphere.triangles.size(); ++i) {
+    const auto& [a, b, c] = sphere.triangles[i];
+    mesh.triangles.row(i) << a, b, c;
+  }
   return mesh;
 }
 
