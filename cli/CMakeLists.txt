@@ -25,6 +25,7 @@ add_executable(thrustspace
   render.cpp
   simulate.cpp
   simulate_6dof.cpp
+  simulation_outputs.cpp
   shared_options.cpp
   present/allocators.cpp
   present/figures.cpp

@@ -15,6 +15,7 @@
 #include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
+#include "cli/simulation_outputs.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -118,12 +119,7 @@ int RunSimulate(const SimulateOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::Scenario scenario =
       o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
-  if (o.fail) {
-    scenario.failed_ids.clear();
-    for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
-      scenario.failed_ids.push_back(layout.thrusters[i].id);
-    }
-  }
+  OverrideFailedIds(layout, o.fail, scenario.failed_ids);
   if (o.fail_at) scenario.failure_time_s = *o.fail_at;
   if (o.allocator) scenario.allocator = *o.allocator;
   if (o.duration) scenario.duration_s = *o.duration;
@@ -131,7 +127,7 @@ int RunSimulate(const SimulateOptions& o) {
     scenario.modulator.kind =
         *o.modulator == "pwm" ? sim::ModulatorKind::kPwm : sim::ModulatorKind::kPwpf;
   }
-  sim::check_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
+  sim::check_scenario(scenario, ScenarioSource(o.scenario));
   OutputFolder folder(o.out, "--out");
 
   Progress progress("simulation");
@@ -140,12 +136,10 @@ int RunSimulate(const SimulateOptions& o) {
   });
   progress.Finish();
 
-  folder.Add("simulation.csv", SimulationCsv(r));
-  for (auto& [name, bytes] : SimulationPngs(r, scenario)) folder.Add(name, std::move(bytes));
-  const json summary = SimulationSummaryJson(
-      r, OutputPaths(o.out, {"simulation.csv", "euler.png", "rates.png", "error.png",
-                             "propellant.png", "firings.png", "summary.json"}));
-  if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !r.passed ? 1 : 0;
+  SimulationFiles files{SimulationCsv(r), SimulationPngs(r, scenario),
+                        sim::scenario_to_json(scenario)};
+  const json summary = SimulationSummaryJson(r, SimulationPaths(o.out, files));
+  if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
   const std::string failed = JoinIds(r.failed_ids);
   std::printf("simulate %s: %s + %s, %.1f s at %.3g s steps%s\n", r.layout.c_str(),
               r.allocator.c_str(), r.modulator.c_str(), r.duration_s, r.step_s,
@@ -160,9 +154,7 @@ int RunSimulate(const SimulateOptions& o) {
       "%.3g kg other = %.4g kg\n",
       r.mass.thrusters, r.mass.thruster_unit_mass_kg, r.mass.propellant_kg, r.mass.tank_kg,
       r.mass.other_kg, r.mass.total_kg);
-  std::printf(
-      "  wrote %s/{simulation.csv, summary.json, euler, rates, error, propellant, firings .png}\n",
-      o.out.c_str());
+  PrintWrote(o.out, files);
   return o.strict && !r.passed ? 1 : 0;
 }
 

@@ -12,6 +12,7 @@
 #include "cli/output_folder.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
+#include "cli/simulation_outputs.h"
 #include "geom/input_error.h"
 #include "render/plot.h"
 
@@ -32,9 +33,6 @@ struct Simulate6DofOptions {
   bool json = false;
   bool strict = false;
 };
-
-const char* const kPngs[] = {"position.png", "attitude.png", "forces.png",
-                             "firings.png",  "w_mf.png",     "trajectory.png"};
 
 std::string Title(const sim::SixDofResult& r, const std::string& what) {
   std::string title = what + " - " + r.layout + ", " + r.scenario;
@@ -57,14 +55,9 @@ int Run(const Simulate6DofOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::SixDofScenario scenario =
       o.scenario.empty() ? sim::SixDofScenario{} : sim::six_dof_scenario_from_json_file(o.scenario);
-  if (o.fail) {
-    scenario.failed_ids.clear();
-    for (int i : geom::thruster_indices(layout, *o.fail, "--fail")) {
-      scenario.failed_ids.push_back(layout.thrusters[i].id);
-    }
-  }
+  OverrideFailedIds(layout, o.fail, scenario.failed_ids);
   if (o.duration) scenario.duration_s = *o.duration;
-  sim::check_six_dof_scenario(scenario, o.scenario.empty() ? "flags" : o.scenario);
+  sim::check_six_dof_scenario(scenario, ScenarioSource(o.scenario));
   sim::six_dof_policy_problems(layout, scenario);  // clear errors before any work or output
   OutputFolder folder(o.out, "--out");
 
@@ -85,13 +78,9 @@ int Run(const Simulate6DofOptions& o) {
   policies.Finish();
   simulation.Finish();
 
-  folder.Add("simulation.csv", SixDofCsv(r));
-  for (auto& [name, bytes] : SixDofPngs(r)) folder.Add(name, std::move(bytes));
-  std::vector<std::string> names{"simulation.csv"};
-  for (const char* name : kPngs) names.push_back(name);
-  names.push_back("summary.json");
-  const json summary = SixDofSummaryJson(r, OutputPaths(o.out, names));
-  if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !r.passed ? 1 : 0;
+  const SimulationFiles files{SixDofCsv(r), SixDofPngs(r), sim::six_dof_scenario_to_json(scenario)};
+  const json summary = SixDofSummaryJson(r, SimulationPaths(o.out, files));
+  if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
   const std::string failed = JoinIds(r.failed_ids);
   const bool nominal = failed.empty();
   std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(),
@@ -119,10 +108,7 @@ int Run(const Simulate6DofOptions& o) {
     std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
                 p.seconds);
   }
-  std::printf(
-      "  wrote %s/{simulation.csv, summary.json, position, attitude, forces, firings, w_mf, "
-      "trajectory .png}\n",
-      o.out.c_str());
+  PrintWrote(o.out, files);
   return o.strict && !r.passed ? 1 : 0;
 }
 

@@ -1,5 +1,6 @@
 #include "geom/json_reader.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -216,15 +217,27 @@ void JsonReader::Fail(const std::string& path, const std::string& expected,
 
 void JsonReader::Object(const json& value, const std::string& path,
                         std::initializer_list<const char*> allowed) const {
+  Object(value, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void JsonReader::Object(const json& value, const std::string& path,
+                        const std::vector<std::string>& allowed) const {
   if (!value.is_object()) Fail(path, "an object", describe_json(value));
   for (const auto& [key, unused] : value.items()) {
-    bool known = false;
-    for (const char* name : allowed) known = known || key == name;
-    if (!known) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
-      for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+      for (const std::string& name : allowed) list += (list.empty() ? "" : ", ") + name;
       Fail(Join(path, key), "one of the keys " + list, "unknown key \"" + key + "\"");
     }
+  }
+}
+
+void JsonReader::Format(const json& root, const char* format) const {
+  const std::string expected = std::string("\"") + format + "\"";
+  if (!root.is_object()) Fail("", "an object", describe_json(root));
+  if (!root.contains("format")) Fail("format", expected, "nothing");
+  if (String(root.at("format"), "format") != format) {
+    Fail("format", expected, describe_json(root.at("format")));
   }
 }
 

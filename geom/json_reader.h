@@ -57,6 +57,10 @@ class JsonReader {
   // Checks that `value` is an object whose keys are all in `allowed`.
   void Object(const nlohmann::json& value, const std::string& path,
               std::initializer_list<const char*> allowed) const;
+  void Object(const nlohmann::json& value, const std::string& path,
+              const std::vector<std::string>& allowed) const;
+  // Checks that `root` has "format": `format` (the first check of every file kind).
+  void Format(const nlohmann::json& root, const char* format) const;
   // A finite number.
   double Number(const nlohmann::json& value, const std::string& path) const;
   std::optional<double> OptionalNumber(const nlohmann::json& object, const std::string& path,

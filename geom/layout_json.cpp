@@ -257,11 +257,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
   in.Object(root, "",
             {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
              "spacecraft", "thrusters", "import"});
-  if (!root.contains("format"))
-    in.Fail("format", std::string("\"") + kLayoutFormat + "\"", "nothing");
-  if (in.String(root.at("format"), "format") != kLayoutFormat) {
-    in.Fail("format", std::string("\"") + kLayoutFormat + "\"", describe_json(root.at("format")));
-  }
+  in.Format(root, kLayoutFormat);
 
   Layout layout;
   layout.source = source;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@ struct MassInputs {
 // (yaw, pitch, roll), Table 6 gains, Table 7 PWPF, the lp allocator, 10 ms steps.
 struct Scenario {
   std::string name = "ghobadi2020-manoeuvre";
+  std::string description;
   Eigen::Vector3d initial_euler_deg = Eigen::Vector3d::Zero();            // [deg] yaw, pitch, roll
   Eigen::Vector3d target_euler_deg = Eigen::Vector3d(10.0, 20.0, -15.0);  // [deg]
   Eigen::Vector3d initial_rate_radps = Eigen::Vector3d::Zero();           // [rad/s] p, q, r
@@ -55,6 +57,9 @@ struct Scenario {
 // the field.
 Scenario scenario_from_json_file(const std::string& path);
 Scenario scenario_from_json_text(const std::string& text, const std::string& source);
+// The scenario as a `thrustspace-scenario/1` document (every field; an unset duration left out):
+// reading it back gives the same scenario.
+nlohmann::json scenario_to_json(const Scenario& scenario);
 
 // Checks value ranges (step > 0, u_off < u_on, ...); throws geom::InputError naming `source` and
 // the field. The loaders call it; call it again after changing values from flags.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct SettlingRule {
 // angles of the body relative to RSW), zero rates, 500 s; Table 2 for the policies, W_mf = 1.
 struct SixDofScenario {
   std::string name = "taheri2020-nominal";
+  std::string description;
   Eigen::Vector3d initial_position_m = Eigen::Vector3d(-10.0, 10.0, 10.0);  // [m] rho in RSW
   Eigen::Vector3d initial_velocity_mps = Eigen::Vector3d::Zero();           // [m/s] in RSW
   Eigen::Vector3d initial_angles_deg = Eigen::Vector3d(30.0, 30.0, -30.0);  // [deg] theta_i
@@ -80,6 +82,9 @@ struct SixDofScenario {
 // "format"; unknown keys are errors. Throws geom::InputError naming the file and the field.
 SixDofScenario six_dof_scenario_from_json_file(const std::string& path);
 SixDofScenario six_dof_scenario_from_json_text(const std::string& text, const std::string& source);
+// The scenario as a `thrustspace-scenario-6dof/1` document (every field): reading it back gives
+// the same scenario.
+nlohmann::json six_dof_scenario_to_json(const SixDofScenario& scenario);
 // Range checks; throws geom::InputError naming `source` and the field.
 void check_six_dof_scenario(const SixDofScenario& scenario, const std::string& source);
 

@@ -19,7 +19,8 @@ function(thrustspace_sim_tests target)
     thrustspace::sim thrustspace_test_support GTest::gmock GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache"
-    THRUSTSPACE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/alloc/sim/scenarios")
+    THRUSTSPACE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/alloc/sim/scenarios"
+    THRUSTSPACE_SCENARIO_SEEDS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/scenario-seeds")
 endfunction()
 thrustspace_sim_tests(sim_tests
   sim/attitude_test.cpp

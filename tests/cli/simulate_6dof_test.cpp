@@ -59,6 +59,14 @@ TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
                           "trajectory.png"}) {
     EXPECT_EQ(ReadBytes(out + "/" + png).compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << png;
   }
+  // The scenario as run: the file's values with --fail applied, every field written.
+  const json scenario = json::parse(ReadBytes(out + "/scenario.json"));
+  EXPECT_EQ(scenario["format"], "thrustspace-scenario-6dof/1");
+  EXPECT_EQ(scenario["grid_points"], kCoarsePoints);
+  EXPECT_EQ(scenario["failures"]["ids"], json({"9"}));
+  EXPECT_EQ(scenario["settling"]["hold_s"], 5.0);
+  EXPECT_EQ(scenario["attitude"]["q1"], 0.1);
+  EXPECT_EQ(summary["files"].size(), 9u);
   std::ifstream csv(out + "/simulation.csv");
   std::string header, line;
   std::getline(csv, header);

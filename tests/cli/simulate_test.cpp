@@ -50,7 +50,32 @@ TEST(SimulateCommand, WritesCsvPlotsAndSummary) {
     EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
     ++files;
   }
-  EXPECT_EQ(files, 7);
+  EXPECT_EQ(files, 8);
+}
+
+// scenario.json is the scenario as run, flags applied: reading it back repeats the run exactly.
+TEST(SimulateCommand, WrittenScenarioRepeatsTheRun) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const CliResult first =
+      RunIn(dir, "simulate '" + layout + "' --duration 30 --fail 2 --fail-at 5 --allocator qp " +
+                     "--modulator pwm --out '" + dir.File("a") + "' --json");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const json scenario = json::parse(ReadBytes(dir.File("a") + "/scenario.json"));
+  EXPECT_EQ(scenario["format"], "thrustspace-scenario/1");
+  EXPECT_EQ(scenario["allocator"], "qp");
+  EXPECT_EQ(scenario["duration_s"], 30.0);
+  EXPECT_EQ(scenario["failures"]["ids"], json({"2"}));
+  EXPECT_EQ(scenario["modulator"]["type"], "pwm");
+  const CliResult again = RunIn(dir, "simulate '" + layout + "' --scenario '" + dir.File("a") +
+                                         "/scenario.json' --out '" + dir.File("b") + "' --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  json a = json::parse(first.out), b = json::parse(again.out);
+  a.erase("files");
+  b.erase("files");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ReadBytes(dir.File("a") + "/simulation.csv"),
+            ReadBytes(dir.File("b") + "/simulation.csv"));
 }
 
 TEST(SimulateCommand, Config2WithFailures1And8FailsAndStrictExits1) {

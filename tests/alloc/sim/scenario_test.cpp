@@ -3,7 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include "alloc/sim/six_dof_scenario.h"
 #include "geom/input_error.h"
+#include "geom/json_reader.h"
 
 namespace thrustspace::alloc::sim {
 namespace {
@@ -84,6 +88,93 @@ TEST(Scenario, BadInputNamesFileAndField) {
               ThrowsMessage<E>(HasSubstr("x.json: expected well-formed JSON")));
   EXPECT_THAT([] { scenario_from_json_file("/nonexistent/s.json"); },
               ThrowsMessage<E>(HasSubstr("/nonexistent/s.json: expected a readable file")));
+}
+
+// One field list per struct reads and writes: a written scenario reads back to itself, every key
+// of the format is written (the every-key fuzz seed sets each one to a non-default value), and
+// each written value is the one read.
+TEST(Scenario, WritesWhatItReads) {
+  const std::string every_key =
+      geom::read_text_file(std::string(THRUSTSPACE_SCENARIO_SEEDS_DIR) + "/every-key.json");
+  const Scenario s = scenario_from_json_text(every_key, "every-key.json");
+  const nlohmann::json written = scenario_to_json(s);
+  EXPECT_EQ(written, nlohmann::json::parse(every_key));
+  const Scenario back = scenario_from_json_text(written.dump(), "written.json");
+  EXPECT_EQ(scenario_to_json(back), written);
+  EXPECT_EQ(back.gains.kd, s.gains.kd);
+  EXPECT_EQ(back.modulator.kind, ModulatorKind::kPwm);
+  // Defaults: an unset duration stays unset (the layout's mission duration decides).
+  const nlohmann::json defaults = scenario_to_json(Scenario{});
+  EXPECT_FALSE(defaults.contains("duration_s"));
+  EXPECT_EQ(defaults.at("modulator").at("type"), "pwpf");
+  EXPECT_EQ(scenario_to_json(scenario_from_json_text(defaults.dump(), "d.json")), defaults);
+}
+
+TEST(SixDofScenario, WritesWhatItReads) {
+  for (const char* name :
+       {"taheri2020-nominal.json", "taheri2020-failure-u10.json", "taheri2020-failure-u5.json"}) {
+    SCOPED_TRACE(name);
+    const SixDofScenario s =
+        six_dof_scenario_from_json_file(std::string(THRUSTSPACE_SCENARIOS_DIR) + "/" + name);
+    const nlohmann::json written = six_dof_scenario_to_json(s);
+    const SixDofScenario back = six_dof_scenario_from_json_text(written.dump(), "written.json");
+    EXPECT_EQ(six_dof_scenario_to_json(back), written);
+    EXPECT_EQ(back.failed_ids, s.failed_ids);
+    EXPECT_EQ(back.w_mf_failure, s.w_mf_failure);
+    EXPECT_EQ(back.attitude.q1, s.attitude.q1);
+    // Every value the file gives is written as given.
+    const nlohmann::json file = nlohmann::json::parse(
+        geom::read_text_file(std::string(THRUSTSPACE_SCENARIOS_DIR) + "/" + name));
+    for (const auto& [key, value] : file.items()) {
+      if (value.is_object()) {
+        for (const auto& [inner, v] : value.items()) EXPECT_EQ(written.at(key).at(inner), v) << key;
+      } else {
+        EXPECT_EQ(written.at(key), value) << key;
+      }
+    }
+  }
+  SixDofScenario changed;
+  changed.attitude_error = AngleError::kSine;
+  changed.settling.hold_s = 12.5;
+  changed.orbit.raan_deg = 33.0;
+  const nlohmann::json written = six_dof_scenario_to_json(changed);
+  EXPECT_EQ(written.at("attitude_error"), "sin(theta)");
+  const SixDofScenario back = six_dof_scenario_from_json_text(written.dump(), "w.json");
+  EXPECT_EQ(back.attitude_error, AngleError::kSine);
+  EXPECT_EQ(back.settling.hold_s, 12.5);
+  EXPECT_EQ(back.orbit.raan_deg, 33.0);
+}
+
+TEST(SixDofScenario, RangesComeFromTheFieldList) {
+  using E = geom::InputError;
+  const auto bad = [](const std::string& body) {
+    return [body] {
+      six_dof_scenario_from_json_text(
+          std::string(R"({"format": "thrustspace-scenario-6dof/1", )") + body + "}", "bad.json");
+    };
+  };
+  EXPECT_THAT(bad(R"("attitude": {"r": 0})"),
+              ThrowsMessage<E>(HasSubstr("bad.json: attitude.r: expected a weight in (0, 1e12]")));
+  EXPECT_THAT(bad(R"("initial_velocity_mps": [0, 200, 0])"),
+              ThrowsMessage<E>(HasSubstr("initial_velocity_mps[1]: expected a velocity within")));
+  EXPECT_THAT(
+      bad(R"("orbit": {"eccentricity": 0.95})"),
+      ThrowsMessage<E>(HasSubstr("orbit.eccentricity: expected an eccentricity in [0, 0.9)")));
+  EXPECT_THAT(bad(R"("actions": 2)"), ThrowsMessage<E>(HasSubstr("actions: expected 3 to 255")));
+  EXPECT_THAT(bad(R"("settling": {"bogus": 1})"),
+              ThrowsMessage<E>(HasSubstr("settling.bogus: expected one of the keys fraction,")));
+  EXPECT_THAT(bad(R"("attitude_error": "cos")"),
+              ThrowsMessage<E>(
+                  HasSubstr("expected \"2sin(theta/2)\" or \"sin(theta)\" (Eq. 18 as printed)")));
+  // A value set in code is checked by the same list.
+  SixDofScenario s;
+  s.failed_attitude.horizon_s = -1.0;
+  EXPECT_THAT([&] { check_six_dof_scenario(s, "code"); },
+              ThrowsMessage<E>(HasSubstr("code: failed_attitude.horizon_s: expected a horizon")));
+  Scenario a;
+  a.allocator = "bogus";
+  EXPECT_THAT([&] { check_scenario(a, "code"); },
+              ThrowsMessage<E>(HasSubstr("code: allocator: expected one of pinv, rpi")));
 }
 
 }  // namespace

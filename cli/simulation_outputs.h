@@ -1,0 +1,43 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cli/output_folder.h"
+#include "geom/layout.h"
+
+namespace thrustspace::cli {
+
+// The shape `simulate` and `simulate-6dof` share: a scenario from its file (or the defaults),
+// overridden by flags and checked under the file's name; one run; its time history, figures, the
+// scenario as run and a summary written into one output folder.
+
+// The name range errors of a scenario are reported under: the file, or "flags".
+std::string ScenarioSource(const std::string& scenario_path);
+
+// With --fail given, the scenario's failed ids become those thrusters.
+void OverrideFailedIds(const geom::Layout& layout, const std::optional<std::string>& fail,
+                       std::vector<std::string>& failed_ids);
+
+struct SimulationFiles {
+  std::string csv;                                        // simulation.csv
+  std::vector<std::pair<std::string, std::string>> pngs;  // name, PNG bytes
+  nlohmann::json
+      scenario;  // scenario.json: the scenario as run, flags applied (--scenario reads it)
+};
+
+// The paths written, in order: simulation.csv, the figures, scenario.json, summary.json.
+std::vector<std::string> SimulationPaths(const std::string& out, const SimulationFiles& files);
+
+// Writes the files and summary.json into `folder` and commits it; with `print_json` the summary
+// goes to stdout and true is returned.
+bool WriteSimulation(OutputFolder& folder, const SimulationFiles& files,
+                     const nlohmann::json& summary, bool print_json);
+
+// "  wrote OUT/{simulation.csv, scenario.json, summary.json, euler, rates .png}"
+void PrintWrote(const std::string& out, const SimulationFiles& files);
+
+}  // namespace thrustspace::cli
