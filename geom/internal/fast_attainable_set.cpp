@@ -398,9 +398,6 @@ class Engine {
     out.vertices.resize(3, with_vertices ? vertex_count : 0);
     int vertices = 0;
     std::vector<int> scratch(3 * static_cast<std::size_t>(n) + 3);
-    int* const plus_max = scratch.data();
-    int* const plus_min = plus_max + n + 1;
-    int* const free = plus_min + n + 1;
     std::vector<double> estimate(facets);
     std::vector<Wide<kT>> supports(facets);
     bool interior = true;
@@ -410,79 +407,14 @@ class Engine {
     std::size_t position = 0;                 // in the index storage
     for (int a = 0; a < m_; ++a) {
       Wide<kV1> inner{};
-      const double u[3] = {soa_[0][a], soa_[1][a], soa_[2][a]};
-      const double ua[3] = {soa_[3][a], soa_[4][a], soa_[5][a]};
       for (int b = a + 1; b < m_; ++b) {
         const std::array<Wide<kN>, 3> normal = Cross(p_[a], p_[b]);
         if (normal[0].zero() && normal[1].zero() && normal[2].zero()) return false;  // parallel
-        const double v[3] = {soa_[0][b], soa_[1][b], soa_[2][b]};
-        const double va[3] = {soa_[3][b], soa_[4][b], soa_[5][b]};
-        const double nd[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                              u[0] * v[1] - u[1] * v[0]};
-        const double bound[3] = {ua[1] * va[2] + ua[2] * va[1], ua[2] * va[0] + ua[0] * va[2],
-                                 ua[0] * va[1] + ua[1] * va[0]};
-        // The signs of n . p_c for every c at once: the filtered determinants, then the exact
-        // ones the filter cannot decide (rare), then S_P = 2 sum_{sign > 0} G_c - sum_{off} G_c.
+        uint64_t positive = 0;
+        if (!SignsOffPlane(a, b, normal, positive)) return false;  // three generators in one plane
         const uint64_t off_plane = OffPlane(a, b);
-        uint64_t positive = 0, unsure = 0;
-        const double* qx = soa_[0].data();
-        const double* qy = soa_[1].data();
-        const double* qz = soa_[2].data();
-        const double* ax = soa_[3].data();
-        const double* ay = soa_[4].data();
-        const double* az = soa_[5].data();
-#if defined(__SSE2__)
-        // Two classes at a time (the arrays are padded to an even length with zeros).
-        {
-          const __m128d n0 = _mm_set1_pd(nd[0]), n1 = _mm_set1_pd(nd[1]), n2 = _mm_set1_pd(nd[2]);
-          const __m128d b0 = _mm_set1_pd(bound[0]), b1 = _mm_set1_pd(bound[1]),
-                        b2 = _mm_set1_pd(bound[2]);
-          const __m128d relative = _mm_set1_pd(kFilterRelative);
-          const __m128d absolute = _mm_set1_pd(kFilterAbsolute);
-          const __m128d sign_bit = _mm_set1_pd(-0.0);
-          const __m128d zero = _mm_setzero_pd();
-          for (int c = 0; c < m_; c += 2) {
-            const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(n0, _mm_loadu_pd(qx + c)),
-                                                    _mm_mul_pd(n1, _mm_loadu_pd(qy + c))),
-                                         _mm_mul_pd(n2, _mm_loadu_pd(qz + c)));
-            const __m128d permanent = _mm_add_pd(_mm_add_pd(_mm_mul_pd(b0, _mm_loadu_pd(ax + c)),
-                                                            _mm_mul_pd(b1, _mm_loadu_pd(ay + c))),
-                                                 _mm_mul_pd(b2, _mm_loadu_pd(az + c)));
-            const int pos = _mm_movemask_pd(_mm_cmpgt_pd(d, zero));
-            const int sure = _mm_movemask_pd(_mm_cmpgt_pd(
-                _mm_andnot_pd(sign_bit, d), _mm_add_pd(_mm_mul_pd(relative, permanent), absolute)));
-            positive |= static_cast<uint64_t>(pos) << c;
-            unsure |= static_cast<uint64_t>(~sure & 3) << c;
-          }
-        }
-#else
-        for (int c = 0; c < m_; ++c) {
-          const double d = nd[0] * qx[c] + nd[1] * qy[c] + nd[2] * qz[c];
-          const double permanent = bound[0] * ax[c] + bound[1] * ay[c] + bound[2] * az[c];
-          positive |= static_cast<uint64_t>(d > 0) << c;
-          unsure |=
-              static_cast<uint64_t>(!(std::abs(d) > kFilterRelative * permanent + kFilterAbsolute))
-              << c;
-        }
-#endif
-        unsure &= off_plane;
-        positive &= off_plane & ~unsure;
-        while (unsure != 0) {
-          const int c = std::countr_zero(unsure);
-          unsure &= unsure - 1;
-          const int exact = Dot<3 * P>(normal, p_[c]).sign();
-          if (exact == 0) return false;  // three generators in one plane
-          if (exact > 0) positive |= uint64_t{1} << c;
-        }
         const uint64_t negative = off_plane & ~positive;
-        Vec sum{};  // S_P = sum_c sign_c G_c
-        for (int chunk = 0; chunk < chunks_; ++chunk) {
-          const Vec& part = subset_[chunk * 16 + (positive >> (4 * chunk) & 15)];
-          for (int k = 0; k < 3; ++k) add_to(sum[k], part[k]);
-        }
-        for (int k = 0; k < 3; ++k) {
-          sum[k] = sum[k] + sum[k] - total_[k] + g_[a][k] + g_[b][k];
-        }
+        const Vec sum = SignedSum(a, b, positive);
         const Wide<kT> t = Dot<kT>(normal, sum);
         const Wide<kT> center = Dot<kT>(p_[b], center_cross_[a]);  // det(p_a, p_b, 2 center)
         add_to(inner, mul<kV1>(w_[b], t));
@@ -492,27 +424,7 @@ class Engine {
         double norm_mantissa = 0.0;
         long norm_exponent = 0;
         unit_normal(np, 3, unit, norm_mantissa, norm_exponent);
-        // Thrusters at max / min on the side +1 facet (the side -1 facet swaps them), and free:
-        // from the sign bitmasks when every live thruster has its own class, else thruster by
-        // thruster (a zero column is free everywhere).
-        const uint64_t max_mask = (positive & forward_) | (negative & ~forward_ & all_);
-        const uint64_t min_mask = (positive & ~forward_ & all_) | (negative & forward_);
-        int count_max = 0, count_min = 0, count_free = 0;
-        if (!one_thruster_per_class_) {
-          for (int i = 0; i < n; ++i) {
-            const int c = thruster_class_[i];
-            const int s =
-                (static_cast<int>(positive >> c & 1) - static_cast<int>(negative >> c & 1)) *
-                thruster_orientation_[i];
-            const bool used = thruster_used_[i] != 0;
-            plus_max[count_max] = i;
-            count_max += used && s > 0;
-            plus_min[count_min] = i;
-            count_min += used && s < 0;
-            free[count_free] = i;
-            count_free += used && s == 0;
-          }
-        }
+        const FacetThrusters lists = Classify(positive, negative, scratch.data());
         Vec off{};
         if (with_vertices) {
           for (int k = 0; k < 3; ++k) off[k] = total_[k] - g_[a][k] - g_[b][k];
@@ -537,27 +449,7 @@ class Engine {
           int* ids = storage.indices + position;
           std::array<int, 5>& starts = storage.starts[f];
           starts[0] = static_cast<int>(position);
-          if (one_thruster_per_class_) {
-            // Straight into the storage: at max, at min, then the plane's two thrusters.
-            const int first = WriteThrusters(side > 0 ? max_mask : min_mask, ids);
-            const int second = WriteThrusters(side > 0 ? min_mask : max_mask, ids + first);
-            ids[first + second] = class_thruster_[a];
-            ids[first + second + 1] = class_thruster_[b];
-            starts[1] = starts[0] + first;
-            starts[2] = starts[1] + second;
-            starts[3] = starts[2] + 2;
-          } else {
-            const int* first = side > 0 ? plus_max : plus_min;
-            const int* second = side > 0 ? plus_min : plus_max;
-            const int first_count = side > 0 ? count_max : count_min;
-            const int second_count = side > 0 ? count_min : count_max;
-            std::copy(first, first + first_count, ids);
-            starts[1] = starts[0] + first_count;
-            std::copy(second, second + second_count, ids + first_count);
-            starts[2] = starts[1] + second_count;
-            std::copy(free, free + count_free, ids + first_count + second_count);
-            starts[3] = starts[2] + count_free;
-          }
+          WriteThrusters(lists, side, a, b, ids, starts);
           if (with_vertices) {
             const uint64_t bits = side > 0 ? positive : ~positive & OffPlane(a, b);
             Polygon(a, b, side, bits, sum, off, out, table, vertices,
@@ -576,6 +468,152 @@ class Engine {
   }
 
  private:
+  // The classes c off the plane (a, b) with n . p_c > 0, n = p_a x p_b (`normal`), as a bitmask:
+  // the filtered double determinants first, then the exact ones the filter cannot decide (rare).
+  // False when some n . p_c is exactly 0 (three generators in one plane: not generic).
+  bool SignsOffPlane(int a, int b, const std::array<Wide<kN>, 3>& normal,
+                     uint64_t& positive) const {
+    const double u[3] = {soa_[0][a], soa_[1][a], soa_[2][a]};
+    const double ua[3] = {soa_[3][a], soa_[4][a], soa_[5][a]};
+    const double v[3] = {soa_[0][b], soa_[1][b], soa_[2][b]};
+    const double va[3] = {soa_[3][b], soa_[4][b], soa_[5][b]};
+    const double nd[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                          u[0] * v[1] - u[1] * v[0]};
+    const double bound[3] = {ua[1] * va[2] + ua[2] * va[1], ua[2] * va[0] + ua[0] * va[2],
+                             ua[0] * va[1] + ua[1] * va[0]};
+    const uint64_t off_plane = OffPlane(a, b);
+    uint64_t unsure = 0;
+    positive = 0;
+    const double* qx = soa_[0].data();
+    const double* qy = soa_[1].data();
+    const double* qz = soa_[2].data();
+    const double* ax = soa_[3].data();
+    const double* ay = soa_[4].data();
+    const double* az = soa_[5].data();
+#if defined(__SSE2__)
+    // Two classes at a time (the arrays are padded to an even length with zeros).
+    {
+      const __m128d n0 = _mm_set1_pd(nd[0]), n1 = _mm_set1_pd(nd[1]), n2 = _mm_set1_pd(nd[2]);
+      const __m128d b0 = _mm_set1_pd(bound[0]), b1 = _mm_set1_pd(bound[1]),
+                    b2 = _mm_set1_pd(bound[2]);
+      const __m128d relative = _mm_set1_pd(kFilterRelative);
+      const __m128d absolute = _mm_set1_pd(kFilterAbsolute);
+      const __m128d sign_bit = _mm_set1_pd(-0.0);
+      const __m128d zero = _mm_setzero_pd();
+      for (int c = 0; c < m_; c += 2) {
+        const __m128d d = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(n0, _mm_loadu_pd(qx + c)), _mm_mul_pd(n1, _mm_loadu_pd(qy + c))),
+            _mm_mul_pd(n2, _mm_loadu_pd(qz + c)));
+        const __m128d permanent = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(b0, _mm_loadu_pd(ax + c)), _mm_mul_pd(b1, _mm_loadu_pd(ay + c))),
+            _mm_mul_pd(b2, _mm_loadu_pd(az + c)));
+        const int pos = _mm_movemask_pd(_mm_cmpgt_pd(d, zero));
+        const int sure = _mm_movemask_pd(_mm_cmpgt_pd(
+            _mm_andnot_pd(sign_bit, d), _mm_add_pd(_mm_mul_pd(relative, permanent), absolute)));
+        positive |= static_cast<uint64_t>(pos) << c;
+        unsure |= static_cast<uint64_t>(~sure & 3) << c;
+      }
+    }
+#else
+    for (int c = 0; c < m_; ++c) {
+      const double d = nd[0] * qx[c] + nd[1] * qy[c] + nd[2] * qz[c];
+      const double permanent = bound[0] * ax[c] + bound[1] * ay[c] + bound[2] * az[c];
+      positive |= static_cast<uint64_t>(d > 0) << c;
+      unsure |=
+          static_cast<uint64_t>(!(std::abs(d) > kFilterRelative * permanent + kFilterAbsolute))
+          << c;
+    }
+#endif
+    unsure &= off_plane;
+    positive &= off_plane & ~unsure;
+    while (unsure != 0) {
+      const int c = std::countr_zero(unsure);
+      unsure &= unsure - 1;
+      const int exact = Dot<3 * P>(normal, p_[c]).sign();
+      if (exact == 0) return false;
+      if (exact > 0) positive |= uint64_t{1} << c;
+    }
+    return true;
+  }
+
+  // S_P = sum_c sign_c G_c over the classes off the plane (a, b), sign_c = +1 in `positive`:
+  // 2 sum_{positive} G_c - sum_{off} G_c, from the subset sums four classes at a time.
+  Vec SignedSum(int a, int b, uint64_t positive) const {
+    Vec sum{};
+    for (int chunk = 0; chunk < chunks_; ++chunk) {
+      const Vec& part = subset_[chunk * 16 + (positive >> (4 * chunk) & 15)];
+      for (int k = 0; k < 3; ++k) add_to(sum[k], part[k]);
+    }
+    for (int k = 0; k < 3; ++k) sum[k] = sum[k] + sum[k] - total_[k] + g_[a][k] + g_[b][k];
+    return sum;
+  }
+
+  // The thrusters at max / min on the side +1 facet of a plane (the side -1 facet swaps them),
+  // and free: as class bitmasks when every live thruster has its own class, else as lists built
+  // thruster by thruster (a zero column is free everywhere).
+  struct FacetThrusters {
+    uint64_t max_mask = 0, min_mask = 0;
+    const int* plus_max = nullptr;
+    const int* plus_min = nullptr;
+    const int* free = nullptr;
+    int count_max = 0, count_min = 0, count_free = 0;
+  };
+
+  // `scratch` holds 3 n + 3 ints.
+  FacetThrusters Classify(uint64_t positive, uint64_t negative, int* scratch) const {
+    FacetThrusters t;
+    t.max_mask = (positive & forward_) | (negative & ~forward_ & all_);
+    t.min_mask = (positive & ~forward_ & all_) | (negative & forward_);
+    if (one_thruster_per_class_) return t;
+    const int n = in_.n;
+    int* const plus_max = scratch;
+    int* const plus_min = plus_max + n + 1;
+    int* const free = plus_min + n + 1;
+    for (int i = 0; i < n; ++i) {
+      const int c = thruster_class_[i];
+      const int s = (static_cast<int>(positive >> c & 1) - static_cast<int>(negative >> c & 1)) *
+                    thruster_orientation_[i];
+      const bool used = thruster_used_[i] != 0;
+      plus_max[t.count_max] = i;
+      t.count_max += used && s > 0;
+      plus_min[t.count_min] = i;
+      t.count_min += used && s < 0;
+      free[t.count_free] = i;
+      t.count_free += used && s == 0;
+    }
+    t.plus_max = plus_max;
+    t.plus_min = plus_min;
+    t.free = free;
+    return t;
+  }
+
+  // Writes the facet's thruster lists into `ids` (at max, at min, free: FacetList's order) and
+  // their ends into starts[1..3]; starts[0] is the facet's first index.
+  void WriteThrusters(const FacetThrusters& t, int side, int a, int b, int* ids,
+                      std::array<int, 5>& starts) const {
+    if (one_thruster_per_class_) {
+      // Straight from the masks: at max, at min, then the plane's two thrusters.
+      const int first = WriteThrusters(side > 0 ? t.max_mask : t.min_mask, ids);
+      const int second = WriteThrusters(side > 0 ? t.min_mask : t.max_mask, ids + first);
+      ids[first + second] = class_thruster_[a];
+      ids[first + second + 1] = class_thruster_[b];
+      starts[1] = starts[0] + first;
+      starts[2] = starts[1] + second;
+      starts[3] = starts[2] + 2;
+      return;
+    }
+    const int* first = side > 0 ? t.plus_max : t.plus_min;
+    const int* second = side > 0 ? t.plus_min : t.plus_max;
+    const int first_count = side > 0 ? t.count_max : t.count_min;
+    const int second_count = side > 0 ? t.count_min : t.count_max;
+    std::copy(first, first + first_count, ids);
+    starts[1] = starts[0] + first_count;
+    std::copy(second, second + second_count, ids + first_count);
+    starts[2] = starts[1] + second_count;
+    std::copy(t.free, t.free + t.count_free, ids + first_count + second_count);
+    starts[3] = starts[2] + t.count_free;
+  }
+
   // The thrusters of the classes in `mask`, ascending; returns how many.
   int WriteThrusters(uint64_t mask, int* out) const {
     int count = 0;
