@@ -1,6 +1,7 @@
 #include "alloc/compare.h"
 
 #include "alloc/allocator.h"
+#include "geom/audit.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::alloc {
@@ -41,6 +42,46 @@ AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space s
     out.rows.push_back(std::move(row));
   }
   return out;
+}
+
+FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space space,
+                                    const std::vector<int>& failed, int max_failures, int tolerate,
+                                    int samples,
+                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+  const int n = layout.size();
+  geom::require(n <= geom::kMaxAuditThrusters, layout.source, "thrusters",
+                "at most " + std::to_string(geom::kMaxAuditThrusters) +
+                    " thrusters for a failure sweep (subsets are 64-bit masks)",
+                n);
+  FailureSweep out;
+  const geom::Layout unit = geom::unit_thrust_layout(layout);
+  const std::vector<uint64_t> subsets = geom::audit_subsets(n, max_failures);
+  std::size_t done = 0;
+  for (uint64_t mask : subsets) {
+    std::vector<int> f = failed;
+    for (int i : geom::mask_indices(mask, n)) f.push_back(i);
+    const int k = __builtin_popcountll(mask);
+    for (const AllocatorComparisonRow& row : compare_allocators(unit, space, f, samples).rows) {
+      if (!row.reach) continue;
+      const AllocatorReach& r = *row.reach;
+      WorstRatio& w = out.worst[k][row.name];
+      if (r.volume_ratio < w.ratio.lower) w.ratio.lower = r.volume_ratio, w.mask = mask;
+      w.ratio.upper = std::min(w.ratio.upper, r.volume_ratio_upper);
+      w.exact = w.exact && r.exact();
+      if (k <= tolerate && r.method != "finite set") {  // enum: its covering radius instead
+        Bracket& b = out.smallest_radius[row.name];
+        b.lower = std::min(b.lower, r.inscribed_radius);
+        b.upper = std::min(b.upper, r.inscribed_radius_upper);
+      }
+    }
+    if (progress) progress(++done, subsets.size());
+  }
+  return out;
+}
+
+Bracket required_thrust(double sphere_radius, const Bracket& radius) {
+  const auto over = [&](double r) { return r > 0.0 ? sphere_radius / r : HUGE_VAL; };
+  return {over(radius.upper), over(radius.lower)};
 }
 
 }  // namespace thrustspace::alloc

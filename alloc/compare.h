@@ -1,5 +1,9 @@
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,5 +39,45 @@ struct AllocatorComparison {
 AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space space,
                                        const std::vector<int>& failed, int samples,
                                        std::optional<double> sphere_radius = std::nullopt);
+
+// A value proven to lie in [lower, upper] (lower == upper: exact).
+struct Bracket {
+  double lower = HUGE_VAL;
+  double upper = HUGE_VAL;
+  bool exact() const { return lower == upper; }
+};
+
+// An allocator's worst failure subset of one size, by its proven lower volume ratio. For a
+// bracketed allocator the worst subset's ratio lies in `ratio` (the smallest lower and the
+// smallest upper bound over the subsets); `exact` when every subset's ratio was exact.
+struct WorstRatio {
+  Bracket ratio;
+  uint64_t mask = 0;  // the subset of the smallest lower bound (bits over the layout's thrusters)
+  bool exact = true;
+};
+
+// The allocators under every failure subset of up to `max_failures` thrusters (on top of
+// `failed`), at unit common max thrust (bounds [m_i / max_i, 1]: geom::unit_thrust_layout), so
+// that the required thrust is sphere / radius.
+struct FailureSweep {
+  // failures -> allocator -> worst subset.
+  std::map<int, std::map<std::string, WorstRatio>> worst;
+  // Per allocator (not enum, whose reach is a finite set), the smallest inscribed radius after
+  // any `tolerate` failures or fewer.
+  std::map<std::string, Bracket> smallest_radius;
+};
+
+// Compares the allocators on each failure subset of up to `max_failures` thrusters
+// (compare_allocators with `samples` directions); `progress(done, total)` after each subset.
+// Throws InputError for a layout beyond geom::kMaxAuditThrusters.
+FailureSweep compare_under_failures(
+    const geom::Layout& layout, geom::Space space, const std::vector<int>& failed, int max_failures,
+    int tolerate, int samples,
+    const std::function<void(std::size_t, std::size_t)>& progress = nullptr);
+
+// The thrust that covers a sphere of `sphere_radius` given the smallest radius at unit thrust:
+// sphere / radius, bracketed [sphere / upper, sphere / lower]; +inf where no ball is proven
+// (radius 0: no thrust suffices, or none proven to).
+Bracket required_thrust(double sphere_radius, const Bracket& radius);
 
 }  // namespace thrustspace::alloc

@@ -117,6 +117,61 @@ struct CompareOptions {
   bool json = false;
 };
 
+// The comparison as text: the table of allocators, each with its required thrust after any
+// `tolerate` failures when a sphere is set.
+void PrintComparison(const geom::Layout& layout, geom::Space space, const std::vector<int>& failed,
+                     const alloc::AllocatorComparison& comparison, const alloc::FailureSweep& swept,
+                     std::optional<double> sphere, int tolerate, const json& out) {
+  const geom::AttainableSet& ams = comparison.ams;
+  const std::vector<alloc::AllocatorComparisonRow>& nominal = comparison.rows;
+  std::printf("allocators on %s (%s space; failed: %s): AMS volume %.6g, inscribed radius %.6g\n",
+              layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
+              ams.volume, ams.inscribed_radius);
+  std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
+  for (const alloc::AllocatorComparisonRow& row : nominal) {
+    if (!row.reach) {
+      std::printf("  %-7s  not applicable: %s\n", row.name.c_str(), row.skipped.c_str());
+      continue;
+    }
+    const alloc::AllocatorReach& r = *row.reach;
+    if (r.exact()) {
+      std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
+                  r.inscribed_radius, r.method.c_str());
+    } else {
+      std::printf(
+          "  %-7s %14s %8s %12s  bracket: volume [%.6g, %.6g], ratio [%.4f, %.4f], "
+          "radius [%.6g, %.6g]",
+          row.name.c_str(), "-", "-", "-", r.volume, r.volume_upper, r.volume_ratio,
+          r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper);
+    }
+    if (r.pieces > 0) std::printf(" (%d saturation patterns)", r.pieces);
+    if (r.covering_radius >= 0.0) {
+      std::printf("; covering radius of the %g sphere [%.6g, %.6g] (%d demands on it)", *sphere,
+                  r.covering_radius, r.covering_radius_upper, r.samples);
+    }
+    if (!row.skipped.empty()) std::printf(" (%s)", row.skipped.c_str());
+    if (sphere && swept.smallest_radius.count(row.name)) {
+      const alloc::Bracket& radius = swept.smallest_radius.at(row.name);
+      const alloc::Bracket thrust = alloc::required_thrust(*sphere, radius);
+      if (radius.exact() && radius.lower > 0.0) {
+        std::printf("; %.6g N for %g after any %d failures", thrust.upper, *sphere, tolerate);
+      } else if (radius.exact()) {
+        std::printf("; no thrust suffices after %d failures", tolerate);
+      } else if (radius.lower > 0.0) {
+        std::printf("; [%.6g, %.6g] N for %g after any %d failures", thrust.lower, thrust.upper,
+                    *sphere, tolerate);
+      } else {
+        std::printf("; at least %.6g N for %g after any %d failures (no ball proven)", thrust.lower,
+                    *sphere, tolerate);
+      }
+    }
+    std::printf("\n");
+  }
+  if (out.contains("sweep_skipped")) {
+    std::printf("  failure sweep not run: %s\n", out["sweep_skipped"].get<std::string>().c_str());
+  }
+}
+
 void RunCompare(const CompareOptions& o) {
   const geom::Layout layout = o.layout.Load();
   const geom::Space space = geom::parse_space(o.space, "--space");
@@ -144,64 +199,33 @@ void RunCompare(const CompareOptions& o) {
   const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
   const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
   json worst = json::array();
-  struct RadiusBracket {
-    double lower = HUGE_VAL, upper = HUGE_VAL;
-  };
-  std::map<std::string, RadiusBracket> smallest_radius;
-  if (sweep > 0 && n <= geom::kMaxAuditThrusters) {
-    // At unit common max thrust for the sizing (bounds [m_i, 1], m_i = min_i / max_i).
-    const geom::Layout unit = geom::unit_thrust_layout(layout);
-    const std::vector<uint64_t> subsets = geom::audit_subsets(n, sweep);
-    // Per number of failures and allocator: the worst subset by the proven lower ratio, and the
-    // worst upper bound (for a bracket the worst subset lies between the two).
-    struct Worst {
-      double lower = HUGE_VAL, upper = HUGE_VAL;
-      uint64_t mask = 0;
-      bool exact = true;
-    };
-    std::map<int, std::map<std::string, Worst>> by_size;
-    std::size_t done = 0;
+  alloc::FailureSweep swept;
+  if (sweep > 0 && n > geom::kMaxAuditThrusters) {
+    out["sweep_skipped"] = "the failure sweep takes at most " +
+                           std::to_string(geom::kMaxAuditThrusters) + " thrusters, found " +
+                           std::to_string(n);
+  } else if (sweep > 0) {
     Progress progress("compare", "failure subsets");
-    for (uint64_t mask : subsets) {
-      std::vector<int> f = failed;
-      for (int i : geom::mask_indices(mask, n)) f.push_back(i);
-      const int k = __builtin_popcountll(mask);
-      const std::vector<alloc::AllocatorComparisonRow> rows =
-          alloc::compare_allocators(unit, space, f, o.sweep_samples).rows;
-      for (const alloc::AllocatorComparisonRow& row : rows) {
-        if (!row.reach) continue;
-        const alloc::AllocatorReach& r = *row.reach;
-        Worst& w = by_size[k][row.name];
-        if (r.volume_ratio < w.lower) w.lower = r.volume_ratio, w.mask = mask;
-        w.upper = std::min(w.upper, r.volume_ratio_upper);
-        w.exact = w.exact && r.exact();
-        if (k <= tolerate && r.method != "finite set") {  // enum: its covering radius instead
-          RadiusBracket& b = smallest_radius[row.name];
-          b.lower = std::min(b.lower, r.inscribed_radius);
-          b.upper = std::min(b.upper, r.inscribed_radius_upper);
-        }
-      }
-      progress.Update(++done, subsets.size());
-    }
+    swept = alloc::compare_under_failures(
+        layout, space, failed, sweep, tolerate, o.sweep_samples,
+        [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
     progress.Finish();
-    for (const auto& [k, per] : by_size) {
-      if (k > o.max_failures.value_or(0)) continue;
-      json entry = {{"failures", k}};
-      json list = json::array();
-      for (const auto& [name, w] : per) {
-        json item = {{"name", name}, {"failed", Ids(layout, geom::mask_indices(w.mask, n))}};
-        if (w.exact && w.lower == w.upper) {
-          item["worst_volume_ratio"] = w.lower;
-        } else {
-          item["worst_volume_ratio"] = nullptr;
-          item["worst_volume_ratio_lower"] = w.lower;
-          item["worst_volume_ratio_upper"] = w.upper;
-        }
-        list.push_back(item);
+  }
+  for (const auto& [k, per] : swept.worst) {
+    if (k > o.max_failures.value_or(0)) continue;
+    json list = json::array();
+    for (const auto& [name, w] : per) {
+      json item = {{"name", name}, {"failed", Ids(layout, geom::mask_indices(w.mask, n))}};
+      if (w.exact && w.ratio.exact()) {
+        item["worst_volume_ratio"] = w.ratio.lower;
+      } else {
+        item["worst_volume_ratio"] = nullptr;
+        item["worst_volume_ratio_lower"] = w.ratio.lower;
+        item["worst_volume_ratio_upper"] = w.ratio.upper;
       }
-      entry["allocators"] = list;
-      worst.push_back(entry);
+      list.push_back(item);
     }
+    worst.push_back({{"failures", k}, {"allocators", list}});
   }
   out["worst_by_failures"] = worst;
   // The thrust that covers the sphere after any `tolerate` failures: sphere / worst radius. For a
@@ -209,15 +233,12 @@ void RunCompare(const CompareOptions& o) {
   // no ball is proven), necessary at the lower.
   json required = json::object();
   if (sphere) {
-    for (const auto& [name, radius] : smallest_radius) {
-      const json enough = radius.lower > 0.0 ? json(*sphere / radius.lower) : json(nullptr);
-      if (radius.lower == radius.upper) {
-        required[name] = enough;
-      } else {
-        required[name] = {
-            {"lower", radius.upper > 0.0 ? json(*sphere / radius.upper) : json(nullptr)},
-            {"upper", enough}};
-      }
+    const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    for (const auto& [name, radius] : swept.smallest_radius) {
+      const alloc::Bracket thrust = alloc::required_thrust(*sphere, radius);
+      required[name] = radius.exact()
+                           ? finite(thrust.upper)
+                           : json{{"lower", finite(thrust.lower)}, {"upper", finite(thrust.upper)}};
     }
   }
   out["required_thrust_N"] = required;
@@ -228,49 +249,7 @@ void RunCompare(const CompareOptions& o) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("allocators on %s (%s space; failed: %s): AMS volume %.6g, inscribed radius %.6g\n",
-              layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
-              ams.volume, ams.inscribed_radius);
-  std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
-  for (const alloc::AllocatorComparisonRow& row : nominal) {
-    if (!row.reach) {
-      std::printf("  %-7s  not applicable: %s\n", row.name.c_str(), row.skipped.c_str());
-      continue;
-    }
-    const alloc::AllocatorReach& r = *row.reach;
-    if (r.exact()) {
-      std::printf("  %-7s %14.6g %8.4f %12.6g  %s", row.name.c_str(), r.volume, r.volume_ratio,
-                  r.inscribed_radius, r.method.c_str());
-    } else {
-      std::printf(
-          "  %-7s %14s %8s %12s  bracket: volume [%.6g, %.6g], ratio [%.4f, %.4f], "
-          "radius [%.6g, %.6g]",
-          row.name.c_str(), "-", "-", "-", r.volume, r.volume_upper, r.volume_ratio,
-          r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper);
-    }
-    if (r.pieces > 0) std::printf(" (%d saturation patterns)", r.pieces);
-    if (r.covering_radius >= 0.0) {
-      std::printf("; covering radius of the %g sphere [%.6g, %.6g] (%d demands on it)", *sphere,
-                  r.covering_radius, r.covering_radius_upper, r.samples);
-    }
-    if (!row.skipped.empty()) std::printf(" (%s)", row.skipped.c_str());
-    if (sphere && smallest_radius.count(row.name)) {
-      const RadiusBracket& radius = smallest_radius[row.name];
-      if (radius.lower == radius.upper && radius.lower > 0.0) {
-        std::printf("; %.6g N for %g after any %d failures", *sphere / radius.lower, *sphere,
-                    tolerate);
-      } else if (radius.lower == radius.upper) {
-        std::printf("; no thrust suffices after %d failures", tolerate);
-      } else if (radius.lower > 0.0) {
-        std::printf("; [%.6g, %.6g] N for %g after any %d failures", *sphere / radius.upper,
-                    *sphere / radius.lower, *sphere, tolerate);
-      } else {
-        std::printf("; at least %.6g N for %g after any %d failures (no ball proven)",
-                    radius.upper > 0.0 ? *sphere / radius.upper : HUGE_VAL, *sphere, tolerate);
-      }
-    }
-    std::printf("\n");
-  }
+  PrintComparison(layout, space, failed, comparison, swept, sphere, tolerate, out);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <map>
 #include <random>
 
 #include "alloc/compare.h"
@@ -356,6 +357,52 @@ TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
     EXPECT_EQ(row.reach->method, "finite set");
     EXPECT_EQ(row.reach->volume, 0.0);
   }
+}
+
+// The failure sweep is the comparison on each subset, at unit thrust: its worst ratio per size is
+// the smallest of compare_allocators over the subsets of that size (computed here one by one),
+// and the required thrust is the sphere over the smallest radius.
+TEST(CompareUnderFailures, IsTheComparisonOnEachSubset) {
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
+  std::size_t calls = 0, total = 0;
+  const FailureSweep sweep = compare_under_failures(
+      layout, geom::Space::kTorque, {}, 1, 1, 16, [&](std::size_t done, std::size_t all) {
+        EXPECT_EQ(done, ++calls);
+        total = all;
+      });
+  EXPECT_EQ(calls, 9u);  // none failed, then the 8 single failures
+  EXPECT_EQ(total, 9u);
+  EXPECT_EQ(sweep.worst.count(0), 1u);
+  const geom::Layout unit = geom::unit_thrust_layout(layout);
+  std::map<std::string, double> smallest_ratio, smallest_radius;
+  for (int i = 0; i < layout.size(); ++i) {
+    for (const AllocatorComparisonRow& row :
+         compare_allocators(unit, geom::Space::kTorque, {i}, 16).rows) {
+      if (!row.reach) continue;
+      auto [it, fresh] = smallest_ratio.emplace(row.name, row.reach->volume_ratio);
+      if (!fresh) it->second = std::min(it->second, row.reach->volume_ratio);
+      if (row.reach->method == "finite set") continue;
+      auto [r, first] = smallest_radius.emplace(row.name, row.reach->inscribed_radius);
+      if (!first) r->second = std::min(r->second, row.reach->inscribed_radius);
+    }
+  }
+  ASSERT_EQ(sweep.worst.count(1), 1u);
+  for (const auto& [name, ratio] : smallest_ratio) {
+    EXPECT_EQ(sweep.worst.at(1).at(name).ratio.lower, ratio) << name;
+  }
+  EXPECT_EQ(sweep.smallest_radius.count("enum"), 0u);
+  for (const auto& [name, radius] : smallest_radius) {
+    EXPECT_EQ(sweep.smallest_radius.at(name).lower, radius) << name;
+  }
+  // pinv and lp are exact in 3-D: a point value, sphere / radius.
+  const Bracket lp = sweep.smallest_radius.at("lp");
+  EXPECT_TRUE(lp.exact());
+  EXPECT_EQ(required_thrust(0.5, lp).upper, 0.5 / lp.lower);
+  EXPECT_EQ(required_thrust(0.5, lp).lower, 0.5 / lp.lower);
+  // A radius proven 0 needs infinite thrust; a bracket [0, r] proves only sphere / r.
+  EXPECT_EQ(required_thrust(0.5, {0.0, 0.0}).upper, HUGE_VAL);
+  EXPECT_EQ(required_thrust(0.5, {0.0, 0.25}).lower, 2.0);
+  EXPECT_EQ(required_thrust(0.5, {0.0, 0.25}).upper, HUGE_VAL);
 }
 
 }  // namespace
