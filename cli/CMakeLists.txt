@@ -30,6 +30,7 @@ add_executable(thrustspace
   present/allocators.cpp
   present/figures.cpp
   present/plots.cpp
+  present/pure.cpp
   "${THRUSTSPACE_VERSION_CPP}"
 )
 add_dependencies(thrustspace thrustspace_version)

@@ -7,9 +7,12 @@
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/present/pure.h"
 #include "cli/shared_options.h"
 #include "geom/attainable_set.h"
+#include "geom/input_error.h"
 #include "geom/polytope_check.h"
+#include "geom/pure_set.h"
 #include "geom/redundancy.h"
 
 namespace thrustspace::cli {
@@ -46,6 +49,8 @@ const char* Unit(geom::Space space) {
 
 struct AmsOptions {
   SetOptions set;
+  std::optional<std::string> pure;
+  bool space_or_scale_given = false;  // --pure slices the wrench set: neither applies
   bool strict = false;
   std::optional<double> sphere;
   double force_scale_m = 1.0;
@@ -53,9 +58,65 @@ struct AmsOptions {
   bool verify = false;
 };
 
+// ams --pure: the pure-torque or pure-force slice of the wrench set.
+int RunPure(const AmsOptions& o, const geom::Layout& layout) {
+  if (o.space_or_scale_given) {
+    throw geom::InputError("--pure", "",
+                           "no --space or --force-scale beside it (the pure sets are "
+                           "slices of the wrench set, in N·m and N)",
+                           "--space or --force-scale");
+  }
+  geom::PureSetOptions options;
+  options.kind = geom::parse_pure_kind(*o.pure, "--pure");
+  options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
+  const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
+  options.sphere_radius = sphere.radius;
+  const geom::PureSet set = geom::pure_set(layout, options);
+  const int verdict = o.strict && set.sphere_covered && !*set.sphere_covered ? 1 : 0;
+  if (o.set.json) {
+    json out = {{"name", layout.name}};
+    out.update(PureSetJson(layout, set, sphere.source));
+    std::cout << out.dump(2) << "\n";
+    return verdict;
+  }
+  const char* unit = PureUnit(set.kind);
+  std::cout << PureTitle(set.kind) << " set of " << layout.name << " (" << layout.size()
+            << " thrusters; failed: " << (set.failed.empty() ? "none" : IdList(layout, set.failed))
+            << "): the "
+            << (set.kind == geom::PureKind::kTorque ? "torques with zero net force"
+                                                    : "forces with zero torque")
+            << ", exact\n";
+  std::printf("  %s\n", PureSummary(set).c_str());
+  std::printf("  wrench set rank %d; %s; %d facets, %d vertices\n", set.wrench_rank,
+              geom::pure_method_name(set.method), set.facets,
+              static_cast<int>(set.vertices.cols()));
+  if (set.status == geom::PureStatus::kFlat && set.dimension == 2) {
+    std::printf("  in the plane with normal (%.6g, %.6g, %.6g): nothing along that normal\n",
+                set.plane_normal[0], set.plane_normal[1], set.plane_normal[2]);
+  }
+  if (set.sphere_radius) {
+    std::printf("  required sphere %.10g %s (%s): %s\n", *set.sphere_radius, unit,
+                sphere.source.c_str(), *set.sphere_covered ? "covered" : "NOT covered");
+  }
+  if (o.vertices) {
+    std::cout << "  vertices:\n";
+    for (int v = 0; v < set.vertices.cols(); ++v) {
+      std::printf("    %4d %12.6g %12.6g %12.6g\n", v, set.vertices(0, v), set.vertices(1, v),
+                  set.vertices(2, v));
+    }
+    std::cout << "  facets (unit normal, offset):\n";
+    for (int f = 0; f < set.facets; ++f) {
+      std::printf("    %9.5f %9.5f %9.5f  %10.6g\n", set.facet_normals(0, f),
+                  set.facet_normals(1, f), set.facet_normals(2, f), set.facet_offsets[f]);
+    }
+  }
+  return verdict;
+}
+
 // Returns the exit code: 1 with --strict when the required sphere is not covered.
 int RunAms(const AmsOptions& o) {
   const geom::Layout layout = o.set.layout.Load();
+  if (o.pure) return RunPure(o, layout);
   geom::AttainableSetOptions options;
   options.space = geom::parse_space(o.set.space, "--space");
   options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
@@ -230,12 +291,17 @@ void AddAmsCommand(CLI::App& app, int& exit_code) {
   command->add_option("--force-scale", options->force_scale_m,
                       "wrench space: metres that force rows are multiplied by, so force and "
                       "torque share N·m (default 1)");
+  AddPureOption(command, options->pure);
   command->add_flag("--vertices", options->vertices, "list vertices and facets");
   command->add_flag("--verify", options->verify,
                     "cross-check exactly: closed-form volume, CGAL mesh of the facets, and (up to "
                     "14 thrusters) CGAL's hull of all corner images; exit 4 on any difference");
   AddStrictFlag(command, options->strict, "the required sphere is not covered");
-  command->callback([options, &exit_code] { exit_code = RunAms(*options); });
+  command->callback([options, command, &exit_code] {
+    options->space_or_scale_given = command->get_option("--space")->count() > 0 ||
+                                    command->get_option("--force-scale")->count() > 0;
+    exit_code = RunAms(*options);
+  });
 }
 
 void AddRedundancyCommand(CLI::App& app, int& exit_code) {

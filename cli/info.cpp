@@ -76,6 +76,7 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
   out["spaces"] = by_space;
   out["mission"] = {{"duration_s", Optional(layout.mission.duration_s)},
                     {"required_torque_Nm", Optional(layout.mission.required_torque_Nm)},
+                    {"required_force_N", Optional(layout.mission.required_force_N)},
                     {"target_reliability", Optional(layout.mission.target_reliability)},
                     {"redundancy_level", Optional(layout.mission.redundancy_level)}};
   json inertia = nullptr;
@@ -143,10 +144,12 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
   }
   std::cout << "\n";
   const geom::Mission& m = layout.mission;
-  if (m.duration_s || m.required_torque_Nm || m.target_reliability || m.redundancy_level) {
+  if (m.duration_s || m.required_torque_Nm || m.required_force_N || m.target_reliability ||
+      m.redundancy_level) {
     std::cout << "  mission:";
     if (m.duration_s) std::cout << " duration " << *m.duration_s << " s;";
     if (m.required_torque_Nm) std::cout << " required torque " << *m.required_torque_Nm << " N·m;";
+    if (m.required_force_N) std::cout << " required force " << *m.required_force_N << " N;";
     if (m.target_reliability) std::cout << " target reliability " << *m.target_reliability << ";";
     if (m.redundancy_level) std::cout << " redundancy level " << *m.redundancy_level;
     std::cout << "\n";

@@ -47,6 +47,8 @@ json LayoutFile(const geom::Layout& layout, const std::string& name, const std::
   if (layout.mission.duration_s) mission["duration_s"] = *layout.mission.duration_s;
   if (layout.mission.required_torque_Nm)
     mission["required_torque_Nm"] = *layout.mission.required_torque_Nm;
+  if (layout.mission.required_force_N)
+    mission["required_force_N"] = *layout.mission.required_force_N;
   if (layout.mission.redundancy_level)
     mission["redundancy_level"] = *layout.mission.redundancy_level;
   return {{"format", "thrustspace-layout/1"},

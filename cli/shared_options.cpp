@@ -59,7 +59,8 @@ void AddSphereOption(CLI::App* command, std::optional<double>& sphere) {
   command
       ->add_option("--sphere", sphere,
                    "required sphere radius [N·m, or N in force space]; 0: none (default: "
-                   "mission.required_torque_Nm in torque space)")
+                   "mission.required_torque_Nm in torque space, mission.required_force_N in "
+                   "force space)")
       ->check(CLI::Range(0.0, 1e12));
 }
 
@@ -69,11 +70,29 @@ RequiredSphere ResolveSphere(const std::optional<double>& flag, const geom::Layo
     if (*flag > 0.0) return {flag, "--sphere"};
     return {std::nullopt, "none"};
   }
-  const std::optional<double>& mission = layout.mission.required_torque_Nm;
-  if (space == geom::Space::kTorque && mission && *mission > 0.0) {
-    return {mission, "mission.required_torque_Nm"};
+  const std::optional<double>& torque = layout.mission.required_torque_Nm;
+  if (space == geom::Space::kTorque && torque && *torque > 0.0) {
+    return {torque, "mission.required_torque_Nm"};
+  }
+  const std::optional<double>& force = layout.mission.required_force_N;
+  if (space == geom::Space::kForce && force && *force > 0.0) {
+    return {force, "mission.required_force_N"};
   }
   return {std::nullopt, "none"};
+}
+
+void AddPureOption(CLI::App* command, std::optional<std::string>& pure) {
+  command
+      ->add_option("--pure", pure,
+                   "pure capability: 'torque' (torques with zero net force) or 'force' (forces "
+                   "with zero torque), exact slices of the 6-D wrench set (geometric layouts)")
+      ->check(CLI::IsMember({"torque", "force"}));
+}
+
+RequiredSphere ResolvePureSphere(const std::optional<double>& flag, const geom::Layout& layout,
+                                 geom::PureKind kind) {
+  return ResolveSphere(
+      flag, layout, kind == geom::PureKind::kTorque ? geom::Space::kTorque : geom::Space::kForce);
 }
 
 }  // namespace thrustspace::cli

@@ -6,6 +6,7 @@
 
 #include "geom/effectiveness.h"
 #include "geom/layout.h"
+#include "geom/pure_set.h"
 
 namespace thrustspace::cli {
 
@@ -41,11 +42,13 @@ void AddStrictFlag(CLI::App* command, bool& strict, const std::string& verdict);
 
 // The required sphere, one rule for every command (issue 17):
 //   --sphere R   the radius [N·m in torque space, N in force space], R >= 0; 0 means no sphere;
-//   no flag      mission.required_torque_Nm in torque space (0 or absent: no sphere), and no
-//                sphere in force or wrench space (the layout format has no required force).
+//   no flag      mission.required_torque_Nm in torque space and for pure torque,
+//                mission.required_force_N in force space and for pure force (0 or absent: no
+//                sphere), no sphere in wrench space.
 struct RequiredSphere {
   std::optional<double> radius;  // empty: no sphere
-  std::string source;            // "--sphere", "mission.required_torque_Nm" or "none"
+  std::string
+      source;  // "--sphere", "mission.required_torque_Nm", "mission.required_force_N", "none"
 };
 
 // Adds --sphere with its one help text and range to `command`.
@@ -53,5 +56,10 @@ void AddSphereOption(CLI::App* command, std::optional<double>& sphere);
 
 RequiredSphere ResolveSphere(const std::optional<double>& flag, const geom::Layout& layout,
                              geom::Space space);
+
+// --pure torque|force (geom/pure_set.h), with its one help text; and the sphere rule for it.
+void AddPureOption(CLI::App* command, std::optional<std::string>& pure);
+RequiredSphere ResolvePureSphere(const std::optional<double>& flag, const geom::Layout& layout,
+                                 geom::PureKind kind);
 
 }  // namespace thrustspace::cli

@@ -17,6 +17,7 @@ add_library(thrustspace_geom
   icosphere.cpp
   plugin.cpp
   polytope_check.cpp
+  pure_set.cpp
   redundancy.cpp
   scene.cpp
 )

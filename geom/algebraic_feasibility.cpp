@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "geom/internal/exact.h"
+#include "geom/internal/exact_polytope3.h"
 #include "geom/redundancy.h"
 
 namespace thrustspace::geom {
@@ -114,5 +115,88 @@ std::optional<Eigen::VectorXd> positive_null_vector(
   for (int j = 0; j < b.cols; ++j) v[j] = internal::to_double((*x)[j]);
   return v;
 }
+
+namespace internal {
+
+std::optional<DeepestPoint> deepest_point(const std::vector<RationalPoint>& a,
+                                          const std::vector<mpq_class>& b) {
+  // Variables x_0..x_2 (free), t = x_3 <= 1 (free below).
+  CGAL::Quadratic_program<Rational> lp(CGAL::SMALLER, false, Rational(0), false, Rational(0));
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    const int row = static_cast<int>(r);
+    for (int j = 0; j < 3; ++j) {
+      if (sgn(a[r][j]) != 0) lp.set_a(j, row, Rational(a[r][j].get_mpq_t()));
+    }
+    lp.set_a(3, row, Rational(1));
+    lp.set_b(row, Rational(b[r].get_mpq_t()));
+  }
+  lp.set_u(3, true, Rational(1));
+  lp.set_c(3, Rational(-1));
+  CGAL::Quadratic_program_options options;
+  options.set_pricing_strategy(CGAL::QP_DANTZIG);  // deterministic (see PositiveNullVector)
+  const CGAL::Quadratic_program_solution<Rational> solution =
+      CGAL::solve_linear_program(lp, Rational(), options);
+  if (solution.is_infeasible()) return std::nullopt;
+  if (!solution.is_optimal())
+    throw std::logic_error("deepest_point: the bounded LP is not optimal");
+  DeepestPoint out;
+  int j = 0;
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end();
+       ++it, ++j) {
+    const Rational v = it->numerator() / it->denominator();
+    mpq_class q(v.mpq());
+    if (j < 3) {
+      out.x[j] = q;
+    } else {
+      out.t = q;
+    }
+  }
+  return out;
+}
+
+std::optional<RationalPoint> slice_support_point(const std::vector<mpq_class>& keep,
+                                                 const std::vector<mpq_class>& zero,
+                                                 const std::vector<mpq_class>& lower,
+                                                 const std::vector<mpq_class>& upper,
+                                                 const RationalPoint& c) {
+  const int n = static_cast<int>(lower.size());
+  CGAL::Quadratic_program<Rational> lp(CGAL::EQUAL, true, Rational(0), true, Rational(0));
+  for (int j = 0; j < n; ++j) {
+    lp.set_l(j, true, Rational(lower[j].get_mpq_t()));
+    lp.set_u(j, true, Rational(upper[j].get_mpq_t()));
+    mpq_class gain = 0;
+    for (int r = 0; r < 3; ++r) {
+      gain += c[r] * keep[static_cast<std::size_t>(r) * n + j];
+      const mpq_class& z = zero[static_cast<std::size_t>(r) * n + j];
+      if (sgn(z) != 0) lp.set_a(j, r, Rational(z.get_mpq_t()));
+    }
+    if (sgn(gain) != 0) lp.set_c(j, Rational(mpq_class(-gain).get_mpq_t()));
+  }
+  for (int r = 0; r < 3; ++r) {
+    lp.set_r(r, CGAL::EQUAL);
+    lp.set_b(r, Rational(0));
+  }
+  CGAL::Quadratic_program_options options;
+  options.set_pricing_strategy(CGAL::QP_DANTZIG);  // deterministic (see PositiveNullVector)
+  const CGAL::Quadratic_program_solution<Rational> solution =
+      CGAL::solve_linear_program(lp, Rational(), options);
+  if (solution.is_infeasible()) return std::nullopt;
+  if (!solution.is_optimal()) {
+    throw std::logic_error("slice_support_point: the bounded LP is not optimal");
+  }
+  std::vector<mpq_class> u;
+  u.reserve(n);
+  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it) {
+    const Rational v = it->numerator() / it->denominator();
+    u.emplace_back(v.mpq());
+  }
+  RationalPoint x = {0, 0, 0};
+  for (int r = 0; r < 3; ++r) {
+    for (int j = 0; j < n; ++j) x[r] += keep[static_cast<std::size_t>(r) * n + j] * u[j];
+  }
+  return x;
+}
+
+}  // namespace internal
 
 }  // namespace thrustspace::geom

@@ -60,6 +60,7 @@ struct ThrusterDefaults {
 struct Mission {
   std::optional<double> duration_s;          // [s] > 0
   std::optional<double> required_torque_Nm;  // [N·m] >= 0, radius of the required-torque sphere
+  std::optional<double> required_force_N;    // [N] >= 0, radius of the required-force sphere
   std::optional<double> target_reliability;  // (0, 1)
   std::optional<int> redundancy_level;       // >= 0
 };

@@ -62,7 +62,8 @@ ThrusterDefaults ReadDefaults(const Reader& in, const json& value) {
 Mission ReadMission(const Reader& in, const json& value) {
   const std::string path = "mission";
   in.Object(value, path,
-            {"duration_s", "required_torque_Nm", "target_reliability", "redundancy_level"});
+            {"duration_s", "required_torque_Nm", "required_force_N", "target_reliability",
+             "redundancy_level"});
   Mission mission;
   mission.duration_s = in.OptionalNumber(value, path, "duration_s");
   if (mission.duration_s && !(*mission.duration_s > 0.0)) {
@@ -72,6 +73,11 @@ Mission ReadMission(const Reader& in, const json& value) {
   if (mission.required_torque_Nm && !(*mission.required_torque_Nm >= 0.0)) {
     in.Fail("mission.required_torque_Nm", "a torque >= 0 [N·m]",
             internal::describe(*mission.required_torque_Nm));
+  }
+  mission.required_force_N = in.OptionalNumber(value, path, "required_force_N");
+  if (mission.required_force_N && !(*mission.required_force_N >= 0.0)) {
+    in.Fail("mission.required_force_N", "a force >= 0 [N]",
+            internal::describe(*mission.required_force_N));
   }
   mission.target_reliability = in.OptionalNumber(value, path, "target_reliability");
   if (mission.target_reliability &&

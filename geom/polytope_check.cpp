@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "geom/internal/exact_attainable_set.h"
+#include "geom/internal/exact_polytope3.h"
 #include "geom/internal/fast_attainable_set.h"
 #include "geom/internal/fast_hull.h"
 
@@ -321,5 +322,35 @@ FastPathCheck check_fast_attainable_set(const Layout& layout, const AttainableSe
   check.identical = check.difference.empty();
   return check;
 }
+
+namespace internal {
+
+ExactHull exact_convex_hull(const std::vector<RationalPoint>& points) {
+  ExactHull out;
+  std::vector<Point> input;
+  input.reserve(points.size());
+  for (const RationalPoint& p : points) input.push_back(ToPoint(p));
+  Mesh hull;
+  CGAL::convex_hull_3(input.begin(), input.end(), hull);
+  if (hull.number_of_faces() == 0) return out;
+  std::map<Mesh::Vertex_index, int> index;
+  for (Mesh::Vertex_index v : hull.vertices()) {
+    index[v] = static_cast<int>(out.vertices.size());
+    out.vertices.push_back(FromPoint(hull.point(v)));
+  }
+  for (Mesh::Face_index f : hull.faces()) {
+    std::array<int, 3> face{};
+    int k = 0;
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
+      if (k < 3) face[k] = index.at(v);
+      ++k;
+    }
+    if (k != 3) throw std::logic_error("exact_convex_hull: a face that is not a triangle");
+    out.faces.push_back(face);
+  }
+  return out;
+}
+
+}  // namespace internal
 
 }  // namespace thrustspace::geom

@@ -2,11 +2,15 @@ add_executable(alloc_tests
   allocator_test.cpp
   attainable_test.cpp
   box_qp_test.cpp
+  pure_set_test.cpp
 )
 thrustspace_module(alloc_tests)
 thrustspace_pch(alloc_tests test)
 target_link_libraries(alloc_tests PRIVATE
   thrustspace::alloc thrustspace_test_support CGAL::CGAL GTest::gmock GTest::gtest_main)
+# pure_set_test checks geom's slices against GLPK directly (an independent LP per direction).
+target_include_directories(alloc_tests PRIVATE "${GLPK_INCLUDE_DIR}")
+target_link_libraries(alloc_tests PRIVATE "${GLPK_LIBRARY}")
 gtest_discover_tests(alloc_tests DISCOVERY_TIMEOUT 60)
 
 # The simulation's parts and scenario files (also under the sanitizers), and its long runs: DP

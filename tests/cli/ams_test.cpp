@@ -60,6 +60,52 @@ TEST(AmsCommand, WrenchSpaceWithForceScale) {
   EXPECT_EQ(ams["facets"][0]["normal"].size(), 6u);
 }
 
+// ams --pure (issue 18 item 4): the exact pure-torque / pure-force slices of the wrench set.
+TEST(AmsCommand, PureTorqueAndForceOfSpheresAndTheBus) {
+  const TempDir dir;
+  const json torque =
+      RunJson(dir, "ams '" + LayoutPath("spheres.json") + "' --pure torque --sphere 0.02 --json");
+  EXPECT_EQ(torque["pure"], "torque");
+  EXPECT_EQ(torque["status"], "full");
+  EXPECT_EQ(torque["dimension"], 3);
+  EXPECT_EQ(torque["wrench_rank"], 6);
+  EXPECT_EQ(torque["method"], "facets of W");
+  EXPECT_EQ(torque["facet_count"], 6);  // six opposed pairs: a parallelepiped
+  EXPECT_EQ(torque["vertices"].size(), 8u);
+  EXPECT_EQ(torque["origin_interior"], true);
+  EXPECT_NEAR(torque["inscribed_radius"].get<double>(), 0.02316, 1e-5);
+  EXPECT_EQ(torque["sphere_covered"], true);
+  EXPECT_EQ(torque["sphere_source"], "--sphere");
+  // One jet lost: its partner can no longer be balanced the other way; 0 is on the boundary.
+  const json failed =
+      RunJson(dir, "ams '" + LayoutPath("spheres.json") + "' --pure torque --fail 1 --json");
+  EXPECT_EQ(failed["failed"], json({"1"}));
+  EXPECT_EQ(failed["origin_interior"], false);
+  EXPECT_EQ(failed["inscribed_radius"], 0.0);
+  EXPECT_LT(failed["volume"].get<double>(), torque["volume"].get<double>());
+  // The example bus: its four opposed pairs all give torque in the x-y plane, so pure torque is
+  // a polygon (no pure torque about z) and the mission's 0.2 N·m sphere is not covered.
+  const std::string bus = LayoutPath("example-bus-geometric.json");
+  const json flat = RunJson(dir, "ams '" + bus + "' --pure torque --json");
+  EXPECT_EQ(flat["status"], "flat");
+  EXPECT_EQ(flat["dimension"], 2);
+  EXPECT_EQ(flat["wrench_rank"], 5);
+  EXPECT_EQ(flat["method"], "projection");
+  EXPECT_NEAR(std::abs(flat["plane_normal"][2].get<double>()), 1.0, 1e-12);
+  EXPECT_EQ(flat["sphere_source"], "mission.required_torque_Nm");
+  EXPECT_EQ(flat["sphere_covered"], false);
+  const CliResult text = RunIn(dir, "ams '" + bus + "' --pure torque --strict");
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_THAT(text.out, HasSubstr("flat (dimension 2): volume 0, area"));
+  EXPECT_THAT(text.out,
+              HasSubstr("required sphere 0.2 N·m (mission.required_torque_Nm): NOT covered"));
+  // A torque-only layout has no force to hold at zero.
+  const CliResult matrix = RunCli(
+      "ams '" + LayoutPath("ghobadi2020-config3.json") + "' --pure torque", dir.File("stderr.txt"));
+  EXPECT_EQ(matrix.exit_code, 3);
+  EXPECT_THAT(matrix.err, HasSubstr("force_direction"));
+}
+
 TEST(AmsCommand, MatrixFormLayoutHasNoForceSpace) {
   const TempDir dir;
   const CliResult result = RunCli(

@@ -95,12 +95,14 @@ TEST(LayoutJson, MatrixFormWithForceDirectionHasForceSpace) {
 TEST(LayoutJson, MissionSpacecraftAndCentreOfMass) {
   const Layout layout = ParseLayout(Valid(R"([{"torque_arm_m": [1, 0, 0]}])",
                                           R"("center_of_mass_m": [0.01, 0, -0.02],
-         "mission": {"duration_s": 400, "required_torque_Nm": 0.1, "target_reliability": 0.995,
+         "mission": {"duration_s": 400, "required_torque_Nm": 0.1, "required_force_N": 0.5,
+                     "target_reliability": 0.995,
                      "redundancy_level": 2},
          "spacecraft": {"mass_kg": 150, "inertia_kgm2": [[9, 0.1, 0], [0.1, 13, 0], [0, 0, 13]]},)"));
   EXPECT_EQ(layout.center_of_mass_m, Eigen::Vector3d(0.01, 0, -0.02));
   EXPECT_EQ(*layout.mission.duration_s, 400.0);
   EXPECT_EQ(*layout.mission.required_torque_Nm, 0.1);
+  EXPECT_EQ(*layout.mission.required_force_N, 0.5);
   EXPECT_EQ(*layout.mission.target_reliability, 0.995);
   EXPECT_EQ(*layout.mission.redundancy_level, 2);
   EXPECT_EQ(*layout.spacecraft.mass_kg, 150.0);
@@ -264,6 +266,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"mission_duration_zero",
                 Valid("[{" + kArm + "}]", R"("mission": {"duration_s": 0},)"), "mission.duration_s",
                 "a duration > 0"},
+        BadCase{"mission_required_force_negative",
+                Valid("[{" + kArm + "}]", R"("mission": {"required_force_N": -1},)"),
+                "mission.required_force_N", "a force >= 0 [N]"},
         BadCase{"mission_reliability_above_one",
                 Valid("[{" + kArm + "}]", R"("mission": {"target_reliability": 1.5},)"),
                 "mission.target_reliability", "strictly between 0 and 1"},

@@ -1,0 +1,450 @@
+#include "geom/pure_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "geom/input_error.h"
+#include "geom/internal/exact_attainable_set.h"
+#include "geom/internal/exact_polytope3.h"
+
+namespace thrustspace::geom {
+namespace {
+
+using internal::RationalPoint;
+
+// a . x for rationals.
+mpq_class Dot(const RationalPoint& a, const RationalPoint& x) {
+  return a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
+}
+
+// The point y with p_i . y = 1 for the three dual points of a hull face (Cramer's rule).
+RationalPoint DualVertex(const RationalPoint& p, const RationalPoint& q, const RationalPoint& r) {
+  const auto det = [](const RationalPoint& a, const RationalPoint& b,
+                      const RationalPoint& c) -> mpq_class {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+           a[2] * (b[0] * c[1] - b[1] * c[0]);
+  };
+  const mpq_class d = det(p, q, r);
+  RationalPoint y;
+  for (int k = 0; k < 3; ++k) {
+    RationalPoint pk = p, qk = q, rk = r;
+    pk[k] = 1;
+    qk[k] = 1;
+    rk[k] = 1;
+    y[k] = det(pk, qk, rk) / d;
+  }
+  return y;
+}
+
+// One half-space a . x <= b of the slice, a scaled to a primitive integer vector so that the same
+// half-space from several facets of W is one key.
+struct HalfSpace {
+  RationalPoint a;
+  mpq_class b;
+};
+
+HalfSpace Normalised(const RationalPoint& a, const mpq_class& b) {
+  // a is integer here (facet normals of W are); divide by the gcd of its entries.
+  mpz_class g = 0;
+  for (int k = 0; k < 3; ++k) {
+    mpz_class v = a[k].get_num();
+    mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), v.get_mpz_t());
+  }
+  HalfSpace h{a, b};
+  for (int k = 0; k < 3; ++k) h.a[k] /= g;
+  h.b /= g;
+  return h;
+}
+
+mpq_class Det(const RationalPoint& a, const RationalPoint& b, const RationalPoint& c) {
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+
+RationalPoint Minus(const RationalPoint& a, const RationalPoint& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+RationalPoint Cross(const RationalPoint& a, const RationalPoint& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+bool IsZero(const RationalPoint& a) { return sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0; }
+
+// The positive multiple of a non-zero rational vector that is a primitive integer vector: one
+// key per direction.
+RationalPoint Primitive(const RationalPoint& a) {
+  mpz_class l = 1, g = 0;
+  for (int k = 0; k < 3; ++k) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), a[k].get_den_mpz_t());
+  RationalPoint out;
+  for (int k = 0; k < 3; ++k) {
+    out[k] = a[k] * l;
+    mpz_class v = out[k].get_num();
+    mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), v.get_mpz_t());
+  }
+  for (int k = 0; k < 3; ++k) out[k] /= g;
+  return out;
+}
+
+// The 3-D polytope conv(points) (full-dimensional) into `out`: vertices, boundary triangles, the
+// exact volume, its facets (coplanar triangles merged) and the exact inscribed ball about 0.
+void FromVertices(const std::vector<RationalPoint>& points, PureSet& out) {
+  const internal::ExactHull hull = internal::exact_convex_hull(points);
+  if (hull.faces.empty()) throw std::logic_error("pure_set: a full slice with a flat hull");
+  RationalPoint inside = {0, 0, 0};  // the vertex centroid
+  for (const RationalPoint& v : hull.vertices) {
+    for (int k = 0; k < 3; ++k) inside[k] += v[k];
+  }
+  for (int k = 0; k < 3; ++k) inside[k] /= static_cast<long>(hull.vertices.size());
+  mpq_class six_volume = 0;
+  std::map<RationalPoint, mpq_class> facets;  // primitive outward normal -> n . x on the facet
+  for (const std::array<int, 3>& t : hull.faces) {
+    const RationalPoint& v0 = hull.vertices[t[0]];
+    const RationalPoint e1 = Minus(hull.vertices[t[1]], v0), e2 = Minus(hull.vertices[t[2]], v0);
+    six_volume += Det(Minus(v0, inside), e1, e2);
+    const RationalPoint n = Primitive(Cross(e1, e2));
+    facets.emplace(n, Dot(n, v0));
+  }
+  out.status = PureStatus::kFull;
+  out.dimension = 3;
+  out.volume = internal::to_double(mpq_class(six_volume / 6));
+  out.measure = out.volume;
+  out.vertices.resize(3, static_cast<Eigen::Index>(hull.vertices.size()));
+  for (std::size_t v = 0; v < hull.vertices.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      out.vertices(k, static_cast<Eigen::Index>(v)) = internal::to_double(hull.vertices[v][k]);
+    }
+  }
+  out.triangles = hull.faces;
+  out.facets = static_cast<int>(facets.size());
+  out.facet_normals.resize(3, out.facets);
+  out.facet_offsets.resize(out.facets);
+  out.origin_interior = true;
+  mpq_class best = -1;  // min offset^2 / |n|^2
+  int f = 0;
+  for (const auto& [n, offset] : facets) {
+    const mpq_class nn = Dot(n, n);
+    const double norm = std::sqrt(internal::to_double(nn));
+    for (int j = 0; j < 3; ++j) out.facet_normals(j, f) = internal::to_double(n[j]) / norm;
+    out.facet_offsets[f] = internal::to_double(offset) / norm;
+    out.origin_interior = out.origin_interior && sgn(offset) > 0;
+    const mpq_class r2 = offset * offset / nn;
+    if (sgn(best) < 0 || r2 < best) best = r2;
+    ++f;
+  }
+  out.inscribed_radius = out.origin_interior ? std::sqrt(internal::to_double(best)) : 0.0;
+  if (out.sphere_radius) {
+    const mpq_class s(*out.sphere_radius);
+    out.sphere_covered = out.origin_interior && s * s <= best;
+  }
+}
+
+// The convex hull of coplanar points (the plane's normal `normal`), counter-clockwise about it,
+// without points on edges: Andrew's monotone chain on two coordinates, exactly.
+std::vector<RationalPoint> Hull2(std::vector<RationalPoint> points, const RationalPoint& normal) {
+  int drop = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (abs(normal[k]) > abs(normal[drop])) drop = k;
+  }
+  const int i = (drop + 1) % 3, j = (drop + 2) % 3;  // e_i x e_j = e_drop
+  const bool flip = sgn(normal[drop]) < 0;
+  std::sort(points.begin(), points.end(), [&](const RationalPoint& a, const RationalPoint& b) {
+    return a[i] < b[i] || (a[i] == b[i] && a[j] < b[j]);
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  const auto turn = [&](const RationalPoint& o, const RationalPoint& a, const RationalPoint& b) {
+    return sgn(mpq_class((a[i] - o[i]) * (b[j] - o[j]) - (a[j] - o[j]) * (b[i] - o[i])));
+  };
+  std::vector<RationalPoint> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], points[n]) <= 0) --k;
+    hull[k++] = points[n];
+  }
+  for (std::size_t n = points.size() - 1, lower = k + 1; n-- > 0;) {
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], points[n]) <= 0) --k;
+    hull[k++] = points[n];
+  }
+  hull.resize(k - 1);
+  if (flip) std::reverse(hull.begin(), hull.end());
+  return hull;
+}
+
+// A flat slice in its affine hull, spanned by the affinely independent p (1 to 3 points): the
+// point, the segment between the supports along its direction, or the polygon found as in 3-D,
+// asking each edge's outward normal in the plane until none reaches beyond.
+template <class Support>
+void Flat(const std::vector<RationalPoint>& p, const Support& support, PureSet& out) {
+  out.status = PureStatus::kFlat;
+  out.dimension = static_cast<int>(p.size()) - 1;
+  if (out.sphere_radius) out.sphere_covered = false;
+  std::vector<RationalPoint> polygon;
+  if (p.size() == 1) {
+    polygon = p;
+  } else if (p.size() == 2) {
+    const RationalPoint d = Minus(p[1], p[0]);
+    const RationalPoint a = *support(d), b = *support({-d[0], -d[1], -d[2]});
+    polygon = {b, a};
+    const RationalPoint e = Minus(a, b);
+    out.measure = std::sqrt(internal::to_double(Dot(e, e)));
+  } else {
+    const RationalPoint normal = Cross(Minus(p[1], p[0]), Minus(p[2], p[0]));
+    std::vector<RationalPoint> points = p;
+    std::set<RationalPoint> confirmed;
+    for (;;) {
+      polygon = Hull2(points, normal);
+      points = polygon;
+      bool grew = false;
+      for (std::size_t k = 0; k < polygon.size(); ++k) {
+        const RationalPoint& a = polygon[k];
+        const RationalPoint& b = polygon[(k + 1) % polygon.size()];
+        const RationalPoint outward = Primitive(Cross(Minus(b, a), normal));
+        if (confirmed.count(outward)) continue;
+        const RationalPoint q = *support(outward);
+        if (Dot(outward, q) > Dot(outward, a)) {
+          points.push_back(q);
+          grew = true;
+        } else {
+          confirmed.insert(outward);
+        }
+      }
+      if (!grew) break;
+    }
+    // The exact area.
+    RationalPoint twice_area = {0, 0, 0};
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+      const RationalPoint c =
+          Cross(Minus(polygon[k], polygon[0]), Minus(polygon[k + 1], polygon[0]));
+      for (int j = 0; j < 3; ++j) twice_area[j] += c[j];
+    }
+    out.measure = std::sqrt(internal::to_double(Dot(twice_area, twice_area))) / 2.0;
+    const double norm = std::sqrt(internal::to_double(Dot(normal, normal)));
+    out.plane_normal =
+        Eigen::Vector3d(internal::to_double(normal[0]), internal::to_double(normal[1]),
+                        internal::to_double(normal[2])) /
+        norm;
+  }
+  out.vertices.resize(3, static_cast<Eigen::Index>(polygon.size()));
+  for (std::size_t v = 0; v < polygon.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      out.vertices(k, static_cast<Eigen::Index>(v)) = internal::to_double(polygon[v][k]);
+    }
+  }
+}
+
+// The slice as the image of the zero-force (zero-torque) commands, { keep u : zero u = 0, u in
+// its bounds }, found by exact LPs: extreme points until four are affinely independent, then
+// every hull facet's normal asked until no LP reaches beyond a facet (each facet then supports
+// the slice, so the hull is the slice). For any rank of W.
+void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& out) {
+  const internal::RationalMatrix w = internal::exact_effectiveness(layout, Space::kWrench);
+  const int n = w.cols;
+  const int first = options.kind == PureKind::kTorque ? 3 : 0, other = 3 - first;
+  std::vector<mpq_class> keep(3 * static_cast<std::size_t>(n)), zero(keep.size()), lower(n),
+      upper(n);
+  for (int r = 0; r < 3; ++r) {
+    for (int j = 0; j < n; ++j) {
+      keep[static_cast<std::size_t>(r) * n + j] = mpq_class(w(first + r, j).mpq());
+      zero[static_cast<std::size_t>(r) * n + j] = mpq_class(w(other + r, j).mpq());
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const bool failed =
+        std::find(options.failed.begin(), options.failed.end(), j) != options.failed.end();
+    lower[j] = failed ? 0.0 : layout.thrusters[j].min_thrust_N;
+    upper[j] = failed ? 0.0 : layout.thrusters[j].max_thrust_N;
+  }
+  const auto support = [&](const RationalPoint& c) {
+    return internal::slice_support_point(keep, zero, lower, upper, c);
+  };
+  const std::optional<RationalPoint> start = support({0, 0, 0});
+  if (!start) {
+    out.status = PureStatus::kEmpty;
+    if (out.sphere_radius) out.sphere_covered = false;
+    return;
+  }
+  // Affinely independent points p[0..dim]; `free` spans the directions not yet seen to be flat.
+  std::vector<RationalPoint> p{*start};
+  std::vector<RationalPoint> points{*start};
+  const auto complement = [&]() {
+    // Directions orthogonal to the affine hull of p (3 - dim of them).
+    std::vector<RationalPoint> out_dirs;
+    if (p.size() == 1) return std::vector<RationalPoint>{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const RationalPoint d = Minus(p[1], p[0]);
+    if (p.size() == 2) {
+      RationalPoint u = Cross(d, {1, 0, 0});
+      if (IsZero(u)) u = Cross(d, {0, 1, 0});
+      return std::vector<RationalPoint>{u, Cross(d, u)};
+    }
+    return std::vector<RationalPoint>{Cross(d, Minus(p[2], p[0]))};
+  };
+  while (p.size() < 4) {
+    bool grew = false;
+    for (const RationalPoint& u : complement()) {
+      for (int side : {1, -1}) {
+        const RationalPoint c = {side * u[0], side * u[1], side * u[2]};
+        const RationalPoint q = *support(c);
+        points.push_back(q);
+        if (Dot(c, q) != Dot(c, p[0])) {  // off the affine hull of p
+          p.push_back(q);
+          grew = true;
+          break;
+        }
+      }
+      if (grew) break;
+    }
+    if (!grew) {  // zero width across every direction off the hull: flat
+      Flat(p, support, out);
+      return;
+    }
+  }
+  std::set<RationalPoint> confirmed;  // facet normals whose support the LP confirmed
+  for (;;) {
+    const internal::ExactHull hull = internal::exact_convex_hull(points);
+    points = hull.vertices;
+    bool grew = false;
+    for (const std::array<int, 3>& t : hull.faces) {
+      const RationalPoint& v0 = hull.vertices[t[0]];
+      const RationalPoint normal =
+          Primitive(Cross(Minus(hull.vertices[t[1]], v0), Minus(hull.vertices[t[2]], v0)));
+      if (confirmed.count(normal)) continue;
+      const RationalPoint q = *support(normal);
+      if (Dot(normal, q) > Dot(normal, v0)) {
+        points.push_back(q);
+        grew = true;
+      } else {
+        confirmed.insert(normal);
+      }
+    }
+    if (!grew) break;
+  }
+  FromVertices(points, out);
+}
+
+}  // namespace
+
+const char* pure_kind_name(PureKind kind) { return kind == PureKind::kTorque ? "torque" : "force"; }
+
+PureKind parse_pure_kind(const std::string& text, const std::string& source) {
+  if (text == "torque") return PureKind::kTorque;
+  if (text == "force") return PureKind::kForce;
+  throw InputError(source, "", "\"torque\" or \"force\"", "\"" + text + "\"");
+}
+
+const char* pure_status_name(PureStatus status) {
+  switch (status) {
+    case PureStatus::kFull:
+      return "full";
+    case PureStatus::kFlat:
+      return "flat";
+    case PureStatus::kEmpty:
+      return "empty";
+  }
+  return "?";
+}
+
+const char* pure_method_name(PureMethod method) {
+  return method == PureMethod::kProjection ? "projection" : "facets of W";
+}
+
+PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
+  if (options.sphere_radius) {
+    require(std::isfinite(*options.sphere_radius) && *options.sphere_radius > 0.0, layout.source,
+            "PureSetOptions::sphere_radius", "a radius > 0", *options.sphere_radius);
+  }
+  AttainableSetOptions wrench;
+  wrench.space = Space::kWrench;
+  wrench.failed = options.failed;
+  wrench.vertices = false;
+  const internal::ExactAttainableSet w = internal::exact_attainable_set(layout, wrench);
+  PureSet out;
+  out.kind = options.kind;
+  out.failed = options.failed;
+  std::sort(out.failed.begin(), out.failed.end());
+  out.wrench_rank = w.dimension;
+  out.sphere_radius = options.sphere_radius;
+  if (options.method == PureMethod::kFacets) {
+    require(w.dimension == 6, layout.source, "PureSetOptions::method",
+            "kProjection or kAuto for a flat wrench set (facets need rank 6)", w.dimension);
+  }
+  if (w.dimension < 6 || options.method == PureMethod::kProjection) {
+    // W is flat (its facets do not describe it), or asked: project the zero-force commands.
+    out.method = PureMethod::kProjection;
+    ByProjection(layout, options, out);
+    return out;
+  }
+  out.method = PureMethod::kFacets;
+  out.wrench_facets = static_cast<int>(w.facets.size());
+  // The slice's half-spaces: the kept coordinates of each facet normal; the facet plane is
+  // n . x = support / (2 D).
+  const int first = options.kind == PureKind::kTorque ? 3 : 0;
+  const mpq_class two_d(2 * w.zonotope.scale);
+  std::map<RationalPoint, mpq_class> tightest;  // primitive normal -> smallest offset
+  for (const internal::ExactFacet& f : w.facets) {
+    RationalPoint a;
+    for (int k = 0; k < 3; ++k) a[k] = mpq_class(f.normal[first + k]);
+    const mpq_class b = mpq_class(f.support) / two_d;
+    if (sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0) {
+      if (sgn(b) < 0) {  // 0 <= b fails: no point of W has zero force (torque)
+        out.status = PureStatus::kEmpty;
+        if (out.sphere_radius) out.sphere_covered = false;
+        return out;
+      }
+      continue;
+    }
+    const HalfSpace h = Normalised(a, b);
+    auto [it, fresh] = tightest.emplace(h.a, h.b);
+    if (!fresh && h.b < it->second) it->second = h.b;
+  }
+  std::vector<RationalPoint> a;
+  std::vector<mpq_class> b;
+  bool origin_inside = true;
+  for (const auto& [normal, offset] : tightest) {
+    a.push_back(normal);
+    b.push_back(offset);
+    origin_inside = origin_inside && sgn(offset) > 0;
+  }
+  // A point strictly inside: the origin when it is (the common case), else the LP's deepest.
+  RationalPoint x0 = {0, 0, 0};
+  if (!origin_inside) {
+    const std::optional<internal::DeepestPoint> deepest = internal::deepest_point(a, b);
+    if (!deepest) throw std::logic_error("pure_set: the deepest-point LP has no solution");
+    if (sgn(deepest->t) < 0) {  // no common point (t is free below)
+      out.status = PureStatus::kEmpty;
+      if (out.sphere_radius) out.sphere_covered = false;
+      return out;
+    }
+    if (sgn(deepest->t) == 0) {  // flat: described in its own plane, by projection
+      out.method = PureMethod::kProjection;
+      ByProjection(layout, options, out);
+      return out;
+    }
+    x0 = deepest->x;
+  }
+  // Duality about x0: the slice { x0 + y : a_k . y <= b_k - a_k . x0 } has a facet for each hull
+  // vertex of the dual points a_k / (b_k - a_k . x0), and a vertex for each hull face.
+  std::vector<RationalPoint> dual(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const mpq_class slack = b[k] - Dot(a[k], x0);  // > 0
+    for (int j = 0; j < 3; ++j) dual[k][j] = a[k][j] / slack;
+  }
+  const internal::ExactHull dual_hull = internal::exact_convex_hull(dual);
+  std::vector<RationalPoint> primal;
+  {
+    std::set<RationalPoint> seen;
+    for (const std::array<int, 3>& f : dual_hull.faces) {
+      RationalPoint y =
+          DualVertex(dual_hull.vertices[f[0]], dual_hull.vertices[f[1]], dual_hull.vertices[f[2]]);
+      for (int k = 0; k < 3; ++k) y[k] += x0[k];
+      if (seen.insert(y).second) primal.push_back(y);
+    }
+  }
+  FromVertices(primal, out);
+  return out;
+}
+
+}  // namespace thrustspace::geom

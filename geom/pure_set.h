@@ -1,0 +1,75 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geom/layout.h"
+
+namespace thrustspace::geom {
+
+// Pure-torque and pure-force capability of a geometric layout: the torques reachable with zero
+// net force, T0 = { tau : (0, tau) in W }, and the forces reachable with zero torque,
+// F0 = { f : (f, 0) in W }, W the exact 6-D wrench zonotope minus the failed thrusters. Each is the
+// slice of W by a 3-D coordinate subspace, cut exactly from W's facets: every facet
+// n_f . f + n_t . tau <= h of W gives the half-space n_t . tau <= h of T0 (n_f . f <= h of F0).
+// Every decision and the volume are exact (rational arithmetic); the doubles are the exact values
+// rounded once.
+enum class PureKind { kTorque, kForce };
+const char* pure_kind_name(PureKind kind);  // "torque", "force"
+// Parses "torque" or "force"; throws InputError naming `source`.
+PureKind parse_pure_kind(const std::string& text, const std::string& source);
+
+// How the slice is computed; both exact. kFacets cuts it from W's facets (W must be
+// full-dimensional); kProjection builds it as the image of the zero-force commands by exact LPs,
+// one per facet and vertex found (any W). kAuto: facets when W has rank 6, else projection.
+enum class PureMethod { kAuto, kFacets, kProjection };
+
+struct PureSetOptions {
+  PureKind kind = PureKind::kTorque;
+  std::vector<int> failed;              // thruster indices that produce no thrust
+  std::optional<double> sphere_radius;  // [N·m or N] required sphere to test, > 0
+  PureMethod method = PureMethod::kAuto;
+};
+
+// What the slice is.
+enum class PureStatus {
+  kFull,   // a 3-D polytope (volume > 0)
+  kFlat,   // not empty, but of dimension < 3 (volume 0)
+  kEmpty,  // no command gives zero force (zero torque): e.g. every thruster at min > 0
+};
+const char* pure_status_name(PureStatus status);  // "full", "flat", "empty"
+
+struct PureSet {
+  PureKind kind = PureKind::kTorque;
+  std::vector<int> failed;  // sorted
+  PureStatus status = PureStatus::kFull;
+  int wrench_rank = 0;  // rank of the live wrench columns (6 for a full-rank layout)
+  PureMethod method = PureMethod::kFacets;  // the one used (never kAuto)
+  int wrench_facets = 0;                    // kFacets: facets of W the slice was cut from
+  int dimension = -1;  // affine dimension of the slice: 3 full, 0 to 2 flat, -1 empty
+  // kFull: the vertices; kFlat: the point, the segment's two ends or the polygon in order.
+  Eigen::MatrixXd vertices;  // 3 x V [N·m or N]
+  double measure = 0.0;      // volume, area (polygon) or length (segment)
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero();  // a polygon's unit normal
+  // kFull only:
+  std::vector<std::array<int, 3>> triangles;  // the boundary, counter-clockwise seen from outside
+  int facets = 0;                             // the slice's facets (non-redundant half-spaces)
+  Eigen::MatrixXd facet_normals;              // 3 x facets, unit outward
+  Eigen::VectorXd facet_offsets;              // signed distances of the facet planes from 0
+  double volume = 0.0;                        // [(N·m)^3 or N^3], exact then rounded
+  bool origin_interior = false;
+  double inscribed_radius = 0.0;  // largest ball about 0 inside the slice; 0 unless interior
+  std::optional<double> sphere_radius;
+  std::optional<bool> sphere_covered;  // exact: sphere_radius <= inscribed radius
+};
+
+const char* pure_method_name(PureMethod method);  // "facets of W", "projection"
+
+// Throws InputError when the layout has no force directions (a torque-only layout), for a failed
+// index out of range, a sphere radius that is not finite and > 0, or kFacets on a flat W.
+PureSet pure_set(const Layout& layout, const PureSetOptions& options = {});
+
+}  // namespace thrustspace::geom

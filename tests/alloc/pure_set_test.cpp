@@ -1,0 +1,218 @@
+// geom/pure_set.h against an independent LP per direction: the support of the exact slice in a
+// direction c, max over its vertices of c . x, equals max c . (B_keep u) subject to
+// B_zero u = 0 and u within its bounds (GLPK, double), for the reference layouts nominal and after
+// each single failure.
+#include "geom/pure_set.h"
+
+#include <glpk.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geom/effectiveness.h"
+#include "geom/halfspace_volume.h"
+#include "geom/input_error.h"
+#include "tests/layout_support.h"
+
+namespace thrustspace::geom {
+namespace {
+
+// max c . (B_keep u) s.t. B_zero u = 0, min_i <= u_i <= max_i (failed: 0); nullopt if infeasible.
+std::optional<double> LpSupport(const Layout& layout, PureKind kind, const std::vector<int>& failed,
+                                const Eigen::Vector3d& c) {
+  const Eigen::MatrixXd w = effectiveness_matrix(layout, Space::kWrench);
+  const int keep = kind == PureKind::kTorque ? 3 : 0, zero = 3 - keep;
+  const int n = layout.size();
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MAX);
+  glp_add_rows(lp, 3);
+  glp_add_cols(lp, n);
+  for (int r = 0; r < 3; ++r) glp_set_row_bnds(lp, r + 1, GLP_FX, 0.0, 0.0);
+  std::vector<int> ia{0}, ja{0};
+  std::vector<double> ar{0.0};
+  for (int i = 0; i < n; ++i) {
+    const bool dead = std::find(failed.begin(), failed.end(), i) != failed.end();
+    const Thruster& t = layout.thrusters[i];
+    glp_set_col_bnds(lp, i + 1, dead ? GLP_FX : GLP_DB, dead ? 0.0 : t.min_thrust_N,
+                     dead ? 0.0 : t.max_thrust_N);
+    glp_set_obj_coef(lp, i + 1, c.dot(w.block<3, 1>(keep, i)));
+    for (int r = 0; r < 3; ++r) {
+      ia.push_back(r + 1);
+      ja.push_back(i + 1);
+      ar.push_back(w(zero + r, i));
+    }
+  }
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  glp_simplex(lp, &parm);
+  const int status = glp_get_status(lp);
+  const double value = glp_get_obj_val(lp);
+  glp_delete_prob(lp);
+  if (status != GLP_OPT) return std::nullopt;
+  return value;
+}
+
+void CheckAgainstLp(const Layout& layout, PureKind kind, const std::vector<int>& failed) {
+  PureSetOptions options;
+  options.kind = kind;
+  options.failed = failed;
+  const PureSet s = pure_set(layout, options);
+  ASSERT_NE(s.status, PureStatus::kEmpty);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double size = 0.0;
+  for (int v = 0; v < s.vertices.cols(); ++v) size = std::max(size, s.vertices.col(v).norm());
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d c = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    const std::optional<double> lp = LpSupport(layout, kind, failed, c);
+    ASSERT_TRUE(lp);
+    const double support = (c.transpose() * s.vertices).maxCoeff();
+    EXPECT_NEAR(support, *lp, 1e-9 * size) << "direction " << c.transpose();
+  }
+  if (s.status == PureStatus::kFlat) {
+    // Flat: the LP finds no width across the polygon's plane.
+    EXPECT_EQ(s.dimension, 2);
+    EXPECT_GT(s.measure, 0.0);
+    const std::optional<double> up = LpSupport(layout, kind, failed, s.plane_normal);
+    const std::optional<double> down = LpSupport(layout, kind, failed, -s.plane_normal);
+    EXPECT_NEAR(*up + *down, 0.0, 1e-9 * size);
+    return;
+  }
+  // Every facet is tight: the LP's support along its normal is its offset.
+  for (int f = 0; f < s.facets; ++f) {
+    const std::optional<double> lp = LpSupport(layout, kind, failed, s.facet_normals.col(f));
+    ASSERT_TRUE(lp);
+    EXPECT_NEAR(*lp, s.facet_offsets[f], 1e-9 * size);
+  }
+  // The exact volume against the double half-space volume of its facets; the ball against them.
+  EXPECT_NEAR(s.volume, halfspace_intersection_volume(s.facet_normals.transpose(), s.facet_offsets),
+              1e-9 * s.volume);
+  if (s.origin_interior) {
+    EXPECT_NEAR(s.inscribed_radius, s.facet_offsets.minCoeff(), 1e-12 * size);
+  }
+}
+
+TEST(PureSet, MatchesAnLpPerDirectionNominalAndAfterEachFailure) {
+  for (const char* file : {"spheres.json", "example-bus-geometric.json"}) {
+    const Layout layout = thrustspace::testing::LoadLayout(file);
+    for (PureKind kind : {PureKind::kTorque, PureKind::kForce}) {
+      SCOPED_TRACE(std::string(file) + " pure " + pure_kind_name(kind));
+      CheckAgainstLp(layout, kind, {});
+      for (int i = 0; i < layout.size(); ++i) {
+        SCOPED_TRACE("failed " + layout.thrusters[i].id);
+        const PureSet s = pure_set(layout, {kind, {i}, std::nullopt, PureMethod::kAuto});
+        if (s.status != PureStatus::kEmpty && s.dimension >= 2) {
+          CheckAgainstLp(layout, kind, {i});
+        } else {
+          // Not a polytope: empty exactly when the LP finds no zero-force command.
+          const bool feasible = LpSupport(layout, kind, {i}, Eigen::Vector3d::UnitX()).has_value();
+          EXPECT_EQ(s.status == PureStatus::kEmpty, !feasible) << pure_status_name(s.status);
+        }
+      }
+    }
+  }
+}
+
+// The two exact methods, facets of W and projection by LPs, give the same polytope (vertex for
+// vertex, the same volume bits) on the full-rank layouts, nominal and after each single failure.
+TEST(PureSet, FacetsAndProjectionAgree) {
+  for (const char* file : {"spheres.json", "example-bus-geometric.json"}) {
+    const Layout layout = thrustspace::testing::LoadLayout(file);
+    if (pure_set(layout, {}).wrench_rank < 6) continue;
+    for (PureKind kind : {PureKind::kTorque, PureKind::kForce}) {
+      for (int i = -1; i < layout.size(); ++i) {
+        SCOPED_TRACE(std::string(file) + " " + pure_kind_name(kind) + " failed " +
+                     std::to_string(i));
+        const std::vector<int> failed = i < 0 ? std::vector<int>{} : std::vector<int>{i};
+        const PureSet a = pure_set(layout, {kind, failed, 0.01, PureMethod::kFacets});
+        const PureSet b = pure_set(layout, {kind, failed, 0.01, PureMethod::kProjection});
+        ASSERT_EQ(a.status, b.status);
+        EXPECT_EQ(a.volume, b.volume);
+        EXPECT_EQ(a.inscribed_radius, b.inscribed_radius);
+        EXPECT_EQ(a.sphere_covered, b.sphere_covered);
+        EXPECT_EQ(a.facets, b.facets);
+        EXPECT_EQ(a.vertices.cols(), b.vertices.cols());
+      }
+    }
+  }
+}
+
+// SPHERES: twelve thrusters in six opposed pairs; with all twelve, pure torque and pure force
+// reach around the origin; one failure leaves the opposite pair's partner uncompensated.
+TEST(PureSet, SpheresNominalValues) {
+  const Layout layout = thrustspace::testing::LoadLayout("spheres.json");
+  const PureSet torque = pure_set(layout, {PureKind::kTorque, {}, 1e-3});
+  EXPECT_EQ(torque.wrench_rank, 6);
+  EXPECT_TRUE(torque.origin_interior);
+  EXPECT_GT(torque.inscribed_radius, 0.0);
+  ASSERT_TRUE(torque.sphere_covered);
+  EXPECT_EQ(*torque.sphere_covered, 1e-3 <= torque.inscribed_radius);
+  std::printf("SPHERES pure torque: volume %.6g, radius %.6g, %d facets (W: %d); ", torque.volume,
+              torque.inscribed_radius, torque.facets, torque.wrench_facets);
+  const PureSet force = pure_set(layout, {PureKind::kForce, {}, std::nullopt});
+  std::printf("pure force: volume %.6g, radius %.6g, %d facets\n", force.volume,
+              force.inscribed_radius, force.facets);
+  EXPECT_TRUE(force.origin_interior);
+}
+
+// Degenerate layouts are first-class: a slice that is a point, one that is empty, and a wrench
+// set that is flat, each named as such (no crash, no volume).
+TEST(PureSet, DegenerateSlicesAreNamed) {
+  Layout lander;
+  lander.source = "lander";
+  // Six jets, all with a +z force component, at distinct positions (wrench rank 6): zero net
+  // force needs every jet off, so pure torque is the single point 0.
+  const double p[6][3] = {{1, 0, 0},  {-1, 0, 0},    {0, 1, 0},
+                          {0, -1, 0}, {0.5, 0.5, 1}, {-0.5, 0.3, -1}};
+  const double d[6][3] = {{0.3, 0, 1},  {0, 0.3, 1},   {-0.3, 0, 1},
+                          {0, -0.3, 1}, {0.2, 0.2, 1}, {-0.2, 0.1, 1}};
+  for (int i = 0; i < 6; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.r_TB_B_m = Eigen::Vector3d(p[i][0], p[i][1], p[i][2]);
+    t.u_T_B = Eigen::Vector3d(d[i][0], d[i][1], d[i][2]).normalized();
+    t.max_thrust_N = 1.0;
+    lander.thrusters.push_back(t);
+  }
+  const PureSet point = pure_set(lander, {PureKind::kTorque, {}, 0.1});
+  EXPECT_EQ(point.wrench_rank, 6);
+  EXPECT_EQ(point.status, PureStatus::kFlat);
+  EXPECT_EQ(point.volume, 0.0);
+  EXPECT_EQ(point.sphere_covered, std::optional<bool>(false));
+  // The same jets with a minimum thrust: no command gives zero force at all.
+  Layout idling = lander;
+  for (Thruster& t : idling.thrusters) t.min_thrust_N = 0.1;
+  EXPECT_EQ(pure_set(idling, {PureKind::kTorque, {}, std::nullopt}).status, PureStatus::kEmpty);
+  // Three jets: the wrench set has rank 3 < 6, so the slice comes by projection: still a point.
+  Layout three = lander;
+  three.thrusters.resize(3);
+  const PureSet flat_w = pure_set(three, {PureKind::kTorque, {}, std::nullopt});
+  EXPECT_EQ(flat_w.wrench_rank, 3);
+  EXPECT_EQ(flat_w.method, PureMethod::kProjection);
+  EXPECT_EQ(flat_w.status, PureStatus::kFlat);
+  EXPECT_THROW(pure_set(three, {PureKind::kTorque, {}, std::nullopt, PureMethod::kFacets}),
+               InputError);
+  // Both methods agree where both apply (the lander's point; the idle jets' empty set).
+  EXPECT_EQ(pure_set(lander, {PureKind::kTorque, {}, 0.1, PureMethod::kProjection}).status,
+            PureStatus::kFlat);
+  EXPECT_EQ(pure_set(idling, {PureKind::kTorque, {}, std::nullopt, PureMethod::kProjection}).status,
+            PureStatus::kEmpty);
+  // A torque-only layout has no force to hold at zero: the library names what is missing.
+  Layout matrix;
+  matrix.source = "matrix.json";
+  for (int i = 0; i < 6; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.torque_arm_m = Eigen::Vector3d::Unit(i % 3) * (i < 3 ? 1.0 : -1.0);
+    t.max_thrust_N = 1.0;
+    matrix.thrusters.push_back(t);
+  }
+  EXPECT_THROW(pure_set(matrix, {}), InputError);
+  EXPECT_THROW(pure_set(lander, {PureKind::kTorque, {}, -1.0}), InputError);
+}
+
+}  // namespace
+}  // namespace thrustspace::geom
