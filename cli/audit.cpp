@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "cli/atomic_file.h"
+#include "cli/audit_pure.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
@@ -46,6 +47,8 @@ struct AuditCommandOptions {
   unsigned seed = 1;
   bool json = false;
   bool strict = false;
+  std::optional<std::string> pure;
+  bool space_or_scale_given = false;
 };
 
 // Files named on the command line, with each directory replaced by its layout files, sorted.
@@ -239,6 +242,15 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
 
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene);
+  if (o.pure) {
+    if (o.space_or_scale_given || !o.plot.empty()) {
+      throw geom::InputError("--pure", "", "no --space, --force-scale or --plot beside it",
+                             "one of them");
+    }
+    PureAuditCommand pure{*o.pure, o.max_failures, o.tolerate, o.sphere, o.jsonl,
+                          o.csv,   o.verify,       o.json,     batch};
+    return RunPureAudit(layout, pure, met);
+  }
   geom::AuditOptions options;
   options.space = geom::parse_space(o.space, "--space");
   options.max_failures = o.max_failures;
@@ -367,6 +379,7 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                       "only subsets of at most K failed thrusters (default: all 2^n)");
   AddSpaceOption(command, o->space);
   AddSphereOption(command, o->sphere);
+  AddPureOption(command, o->pure);
   command->add_option("--tolerate", o->tolerate,
                       "failures the required-thrust sizing must survive (default: the mission's "
                       "redundancy level)");
@@ -385,7 +398,11 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--seed", o->seed, "seed of --verify-sample (default 1)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
   AddStrictFlag(command, o->strict, "the mission's redundancy level or sphere is not met");
-  command->callback([o, &exit_code] { exit_code = RunAudit(*o); });
+  command->callback([o, command, &exit_code] {
+    o->space_or_scale_given = command->get_option("--space")->count() > 0 ||
+                              command->get_option("--force-scale")->count() > 0;
+    exit_code = RunAudit(*o);
+  });
 }
 
 }  // namespace thrustspace::cli

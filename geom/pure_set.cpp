@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "geom/audit.h"
 #include "geom/input_error.h"
 #include "geom/internal/exact_attainable_set.h"
 #include "geom/internal/exact_polytope3.h"
@@ -444,6 +445,69 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
     }
   }
   FromVertices(primal, out);
+  return out;
+}
+
+PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options) {
+  const int n = layout.size();
+  require(n <= kMaxAuditThrusters, layout.source, "thrusters",
+          "at most " + std::to_string(kMaxAuditThrusters) + " thrusters for a failure audit", n);
+  require(options.tolerate >= 0 && options.tolerate <= options.max_failures.value_or(n),
+          layout.source, "PureAuditOptions::tolerate", "a count in [0, max_failures]",
+          options.tolerate);
+  PureAudit out;
+  out.kind = options.kind;
+  out.tolerate = options.tolerate;
+  out.sphere_radius = options.sphere_radius;
+  const Layout unit = unit_thrust_layout(layout);
+  const std::vector<uint64_t> subsets = audit_subsets(n, options.max_failures);
+  double worst_unit_radius = HUGE_VAL;
+  bool covered = true;
+  uint64_t done = 0;
+  for (uint64_t mask : subsets) {
+    const int k = __builtin_popcountll(mask);
+    if (static_cast<int>(out.rows.size()) <= k) out.rows.resize(k + 1);
+    PureFailureRow& row = out.rows[k];
+    row.failures = k;
+    PureSetOptions o;
+    o.kind = options.kind;
+    o.failed = mask_indices(mask, n);
+    o.sphere_radius = options.sphere_radius;
+    o.method = options.method;
+    const PureSet set = pure_set(layout, o);
+    ++row.subsets;
+    row.full += set.status == PureStatus::kFull;
+    row.flat += set.status == PureStatus::kFlat;
+    row.empty += set.status == PureStatus::kEmpty;
+    row.covered += set.sphere_covered.value_or(false);
+    if (set.inscribed_radius < row.worst_radius) {
+      row.worst_radius = set.inscribed_radius;
+      row.worst_radius_mask = mask;
+    }
+    if (set.volume < row.worst_volume) {
+      row.worst_volume = set.volume;
+      row.worst_volume_mask = mask;
+    }
+    if (k <= options.tolerate) {
+      if (set.inscribed_radius < out.worst_radius) {
+        out.worst_radius = set.inscribed_radius;
+        out.worst_mask = mask;
+      }
+      covered = covered && set.sphere_covered.value_or(false);
+      if (options.sphere_radius) {
+        PureSetOptions u = o;
+        u.sphere_radius.reset();
+        worst_unit_radius = std::min(worst_unit_radius, pure_set(unit, u).inscribed_radius);
+      }
+    }
+    if (options.on_subset) options.on_subset(mask, set);
+    if (options.on_progress) options.on_progress(++done, subsets.size());
+  }
+  if (options.sphere_radius) {
+    out.sphere_covered = covered;
+    out.required_thrust_N =
+        worst_unit_radius > 0.0 ? *options.sphere_radius / worst_unit_radius : HUGE_VAL;
+  }
   return out;
 }
 

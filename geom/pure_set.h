@@ -2,6 +2,9 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,5 +74,48 @@ const char* pure_method_name(PureMethod method);  // "facets of W", "projection"
 // Throws InputError when the layout has no force directions (a torque-only layout), for a failed
 // index out of range, a sphere radius that is not finite and > 0, or kFacets on a flat W.
 PureSet pure_set(const Layout& layout, const PureSetOptions& options = {});
+
+// The pure set under every failure subset of at most `max_failures` thrusters (all 2^n when
+// unset; at most geom::kMaxAuditThrusters thrusters), at the layout's thrust and at unit common
+// max thrust (geom::unit_thrust_layout) for the sizing: the required thrust is the sphere over
+// the smallest unit radius after any `tolerate` failures (slices scale with the common thrust).
+struct PureAuditOptions {
+  PureKind kind = PureKind::kTorque;
+  std::optional<int> max_failures;
+  int tolerate = 0;
+  std::optional<double> sphere_radius;
+  PureMethod method = PureMethod::kAuto;
+  std::function<void(uint64_t done, uint64_t total)> on_progress;
+  std::function<void(uint64_t mask, const PureSet& set)> on_subset;  // in audit_subsets order
+};
+
+struct PureFailureRow {
+  int failures = 0;
+  uint64_t subsets = 0;
+  uint64_t full = 0, flat = 0, empty = 0;  // by PureStatus
+  uint64_t covered = 0;                    // with a sphere: subsets whose slice covers it
+  double worst_radius = HUGE_VAL;          // the smallest inscribed radius, and its subset
+  uint64_t worst_radius_mask = 0;
+  double worst_volume = HUGE_VAL;  // the smallest volume, and its subset
+  uint64_t worst_volume_mask = 0;
+};
+
+struct PureAudit {
+  PureKind kind = PureKind::kTorque;
+  std::vector<PureFailureRow> rows;  // by number of failures, 0 first
+  int tolerate = 0;
+  std::optional<double> sphere_radius;
+  // After any `tolerate` failures or fewer: the smallest radius (and subset), whether every
+  // slice covers the sphere, and the common max thrust that would (+inf: none; the unit radius is
+  // 0 for some subset).
+  double worst_radius = HUGE_VAL;
+  uint64_t worst_mask = 0;
+  std::optional<bool> sphere_covered;
+  std::optional<double> required_thrust_N;
+};
+
+// Throws InputError as pure_set does, for more than kMaxAuditThrusters thrusters, or a tolerance
+// beyond max_failures.
+PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options);
 
 }  // namespace thrustspace::geom

@@ -10,6 +10,7 @@
 
 #include <random>
 
+#include "geom/audit.h"
 #include "geom/effectiveness.h"
 #include "geom/halfspace_volume.h"
 #include "geom/input_error.h"
@@ -212,6 +213,46 @@ TEST(PureSet, DegenerateSlicesAreNamed) {
   }
   EXPECT_THROW(pure_set(matrix, {}), InputError);
   EXPECT_THROW(pure_set(lander, {PureKind::kTorque, {}, -1.0}), InputError);
+}
+
+// The failure audit of pure sets: each row is the subsets' own pure_set, and the required thrust
+// it gives covers the sphere exactly when every thruster is given it.
+TEST(PureAudit, RowsAreTheSubsetsAndTheRequiredThrustCovers) {
+  const Layout layout = thrustspace::testing::LoadLayout("spheres.json");
+  PureAuditOptions options;
+  options.kind = PureKind::kForce;
+  options.max_failures = 1;
+  options.sphere_radius = 0.1;
+  uint64_t seen = 0;
+  options.on_subset = [&](uint64_t mask, const PureSet& set) {
+    ++seen;
+    const PureSet alone = pure_set(layout, {PureKind::kForce, mask_indices(mask), 0.1});
+    EXPECT_EQ(set.volume, alone.volume);
+    EXPECT_EQ(set.inscribed_radius, alone.inscribed_radius);
+  };
+  const PureAudit a = pure_audit(layout, options);
+  EXPECT_EQ(seen, 13u);
+  ASSERT_EQ(a.rows.size(), 2u);
+  EXPECT_EQ(a.rows[1].subsets, 12u);
+  EXPECT_EQ(a.rows[0].worst_radius, pure_set(layout, {PureKind::kForce}).inscribed_radius);
+  ASSERT_TRUE(a.required_thrust_N);
+  // Every thruster at the required common max thrust: the sphere is covered (on the boundary).
+  Layout sized = layout;
+  for (Thruster& t : sized.thrusters) {
+    t.min_thrust_N *= *a.required_thrust_N / t.max_thrust_N;
+    t.max_thrust_N = *a.required_thrust_N;
+  }
+  const PureSet at = pure_set(sized, {PureKind::kForce, {}, 0.1});
+  EXPECT_TRUE(*at.sphere_covered);
+  EXPECT_NEAR(at.inscribed_radius, 0.1, 1e-15);
+  // One failure leaves 0 on the boundary of some slice: no thrust covers the sphere then.
+  options.tolerate = 1;
+  const PureAudit one = pure_audit(layout, options);
+  EXPECT_EQ(one.worst_radius, 0.0);
+  EXPECT_FALSE(*one.sphere_covered);
+  EXPECT_EQ(*one.required_thrust_N, HUGE_VAL);
+  options.tolerate = 2;  // beyond max_failures
+  EXPECT_THROW(pure_audit(layout, options), InputError);
 }
 
 }  // namespace

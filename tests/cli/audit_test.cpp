@@ -200,5 +200,39 @@ TEST(AuditCommand, InterruptLeavesNoHalfWrittenFile) {
   }
 }
 
+// audit --pure (issue 18 item 4): the pure sets after every failure subset, both exact methods
+// compared with --verify, per-subset records in --jsonl.
+TEST(AuditCommand, PureTorqueAfterFailures) {
+  const TempDir dir;
+  const std::string jsonl = dir.File("pure.jsonl");
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("spheres.json") +
+                                     "' --pure torque --max-failures 2 --tolerate 1 --sphere 0.01 "
+                                     "--verify --json --jsonl '" +
+                                     jsonl + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json a = json::parse(r.out);
+  EXPECT_EQ(a["pure"], "torque");
+  ASSERT_EQ(a["by_failures"].size(), 3u);
+  EXPECT_EQ(a["by_failures"][1]["subsets"], 12);
+  EXPECT_EQ(a["by_failures"][2]["subsets"], 66);
+  EXPECT_EQ(a["sphere_covered"], false);  // one lost jet leaves 0 on the boundary
+  EXPECT_EQ(a["required_thrust_N"], nullptr);
+  EXPECT_EQ(a["verified_subsets"], 73);  // the 6 pairs of one class leave W flat
+  int lines = 0;
+  std::ifstream in(jsonl);
+  for (std::string line; std::getline(in, line); ++lines) {
+    EXPECT_TRUE(json::parse(line).contains("status"));
+  }
+  EXPECT_EQ(lines, 79);
+  // The example bus has no pure torque about z: every subset's slice is flat; --strict says so.
+  const CliResult bus = RunIn(dir, "audit '" + LayoutPath("example-bus-geometric.json") +
+                                       "' --pure torque --max-failures 1 --strict");
+  EXPECT_EQ(bus.exit_code, 1);
+  EXPECT_THAT(bus.out, HasSubstr("NOT covered; no thrust covers it"));
+  const CliResult bad =
+      RunIn(dir, "audit '" + LayoutPath("spheres.json") + "' --pure torque --space force");
+  EXPECT_EQ(bad.exit_code, 3);
+}
+
 }  // namespace
 }  // namespace thrustspace::testing
