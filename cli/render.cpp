@@ -22,6 +22,8 @@ struct RenderOptions {
   std::optional<std::string> allocator;
   std::optional<double> sphere;
   std::string space = "torque";
+  std::optional<std::string> pure;
+  bool space_given = false;
   std::string view = "iso";
   std::string size = kDefaultFigureSize;
   bool json = false;
@@ -63,10 +65,31 @@ void AddRenderCommands(CLI::App& app) {
       ->check(CLI::IsMember(alloc::allocator_names()));
   AddSphereOption(render, o->sphere);
   AddSpaceOption(render, o->space, /*three_d=*/true);
-  render->callback([o] {
+  AddPureOption(render, o->pure);
+  render->callback([o, render] {
     const auto [w, h] = ParseSize(o->size, "--size");
     const render::View3d view = ParseView(o->view, "--view");
     const geom::Layout layout = o->layout.Load();
+    if (o->pure) {
+      if (render->get_option("--space")->count() > 0 || o->allocator) {
+        throw geom::InputError("--pure", "", "no --space or --allocator beside it", "one of them");
+      }
+      PureFigureOptions options;
+      options.kind = geom::parse_pure_kind(*o->pure, "--pure");
+      options.failed = geom::thruster_indices(layout, o->fail, "--fail");
+      options.sphere_radius = ResolvePureSphere(o->sphere, layout, options.kind).radius;
+      options.view = view;
+      options.width_px = w;
+      options.height_px = h;
+      nlohmann::json failed = nlohmann::json::array();
+      for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
+      Write(*o, layout, "render", PureFigurePng(layout, options), w, h,
+            {{"pure", *o->pure},
+             {"failed", failed},
+             {"sphere_radius",
+              options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}});
+      return;
+    }
     AmsFigureOptions options;
     options.space = o->space == "force" ? geom::Space::kForce : geom::Space::kTorque;
     options.failed = geom::thruster_indices(layout, o->fail, "--fail");

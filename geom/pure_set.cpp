@@ -102,12 +102,20 @@ void FromVertices(const std::vector<RationalPoint>& points, PureSet& out) {
   for (int k = 0; k < 3; ++k) inside[k] /= static_cast<long>(hull.vertices.size());
   mpq_class six_volume = 0;
   std::map<RationalPoint, mpq_class> facets;  // primitive outward normal -> n . x on the facet
+  std::map<RationalPoint, std::set<std::pair<int, int>>> boundary;  // normal -> edges a -> b
   for (const std::array<int, 3>& t : hull.faces) {
     const RationalPoint& v0 = hull.vertices[t[0]];
     const RationalPoint e1 = Minus(hull.vertices[t[1]], v0), e2 = Minus(hull.vertices[t[2]], v0);
     six_volume += Det(Minus(v0, inside), e1, e2);
     const RationalPoint n = Primitive(Cross(e1, e2));
     facets.emplace(n, Dot(n, v0));
+    // The facet's polygon is the boundary of its coplanar triangles: an inner edge comes once
+    // each way and cancels.
+    std::set<std::pair<int, int>>& edges = boundary[n];
+    for (int j = 0; j < 3; ++j) {
+      const int a = t[j], b = t[(j + 1) % 3];
+      if (!edges.erase({b, a})) edges.insert({a, b});
+    }
   }
   out.status = PureStatus::kFull;
   out.dimension = 3;
@@ -127,6 +135,11 @@ void FromVertices(const std::vector<RationalPoint>& points, PureSet& out) {
   mpq_class best = -1;  // min offset^2 / |n|^2
   int f = 0;
   for (const auto& [n, offset] : facets) {
+    std::map<int, int> next;  // a convex polygon's boundary: one edge out of each vertex
+    for (const auto& [a, b] : boundary.at(n)) next[a] = b;
+    std::vector<int> polygon{next.begin()->first};
+    while (polygon.size() < next.size()) polygon.push_back(next.at(polygon.back()));
+    out.facet_polygons.push_back(std::move(polygon));
     const mpq_class nn = Dot(n, n);
     const double norm = std::sqrt(internal::to_double(nn));
     for (int j = 0; j < 3; ++j) out.facet_normals(j, f) = internal::to_double(n[j]) / norm;

@@ -60,6 +60,8 @@ struct PureSet {
   // kFull only:
   std::vector<std::array<int, 3>> triangles;  // the boundary, counter-clockwise seen from outside
   int facets = 0;                             // the slice's facets (non-redundant half-spaces)
+  std::vector<std::vector<int>> facet_polygons;  // per facet: its vertices, counter-clockwise
+                                                 // seen from outside
   Eigen::MatrixXd facet_normals;              // 3 x facets, unit outward
   Eigen::VectorXd facet_offsets;              // signed distances of the facet planes from 0
   double volume = 0.0;                        // [(N·m)^3 or N^3], exact then rounded

@@ -157,7 +157,7 @@ Scene3d ams_scene(const AmsFigure& figure) {
   scene.lines.push_back(polytope_edges(ams, kAmsEdgeColour, 1.6));
   if (figure.nominal) {
     scene.lines.push_back(polytope_edges(*figure.nominal, kNominalEdgeColour, 1.0));
-    scene.legend.push_back({"nominal attainable set (wireframe)", kNominalEdgeColour});
+    scene.legend.push_back({figure.nominal_label, kNominalEdgeColour});
   }
   return scene;
 }

@@ -25,8 +25,9 @@ struct AmsFigure {
   const geom::AttainableSet* ams = nullptr;  // shaded (3-D torque or force sets)
   std::string ams_label = "attainable set";
   const geom::AttainableSet* nominal = nullptr;  // optional: drawn as a wireframe (failures)
-  std::optional<double> sphere_radius;           // required sphere, coloured by coverage
-  std::optional<Mesh3d> reach;                   // optional: an allocator's set (radial mesh)
+  std::string nominal_label = "nominal attainable set (wireframe)";
+  std::optional<double> sphere_radius;  // required sphere, coloured by coverage
+  std::optional<Mesh3d> reach;          // optional: an allocator's set (radial mesh)
   std::string reach_label;
   std::array<std::string, 3> axis_names{"Mx", "My", "Mz"};
   std::string unit = "N·m";

@@ -7,6 +7,7 @@
 #include "alloc/allocator.h"
 #include "alloc/attainable.h"
 #include "cli/json_util.h"
+#include "cli/present/pure.h"
 #include "geom/attainable_set.h"
 #include "geom/input_error.h"
 #include "render/figures.h"
@@ -86,6 +87,40 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
     figure.reach_label = std::string(allocator->name()) + " reach (" +
                          std::to_string(directions.size()) + " directions)";
   }
+  return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
+}
+
+std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o) {
+  const geom::PureSet set = geom::pure_set(layout, {o.kind, o.failed, o.sphere_radius});
+  const geom::AttainableSet shown = PureAsAttainableSet(set);
+  const bool torque = o.kind == geom::PureKind::kTorque;
+  std::optional<geom::AttainableSet> context;
+  std::string context_label;
+  if (!o.failed.empty()) {
+    context = PureAsAttainableSet(geom::pure_set(layout, {o.kind, {}, std::nullopt}));
+    context_label = "nominal " + PureTitle(o.kind) + " set (wireframe)";
+  } else {
+    geom::AttainableSetOptions all;
+    all.space = torque ? geom::Space::kTorque : geom::Space::kForce;
+    context = geom::attainable_set(layout, all);
+    context_label = std::string("every ") + (torque ? "torque (any force)" : "force (any torque)") +
+                    ", wireframe";
+  }
+  render::AmsFigure figure;
+  figure.ams = &shown;
+  figure.nominal = &*context;
+  figure.nominal_label = context_label;
+  figure.sphere_radius = o.sphere_radius;
+  figure.unit = PureUnit(o.kind);
+  figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
+                             : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
+  const std::string failed = o.failed.empty() ? "" : ", failed " + IdList(layout, o.failed);
+  std::string title = PureTitle(o.kind);
+  title[0] = static_cast<char>(std::toupper(title[0]));
+  figure.ams_label = PureTitle(o.kind) + " set" +
+                     (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed)) + ": " +
+                     PureSummary(set);
+  figure.title = title + " set - " + layout.name + failed;
   return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
 }
 

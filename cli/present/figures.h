@@ -7,6 +7,7 @@
 
 #include "geom/effectiveness.h"
 #include "geom/layout.h"
+#include "geom/pure_set.h"
 #include "render/scene3d.h"
 
 namespace thrustspace::cli {
@@ -32,6 +33,18 @@ struct AmsFigureOptions {
 // Paper 1 Figs. 4-9: the AMS (of the layout minus `failed`; with failures the nominal set as a
 // wireframe), the allocator's set and the required sphere, as PNG bytes.
 std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& options);
+
+// The pure-torque or pure-force set (geom/pure_set.h) of the layout minus `failed`, drawn
+// exactly, with the nominal pure set as a wireframe after failures (without failures: every
+// torque or force the layout reaches, at any force or torque), and the required sphere.
+struct PureFigureOptions {
+  geom::PureKind kind = geom::PureKind::kTorque;
+  std::vector<int> failed;
+  std::optional<double> sphere_radius;
+  render::View3d view;
+  int width_px = 1024, height_px = 1024;
+};
+std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& options);
 
 // Paper 1 Figs. 1-3: the body with the thruster arrows and ids.
 std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,

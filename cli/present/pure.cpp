@@ -1,5 +1,6 @@
 #include "cli/present/pure.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cli/json_util.h"
@@ -73,6 +74,27 @@ std::string PureSummary(const geom::PureSet& set) {
       break;
   }
   return line;
+}
+
+geom::AttainableSet PureAsAttainableSet(const geom::PureSet& set) {
+  geom::AttainableSet out;
+  out.space = set.kind == geom::PureKind::kTorque ? geom::Space::kTorque : geom::Space::kForce;
+  out.ambient_dimension = 3;
+  out.dimension = std::max(set.dimension, 0);
+  out.failed = set.failed;
+  out.vertices = set.vertices;
+  out.volume = set.volume;
+  out.measure = set.measure;
+  out.origin_interior = set.origin_interior;
+  out.inscribed_radius = set.inscribed_radius;
+  out.sphere_radius = set.sphere_radius;
+  out.sphere_covered = set.sphere_covered;
+  out.facets.reset(3);
+  for (int f = 0; f < set.facets; ++f) {
+    const Eigen::Vector3d normal = set.facet_normals.col(f);
+    out.facets.add(normal.data(), set.facet_offsets[f], {}, {}, {}, set.facet_polygons[f]);
+  }
+  return out;
 }
 
 }  // namespace thrustspace::cli

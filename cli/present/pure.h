@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "geom/attainable_set.h"
 #include "geom/layout.h"
 #include "geom/pure_set.h"
 
@@ -22,5 +23,9 @@ const char* PureUnit(geom::PureKind kind);
 // One line for text output: "volume 9.938e-05 (N·m)^3, inscribed radius 0.02316 N·m" or
 // "flat (dimension 2): area 0.42 (N·m)^2; no ball about 0" or "empty: no command gives zero force".
 std::string PureSummary(const geom::PureSet& set);
+
+// The slice as an AttainableSet (its vertices, facets with their polygons, volume, ball), so the
+// figures that draw attainable sets draw it exactly.
+geom::AttainableSet PureAsAttainableSet(const geom::PureSet& set);
 
 }  // namespace thrustspace::cli

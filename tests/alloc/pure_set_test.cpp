@@ -88,6 +88,14 @@ void CheckAgainstLp(const Layout& layout, PureKind kind, const std::vector<int>&
     ASSERT_TRUE(lp);
     EXPECT_NEAR(*lp, s.facet_offsets[f], 1e-9 * size);
   }
+  // Each facet's polygon lies on its plane and has at least three vertices.
+  ASSERT_EQ(s.facet_polygons.size(), static_cast<std::size_t>(s.facets));
+  for (int f = 0; f < s.facets; ++f) {
+    EXPECT_GE(s.facet_polygons[f].size(), 3u);
+    for (int v : s.facet_polygons[f]) {
+      EXPECT_NEAR(s.facet_normals.col(f).dot(s.vertices.col(v)), s.facet_offsets[f], 1e-12 * size);
+    }
+  }
   // The exact volume against the double half-space volume of its facets; the ball against them.
   EXPECT_NEAR(s.volume, halfspace_intersection_volume(s.facet_normals.transpose(), s.facet_offsets),
               1e-9 * s.volume);

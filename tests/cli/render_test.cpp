@@ -100,6 +100,34 @@ TEST(RenderCommand, JsonSummariesOfWhatWasWritten) {
   EXPECT_EQ(b["bytes"], ReadBytes(dir.File("l.png")).size());
 }
 
+// render --pure: the exact pure sets drawn (a parallelepiped for SPHERES, the example bus's
+// polygon), the sphere coloured by coverage; the figures differ with a failure.
+TEST(RenderCommand, PureTorqueFigures) {
+  SKIP_WITHOUT_OSMESA();
+  const TempDir dir;
+  const auto run = [&](const std::string& layout, const std::string& extra,
+                       const std::string& file) {
+    const CliResult r = RunIn(dir, "render '" + LayoutPath(layout) + "' --pure torque " + extra +
+                                       " --size 320x320 --json --out '" + dir.File(file) + "'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  };
+  const nlohmann::json a = run("spheres.json", "--sphere 0.02", "a.png");
+  EXPECT_EQ(a["pure"], "torque");
+  EXPECT_EQ(a["sphere_radius"], 0.02);
+  const nlohmann::json b = run("spheres.json", "--fail 1", "b.png");
+  EXPECT_EQ(b["failed"], nlohmann::json::parse(R"(["1"])"));
+  EXPECT_NE(ReadBytes(dir.File("a.png")), ReadBytes(dir.File("b.png")));
+  const nlohmann::json c = run("example-bus-geometric.json", "", "c.png");
+  EXPECT_EQ(c["sphere_radius"], 0.2);  // mission.required_torque_Nm
+  EXPECT_EQ(PngSize(ReadBytes(dir.File("c.png"))), (std::pair{320, 320}));
+  const CliResult bad =
+      RunIn(dir, "render '" + LayoutPath("spheres.json") +
+                     "' --pure torque --allocator lp --out '" + dir.File("d.png") + "'");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("d.png")));
+}
+
 TEST(RenderCommand, BadFlagsExitWithoutOutput) {
   const TempDir dir;
   const std::string layout = LayoutPath("ghobadi2020-config3.json");
