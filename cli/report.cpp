@@ -1,6 +1,7 @@
 #include "cli/report.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "cli/present/allocators.h"
 #include "cli/present/figures.h"
 #include "cli/present/plots.h"
+#include "cli/present/pure.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "cli/simulate.h"
@@ -162,6 +164,8 @@ struct ReportContext {
   Section ReliabilitySection();
   Section AllocatorSection(int samples);
   Section SimulationSection();
+  // Geometric layouts only (empty title otherwise): pure torque and pure force.
+  Section PureSection();
 };
 
 Section ReportContext::LayoutSection() {
@@ -273,6 +277,72 @@ Section ReportContext::AuditSection() {
     }
   }
   return audit_section;
+}
+
+Section ReportContext::PureSection() {
+  Section section{"", {}, {}, {}};
+  if (!geom::has_space(layout, geom::Space::kWrench)) return section;
+  Step("pure torque and pure force");
+  section.title = "Pure torque and pure force";
+  section.paragraphs.push_back(
+      "The torques reachable with zero net force and the forces reachable with zero torque: exact "
+      "slices of the 6-D wrench set (geom/pure_set.h). The required spheres are "
+      "mission.required_torque_Nm and mission.required_force_N.");
+  const int tolerate = layout.mission.redundancy_level.value_or(1);
+  section.table.push_back({"set", "nominal", "required sphere",
+                           "after any " + std::to_string(tolerate) + " failures: worst radius",
+                           "worst subset", "required thrust [N]"});
+  report["pure"] = json::object();
+  for (geom::PureKind kind : {geom::PureKind::kTorque, geom::PureKind::kForce}) {
+    const RequiredSphere required = ResolvePureSphere(std::nullopt, layout, kind);
+    const geom::PureSet nominal = geom::pure_set(layout, {kind, {}, required.radius});
+    json entry = PureSetJson(layout, nominal, required.source, false);
+    std::vector<std::string> row{PureTitle(kind), PureSummary(nominal),
+                                 required.radius
+                                     ? Fixed(*required.radius) + " " + PureUnit(kind) +
+                                           (*nominal.sphere_covered ? " covered" : " NOT covered")
+                                     : "-"};
+    if (n <= geom::kMaxAuditThrusters && n <= 24) {
+      geom::PureAuditOptions audit;
+      audit.kind = kind;
+      audit.max_failures = std::min(tolerate, n);
+      audit.tolerate = std::min(tolerate, n);
+      audit.sphere_radius = required.radius;
+      const geom::PureAudit a = geom::pure_audit(layout, audit);
+      row.push_back(Fixed(a.worst_radius) + " " + PureUnit(kind));
+      row.push_back(IdList(layout, geom::mask_indices(a.worst_mask, n)));
+      row.push_back(!a.required_thrust_N                  ? "-"
+                    : std::isfinite(*a.required_thrust_N) ? Fixed(*a.required_thrust_N)
+                                                          : "none suffices");
+      entry["after_failures"] = {
+          {"tolerate", a.tolerate},
+          {"worst_inscribed_radius", a.worst_radius},
+          {"worst_failed", Ids(layout, geom::mask_indices(a.worst_mask, n))},
+          {"sphere_covered", Optional(a.sphere_covered)},
+          {"required_thrust_N", a.required_thrust_N && std::isfinite(*a.required_thrust_N)
+                                    ? json(*a.required_thrust_N)
+                                    : json(nullptr)}};
+    } else {
+      row.insert(row.end(), {"not run (more than 24 thrusters)", "-", "-"});
+    }
+    section.table.push_back(row);
+    report["pure"][geom::pure_kind_name(kind)] = entry;
+    if (renderer) {
+      PureFigureOptions figure;
+      figure.kind = kind;
+      figure.sphere_radius = required.radius;
+      figure.view = iso;
+      figure.width_px = width;
+      figure.height_px = height;
+      const std::string file = std::string("pure-") + geom::pure_kind_name(kind) + ".png";
+      add_figure(
+          section, file, PureFigurePng(layout, figure),
+          "The " + PureTitle(kind) + " set (shaded) inside every " +
+              (kind == geom::PureKind::kTorque ? "torque at any force" : "force at any torque") +
+              " (wireframe).");
+    }
+  }
+  return section;
 }
 
 Section ReportContext::ReliabilitySection() {
@@ -409,9 +479,13 @@ int RunReport(const ReportOptions& o) {
                   height,
                   ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius};
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
-  const std::vector<Section> sections = {c.LayoutSection(), c.AuditSection(),
-                                         c.ReliabilitySection(), c.AllocatorSection(o.samples),
-                                         c.SimulationSection()};
+  std::vector<Section> sections = {c.LayoutSection(),
+                                   c.AuditSection(),
+                                   c.PureSection(),
+                                   c.ReliabilitySection(),
+                                   c.AllocatorSection(o.samples),
+                                   c.SimulationSection()};
+  std::erase_if(sections, [](const Section& s) { return s.title.empty(); });
 
   report["figures"] = figures;
   report["files"] = {"report.html", "report.md", "report.json"};

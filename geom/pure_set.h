@@ -62,9 +62,9 @@ struct PureSet {
   int facets = 0;                             // the slice's facets (non-redundant half-spaces)
   std::vector<std::vector<int>> facet_polygons;  // per facet: its vertices, counter-clockwise
                                                  // seen from outside
-  Eigen::MatrixXd facet_normals;              // 3 x facets, unit outward
-  Eigen::VectorXd facet_offsets;              // signed distances of the facet planes from 0
-  double volume = 0.0;                        // [(N·m)^3 or N^3], exact then rounded
+  Eigen::MatrixXd facet_normals;                 // 3 x facets, unit outward
+  Eigen::VectorXd facet_offsets;                 // signed distances of the facet planes from 0
+  double volume = 0.0;                           // [(N·m)^3 or N^3], exact then rounded
   bool origin_interior = false;
   double inscribed_radius = 0.0;  // largest ball about 0 inside the slice; 0 unless interior
   std::optional<double> sphere_radius;

@@ -365,11 +365,11 @@ TEST(CompareAllocators, OneRowPerAllocatorAgainstTheExactSet) {
 TEST(CompareUnderFailures, IsTheComparisonOnEachSubset) {
   const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   std::size_t calls = 0, total = 0;
-  const FailureSweep sweep = compare_under_failures(
-      layout, geom::Space::kTorque, {}, 1, 1, 16, [&](std::size_t done, std::size_t all) {
-        EXPECT_EQ(done, ++calls);
-        total = all;
-      });
+  const FailureSweep sweep = compare_under_failures(layout, geom::Space::kTorque, {}, 1, 1, 16,
+                                                    [&](std::size_t done, std::size_t all) {
+                                                      EXPECT_EQ(done, ++calls);
+                                                      total = all;
+                                                    });
   EXPECT_EQ(calls, 9u);  // none failed, then the 8 single failures
   EXPECT_EQ(total, 9u);
   EXPECT_EQ(sweep.worst.count(0), 1u);

@@ -104,7 +104,7 @@ void CheckFolderCommitUnderFaults(const std::string& command_before_out, int fil
 }
 
 TEST(Robustness, SimulationFolderSurvivesEveryInjectedFault) {
-  CheckFolderCommitUnderFaults("simulate " + kConfig3 + " --duration 20", 7);
+  CheckFolderCommitUnderFaults("simulate " + kConfig3 + " --duration 20", 8);  // with scenario.json
 }
 
 TEST(Robustness, AFolderInTheWayIsRefusedBeforeAnyChange) {
