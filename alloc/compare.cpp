@@ -84,4 +84,34 @@ Bracket required_thrust(double sphere_radius, const Bracket& radius) {
   return {over(radius.upper), over(radius.lower)};
 }
 
+PureComparison compare_pure(const geom::Layout& layout, const geom::PureSetOptions& options) {
+  PureComparison out;
+  out.set = geom::pure_set(layout, options);
+  for (const std::string& name : allocator_names()) {
+    PureComparisonRow row;
+    row.name = name;
+    if (name == "lp" || name == "direct" || name == "qp") {
+      // Each meets any attainable 6-D demand exactly (alloc/README.md), so every (0, x) of the
+      // wrench set: the pure set itself.
+      row.method = "exact (= pure set)";
+      row.reach = out.set;
+    } else if (name == "pinv") {
+      try {
+        row.reach = geom::pinv_pure_set(layout, options);
+        row.method = "exact";
+      } catch (const geom::InputError& e) {
+        row.skipped = std::string("not applicable: ") + e.what();
+      }
+    } else if (name == "rpi") {
+      row.skipped =
+          "not compared: rpi's reach of pure demands is a union over its 6-D saturation "
+          "patterns, not computed yet";
+    } else {
+      row.skipped = "not compared: enum reaches a finite set of wrenches, not a pure set";
+    }
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
 }  // namespace thrustspace::alloc

@@ -12,6 +12,7 @@
 #include "geom/attainable_set.h"
 #include "geom/effectiveness.h"
 #include "geom/layout.h"
+#include "geom/pure_set.h"
 
 namespace thrustspace::alloc {
 
@@ -79,5 +80,21 @@ FailureSweep compare_under_failures(
 // sphere / radius, bracketed [sphere / upper, sphere / lower]; +inf where no ball is proven
 // (radius 0: no thrust suffices, or none proven to).
 Bracket required_thrust(double sphere_radius, const Bracket& radius);
+
+// The allocators against the pure-torque (or pure-force) set, each given the 6-D demand (0, x):
+// lp, direct and qp reach exactly the wrench set, so exactly the pure set ("exact (= pure set)");
+// pinv reaches geom::pinv_pure_set ("exact"); rpi and enum are not compared here (the row says
+// why).
+struct PureComparisonRow {
+  std::string name;
+  std::string method;  // "exact (= pure set)", "exact", or empty when skipped
+  std::optional<geom::PureSet> reach;
+  std::string skipped;
+};
+struct PureComparison {
+  geom::PureSet set;                    // the exact pure set (geom::pure_set)
+  std::vector<PureComparisonRow> rows;  // one per allocator_names(), in that order
+};
+PureComparison compare_pure(const geom::Layout& layout, const geom::PureSetOptions& options);
 
 }  // namespace thrustspace::alloc

@@ -14,6 +14,7 @@
 #include "cli/layout_options.h"
 #include "cli/present/allocators.h"
 #include "cli/present/plots.h"
+#include "cli/present/pure.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -115,7 +116,74 @@ struct CompareOptions {
   int sweep_samples = 40;
   std::string plot;
   bool json = false;
+  std::optional<std::string> pure;
+  bool other_given = false;  // --space, --max-failures, --tolerate or --plot (not with --pure)
 };
+
+// compare --pure: the allocators with 6-D demands (0, x) against the exact pure set.
+void RunComparePure(const CompareOptions& o, const geom::Layout& layout) {
+  if (o.other_given) {
+    throw geom::InputError("--pure", "",
+                           "no --space, --max-failures, --tolerate or --plot beside it (audit "
+                           "--pure sweeps failures)",
+                           "one of them");
+  }
+  geom::PureSetOptions options;
+  options.kind = geom::parse_pure_kind(*o.pure, "--pure");
+  options.failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
+  options.sphere_radius = sphere.radius;
+  const alloc::PureComparison c = alloc::compare_pure(layout, options);
+  const double whole = c.set.status == geom::PureStatus::kFull ? c.set.volume : 0.0;
+  json rows = json::array();
+  for (const alloc::PureComparisonRow& row : c.rows) {
+    json item = {{"name", row.name}, {"method", row.reach ? json(row.method) : json(nullptr)}};
+    if (row.reach) {
+      item["status"] = geom::pure_status_name(row.reach->status);
+      item["volume"] = row.reach->volume;
+      item["volume_ratio"] = whole > 0.0 ? json(row.reach->volume / whole) : json(nullptr);
+      item["inscribed_radius"] = row.reach->inscribed_radius;
+      item["sphere_covered"] = Optional(row.reach->sphere_covered);
+    } else {
+      item["note"] = row.skipped;
+    }
+    rows.push_back(item);
+  }
+  const json out = {{"name", layout.name},
+                    {"pure", geom::pure_kind_name(options.kind)},
+                    {"failed", Ids(layout, c.set.failed)},
+                    {"pure_set", PureSetJson(layout, c.set, sphere.source, false)},
+                    {"allocators", rows}};
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const char* unit = PureUnit(options.kind);
+  std::printf("allocators on %s, %s with 6-D demands (failed: %s): %s\n", layout.name.c_str(),
+              PureTitle(options.kind).c_str(), IdList(layout, c.set.failed).c_str(),
+              PureSummary(c.set).c_str());
+  std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
+  for (const alloc::PureComparisonRow& row : c.rows) {
+    if (!row.reach) {
+      std::printf("  %-7s  %s\n", row.name.c_str(), row.skipped.c_str());
+      continue;
+    }
+    const geom::PureSet& r = *row.reach;
+    char ratio[32] = "-";
+    if (whole > 0.0) std::snprintf(ratio, sizeof ratio, "%.4f", r.volume / whole);
+    std::printf("  %-7s %14.6g %8s %12.6g  %s", row.name.c_str(), r.volume, ratio,
+                r.inscribed_radius, row.method.c_str());
+    if (r.status != geom::PureStatus::kFull) {
+      std::printf(" (%s)",
+                  r.status == geom::PureStatus::kEmpty ? "reaches nothing" : "flat: no interior");
+    }
+    if (r.sphere_covered) {
+      std::printf("; sphere %g %s %s", *r.sphere_radius, unit,
+                  *r.sphere_covered ? "covered" : "NOT covered");
+    }
+    std::printf("\n");
+  }
+}
 
 // The comparison as text: the table of allocators, each with its required thrust after any
 // `tolerate` failures when a sphere is set.
@@ -174,6 +242,10 @@ void PrintComparison(const geom::Layout& layout, geom::Space space, const std::v
 
 void RunCompare(const CompareOptions& o) {
   const geom::Layout layout = o.layout.Load();
+  if (o.pure) {
+    RunComparePure(o, layout);
+    return;
+  }
   const geom::Space space = geom::parse_space(o.space, "--space");
   const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
   std::unique_ptr<AtomicFile> plot;
@@ -296,8 +368,14 @@ void AddCompareCommand(CLI::App& app) {
           "--sweep-samples", o->sweep_samples,
           "demands per failure subset in the sweep, as --samples (default 40, 8 to 100000)")
       ->check(CLI::Range(8, 100000));
+  AddPureOption(command, o->pure);
   AddJsonFlag(command, o->json);
-  command->callback([o] { RunCompare(*o); });
+  command->callback([o, command] {
+    for (const char* flag : {"--space", "--max-failures", "--tolerate", "--plot"}) {
+      o->other_given = o->other_given || command->get_option(flag)->count() > 0;
+    }
+    RunCompare(*o);
+  });
 }
 
 }  // namespace thrustspace::cli

@@ -339,6 +339,53 @@ void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& 
   FromVertices(points, out);
 }
 
+enum class Found { kFull, kEmpty, kFlat };
+
+// The polytope { x : a . x <= b for each (a, b) in `half_spaces` } into `out` when it has an
+// interior (kFull); kEmpty (status set) when the half-spaces share no point; kFlat (nothing set)
+// when they meet in a flat set only. Duality about a point strictly inside (0 when it is, else the
+// LP's deepest point): a facet for each hull vertex of the dual points a / (b - a . x0), a vertex
+// for each hull face.
+Found FromHalfSpaces(const std::map<RationalPoint, mpq_class>& half_spaces, PureSet& out) {
+  std::vector<RationalPoint> a;
+  std::vector<mpq_class> b;
+  bool origin_inside = true;
+  for (const auto& [normal, offset] : half_spaces) {
+    a.push_back(normal);
+    b.push_back(offset);
+    origin_inside = origin_inside && sgn(offset) > 0;
+  }
+  RationalPoint x0 = {0, 0, 0};
+  if (!origin_inside) {
+    const std::optional<internal::DeepestPoint> deepest = internal::deepest_point(a, b);
+    if (!deepest) throw std::logic_error("pure_set: the deepest-point LP has no solution");
+    if (sgn(deepest->t) < 0) {  // no common point (t is free below)
+      out.status = PureStatus::kEmpty;
+      out.dimension = -1;
+      if (out.sphere_radius) out.sphere_covered = false;
+      return Found::kEmpty;
+    }
+    if (sgn(deepest->t) == 0) return Found::kFlat;
+    x0 = deepest->x;
+  }
+  std::vector<RationalPoint> dual(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const mpq_class slack = b[k] - Dot(a[k], x0);  // > 0
+    for (int j = 0; j < 3; ++j) dual[k][j] = a[k][j] / slack;
+  }
+  const internal::ExactHull dual_hull = internal::exact_convex_hull(dual);
+  std::vector<RationalPoint> primal;
+  std::set<RationalPoint> seen;
+  for (const std::array<int, 3>& f : dual_hull.faces) {
+    RationalPoint y =
+        DualVertex(dual_hull.vertices[f[0]], dual_hull.vertices[f[1]], dual_hull.vertices[f[2]]);
+    for (int k = 0; k < 3; ++k) y[k] += x0[k];
+    if (seen.insert(y).second) primal.push_back(y);
+  }
+  FromVertices(primal, out);
+  return Found::kFull;
+}
+
 }  // namespace
 
 const char* pure_kind_name(PureKind kind) { return kind == PureKind::kTorque ? "torque" : "force"; }
@@ -414,50 +461,99 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
     auto [it, fresh] = tightest.emplace(h.a, h.b);
     if (!fresh && h.b < it->second) it->second = h.b;
   }
-  std::vector<RationalPoint> a;
-  std::vector<mpq_class> b;
-  bool origin_inside = true;
-  for (const auto& [normal, offset] : tightest) {
-    a.push_back(normal);
-    b.push_back(offset);
-    origin_inside = origin_inside && sgn(offset) > 0;
+  if (FromHalfSpaces(tightest, out) == Found::kFlat) {  // described in its plane, by projection
+    out.method = PureMethod::kProjection;
+    ByProjection(layout, options, out);
   }
-  // A point strictly inside: the origin when it is (the common case), else the LP's deepest.
-  RationalPoint x0 = {0, 0, 0};
-  if (!origin_inside) {
-    const std::optional<internal::DeepestPoint> deepest = internal::deepest_point(a, b);
-    if (!deepest) throw std::logic_error("pure_set: the deepest-point LP has no solution");
-    if (sgn(deepest->t) < 0) {  // no common point (t is free below)
-      out.status = PureStatus::kEmpty;
-      if (out.sphere_radius) out.sphere_covered = false;
-      return out;
-    }
-    if (sgn(deepest->t) == 0) {  // flat: described in its own plane, by projection
-      out.method = PureMethod::kProjection;
-      ByProjection(layout, options, out);
-      return out;
-    }
-    x0 = deepest->x;
+  return out;
+}
+
+PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
+  if (options.sphere_radius) {
+    require(std::isfinite(*options.sphere_radius) && *options.sphere_radius > 0.0, layout.source,
+            "PureSetOptions::sphere_radius", "a radius > 0", *options.sphere_radius);
   }
-  // Duality about x0: the slice { x0 + y : a_k . y <= b_k - a_k . x0 } has a facet for each hull
-  // vertex of the dual points a_k / (b_k - a_k . x0), and a vertex for each hull face.
-  std::vector<RationalPoint> dual(a.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    const mpq_class slack = b[k] - Dot(a[k], x0);  // > 0
-    for (int j = 0; j < 3; ++j) dual[k][j] = a[k][j] / slack;
-  }
-  const internal::ExactHull dual_hull = internal::exact_convex_hull(dual);
-  std::vector<RationalPoint> primal;
-  {
-    std::set<RationalPoint> seen;
-    for (const std::array<int, 3>& f : dual_hull.faces) {
-      RationalPoint y =
-          DualVertex(dual_hull.vertices[f[0]], dual_hull.vertices[f[1]], dual_hull.vertices[f[2]]);
-      for (int k = 0; k < 3; ++k) y[k] += x0[k];
-      if (seen.insert(y).second) primal.push_back(y);
+  const internal::RationalMatrix all = internal::exact_effectiveness(layout, Space::kWrench);
+  std::vector<int> live;
+  for (int j = 0; j < all.cols; ++j) {
+    if (std::find(options.failed.begin(), options.failed.end(), j) == options.failed.end()) {
+      live.push_back(j);
     }
   }
-  FromVertices(primal, out);
+  const int n = static_cast<int>(live.size());
+  std::vector<std::vector<mpq_class>> b(6, std::vector<mpq_class>(n));
+  internal::RationalMatrix live_matrix(6, n);
+  for (int r = 0; r < 6; ++r) {
+    for (int j = 0; j < n; ++j) {
+      b[r][j] = mpq_class(all(r, live[j]).mpq());
+      live_matrix(r, j) = all(r, live[j]);
+    }
+  }
+  const int rank = internal::rank(live_matrix);
+  require(rank == 6, layout.source, "thrusters",
+          "live wrench columns of rank 6 for the pseudo-inverse's pure reach (B+ = B^T (B B^T)^-1)",
+          rank);
+  // M = B B^T, then its inverse by Gauss-Jordan, exactly.
+  std::vector<std::vector<mpq_class>> m(6, std::vector<mpq_class>(12));
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) {
+      for (int j = 0; j < n; ++j) m[r][c] += b[r][j] * b[c][j];
+    }
+    m[r][6 + r] = 1;
+  }
+  for (int col = 0; col < 6; ++col) {
+    int pivot = col;
+    while (sgn(m[pivot][col]) == 0) ++pivot;  // B B^T is positive definite: a pivot exists
+    std::swap(m[pivot], m[col]);
+    const mpq_class inverse = 1 / m[col][col];
+    for (mpq_class& v : m[col]) v *= inverse;
+    for (int r = 0; r < 6; ++r) {
+      if (r == col || sgn(m[r][col]) == 0) continue;
+      const mpq_class f = m[r][col];
+      for (int c = 0; c < 12; ++c) m[r][c] -= f * m[col][c];
+    }
+  }
+  // Row i of B+ restricted to the kept coordinates: u_i = a_i . x for the demand (0, x).
+  const int first = options.kind == PureKind::kTorque ? 3 : 0;
+  PureSet out;
+  out.kind = options.kind;
+  out.failed = options.failed;
+  std::sort(out.failed.begin(), out.failed.end());
+  out.wrench_rank = rank;
+  out.method = PureMethod::kFacets;
+  out.sphere_radius = options.sphere_radius;
+  std::map<RationalPoint, mpq_class> tightest;
+  for (int i = 0; i < n; ++i) {
+    RationalPoint a = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      for (int r = 0; r < 6; ++r) a[k] += b[r][i] * m[r][6 + first + k];
+    }
+    const Thruster& t = layout.thrusters[live[i]];
+    const mpq_class low(t.min_thrust_N), high(t.max_thrust_N);
+    if (IsZero(a)) {
+      if (sgn(low) > 0 || sgn(high) < 0) {  // u_i = 0 for every pure demand, outside its bounds
+        out.status = PureStatus::kEmpty;
+        if (out.sphere_radius) out.sphere_covered = false;
+        return out;
+      }
+      continue;
+    }
+    const RationalPoint p = Primitive(a);
+    int k = 0;
+    while (sgn(a[k]) == 0) ++k;
+    const mpq_class scale = p[k] / a[k];  // > 0
+    for (const auto& [normal, offset] :
+         {std::pair{p, mpq_class(high * scale)},
+          std::pair{RationalPoint{-p[0], -p[1], -p[2]}, mpq_class(-low * scale)}}) {
+      auto [it, fresh] = tightest.emplace(normal, offset);
+      if (!fresh && offset < it->second) it->second = offset;
+    }
+  }
+  if (FromHalfSpaces(tightest, out) == Found::kFlat) {
+    out.status = PureStatus::kFlat;
+    out.dimension = -1;  // flat; its dimension is not computed
+    if (out.sphere_radius) out.sphere_covered = false;
+  }
   return out;
 }
 

@@ -77,6 +77,14 @@ const char* pure_method_name(PureMethod method);  // "facets of W", "projection"
 // index out of range, a sphere radius that is not finite and > 0, or kFacets on a flat W.
 PureSet pure_set(const Layout& layout, const PureSetOptions& options = {});
 
+// What the pseudo-inverse allocator reaches with a pure demand (0, x) (zero force, torque x; or
+// the force case): { x : min_i <= (B+ (0, x))_i <= max_i }, B+ = B^T (B B^T)^-1 of the live wrench
+// columns, exact (B+ in rationals). A subset of the pure set. kFlat with dimension -1 when it has
+// no interior (e.g. one-sided thrusters, whose pseudo-inverse commands go negative). Throws
+// InputError when the live wrench columns have rank below 6 (then pinv misses pure demands
+// outside its range).
+PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options);
+
 // The pure set under every failure subset of at most `max_failures` thrusters (all 2^n when
 // unset; at most geom::kMaxAuditThrusters thrusters), at the layout's thrust and at unit common
 // max thrust (geom::unit_thrust_layout) for the sizing: the required thrust is the sphere over

@@ -10,6 +10,8 @@
 
 #include <random>
 
+#include "alloc/allocator.h"
+#include "alloc/compare.h"
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
 #include "geom/halfspace_volume.h"
@@ -261,6 +263,65 @@ TEST(PureAudit, RowsAreTheSubsetsAndTheRequiredThrustCovers) {
   EXPECT_EQ(*one.required_thrust_N, HUGE_VAL);
   options.tolerate = 2;  // beyond max_failures
   EXPECT_THROW(pure_audit(layout, options), InputError);
+}
+
+// compare --pure's claims, checked by allocating: lp, direct and qp meet 6-D demands (0, x) for
+// points x of the pure set (zero force to round-off); pinv meets them inside its exact reach and
+// leaves its bounds just outside it.
+TEST(ComparePure, AllocatorsMeetPureDemandsWhereClaimed) {
+  const Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
+  const alloc::PureComparison c = alloc::compare_pure(spheres, {PureKind::kTorque});
+  const alloc::AllocationProblem problem = alloc::allocation_problem(spheres, Space::kWrench);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const alloc::PureComparisonRow& row : c.rows) {
+    if (row.method != "exact (= pure set)") continue;
+    SCOPED_TRACE(row.name);
+    const std::unique_ptr<alloc::Allocator> allocator = alloc::make_allocator(row.name, problem);
+    for (int k = 0; k < 50; ++k) {
+      // A random point of the set: a convex combination of its vertices, pulled in slightly.
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(c.set.vertices.cols());
+      for (int v = 0; v < w.size(); ++v) w[v] = unit(rng);
+      const Eigen::Vector3d x = 0.999 * c.set.vertices * (w / w.sum());
+      Eigen::VectorXd demand = Eigen::VectorXd::Zero(6);
+      demand.tail<3>() = x;
+      const alloc::Allocation a = allocator->allocate(demand);
+      EXPECT_EQ(a.status, alloc::AllocationStatus::kExact) << x.transpose();
+      EXPECT_LT(a.residual.head<3>().norm(), 1e-9);  // no parasitic force
+    }
+  }
+  // pinv on two-sided jets (whose pseudo-inverse reach has an interior).
+  Layout two_sided;
+  two_sided.source = "two-sided";
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < 8; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.r_TB_B_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t.u_T_B = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    t.max_thrust_N = 1.0;
+    t.min_thrust_N = -0.5;
+    two_sided.thrusters.push_back(t);
+  }
+  const PureSet reach = pinv_pure_set(two_sided, {PureKind::kTorque});
+  ASSERT_EQ(reach.status, PureStatus::kFull);
+  const PureSet whole = pure_set(two_sided, {PureKind::kTorque});
+  EXPECT_LE(reach.volume, whole.volume);
+  const std::unique_ptr<alloc::Allocator> pinv =
+      alloc::make_allocator("pinv", alloc::allocation_problem(two_sided, Space::kWrench));
+  for (int v = 0; v < reach.vertices.cols(); ++v) {
+    Eigen::VectorXd demand = Eigen::VectorXd::Zero(6);
+    demand.tail<3>() = 0.999 * reach.vertices.col(v);
+    EXPECT_EQ(pinv->allocate(demand).status, alloc::AllocationStatus::kExact) << v;
+    demand.tail<3>() = 1.001 * reach.vertices.col(v);
+    EXPECT_NE(pinv->allocate(demand).status, alloc::AllocationStatus::kExact) << v;
+  }
+  // SPHERES' one-sided pairs: pinv's commands for any pure torque go negative; it has no interior.
+  const PureSet flat = pinv_pure_set(spheres, {PureKind::kTorque});
+  EXPECT_EQ(flat.status, PureStatus::kFlat);
+  // The example bus's wrench matrix has rank 5: pinv's pure reach is refused, named.
+  EXPECT_THROW(pinv_pure_set(thrustspace::testing::LoadLayout("example-bus-geometric.json"), {}),
+               InputError);
 }
 
 }  // namespace

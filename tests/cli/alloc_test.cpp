@@ -116,6 +116,38 @@ TEST(CompareCommand, NoRatioAboveOneNoRadiusAboveTheAms) {
   }
 }
 
+// compare --pure: lp, direct and qp reach the whole pure set, pinv its exact part, rpi and enum
+// say why they are not compared.
+TEST(CompareCommand, PureTorqueWithSixDimensionalDemands) {
+  const TempDir dir;
+  const CliResult r =
+      RunIn(dir, "compare '" + LayoutPath("spheres.json") + "' --pure torque --sphere 0.02 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json c = json::parse(r.out);
+  EXPECT_EQ(c["pure"], "torque");
+  EXPECT_EQ(c["pure_set"]["status"], "full");
+  ASSERT_EQ(c["allocators"].size(), 6u);
+  for (const json& a : c["allocators"]) {
+    SCOPED_TRACE(a.dump());
+    if (a["name"] == "lp" || a["name"] == "direct" || a["name"] == "qp") {
+      EXPECT_EQ(a["method"], "exact (= pure set)");
+      EXPECT_EQ(a["volume_ratio"], 1.0);
+      EXPECT_EQ(a["sphere_covered"], true);
+    } else if (a["name"] == "pinv") {
+      EXPECT_EQ(a["method"], "exact");
+      EXPECT_EQ(a["status"], "flat");  // one-sided pairs: pinv's commands go negative
+      EXPECT_EQ(a["sphere_covered"], false);
+    } else {
+      EXPECT_EQ(a["method"], nullptr);
+      EXPECT_THAT(a["note"].get<std::string>(), HasSubstr("not compared"));
+    }
+  }
+  const CliResult bad =
+      RunIn(dir, "compare '" + LayoutPath("spheres.json") + "' --pure torque --max-failures 1");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_THAT(bad.err, HasSubstr("audit --pure sweeps failures"));
+}
+
 TEST(CompareCommand, QpIsExactOnIllConditionedArms) {
   // Arms (1,0,0), (0,1,0), (0,0,0.01) m, two-sided [-1, 1] N: the AMS is 2 x 2 x 0.02 N·m.
   const TempDir dir;
