@@ -23,7 +23,7 @@ struct RenderOptions {
   std::optional<double> sphere;
   std::string space = "torque";
   std::optional<std::string> pure;
-  bool space_given = false;
+  std::optional<std::string> coupling;
   std::string view = "iso";
   std::string size = kDefaultFigureSize;
   bool json = false;
@@ -66,12 +66,49 @@ void AddRenderCommands(CLI::App& app) {
   AddSphereOption(render, o->sphere);
   AddSpaceOption(render, o->space, /*three_d=*/true);
   AddPureOption(render, o->pure);
+  render
+      ->add_option("--coupling", o->coupling,
+                   "'torque' or 'force': the coupling figure instead, the least parasitic force "
+                   "(torque) that a torque (force) demand of the --sphere magnitude costs, by "
+                   "direction (default magnitude: the mission's required torque or force)")
+      ->check(CLI::IsMember({"torque", "force"}));
   render->callback([o, render] {
     const auto [w, h] = ParseSize(o->size, "--size");
     const render::View3d view = ParseView(o->view, "--view");
     const geom::Layout layout = o->layout.Load();
+    if (o->coupling) {
+      if (o->pure || render->get_option("--space")->count() > 0 || o->allocator) {
+        throw geom::InputError("--coupling", "", "no --pure, --space or --allocator beside it",
+                               "one of them");
+      }
+      const geom::PureKind kind = geom::parse_pure_kind(*o->coupling, "--coupling");
+      const std::optional<double> magnitude = ResolvePureSphere(o->sphere, layout, kind).radius;
+      if (!magnitude) {
+        throw geom::InputError("--coupling", "",
+                               std::string("a demand magnitude: --sphere R or ") +
+                                   (kind == geom::PureKind::kTorque ? "mission.required_torque_Nm"
+                                                                    : "mission.required_force_N"),
+                               "none");
+      }
+      const std::vector<int> failed = geom::thruster_indices(layout, o->fail, "--fail");
+      CouplingSummary summary;
+      const std::string png =
+          CouplingFigurePng(layout, kind, failed, *magnitude, view, w, h, summary);
+      nlohmann::json ids = nlohmann::json::array();
+      for (int i : failed) ids.push_back(layout.thrusters[i].id);
+      Write(*o, layout, "render", png, w, h,
+            {{"coupling", *o->coupling},
+             {"failed", ids},
+             {"magnitude", *magnitude},
+             {"directions", summary.directions},
+             {"free_directions", summary.free},
+             {"unreachable_directions", summary.unreachable},
+             {"boundary_directions", summary.boundary},
+             {"largest_parasitic", summary.largest}});
+      return;
+    }
     if (o->pure) {
-      if (render->get_option("--space")->count() > 0 || o->allocator) {
+      if (render->get_option("--space")->count() > 0 || o->allocator) {  // --pure
         throw geom::InputError("--pure", "", "no --space or --allocator beside it", "one of them");
       }
       PureFigureOptions options;

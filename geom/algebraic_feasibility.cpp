@@ -156,6 +156,7 @@ std::optional<DeepestPoint> deepest_point(const std::vector<RationalPoint>& a,
 
 std::optional<RationalPoint> slice_support_point(const std::vector<mpq_class>& keep,
                                                  const std::vector<mpq_class>& zero,
+                                                 const RationalPoint& rhs,
                                                  const std::vector<mpq_class>& lower,
                                                  const std::vector<mpq_class>& upper,
                                                  const RationalPoint& c) {
@@ -174,7 +175,7 @@ std::optional<RationalPoint> slice_support_point(const std::vector<mpq_class>& k
   }
   for (int r = 0; r < 3; ++r) {
     lp.set_r(r, CGAL::EQUAL);
-    lp.set_b(r, Rational(0));
+    lp.set_b(r, Rational(rhs[r].get_mpq_t()));
   }
   CGAL::Quadratic_program_options options;
   options.set_pricing_strategy(CGAL::QP_DANTZIG);  // deterministic (see PositiveNullVector)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -250,11 +251,12 @@ void Flat(const std::vector<RationalPoint>& p, const Support& support, PureSet& 
   }
 }
 
-// The slice as the image of the zero-force (zero-torque) commands, { keep u : zero u = 0, u in
-// its bounds }, found by exact LPs: extreme points until four are affinely independent, then
-// every hull facet's normal asked until no LP reaches beyond a facet (each facet then supports
-// the slice, so the hull is the slice). For any rank of W.
-void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& out) {
+// The slice as the image of the zero-force (with `target`: the given-force) (zero-torque) commands,
+// { keep u : zero u = 0, u in its bounds }, found by exact LPs: extreme points until four are
+// affinely independent, then every hull facet's normal asked until no LP reaches beyond a facet
+// (each facet then supports the slice, so the hull is the slice). For any rank of W.
+void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& out,
+                  const RationalPoint& target = {0, 0, 0}) {
   const internal::RationalMatrix w = internal::exact_effectiveness(layout, Space::kWrench);
   const int n = w.cols;
   const int first = options.kind == PureKind::kTorque ? 3 : 0, other = 3 - first;
@@ -273,7 +275,7 @@ void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& 
     upper[j] = failed ? 0.0 : layout.thrusters[j].max_thrust_N;
   }
   const auto support = [&](const RationalPoint& c) {
-    return internal::slice_support_point(keep, zero, lower, upper, c);
+    return internal::slice_support_point(keep, zero, target, lower, upper, c);
   };
   const std::optional<RationalPoint> start = support({0, 0, 0});
   if (!start) {
@@ -553,6 +555,136 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
     out.status = PureStatus::kFlat;
     out.dimension = -1;  // flat; its dimension is not computed
     if (out.sphere_radius) out.sphere_covered = false;
+  }
+  return out;
+}
+
+namespace {
+
+// The distance from 0 to a full 3-D polytope given by its facets (unit normals, offsets) and
+// facet polygons: 0 inside, else the nearest point of the nearest facet polygon.
+double DistanceFromOrigin(const PureSet& p) {
+  if (p.origin_interior) return 0.0;
+  bool inside = true;
+  for (int f = 0; f < p.facets; ++f) inside = inside && p.facet_offsets[f] >= 0.0;
+  if (inside) return 0.0;  // on the boundary
+  double best = HUGE_VAL;
+  for (int f = 0; f < p.facets; ++f) {
+    if (p.facet_offsets[f] >= 0.0) continue;  // 0 is on the inner side of this facet
+    const Eigen::Vector3d n = p.facet_normals.col(f);
+    const Eigen::Vector3d foot = p.facet_offsets[f] * n;  // 0 projected onto the plane
+    const std::vector<int>& polygon = p.facet_polygons[f];
+    bool within = true;
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const Eigen::Vector3d a = p.vertices.col(polygon[k]);
+      const Eigen::Vector3d b = p.vertices.col(polygon[(k + 1) % polygon.size()]);
+      within = within && (b - a).cross(foot - a).dot(n) >= 0.0;
+      // The nearest point of the edge.
+      const Eigen::Vector3d e = b - a;
+      const double t = std::clamp(-a.dot(e) / e.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (a + t * e).norm());
+    }
+    if (within) best = std::min(best, std::abs(p.facet_offsets[f]));
+  }
+  return best;
+}
+
+// The distance from 0 to a flat slice: its point, its segment or its polygon (in its plane).
+double FlatDistanceFromOrigin(const PureSet& p) {
+  const auto segment = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d e = b - a;
+    const double t =
+        e.squaredNorm() > 0.0 ? std::clamp(-a.dot(e) / e.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * e).norm();
+  };
+  const Eigen::Index v = p.vertices.cols();
+  if (v == 1) return p.vertices.col(0).norm();
+  if (v == 2) return segment(p.vertices.col(0), p.vertices.col(1));
+  const Eigen::Vector3d n = p.plane_normal;
+  const Eigen::Vector3d foot = n.dot(p.vertices.col(0)) * n;
+  bool within = true;
+  double best = HUGE_VAL;
+  for (Eigen::Index k = 0; k < v; ++k) {
+    const Eigen::Vector3d a = p.vertices.col(k), b = p.vertices.col((k + 1) % v);
+    within = within && (b - a).cross(foot - a).dot(n) >= 0.0;
+    best = std::min(best, segment(a, b));
+  }
+  return within ? foot.norm() : best;
+}
+
+}  // namespace
+
+std::vector<double> least_parasitic(const Layout& layout, PureKind kind,
+                                    const std::vector<int>& failed, double magnitude,
+                                    const std::vector<Eigen::Vector3d>& directions) {
+  require(std::isfinite(magnitude) && magnitude > 0.0, layout.source, "least_parasitic(magnitude)",
+          "a magnitude > 0", magnitude);
+  AttainableSetOptions wrench;
+  wrench.space = Space::kWrench;
+  wrench.failed = failed;
+  wrench.vertices = false;
+  const internal::ExactAttainableSet w = internal::exact_attainable_set(layout, wrench);
+  if (w.dimension < 6) {
+    // W is flat: each { y : (y, x) in W } by projection (exact LPs), then its distance from 0.
+    PureSetOptions other;
+    other.kind = kind == PureKind::kTorque ? PureKind::kForce : PureKind::kTorque;
+    other.failed = failed;
+    std::vector<double> out;
+    for (const Eigen::Vector3d& d : directions) {
+      const Eigen::Vector3d target = magnitude * d;
+      PureSet q;
+      ByProjection(layout, other, q,
+                   {mpq_class(target[0]), mpq_class(target[1]), mpq_class(target[2])});
+      out.push_back(q.status == PureStatus::kEmpty  ? HUGE_VAL
+                    : q.status == PureStatus::kFull ? DistanceFromOrigin(q)
+                                                    : FlatDistanceFromOrigin(q));
+    }
+    return out;
+  }
+  // Fixing the kept part x = magnitude d leaves { y : n_y . y <= h - n_x . x } for the other part.
+  const int fixed = kind == PureKind::kTorque ? 3 : 0, other = 3 - fixed;
+  const mpq_class two_d(2 * w.zonotope.scale);
+  std::vector<RationalPoint> normal_fixed, normal_other;
+  std::vector<mpq_class> offset;
+  for (const internal::ExactFacet& f : w.facets) {
+    RationalPoint x, y;
+    for (int k = 0; k < 3; ++k) {
+      x[k] = mpq_class(f.normal[fixed + k]);
+      y[k] = mpq_class(f.normal[other + k]);
+    }
+    normal_fixed.push_back(x);
+    normal_other.push_back(y);
+    offset.push_back(mpq_class(f.support) / two_d);
+  }
+  std::vector<double> out;
+  out.reserve(directions.size());
+  for (const Eigen::Vector3d& d : directions) {
+    const Eigen::Vector3d target = magnitude * d;
+    const RationalPoint x = {mpq_class(target[0]), mpq_class(target[1]), mpq_class(target[2])};
+    std::map<RationalPoint, mpq_class> tightest;
+    bool empty = false;
+    for (std::size_t k = 0; k < offset.size() && !empty; ++k) {
+      const mpq_class b = offset[k] - Dot(normal_fixed[k], x);
+      if (IsZero(normal_other[k])) {
+        empty = sgn(b) < 0;
+        continue;
+      }
+      const RationalPoint p = Primitive(normal_other[k]);
+      int j = 0;
+      while (sgn(normal_other[k][j]) == 0) ++j;
+      const mpq_class bb = b * (p[j] / normal_other[k][j]);
+      auto [it, fresh] = tightest.emplace(p, bb);
+      if (!fresh && bb < it->second) it->second = bb;
+    }
+    if (empty) {
+      out.push_back(HUGE_VAL);
+      continue;
+    }
+    PureSet q;
+    const Found found = FromHalfSpaces(tightest, q);
+    out.push_back(found == Found::kEmpty  ? HUGE_VAL
+                  : found == Found::kFlat ? std::numeric_limits<double>::quiet_NaN()
+                                          : DistanceFromOrigin(q));
   }
   return out;
 }

@@ -85,6 +85,17 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options = {});
 // outside its range).
 PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options);
 
+// Coupling: for each unit direction d (of torque for PureKind::kTorque, of force for kForce) and
+// the magnitude `magnitude`, the least parasitic force (torque) any allocator must accept to
+// produce magnitude x d: min |f| over { f : (f, magnitude d) in W } (Euclidean). 0 where the pure
+// set reaches magnitude x d; +inf where no command produces it at all; NaN where that set is flat
+// (magnitude x d on the boundary of what is reachable: not computed). The set is cut exactly from
+// W's facets (rank 6 needed: InputError otherwise, as for a torque-only layout); the distance is
+// then computed in double from its exact vertices.
+std::vector<double> least_parasitic(const Layout& layout, PureKind kind,
+                                    const std::vector<int>& failed, double magnitude,
+                                    const std::vector<Eigen::Vector3d>& directions);
+
 // The pure set under every failure subset of at most `max_failures` thrusters (all 2^n when
 // unset; at most geom::kMaxAuditThrusters thrusters), at the layout's thrust and at unit common
 // max thrust (geom::unit_thrust_layout) for the sizing: the required thrust is the sphere over

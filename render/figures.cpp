@@ -162,6 +162,59 @@ Scene3d ams_scene(const AmsFigure& figure) {
   return scene;
 }
 
+Scene3d coupling_scene(const CouplingFigure& figure) {
+  Scene3d scene;
+  scene.title = figure.title;
+  scene.axes.names = figure.axis_names;
+  scene.axes.unit = "direction";
+  scene.bounds =
+      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1.05), Eigen::Vector3d::Constant(1.05));
+  double largest = 0.0;
+  bool any_zero = false, any_unreachable = false, any_unknown = false;
+  for (double v : figure.values) {
+    if (std::isnan(v)) {
+      any_unknown = true;
+    } else if (std::isinf(v)) {
+      any_unreachable = true;
+    } else if (v == 0.0) {
+      any_zero = true;
+    } else {
+      largest = std::max(largest, v);
+    }
+  }
+  const Colour zero{0.18, 0.62, 0.45, 1.0}, unreachable{0.25, 0.25, 0.25, 1.0},
+      unknown{0.80, 0.80, 0.80, 1.0};
+  const std::array<Colour, 4> bins = {Colour{0.95, 0.85, 0.25, 1.0}, Colour{0.96, 0.62, 0.18, 1.0},
+                                      Colour{0.90, 0.38, 0.15, 1.0}, Colour{0.80, 0.12, 0.12, 1.0}};
+  const auto bin_of = [&](double v) {
+    return std::min(3, static_cast<int>(std::ceil(4.0 * v / largest)) - 1);
+  };
+  Mesh3d sphere = figure.sphere;
+  sphere.smooth = true;
+  std::array<bool, 4> used{};
+  for (double v : figure.values) {
+    Colour c = std::isnan(v) ? unknown : std::isinf(v) ? unreachable : v == 0.0 ? zero : Colour{};
+    if (std::isfinite(v) && v > 0.0) {
+      const int b = std::max(0, bin_of(v));
+      c = bins[b];
+      used[b] = true;
+    }
+    sphere.vertex_colours.push_back(c);
+  }
+  scene.meshes.push_back(std::move(sphere));
+  if (any_zero) scene.legend.push_back({"0: no parasitic " + figure.value_unit + " needed", zero});
+  for (int b = 0; b < 4; ++b) {
+    if (!used[b]) continue;
+    scene.legend.push_back({"(" + geom::format_number(largest * b / 4.0, 3) + ", " +
+                                geom::format_number(largest * (b + 1) / 4.0, 3) + "] " +
+                                figure.value_unit,
+                            bins[b]});
+  }
+  if (any_unreachable) scene.legend.push_back({"not reachable at any cost", unreachable});
+  if (any_unknown) scene.legend.push_back({"on the reachable boundary (not computed)", unknown});
+  return scene;
+}
+
 Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
   Scene3d scene;
   scene.title = title;

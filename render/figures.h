@@ -43,6 +43,19 @@ Lines3d polytope_edges(const geom::AttainableSet& set, const Colour& colour, dou
 // A star-shaped surface: vertex i of `sphere` (a unit sphere) scaled by radii[i].
 Mesh3d radial_mesh(const Mesh3d& sphere, const std::vector<double>& radii, const Colour& colour);
 
+// The coupling figure: the unit sphere of demand directions, each vertex coloured by the least
+// parasitic force (or torque) that producing the demand in that direction costs: green where it
+// is 0 (the pure set reaches it), yellow to red in four equal bins up to the largest, dark grey
+// where nothing reaches that demand, light grey where it was not computed (NaN).
+struct CouplingFigure {
+  std::string title;
+  Mesh3d sphere;               // a unit sphere; its vertices are the directions
+  std::vector<double> values;  // one per vertex
+  std::string value_unit = "N";
+  std::array<std::string, 3> axis_names{"Mx", "My", "Mz"};
+};
+Scene3d coupling_scene(const CouplingFigure& figure);
+
 // Paper 1 Figs. 1-3: the body (the layout's mesh, or a box around the thrusters) with one arrow per
 // thruster along its force, labelled with its id; matrix-form layouts draw their torque columns
 // from the origin instead.

@@ -1,5 +1,6 @@
 #include "cli/present/figures.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -122,6 +123,41 @@ std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o
                      PureSummary(set);
   figure.title = title + " set - " + layout.name + failed;
   return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
+}
+
+std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
+                              const std::vector<int>& failed, double magnitude,
+                              const render::View3d& view, int width_px, int height_px,
+                              CouplingSummary& summary) {
+  const bool torque = kind == geom::PureKind::kTorque;
+  render::CouplingFigure figure;
+  figure.sphere = render::unit_sphere(3);
+  std::vector<Eigen::Vector3d> directions;
+  for (Eigen::Index i = 0; i < figure.sphere.vertices.rows(); ++i) {
+    directions.push_back(figure.sphere.vertices.row(i).transpose().normalized());
+  }
+  figure.values = geom::least_parasitic(layout, kind, failed, magnitude, directions);
+  summary = CouplingSummary{};
+  summary.directions = static_cast<int>(directions.size());
+  for (double v : figure.values) {
+    if (std::isnan(v)) {
+      ++summary.boundary;
+    } else if (std::isinf(v)) {
+      ++summary.unreachable;
+    } else if (v == 0.0) {
+      ++summary.free;
+    } else {
+      summary.largest = std::max(summary.largest, v);
+    }
+  }
+  figure.value_unit = torque ? "N" : "N·m";
+  figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
+                             : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
+  const std::string failed_text = failed.empty() ? "" : ", failed " + IdList(layout, failed);
+  figure.title = "Coupling - " + layout.name + failed_text + ": least parasitic " +
+                 (torque ? "force" : "torque") + " for " + geom::format_number(magnitude, 4) + " " +
+                 (torque ? "N·m of torque" : "N of force") + " by direction";
+  return Renderer().png(render::coupling_scene(figure), view, width_px, height_px);
 }
 
 std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,

@@ -32,10 +32,12 @@ struct DeepestPoint {
 std::optional<DeepestPoint> deepest_point(const std::vector<RationalPoint>& a,
                                           const std::vector<mpq_class>& b);
 
-// A point of { keep u : zero u = 0, lower <= u <= upper } maximising c . (keep u), by an exact
-// rational LP (keep and zero: 3 rows each of n entries, row-major); empty when no u has zero u = 0.
+// A point of { keep u : fixed u = rhs, lower <= u <= upper } maximising c . (keep u), by an exact
+// rational LP (keep and fixed: 3 rows each of n entries, row-major); empty when no u in its
+// bounds has fixed u = rhs.
 std::optional<RationalPoint> slice_support_point(const std::vector<mpq_class>& keep,
-                                                 const std::vector<mpq_class>& zero,
+                                                 const std::vector<mpq_class>& fixed,
+                                                 const RationalPoint& rhs,
                                                  const std::vector<mpq_class>& lower,
                                                  const std::vector<mpq_class>& upper,
                                                  const RationalPoint& c);

@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "alloc/allocator.h"
@@ -321,6 +322,114 @@ TEST(ComparePure, AllocatorsMeetPureDemandsWhereClaimed) {
   EXPECT_EQ(flat.status, PureStatus::kFlat);
   // The example bus's wrench matrix has rank 5: pinv's pure reach is refused, named.
   EXPECT_THROW(pinv_pure_set(thrustspace::testing::LoadLayout("example-bus-geometric.json"), {}),
+               InputError);
+}
+
+// min max_k |(B_other u)_k| s.t. B_fixed u = x, u in its bounds (GLPK): the max-norm of the least
+// parasitic part, which brackets the Euclidean one: v_inf <= v_2 <= sqrt(3) v_inf.
+std::optional<double> LpParasiticMaxNorm(const Layout& layout, PureKind kind,
+                                         const Eigen::Vector3d& x) {
+  const Eigen::MatrixXd w = effectiveness_matrix(layout, Space::kWrench);
+  const int fixed = kind == PureKind::kTorque ? 3 : 0, other = 3 - fixed;
+  const int n = layout.size();
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MIN);
+  glp_add_rows(lp, 9);
+  glp_add_cols(lp, n + 1);  // u, then s
+  for (int r = 0; r < 3; ++r) {
+    glp_set_row_bnds(lp, r + 1, GLP_FX, x[r], x[r]);
+    glp_set_row_bnds(lp, 4 + r, GLP_UP, 0.0, 0.0);  //  y_r - s <= 0
+    glp_set_row_bnds(lp, 7 + r, GLP_LO, 0.0, 0.0);  //  y_r + s >= 0
+  }
+  std::vector<int> ia{0}, ja{0};
+  std::vector<double> ar{0.0};
+  const auto put = [&](int row, int col, double v) {
+    ia.push_back(row);
+    ja.push_back(col);
+    ar.push_back(v);
+  };
+  for (int i = 0; i < n; ++i) {
+    glp_set_col_bnds(lp, i + 1, GLP_DB, layout.thrusters[i].min_thrust_N,
+                     layout.thrusters[i].max_thrust_N);
+    for (int r = 0; r < 3; ++r) {
+      put(r + 1, i + 1, w(fixed + r, i));
+      put(4 + r, i + 1, w(other + r, i));
+      put(7 + r, i + 1, w(other + r, i));
+    }
+  }
+  glp_set_col_bnds(lp, n + 1, GLP_LO, 0.0, 0.0);
+  glp_set_obj_coef(lp, n + 1, 1.0);
+  for (int r = 0; r < 3; ++r) {
+    put(4 + r, n + 1, -1.0);
+    put(7 + r, n + 1, 1.0);
+  }
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  glp_simplex(lp, &parm);
+  const int status = glp_get_status(lp);
+  const double value = glp_get_obj_val(lp);
+  glp_delete_prob(lp);
+  if (status != GLP_OPT) return std::nullopt;
+  return value;
+}
+
+// The coupling (least parasitic force per torque direction) on the rank-5 bus (projection path)
+// and on random two-sided jets (rank 6, W's facets), against the max-norm LP bracket; zero
+// exactly where the pure set reaches the demand.
+TEST(LeastParasitic, WithinTheMaxNormBracketOfAnLp) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Layout jets;
+  jets.source = "jets";
+  for (int i = 0; i < 8; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.r_TB_B_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t.u_T_B = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    t.max_thrust_N = 1.0;
+    t.min_thrust_N = i % 2 == 0 ? -1.0 : 0.0;
+    jets.thrusters.push_back(t);
+  }
+  const Layout bus = thrustspace::testing::LoadLayout("example-bus-geometric.json");
+  for (const auto& [layout, magnitude] : {std::pair<const Layout*, double>{&bus, 0.2},
+                                          std::pair<const Layout*, double>{&jets, 0.8}}) {
+    SCOPED_TRACE(layout->source);
+    std::vector<Eigen::Vector3d> directions;
+#ifdef THRUSTSPACE_SANITIZED
+    const int count = 8;  // each direction is a few dozen exact LPs
+#else
+    const int count = 40;
+#endif
+    for (int k = 0; k < count; ++k) {
+      directions.push_back(Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized());
+    }
+    directions.push_back(Eigen::Vector3d::UnitZ());
+    const std::vector<double> v =
+        least_parasitic(*layout, PureKind::kTorque, {}, magnitude, directions);
+    ASSERT_EQ(v.size(), directions.size());
+    int zeros = 0, positive = 0;
+    for (std::size_t k = 0; k < directions.size(); ++k) {
+      SCOPED_TRACE(directions[k].transpose());
+      const std::optional<double> lp =
+          LpParasiticMaxNorm(*layout, PureKind::kTorque, magnitude * directions[k]);
+      if (!lp) {
+        EXPECT_EQ(v[k], HUGE_VAL);
+        continue;
+      }
+      ASSERT_TRUE(std::isfinite(v[k]));
+      EXPECT_GE(v[k], *lp - 1e-9);
+      EXPECT_LE(v[k], std::sqrt(3.0) * *lp + 1e-9);
+      zeros += v[k] == 0.0;
+      positive += v[k] > 0.0;
+    }
+    EXPECT_GT(positive, 0);
+    if (layout == &bus) {
+      EXPECT_NEAR(v.back(), 1.0 / 3.0, 1e-12);  // pure Mz of 0.2 N·m costs 1/3 N on the bus
+    }
+  }
+  EXPECT_THROW(least_parasitic(bus, PureKind::kTorque, {}, 0.0, {Eigen::Vector3d::UnitX()}),
                InputError);
 }
 
