@@ -326,7 +326,6 @@ Section ReportContext::PureSection() {
       row.insert(row.end(), {"not run (more than 24 thrusters)", "-", "-"});
     }
     section.table.push_back(row);
-    report["pure"][geom::pure_kind_name(kind)] = entry;
     if (renderer) {
       PureFigureOptions figure;
       figure.kind = kind;
@@ -340,7 +339,24 @@ Section ReportContext::PureSection() {
           "The " + PureTitle(kind) + " set (shaded) inside every " +
               (kind == geom::PureKind::kTorque ? "torque at any force" : "force at any torque") +
               " (wireframe).");
+      if (required.radius) {
+        CouplingSummary coupling;
+        const std::string png = CouplingFigurePng(layout, kind, {}, *required.radius, iso, width,
+                                                  height, coupling, /*subdivisions=*/2);
+        const std::string name = std::string("coupling-") + geom::pure_kind_name(kind) + ".png";
+        add_figure(section, name, png,
+                   "Coupling: the least parasitic " +
+                       std::string(kind == geom::PureKind::kTorque ? "force" : "torque") +
+                       " that the required " + Fixed(*required.radius) + " " + PureUnit(kind) +
+                       " costs in each direction (" + std::to_string(coupling.directions) +
+                       " directions; largest " + Fixed(coupling.largest, 4) + ").");
+        entry["coupling"] = {{"directions", coupling.directions},
+                             {"free_directions", coupling.free},
+                             {"unreachable_directions", coupling.unreachable},
+                             {"largest_parasitic", coupling.largest}};
+      }
     }
+    report["pure"][geom::pure_kind_name(kind)] = entry;
   }
   return section;
 }

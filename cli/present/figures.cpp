@@ -128,10 +128,10 @@ std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o
 std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
                               const std::vector<int>& failed, double magnitude,
                               const render::View3d& view, int width_px, int height_px,
-                              CouplingSummary& summary) {
+                              CouplingSummary& summary, int subdivisions) {
   const bool torque = kind == geom::PureKind::kTorque;
   render::CouplingFigure figure;
-  figure.sphere = render::unit_sphere(3);
+  figure.sphere = render::unit_sphere(subdivisions);
   std::vector<Eigen::Vector3d> directions;
   for (Eigen::Index i = 0; i < figure.sphere.vertices.rows(); ++i) {
     directions.push_back(figure.sphere.vertices.row(i).transpose().normalized());

@@ -47,8 +47,9 @@ struct PureFigureOptions {
 std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& options);
 
 // The coupling figure (render/figures.h coupling_scene) for a demand of `magnitude` in every
-// direction of a 642-point sphere; `summary` gets what a reader needs beside it (the largest
-// finite cost, how many directions need none, how many cannot be reached).
+// direction of an icosphere (subdivision 3: 642 directions; 2: 162); `summary` gets what a reader
+// needs beside it (the largest finite cost, how many directions need none, how many cannot be
+// reached).
 struct CouplingSummary {
   int directions = 0;
   int free = 0;         // cost 0: the pure set reaches it
@@ -59,7 +60,7 @@ struct CouplingSummary {
 std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
                               const std::vector<int>& failed, double magnitude,
                               const render::View3d& view, int width_px, int height_px,
-                              CouplingSummary& summary);
+                              CouplingSummary& summary, int subdivisions = 3);
 
 // Paper 1 Figs. 1-3: the body with the thruster arrows and ids.
 std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,
