@@ -395,7 +395,7 @@ class OsMesaRenderer final : public Renderer3d {
       cairo_fill(cr);
       Text(cr, label.text, px.x(), px.y(), kLabelSize, Align::kCentre, true);
     }
-    Text(cr, scene.title, width / 2.0, 24, kTitleSize, Align::kCentre, true);
+    Title(cr, scene.title, width, 24);
     if (scene.legend.empty()) return;
     double text_width = 0.0;
     for (const LegendItem& item : scene.legend)

@@ -222,7 +222,7 @@ std::string line_plot_png(const LineFigure& figure) {
   const int height = figure.height_px > 0 ? figure.height_px : 70 + 250 * panels + 30;
   Canvas canvas(width, height);
   cairo_t* cr = *canvas;
-  Text(cr, figure.title, width / 2.0, 22, kTitleSize, Align::kCentre, true);
+  Title(cr, figure.title, width, 22);
 
   const double left = 92.0, right = 24.0, top = 44.0, bottom = 56.0, gap = 18.0;
   const double panel_height = (height - top - bottom - gap * (panels - 1)) / panels;
@@ -304,7 +304,7 @@ std::string raster_png(const RasterFigure& figure) {
   const int height = figure.height_px > 0 ? figure.height_px : 44 + 28 * rows + 60;
   Canvas canvas(width, height);
   cairo_t* cr = *canvas;
-  Text(cr, figure.title, width / 2.0, 22, kTitleSize, Align::kCentre, true);
+  Title(cr, figure.title, width, 22);
   const double left = 92.0, right = 24.0, top = 44.0, bottom = 56.0;
   const Box box{left, top, width - left - right, height - top - bottom};
   const Scale xs{figure.x_min, figure.x_max, box.left, box.right()};
@@ -348,7 +348,7 @@ std::string bar_chart_png(const BarFigure& figure) {
   const int width = figure.width_px, height = figure.height_px;
   Canvas canvas(width, height);
   cairo_t* cr = *canvas;
-  Text(cr, figure.title, width / 2.0, 22, kTitleSize, Align::kCentre, true);
+  Title(cr, figure.title, width, 22);
   const double left = 92.0, right = 24.0, top = 44.0, bottom = 64.0;
   const Box box{left, top, width - left - right, height - top - bottom};
   const Scale xs{0.0, static_cast<double>(figure.categories.size()), box.left, box.right()};

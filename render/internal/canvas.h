@@ -4,6 +4,8 @@
 // text anchored and aligned, PNG bytes. Implementation-only (cairo stays inside render/).
 #include <cairo.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -93,6 +95,59 @@ inline double TextWidth(cairo_t* cr, const std::string& text, double size) {
   cairo_text_extents(cr, text.c_str(), &e);
   cairo_restore(cr);
   return e.x_advance;
+}
+
+inline double BoldTextWidth(cairo_t* cr, const std::string& text, double size) {
+  cairo_save(cr);
+  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, text.c_str(), &e);
+  cairo_restore(cr);
+  return e.x_advance;
+}
+
+// A figure's title centred in the band above y = 2 * `centre_y`, never past the canvas edges:
+// at kTitleSize when it fits within `width` less 12 px margins, else shrunk (down to 12 px), else
+// wrapped at a word into two lines at 13 px (the second line breaks, ending in "...", only if a
+// single word is wider than the canvas).
+inline void Title(cairo_t* cr, const std::string& text, double width, double centre_y) {
+  const double room = width - 24.0;
+  const double full = BoldTextWidth(cr, text, kTitleSize);
+  if (full <= room) {
+    Text(cr, text, width / 2.0, centre_y, kTitleSize, Align::kCentre, true);
+    return;
+  }
+  const double shrunk = kTitleSize * room / full;
+  if (shrunk >= 12.0) {
+    Text(cr, text, width / 2.0, centre_y, shrunk, Align::kCentre, true);
+    return;
+  }
+  // Two lines: the split at a space that makes the longer line shortest.
+  const double size = 13.0;
+  std::size_t best = std::string::npos;
+  double best_width = HUGE_VAL;
+  for (std::size_t k = text.find(' '); k != std::string::npos; k = text.find(' ', k + 1)) {
+    const double w = std::max(BoldTextWidth(cr, text.substr(0, k), size),
+                              BoldTextWidth(cr, text.substr(k + 1), size));
+    if (w < best_width) best_width = w, best = k;
+  }
+  std::string first = best == std::string::npos ? text : text.substr(0, best);
+  std::string second = best == std::string::npos ? "" : text.substr(best + 1);
+  // A line still too wide loses its end to an ellipsis.
+  for (std::string* line : {&first, &second}) {
+    if (BoldTextWidth(cr, *line, size) <= room) continue;
+    while (!line->empty() && BoldTextWidth(cr, *line + "...", size) > room) {
+      // One character off the end (its UTF-8 continuation bytes, then its lead byte).
+      while (!line->empty() && (static_cast<unsigned char>(line->back()) & 0xC0) == 0x80) {
+        line->pop_back();
+      }
+      if (!line->empty()) line->pop_back();
+    }
+    *line += "...";
+  }
+  Text(cr, first, width / 2.0, centre_y - 8.0, size, Align::kCentre, true);
+  if (!second.empty()) Text(cr, second, width / 2.0, centre_y + 8.0, size, Align::kCentre, true);
 }
 
 }  // namespace thrustspace::render::internal

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "render/image.h"
+
 namespace thrustspace::render {
 namespace {
 
@@ -50,6 +52,39 @@ TEST(Plot, LinePlotIsADeterministicPngOfTheAskedSize) {
   LineFigure other = figure;
   other.panels[0].series[0].y[100] += 1.0;
   EXPECT_NE(a, line_plot_png(other));  // the data reaches the image
+}
+
+// What a reader sees of a title: inside the canvas (no dark pixel in the outer 4 columns of the
+// title band) and drawn (dark pixels in the band). Fails on a title that runs past the edges.
+void ExpectTitleInside(const std::string& png) {
+  const Image image = image_from_png(png);
+  int dark_edge = 0, dark = 0;
+  for (int y = 0; y < 44; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+      if (p[0] > 120 || p[1] > 120 || p[2] > 120) continue;
+      ++dark;
+      if (x < 4 || x >= image.width - 4) ++dark_edge;
+    }
+  }
+  EXPECT_GT(dark, 100);
+  EXPECT_EQ(dark_edge, 0);
+}
+
+TEST(Plot, LongTitlesStayInsideTheCanvas) {
+  LineFigure figure = Sine(100);
+  figure.width_px = 600;
+  for (const char* title :
+       {"Attainable torque set after the worst double failure {3,7} - ghobadi2020-config3: volume "
+        "0.1234, inscribed radius 0.0456 N·m",
+        "A much longer title than any figure of the report has, to be shrunk and then wrapped "
+        "onto a second line because no single line at the smallest size fits a 600 px canvas",
+        "Averyveryveryveryveryveryveryveryveryveryveryveryveryveryveryveryveryveryveryveryvery"
+        "veryveryveryveryveryveryveryveryveryveryveryverylongwordwithoutanyspaceatall"}) {
+    SCOPED_TRACE(title);
+    figure.title = title;
+    ExpectTitleInside(line_plot_png(figure));
+  }
 }
 
 TEST(Plot, RasterAndBarChart) {

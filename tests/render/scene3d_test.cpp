@@ -109,6 +109,32 @@ TEST(Scene3d, AmsSceneColoursTheSphereByCoverage) {
   EXPECT_THAT(scene.legend.front().text, HasSubstr("NOT covered"));
 }
 
+// A 3-D figure's long title stays inside the canvas at small sizes (it ran past both edges of
+// ams-worst-double-failure.png, worse at 600x600): no dark pixel in the outer columns of the
+// title band, and the title drawn.
+TEST(Scene3d, LongTitlesStayInsideTheCanvas) {
+  REQUIRE_RENDERER(renderer);
+  Scene3d scene = Config2FailedScene();
+  scene.title =
+      "The worst double failure {1,8} of ghobadi2020-config2 (smallest inscribed radius): its "
+      "set shaded, the nominal one as a wireframe, volume 1.234, inscribed radius 0 N·m";
+  for (const auto& [w, h] : {std::pair{600, 600}, std::pair{400, 300}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    const Image image = image_from_png(renderer->png(scene, view_named("iso"), w, h));
+    int dark = 0, dark_edge = 0;
+    for (int y = 0; y < 44; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+        if (p[0] > 120 || p[1] > 120 || p[2] > 120) continue;
+        ++dark;
+        dark_edge += x < 4 || x >= image.width - 4;
+      }
+    }
+    EXPECT_GT(dark, 100);
+    EXPECT_EQ(dark_edge, 0);
+  }
+}
+
 TEST(Scene3d, AmsFigureMatchesGoldenAndIsDeterministic) {
   REQUIRE_RENDERER(renderer);
   const Scene3d scene = Config2FailedScene();
