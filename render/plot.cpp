@@ -331,6 +331,18 @@ std::string raster_png(const RasterFigure& figure) {
   return Png(canvas);
 }
 
+// A bar's value as its label: whole numbers in full ("48620", never "4.862e+04"), others to four
+// significant digits.
+std::string BarLabel(double v) {
+  char label[32];
+  if (v == std::round(v) && std::abs(v) < 1e12) {
+    std::snprintf(label, sizeof label, "%.0f", v);
+  } else {
+    std::snprintf(label, sizeof label, "%.4g", v);
+  }
+  return label;
+}
+
 std::string bar_chart_png(const BarFigure& figure) {
   if (figure.categories.empty()) throw std::invalid_argument("a bar chart needs categories");
   double hi = 0.0, lo = 0.0;
@@ -349,32 +361,45 @@ std::string bar_chart_png(const BarFigure& figure) {
   Canvas canvas(width, height);
   cairo_t* cr = *canvas;
   Title(cr, figure.title, width, 22);
-  const double left = 92.0, right = 24.0, top = 44.0, bottom = 64.0;
+  // The legend has its own band between the title and the frame (never over the bars), always
+  // reserved so that the plot does not move with it.
+  const double left = 92.0, right = 24.0, top = 70.0, bottom = 64.0;
   const Box box{left, top, width - left - right, height - top - bottom};
-  const Scale xs{0.0, static_cast<double>(figure.categories.size()), box.left, box.right()};
-  const Scale ys{lo, hi * 1.12, box.bottom(), box.top};
-  YGrid(cr, box, ys);
   const std::size_t groups = figure.categories.size();
   const std::size_t per = std::max<std::size_t>(1, figure.series.size());
+  const double slot = box.width / static_cast<double>(groups) * 0.8 / static_cast<double>(per);
+  // Value labels wider than their bar are drawn upright (rotated); the scale leaves room above
+  // the tallest bar for the longest label either way.
+  const double label_size = kTickSize * 0.9;
+  double longest = 0.0;
+  for (const BarSeries& s : figure.series) {
+    for (double v : s.values) longest = std::max(longest, TextWidth(cr, BarLabel(v), label_size));
+  }
+  const bool upright = longest > slot * 1.05;
+  const double headroom_px = (upright ? longest : label_size) + 14.0;
+  const double top_value = lo + (hi - lo) * box.height / std::max(box.height - headroom_px, 1.0);
+  const Scale xs{0.0, static_cast<double>(groups), box.left, box.right()};
+  const Scale ys{lo, top_value, box.bottom(), box.top};
+  YGrid(cr, box, ys);
   std::vector<std::pair<std::string, Rgb>> entries;
-  std::vector<bool> dashed;
   for (std::size_t k = 0; k < figure.series.size(); ++k) {
     const Rgb c = PaletteColour(k);
-    if (!figure.series[k].name.empty()) {
-      entries.emplace_back(figure.series[k].name, c);
-      dashed.push_back(false);
-    }
+    if (!figure.series[k].name.empty()) entries.emplace_back(figure.series[k].name, c);
     for (std::size_t g = 0; g < groups; ++g) {
       const double v = figure.series[k].values[g];
-      const double slot = (xs(g + 1.0) - xs(g)) * 0.8 / per;
       const double x0 = xs(g + 0.1) + slot * k;
-      const double y0 = ys(std::max(v, 0.0)), y1 = ys(std::min(v, 0.0));
+      double y0 = ys(std::max(v, 0.0));
+      const double y1 = ys(std::min(v, 0.0));
+      if (v != 0.0 && y1 - y0 < 2.0) y0 = y1 - 2.0;  // a non-zero bar is always seen
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_rectangle(cr, x0, y0, slot * 0.92, y1 - y0);
       cairo_fill(cr);
-      char label[32];
-      std::snprintf(label, sizeof label, "%.4g", v);
-      Text(cr, label, x0 + slot * 0.46, y0 - 9, kTickSize * 0.9, Align::kCentre);
+      const std::string label = BarLabel(v);
+      if (upright) {
+        Text(cr, label, x0 + slot * 0.46, y0 - 6, label_size, Align::kLeft, false, -M_PI / 2);
+      } else {
+        Text(cr, label, x0 + slot * 0.46, y0 - 9, label_size, Align::kCentre);
+      }
     }
   }
   for (std::size_t g = 0; g < groups; ++g) {
@@ -384,7 +409,18 @@ std::string bar_chart_png(const BarFigure& figure) {
   Text(cr, figure.y_label, 22, box.top + box.height / 2, kLabelSize, Align::kCentre, false,
        -M_PI / 2);
   Text(cr, figure.x_label, left + box.width / 2, height - 18, kLabelSize, Align::kCentre);
-  Legend(cr, box, entries, dashed);
+  // The legend's entries in one row, centred in the band above the frame.
+  double row_width = 0.0;
+  for (const auto& [name, unused] : entries) row_width += 30.0 + TextWidth(cr, name, kTickSize);
+  double x = std::max(box.left, box.left + (box.width - row_width) / 2.0);
+  const double y = top - 16.0;
+  for (const auto& [name, c] : entries) {
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, x, y - 6, 14, 12);
+    cairo_fill(cr);
+    Text(cr, name, x + 19, y, kTickSize, Align::kLeft);
+    x += 30.0 + TextWidth(cr, name, kTickSize);
+  }
   return Png(canvas);
 }
 

@@ -95,11 +95,9 @@ std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary&
   f.x_label = "failed thrusters";
   f.y_label = "failure subsets";
   render::BarSeries all{"subsets", {}}, active{"active (still positively spanning)", {}};
+  // Every number of failures the audit visited, those with no active state too.
   for (std::size_t k = 0; k < s.active_states_by_failures.size(); ++k) {
-    if (k > 0 && s.subsets_by_failures[k] > 0 && s.active_states_by_failures[k] == 0 &&
-        s.active_states_by_failures[k - 1] == 0) {
-      break;  // nothing active from here on
-    }
+    if (s.subsets_by_failures[k] == 0) continue;  // beyond --max-failures: not visited
     f.categories.push_back(std::to_string(k));
     all.values.push_back(static_cast<double>(s.subsets_by_failures[k]));
     active.values.push_back(static_cast<double>(s.active_states_by_failures[k]));

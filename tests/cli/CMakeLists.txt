@@ -34,6 +34,8 @@ thrustspace_cli_tests(cli_tests
   render_test.cpp
   robustness_test.cpp
 )
+# Figures written by the CLI are decoded and checked for what a reader sees (render/image.h).
+target_link_libraries(cli_tests PRIVATE thrustspace::render)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 if(NOT THRUSTSPACE_SANITIZE)
   thrustspace_cli_tests(cli_long_tests

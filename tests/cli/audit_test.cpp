@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "render/image.h"
 #include "tests/cli/cli_run.h"
 #include "tests/test_support.h"
 
@@ -232,6 +233,31 @@ TEST(AuditCommand, PureTorqueAfterFailures) {
   const CliResult bad =
       RunIn(dir, "audit '" + LayoutPath("spheres.json") + "' --pure torque --space force");
   EXPECT_EQ(bad.exit_code, 3);
+}
+
+// The active-states chart draws every number of failures the audit visited (it stopped at the
+// first two bins without active states: configuration 1 lost 14 to 18 failures): the "subsets"
+// bars (first palette colour) counted along the row above the frame's bottom.
+TEST(AuditCommand, ActiveStatesChartDrawsEveryBin) {
+  const TempDir dir;
+  for (const auto& [file, bins] :
+       {std::pair{"ghobadi2020-config1.json", 19}, std::pair{"ghobadi2020-config3.json", 9},
+        std::pair{"spheres.json", 13}}) {
+    SCOPED_TRACE(file);
+    const std::string png = dir.File(std::string(file) + ".png");
+    ASSERT_EQ(RunIn(dir, "audit '" + LayoutPath(file) + "' --plot '" + png + "'").exit_code, 0);
+    const render::Image image = render::image_from_png(ReadBytes(png));
+    const int y = image.height - 64 - 1;
+    int runs = 0;
+    bool inside = false;
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+      const bool bar = p[0] < 8 && std::abs(p[1] - 114) < 8 && std::abs(p[2] - 178) < 8;
+      runs += bar && !inside;
+      inside = bar;
+    }
+    EXPECT_EQ(runs, bins);
+  }
 }
 
 }  // namespace

@@ -87,6 +87,55 @@ TEST(Plot, LongTitlesStayInsideTheCanvas) {
   }
 }
 
+// The number of separate runs of the first palette colour (0, 114, 178) along row y: the bars of
+// the first series that reach that row.
+int BarRuns(const Image& image, int y) {
+  int runs = 0;
+  bool inside = false;
+  for (int x = 0; x < image.width; ++x) {
+    const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+    const bool bar = std::abs(p[0] - 0) < 8 && std::abs(p[1] - 114) < 8 && std::abs(p[2] - 178) < 8;
+    runs += bar && !inside;
+    inside = bar;
+  }
+  return runs;
+}
+
+// What a reader sees of a bar chart (issue 19): every bin drawn (19 bins, the tallest last, where
+// the old legend sat), the legend in its own band (the plot area is the same with and without
+// it), whole numbers labelled in full.
+TEST(Plot, BarChartDrawsEveryBinWithTheLegendClearOfTheBars) {
+  BarFigure bars{"active states",
+                 "failures",
+                 "states",
+                 {},
+                 {BarSeries{"subsets", {}}, BarSeries{"active", {}}}};
+  for (int k = 0; k <= 18; ++k) {
+    bars.categories.push_back(std::to_string(k));
+    bars.series[0].values.push_back(1000.0 * (k + 1) * (k + 1));  // 1000 .. 361000
+    bars.series[1].values.push_back(k < 12 ? 500.0 * k : 0.0);
+  }
+  const Image with = image_from_png(bar_chart_png(bars));
+  EXPECT_EQ(BarRuns(with, with.height - 64 - 1), 19);  // just above the frame's bottom
+  BarFigure unnamed = bars;
+  for (BarSeries& s : unnamed.series) s.name.clear();
+  const Image without = image_from_png(bar_chart_png(unnamed));
+  ASSERT_EQ(with.rgb.size(), without.rgb.size());
+  const std::size_t plot_start = 3 * static_cast<std::size_t>(with.width) * 70;  // the frame's top
+  EXPECT_TRUE(
+      std::equal(with.rgb.begin() + plot_start, with.rgb.end(), without.rgb.begin() + plot_start));
+  // The tallest bar's label stays inside the frame: without a legend, the rows just above the
+  // frame are blank.
+  int dark_above = 0;
+  for (int y = 62; y < 69; ++y) {
+    for (int x = 0; x < with.width; ++x) {
+      const uint8_t* p = &without.rgb[3 * (static_cast<std::size_t>(y) * with.width + x)];
+      dark_above += p[0] < 120 && p[1] < 120 && p[2] < 120;
+    }
+  }
+  EXPECT_EQ(dark_above, 0);  // no label pokes out of the frame into the legend band
+}
+
 TEST(Plot, RasterAndBarChart) {
   RasterFigure raster{"firings",
                       "time [s]",
