@@ -159,7 +159,7 @@ int RunAms(const AmsOptions& o) {
                       {"force_scale_m",
                        set.space == geom::Space::kWrench ? json(set.force_scale_m) : json(nullptr)},
                       {"facet_count", set.facets.size()},
-                      {"vertex_count", set.vertices.cols()},
+                      {"vertex_count", Optional(geom::vertex_count(set))},
                       {"facets", facets},
                       {"vertices", Columns(set.vertices)}};
     json with_check = out;
@@ -180,7 +180,15 @@ int RunAms(const AmsOptions& o) {
             << ")\n";
   std::cout << "  dimension " << set.dimension << " of " << set.ambient_dimension << "; "
             << set.generators << " distinct generator directions; " << set.facets.size()
-            << " facets, " << set.vertices.cols() << " vertices\n";
+            << " facets, ";
+  const std::optional<long long> vertices = geom::vertex_count(set);
+  if (!vertices) {
+    std::cout << "vertices not counted (6-D, not in general position)\n";
+  } else if (set.ambient_dimension == 6) {
+    std::cout << *vertices << " vertices (not listed in 6-D)\n";
+  } else {
+    std::cout << *vertices << " vertices\n";
+  }
   if (set.dimension == set.ambient_dimension) {
     std::printf("  volume %.10g (%s)^%d\n", set.volume, unit, set.ambient_dimension);
   } else {

@@ -67,4 +67,20 @@ AttainableSet attainable_set(const Layout& layout, const AttainableSetOptions& o
   return internal::exact_attainable_set(layout, options).result;
 }
 
+std::optional<long long> vertex_count(const AttainableSet& set) {
+  if (set.ambient_dimension != 6) return static_cast<long long>(set.vertices.cols());
+  if (set.dimension != 6) return std::nullopt;
+  const auto choose = [](long long n, int k) {
+    if (k < 0 || n < k) return 0LL;
+    long long c = 1;
+    for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+    return c;
+  };
+  const long long m = set.generators;
+  if (static_cast<long long>(set.facets.size()) != 2 * choose(m, 5)) return std::nullopt;
+  long long count = 0;
+  for (int i = 0; i < 6; ++i) count += choose(m - 1, i);
+  return 2 * count;
+}
+
 }  // namespace thrustspace::geom

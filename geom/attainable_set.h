@@ -112,6 +112,11 @@ struct AttainableSet {
   std::optional<bool> sphere_covered;  // exact: sphere_radius <= inscribed radius
 };
 
+// How many vertices the set has: the listed ones in 3-D; in 6-D (where vertices are not listed)
+// 2 sum_{i<6} C(m - 1, i) for m generators in general position, recognised by its facet count
+// 2 C(m, 5) (every 5 generators span their own hyperplane); empty for a non-generic 6-D set.
+std::optional<long long> vertex_count(const AttainableSet& set);
+
 // Throws InputError for a space the layout lacks, a non-finite or non-positive force scale, or a
 // failed index out of range.
 AttainableSet attainable_set(const Layout& layout, const AttainableSetOptions& options = {});

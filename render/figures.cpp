@@ -272,14 +272,24 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
   Eigen::AlignedBox3d all;
   all.extend(Eigen::Vector3d::Zero());
   const double longest = std::max(b.colwise().norm().maxCoeff(), 1e-9);
+  // Identical columns (a pair or triple of thrusters with the same torque) draw one arrow with
+  // their ids stacked ("1,2,3"), so that no id is printed over another.
+  std::vector<bool> drawn(layout.size(), false);
   for (int i = 0; i < layout.size(); ++i) {
+    if (drawn[i]) continue;
+    std::string ids = layout.thrusters[i].id;
+    for (int j = i + 1; j < layout.size(); ++j) {
+      if (!drawn[j] && b.col(j) == b.col(i)) {
+        ids += "," + layout.thrusters[j].id;
+        drawn[j] = true;
+      }
+    }
     const Eigen::Vector3d to = b.col(i);
     if (to.norm() > 1e-12 * longest) {
       scene.meshes.push_back(arrow(Eigen::Vector3d::Zero(), to, longest / 40.0, Palette(i)));
-      scene.labels.push_back({to * 1.12, layout.thrusters[i].id, {0.1, 0.1, 0.1, 1.0}});
+      scene.labels.push_back({to * 1.12, ids, {0.1, 0.1, 0.1, 1.0}});
     } else {
-      scene.labels.push_back(
-          {Eigen::Vector3d::Zero(), layout.thrusters[i].id + " (zero)", {0.1, 0.1, 0.1, 1.0}});
+      scene.labels.push_back({Eigen::Vector3d::Zero(), ids + " (zero)", {0.1, 0.1, 0.1, 1.0}});
     }
     all.extend(to * 1.25);
   }

@@ -58,6 +58,10 @@ TEST(AmsCommand, WrenchSpaceWithForceScale) {
   EXPECT_EQ(ams["force_scale_m"], 0.1);
   EXPECT_EQ(ams["facets"].size(), 12u);
   EXPECT_EQ(ams["facets"][0]["normal"].size(), 6u);
+  // Six distinct generators in 6-D, a parallelotope: 2^6 vertices (the text said "0 vertices").
+  EXPECT_EQ(ams["vertex_count"], 64);
+  const CliResult text = RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench");
+  EXPECT_THAT(text.out, HasSubstr("12 facets, 64 vertices (not listed in 6-D)"));
 }
 
 // ams --pure (issue 18 item 4): the exact pure-torque / pure-force slices of the wrench set.

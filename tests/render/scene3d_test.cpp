@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -156,6 +158,22 @@ TEST(Scene3d, GoldenToleranceSeesARealChange) {
                        image_from_png(renderer->png(moved, View3d{}, 320, 320)));
   EXPECT_TRUE(d.same_size);
   EXPECT_GT(d.fraction_over, 5 * kGoldenFractionOver);  // well outside the golden tolerance
+}
+
+// Configuration 1's 18 thrusters have 6 distinct torque columns (three thrusters each): one arrow
+// per column, with the three ids stacked on one label, so every id is printed once and none over
+// another (it drew 6 arrows with 18 overprinted labels).
+TEST(Scene3d, MatrixLayoutStacksTheIdsOfIdenticalColumns) {
+  const geom::Layout layout = geom::load_layout(LayoutPath("ghobadi2020-config1.json"));
+  const Scene3d scene = layout_scene(layout, "config 1");
+  EXPECT_EQ(scene.labels.size(), 6u);
+  std::multiset<std::string> ids;
+  for (const Label3d& label : scene.labels) {
+    std::stringstream parts(label.text);
+    for (std::string id; std::getline(parts, id, ',');) ids.insert(id);
+  }
+  EXPECT_EQ(ids.size(), 18u);
+  for (const geom::Thruster& t : layout.thrusters) EXPECT_EQ(ids.count(t.id), 1u) << t.id;
 }
 
 TEST(Scene3d, LayoutFigureMatchesGolden) {
