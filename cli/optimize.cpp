@@ -203,7 +203,11 @@ int RunOptimize(const OptimizeOptions& o) {
     }
   }
   if (front_series.x.empty()) {
-    plot.panels[0].series = {render::Series{"no feasible layout", {0.0}, {0.0}, false, true}};
+    // No layout met the redundancy: said across the plot, with no point that would read as a
+    // perfect design at (0, 0); the reference, if any, stays.
+    std::erase_if(plot.panels[0].series, [](const render::Series& s) { return s.x.empty(); });
+    plot.panels[0].note = "no feasible layout: none of the " + std::to_string(result.evaluations) +
+                          " evaluated meets the redundancy";
   }
   folder.Add("front.png", render::line_plot_png(plot));
   folder.Add("front.json", out.dump(2) + "\n");
@@ -223,6 +227,10 @@ int RunOptimize(const OptimizeOptions& o) {
      << "| layout | redundancy | active states (by failures) | all | reliability | required thrust "
         "[N] | AMS volume at that thrust [(N·m)³] |\n"
      << "|---|---|---|---|---|---|---|\n";
+  if (result.front.empty()) {
+    md << "| (no feasible layout: none of the " << result.evaluations
+       << " evaluated meets the redundancy) | | | | | | |\n";
+  }
   for (std::size_t k = 0; k < result.front.size() && k < 5; ++k) {
     const auto& f = result.front[k];
     md << "| front-" << (k < 9 ? "0" : "") << k + 1 << " | " << f.redundancy_level << " | "
@@ -245,9 +253,15 @@ int RunOptimize(const OptimizeOptions& o) {
     return 0;
   }
   std::printf(
-      "optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, front.png, "
-      "summary.md, front-NN.json}\n",
-      result.front.size(), result.evaluations, o.out.c_str());
+      "optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, "
+      "front.png, summary.md%s}\n",
+      result.front.size(), result.evaluations, o.out.c_str(),
+      result.front.empty() ? ""
+      : result.front.size() == 1
+          ? ", front-01.json"
+          : (", front-01.json .. front-" + std::string(result.front.size() < 10 ? "0" : "") +
+             std::to_string(result.front.size()) + ".json")
+                .c_str());
   std::cout << md.str().substr(md.str().find("| layout"));
   return 0;
 }

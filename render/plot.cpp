@@ -287,6 +287,10 @@ std::string line_plot_png(const LineFigure& figure) {
       }
     }
     cairo_restore(cr);
+    if (!panel.note.empty()) {
+      Text(cr, panel.note, box.left + box.width / 2, box.top + 22, kLabelSize, Align::kCentre,
+           true);
+    }
     Legend(cr, box, entries, dashed, markers);
   }
   Text(cr, figure.x_label, left + (width - left - right) / 2, height - 18, kLabelSize,

@@ -24,6 +24,7 @@ struct Panel {
   std::vector<Series> series;
   std::optional<std::pair<double, double>> y_range;  // fixed range; automatic otherwise
   std::vector<double> y_marks;                       // horizontal reference lines (bands)
+  std::string note = "";  // written across the middle of the panel (e.g. why it holds no data)
 };
 
 struct LineFigure {

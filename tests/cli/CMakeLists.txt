@@ -6,8 +6,9 @@ function(thrustspace_cli_tests target)
   add_executable(${target} ${ARGN})
   thrustspace_module(${target})
   thrustspace_pch(${target} cli-test)
+  # thrustspace::render: figures the CLI writes are decoded and checked for what a reader sees.
   target_link_libraries(${target} PRIVATE thrustspace_test_support nlohmann_json::nlohmann_json
-    GTest::gmock GTest::gtest_main)
+    thrustspace::render GTest::gmock GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
     THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
     THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
@@ -34,8 +35,6 @@ thrustspace_cli_tests(cli_tests
   render_test.cpp
   robustness_test.cpp
 )
-# Figures written by the CLI are decoded and checked for what a reader sees (render/image.h).
-target_link_libraries(cli_tests PRIVATE thrustspace::render)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 if(NOT THRUSTSPACE_SANITIZE)
   thrustspace_cli_tests(cli_long_tests

@@ -15,6 +15,27 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
+// A budget too small for any feasible layout: the command says what it wrote (no front-NN.json
+// claimed), and the plot says "no feasible layout" in words instead of a dot at (0, 0) that reads
+// as a perfect design.
+TEST(OptimizeCommand, NoFeasibleLayoutIsSaidNotDrawn) {
+  const TempDir dir;
+  const std::string out = dir.File("opt");
+  const CliResult r =
+      RunIn(dir, "optimize --thrusters 6 --population 8 --generations 1 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("0 layouts on the front"));
+  EXPECT_THAT(r.out, HasSubstr("wrote " + out + "/{front.json, front.png, summary.md}"));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_EQ(entry.path().filename().string().rfind("front-", 0), std::string::npos);
+    ++files;
+  }
+  EXPECT_EQ(files, 3);
+  EXPECT_THAT(ReadBytes(out + "/summary.md"), HasSubstr("no feasible layout: none of the 16"));
+  EXPECT_EQ(json::parse(ReadBytes(out + "/front.json"))["front"].size(), 0u);
+}
+
 TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
   const TempDir dir;
   const std::string out = dir.File("opt");

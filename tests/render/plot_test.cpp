@@ -136,6 +136,17 @@ TEST(Plot, BarChartDrawsEveryBinWithTheLegendClearOfTheBars) {
   EXPECT_EQ(dark_above, 0);  // no label pokes out of the frame into the legend band
 }
 
+// A panel without data says why in words (optimize's "no feasible layout" was a dot at (0, 0)).
+TEST(Plot, PanelNoteIsWrittenInsteadOfData) {
+  LineFigure figure{"front", "thrust [N]", {Panel{"1 - R", {}, std::nullopt, {}}}};
+  const Image blank = image_from_png(line_plot_png(figure));
+  figure.panels[0].note = "no feasible layout";
+  const Image noted = image_from_png(line_plot_png(figure));
+  int changed = 0;
+  for (std::size_t i = 0; i < blank.rgb.size(); ++i) changed += blank.rgb[i] != noted.rgb[i];
+  EXPECT_GT(changed, 100);
+}
+
 TEST(Plot, RasterAndBarChart) {
   RasterFigure raster{"firings",
                       "time [s]",
