@@ -37,9 +37,17 @@ struct Box {
 };
 
 struct Scale {
-  double lo, hi;  // data range
-  double a, b;    // pixel range (a at lo)
-  double operator()(double v) const { return a + (v - lo) / (hi - lo) * (b - a); }
+  double lo, hi;     // data range
+  double a, b;       // pixel range (a at lo)
+  bool log = false;  // lo > 0: decades; values <= lo map to a
+  double operator()(double v) const {
+    if (log) {
+      const double t =
+          (std::log10(std::max(v, lo)) - std::log10(lo)) / (std::log10(hi) - std::log10(lo));
+      return a + t * (b - a);
+    }
+    return a + (v - lo) / (hi - lo) * (b - a);
+  }
 };
 
 std::pair<double, double> Padded(double lo, double hi) {
@@ -73,6 +81,20 @@ void XGrid(cairo_t* cr, const Box& box, const Scale& xs, bool labels) {
 // Horizontal grid lines at the y ticks, labelled left of the box.
 void YGrid(cairo_t* cr, const Box& box, const Scale& ys) {
   cairo_set_line_width(cr, 1.0);
+  if (ys.log) {  // a line and a label at every decade
+    for (int e = static_cast<int>(std::ceil(std::log10(ys.lo) - 1e-9));
+         e <= static_cast<int>(std::floor(std::log10(ys.hi) + 1e-9)); ++e) {
+      const double py = std::round(ys(std::pow(10.0, e))) + 0.5;
+      cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+      cairo_move_to(cr, box.left, py);
+      cairo_line_to(cr, box.right(), py);
+      cairo_stroke(cr);
+      char label[16];
+      std::snprintf(label, sizeof label, "1e%d", e);
+      Text(cr, e == 0 ? "1" : label, box.left - 6, py, kTickSize, Align::kRight);
+    }
+    return;
+  }
   const std::vector<double> ticks = nice_ticks(ys.lo, ys.hi, 5);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (double t : ticks) {
@@ -100,8 +122,11 @@ void Axes(cairo_t* cr, const Box& box, const Scale& xs, const Scale& ys, bool x_
   Frame(cr, box);
 }
 
+// The legend in the corner of the box that covers the fewest of `data` (pixel positions of the
+// plotted points; top right on a tie), so that it does not hide what it explains.
 void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string, Rgb>>& entries,
-            const std::vector<bool>& dashed, const std::vector<bool>& markers = {}) {
+            const std::vector<bool>& dashed, const std::vector<bool>& markers = {},
+            const std::vector<std::pair<double, double>>& data = {}) {
   if (entries.empty()) return;
   double width = 0.0;
   for (const auto& [name, unused] : entries)
@@ -109,8 +134,19 @@ void Legend(cairo_t* cr, const Box& box, const std::vector<std::pair<std::string
   const double row = 18.0;
   const double w = width + 44.0;
   const double h = row * entries.size() + 8.0;
-  const double x = box.right() - w - 8.0;
-  const double y = box.top + 8.0;
+  double x = box.right() - w - 8.0;
+  double y = box.top + 8.0;
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const auto& [cx, cy] :
+       {std::pair{box.right() - w - 8.0, box.top + 8.0}, std::pair{box.left + 8.0, box.top + 8.0},
+        std::pair{box.right() - w - 8.0, box.bottom() - h - 8.0},
+        std::pair{box.left + 8.0, box.bottom() - h - 8.0}}) {
+    std::size_t covered = 0;
+    for (const auto& [px, py] : data) {
+      covered += px >= cx - 4 && px <= cx + w + 4 && py >= cy - 4 && py <= cy + h + 4;
+    }
+    if (covered < fewest) fewest = covered, x = cx, y = cy;
+  }
   cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
   cairo_rectangle(cr, x, y, w, h);
   cairo_fill_preserve(cr);
@@ -230,7 +266,21 @@ std::string line_plot_png(const LineFigure& figure) {
     const Panel& panel = figure.panels[p];
     const Box box{left, top + p * (panel_height + gap), width - left - right, panel_height};
     double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
-    if (panel.y_range) {
+    if (panel.log_y && !panel.y_range) {
+      // Whole decades around the positive values and marks.
+      for (const Series& s : panel.series) {
+        for (double y : s.y) {
+          if (y > 0.0) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+        }
+      }
+      for (double m : panel.y_marks) {
+        if (m > 0.0) y_lo = std::min(y_lo, m), y_hi = std::max(y_hi, m);
+      }
+      if (!(y_lo <= y_hi)) y_lo = 0.1, y_hi = 1.0;
+      y_lo = std::pow(10.0, std::floor(std::log10(y_lo)));
+      y_hi = std::pow(10.0, std::ceil(std::log10(y_hi)));
+      if (y_hi <= y_lo) y_hi = 10.0 * y_lo;
+    } else if (panel.y_range) {
       y_lo = panel.y_range->first;
       y_hi = panel.y_range->second;
     } else {
@@ -242,7 +292,7 @@ std::string line_plot_png(const LineFigure& figure) {
       std::tie(y_lo, y_hi) = Padded(y_lo, y_hi);
     }
     const Scale xs{x_lo, x_hi, box.left, box.right()};
-    const Scale ys{y_lo, y_hi, box.bottom(), box.top};
+    const Scale ys{y_lo, y_hi, box.bottom(), box.top, panel.log_y && y_lo > 0.0};
     Axes(cr, box, xs, ys, p == panels - 1);
     Text(cr, panel.y_label, 22, box.top + box.height / 2, kLabelSize, Align::kCentre, false,
          -M_PI / 2);
@@ -262,9 +312,13 @@ std::string line_plot_png(const LineFigure& figure) {
     }
     std::vector<std::pair<std::string, Rgb>> entries;
     std::vector<bool> dashed, markers;
+    std::vector<std::pair<double, double>> data;  // where the points are, for the legend
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
+      const std::size_t stride = std::max<std::size_t>(1, s.x.size() / 4000);
+      for (std::size_t i = 0; i < s.x.size(); i += stride)
+        data.emplace_back(xs(s.x[i]), ys(s.y[i]));
       const Rgb c = PaletteColour(k);
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_set_line_width(cr, 1.8);
@@ -291,7 +345,7 @@ std::string line_plot_png(const LineFigure& figure) {
       Text(cr, panel.note, box.left + box.width / 2, box.top + 22, kLabelSize, Align::kCentre,
            true);
     }
-    Legend(cr, box, entries, dashed, markers);
+    Legend(cr, box, entries, dashed, markers, data);
   }
   Text(cr, figure.x_label, left + (width - left - right) / 2, height - 18, kLabelSize,
        Align::kCentre);

@@ -25,6 +25,9 @@ struct Panel {
   std::optional<std::pair<double, double>> y_range;  // fixed range; automatic otherwise
   std::vector<double> y_marks;                       // horizontal reference lines (bands)
   std::string note = "";  // written across the middle of the panel (e.g. why it holds no data)
+  // A logarithmic y axis (decades): values <= 0 sit on the bottom edge. For quantities that span
+  // decades or approach a bound (1 - R(t), an error settling into a band).
+  bool log_y = false;
 };
 
 struct LineFigure {

@@ -61,8 +61,10 @@ std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::Simul
   out.emplace_back("rates.png", render::line_plot_png(rates));
 
   render::LineFigure error{Title(r, "Attitude error"), "time [s]", {}};
+  // Log axis: the band (0.5 deg by default) and the settled error are decades below the start.
   render::Panel error_panel{
-      "error [deg]", {{"error", t, h.error_deg, false}}, std::nullopt, {r.band_deg}};
+      "error [deg] (log)", {{"error", t, h.error_deg, false}}, std::nullopt, {r.band_deg}};
+  error_panel.log_y = true;
   error.panels.push_back(error_panel);
   render::Panel torque_panel{"torque [N m]", {}, std::nullopt, {}};
   for (int k = 0; k < 3; ++k) {
@@ -108,26 +110,28 @@ std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary&
 
 std::string ReliabilityCurvePng(const std::string& layout,
                                 const reliability::LayoutReliability& r) {
-  render::Series curve{"layout R(t)", {}, {}, false};
+  // 1 - R on a log axis: R(t) itself sits squashed against 1 for any useful layout.
+  render::Series curve{"layout 1 - R(t)", {}, {}, false};
   for (const auto& [t, value] : r.curve) {
     curve.x.push_back(t);
-    curve.y.push_back(value);
+    curve.y.push_back(1.0 - value);
   }
-  render::Series single{"one thruster e^(-lambda t)", {}, {}, true};
+  render::Series single{"one thruster 1 - e^(-lambda t)", {}, {}, true};
   if (!r.thruster_reliability.empty() && r.duration_s > 0.0) {
     const double lambda =
         -std::log(*std::min_element(r.thruster_reliability.begin(), r.thruster_reliability.end())) /
         r.duration_s;
     for (double t : curve.x) {
       single.x.push_back(t);
-      single.y.push_back(std::exp(-lambda * t));
+      single.y.push_back(-std::expm1(-lambda * t));
     }
   }
   char title[160];
   std::snprintf(title, sizeof title, "Reliability over the mission - %s (R = %.6f at %.0f s, %s)",
                 layout.c_str(), r.layout_reliability, r.duration_s, r.method.c_str());
-  render::LineFigure f{
-      title, "time [s]", {render::Panel{"reliability", {curve, single}, std::nullopt, {}}}};
+  render::Panel panel{"unreliability 1 - R (log)", {curve, single}, std::nullopt, {}};
+  panel.log_y = true;
+  render::LineFigure f{title, "time [s]", {panel}};
   f.height_px = 460;
   return render::line_plot_png(f);
 }

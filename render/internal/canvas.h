@@ -21,10 +21,11 @@ struct Rgb {
   double r, g, b;
 };
 
-// Colour-blind-safe palette (Okabe-Ito), then greys.
+// Colour-blind-safe palette (Okabe-Ito) without its yellow, which a thin line or a 10 ms pulse on
+// white does not show (contrast 1.3:1; every colour here is at least 2.2:1), then black.
 inline const Rgb kPalette[] = {{0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451},
                                {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914},
-                               {0.941, 0.894, 0.259}, {0.000, 0.000, 0.000}};
+                               {0.000, 0.000, 0.000}};
 
 inline Rgb PaletteColour(std::size_t k) {
   return kPalette[k % (sizeof(kPalette) / sizeof(kPalette[0]))];

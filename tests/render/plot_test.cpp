@@ -147,6 +147,96 @@ TEST(Plot, PanelNoteIsWrittenInsteadOfData) {
   EXPECT_GT(changed, 100);
 }
 
+// The rows the first palette colour (0, 114, 178) reaches, as a share of the image height.
+double VerticalExtent(const Image& image) {
+  int top = image.height, bottom = -1;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+      if (p[0] < 8 && std::abs(p[1] - 114) < 8 && std::abs(p[2] - 178) < 8) {
+        top = std::min(top, y);
+        bottom = std::max(bottom, y);
+      }
+    }
+  }
+  return bottom < top ? 0.0 : static_cast<double>(bottom - top) / image.height;
+}
+
+// A log axis spreads a quantity over its decades (1 - R(t) from 1e-9 to 1e-3 was a flat line
+// against 0 on a linear axis).
+TEST(Plot, LogAxisSpreadsDecades) {
+  Series s{"", {}, {}, false};
+  for (int i = 1; i <= 100; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(1e-9 * std::pow(1e6, i / 100.0));
+  }
+  Series big{"", {0.0, 100.0}, {0.02, 0.04}, true};
+  LineFigure figure{"unreliability", "t", {Panel{"1 - R", {s, big}, std::nullopt, {}}}};
+  EXPECT_LT(VerticalExtent(image_from_png(line_plot_png(figure))), 0.1);
+  figure.panels[0].log_y = true;
+  EXPECT_GT(VerticalExtent(image_from_png(line_plot_png(figure))), 0.45);
+}
+
+// The legend goes where the data is not: every data pixel of the figure without a legend is still
+// a data pixel with it.
+TEST(Plot, LegendCoversNoData) {
+  Series s{"data", {}, {}, false};
+  for (int i = 0; i <= 100; ++i) {  // along the bottom, then up near the right-hand side
+    s.x.push_back(i < 80 ? i * 95.0 / 80.0 : 95.0);
+    s.y.push_back(i < 80 ? 0.0 : (i - 80) / 20.0);
+  }
+  s.x.push_back(100.0);
+  s.y.push_back(0.0);
+  LineFigure named{"legend", "x", {Panel{"y", {s}, std::nullopt, {}}}};
+  LineFigure unnamed = named;
+  unnamed.panels[0].series[0].name.clear();
+  const Image with = image_from_png(line_plot_png(named));
+  const Image without = image_from_png(line_plot_png(unnamed));
+  int hidden = 0, data = 0;
+  for (std::size_t i = 0; i + 2 < without.rgb.size(); i += 3) {
+    const auto is_data = [&](const Image& image) {
+      return image.rgb[i] < 8 && std::abs(image.rgb[i + 1] - 114) < 8 &&
+             std::abs(image.rgb[i + 2] - 178) < 8;
+    };
+    data += is_data(without);
+    hidden += is_data(without) && !is_data(with);
+  }
+  EXPECT_GT(data, 500);
+  EXPECT_EQ(hidden, 0);
+}
+
+// Every row of a firing raster is seen on white: a 10 ms pulse of each of 14 rows (every palette
+// colour twice) has a contrast ratio of at least 2.2:1 against the background (WCAG luminance;
+// the palette's yellow had 1.3:1).
+TEST(Plot, RasterRowsContrastWithWhite) {
+  RasterFigure raster{"firings", "time [s]", 0.0, 1.0, {}};
+  for (int r = 0; r < 14; ++r) {
+    raster.rows.push_back(RasterRow{std::to_string(r + 1), {{0.5, 0.51}}});
+  }
+  const Image image = image_from_png(raster_png(raster));
+  const auto linear = [](int c) {
+    const double v = c / 255.0;
+    return v <= 0.03928 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  double worst = HUGE_VAL;
+  int rows_seen = 0;
+  for (int r = 0; r < 14; ++r) {
+    const int y = 44 + 28 * r + 14;  // the middle of row r (44 px above, 28 px per row)
+    double darkest = HUGE_VAL;
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+      if (p[0] == p[1] && p[1] == p[2] && p[0] != 0) continue;  // grid, frame, text: greys
+      const double l = 0.2126 * linear(p[0]) + 0.7152 * linear(p[1]) + 0.0722 * linear(p[2]);
+      darkest = std::min(darkest, l);
+    }
+    if (darkest == HUGE_VAL) continue;
+    ++rows_seen;
+    worst = std::min(worst, 1.05 / (darkest + 0.05));
+  }
+  EXPECT_EQ(rows_seen, 14);
+  EXPECT_GE(worst, 2.2);
+}
+
 TEST(Plot, RasterAndBarChart) {
   RasterFigure raster{"firings",
                       "time [s]",
