@@ -456,4 +456,17 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
   return Bracket(name, *allocator, ams, d, 0.0, ams.volume, 0.0, RadiusDirections(samples));
 }
 
+std::optional<std::pair<Eigen::MatrixXd, Eigen::VectorXd>> pinv_halfspaces(
+    const AllocationProblem& problem) {
+  Halfspaces h;
+  if (problem.dimension() != 3 || !PinvHalfspaces(problem, h)) return std::nullopt;
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(h.size()), 3);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(h.size()));
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    a.row(static_cast<Eigen::Index>(k)) = h.Row(k).transpose();
+    b[static_cast<Eigen::Index>(k)] = h.bounds[k];
+  }
+  return std::pair{a, b};
+}
+
 }  // namespace thrustspace::alloc

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "alloc/allocator.h"
@@ -62,5 +64,11 @@ void enum_covering_radius(const AllocationProblem& problem, double sphere_radius
 // Requires the AMS to contain the origin in its interior (else all zero).
 std::vector<double> reach_radii(const Allocator& allocator, const geom::AttainableSet& ams,
                                 const std::vector<Eigen::Vector3d>& directions);
+
+// pinv's reach as half-spaces a x <= b (rows), when it is the exact polytope that allocator_reach
+// reports as "exact" (3-D, every entry of the positive null vector on one-sided thrusters); empty
+// otherwise. For drawing it as what it is (geom::halfspace_intersection_mesh).
+std::optional<std::pair<Eigen::MatrixXd, Eigen::VectorXd>> pinv_halfspaces(
+    const AllocationProblem& problem);
 
 }  // namespace thrustspace::alloc

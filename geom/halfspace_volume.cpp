@@ -72,8 +72,11 @@ FastHull fast_convex_hull(const std::vector<Eigen::Vector3d>& points) {
 }
 }  // namespace internal
 
-double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
-                                     const Eigen::Ref<const Eigen::VectorXd>& b) {
+namespace {
+
+// The hull of the half-spaces' intersection (empty faces when it is flat or too small to build).
+internal::FastHull HalfspaceHull(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                 const Eigen::Ref<const Eigen::VectorXd>& b) {
   const int k = static_cast<int>(a.rows());
   const double scale = b.cwiseAbs().maxCoeff();
   std::vector<Fast::Point_3> vertices;
@@ -83,7 +86,7 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
     std::vector<Fast::Point_3> dual;
     for (int i = 0; i < k; ++i) dual.emplace_back(a(i, 0) / b[i], a(i, 1) / b[i], a(i, 2) / b[i]);
     const internal::FastHull dual_hull = Hull(dual);
-    if (dual_hull.faces.empty()) return 0.0;  // flat dual: unbounded polytope
+    if (dual_hull.faces.empty()) return {};  // flat dual: unbounded polytope
     for (const std::array<int, 3>& face : dual_hull.faces) {
       Eigen::Matrix3d m;
       for (int row = 0; row < 3; ++row) m.row(row) = dual_hull.vertices[face[row]].transpose();
@@ -107,7 +110,7 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
       }
     }
   }
-  if (vertices.size() < 4) return 0.0;
+  if (vertices.size() < 4) return {};
   // Many plane triples meet at one vertex and give copies that differ in the last bits. CGAL's hull
   // of such clusters (inexact plane constructions) depends on the order it meets them, which
   // follows the heap layout: merge points within 1e-9 of the size on a grid (keeping the smallest
@@ -128,11 +131,27 @@ double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
   }
   std::vector<Fast::Point_3> separated;
   for (const auto& [key, p] : clusters) separated.push_back(p);
-  if (separated.size() < 4) return 0.0;
-  const internal::FastHull hull = Hull(separated);
+  if (separated.size() < 4) return {};
+  return Hull(separated);
+}
+
+}  // namespace
+
+double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                     const Eigen::Ref<const Eigen::VectorXd>& b) {
+  const internal::FastHull hull = HalfspaceHull(a, b);
   if (hull.faces.empty()) return 0.0;
   const CGAL::Gmpq six_volume = SixVolume(hull);
   return std::abs(CGAL::to_double(six_volume / 6));
+}
+
+void halfspace_intersection_mesh(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                 const Eigen::Ref<const Eigen::VectorXd>& b,
+                                 std::vector<Eigen::Vector3d>& vertices,
+                                 std::vector<std::array<int, 3>>& triangles) {
+  internal::FastHull hull = HalfspaceHull(a, b);
+  vertices = std::move(hull.vertices);
+  triangles = std::move(hull.faces);
 }
 
 }  // namespace thrustspace::geom

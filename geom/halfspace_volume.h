@@ -1,6 +1,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <vector>
 
 namespace thrustspace::geom {
 
@@ -11,5 +13,12 @@ namespace thrustspace::geom {
 // depend on the order CGAL visits them. Precondition: bounded.
 double halfspace_intersection_volume(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                      const Eigen::Ref<const Eigen::VectorXd>& b);
+
+// The same polytope's boundary (the vertices and triangles counter-clockwise seen from outside,
+// as the volume above uses them), for drawing it; empty when it is flat.
+void halfspace_intersection_mesh(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                 const Eigen::Ref<const Eigen::VectorXd>& b,
+                                 std::vector<Eigen::Vector3d>& vertices,
+                                 std::vector<std::array<int, 3>>& triangles);
 
 }  // namespace thrustspace::geom

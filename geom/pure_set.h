@@ -32,8 +32,8 @@ enum class PureMethod { kAuto, kFacets, kProjection };
 
 struct PureSetOptions {
   PureKind kind = PureKind::kTorque;
-  std::vector<int> failed;              // thruster indices that produce no thrust
-  std::optional<double> sphere_radius;  // [N·m or N] required sphere to test, > 0
+  std::vector<int> failed = {};                        // thruster indices that produce no thrust
+  std::optional<double> sphere_radius = std::nullopt;  // [N·m or N] required sphere to test, > 0
   PureMethod method = PureMethod::kAuto;
 };
 

@@ -10,6 +10,7 @@
 #include "cli/json_util.h"
 #include "cli/present/pure.h"
 #include "geom/attainable_set.h"
+#include "geom/halfspace_volume.h"
 #include "geom/input_error.h"
 #include "render/figures.h"
 
@@ -74,6 +75,32 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
                  figure.unit;
   if (o.allocator && !ams.origin_interior) {
     figure.title += " - " + *o.allocator + " reaches nothing (origin not interior)";
+  } else if (o.allocator &&
+             (*o.allocator == "lp" || *o.allocator == "direct" || *o.allocator == "qp")) {
+    // These reach exactly the whole attainable set (alloc/attainable.h "exact (= AMS)"): said,
+    // not drawn as a sample of it.
+    figure.ams_label += " = " + *o.allocator + "'s reach (exact)";
+  } else if (const auto pinv =
+                 o.allocator && *o.allocator == "pinv"
+                     ? alloc::pinv_halfspaces(alloc::allocation_problem(layout, o.space, o.failed))
+                     : std::nullopt) {
+    // pinv's exact polytope, drawn as that polytope.
+    std::vector<Eigen::Vector3d> vertices;
+    std::vector<std::array<int, 3>> triangles;
+    geom::halfspace_intersection_mesh(pinv->first, pinv->second, vertices, triangles);
+    render::Mesh3d mesh;
+    mesh.colour = render::kReachColour;
+    mesh.vertices.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+    for (std::size_t v = 0; v < vertices.size(); ++v) {
+      mesh.vertices.row(static_cast<Eigen::Index>(v)) = vertices[v].transpose();
+    }
+    mesh.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      mesh.triangles.row(static_cast<Eigen::Index>(t)) << triangles[t][0], triangles[t][1],
+          triangles[t][2];
+    }
+    figure.reach = std::move(mesh);
+    figure.reach_label = "pinv reach (exact polytope)";
   } else if (o.allocator) {
     const alloc::AllocationProblem problem = alloc::allocation_problem(layout, o.space, o.failed);
     const std::unique_ptr<alloc::Allocator> allocator =
@@ -85,7 +112,7 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
     }
     const std::vector<double> radii = alloc::reach_radii(*allocator, ams, directions);
     figure.reach = render::radial_mesh(sphere_mesh, radii, render::kReachColour);
-    figure.reach_label = std::string(allocator->name()) + " reach (" +
+    figure.reach_label = std::string(allocator->name()) + " reach, sampled (" +
                          std::to_string(directions.size()) + " directions)";
   }
   return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);

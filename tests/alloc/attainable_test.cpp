@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <map>
 #include <random>
 
 #include "alloc/compare.h"
+#include "geom/halfspace_volume.h"
 #include "geom/layout_json.h"
 #include "tests/layout_support.h"
 #include "tests/test_support.h"
@@ -403,6 +405,33 @@ TEST(CompareUnderFailures, IsTheComparisonOnEachSubset) {
   EXPECT_EQ(required_thrust(0.5, {0.0, 0.0}).upper, HUGE_VAL);
   EXPECT_EQ(required_thrust(0.5, {0.0, 0.25}).lower, 2.0);
   EXPECT_EQ(required_thrust(0.5, {0.0, 0.25}).upper, HUGE_VAL);
+}
+
+// pinv's exact polytope as the figure draws it (issue 19: it was a jagged 642-direction sample):
+// the mesh's volume is the reported one, and pinv meets the demand just inside each of its
+// vertices and not just outside.
+TEST(PinvPolytope, TheDrawnMeshIsTheExactReach) {
+  const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
+  const auto h = pinv_halfspaces(problem);
+  ASSERT_TRUE(h);
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  geom::halfspace_intersection_mesh(h->first, h->second, vertices, triangles);
+  ASSERT_GE(vertices.size(), 4u);
+  double six_volume = 0.0;
+  for (const std::array<int, 3>& t : triangles) {
+    six_volume += vertices[t[0]].dot(vertices[t[1]].cross(vertices[t[2]]));
+  }
+  const geom::AttainableSet ams = geom::attainable_set(layout, {});
+  const AllocatorReach reach = allocator_reach("pinv", problem, ams, 100);
+  EXPECT_EQ(reach.method, "exact");
+  EXPECT_NEAR(six_volume / 6.0, reach.volume, 1e-9 * reach.volume);
+  const std::unique_ptr<Allocator> pinv = make_allocator("pinv", problem);
+  for (const Eigen::Vector3d& v : vertices) {
+    EXPECT_EQ(pinv->allocate(0.999 * v).status, AllocationStatus::kExact) << v.transpose();
+    EXPECT_NE(pinv->allocate(1.001 * v).status, AllocationStatus::kExact) << v.transpose();
+  }
 }
 
 }  // namespace
