@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "alloc/sim/simulation.h"
-#include "cli/field_flags.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
@@ -388,7 +387,7 @@ Section ReportContext::ReliabilitySection() {
                              {"duration_s", r.duration_s},
                              {"mttf_s", r.mttf_s}};
   } catch (const geom::InputError& error) {
-    const std::string why = AsCommandLineError(error).what();
+    const std::string why = error.what();  // the layout's field: report has no such flag
     reliability_section.paragraphs.push_back("Skipped: " + why);
     report["reliability"] = {{"skipped", why}};
   }
@@ -464,7 +463,7 @@ Section ReportContext::SimulationSection() {
       folder.Add("simulation.csv", SimulationCsv(r));
       report["simulation"] = SimulationSummaryJson(r, {"simulation.csv"});
     } catch (const geom::InputError& error) {
-      const std::string why = AsCommandLineError(error).what();
+      const std::string why = error.what();  // the layout's field: report has no such flag
       sim_section.paragraphs.push_back("Skipped: " + why);
       report["simulation"] = {{"skipped", why}};
     }

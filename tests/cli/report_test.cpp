@@ -107,6 +107,14 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
   EXPECT_THAT(report["simulation"]["skipped"].get<std::string>(), HasSubstr("inertia"));
   EXPECT_THAT(report["reliability"]["skipped"].get<std::string>(), HasSubstr("mission.duration_s"));
   EXPECT_EQ(report["audit"]["redundancy_level"], 0);
+  // A skipped section names what to add to the layout, never a flag report does not take (it
+  // said "(or --duration)").
+  std::string md = ReadBytes(dir.File("r/report.md"));
+  for (std::size_t at = md.find("---"); at != std::string::npos; at = md.find("---")) {
+    md.erase(at, 3);  // the tables' Markdown rules
+  }
+  EXPECT_EQ(md.find("--"), std::string::npos) << md;
+  EXPECT_THAT(report.dump(), ::testing::Not(HasSubstr("(or --")));
 }
 
 // --strict: a verdict of the report not met (here the mission's redundancy level 1 of a layout
