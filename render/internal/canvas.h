@@ -88,9 +88,10 @@ inline void Text(cairo_t* cr, const std::string& text, double x, double y, doubl
   cairo_restore(cr);
 }
 
-inline double TextWidth(cairo_t* cr, const std::string& text, double size) {
+inline double TextWidth(cairo_t* cr, const std::string& text, double size, bool bold = false) {
   cairo_save(cr);
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
   cairo_text_extents(cr, text.c_str(), &e);
@@ -99,13 +100,7 @@ inline double TextWidth(cairo_t* cr, const std::string& text, double size) {
 }
 
 inline double BoldTextWidth(cairo_t* cr, const std::string& text, double size) {
-  cairo_save(cr);
-  cairo_select_font_face(cr, kFont, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
-  cairo_restore(cr);
-  return e.x_advance;
+  return TextWidth(cr, text, size, true);
 }
 
 // A figure's title centred in the band above y = 2 * `centre_y`, never past the canvas edges:

@@ -22,6 +22,21 @@
 namespace thrustspace::geom {
 namespace {
 
+// Loads the matrix, solves quietly and frees the problem: the optimum, or nullopt.
+std::optional<double> Solve(glp_prob* lp, std::vector<int>& ia, std::vector<int>& ja,
+                            std::vector<double>& ar) {
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  glp_simplex(lp, &parm);
+  const int status = glp_get_status(lp);
+  const double value = glp_get_obj_val(lp);
+  glp_delete_prob(lp);
+  if (status != GLP_OPT) return std::nullopt;
+  return value;
+}
+
 // max c . (B_keep u) s.t. B_zero u = 0, min_i <= u_i <= max_i (failed: 0); nullopt if infeasible.
 std::optional<double> LpSupport(const Layout& layout, PureKind kind, const std::vector<int>& failed,
                                 const Eigen::Vector3d& c) {
@@ -47,16 +62,7 @@ std::optional<double> LpSupport(const Layout& layout, PureKind kind, const std::
       ar.push_back(w(zero + r, i));
     }
   }
-  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  glp_simplex(lp, &parm);
-  const int status = glp_get_status(lp);
-  const double value = glp_get_obj_val(lp);
-  glp_delete_prob(lp);
-  if (status != GLP_OPT) return std::nullopt;
-  return value;
+  return Solve(lp, ia, ja, ar);
 }
 
 void CheckAgainstLp(const Layout& layout, PureKind kind, const std::vector<int>& failed) {
@@ -363,16 +369,7 @@ std::optional<double> LpParasiticMaxNorm(const Layout& layout, PureKind kind,
     put(4 + r, n + 1, -1.0);
     put(7 + r, n + 1, 1.0);
   }
-  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  glp_simplex(lp, &parm);
-  const int status = glp_get_status(lp);
-  const double value = glp_get_obj_val(lp);
-  glp_delete_prob(lp);
-  if (status != GLP_OPT) return std::nullopt;
-  return value;
+  return Solve(lp, ia, ja, ar);
 }
 
 // The coupling (least parasitic force per torque direction) on the rank-5 bus (projection path)
