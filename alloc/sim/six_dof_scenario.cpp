@@ -56,12 +56,14 @@ void Fields(Archive& a, SixDofScenario& s) {
   a("grid_points", s.grid_points);
   a("smallest_fraction", s.smallest_fraction, Range::Open(0.0, 1.0, "a fraction in (0, 1)"));
   a("actions", s.actions, Range::Closed(3, 255, "3 to 255 actions"));
-  for (const auto& [key, channel] :
+  // (A plain pair, not a structured binding: clang 14 cannot capture one in a lambda.)
+  for (const std::pair<const char*, DpChannelSettings*>& channel :
        {std::pair<const char*, DpChannelSettings*>{"position", &s.position},
         {"attitude", &s.attitude},
         {"failed_position", &s.failed_position},
         {"failed_attitude", &s.failed_attitude}}) {
-    a.Group(key, [&](auto& g) { Fields(g, *channel); });
+    DpChannelSettings* settings = channel.second;
+    a.Group(channel.first, [&](auto& g) { Fields(g, *settings); });
   }
   a.Group("failures", [&](auto& f) { f("ids", s.failed_ids, "thruster ids"); });
   const Range weight = Range::AboveUpTo(0.0, 1e6, "a weight in (0, 1e6]");
