@@ -17,6 +17,20 @@ namespace {
 
 using internal::RationalPoint;
 
+// An empty slice: no dimension, and a required sphere is not covered.
+void MarkEmpty(PureSet& out) {
+  out.status = PureStatus::kEmpty;
+  out.dimension = -1;
+  if (out.sphere_radius) out.sphere_covered = false;
+}
+
+void CheckSphere(const Layout& layout, const PureSetOptions& options) {
+  if (options.sphere_radius) {
+    require(std::isfinite(*options.sphere_radius) && *options.sphere_radius > 0.0, layout.source,
+            "PureSetOptions::sphere_radius", "a radius > 0", *options.sphere_radius);
+  }
+}
+
 // a . x for rationals.
 mpq_class Dot(const RationalPoint& a, const RationalPoint& x) {
   return a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
@@ -279,8 +293,7 @@ void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& 
   };
   const std::optional<RationalPoint> start = support({0, 0, 0});
   if (!start) {
-    out.status = PureStatus::kEmpty;
-    if (out.sphere_radius) out.sphere_covered = false;
+    MarkEmpty(out);
     return;
   }
   // Affinely independent points p[0..dim]; `free` spans the directions not yet seen to be flat.
@@ -362,9 +375,7 @@ Found FromHalfSpaces(const std::map<RationalPoint, mpq_class>& half_spaces, Pure
     const std::optional<internal::DeepestPoint> deepest = internal::deepest_point(a, b);
     if (!deepest) throw std::logic_error("pure_set: the deepest-point LP has no solution");
     if (sgn(deepest->t) < 0) {  // no common point (t is free below)
-      out.status = PureStatus::kEmpty;
-      out.dimension = -1;
-      if (out.sphere_radius) out.sphere_covered = false;
+      MarkEmpty(out);
       return Found::kEmpty;
     }
     if (sgn(deepest->t) == 0) return Found::kFlat;
@@ -415,10 +426,7 @@ const char* pure_method_name(PureMethod method) {
 }
 
 PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
-  if (options.sphere_radius) {
-    require(std::isfinite(*options.sphere_radius) && *options.sphere_radius > 0.0, layout.source,
-            "PureSetOptions::sphere_radius", "a radius > 0", *options.sphere_radius);
-  }
+  CheckSphere(layout, options);
   AttainableSetOptions wrench;
   wrench.space = Space::kWrench;
   wrench.failed = options.failed;
@@ -453,8 +461,7 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
     const mpq_class b = mpq_class(f.support) / two_d;
     if (sgn(a[0]) == 0 && sgn(a[1]) == 0 && sgn(a[2]) == 0) {
       if (sgn(b) < 0) {  // 0 <= b fails: no point of W has zero force (torque)
-        out.status = PureStatus::kEmpty;
-        if (out.sphere_radius) out.sphere_covered = false;
+        MarkEmpty(out);
         return out;
       }
       continue;
@@ -471,10 +478,7 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
 }
 
 PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
-  if (options.sphere_radius) {
-    require(std::isfinite(*options.sphere_radius) && *options.sphere_radius > 0.0, layout.source,
-            "PureSetOptions::sphere_radius", "a radius > 0", *options.sphere_radius);
-  }
+  CheckSphere(layout, options);
   const internal::RationalMatrix all = internal::exact_effectiveness(layout, Space::kWrench);
   std::vector<int> live;
   for (int j = 0; j < all.cols; ++j) {
@@ -534,8 +538,7 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
     const mpq_class low(t.min_thrust_N), high(t.max_thrust_N);
     if (IsZero(a)) {
       if (sgn(low) > 0 || sgn(high) < 0) {  // u_i = 0 for every pure demand, outside its bounds
-        out.status = PureStatus::kEmpty;
-        if (out.sphere_radius) out.sphere_covered = false;
+        MarkEmpty(out);
         return out;
       }
       continue;
