@@ -149,9 +149,34 @@ void halfspace_intersection_mesh(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                  const Eigen::Ref<const Eigen::VectorXd>& b,
                                  std::vector<Eigen::Vector3d>& vertices,
                                  std::vector<std::array<int, 3>>& triangles) {
-  internal::FastHull hull = HalfspaceHull(a, b);
-  vertices = std::move(hull.vertices);
-  triangles = std::move(hull.faces);
+  const internal::FastHull hull = HalfspaceHull(a, b);
+  // CGAL lists the hull's vertices and faces in an order that varies between runs: sort them (by
+  // the 1e-9 grid that merged the vertices, so that last-bit noise cannot reorder them), so that
+  // the same half-spaces give the same mesh file.
+  double size = 0.0;
+  for (const Eigen::Vector3d& v : hull.vertices) size = std::max(size, v.cwiseAbs().maxCoeff());
+  const double grid = 1e-9 * std::max(size, 1e-300);
+  const auto key = [&](int i) {
+    const Eigen::Vector3d& v = hull.vertices[static_cast<std::size_t>(i)];
+    return std::array<long long, 3>{std::llround(v.x() / grid), std::llround(v.y() / grid),
+                                    std::llround(v.z() / grid)};
+  };
+  std::vector<int> order(hull.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return key(x) < key(y); });
+  std::vector<int> rank(order.size());
+  vertices.clear();
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    rank[static_cast<std::size_t>(order[r])] = static_cast<int>(r);
+    vertices.push_back(hull.vertices[static_cast<std::size_t>(order[r])]);
+  }
+  triangles.clear();
+  for (const std::array<int, 3>& face : hull.faces) {
+    std::array<int, 3> t{rank[face[0]], rank[face[1]], rank[face[2]]};
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());  // same orientation
+    triangles.push_back(t);
+  }
+  std::sort(triangles.begin(), triangles.end());
 }
 
 }  // namespace thrustspace::geom
