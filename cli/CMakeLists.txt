@@ -16,6 +16,7 @@ add_executable(thrustspace
   field_flags.cpp
   info.cpp
   layout_options.cpp
+  mesh_export.cpp
   optimize.cpp
   main.cpp
   output_folder.cpp

@@ -7,10 +7,12 @@
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/mesh_export.h"
 #include "cli/present/pure.h"
 #include "cli/shared_options.h"
 #include "geom/attainable_set.h"
 #include "geom/input_error.h"
+#include "geom/mesh_file.h"
 #include "geom/polytope_check.h"
 #include "geom/pure_set.h"
 #include "geom/redundancy.h"
@@ -56,7 +58,12 @@ struct AmsOptions {
   double force_scale_m = 1.0;
   bool vertices = false;
   bool verify = false;
+  std::optional<std::string> export_path;
 };
+
+void PrintExported(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) std::printf("  exported %s\n", path.c_str());
+}
 
 // ams --pure: the pure-torque or pure-force slice of the wrench set.
 int RunPure(const AmsOptions& o, const geom::Layout& layout) {
@@ -73,9 +80,14 @@ int RunPure(const AmsOptions& o, const geom::Layout& layout) {
   options.sphere_radius = sphere.radius;
   const geom::PureSet set = geom::pure_set(layout, options);
   const int verdict = o.strict && set.sphere_covered && !*set.sphere_covered ? 1 : 0;
+  const std::vector<std::string> exported =
+      o.export_path ? WriteMeshFiles(geom::surface_mesh(set, "--export", ""), *o.export_path,
+                                     ExportName(PureTitle(set.kind) + " set", layout, set.failed))
+                    : std::vector<std::string>{};
   if (o.set.json) {
     json out = {{"name", layout.name}};
     out.update(PureSetJson(layout, set, sphere.source));
+    if (o.export_path) out["exported"] = exported;
     std::cout << out.dump(2) << "\n";
     return verdict;
   }
@@ -98,6 +110,7 @@ int RunPure(const AmsOptions& o, const geom::Layout& layout) {
     std::printf("  required sphere %.10g %s (%s): %s\n", *set.sphere_radius, unit,
                 sphere.source.c_str(), *set.sphere_covered ? "covered" : "NOT covered");
   }
+  PrintExported(exported);
   if (o.vertices) {
     std::cout << "  vertices:\n";
     for (int v = 0; v < set.vertices.cols(); ++v) {
@@ -115,10 +128,16 @@ int RunPure(const AmsOptions& o, const geom::Layout& layout) {
 
 // Returns the exit code: 1 with --strict when the required sphere is not covered.
 int RunAms(const AmsOptions& o) {
+  CheckExportPath(o.export_path);
   const geom::Layout layout = o.set.layout.Load();
   if (o.pure) return RunPure(o, layout);
   geom::AttainableSetOptions options;
   options.space = geom::parse_space(o.set.space, "--space");
+  if (o.export_path && options.space == geom::Space::kWrench) {
+    throw geom::InputError("--export", "",
+                           "a 3-D set to write as a mesh (--space torque or force, or --pure)",
+                           "--space wrench (6-D)");
+  }
   options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
   options.force_scale_m = o.force_scale_m;
   const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
@@ -131,6 +150,13 @@ int RunAms(const AmsOptions& o) {
     check = geom::check_attainable_set(layout, options);
     if (!check->ok()) throw std::logic_error("ams --verify: " + check->message);
   }
+  const std::vector<std::string> exported =
+      o.export_path
+          ? WriteMeshFiles(
+                geom::surface_mesh(set, "--export", ""), *o.export_path,
+                ExportName(std::string("attainable ") + geom::space_name(set.space) + " set",
+                           layout, set.failed))
+          : std::vector<std::string>{};
 
   if (o.set.json) {
     json facets = json::array();
@@ -163,6 +189,7 @@ int RunAms(const AmsOptions& o) {
                       {"facets", facets},
                       {"vertices", Columns(set.vertices)}};
     json with_check = out;
+    if (o.export_path) with_check["exported"] = exported;
     if (check) {
       with_check["verified"] = {{"closed_form", check->closed_form_matches},
                                 {"mesh_closed", Optional(check->mesh_closed)},
@@ -213,6 +240,7 @@ int RunAms(const AmsOptions& o) {
     }
     std::cout << "\n";
   }
+  PrintExported(exported);
   if (o.vertices) {
     std::cout << "  vertices:\n";
     for (int v = 0; v < set.vertices.cols(); ++v) {
@@ -301,6 +329,7 @@ void AddAmsCommand(CLI::App& app, int& exit_code) {
                       "torque share N·m (default 1)");
   AddPureOption(command, options->pure);
   command->add_flag("--vertices", options->vertices, "list vertices and facets");
+  AddExportOption(command, options->export_path);
   command->add_flag("--verify", options->verify,
                     "cross-check exactly: closed-form volume, CGAL mesh of the facets, and (up to "
                     "14 thrusters) CGAL's hull of all corner images; exit 4 on any difference");

@@ -8,6 +8,7 @@
 #include "alloc/allocator.h"
 #include "cli/atomic_file.h"
 #include "cli/layout_options.h"
+#include "cli/mesh_export.h"
 #include "cli/present/figures.h"
 #include "cli/shared_options.h"
 #include "geom/input_error.h"
@@ -24,21 +25,32 @@ struct RenderOptions {
   std::string space = "torque";
   std::optional<std::string> pure;
   std::optional<std::string> coupling;
+  std::optional<std::string> export_path;
   std::string view = "iso";
   std::string size = kDefaultFigureSize;
   bool json = false;
 };
 
-// Writes the PNG atomically; with --json, a summary of what was written on stdout.
+// Writes the PNG atomically (and with --export the exact set's mesh); with --json, a summary of
+// what was written on stdout.
 void Write(const RenderOptions& o, const geom::Layout& layout, const std::string& command,
-           const std::string& bytes, int width_px, int height_px, nlohmann::json extra) {
+           const std::string& bytes, int width_px, int height_px, nlohmann::json extra,
+           const Figure3d* figure = nullptr) {
+  if (o.export_path && figure && figure->exact.empty()) {
+    throw geom::InputError("--export", "", "a set of dimension 2 or 3 to write as a mesh",
+                           "a set of dimension below 2");
+  }
   AtomicFile file(o.out);
   file.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const std::vector<std::string> exported =
+      o.export_path && figure ? WriteMeshFiles(figure->exact, *o.export_path, figure->exact_name)
+                              : std::vector<std::string>{};
   file.Commit();
   if (!o.json) return;
   nlohmann::json summary = {
       {"command", command},   {"layout", layout.name},  {"file", o.out}, {"bytes", bytes.size()},
       {"width_px", width_px}, {"height_px", height_px}, {"view", o.view}};
+  if (o.export_path) summary["exported"] = exported;
   summary.update(extra);
   std::cout << summary.dump(2) << "\n";
 }
@@ -66,6 +78,7 @@ void AddRenderCommands(CLI::App& app) {
   AddSphereOption(render, o->sphere);
   AddSpaceOption(render, o->space, /*three_d=*/true);
   AddPureOption(render, o->pure);
+  AddExportOption(render, o->export_path);
   render
       ->add_option("--coupling", o->coupling,
                    "'torque' or 'force': the coupling figure instead, the least parasitic force "
@@ -75,10 +88,12 @@ void AddRenderCommands(CLI::App& app) {
   render->callback([o, render] {
     const auto [w, h] = ParseSize(o->size, "--size");
     const render::View3d view = ParseView(o->view, "--view");
+    CheckExportPath(o->export_path);
     const geom::Layout layout = o->layout.Load();
     if (o->coupling) {
-      if (o->pure || render->get_option("--space")->count() > 0 || o->allocator) {
-        throw geom::InputError("--coupling", "", "no --pure, --space or --allocator beside it",
+      if (o->pure || render->get_option("--space")->count() > 0 || o->allocator || o->export_path) {
+        throw geom::InputError("--coupling", "",
+                               "no --pure, --space, --allocator or --export beside it",
                                "one of them");
       }
       const geom::PureKind kind = geom::parse_pure_kind(*o->coupling, "--coupling");
@@ -120,11 +135,13 @@ void AddRenderCommands(CLI::App& app) {
       options.height_px = h;
       nlohmann::json failed = nlohmann::json::array();
       for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
-      Write(*o, layout, "render", PureFigurePng(layout, options), w, h,
+      const Figure3d figure = PureFigure(layout, options);
+      Write(*o, layout, "render", Renderer().png(figure.scene, view, w, h), w, h,
             {{"pure", *o->pure},
              {"failed", failed},
              {"sphere_radius",
-              options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}});
+              options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}},
+            &figure);
       return;
     }
     AmsFigureOptions options;
@@ -137,12 +154,14 @@ void AddRenderCommands(CLI::App& app) {
     options.height_px = h;
     nlohmann::json failed = nlohmann::json::array();
     for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
-    Write(*o, layout, "render", AmsFigurePng(layout, options), w, h,
+    const Figure3d figure = AmsFigure(layout, options);
+    Write(*o, layout, "render", Renderer().png(figure.scene, view, w, h), w, h,
           {{"space", o->space},
            {"failed", failed},
            {"allocator", o->allocator ? nlohmann::json(*o->allocator) : nlohmann::json()},
            {"sphere_radius",
-            options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}});
+            options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}},
+          &figure);
   });
 
   auto l = std::make_shared<RenderOptions>();

@@ -13,6 +13,7 @@ add_library(thrustspace_geom
   json_reader.cpp
   layout.cpp
   layout_json.cpp
+  mesh_file.cpp
   halfspace_volume.cpp
   icosphere.cpp
   plugin.cpp
@@ -30,7 +31,7 @@ target_compile_definitions(thrustspace_geom PRIVATE
 
 # Scene files are read by a plugin loaded on first use (geom/internal/scene_plugin.h), so that
 # commands on JSON layouts never load assimp.
-add_library(thrustspace_assimp MODULE internal/assimp_scene.cpp)
+add_library(thrustspace_assimp MODULE internal/assimp_scene.cpp internal/assimp_export.cpp)
 thrustspace_module(thrustspace_assimp)
 set_target_properties(thrustspace_assimp PROPERTIES PREFIX "lib")
 target_link_libraries(thrustspace_assimp PRIVATE thrustspace_geom assimp::assimp)

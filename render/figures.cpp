@@ -7,6 +7,7 @@
 
 #include "geom/effectiveness.h"
 #include "geom/input_error.h"
+#include "geom/mesh_file.h"
 
 namespace thrustspace::render {
 namespace {
@@ -45,24 +46,12 @@ Mesh3d Box(const Eigen::AlignedBox3d& box, const Colour& colour) {
 Mesh3d polytope_mesh(const geom::AttainableSet& set, const Colour& colour) {
   Mesh3d mesh;
   mesh.colour = colour;
-  const Eigen::Index v = set.vertices.cols();
-  mesh.vertices.resize(v, 3);
-  for (Eigen::Index i = 0; i < v; ++i) mesh.vertices.row(i) = set.vertices.col(i).transpose();
-  std::vector<std::array<int, 3>> triangles;
-  if (set.dimension == 3) {
-    for (const geom::AttainableFacet& f : set.facets) {
-      for (std::size_t k = 1; k + 1 < f.vertices.size(); ++k) {
-        triangles.push_back({f.vertices[0], f.vertices[k], f.vertices[k + 1]});
-      }
-    }
-  } else if (set.dimension == 2) {
-    for (Eigen::Index k = 1; k + 1 < v; ++k) {
-      triangles.push_back({0, static_cast<int>(k), static_cast<int>(k + 1)});
-    }
-  }
-  mesh.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    mesh.triangles.row(t) << triangles[t][0], triangles[t][1], triangles[t][2];
+  if (set.ambient_dimension == 3 && set.dimension >= 2) {
+    geom::BodyMesh surface = geom::surface_mesh(set, "", "");
+    mesh.vertices = std::move(surface.vertices_m);
+    mesh.triangles = std::move(surface.triangles);
+  } else {
+    mesh.vertices = set.vertices.transpose();
   }
   return mesh;
 }
@@ -141,22 +130,27 @@ Scene3d ams_scene(const AmsFigure& figure) {
       any_outside = any_outside || !inside;
       sphere.vertex_colours.push_back(inside ? kSphereInsideColour : kSphereOutsideColour);
     }
-    scene.meshes.push_back(std::move(sphere));
     const bool covered = ams.sphere_covered.value_or(!any_outside);
     scene.legend.push_back({"required sphere R = " + geom::format_number(r, 4) + " " + figure.unit +
                                 (covered ? " (covered)" : " (NOT covered)"),
                             kSphereInsideColour});
+    sphere.name = scene.legend.back().text;
+    scene.meshes.push_back(std::move(sphere));
     if (any_outside) scene.legend.push_back({"sphere outside the set", kSphereOutsideColour});
   }
   if (figure.reach) {
     scene.meshes.push_back(*figure.reach);
+    scene.meshes.back().name = figure.reach_label;
     scene.legend.push_back({figure.reach_label, figure.reach->colour});
   }
   scene.meshes.push_back(polytope_mesh(ams, kAmsColour));
+  scene.meshes.back().name = figure.ams_label;
   scene.legend.push_back({figure.ams_label, kAmsColour});
   scene.lines.push_back(polytope_edges(ams, kAmsEdgeColour, 1.6));
+  scene.lines.back().name = figure.ams_label;
   if (figure.nominal) {
     scene.lines.push_back(polytope_edges(*figure.nominal, kNominalEdgeColour, 1.0));
+    scene.lines.back().name = figure.nominal_label;
     scene.legend.push_back({figure.nominal_label, kNominalEdgeColour});
   }
   return scene;
@@ -231,8 +225,9 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
       mesh.colour = {0.78, 0.78, 0.80, 0.55};
       for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
         body.extend(mesh.vertices.row(i).transpose());
+      mesh.name = "body (scene mesh)";
       scene.meshes.push_back(std::move(mesh));
-      scene.legend.push_back({"body (scene mesh)", {0.78, 0.78, 0.80, 1.0}});
+      scene.legend.push_back({scene.meshes.back().name, {0.78, 0.78, 0.80, 1.0}});
     } else {
       body = thrusters;
       const double pad = std::max(0.05, 0.05 * body.diagonal().norm());
@@ -243,7 +238,8 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
         }
       }
       scene.meshes.push_back(Box(body, {0.78, 0.78, 0.80, 0.55}));
-      scene.legend.push_back({"body (box around the thrusters)", {0.78, 0.78, 0.80, 1.0}});
+      scene.meshes.back().name = "body (box around the thrusters)";
+      scene.legend.push_back({scene.meshes.back().name, {0.78, 0.78, 0.80, 1.0}});
     }
     const double size = std::max(body.sizes().maxCoeff(), thrusters.sizes().maxCoeff());
     const double length = 0.35 * std::max(size, 1e-3);
@@ -252,6 +248,7 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
       const geom::Thruster& t = layout.thrusters[i];
       const Eigen::Vector3d from = *t.r_TB_B_m, to = from + length * *t.u_T_B;
       scene.meshes.push_back(arrow(from, to, length / 28.0, Palette(i)));
+      scene.meshes.back().name = "thruster force direction (id)";
       scene.labels.push_back({to + 0.18 * length * *t.u_T_B, t.id, {0.1, 0.1, 0.1, 1.0}});
       all.extend(to + 0.3 * length * *t.u_T_B);
     }
@@ -259,6 +256,7 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
     com.vertices *= length / 12.0;
     com.vertices.rowwise() += layout.center_of_mass_m.transpose();
     com.colour = {0.1, 0.1, 0.1, 1.0};
+    com.name = "centre of mass";
     scene.meshes.push_back(std::move(com));
     scene.legend.push_back({"thruster force direction (id)", Palette(0)});
     scene.legend.push_back({"centre of mass", {0.1, 0.1, 0.1, 1.0}});
@@ -287,6 +285,7 @@ Scene3d layout_scene(const geom::Layout& layout, const std::string& title) {
     const Eigen::Vector3d to = b.col(i);
     if (to.norm() > 1e-12 * longest) {
       scene.meshes.push_back(arrow(Eigen::Vector3d::Zero(), to, longest / 40.0, Palette(i)));
+      scene.meshes.back().name = "torque column b_i of thruster i (id)";
       scene.labels.push_back({to * 1.12, ids, {0.1, 0.1, 0.1, 1.0}});
     } else {
       scene.labels.push_back({Eigen::Vector3d::Zero(), ids + " (zero)", {0.1, 0.1, 0.1, 1.0}});

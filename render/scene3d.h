@@ -24,6 +24,7 @@ struct Mesh3d {
   std::vector<Colour> vertex_colours;  // V entries, or empty for `colour` everywhere
   Colour colour;
   bool smooth = false;  // normals per vertex (spheres, arrows); per triangle otherwise
+  std::string name;     // what a viewer's toggle calls it (its legend entry); empty: not toggled
 };
 
 // Line segments: points 2k and 2k + 1.
@@ -31,6 +32,7 @@ struct Lines3d {
   std::vector<Eigen::Vector3d> points;
   Colour colour;
   double width_px = 1.5;  // in output pixels
+  std::string name;       // as Mesh3d::name
 };
 
 struct Label3d {

@@ -8,10 +8,12 @@
 #include "alloc/allocator.h"
 #include "alloc/attainable.h"
 #include "cli/json_util.h"
+#include "cli/mesh_export.h"
 #include "cli/present/pure.h"
 #include "geom/attainable_set.h"
 #include "geom/halfspace_volume.h"
 #include "geom/input_error.h"
+#include "geom/mesh_file.h"
 #include "render/figures.h"
 
 namespace thrustspace::cli {
@@ -41,9 +43,7 @@ render::View3d ParseView(const std::string& text, const std::string& flag) {
   }
 }
 
-namespace {}  // namespace
-
-std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) {
+Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
   if (o.space == geom::Space::kWrench) {
     throw geom::InputError("--space", "", "torque or force (a figure is 3-D)", "wrench");
   }
@@ -115,10 +115,19 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
     figure.reach_label = std::string(allocator->name()) + " reach, sampled (" +
                          std::to_string(directions.size()) + " directions)";
   }
-  return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
+  Figure3d out{render::ams_scene(figure),
+               {},
+               ExportName(std::string("attainable ") + geom::space_name(o.space) + " set", layout,
+                          o.failed)};
+  if (ams.dimension >= 2) out.exact = geom::surface_mesh(ams, "", "");
+  return out;
 }
 
-std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o) {
+std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) {
+  return Renderer().png(AmsFigure(layout, o).scene, o.view, o.width_px, o.height_px);
+}
+
+Figure3d PureFigure(const geom::Layout& layout, const PureFigureOptions& o) {
   const geom::PureSet set = geom::pure_set(layout, {o.kind, o.failed, o.sphere_radius});
   const geom::AttainableSet shown = PureAsAttainableSet(set);
   const bool torque = o.kind == geom::PureKind::kTorque;
@@ -149,12 +158,18 @@ std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o
                      (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed)) + ": " +
                      PureSummary(set);
   figure.title = title + " set - " + layout.name + failed;
-  return Renderer().png(render::ams_scene(figure), o.view, o.width_px, o.height_px);
+  Figure3d out{
+      render::ams_scene(figure), {}, ExportName(PureTitle(o.kind) + " set", layout, o.failed)};
+  if (set.dimension >= 2) out.exact = geom::surface_mesh(set, "", "");
+  return out;
 }
 
-std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
+std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o) {
+  return Renderer().png(PureFigure(layout, o).scene, o.view, o.width_px, o.height_px);
+}
+
+render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
                               const std::vector<int>& failed, double magnitude,
-                              const render::View3d& view, int width_px, int height_px,
                               CouplingSummary& summary, int subdivisions) {
   const bool torque = kind == geom::PureKind::kTorque;
   render::CouplingFigure figure;
@@ -184,15 +199,27 @@ std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
   figure.title = "Coupling - " + layout.name + failed_text + ": least parasitic " +
                  (torque ? "force" : "torque") + " for " + geom::format_number(magnitude, 4) + " " +
                  (torque ? "N·m of torque" : "N of force") + " by direction";
-  return Renderer().png(render::coupling_scene(figure), view, width_px, height_px);
+  return render::coupling_scene(figure);
+}
+
+std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
+                              const std::vector<int>& failed, double magnitude,
+                              const render::View3d& view, int width_px, int height_px,
+                              CouplingSummary& summary, int subdivisions) {
+  return Renderer().png(CouplingScene(layout, kind, failed, magnitude, summary, subdivisions), view,
+                        width_px, height_px);
+}
+
+render::Scene3d LayoutScene(const geom::Layout& layout) {
+  const std::string title = "Thruster layout - " + layout.name + " (" +
+                            std::to_string(layout.size()) + " thrusters" +
+                            (layout.is_geometric() ? ")" : ", torque columns)");
+  return render::layout_scene(layout, title);
 }
 
 std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,
                             int height_px) {
-  const std::string title = "Thruster layout - " + layout.name + " (" +
-                            std::to_string(layout.size()) + " thrusters" +
-                            (layout.is_geometric() ? ")" : ", torque columns)");
-  return Renderer().png(render::layout_scene(layout, title), view, width_px, height_px);
+  return Renderer().png(LayoutScene(layout), view, width_px, height_px);
 }
 
 }  // namespace thrustspace::cli

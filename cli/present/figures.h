@@ -20,6 +20,14 @@ std::pair<int, int> ParseSize(const std::string& text, const std::string& flag);
 // A view name (render::view_named); throws geom::InputError naming `flag`.
 render::View3d ParseView(const std::string& text, const std::string& flag);
 
+// A 3-D figure before it is drawn: the scene (for the PNG and for the report's interactive viewer)
+// and the exact set it shades, as a surface for --export (empty when the set is flat below 2-D).
+struct Figure3d {
+  render::Scene3d scene;
+  geom::BodyMesh exact;
+  std::string exact_name;
+};
+
 struct AmsFigureOptions {
   geom::Space space = geom::Space::kTorque;
   std::vector<int> failed;
@@ -32,6 +40,7 @@ struct AmsFigureOptions {
 
 // Paper 1 Figs. 4-9: the AMS (of the layout minus `failed`; with failures the nominal set as a
 // wireframe), the allocator's set and the required sphere, as PNG bytes.
+Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& options);
 std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& options);
 
 // The pure-torque or pure-force set (geom/pure_set.h) of the layout minus `failed`, drawn
@@ -44,6 +53,7 @@ struct PureFigureOptions {
   render::View3d view;
   int width_px = 1024, height_px = 1024;
 };
+Figure3d PureFigure(const geom::Layout& layout, const PureFigureOptions& options);
 std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& options);
 
 // The coupling figure (render/figures.h coupling_scene) for a demand of `magnitude` in every
@@ -57,12 +67,16 @@ struct CouplingSummary {
   int boundary = 0;     // on the reachable boundary, not computed
   double largest = 0.0;
 };
+render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
+                              const std::vector<int>& failed, double magnitude,
+                              CouplingSummary& summary, int subdivisions = 3);
 std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
                               const std::vector<int>& failed, double magnitude,
                               const render::View3d& view, int width_px, int height_px,
                               CouplingSummary& summary, int subdivisions = 3);
 
 // Paper 1 Figs. 1-3: the body with the thruster arrows and ids.
+render::Scene3d LayoutScene(const geom::Layout& layout);
 std::string LayoutFigurePng(const geom::Layout& layout, const render::View3d& view, int width_px,
                             int height_px);
 

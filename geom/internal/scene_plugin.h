@@ -2,6 +2,8 @@
 
 #include <exception>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "geom/layout.h"
 #include "geom/scene.h"
@@ -16,11 +18,23 @@ extern "C" void thrustspace_read_scene(const std::string& path,
                                        bool meshes_only, thrustspace::geom::Layout& out,
                                        std::exception_ptr& failure);
 
+// The exporter (geom/mesh_file.h): `mesh` as assimp's export format `format_id` ("gltf2", "glb2",
+// "ply", "stlb", "objnomtl"), one (blob name, bytes) pair per file, the main file first with an
+// empty name; an exception comes back through `failure`.
+extern "C" void thrustspace_export_mesh(const thrustspace::geom::BodyMesh& mesh,
+                                        const char* format_id, const std::string& name,
+                                        std::vector<std::pair<std::string, std::string>>& blobs,
+                                        std::exception_ptr& failure);
+
 namespace thrustspace::geom::internal {
 
 using SceneEntry = void (*)(const std::string&, const SceneOptions&, const ThrusterDefaults&, bool,
                             Layout&, std::exception_ptr&);
 inline constexpr const char* kScenePluginFile = "libthrustspace_assimp.so";
 inline constexpr const char* kScenePluginEntry = "thrustspace_read_scene";
+using ExportEntry = void (*)(const BodyMesh&, const char*, const std::string&,
+                             std::vector<std::pair<std::string, std::string>>&,
+                             std::exception_ptr&);
+inline constexpr const char* kExportPluginEntry = "thrustspace_export_mesh";
 
 }  // namespace thrustspace::geom::internal

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_run.h"
@@ -163,6 +164,50 @@ TEST(RedundancyCommand, AfterFailures) {
       RunJson(dir, "redundancy '" + LayoutPath("ghobadi2020-config2.json") + "' --fail 1,8 --json");
   EXPECT_EQ(after["redundancy_level"], -1);
   EXPECT_EQ(after["positively_spanning"], false);
+}
+
+// --export writes the exact set the command computed: the binary STL holds one triangle per fanned
+// facet corner (84 + 50 T bytes), the PLY header the pure set's vertex count. (The round trip
+// through assimp's importer is tests/geom/mesh_file_test.cpp.)
+TEST(AmsCommand, ExportWritesTheExactSetAsAMesh) {
+  const TempDir dir;
+  const json ams = RunJson(dir, "ams '" + LayoutPath("ghobadi2020-config3.json") +
+                                    "' --json --export '" + dir.File("ams.stl") + "'");
+  std::size_t triangles = 0;
+  for (const json& facet : ams["facets"]) triangles += facet["vertices"].size() - 2;
+  EXPECT_EQ(ams["exported"], json::array({dir.File("ams.stl")}));
+  EXPECT_EQ(ReadBytes(dir.File("ams.stl")).size(), 84 + 50 * triangles);
+
+  const json gltf = RunJson(dir, "ams '" + LayoutPath("spheres.json") +
+                                     "' --fail 3 --json --export '" + dir.File("s.gltf") + "'");
+  EXPECT_EQ(gltf["exported"], json::array({dir.File("s.gltf"), dir.File("s.bin")}));
+  EXPECT_THAT(ReadBytes(dir.File("s.gltf")), HasSubstr("\"uri\": \"s.bin\""));
+  EXPECT_EQ(ReadBytes(dir.File("s.bin")).size() % 4, 0u);
+
+  const json pure = RunJson(dir, "ams '" + LayoutPath("spheres.json") +
+                                     "' --pure torque --json --export '" + dir.File("p.ply") + "'");
+  EXPECT_THAT(ReadBytes(dir.File("p.ply")),
+              HasSubstr("element vertex " + std::to_string(pure["vertices"].size()) + "\n"));
+  const CliResult text = RunIn(dir, "ams '" + LayoutPath("ghobadi2020-config2.json") +
+                                        "' --export '" + dir.File("c2.glb") + "'");
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_THAT(text.out, HasSubstr("exported " + dir.File("c2.glb")));
+  EXPECT_EQ(ReadBytes(dir.File("c2.glb")).substr(0, 4), "glTF");
+}
+
+TEST(AmsCommand, ExportRefusesAnUnknownFormatOrA6DSetAndWritesNothing) {
+  const TempDir dir;
+  const CliResult dae =
+      RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --export '" + dir.File("a.dae") + "'");
+  EXPECT_EQ(dae.exit_code, 3);
+  EXPECT_THAT(dae.err, HasSubstr("--export: expected a mesh file ending .gltf, .glb, .ply, .stl"));
+  EXPECT_TRUE(dae.out.empty());
+  const CliResult wrench = RunIn(dir, "ams '" + LayoutPath("spheres.json") +
+                                          "' --space wrench --export '" + dir.File("w.glb") + "'");
+  EXPECT_EQ(wrench.exit_code, 3);
+  EXPECT_THAT(wrench.err, HasSubstr("--space wrench (6-D)"));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("a.dae")));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("w.glb")));
 }
 
 }  // namespace

@@ -128,6 +128,33 @@ TEST(RenderCommand, PureTorqueFigures) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("d.png")));
 }
 
+// render --export writes the set it shades: the same bytes as `ams --export` of that set.
+TEST(RenderCommand, ExportsTheShadedSet) {
+  SKIP_WITHOUT_OSMESA();
+  const TempDir dir;
+  const std::string config2 = "'" + LayoutPath("ghobadi2020-config2.json") + "'";
+  const CliResult r = RunIn(dir, "render " + config2 + " --fail 1,8 --size 64x64 --json --out '" +
+                                     dir.File("r.png") + "' --export '" + dir.File("r.obj") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["exported"][0], dir.File("r.obj"));
+  ASSERT_EQ(
+      RunIn(dir, "ams " + config2 + " --fail 1,8 --export '" + dir.File("a.obj") + "'").exit_code,
+      0);
+  EXPECT_FALSE(ReadBytes(dir.File("r.obj")).empty());
+  EXPECT_EQ(ReadBytes(dir.File("r.obj")), ReadBytes(dir.File("a.obj")));
+  const CliResult pure =
+      RunIn(dir, "render '" + LayoutPath("spheres.json") + "' --pure force --size 64x64 --out '" +
+                     dir.File("p.png") + "' --export '" + dir.File("p.glb") + "'");
+  EXPECT_EQ(pure.exit_code, 0) << pure.err;
+  EXPECT_EQ(ReadBytes(dir.File("p.glb")).substr(0, 4), "glTF");
+  const CliResult coupling =
+      RunIn(dir, "render '" + LayoutPath("spheres.json") + "' --coupling torque --out '" +
+                     dir.File("c.png") + "' --export '" + dir.File("c.glb") + "'");
+  EXPECT_EQ(coupling.exit_code, 3);
+  EXPECT_FALSE(fs::exists(dir.File("c.png")));
+  EXPECT_FALSE(fs::exists(dir.File("c.glb")));
+}
+
 TEST(RenderCommand, BadFlagsExitWithoutOutput) {
   const TempDir dir;
   const std::string layout = LayoutPath("ghobadi2020-config3.json");

@@ -8,6 +8,7 @@ add_executable(geom_tests
   layout_json_test.cpp
   layout_test.cpp
   layouts_test.cpp
+  mesh_file_test.cpp
   redundancy_test.cpp
   scene_test.cpp
 )
