@@ -24,6 +24,7 @@
 #include "geom/input_error.h"
 #include "reliability/layout_reliability.h"
 #include "render/scene3d.h"
+#include "render/web_viewer.h"
 
 namespace thrustspace::cli {
 namespace {
@@ -41,12 +42,20 @@ struct ReportOptions {
 
 std::string Fixed(double v, int digits = 6) { return geom::format_number(v, digits); }
 
+// A figure: the PNG, and for a 3-D one the scene file its interactive viewer draws.
+struct Figure {
+  std::string file;  // PNG, or empty when only the interactive view exists (no OSMesa)
+  std::string caption;
+  std::string scene;  // viewer id, empty for a 2-D plot or when three.js is missing
+  std::string scene_file;
+};
+
 // What the report found, section by section, as Markdown (the HTML is rendered from the same rows).
 struct Section {
   std::string title;
-  std::vector<std::string> paragraphs;                       // plain text
-  std::vector<std::vector<std::string>> table;               // first row: header
-  std::vector<std::pair<std::string, std::string>> figures;  // file, caption
+  std::vector<std::string> paragraphs;          // plain text
+  std::vector<std::vector<std::string>> table;  // first row: header
+  std::vector<Figure> figures;
 };
 
 std::string Escape(const std::string& text) {
@@ -91,13 +100,20 @@ std::string Markdown(const std::string& title, const std::vector<Section>& secti
       }
       md << "\n";
     }
-    for (const auto& [file, caption] : s.figures) md << "![" << caption << "](" << file << ")\n\n";
+    for (const Figure& f : s.figures) {
+      if (!f.file.empty()) md << "![" << f.caption << "](" << f.file << ")\n\n";
+      if (!f.scene.empty()) {
+        md << "(" << (f.file.empty() ? f.caption + " - " : "")
+           << "interactive in report.html: " << f.scene_file << ")\n\n";
+      }
+    }
   }
   return md.str();
 }
 
 std::string Html(const std::string& title, const std::vector<Section>& sections) {
   std::ostringstream h;
+  std::vector<std::string> scenes;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
     << Escape(title) << "</title>\n<style>\n"
     << "body{font-family:'DejaVu Sans',sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
@@ -105,7 +121,17 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
     << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.3em .6em;"
        "text-align:right}th{background:#eef}\n"
     << "figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;"
-       "color:#555}\n</style>\n</head>\n<body>\n<h1>"
+       "color:#555}\n"
+    << ".fig3d{display:flex;flex-wrap:wrap;gap:1em;align-items:flex-start}"
+       ".fig3d img{width:480px}.fig3d figcaption{flex-basis:100%}"
+       ".viewer{flex:1 1 480px;min-width:280px;max-width:560px}"
+       ".viewer canvas{border:1px solid #ddd;display:block;cursor:grab}"
+       ".viewer-label{position:absolute;font-size:12px;white-space:nowrap;pointer-events:none}"
+       ".viewer-axis{font-style:italic}"
+       ".viewer-controls{font-size:.85em;margin:.3em 0}.viewer-controls label{margin-right:1em;"
+       "display:inline-block}.viewer-swatch{display:inline-block;width:.9em;height:.9em;"
+       "margin:0 .3em;vertical-align:middle;border:1px solid #888}"
+       ".viewer-message{color:#a33;font-size:.9em}\n</style>\n</head>\n<body>\n<h1>"
     << Escape(title) << "</h1>\n";
   for (const Section& s : sections) {
     h << "<h2>" << Escape(s.title) << "</h2>\n";
@@ -121,10 +147,28 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
       }
       h << "</table>\n";
     }
-    for (const auto& [file, caption] : s.figures) {
-      h << "<figure><img src=\"" << Escape(file) << "\" alt=\"" << Escape(caption)
-        << "\"><figcaption>" << Escape(caption) << "</figcaption></figure>\n";
+    for (const Figure& f : s.figures) {
+      h << (f.scene.empty() ? "<figure>" : "<figure class=\"fig3d\">");
+      if (!f.file.empty()) {
+        h << "<img src=\"" << Escape(f.file) << "\" alt=\"" << Escape(f.caption) << "\">";
+      }
+      if (!f.scene.empty()) {
+        h << "<div class=\"viewer\" data-scene=\"" << Escape(f.scene) << "\" data-src=\""
+          << Escape(f.scene_file) << "\"></div>";
+        scenes.push_back(f.scene_file);
+      }
+      h << "<figcaption>" << Escape(f.caption)
+        << (f.scene.empty() ? "" : " Drag to turn, wheel to zoom; the boxes show and hide parts.")
+        << "</figcaption></figure>\n";
     }
+  }
+  if (!scenes.empty()) {
+    // The viewer first (it defines thrustspace.scene), then the scenes; a missing scene file is
+    // said in its viewer, not an error of the page.
+    h << "<script src=\"three.min.js\"></script>\n<script src=\"OrbitControls.js\"></script>\n"
+         "<script src=\"viewer.js\"></script>\n";
+    for (const std::string& file : scenes)
+      h << "<script src=\"" << Escape(file) << "\"></script>\n";
   }
   // A self-check for headless browsers: after loading, the body says how many images decoded.
   h << "<script>window.addEventListener('load',function(){var i=document.images,n=0;"
@@ -149,12 +193,37 @@ struct ReportContext {
   std::optional<double> sphere;  // the mission's, in torque space
   bool all_met = true;  // every verdict stated (redundancy, reliability target, simulation)
   int n = layout.size();
+  bool viewers = false;             // three.js found: 3-D figures are interactive too
+  std::string viewer_skipped;       // why not
+  std::vector<std::string> scenes;  // scene files written
+
+  // 3-D figures are drawn when either the PNG renderer (OSMesa) or the viewer (three.js) exists.
+  bool draws_3d() const { return renderer || viewers; }
 
   void add_figure(Section& section, const std::string& file, std::string bytes,
                   const std::string& caption) {
     folder.Add(file, std::move(bytes));
-    section.figures.emplace_back(file, caption);
+    section.figures.push_back({file, caption, "", ""});
     figures.push_back(file);
+  }
+
+  // A 3-D figure: FILE.png (OSMesa) and FILE.scene.js for the page's viewer (three.js).
+  void add_figure(Section& section, const std::string& file, const render::Scene3d& scene,
+                  const std::string& caption) {
+    Figure figure{"", caption, "", ""};
+    const std::string stem = file.substr(0, file.rfind('.'));
+    if (renderer) {
+      folder.Add(file, renderer->png(scene, iso, width, height));
+      figure.file = file;
+      figures.push_back(file);
+    }
+    if (viewers) {
+      figure.scene = stem;
+      figure.scene_file = stem + ".scene.js";
+      folder.Add(figure.scene_file, render::scene_script(stem, scene, iso));
+      scenes.push_back(figure.scene_file);
+    }
+    section.figures.push_back(std::move(figure));
   }
 
   // The sections, in the report's order.
@@ -193,12 +262,15 @@ Section ReportContext::LayoutSection() {
       {"rank", feasibility.rank},
       {"positively_spanning", feasibility.is_positively_spanning},
       {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
-  if (renderer) {
+  if (!renderer) {
+    info.paragraphs.push_back("Static 3-D figures skipped: " +
+                              render::renderer3d_unavailable_reason());
+  }
+  if (!viewers) info.paragraphs.push_back("Interactive 3-D views skipped: " + viewer_skipped);
+  if (draws_3d()) {
     Step("layout figure");
-    add_figure(info, "layout.png", LayoutFigurePng(layout, iso, width, height),
+    add_figure(info, "layout.png", LayoutScene(layout),
                "The layout: body and thruster force directions (or torque columns), with ids.");
-  } else {
-    info.paragraphs.push_back("3-D figures skipped: " + render::renderer3d_unavailable_reason());
   }
   return info;
 }
@@ -255,21 +327,21 @@ Section ReportContext::AuditSection() {
   add_figure(
       audit_section, "active-states.png", ActiveStatesPng(layout.name, audit),
       "Failure subsets and the active ones (still positively spanning) by number of failures.");
-  if (renderer) {
+  if (draws_3d()) {
     Step("attainable-set figures");
     AmsFigureOptions ams_options;
     ams_options.sphere_radius = sphere;
     ams_options.view = iso;
     ams_options.width_px = width;
     ams_options.height_px = height;
-    add_figure(audit_section, "ams.png", AmsFigurePng(layout, ams_options),
+    add_figure(audit_section, "ams.png", AmsFigure(layout, ams_options).scene,
                "The attainable torque set against the required sphere (red: parts of the sphere "
                "outside).");
     if (audit.worst_inscribed_radius_by_failures.size() > 2 && n >= 2) {
       ams_options.failed =
           geom::mask_indices(audit.worst_inscribed_radius_by_failures[2].failed, n);
       add_figure(
-          audit_section, "ams-worst-double-failure.png", AmsFigurePng(layout, ams_options),
+          audit_section, "ams-worst-double-failure.png", AmsFigure(layout, ams_options).scene,
           "The worst double failure " + IdList(layout, ams_options.failed) +
               " (smallest inscribed radius): its set shaded, the nominal one as a wireframe.");
       report["audit"]["worst_double_failure"] = Ids(layout, ams_options.failed);
@@ -325,7 +397,7 @@ Section ReportContext::PureSection() {
       row.insert(row.end(), {"not run (more than 24 thrusters)", "-", "-"});
     }
     section.table.push_back(row);
-    if (renderer) {
+    if (draws_3d()) {
       PureFigureOptions figure;
       figure.kind = kind;
       figure.sphere_radius = required.radius;
@@ -334,16 +406,16 @@ Section ReportContext::PureSection() {
       figure.height_px = height;
       const std::string file = std::string("pure-") + geom::pure_kind_name(kind) + ".png";
       add_figure(
-          section, file, PureFigurePng(layout, figure),
+          section, file, PureFigure(layout, figure).scene,
           "The " + PureTitle(kind) + " set (shaded) inside every " +
               (kind == geom::PureKind::kTorque ? "torque at any force" : "force at any torque") +
               " (wireframe).");
       if (required.radius) {
         CouplingSummary coupling;
-        const std::string png = CouplingFigurePng(layout, kind, {}, *required.radius, iso, width,
-                                                  height, coupling, /*subdivisions=*/2);
+        const render::Scene3d scene =
+            CouplingScene(layout, kind, {}, *required.radius, coupling, /*subdivisions=*/2);
         const std::string name = std::string("coupling-") + geom::pure_kind_name(kind) + ".png";
-        add_figure(section, name, png,
+        add_figure(section, name, scene,
                    "Coupling: the least parasitic " +
                        std::string(kind == geom::PureKind::kTorque ? "force" : "torque") +
                        " that the required " + Fixed(*required.radius) + " " + PureUnit(kind) +
@@ -427,14 +499,14 @@ Section ReportContext::AllocatorSection(int samples) {
   report["ams"] = {{"volume", ams.volume}, {"inscribed_radius", ams.inscribed_radius}};
   add_figure(compare_section, "allocators.png", AllocatorRatiosPng(layout.name, rows),
              "The share of the AMS each allocator reaches.");
-  if (renderer && ams.origin_interior) {
+  if (draws_3d() && ams.origin_interior) {
     AmsFigureOptions reach_options;
     reach_options.sphere_radius = sphere;
     reach_options.view = iso;
     reach_options.width_px = width;
     reach_options.height_px = height;
     reach_options.allocator = "pinv";
-    add_figure(compare_section, "ams-pinv.png", AmsFigurePng(layout, reach_options),
+    add_figure(compare_section, "ams-pinv.png", AmsFigure(layout, reach_options).scene,
                "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised "
                "inverse reaches.");
   }
@@ -493,6 +565,8 @@ int RunReport(const ReportOptions& o) {
                   width,
                   height,
                   ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius};
+  std::string three_js, orbit_controls_js;
+  c.viewers = render::read_three_js(three_js, orbit_controls_js, c.viewer_skipped);
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
   std::vector<Section> sections = {c.LayoutSection(),
                                    c.AuditSection(),
@@ -504,6 +578,19 @@ int RunReport(const ReportOptions& o) {
 
   report["figures"] = figures;
   report["files"] = {"report.html", "report.md", "report.json"};
+  if (!c.scenes.empty()) {
+    folder.Add("three.min.js", std::move(three_js));
+    folder.Add("OrbitControls.js", std::move(orbit_controls_js));
+    folder.Add("viewer.js", render::viewer_script());
+    report["viewers"] = {{"scenes", c.scenes},
+                         {"scripts", {"three.min.js", "OrbitControls.js", "viewer.js"}}};
+    for (const char* file : {"three.min.js", "OrbitControls.js", "viewer.js"}) {
+      report["files"].push_back(file);
+    }
+    for (const std::string& file : c.scenes) report["files"].push_back(file);
+  } else {
+    report["viewers"] = {{"skipped", c.viewers ? "no 3-D figure" : c.viewer_skipped}};
+  }
   const std::string title = "Thrustspace report - " + layout.name;
   folder.Add("report.md", Markdown(title, sections));
   folder.Add("report.html", Html(title, sections));

@@ -8,14 +8,34 @@ else()
   set(OSMESA_FOUND FALSE)
 endif()
 
+# The report's interactive viewer: viewer/viewer.js is compiled in; three.js is read at run time
+# from Debian's libjs-three (a missing package is said in the report, not a build failure).
+set(THRUSTSPACE_VIEWER_JS_CPP "${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cpp")
+add_custom_command(
+  OUTPUT "${THRUSTSPACE_VIEWER_JS_CPP}"
+  COMMAND "${CMAKE_COMMAND}" -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js
+          -DOUT=${THRUSTSPACE_VIEWER_JS_CPP} -DNAME=kViewerScript
+          -DNAMESPACE=thrustspace::render -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake"
+  DEPENDS viewer/viewer.js embed_text.cmake
+  COMMENT "thrustspace: embedding viewer.js")
+find_path(THRUSTSPACE_THREE_JS_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(NOT THRUSTSPACE_THREE_JS_DIR)
+  message(STATUS "thrustspace: no three.js (libjs-three): the report's 3-D viewers will say so")
+  set(THRUSTSPACE_THREE_JS_DIR /usr/share/javascript/three)
+endif()
+
 add_library(thrustspace_render
   figures.cpp
   image.cpp
   plot.cpp
   scene3d.cpp
+  web_viewer.cpp
+  "${THRUSTSPACE_VIEWER_JS_CPP}"
 )
 thrustspace_library(thrustspace_render render)
 target_link_libraries(thrustspace_render PUBLIC thrustspace::geom PRIVATE PkgConfig::CAIRO)
+set_source_files_properties(web_viewer.cpp PROPERTIES
+  COMPILE_DEFINITIONS "THRUSTSPACE_THREE_JS_DIR=\"${THRUSTSPACE_THREE_JS_DIR}\"")
 if(OSMESA_FOUND)
   # A plugin loaded on the first 3-D figure (render/internal/osmesa_renderer.h), so that OSMesa and
   # the LLVM behind it are loaded only by the commands that draw in 3-D.

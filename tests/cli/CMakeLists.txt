@@ -11,7 +11,8 @@ function(thrustspace_cli_tests target)
     thrustspace::render GTest::gmock GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
     THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
-    THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache")
+    THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache"
+    THRUSTSPACE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
   add_dependencies(${target} thrustspace)
   if(THRUSTSPACE_HAS_OSMESA)
     target_compile_definitions(${target} PRIVATE THRUSTSPACE_HAS_OSMESA)

@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
+#include "render/image.h"
 #include "tests/cli/cli_run.h"
 #include "tests/cli/folder_snapshot.h"
 #include "tests/test_support.h"
@@ -174,22 +176,53 @@ TEST(ReportCommand, BadOutputFolderLeavesNothing) {
 }
 
 #ifdef THRUSTSPACE_CHROMIUM
-// Loads report.html in headless Chromium: the page's own check reports how many images decoded.
-std::string ImagesLoaded(const TempDir& dir, const std::string& html) {
-  const std::string command = std::string("'") + THRUSTSPACE_CHROMIUM +
-                              "' --headless --no-sandbox --disable-gpu --dump-dom 'file://" + html +
-                              "' 2> '" + dir.File("chromium.txt") + "'";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::string dom;
-  char buffer[4096];
-  std::size_t n;
-  while (pipe && (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) dom.append(buffer, n);
-  if (pipe) ::pclose(pipe);
-  const std::string key = "data-images-loaded=\"";
-  const std::size_t at = dom.find(key);
+// Headless Chromium on a page: its DOM after load (and the page's scripts ran), or a screenshot.
+// WebGL runs on SwiftShader, Chromium's software GL. The browser's own log is in `log`.
+struct Browser {
+  const TempDir& dir;
+  std::string log;
+
+  std::string Run(const std::string& html, const std::string& action, int width, int height) {
+    const std::string log_file = dir.File("chromium.txt");
+    const std::string command =
+        std::string("'") + THRUSTSPACE_CHROMIUM +
+        "' --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
+        "--hide-scrollbars --enable-logging=stderr --v=0 --window-size=" +
+        std::to_string(width) + "," + std::to_string(height) + " " + action + " 'file://" + html +
+        "' 2> '" + log_file + "'";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    std::string out;
+    char buffer[4096];
+    std::size_t n;
+    while (pipe && (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+    if (pipe) ::pclose(pipe);
+    log = ReadBytes(log_file);
+    return out;
+  }
+  std::string Dom(const std::string& html) { return Run(html, "--dump-dom", 1200, 900); }
+};
+
+// The value of the first attribute `name` in `dom` after position `from`.
+std::string Attribute(const std::string& dom, const std::string& name, std::size_t from = 0) {
+  const std::string key = name + "=\"";
+  const std::size_t at = dom.find(key, from);
   return at == std::string::npos
              ? ""
              : dom.substr(at + key.size(), dom.find('"', at + key.size()) - at - key.size());
+}
+
+// Messages that the page wrote to the console (errors, warnings, logs); the GL driver's
+// performance notes about reading pixels back are not the page's.
+std::vector<std::string> ConsoleMessages(const std::string& log) {
+  std::vector<std::string> out;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("CONSOLE") != std::string::npos &&
+        line.find("GL Driver Message") == std::string::npos) {
+      out.push_back(line);
+    }
+  }
+  return out;
 }
 #endif
 
@@ -201,11 +234,79 @@ TEST(ReportCommand, EveryImageLoadsInHeadlessChromium) {
   const std::string out = Report(dir, "ghobadi2020-config3.json", "r");
   const json report = json::parse(ReadBytes(out + "/report.json"));
   const std::string all = std::to_string(report["figures"].size());
-  EXPECT_EQ(ImagesLoaded(dir, out + "/report.html"), all + "/" + all);
+  Browser browser{dir, ""};
+  EXPECT_EQ(Attribute(browser.Dom(out + "/report.html"), "data-images-loaded"), all + "/" + all);
   // The check can fail: a missing figure is seen as not loaded.
   fs::remove(out + "/allocators.png");
-  EXPECT_EQ(ImagesLoaded(dir, out + "/report.html"),
+  EXPECT_EQ(Attribute(browser.Dom(out + "/report.html"), "data-images-loaded"),
             std::to_string(report["figures"].size() - 1) + "/" + all);
+#endif
+}
+
+// Issue 19 item 1: each 3-D figure of the report is also an interactive three.js view of the same
+// scene. In headless Chromium the page loads without console messages, every viewer draws, and
+// its canvas (found by the rectangle the page reports, read back from a screenshot of the whole
+// page) holds a drawing, not a blank; a missing geometry file is said in its viewer.
+TEST(ReportCommand, InteractiveViewersDrawInHeadlessChromium) {
+#ifndef THRUSTSPACE_CHROMIUM
+  GTEST_SKIP() << "no chromium on this machine (Debian package `chromium`)";
+#else
+  for (const char* layout : {"ghobadi2020-config3.json", "spheres.json"}) {
+    SCOPED_TRACE(layout);
+    const TempDir dir;
+    const std::string out = Report(dir, layout, "r");
+    const json report = json::parse(ReadBytes(out + "/report.json"));
+    ASSERT_TRUE(report["viewers"].contains("scenes")) << report["viewers"].dump();
+    const std::size_t viewers = report["viewers"]["scenes"].size();
+    EXPECT_GE(viewers, 4u);  // layout, AMS, worst double failure, pinv (and the pure sets)
+    const std::string all = std::to_string(viewers);
+    Browser browser{dir, ""};
+    const std::string dom = browser.Dom(out + "/report.html");
+    EXPECT_EQ(Attribute(dom, "data-viewers"), all + "/" + all);
+    EXPECT_EQ(Attribute(dom, "data-viewer-errors"), "");
+    EXPECT_THAT(ConsoleMessages(browser.log), ::testing::IsEmpty());
+
+    // The screenshot: the page as tall as it is, each viewer's canvas where the page says it is.
+    const int height = std::stoi("0" + Attribute(dom, "data-page-height"));
+    ASSERT_GT(height, 900);
+    browser.Run(out + "/report.html", "--screenshot='" + dir.File("page.png") + "'", 1200, height);
+    const render::Image page = render::image_from_png(ReadBytes(dir.File("page.png")));
+    ASSERT_EQ(page.width, 1200);
+    fs::create_directories(THRUSTSPACE_SCREENSHOT_DIR);
+    fs::copy_file(dir.File("page.png"),
+                  std::string(THRUSTSPACE_SCREENSHOT_DIR) + "/report-" +
+                      std::string(layout).substr(0, std::string(layout).size() - 5) + ".png",
+                  fs::copy_options::overwrite_existing);
+    std::size_t checked = 0;
+    for (std::size_t at = dom.find("data-rect="); at != std::string::npos;
+         at = dom.find("data-rect=", at + 1)) {
+      int x = 0, y = 0, w = 0, h = 0;
+      ASSERT_EQ(std::sscanf(Attribute(dom, "data-rect", at).c_str(), "%d,%d,%d,%d", &x, &y, &w, &h),
+                4);
+      ASSERT_LE(x + w, page.width);
+      ASSERT_LE(y + h, page.height);
+      std::size_t drawn = 0;
+      std::set<int> colours;
+      for (int row = y + 2; row < y + h - 2; ++row) {
+        for (int col = x + 2; col < x + w - 2; ++col) {
+          const uint8_t* p = &page.rgb[3 * (static_cast<std::size_t>(row) * page.width + col)];
+          if (p[0] < 235 || p[1] < 235 || p[2] < 235) ++drawn;
+          colours.insert((p[0] >> 4) << 8 | (p[1] >> 4) << 4 | (p[2] >> 4));
+        }
+      }
+      EXPECT_GT(drawn, static_cast<std::size_t>(w * h / 100)) << "viewer at " << x << "," << y;
+      EXPECT_GE(colours.size(), 4u) << "viewer at " << x << "," << y;
+      ++checked;
+    }
+    EXPECT_EQ(checked, viewers);
+
+    // A missing geometry file is said in its viewer; the others still draw.
+    fs::remove(out + "/ams.scene.js");
+    const std::string missing = browser.Dom(out + "/report.html");
+    EXPECT_EQ(Attribute(missing, "data-viewers"), std::to_string(viewers - 1) + "/" + all);
+    EXPECT_THAT(missing, HasSubstr("Geometry file ams.scene.js is missing"));
+    EXPECT_THAT(missing, HasSubstr("data-state=\"missing\""));
+  }
 #endif
 }
 
