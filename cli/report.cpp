@@ -1,14 +1,24 @@
 #include "cli/report.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 
+#include "alloc/compare.h"
+#include "alloc/sim/dp_policy.h"
+#include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
+#include "alloc/sim/six_dof.h"
+#include "alloc/sim/six_dof_scenario.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
@@ -19,7 +29,10 @@
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "cli/simulate.h"
+#include "cli/simulate_6dof.h"
+#include "cli/simulation_outputs.h"
 #include "geom/algebraic_feasibility.h"
+#include "geom/attainable_set.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
 #include "reliability/layout_reliability.h"
@@ -34,6 +47,10 @@ using nlohmann::json;
 struct ReportOptions {
   LayoutOptions layout;
   std::string out;
+  std::string fail;              // --fail: thrusters failed for the whole report
+  std::optional<double> sphere;  // --sphere: the required sphere instead of the mission's
+  std::string scenario;          // --scenario: the closed-loop run's (attitude or 6-DOF) file
+  std::optional<std::string> policy_cache;  // --policy-cache: the 6-DOF run's DP policies
   int samples = kDefaultSamples;
   std::string size = kDefaultFigureSize;
   bool json = false;
@@ -42,11 +59,21 @@ struct ReportOptions {
 
 std::string Fixed(double v, int digits = 6) { return geom::format_number(v, digits); }
 
+// The shortest text that reads back as `v` (a flag value in a command line).
+std::string Exact(double v) {
+  for (int digits = 1; digits < 17; ++digits) {
+    const std::string text = geom::format_number(v, digits);
+    if (std::strtod(text.c_str(), nullptr) == v) return text;
+  }
+  return geom::format_number(v, 17);
+}
+
 // A figure: the PNG, and for a 3-D one the scene file its interactive viewer draws.
 struct Figure {
   std::string file;  // PNG, or empty when only the interactive view exists (no OSMesa)
   std::string caption;
-  std::string scene;  // viewer id, empty for a 2-D plot or when three.js is missing
+  std::string command;  // the command that draws this figure alone
+  std::string scene;    // viewer id, empty for a 2-D plot or when three.js is missing
   std::string scene_file;
 };
 
@@ -81,9 +108,50 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-std::string Markdown(const std::string& title, const std::vector<Section>& sections) {
+// One line of the summary at the top: a verdict, whether it is met (empty: nothing was asked),
+// what was found, and the section that shows it.
+struct Verdict {
+  std::string name;
+  std::optional<bool> met;
+  std::string detail;
+  std::string section;   // the section's title (its anchor is derived from it)
+  bool assessed = true;  // false: the report could not decide it (`detail` says why)
+};
+
+// A section's anchor: its title in lower case, letters and digits, words joined by '-'.
+std::string Anchor(const std::string& title) {
+  std::string out;
+  for (unsigned char c : title) {
+    if (std::isalnum(c)) {
+      out += static_cast<char>(std::tolower(c));
+    } else if (!out.empty() && out.back() != '-') {
+      out += '-';
+    }
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
+const char* MetText(const Verdict& v) {
+  return !v.assessed ? "not assessed" : !v.met ? "no requirement" : *v.met ? "met" : "NOT met";
+}
+
+const char* MetClass(const Verdict& v) {
+  return !v.assessed || !v.met ? "no-requirement" : *v.met ? "met" : "not-met";
+}
+
+std::string Markdown(const std::string& title, const std::vector<Verdict>& verdicts,
+                     const std::vector<Section>& sections) {
   std::ostringstream md;
   md << "# " << title << "\n\n";
+  if (!verdicts.empty()) {
+    md << "| verdict | | found | section |\n|---|---|---|---|\n";
+    for (const Verdict& v : verdicts) {
+      md << "| " << v.name << " | " << MetText(v) << " | " << v.detail << " | [" << v.section
+         << "](#" << Anchor(v.section) << ") |\n";
+    }
+    md << "\n";
+  }
   for (const Section& s : sections) {
     md << "## " << s.title << "\n\n";
     for (const std::string& p : s.paragraphs) md << p << "\n\n";
@@ -102,6 +170,7 @@ std::string Markdown(const std::string& title, const std::vector<Section>& secti
     }
     for (const Figure& f : s.figures) {
       if (!f.file.empty()) md << "![" << f.caption << "](" << f.file << ")\n\n";
+      if (!f.command.empty()) md << "`" << f.command << "`\n\n";
       if (!f.scene.empty()) {
         md << "(" << (f.file.empty() ? f.caption + " - " : "")
            << "interactive in report.html: " << f.scene_file << ")\n\n";
@@ -111,10 +180,12 @@ std::string Markdown(const std::string& title, const std::vector<Section>& secti
   return md.str();
 }
 
-std::string Html(const std::string& title, const std::vector<Section>& sections) {
+std::string Html(const std::string& title, const std::vector<Verdict>& verdicts,
+                 const std::vector<Section>& sections) {
   std::ostringstream h;
   std::vector<std::string> scenes;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>"
     << Escape(title) << "</title>\n<style>\n"
     << "body{font-family:'DejaVu Sans',sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
        "color:#222}\n"
@@ -131,10 +202,28 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
        ".viewer-controls{font-size:.85em;margin:.3em 0}.viewer-controls label{margin-right:1em;"
        "display:inline-block}.viewer-swatch{display:inline-block;width:.9em;height:.9em;"
        "margin:0 .3em;vertical-align:middle;border:1px solid #888}"
-       ".viewer-message{color:#a33;font-size:.9em}\n</style>\n</head>\n<body>\n<h1>"
+       ".viewer-message{color:#a33;font-size:.9em}\n"
+    << ".summary{width:100%;max-width:900px}.summary td,.summary th{text-align:left}"
+       ".summary td:nth-child(2){font-weight:bold;white-space:nowrap}"
+       ".met{background:#d9f2df;color:#0b5d1e}.not-met{background:#fbdad7;color:#8c1a10}"
+       ".no-requirement{background:#eee;color:#444}"
+       "@media (max-width:640px){body{margin:.5em auto}.summary td,.summary th{display:block;"
+       "border:0;padding:.15em .4em}.summary tr{display:block;border:1px solid #bbb;margin:.4em 0}"
+       ".summary tr:first-child{display:none}table{display:block;overflow-x:auto}"
+       ".fig3d img{width:100%}}\n</style>\n</head>\n<body>\n<h1>"
     << Escape(title) << "</h1>\n";
+  if (!verdicts.empty()) {
+    h << "<table class=\"summary\" id=\"summary\">\n<tr><th>verdict</th><th></th><th>found</th>"
+         "<th>section</th></tr>\n";
+    for (const Verdict& v : verdicts) {
+      h << "<tr class=\"" << MetClass(v) << "\"><td>" << Escape(v.name) << "</td><td>" << MetText(v)
+        << "</td><td>" << Escape(v.detail) << "</td><td><a href=\"#" << Anchor(v.section) << "\">"
+        << Escape(v.section) << "</a></td></tr>\n";
+    }
+    h << "</table>\n";
+  }
   for (const Section& s : sections) {
-    h << "<h2>" << Escape(s.title) << "</h2>\n";
+    h << "<h2 id=\"" << Anchor(s.title) << "\">" << Escape(s.title) << "</h2>\n";
     for (const std::string& p : s.paragraphs) h << "<p>" << Escape(p) << "</p>\n";
     if (!s.table.empty()) {
       h << "<table>\n";
@@ -158,8 +247,9 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
         scenes.push_back(f.scene_file);
       }
       h << "<figcaption>" << Escape(f.caption)
-        << (f.scene.empty() ? "" : " Drag to turn, wheel to zoom; the boxes show and hide parts.")
-        << "</figcaption></figure>\n";
+        << (f.scene.empty() ? "" : " Drag to turn, wheel to zoom; the boxes show and hide parts.");
+      if (!f.command.empty()) h << "<br>Alone: <code>" << Escape(f.command) << "</code>";
+      h << "</figcaption></figure>\n";
     }
   }
   if (!scenes.empty()) {
@@ -180,6 +270,19 @@ std::string Html(const std::string& title, const std::vector<Section>& sections)
 
 void Step(const std::string& what) { ProgressStep("report", what); }
 
+// The layout without the given thrusters: what the report studies under --fail (ids are kept, so
+// every list of ids means the same thrusters).
+geom::Layout WithoutThrusters(const geom::Layout& layout, const std::vector<int>& failed) {
+  if (failed.empty()) return layout;
+  geom::Layout reduced = layout;
+  reduced.thrusters.clear();
+  const std::vector<bool> dead = geom::failure_mask(layout, failed);
+  for (int i = 0; i < layout.size(); ++i) {
+    if (!dead[i]) reduced.thrusters.push_back(layout.thrusters[i]);
+  }
+  return reduced;
+}
+
 // What every section of the report shares: the layout, the folder being written, the JSON, the
 // 3-D renderer (null without OSMesa) and the verdicts met so far.
 struct ReportContext {
@@ -190,27 +293,56 @@ struct ReportContext {
   std::unique_ptr<render::Renderer3d> renderer;
   render::View3d iso;
   int width = 0, height = 0;
-  std::optional<double> sphere;  // the mission's, in torque space
+  std::optional<double> sphere;  // torque space: --sphere, else the mission's
+  std::string sphere_flag;       // " --sphere R" when it came from the flag, else ""
+  std::vector<int> failed;       // --fail, indices of `layout`
+  const ReportOptions& options;
   bool all_met = true;  // every verdict stated (redundancy, reliability target, simulation)
-  int n = layout.size();
+  // The layout the failure analyses run on: `layout` minus `failed`.
+  geom::Layout remaining = WithoutThrusters(layout, failed);
+  int n = remaining.size();
   bool viewers = false;             // three.js found: 3-D figures are interactive too
   std::string viewer_skipped;       // why not
   std::vector<std::string> scenes;  // scene files written
+  std::vector<Verdict> verdicts;
 
   // 3-D figures are drawn when either the PNG renderer (OSMesa) or the viewer (three.js) exists.
   bool draws_3d() const { return renderer || viewers; }
 
+  // Indices of `remaining` as indices of `layout`, with --fail's thrusters added: what the
+  // commands that take the whole layout are given.
+  std::vector<int> WithFailed(const std::vector<int>& remaining_indices) const {
+    std::vector<int> out = failed;
+    for (int r : remaining_indices) {
+      for (int i = 0; i < layout.size(); ++i) {
+        if (layout.thrusters[i].id == remaining.thrusters[r].id) out.push_back(i);
+      }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // "thrustspace COMMAND 'LAYOUT' --fail IDS --sphere R ARGS --out FILE": the figure alone.
+  std::string Command(const std::string& command, const std::vector<int>& fail,
+                      const std::string& args, const std::string& file) const {
+    std::string ids;
+    for (int i : fail) ids += (ids.empty() ? "" : ",") + layout.thrusters[i].id;
+    const std::string size = options.size == kDefaultFigureSize ? "" : " --size " + options.size;
+    return "thrustspace " + command + " '" + layout.source + "'" +
+           (ids.empty() ? "" : " --fail " + ids) + args + size + " --out " + file;
+  }
+
   void add_figure(Section& section, const std::string& file, std::string bytes,
                   const std::string& caption) {
     folder.Add(file, std::move(bytes));
-    section.figures.push_back({file, caption, "", ""});
+    section.figures.push_back({file, caption, "", "", ""});
     figures.push_back(file);
   }
 
   // A 3-D figure: FILE.png (OSMesa) and FILE.scene.js for the page's viewer (three.js).
   void add_figure(Section& section, const std::string& file, const render::Scene3d& scene,
-                  const std::string& caption) {
-    Figure figure{"", caption, "", ""};
+                  const std::string& caption, const std::string& command) {
+    Figure figure{"", caption, command, "", ""};
     const std::string stem = file.substr(0, file.rfind('.'));
     if (renderer) {
       folder.Add(file, renderer->png(scene, iso, width, height));
@@ -232,6 +364,10 @@ struct ReportContext {
   Section ReliabilitySection();
   Section AllocatorSection(int samples);
   Section SimulationSection();
+  // SPHERES-type layouts only (empty title otherwise): paper 2's 6-DOF run.
+  Section SixDofSection();
+  // Geometric layouts only (empty title otherwise): the 6-D wrench set.
+  Section WrenchSection();
   // Geometric layouts only (empty title otherwise): pure torque and pure force.
   Section PureSection();
 };
@@ -243,8 +379,13 @@ Section ReportContext::LayoutSection() {
       geom::algebraic_feasibility(layout, geom::Space::kTorque);
   Section info{"Layout", {}, {}, {}};
   info.paragraphs.push_back(layout.description.empty() ? "(no description)" : layout.description);
+  if (!failed.empty()) {
+    info.paragraphs.push_back("Failed for this whole report (--fail): " + IdList(layout, failed) +
+                              ". The failure analyses below are of the " + std::to_string(n) +
+                              " remaining thrusters; figures show the nominal sets as wireframes.");
+  }
   info.paragraphs.push_back(
-      std::to_string(n) + " thrusters (" +
+      std::to_string(layout.size()) + " thrusters (" +
       (layout.is_geometric() ? "geometric form" : "matrix form") + "); torque matrix rank " +
       std::to_string(feasibility.rank) + " of 3; " +
       (feasibility.is_positively_spanning
@@ -257,8 +398,9 @@ Section ReportContext::LayoutSection() {
                           t.failure_rate_per_s ? Fixed(*t.failure_rate_per_s) : "-"});
   }
   report["info"] = {
-      {"thrusters", n},
+      {"thrusters", layout.size()},
       {"ids", layout.ids()},
+      {"failed", Ids(layout, failed)},
       {"rank", feasibility.rank},
       {"positively_spanning", feasibility.is_positively_spanning},
       {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
@@ -270,7 +412,8 @@ Section ReportContext::LayoutSection() {
   if (draws_3d()) {
     Step("layout figure");
     add_figure(info, "layout.png", LayoutScene(layout),
-               "The layout: body and thruster force directions (or torque columns), with ids.");
+               "The layout: body and thruster force directions (or torque columns), with ids.",
+               Command("render-layout", {}, "", "layout.png"));
   }
   return info;
 }
@@ -283,10 +426,48 @@ Section ReportContext::AuditSection() {
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
   }
-  const geom::AuditSummary audit = geom::audit(layout, audit_options);
+  const geom::AuditSummary audit = geom::audit(remaining, audit_options);
   Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
   const int required_level = layout.mission.redundancy_level.value_or(-1);
   if (required_level >= 0 && audit.redundancy_level < required_level) all_met = false;
+  verdicts.push_back(
+      {"Redundancy",
+       required_level >= 0 ? std::optional<bool>(audit.redundancy_level >= required_level)
+                           : std::nullopt,
+       "level " + std::to_string(audit.redundancy_level) +
+           (required_level >= 0 ? " (mission asks " + std::to_string(required_level) + ")"
+                                : " (the mission asks none)") +
+           "; " + std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets",
+       audit_section.title});
+  if (!sphere) {
+    const std::string why = "no required sphere (mission.required_torque_Nm, or --sphere)";
+    verdicts.push_back({"Coverage", std::nullopt, why, audit_section.title, false});
+    verdicts.push_back({"Fault tolerance", std::nullopt, why, audit_section.title, false});
+  }
+  if (sphere && !audit.worst_inscribed_radius_by_failures.empty()) {
+    const double r0 = audit.worst_inscribed_radius_by_failures[0].inscribed_radius;
+    verdicts.push_back({"Coverage", r0 >= *sphere,
+                        "the attainable torque set's inscribed radius " + Fixed(r0, 4) +
+                            " N·m against the required sphere " + Fixed(*sphere, 4) + " N·m" +
+                            (failed.empty() ? "" : " (after --fail)"),
+                        audit_section.title});
+  }
+  if (sphere &&
+      audit.tolerate < static_cast<int>(audit.worst_inscribed_radius_by_failures.size())) {
+    // Covered after any `tolerate` failures: every subset of at most that many keeps the sphere.
+    bool covered = true;
+    for (int k = 0; k <= audit.tolerate; ++k) {
+      covered = covered && audit.worst_inscribed_radius_by_failures[k].inscribed_radius >= *sphere;
+    }
+    const geom::WorstRadius& w = audit.worst_inscribed_radius_by_failures[audit.tolerate];
+    verdicts.push_back({"Fault tolerance", covered,
+                        "after any " + std::to_string(audit.tolerate) +
+                            " failures the worst inscribed radius is " +
+                            Fixed(w.inscribed_radius, 4) + " N·m (" +
+                            IdList(remaining, geom::mask_indices(w.failed, n)) +
+                            ") against the required " + Fixed(*sphere, 4) + " N·m",
+                        audit_section.title});
+  }
   audit_section.paragraphs.push_back(
       "Redundancy level " + std::to_string(audit.redundancy_level) +
       (required_level >= 0
@@ -298,7 +479,7 @@ Section ReportContext::AuditSection() {
       std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets.");
   std::string cuts;
   for (std::size_t k = 0; k < audit.minimal_cut_sets.size() && k < 40; ++k) {
-    cuts += (k ? " " : "") + IdList(layout, audit.minimal_cut_sets[k]);
+    cuts += (k ? " " : "") + IdList(remaining, audit.minimal_cut_sets[k]);
   }
   if (audit.minimal_cut_sets.size() > 40) cuts += " ...";
   if (!cuts.empty()) audit_section.paragraphs.push_back("Minimal cut sets: " + cuts);
@@ -315,10 +496,10 @@ Section ReportContext::AuditSection() {
     audit_section.table.push_back({std::to_string(k), std::to_string(audit.subsets_by_failures[k]),
                                    std::to_string(audit.active_states_by_failures[k]),
                                    Fixed(w.inscribed_radius),
-                                   IdList(layout, geom::mask_indices(w.failed, n))});
+                                   IdList(remaining, geom::mask_indices(w.failed, n))});
   }
   json cut_ids = json::array();
-  for (const auto& cut : audit.minimal_cut_sets) cut_ids.push_back(Ids(layout, cut));
+  for (const auto& cut : audit.minimal_cut_sets) cut_ids.push_back(Ids(remaining, cut));
   report["audit"] = {{"subsets_checked", audit.subsets_checked},
                      {"redundancy_level", audit.redundancy_level},
                      {"active_states_by_failures", audit.active_states_by_failures},
@@ -331,20 +512,25 @@ Section ReportContext::AuditSection() {
     Step("attainable-set figures");
     AmsFigureOptions ams_options;
     ams_options.sphere_radius = sphere;
+    ams_options.failed = failed;
     ams_options.view = iso;
     ams_options.width_px = width;
     ams_options.height_px = height;
     add_figure(audit_section, "ams.png", AmsFigure(layout, ams_options).scene,
                "The attainable torque set against the required sphere (red: parts of the sphere "
-               "outside).");
+               "outside).",
+               Command("render", failed, sphere_flag, "ams.png"));
     if (audit.worst_inscribed_radius_by_failures.size() > 2 && n >= 2) {
-      ams_options.failed =
+      const std::vector<int> worst =
           geom::mask_indices(audit.worst_inscribed_radius_by_failures[2].failed, n);
+      ams_options.failed = WithFailed(worst);
       add_figure(
           audit_section, "ams-worst-double-failure.png", AmsFigure(layout, ams_options).scene,
-          "The worst double failure " + IdList(layout, ams_options.failed) +
-              " (smallest inscribed radius): its set shaded, the nominal one as a wireframe.");
-      report["audit"]["worst_double_failure"] = Ids(layout, ams_options.failed);
+          "The worst double failure " + IdList(remaining, worst) +
+              " (smallest inscribed radius): its set shaded, the nominal one as a "
+              "wireframe.",
+          Command("render", ams_options.failed, sphere_flag, "ams-worst-double-failure.png"));
+      report["audit"]["worst_double_failure"] = Ids(remaining, worst);
     }
   }
   return audit_section;
@@ -365,8 +551,12 @@ Section ReportContext::PureSection() {
                            "worst subset", "required thrust [N]"});
   report["pure"] = json::object();
   for (geom::PureKind kind : {geom::PureKind::kTorque, geom::PureKind::kForce}) {
-    const RequiredSphere required = ResolvePureSphere(std::nullopt, layout, kind);
-    const geom::PureSet nominal = geom::pure_set(layout, {kind, {}, required.radius});
+    // --sphere is the torque sphere (as for `ams --pure torque`); forces keep the mission's.
+    const std::optional<double> flag =
+        kind == geom::PureKind::kTorque ? options.sphere : std::nullopt;
+    const RequiredSphere required = ResolvePureSphere(flag, layout, kind);
+    const std::string flag_text = flag ? " --sphere " + Exact(*flag) : "";
+    const geom::PureSet nominal = geom::pure_set(layout, {kind, failed, required.radius});
     json entry = PureSetJson(layout, nominal, required.source, false);
     std::vector<std::string> row{PureTitle(kind), PureSummary(nominal),
                                  required.radius
@@ -379,16 +569,16 @@ Section ReportContext::PureSection() {
       audit.max_failures = std::min(tolerate, n);
       audit.tolerate = std::min(tolerate, n);
       audit.sphere_radius = required.radius;
-      const geom::PureAudit a = geom::pure_audit(layout, audit);
+      const geom::PureAudit a = geom::pure_audit(remaining, audit);
       row.push_back(Fixed(a.worst_radius) + " " + PureUnit(kind));
-      row.push_back(IdList(layout, geom::mask_indices(a.worst_mask, n)));
+      row.push_back(IdList(remaining, geom::mask_indices(a.worst_mask, n)));
       row.push_back(!a.required_thrust_N                  ? "-"
                     : std::isfinite(*a.required_thrust_N) ? Fixed(*a.required_thrust_N)
                                                           : "none suffices");
       entry["after_failures"] = {
           {"tolerate", a.tolerate},
           {"worst_inscribed_radius", a.worst_radius},
-          {"worst_failed", Ids(layout, geom::mask_indices(a.worst_mask, n))},
+          {"worst_failed", Ids(remaining, geom::mask_indices(a.worst_mask, n))},
           {"sphere_covered", Optional(a.sphere_covered)},
           {"required_thrust_N", a.required_thrust_N && std::isfinite(*a.required_thrust_N)
                                     ? json(*a.required_thrust_N)
@@ -400,6 +590,7 @@ Section ReportContext::PureSection() {
     if (draws_3d()) {
       PureFigureOptions figure;
       figure.kind = kind;
+      figure.failed = failed;
       figure.sphere_radius = required.radius;
       figure.view = iso;
       figure.width_px = width;
@@ -409,18 +600,23 @@ Section ReportContext::PureSection() {
           section, file, PureFigure(layout, figure).scene,
           "The " + PureTitle(kind) + " set (shaded) inside every " +
               (kind == geom::PureKind::kTorque ? "torque at any force" : "force at any torque") +
-              " (wireframe).");
+              " (wireframe).",
+          Command("render", failed,
+                  std::string(" --pure ") + geom::pure_kind_name(kind) + flag_text, file));
       if (required.radius) {
         CouplingSummary coupling;
         const render::Scene3d scene =
-            CouplingScene(layout, kind, {}, *required.radius, coupling, /*subdivisions=*/2);
+            CouplingScene(layout, kind, failed, *required.radius, coupling, /*subdivisions=*/2);
         const std::string name = std::string("coupling-") + geom::pure_kind_name(kind) + ".png";
-        add_figure(section, name, scene,
-                   "Coupling: the least parasitic " +
-                       std::string(kind == geom::PureKind::kTorque ? "force" : "torque") +
-                       " that the required " + Fixed(*required.radius) + " " + PureUnit(kind) +
-                       " costs in each direction (" + std::to_string(coupling.directions) +
-                       " directions; largest " + Fixed(coupling.largest, 4) + ").");
+        add_figure(
+            section, name, scene,
+            "Coupling: the least parasitic " +
+                std::string(kind == geom::PureKind::kTorque ? "force" : "torque") +
+                " that the required " + Fixed(*required.radius) + " " + PureUnit(kind) +
+                " costs in each direction (" + std::to_string(coupling.directions) +
+                " directions; largest " + Fixed(coupling.largest, 4) + ").",
+            Command("render", failed,
+                    std::string(" --coupling ") + geom::pure_kind_name(kind) + flag_text, name));
         entry["coupling"] = {{"directions", coupling.directions},
                              {"free_directions", coupling.free},
                              {"unreachable_directions", coupling.unreachable},
@@ -437,11 +633,21 @@ Section ReportContext::ReliabilitySection() {
   Step("reliability");
   Section reliability_section{"Reliability", {}, {}, {}};
   try {
-    const reliability::LayoutReliability r = reliability::layout_reliability(layout, {});
+    const reliability::LayoutReliability r = reliability::layout_reliability(remaining, {});
     if (layout.mission.target_reliability &&
         r.layout_reliability < *layout.mission.target_reliability) {
       all_met = false;
     }
+    verdicts.push_back(
+        {"Reliability",
+         layout.mission.target_reliability
+             ? std::optional<bool>(r.layout_reliability >= *layout.mission.target_reliability)
+             : std::nullopt,
+         "R = " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) + " s" +
+             (layout.mission.target_reliability
+                  ? " against the target " + Fixed(*layout.mission.target_reliability)
+                  : " (the mission sets no target)"),
+         reliability_section.title});
     reliability_section.paragraphs.push_back(
         "Layout reliability " + Fixed(r.layout_reliability, 7) + " over " + Fixed(r.duration_s) +
         " s (" + r.method + "; thruster reliability " + Fixed(r.thruster_reliability.front()) +
@@ -461,6 +667,7 @@ Section ReportContext::ReliabilitySection() {
   } catch (const geom::InputError& error) {
     const std::string why = error.what();  // the layout's field: report has no such flag
     reliability_section.paragraphs.push_back("Skipped: " + why);
+    verdicts.push_back({"Reliability", std::nullopt, why, reliability_section.title, false});
     report["reliability"] = {{"skipped", why}};
   }
   return reliability_section;
@@ -470,7 +677,7 @@ Section ReportContext::AllocatorSection(int samples) {
   // --- compare ---
   Step("allocators (" + std::to_string(samples) + " samples where a set is bracketed)");
   const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, geom::Space::kTorque, {}, samples);
+      alloc::compare_allocators(layout, geom::Space::kTorque, failed, samples);
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& rows = comparison.rows;
   Section compare_section{"Allocators", {}, {}, {}};
@@ -502,32 +709,52 @@ Section ReportContext::AllocatorSection(int samples) {
   if (draws_3d() && ams.origin_interior) {
     AmsFigureOptions reach_options;
     reach_options.sphere_radius = sphere;
+    reach_options.failed = failed;
     reach_options.view = iso;
     reach_options.width_px = width;
     reach_options.height_px = height;
     reach_options.allocator = "pinv";
     add_figure(compare_section, "ams-pinv.png", AmsFigure(layout, reach_options).scene,
                "The pseudo-inverse's set (orange) inside the AMS: what paper 1's generalised "
-               "inverse reaches.");
+               "inverse reaches.",
+               Command("render", failed, " --allocator pinv" + sphere_flag, "ams-pinv.png"));
   }
   return compare_section;
+}
+
+// --scenario names either kind of scenario file; its "format" says which run it is for.
+bool IsSixDofScenarioFile(const std::string& path) {
+  std::ifstream in(path);
+  const json root = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return root.is_object() && root.contains("format") && root["format"].is_string() &&
+         root["format"] == alloc::sim::kSixDofScenarioFormat;
 }
 
 Section ReportContext::SimulationSection() {
   // --- simulate ---
   Section sim_section{"Closed-loop manoeuvre (paper 1)", {}, {}, {}};
+  const bool from_file = !options.scenario.empty() && !IsSixDofScenarioFile(options.scenario);
   if (layout.spacecraft.inertia_kgm2) {
     Step("simulation");
     try {
-      const alloc::sim::Scenario scenario;
+      alloc::sim::Scenario scenario = from_file
+                                          ? alloc::sim::scenario_from_json_file(options.scenario)
+                                          : alloc::sim::Scenario{};
+      if (!failed.empty()) OverrideFailedIds(layout, options.fail, scenario.failed_ids);
+      alloc::sim::check_scenario(scenario, ScenarioSource(from_file ? options.scenario : ""));
       const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
       if (!r.passed) all_met = false;
+      verdicts.push_back({"Closed loop (attitude)", r.passed, r.reason, sim_section.title});
       sim_section.paragraphs.push_back(
-          "From (0, 0, 0) to (10, 20, -15) deg yaw, pitch, roll with " + r.allocator + " + " +
-          r.modulator + ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason +
-          ". Propellant " + Fixed(r.propellant_kg) + " kg, total impulse " +
-          Fixed(r.total_impulse_Ns) + " N·s; propulsion mass estimate " +
-          Fixed(r.mass.total_kg, 4) + " kg.");
+          std::string(from_file ? "Scenario " + options.scenario : "The default scenario") + ": " +
+          r.allocator + " + " + r.modulator +
+          (scenario.failed_ids.empty() ? "" : ", failed {" + JoinIds(scenario.failed_ids) + "}") +
+          ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
+          Fixed(r.propellant_kg) + " kg, total impulse " + Fixed(r.total_impulse_Ns) +
+          " N·s; propulsion mass estimate " + Fixed(r.mass.total_kg, 4) +
+          " kg. Alone: " + "thrustspace simulate '" + layout.source + "'" +
+          (from_file ? " --scenario '" + options.scenario + "'" : "") +
+          (failed.empty() ? "" : " --fail " + options.fail) + " --out DIR");
       for (auto& [name, bytes] : SimulationPngs(r, scenario)) {
         add_figure(sim_section, "simulation-" + name, std::move(bytes),
                    "Simulation: " + name.substr(0, name.size() - 4));
@@ -535,21 +762,138 @@ Section ReportContext::SimulationSection() {
       folder.Add("simulation.csv", SimulationCsv(r));
       report["simulation"] = SimulationSummaryJson(r, {"simulation.csv"});
     } catch (const geom::InputError& error) {
+      if (from_file) throw;  // the user's scenario file: an error, not a skipped section
       const std::string why = error.what();  // the layout's field: report has no such flag
       sim_section.paragraphs.push_back("Skipped: " + why);
       report["simulation"] = {{"skipped", why}};
     }
   } else {
+    if (from_file) {
+      throw geom::InputError("--scenario", "",
+                             "a layout with spacecraft.inertia_kgm2 for an attitude scenario",
+                             "none in " + layout.source);
+    }
     sim_section.paragraphs.push_back("Skipped: the layout has no spacecraft.inertia_kgm2.");
     report["simulation"] = {{"skipped", "no spacecraft.inertia_kgm2"}};
   }
   return sim_section;
 }
 
+Section ReportContext::SixDofSection() {
+  Section section{"", {}, {}, {}};
+  const bool from_file = !options.scenario.empty() && IsSixDofScenarioFile(options.scenario);
+  alloc::sim::SixDofScenario scenario =
+      from_file ? alloc::sim::six_dof_scenario_from_json_file(options.scenario)
+                : alloc::sim::SixDofScenario{};
+  if (!failed.empty()) OverrideFailedIds(layout, options.fail, scenario.failed_ids);
+  try {
+    alloc::sim::check_six_dof_scenario(scenario, ScenarioSource(from_file ? options.scenario : ""));
+    alloc::sim::six_dof_policy_problems(layout, scenario);  // not SPHERES-type: InputError
+  } catch (const geom::InputError&) {
+    if (from_file) throw;
+    return section;  // not a layout for paper 2's controller: no section
+  }
+  Step("6-DOF run (paper 2)");
+  section.title = "6-DOF run (paper 2)";
+  alloc::sim::SixDofOptions six;
+  six.policy_cache_dir =
+      options.policy_cache ? *options.policy_cache : alloc::sim::default_policy_cache_dir();
+  const alloc::sim::SixDofResult r = alloc::sim::simulate_six_dof(layout, scenario, six);
+  if (!r.passed) all_met = false;
+  verdicts.push_back({"Closed loop (6-DOF)", r.passed, r.reason, section.title});
+  std::string policies;
+  for (const alloc::sim::PolicyUse& p : r.policies) {
+    policies += (policies.empty() ? "" : ", ") + p.name + (p.loaded ? " loaded" : " computed");
+  }
+  section.paragraphs.push_back(
+      std::string(from_file ? "Scenario " + options.scenario : "Paper 2's scenario") + " (" +
+      r.scenario + (r.failed_ids.empty() ? "" : ", failed {" + JoinIds(r.failed_ids) + "}") +
+      "), " + Fixed(r.duration_s) + " s: verdict " + (r.passed ? "PASS" : "FAIL") + " - " +
+      r.reason + ". Total impulse " + Fixed(r.total_impulse_Ns, 4) + " N·s" +
+      (r.settling_time_s ? "; settled at " + Fixed(*r.settling_time_s, 4) + " s" : "") +
+      " (paper 2 Table 4, nominal: 238.5 s, 2.03 N·s). DP policies: " + policies +
+      ". Alone: thrustspace simulate-6dof '" + layout.source + "'" +
+      (from_file ? " --scenario '" + options.scenario + "'" : "") +
+      (failed.empty() ? "" : " --fail " + options.fail) + " --out DIR");
+  section.table.push_back({"channel", "band", "settled at [s]", "final error"});
+  for (const alloc::sim::ChannelSettling& c : r.channels) {
+    const bool angle = c.name.rfind("theta", 0) == 0;
+    section.table.push_back({c.name, Fixed(c.band, 3) + (angle ? " deg" : " m"),
+                             c.settling_time_s ? Fixed(*c.settling_time_s, 4) : "never",
+                             Fixed(c.final_error, 3) + (angle ? " deg" : " m")});
+  }
+  for (auto& [name, bytes] : SixDofPngs(r)) {
+    add_figure(section, "six-dof-" + name, std::move(bytes),
+               "6-DOF run: " + name.substr(0, name.size() - 4));
+  }
+  folder.Add("six-dof.csv", SixDofCsv(r));
+  report["six_dof"] = SixDofSummaryJson(r, {"six-dof.csv"});
+  return section;
+}
+
+Section ReportContext::WrenchSection() {
+  Section section{"", {}, {}, {}};
+  if (!geom::has_space(layout, geom::Space::kWrench)) return section;
+  Step("wrench space (6-D)");
+  section.title = "Wrench space (6-D): force and torque together";
+  geom::AttainableSetOptions set_options;
+  set_options.space = geom::Space::kWrench;
+  set_options.failed = failed;
+  const geom::AttainableSet set = geom::attainable_set(layout, set_options);
+  const std::optional<long long> vertices = geom::vertex_count(set);
+  geom::AuditOptions audit_options;
+  audit_options.space = geom::Space::kWrench;
+  if (n > geom::kMaxFullEnumerationThrusters) audit_options.max_failures = 3;
+  const geom::AuditSummary audit = geom::audit(remaining, audit_options);
+  section.paragraphs.push_back(
+      "The exact 6-D attainable wrench set (force rows scaled by 1 m, so that force and torque "
+      "share N·m): dimension " +
+      std::to_string(set.dimension) + " of 6, " + std::to_string(set.facets.size()) + " facets, " +
+      (vertices ? std::to_string(*vertices) + " vertices" : std::string("vertices not counted")) +
+      ", volume " + Fixed(set.volume) + ", inscribed radius " + Fixed(set.inscribed_radius) +
+      (set.origin_interior ? ""
+                           : " (the origin is not interior: some wrench direction is "
+                             "unreachable)") +
+      ". Redundancy level in wrench space " + std::to_string(audit.redundancy_level) + " (" +
+      std::to_string(audit.subsets_checked) +
+      " failure subsets checked exactly). Alone: "
+      "thrustspace ams '" +
+      layout.source + "' --space wrench" + (failed.empty() ? "" : " --fail " + options.fail));
+  const alloc::AllocatorComparison comparison =
+      alloc::compare_allocators(layout, geom::Space::kWrench, failed, options.samples);
+  section.table.push_back({"allocator", "volume ratio", "inscribed radius", "method"});
+  for (const alloc::AllocatorComparisonRow& row : comparison.rows) {
+    if (!row.reach) {
+      section.table.push_back({row.name, "-", "-", "not applicable"});
+      continue;
+    }
+    const alloc::AllocatorReach& r = *row.reach;
+    const auto value = [](double lower, double upper, int digits) {
+      return lower == upper ? Fixed(lower, digits)
+                            : "[" + Fixed(lower, digits) + ", " + Fixed(upper, digits) + "]";
+    };
+    section.table.push_back({row.name, value(r.volume_ratio, r.volume_ratio_upper, 4),
+                             value(r.inscribed_radius, r.inscribed_radius_upper, 6), r.method});
+  }
+  report["wrench"] = {{"dimension", set.dimension},
+                      {"facets", set.facets.size()},
+                      {"vertex_count", Optional(vertices)},
+                      {"volume", set.volume},
+                      {"inscribed_radius", set.inscribed_radius},
+                      {"origin_interior", set.origin_interior},
+                      {"redundancy_level", audit.redundancy_level},
+                      {"allocators", AllocatorRowsJson(comparison.rows)}};
+  return section;
+}
+
 int RunReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const geom::Layout layout = o.layout.Load();
   const auto [width, height] = ParseSize(o.size, "--size");
+  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  if (!o.scenario.empty() && !std::filesystem::is_regular_file(o.scenario)) {
+    throw geom::InputError("--scenario", "", "a scenario file", "\"" + o.scenario + "\"");
+  }
   OutputFolder folder(o.out, "--out");
   json report = {
       {"format", "thrustspace-report/1"}, {"layout", layout.name}, {"source", layout.source}};
@@ -564,17 +908,36 @@ int RunReport(const ReportOptions& o) {
                   render::view_named("iso"),
                   width,
                   height,
-                  ResolveSphere(std::nullopt, layout, geom::Space::kTorque).radius};
+                  ResolveSphere(o.sphere, layout, geom::Space::kTorque).radius,
+                  o.sphere ? " --sphere " + Exact(*o.sphere) : "",
+                  failed,
+                  o};
   std::string three_js, orbit_controls_js;
   c.viewers = render::read_three_js(three_js, orbit_controls_js, c.viewer_skipped);
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
-  std::vector<Section> sections = {c.LayoutSection(),
-                                   c.AuditSection(),
-                                   c.PureSection(),
-                                   c.ReliabilitySection(),
-                                   c.AllocatorSection(o.samples),
-                                   c.SimulationSection()};
+  std::vector<Section> sections = {c.LayoutSection(),      c.AuditSection(),
+                                   c.PureSection(),        c.WrenchSection(),
+                                   c.ReliabilitySection(), c.AllocatorSection(o.samples),
+                                   c.SimulationSection(),  c.SixDofSection()};
   std::erase_if(sections, [](const Section& s) { return s.title.empty(); });
+  if (std::none_of(c.verdicts.begin(), c.verdicts.end(),
+                   [](const Verdict& v) { return v.name.rfind("Closed loop", 0) == 0; })) {
+    c.verdicts.push_back({"Closed loop", std::nullopt,
+                          report["simulation"].value("skipped", std::string("not run")),
+                          "Closed-loop manoeuvre (paper 1)", false});
+  }
+  json summary = json::array();
+  for (const Verdict& v : c.verdicts) {
+    summary.push_back({{"verdict", v.name},
+                       {"met", Optional(v.met)},
+                       {"assessed", v.assessed},
+                       {"detail", v.detail},
+                       {"section", v.section}});
+  }
+  report["summary"] = summary;
+  report["options"] = {{"failed", Ids(layout, failed)},
+                       {"sphere_radius", Optional(c.sphere)},
+                       {"scenario", o.scenario.empty() ? json(nullptr) : json(o.scenario)}};
 
   report["figures"] = figures;
   report["files"] = {"report.html", "report.md", "report.json"};
@@ -592,8 +955,8 @@ int RunReport(const ReportOptions& o) {
     report["viewers"] = {{"skipped", c.viewers ? "no 3-D figure" : c.viewer_skipped}};
   }
   const std::string title = "Thrustspace report - " + layout.name;
-  folder.Add("report.md", Markdown(title, sections));
-  folder.Add("report.html", Html(title, sections));
+  folder.Add("report.md", Markdown(title, c.verdicts, sections));
+  folder.Add("report.html", Html(title, c.verdicts, sections));
   folder.Add("report.json", report.dump(2) + "\n");
   folder.Commit();
   const double seconds =
@@ -619,6 +982,15 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
   o->layout.AddTo(*command);
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")
       ->required();
+  AddFailOption(command, o->fail,
+                "the whole report is of the layout without them (figures keep the nominal sets "
+                "as wireframes)");
+  AddSphereOption(command, o->sphere);
+  command->add_option("--scenario", o->scenario,
+                      "the closed-loop run's scenario file: thrustspace-scenario/1 (simulate) or "
+                      "thrustspace-scenario-6dof/1 (simulate-6dof); default: each one's defaults");
+  command->add_option("--policy-cache", o->policy_cache,
+                      "folder for the 6-DOF run's DP policies (as simulate-6dof)");
   AddSamplesOption(command, o->samples);
   AddFigureSizeOption(command, o->size);
   AddJsonFlag(command, o->json, "{report, figures} as JSON");

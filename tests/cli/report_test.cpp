@@ -20,10 +20,17 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 std::string Report(const TempDir& dir, const std::string& layout, const std::string& name) {
   const std::string out = dir.File(name);
   const CliResult r =
-      RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json --progress");
+      RunIn(dir, "report '" + LayoutPath(layout) + "' --out '" + out + "' --json --progress" +
+                     " --policy-cache '" + THRUSTSPACE_TEST_POLICY_CACHE + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["report"], out + "/report.html");
   EXPECT_THAT(r.err, HasSubstr("report: audit"));  // progress on stderr when asked
@@ -110,12 +117,7 @@ TEST(ReportCommand, LayoutsWithoutInertiaOrRatesStillReport) {
   EXPECT_THAT(report["reliability"]["skipped"].get<std::string>(), HasSubstr("mission.duration_s"));
   EXPECT_EQ(report["audit"]["redundancy_level"], 0);
   // A skipped section names what to add to the layout, never a flag report does not take (it
-  // said "(or --duration)").
-  std::string md = ReadBytes(dir.File("r/report.md"));
-  for (std::size_t at = md.find("---"); at != std::string::npos; at = md.find("---")) {
-    md.erase(at, 3);  // the tables' Markdown rules
-  }
-  EXPECT_EQ(md.find("--"), std::string::npos) << md;
+  // said "(or --duration)"; TextNamesOnlyFlagsThatExist checks every flag the text names).
   EXPECT_THAT(report.dump(), ::testing::Not(HasSubstr("(or --")));
 }
 
@@ -308,6 +310,136 @@ TEST(ReportCommand, InteractiveViewersDrawInHeadlessChromium) {
     EXPECT_THAT(missing, HasSubstr("data-state=\"missing\""));
   }
 #endif
+}
+
+// Issue 19 item 4: the report covers the layout it is given. SPHERES gets paper 2's 6-DOF run
+// (policies from the cache) and the 6-D wrench set, the same numbers `ams --space wrench` gives.
+TEST(ReportCommand, SpheresReportHasTheSixDofRunAndTheWrenchSet) {
+  const TempDir dir;
+  const std::string out = Report(dir, "spheres.json", "r");
+  const json report = json::parse(ReadBytes(out + "/report.json"));
+  ASSERT_TRUE(report.contains("six_dof"));
+  EXPECT_TRUE(fs::exists(out + "/six-dof.csv"));
+  EXPECT_TRUE(fs::exists(out + "/six-dof-trajectory.png"));
+  ASSERT_TRUE(report.contains("wrench"));
+  const CliResult ams =
+      RunIn(dir, "ams '" + LayoutPath("spheres.json") + "' --space wrench --json");
+  ASSERT_EQ(ams.exit_code, 0);
+  const json wrench = json::parse(ams.out);
+  EXPECT_EQ(report["wrench"]["vertex_count"], wrench["vertex_count"]);
+  EXPECT_EQ(report["wrench"]["facets"], wrench["facet_count"]);
+  EXPECT_EQ(report["wrench"]["volume"], wrench["volume"]);
+  EXPECT_EQ(report["wrench"]["inscribed_radius"], wrench["inscribed_radius"]);
+  bool six_dof_verdict = false;
+  for (const json& v : report["summary"]) six_dof_verdict |= v["verdict"] == "Closed loop (6-DOF)";
+  EXPECT_TRUE(six_dof_verdict);
+  const std::string md = ReadBytes(out + "/report.md");
+  EXPECT_THAT(md, HasSubstr("## 6-DOF run (paper 2)"));
+  EXPECT_THAT(md, HasSubstr("## Wrench space (6-D)"));
+}
+
+// Every flag the report's text names (skipped sections, the commands beside the figures) is one
+// that `report` or the named command accepts: no "(or --duration)" for a flag report lacks.
+TEST(ReportCommand, TextNamesOnlyFlagsThatExist) {
+  const TempDir dir;
+  const CliResult help = RunIn(dir, "report --help");
+  for (const char* layout : {"spheres.json", "ghobadi2020-config3.json", "example-bus.json"}) {
+    SCOPED_TRACE(layout);
+    const std::string md = ReadBytes(Report(dir, layout, layout) + "/report.md");
+    std::istringstream lines(md);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("thrustspace ") != std::string::npos) continue;  // a command: checked below
+      for (std::size_t at = line.find("--"); at != std::string::npos;
+           at = line.find("--", at + 2)) {
+        std::size_t end = at + 2;
+        while (end < line.size() &&
+               (std::isalnum(static_cast<unsigned char>(line[end])) || line[end] == '-')) {
+          ++end;
+        }
+        if (end == at + 2 || !std::isalpha(static_cast<unsigned char>(line[at + 2]))) continue;
+        EXPECT_THAT(help.out, HasSubstr(line.substr(at, end - at))) << line;
+      }
+    }
+  }
+}
+
+// The shared options: --fail and --sphere apply to the whole report, and each 3-D figure's
+// "Alone:" command draws the same PNG, byte for byte.
+TEST(ReportCommand, SharedOptionsAndEachFiguresOwnCommand) {
+#ifndef THRUSTSPACE_HAS_OSMESA
+  GTEST_SKIP() << "built without OSMesa: 3-D figures are off";
+#else
+  const TempDir dir;
+  const std::string out = dir.File("r");
+  const CliResult r = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
+                                     out + "' --fail 2 --sphere 0.05 --size 200x200");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json report = json::parse(ReadBytes(out + "/report.json"));
+  EXPECT_EQ(report["options"]["failed"], json::array({"2"}));
+  EXPECT_EQ(report["options"]["sphere_radius"], 0.05);
+  EXPECT_EQ(report["audit"]["worst_double_failure"], json::array({"1", "3"}));
+  const std::string md = ReadBytes(out + "/report.md");
+  std::istringstream lines(md);
+  int reproduced = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const std::string prefix = "`thrustspace ";
+    if (line.rfind(prefix, 0) != 0) continue;
+    std::string command = line.substr(prefix.size(), line.size() - prefix.size() - 1);
+    const std::size_t at = command.rfind(" --out ");
+    ASSERT_NE(at, std::string::npos) << command;
+    const std::string file = command.substr(at + 7);
+    command = command.substr(0, at) + " --out '" + dir.File("alone-" + file) + "'";
+    SCOPED_TRACE(command);
+    ASSERT_EQ(RunIn(dir, command).exit_code, 0);
+    EXPECT_EQ(ReadBytes(dir.File("alone-" + file)), ReadBytes(out + "/" + file));
+    ++reproduced;
+  }
+  EXPECT_EQ(reproduced, 4);  // layout, AMS, worst double failure, pinv
+  EXPECT_THAT(md, HasSubstr("--fail 1,2,3 --sphere 0.05 --size 200x200 --out ams-worst-double"));
+  // A bad --fail or --scenario is an error before anything is written.
+  const CliResult bad = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") +
+                                       "' --out '" + dir.File("bad") + "' --fail 9");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_THAT(bad.err, HasSubstr("--fail"));
+  const CliResult scenario = RunIn(
+      dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" + dir.File("bad") +
+               "' --scenario '" +
+               dir.Write("s.json", R"({"format": "thrustspace-scenario/1", "duration_s": -1})") +
+               "'");
+  EXPECT_EQ(scenario.exit_code, 3);
+  EXPECT_THAT(scenario.err, HasSubstr("duration_s"));
+  EXPECT_FALSE(fs::exists(dir.File("bad")));
+#endif
+}
+
+// Issue 19 item 5: the summary at the top, one row per verdict, coloured by the outcome and linked
+// to the section that shows it.
+TEST(ReportCommand, SummaryOfVerdictsLinksToTheirSections) {
+  const TempDir dir;
+  const std::string out = dir.File("r");
+  ASSERT_EQ(RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" + out +
+                           "' --fail 2 --sphere 0.05")
+                .exit_code,
+            0);
+  const json report = json::parse(ReadBytes(out + "/report.json"));
+  std::vector<std::string> names;
+  for (const json& v : report["summary"]) names.push_back(v["verdict"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"Redundancy", "Coverage", "Fault tolerance",
+                                             "Reliability", "Closed loop (attitude)"}));
+  // Config 3 minus thruster 2: level 1 against the mission's 2, the 0.05 sphere covered, not
+  // after two more failures ({1,3} leaves 0), R below the 0.995 target, the manoeuvre flies.
+  std::vector<json> met;
+  for (const json& v : report["summary"]) met.push_back(v["met"]);
+  EXPECT_EQ(met, (std::vector<json>{false, true, false, false, true}));
+  const std::string html = ReadBytes(out + "/report.html");
+  EXPECT_LT(html.find("class=\"summary\""), html.find("<h2"));
+  EXPECT_EQ(Count(html, "<tr class=\"not-met\">"), 3);
+  for (std::size_t at = html.find("<a href=\"#"); at != std::string::npos;
+       at = html.find("<a href=\"#", at + 1)) {
+    const std::string anchor = html.substr(at + 10, html.find('"', at + 10) - at - 10);
+    EXPECT_THAT(html, HasSubstr("<h2 id=\"" + anchor + "\">")) << anchor;
+  }
+  EXPECT_THAT(html, HasSubstr("name=\"viewport\""));  // readable on a phone
 }
 
 }  // namespace
