@@ -20,7 +20,10 @@ namespace thrustspace::render::internal {
 namespace {
 
 constexpr int kSupersample = 2;
-constexpr double kMargin = 1.3;  // half frame over the half extent of the projected box
+constexpr double kMargin = 1.3;          // half frame over the half extent of the projected box
+constexpr double kMinAxisPixels = 40.0;  // an axis shorter on screen is seen end on: not drawn
+constexpr double kTickCharPixels = 7.5;  // width of a tick label's character (DejaVu Sans 12 px)
+constexpr double kTitleBand = 48.0;      // pixels above the scene for the title
 
 // OSMesa contexts are not shared between threads here; one render at a time keeps it simple.
 std::mutex& RenderLock() {
@@ -55,7 +58,10 @@ Eigen::AlignedBox3d Bounds(const Scene3d& scene) {
   return box;
 }
 
-Camera MakeCamera(const Eigen::AlignedBox3d& box, const View3d& view, int width, int height) {
+// The frame of the scene starts `top` pixels below the canvas's top edge (below the title and the
+// legend), so that neither ever covers the data.
+Camera MakeCamera(const Eigen::AlignedBox3d& box, const View3d& view, int width, int height,
+                  double top) {
   const double az = view.azimuth_deg * M_PI / 180.0, el = view.elevation_deg * M_PI / 180.0;
   const Eigen::Vector3d eye(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   const Eigen::Vector3d up =
@@ -83,13 +89,16 @@ Camera MakeCamera(const Eigen::AlignedBox3d& box, const View3d& view, int width,
     extent_x = std::max(extent_x, std::abs(d.dot(s)));
     extent_y = std::max(extent_y, std::abs(d.dot(u)));
   }
-  const double aspect = static_cast<double>(width) / height;
+  const double below = height - top;  // pixels left for the scene
+  const double aspect = static_cast<double>(width) / below;
   const double half_h = kMargin * std::max(extent_y, extent_x / aspect);
   const double half_w = half_h * aspect;
   const double near = 0.5 * radius, far = 6.0 * radius;
   c.projection.setZero();
   c.projection(0, 0) = 1.0 / half_w;
-  c.projection(1, 1) = 1.0 / half_h;
+  // The box's centre at the centre of the part below `top`, its height fitted to that part.
+  c.projection(1, 1) = below / height / half_h;
+  c.projection(1, 3) = -top / height;
   c.projection(2, 2) = -2.0 / (far - near);
   c.projection(2, 3) = -(far + near) / (far - near);
   c.projection(3, 3) = 1.0;
@@ -209,6 +218,9 @@ AxisLabels Axes(const Scene3d& scene, const Eigen::AlignedBox3d& box, const Came
     Eigen::Vector3d a = best, b = best;
     a[k] = box.min()[k];
     b[k] = box.max()[k];
+    // An axis seen end on (or nearly) is a point on screen: no line, ticks or name piled there.
+    const Eigen::Vector2d screen = camera.Pixel(b) - camera.Pixel(a);
+    if (screen.norm() < kMinAxisPixels) continue;
     axes.points.push_back(a);
     axes.points.push_back(b);
     Eigen::Vector3d out = best - centre;
@@ -218,7 +230,19 @@ AxisLabels Axes(const Scene3d& scene, const Eigen::AlignedBox3d& box, const Came
     const std::vector<double> ticks = nice_ticks(box.min()[k], box.max()[k], 5);
     const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
     const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+    // Every m-th tick labelled, so that neighbouring labels never overlap along the axis: a
+    // label's extent along the screen direction (its width across, its height up and down).
+    std::size_t longest = 1;
+    for (double t : ticks)
+      longest = std::max(longest, std::to_string(std::lround(t)).size() + decimals + 1);
+    const Eigen::Vector2d along = screen.normalized();
+    const double needed =
+        std::abs(along.x()) * (kTickCharPixels * longest + 8.0) + std::abs(along.y()) * 18.0;
+    const double spacing = ticks.size() > 1 ? screen.norm() / (ticks.size() - 1) : HUGE_VAL;
+    const std::size_t every = std::max<std::size_t>(1, std::ceil(needed / spacing - 1e-9));
+    std::size_t index = 0;
     for (double t : ticks) {
+      if (index++ % every != 0) continue;
       Eigen::Vector3d p = best;
       p[k] = t;
       axes.points.push_back(p);
@@ -240,6 +264,60 @@ AxisLabels Axes(const Scene3d& scene, const Eigen::AlignedBox3d& box, const Came
   return labels;
 }
 
+// The legend in rows below the title, its items side by side while they fit the width; the scene
+// is framed below it (MakeCamera's `top`), so that the legend never covers the data.
+struct LegendLayout {
+  std::vector<Eigen::Vector2d> items;  // per item: the swatch's left edge, the row's centre
+  std::vector<std::string> texts;      // per item: its text (shortened with "..." if too wide)
+  double size = kTickSize;             // font size: smaller when an entry is wider than the canvas
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;  // its box; empty without a legend
+  double scene_top = kTitleBand;
+};
+
+LegendLayout PlaceLegend(cairo_t* cr, const Scene3d& scene, int width, int height) {
+  LegendLayout out;
+  if (scene.legend.empty()) return out;
+  const double row = 20.0, left = 14.0;
+  // The widest entry fits the canvas: a smaller font (down to 8 px), then an ellipsis.
+  const double room = width - 2.0 * left - 8.0 - 28.0 - 10.0;
+  double widest = 0.0;
+  for (const LegendItem& item : scene.legend) {
+    widest = std::max(widest, TextWidth(cr, item.text, kTickSize));
+  }
+  out.size = widest > room ? std::max(8.0, kTickSize * room / widest) : kTickSize;
+  for (const LegendItem& item : scene.legend) {
+    std::string text = item.text;
+    if (TextWidth(cr, text, out.size) > room) {
+      while (text.size() > 1 && TextWidth(cr, text + "...", out.size) > room) {
+        text.pop_back();
+        while (!text.empty() && (static_cast<unsigned char>(text.back()) & 0xC0) == 0x80) {
+          text.pop_back();  // a whole UTF-8 character
+        }
+      }
+      text += "...";
+    }
+    out.texts.push_back(text);
+  }
+  out.x0 = left;
+  out.y0 = kTitleBand;
+  double x = left + 8.0, y = out.y0 + 4.0, right = x;
+  for (const std::string& text : out.texts) {
+    const double w = 28.0 + TextWidth(cr, text, out.size) + 18.0;
+    if (x > left + 8.0 && x + w > width - left) {
+      x = left + 8.0;
+      y += row;
+    }
+    out.items.emplace_back(x, y + row / 2.0);
+    x += w;
+    right = std::max(right, x - 10.0);
+  }
+  out.x1 = std::min(right, width - 4.0);
+  out.y1 = y + row + 4.0;
+  // On a tiny canvas the scene keeps at least half of it (the legend may then cover its top).
+  out.scene_top = std::min(out.y1 + 6.0, 0.5 * height);
+  return out;
+}
+
 class OsMesaRenderer final : public Renderer3d {
  public:
   const char* name() const override { return "osmesa"; }
@@ -250,7 +328,9 @@ class OsMesaRenderer final : public Renderer3d {
     }
     for (const Mesh3d& m : scene.meshes) CheckMesh(m);
     const Eigen::AlignedBox3d box = Bounds(scene);
-    const Camera camera = MakeCamera(box, view, width, height);
+    Canvas canvas(width, height);
+    const LegendLayout legend = PlaceLegend(*canvas, scene, width, height);
+    const Camera camera = MakeCamera(box, view, width, height, legend.scene_top);
     std::vector<Lines3d> lines = scene.lines;
     const AxisLabels axis_labels = Axes(scene, box, camera, lines);
 
@@ -273,7 +353,6 @@ class OsMesaRenderer final : public Renderer3d {
     }
 
     // Box filter down to the output size, into a cairo RGB24 surface (rows bottom-up in GL).
-    Canvas canvas(width, height);
     cairo_surface_t* surface = canvas.surface.get();
     cairo_surface_flush(surface);
     unsigned char* data = cairo_image_surface_get_data(surface);
@@ -296,7 +375,7 @@ class OsMesaRenderer final : public Renderer3d {
       }
     }
     cairo_surface_mark_dirty(surface);
-    Overlay(*canvas, scene, camera, axis_labels, width);
+    Overlay(*canvas, scene, camera, axis_labels, legend, width, height);
     return Png(canvas);
   }
 
@@ -375,46 +454,65 @@ class OsMesaRenderer final : public Renderer3d {
     DrawLines(lines);
   }
 
+  // Every axis text kept whole inside the canvas (a label at the edge moves in, never off).
   static void Overlay(cairo_t* cr, const Scene3d& scene, const Camera& camera,
-                      const AxisLabels& axes, int width) {
-    for (const auto& [p, text] : axes.ticks) {
-      const Eigen::Vector2d px = camera.Pixel(p);
-      Text(cr, text, px.x(), px.y(), kTickSize, Align::kCentre);
-    }
-    for (const auto& [p, text] : axes.titles) {
-      const Eigen::Vector2d px = camera.Pixel(p);
-      const double half = 0.5 * TextWidth(cr, text, kLabelSize) + 6.0;  // keep it inside the image
-      Text(cr, text, std::clamp(px.x(), half, width - half), px.y(), kLabelSize, Align::kCentre,
-           true);
-    }
+                      const AxisLabels& axes, const LegendLayout& legend, int width, int height) {
+    // Below the title and the legend, inside the canvas.
+    const double top = scene.legend.empty() ? kTitleBand : legend.y1;
+    const auto inside = [&](const Eigen::Vector2d& px, double half_width, double half_height) {
+      return Eigen::Vector2d(std::clamp(px.x(), half_width, width - half_width),
+                             std::clamp(px.y(), std::min(top + half_height, height - half_height),
+                                        height - half_height));
+    };
+    // No text over another: the thruster labels first (data), then the axis names, then the tick
+    // labels, each skipped when its box meets one already placed (ticks of axes meeting at a
+    // corner, an end-on axis, a name on a tick).
+    std::vector<Eigen::AlignedBox2d> placed;
+    const auto free_at = [&](const Eigen::Vector2d& centre, double half_width, double half_height) {
+      const Eigen::AlignedBox2d box(centre - Eigen::Vector2d(half_width, half_height),
+                                    centre + Eigen::Vector2d(half_width, half_height));
+      for (const Eigen::AlignedBox2d& other : placed) {
+        if (other.intersects(box)) return false;
+      }
+      placed.push_back(box);
+      return true;
+    };
     for (const Label3d& label : scene.labels) {
       const Eigen::Vector2d px = camera.Pixel(label.position);
       const double w = TextWidth(cr, label.text, kLabelSize) + 8.0;
+      placed.emplace_back(px - Eigen::Vector2d(w / 2, 10), px + Eigen::Vector2d(w / 2, 10));
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
       cairo_rectangle(cr, px.x() - w / 2, px.y() - 10, w, 20);
       cairo_fill(cr);
       Text(cr, label.text, px.x(), px.y(), kLabelSize, Align::kCentre, true);
     }
+    for (const auto& [p, text] : axes.titles) {
+      const double half = 0.5 * TextWidth(cr, text, kLabelSize, true) + 6.0;
+      const Eigen::Vector2d px = inside(camera.Pixel(p), half, 11.0);
+      placed.emplace_back(px - Eigen::Vector2d(half, 9.0), px + Eigen::Vector2d(half, 9.0));
+      Text(cr, text, px.x(), px.y(), kLabelSize, Align::kCentre, true);
+    }
+    for (const auto& [p, text] : axes.ticks) {
+      const double half = 0.5 * TextWidth(cr, text, kTickSize) + 3.0;
+      const Eigen::Vector2d px = inside(camera.Pixel(p), half, 9.0);
+      if (free_at(px, half - 1.0, 7.0)) Text(cr, text, px.x(), px.y(), kTickSize, Align::kCentre);
+    }
     Title(cr, scene.title, width, 24);
     if (scene.legend.empty()) return;
-    double text_width = 0.0;
-    for (const LegendItem& item : scene.legend)
-      text_width = std::max(text_width, TextWidth(cr, item.text, kTickSize));
-    const double row = 20.0, x = 14.0, y = 46.0;
     cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-    cairo_rectangle(cr, x, y, text_width + 44.0, row * scene.legend.size() + 8.0);
+    cairo_rectangle(cr, legend.x0, legend.y0, legend.x1 - legend.x0, legend.y1 - legend.y0);
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
     for (std::size_t k = 0; k < scene.legend.size(); ++k) {
       const LegendItem& item = scene.legend[k];
-      const double cy = y + 4.0 + row * (k + 0.5);
+      const Eigen::Vector2d at = legend.items[k];
       cairo_set_source_rgba(cr, item.colour.r, item.colour.g, item.colour.b,
                             std::max(item.colour.a, 0.6));
-      cairo_rectangle(cr, x + 8, cy - 6, 22, 12);
+      cairo_rectangle(cr, at.x(), at.y() - 6, 22, 12);
       cairo_fill(cr);
-      Text(cr, item.text, x + 36, cy, kTickSize, Align::kLeft);
+      Text(cr, legend.texts[k], at.x() + 28, at.y(), legend.size, Align::kLeft);
     }
   }
 };

@@ -153,8 +153,8 @@ TEST(Scene3d, GoldenToleranceSeesARealChange) {
   Scene3d moved = scene;
   moved.meshes.front().vertices *= 1.5;  // a larger sphere
   const ImageDifference d =
-      image_difference(image_from_png(renderer->png(scene, View3d{}, 320, 320)),
-                       image_from_png(renderer->png(moved, View3d{}, 320, 320)));
+      image_difference(image_from_png(renderer->png(scene, View3d{}, 480, 480)),
+                       image_from_png(renderer->png(moved, View3d{}, 480, 480)));
   EXPECT_TRUE(d.same_size);
   EXPECT_GT(d.fraction_over, 5 * kGoldenFractionOver);  // well outside the golden tolerance
 }
@@ -193,6 +193,97 @@ TEST(Scene3d, RendererRefusesBadInput) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("out of range")));
   // An empty scene still gives an image (axes around the origin).
   EXPECT_EQ(image_from_png(renderer->png(Scene3d{}, View3d{}, 64, 48)).height, 48);
+}
+
+// Issue 19 item 3, 3-D figures at other sizes and views. A big opaque red box with a two-item
+// legend (green and blue swatches).
+Scene3d RedBoxScene() {
+  Scene3d scene;
+  scene.title = "a red box";
+  Mesh3d box;
+  box.vertices.resize(8, 3);
+  for (int k = 0; k < 8; ++k)
+    box.vertices.row(k) << (k & 1 ? 1 : -1), (k & 2 ? 1 : -1), (k & 4 ? 1 : -1);
+  box.triangles.resize(12, 3);
+  box.triangles << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2,
+      2, 4, 6, 1, 3, 5, 3, 7, 5;
+  box.colour = {1.0, 0.0, 0.0, 1.0};
+  scene.meshes.push_back(box);
+  scene.legend.push_back({"the box, with a long legend entry naming it", {0.0, 1.0, 0.0, 1.0}});
+  scene.legend.push_back({"a second entry", {0.0, 0.0, 1.0, 1.0}});
+  scene.axes.names = {"Mx", "My", "Mz"};
+  return scene;
+}
+
+bool Reddish(const uint8_t* p) { return p[0] > 120 && p[1] < 60 && p[2] < 60; }
+bool Greenish(const uint8_t* p) { return p[1] > 150 && p[0] < 90 && p[2] < 90; }
+
+// The legend never covers the data: every pixel of the (red) scene lies below the legend's
+// swatches, at every size and view. It drew the legend over the frame's top left corner.
+TEST(Scene3d, LegendNeverCoversTheScene) {
+  REQUIRE_RENDERER(renderer);
+  for (const auto& [w, h] :
+       {std::pair{600, 400}, std::pair{320, 320}, std::pair{1024, 1024}, std::pair{400, 600}}) {
+    for (const char* view : {"iso", "x", "-z", "30,60"}) {
+      SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " " + view);
+      const Image image = image_from_png(renderer->png(RedBoxScene(), view_named(view), w, h));
+      int legend_bottom = -1, scene_top = image.height;
+      for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+          const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+          if (Greenish(p)) legend_bottom = std::max(legend_bottom, y);
+          if (Reddish(p)) scene_top = std::min(scene_top, y);
+        }
+      }
+      ASSERT_GE(legend_bottom, 0) << "no legend swatch drawn";
+      ASSERT_LT(scene_top, image.height) << "no scene drawn";
+      EXPECT_GT(scene_top, legend_bottom + 6);
+    }
+  }
+}
+
+// Every text stays whole inside the canvas: the outermost rows and columns are background (a tick
+// label or an axis name cut at the edge leaves dark pixels there; "x [m]" did at 600 x 400).
+TEST(Scene3d, TextStaysInsideTheCanvas) {
+  REQUIRE_RENDERER(renderer);
+  Scene3d scene = RedBoxScene();
+  scene.axes.unit = "a rather long unit";
+  for (const auto& [w, h] : {std::pair{600, 400}, std::pair{240, 240}, std::pair{400, 700}}) {
+    for (const char* view : {"iso", "x", "y", "z", "-z", "-x", "10,80"}) {
+      SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " " + view);
+      const Image image = image_from_png(renderer->png(scene, view_named(view), w, h));
+      int dark = 0;
+      for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+          if (x > 1 && x < image.width - 2 && y > 1 && y < image.height - 2) continue;
+          const uint8_t* p = &image.rgb[3 * (static_cast<std::size_t>(y) * image.width + x)];
+          if (p[0] < 200 || p[1] < 200 || p[2] < 200) ++dark;
+        }
+      }
+      EXPECT_EQ(dark, 0);
+    }
+  }
+}
+
+// An axis seen end on is not drawn: its ticks and name would pile up on one point (the "-0.05",
+// "0.00", "0.05" of render-layout spheres.json --view -z printed over each other). Renaming the x
+// axis changes nothing looking along x, and changes the iso view (the check can fail).
+TEST(Scene3d, EndOnAxisDrawsNoPiledLabels) {
+  REQUIRE_RENDERER(renderer);
+  const Scene3d scene = RedBoxScene();
+  Scene3d renamed = scene;
+  renamed.axes.names[0] = "XXXXXXXXXXXX";
+  for (const char* view : {"x", "-x"}) {
+    SCOPED_TRACE(view);
+    EXPECT_EQ(renderer->png(scene, view_named(view), 600, 400),
+              renderer->png(renamed, view_named(view), 600, 400));
+  }
+  renamed = scene;
+  renamed.axes.names[2] = "ZZZZZZZZZZZZ";
+  EXPECT_EQ(renderer->png(scene, view_named("-z"), 600, 400),
+            renderer->png(renamed, view_named("-z"), 600, 400));
+  EXPECT_NE(renderer->png(scene, view_named("iso"), 600, 400),
+            renderer->png(renamed, view_named("iso"), 600, 400));
 }
 
 }  // namespace
