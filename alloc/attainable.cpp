@@ -6,11 +6,14 @@
 #include <map>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include "alloc/internal/allocators.h"
 #include "geom/algebraic_feasibility.h"
+#include "geom/covering.h"
 #include "geom/halfspace_volume.h"
 #include "geom/icosphere.h"
+#include "geom/input_error.h"
 
 namespace thrustspace::alloc {
 namespace {
@@ -399,12 +402,60 @@ double NetCoveringRadius(const std::vector<Eigen::Vector3d>& v,
 
 }  // namespace
 
+namespace {
+
+// The exact covering radius from enum's commands alone (no net): those within r + U of the origin
+// for a guess U, doubled until the radius they give is at most U (then no command farther out can
+// be nearer to a point of the sphere, and the value is the whole set's). False when too many
+// commands lie near (kExactCoveringPoints; the search keeps at most 10 x that many partial sums).
+bool ExactCoveringRadius(const AllocationProblem& problem, const AllocatorOptions& options,
+                         double r, AllocatorReach& reach) {
+  AllocatorOptions o = options;
+  // The search below builds distinct sums near the sphere: its own limit, not the allocator's.
+  o.enum_max_combinations = HUGE_VAL;
+  double step = 0.0;  // one quantisation step of the largest column
+  for (int i : problem.live()) {
+    step = std::max(step, problem.columns.col(i).norm() * problem.max_thrust_N[i] /
+                              std::max(1, options.enum_levels));
+  }
+  for (double u = std::max(step, 1e-12 * r); u < 1e6 * (r + step); u *= 2.0) {
+    std::optional<std::vector<Eigen::VectorXd>> nearby;
+    try {
+      nearby = internal::enum_commands_within(problem, o, r + u, kExactCoveringSearchPoints);
+    } catch (const geom::InputError&) {
+      return false;  // too many commands to enumerate
+    }
+    if (!nearby) return false;
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::VectorXd& v : *nearby) {
+      if (v.norm() >= r - u) points.emplace_back(v[0], v[1], v[2]);
+    }
+    const std::optional<double> exact = geom::sphere_covering_radius(points, r);
+    if (exact && *exact <= u) {
+      reach.covering_radius = reach.covering_radius_upper = *exact;
+      reach.covering_exact = true;
+      reach.samples = 0;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 void enum_covering_radius(const AllocationProblem& problem, double sphere_radius,
                           const AllocatorOptions& options, AllocatorReach& reach, int level) {
   if (problem.dimension() != 3 || !(sphere_radius > 0.0)) return;
   AllocatorOptions o = options;
   o.enum_axis_weights = Eigen::VectorXd();  // the Euclidean nearest command
-  const std::unique_ptr<Allocator> allocator = make_allocator("enum", problem, o);
+  std::unique_ptr<Allocator> allocator;
+  try {
+    allocator = make_allocator("enum", problem, o);
+  } catch (const geom::InputError&) {
+    // Too many commands to allocate at every net point: the exact path alone, if it can.
+    if (ExactCoveringRadius(problem, o, sphere_radius, reach)) return;
+    throw;
+  }
   const geom::Icosphere sphere = geom::icosphere(level);
   const std::vector<Eigen::Vector3d>& net = sphere.vertices;
   double farthest = 0.0;
@@ -414,6 +465,31 @@ void enum_covering_radius(const AllocationProblem& problem, double sphere_radius
   reach.covering_radius = farthest;
   reach.covering_radius_upper = farthest + sphere_radius * NetCoveringRadius(net, sphere.triangles);
   reach.samples = static_cast<int>(net.size());
+  // The exact value: the sphere's nearest commands are within its radius plus the covering radius
+  // of the origin, so the commands in that ball decide it.
+  const std::optional<std::vector<Eigen::VectorXd>> near = internal::enum_commands_within(
+      problem, o, (sphere_radius + reach.covering_radius_upper) * (1.0 + 1e-9),
+      kExactCoveringPoints);
+  if (!near) return;
+  // Commands deeper inside than the radius less that bound are nobody's nearest on the sphere.
+  const double inner = sphere_radius - reach.covering_radius_upper * (1.0 + 1e-9);
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::VectorXd& v : *near) {
+    if (v.norm() >= inner) points.emplace_back(v[0], v[1], v[2]);
+  }
+  const std::optional<double> exact = geom::sphere_covering_radius(points, sphere_radius);
+  if (!exact) return;
+  // It lies in the bracket up to the rounding of both (a point of the net is a point of the
+  // sphere): anything else is a defect, not a result.
+  if (*exact < reach.covering_radius * (1.0 - 1e-9) - 1e-15 ||
+      *exact > reach.covering_radius_upper * (1.0 + 1e-9) + 1e-15) {
+    throw std::logic_error("enum covering radius " + std::to_string(*exact) +
+                           " outside its bracket [" + std::to_string(reach.covering_radius) + ", " +
+                           std::to_string(reach.covering_radius_upper) + "]");
+  }
+  reach.covering_radius = reach.covering_radius_upper =
+      std::clamp(*exact, reach.covering_radius, reach.covering_radius_upper);
+  reach.covering_exact = true;
 }
 
 std::vector<double> reach_radii(const Allocator& allocator, const geom::AttainableSet& ams,

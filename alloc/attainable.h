@@ -36,8 +36,9 @@ struct AllocatorReach {
   // own covering radius (the distance to the nearest command is 1-Lipschitz).
   double covering_radius = -1.0;
   double covering_radius_upper = -1.0;
-  int pieces = 0;   // rpi: saturation patterns found (polytopes)
-  int samples = 0;  // demands tried to find them, or to bound the radius from above
+  bool covering_exact = false;  // both ends the exact covering radius of the finite set
+  int pieces = 0;               // rpi: saturation patterns found (polytopes)
+  int samples = 0;              // demands tried to find them, or to bound the radius from above
 
   bool exact() const {
     return volume == volume_upper && inscribed_radius == inscribed_radius_upper;
@@ -54,10 +55,18 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
 // enum's covering radius of the sphere of radius `sphere_radius` about the origin (3-D): each
 // vertex of an icosphere net (10 x 4^level + 2 points) is allocated, the largest residual is the
 // lower bound and the net's covering radius (bounded per triangle) is added for the upper.
+// Then, when enum's commands within (sphere + upper bound) of the origin number at most
+// kExactCoveringPoints, the exact covering radius of that finite set (geom/covering.h: CGAL's
+// Delaunay triangulation, every candidate point), inside the bracket, and `covering_exact` is set.
 // Fills covering_radius and covering_radius_upper of `reach`. Throws InputError where enum
 // cannot take the problem (make_allocator).
 void enum_covering_radius(const AllocationProblem& problem, double sphere_radius,
                           const AllocatorOptions& options, AllocatorReach& reach, int level = 5);
+inline constexpr std::size_t kExactCoveringPoints = 200000;
+// Without the net (enum's search too large to allocate at each of its points) the commands are
+// built from scratch: at most this many near the sphere (and 10 x as many partial sums), which
+// keeps `compare` within seconds; beyond it the radius is not computed.
+inline constexpr std::size_t kExactCoveringSearchPoints = 25000;
 
 // Distance from the origin to the edge of what the allocator reaches along each unit direction
 // (bisection up to the AMS boundary, 1e-12 relative): the radial surface used to draw its set.

@@ -4,10 +4,15 @@
 // sum_r w_r (B T - M)_r^2, then the least thrust, wins. Groups whose columns share no non-zero row
 // are independent blocks searched one by one: SPHERES' wrench problem is three channels of
 // 41 x 41 = 1681 commands each (861 in a channel with one failed thruster), not 41^6.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
+#include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "alloc/internal/allocators.h"
 #include "geom/input_error.h"
@@ -86,6 +91,145 @@ class Enumeration final : public Allocator {
     }
   }
   const char* name() const override { return "enum"; }
+
+  // Every distinct vector B T the quantised commands produce with |B T| <= radius, or empty when
+  // more than `limit` lie there (or 10 x `limit` partial sums would be kept at a step). Each block
+  // is built group by group (dynamic programming: the distinct partial sums, merged on a 1e-12 grid
+  // of the scale), keeping only partial sums whose completions can still end in the ball: n . (s +
+  // z) >= n . s + sum_rest min_t n . c t for every unit n among the axes and the block's columns,
+  // so one such bound above the radius drops s. Blocks touch disjoint rows: their sums combine with
+  // the norm.
+  std::optional<std::vector<Eigen::VectorXd>> Commands(double radius, std::size_t limit) const {
+    const int d = problem_.dimension();
+    const double grid = 1e-12 * (1.0 + problem_.columns.cwiseAbs().maxCoeff() *
+                                           problem_.max_thrust_N.cwiseAbs().maxCoeff());
+    std::vector<std::vector<Eigen::VectorXd>> per_block;
+    for (const Block& block : blocks_) {
+      const std::size_t n = block.groups.size();
+      // A group's contribution is t c_front with t in [low, high] (a pair's back is -c_front).
+      std::vector<Eigen::VectorXd> column(n);
+      std::vector<double> low(n), high(n);
+      for (std::size_t g = 0; g < n; ++g) {
+        const Group& group = block.groups[g];
+        column[g] = problem_.columns.col(group.front);
+        high[g] = problem_.max_thrust_N[group.front];
+        low[g] = group.back >= 0 ? -problem_.max_thrust_N[group.back] : 0.0;
+      }
+      std::vector<Eigen::VectorXd> normals;
+      for (int r : block.rows) {
+        normals.push_back(Eigen::VectorXd::Unit(d, r));
+        normals.push_back(-Eigen::VectorXd::Unit(d, r));
+      }
+      for (const Eigen::VectorXd& c : column) {
+        if (c.norm() > 0.0) {
+          normals.push_back(c.normalized());
+          normals.push_back(-c.normalized());
+        }
+      }
+      // rest[g][k]: the least n_k . z over the groups from g on.
+      std::vector<std::vector<double>> rest(n + 1, std::vector<double>(normals.size(), 0.0));
+      for (std::size_t g = n; g-- > 0;) {
+        for (std::size_t k = 0; k < normals.size(); ++k) {
+          const double along = normals[k].dot(column[g]);
+          rest[g][k] = rest[g + 1][k] + std::min(along * low[g], along * high[g]);
+        }
+      }
+      // Partial sums in double, merged when they round to the same point of a 1e-12 grid (sums
+      // reached in different orders differ in the last bits).
+      const std::size_t rows = block.rows.size();
+      using Key = std::array<long long, 6>;
+      using Sum = std::array<double, 6>;
+      struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+          std::size_t h = 1469598103934665603ull;
+          for (long long v : k) h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ull;
+          return h;
+        }
+      };
+      // Each partial sum keeps its projections on the normals, so that a candidate's bound is
+      // one addition per normal.
+      const std::size_t normal_count = normals.size();
+      struct Layer {
+        std::vector<Key> keys;
+        std::vector<Sum> sums;
+        std::vector<double> along;  // normal_count per sum
+      };
+      Layer layer;
+      layer.keys.push_back(Key{});
+      layer.sums.push_back(Sum{});
+      layer.along.assign(normal_count, 0.0);
+      for (std::size_t g = 0; g < n; ++g) {
+        const Group& group = block.groups[g];
+        std::vector<Sum> offsets;
+        std::vector<double> offset_along;
+        for (int level = group.back >= 0 ? -levels_ : 0; level <= levels_; ++level) {
+          const int i = level >= 0 ? group.front : group.back;
+          const double thrust = problem_.max_thrust_N[i] * std::abs(level) / levels_;
+          Sum offset{};
+          for (std::size_t r = 0; r < rows; ++r) {
+            offset[r] = problem_.columns(block.rows[r], i) * thrust;
+          }
+          offsets.push_back(offset);
+          for (std::size_t k = 0; k < normal_count; ++k) {
+            offset_along.push_back(normals[k].dot(problem_.columns.col(i)) * thrust);
+          }
+        }
+        const double bound = radius * (1.0 + 1e-12) + grid;
+        Layer next;
+        std::unordered_map<Key, std::size_t, KeyHash> index;
+        std::vector<double> along(normal_count);
+        for (std::size_t e = 0; e < layer.sums.size(); ++e) {
+          const double* base = &layer.along[e * normal_count];
+          for (std::size_t o = 0; o < offsets.size(); ++o) {
+            const double* add = &offset_along[o * normal_count];
+            bool reachable = true;
+            for (std::size_t k = 0; k < normal_count && reachable; ++k) {
+              along[k] = base[k] + add[k];
+              reachable = along[k] + rest[g + 1][k] <= bound;
+            }
+            if (!reachable) continue;
+            Sum sum{};
+            Key key{};
+            for (std::size_t r = 0; r < rows; ++r) {
+              sum[r] = layer.sums[e][r] + offsets[o][r];
+              key[r] = std::llround(sum[r] / grid);
+            }
+            if (!index.emplace(key, next.sums.size()).second) continue;
+            next.keys.push_back(key);
+            next.sums.push_back(sum);
+            next.along.insert(next.along.end(), along.begin(), along.end());
+            if (next.sums.size() > 10 * limit) return std::nullopt;  // partial sums: 10x the room
+          }
+        }
+        layer = std::move(next);
+      }
+      per_block.emplace_back();
+      // In key order: the same points in the same order whatever the search visited first.
+      std::vector<std::size_t> order(layer.keys.size());
+      for (std::size_t e = 0; e < order.size(); ++e) order[e] = e;
+      std::sort(order.begin(), order.end(),
+                [&](std::size_t a, std::size_t b) { return layer.keys[a] < layer.keys[b]; });
+      for (std::size_t e : order) {
+        Eigen::VectorXd v = Eigen::VectorXd::Zero(d);
+        for (std::size_t r = 0; r < rows; ++r) v[block.rows[r]] = layer.sums[e][r];
+        if (v.norm() <= radius) per_block.back().push_back(std::move(v));
+      }
+    }
+    std::vector<Eigen::VectorXd> out{Eigen::VectorXd::Zero(d)};
+    for (const std::vector<Eigen::VectorXd>& block : per_block) {
+      std::vector<Eigen::VectorXd> next;
+      for (const Eigen::VectorXd& partial : out) {
+        for (const Eigen::VectorXd& v : block) {
+          Eigen::VectorXd sum = partial + v;
+          if (sum.norm() > radius) continue;
+          next.push_back(std::move(sum));
+          if (next.size() > limit) return std::nullopt;
+        }
+      }
+      out = std::move(next);
+    }
+    return out;
+  }
 
   Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const override {
     Eigen::VectorXd t = Eigen::VectorXd::Zero(problem_.thrusters());
@@ -181,6 +325,12 @@ class Enumeration final : public Allocator {
 std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem,
                                      const AllocatorOptions& options) {
   return std::make_unique<Enumeration>(problem, options);
+}
+
+std::optional<std::vector<Eigen::VectorXd>> enum_commands_within(const AllocationProblem& problem,
+                                                                 const AllocatorOptions& options,
+                                                                 double radius, std::size_t limit) {
+  return Enumeration(problem, options).Commands(radius, limit);
 }
 
 }  // namespace thrustspace::alloc::internal

@@ -213,7 +213,10 @@ void PrintComparison(const geom::Layout& layout, geom::Space space, const std::v
           r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper);
     }
     if (r.pieces > 0) std::printf(" (%d saturation patterns)", r.pieces);
-    if (r.covering_radius >= 0.0) {
+    if (r.covering_exact) {
+      std::printf("; covering radius of the %g sphere %.6g (exact: Delaunay of its commands)",
+                  *sphere, r.covering_radius);
+    } else if (r.covering_radius >= 0.0) {
       std::printf("; covering radius of the %g sphere [%.6g, %.6g] (%d demands on it)", *sphere,
                   r.covering_radius, r.covering_radius_upper, r.samples);
     }

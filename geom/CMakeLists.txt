@@ -1,6 +1,7 @@
 add_library(thrustspace_geom
   algebraic_feasibility.cpp
   attainable_set.cpp
+  covering.cpp
   audit.cpp
   effectiveness.cpp
   input_error.cpp

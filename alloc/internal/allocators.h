@@ -2,6 +2,8 @@
 
 // The allocator implementations behind make_allocator; one file each.
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "alloc/allocator.h"
 
@@ -16,6 +18,12 @@ std::unique_ptr<Allocator> make_qp(const AllocationProblem& problem,
                                    const AllocatorOptions& options);
 std::unique_ptr<Allocator> make_enum(const AllocationProblem& problem,
                                      const AllocatorOptions& options);
+// enum's reach near the origin: every distinct B T of its quantised commands with |B T| <= radius;
+// empty when there are more than `limit` or the search would keep more than 10 x `limit` partial
+// sums (alloc/enumeration.cpp; throws as make_enum for a search above its options' cap).
+std::optional<std::vector<Eigen::VectorXd>> enum_commands_within(const AllocationProblem& problem,
+                                                                 const AllocatorOptions& options,
+                                                                 double radius, std::size_t limit);
 
 // The pseudo-inverse of `columns` keeping exactly `rank` singular values (rank decided exactly by
 // the caller), m x D.

@@ -32,6 +32,7 @@ nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow
     if (r.covering_radius >= 0.0) {
       entry["covering_radius_lower"] = r.covering_radius;
       entry["covering_radius_upper"] = r.covering_radius_upper;
+      if (r.covering_exact) entry["covering_radius"] = r.covering_radius;
       entry["samples"] = r.samples;
     }
     if (!row.skipped.empty()) entry["note"] = row.skipped;

@@ -279,7 +279,7 @@ TEST(AllocatorReach, RpiRadiusIsProvenZeroWhereLowerBoundSaturationsAloneFail) {
   EXPECT_GT(rays, 0);
 }
 
-TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsBracketedOnSpheres) {
+TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsExactOnSpheres) {
   // Paper 2's enum on SPHERES' torques (three blocks of 1681 commands): its reach is a finite set,
   // measured by how far a demand on the sphere can be from the nearest command.
   const geom::Layout layout = thrustspace::testing::LoadLayout("spheres.json");
@@ -295,6 +295,10 @@ TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsBracketedOnSpheres) {
   EXPECT_GT(e.covering_radius, 0.0);
   EXPECT_LE(e.covering_radius, e.covering_radius_upper);
   EXPECT_LT(e.covering_radius_upper, radius);  // the net is fine enough to say something
+  // Exact (issue 18 item 5): the commands near the sphere are few enough for the Delaunay path, and
+  // the value lies in the net's bracket (checked inside too).
+  EXPECT_TRUE(e.covering_exact);
+  EXPECT_EQ(e.covering_radius, e.covering_radius_upper);
   // No demand on the sphere is farther than the upper bound from enum's nearest command.
   const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque);
   const std::unique_ptr<Allocator> enumeration = make_allocator("enum", problem);
@@ -310,6 +314,47 @@ TEST(AllocatorReach, EnumCoveringRadiusOfASphereIsBracketedOnSpheres) {
   }
   std::printf("enum covering radius of the %.6g sphere: [%.6g, %.6g]; 3000 random demands: %.6g\n",
               radius, e.covering_radius, e.covering_radius_upper, farthest);
+  // A sphere beyond the set: far more commands lie near it than the exact path takes; the net's
+  // proven bracket stays.
+  const AllocatorComparison wide =
+      compare_allocators(layout, geom::Space::kTorque, {}, 50, 4.0 * ams.inscribed_radius);
+  const AllocatorReach& w = *wide.rows.back().reach;
+  EXPECT_FALSE(w.covering_exact);
+  EXPECT_LT(w.covering_radius, w.covering_radius_upper);
+}
+
+// Paper 1's configurations: enum's search (2e5 commands on config 1, 3.8e10 on config 3) is too
+// large to allocate at every net point, and its commands near the sphere are built instead: the
+// exact covering radius. No demand on the sphere is farther from enum's own nearest command
+// (the allocator's exhaustive search, Euclidean weights), and some come close to it.
+TEST(AllocatorReach, EnumCoveringRadiusIsExactOnPaperOnesLayouts) {
+  for (const char* name : {"ghobadi2020-config1.json", "ghobadi2020-config3.json"}) {
+    SCOPED_TRACE(name);
+    const geom::Layout layout = thrustspace::testing::LoadLayout(name);
+    const AllocatorComparison c = compare_allocators(layout, geom::Space::kTorque, {}, 50, 0.1);
+    const AllocatorComparisonRow& row = c.rows.back();
+    ASSERT_EQ(row.name, "enum");
+    ASSERT_TRUE(row.reach);
+    EXPECT_TRUE(row.skipped.empty()) << row.skipped;
+    ASSERT_TRUE(row.reach->covering_exact);
+    const double exact = row.reach->covering_radius;
+    EXPECT_GT(exact, 0.0);
+    if (std::string(name) != "ghobadi2020-config1.json") continue;  // config 3: 3.8e10 per demand
+    AllocatorOptions options;
+    options.enum_max_combinations = 1e6;
+    const std::unique_ptr<Allocator> enumeration =
+        make_allocator("enum", allocation_problem(layout, geom::Space::kTorque), options);
+    std::mt19937 rng(9);
+    std::normal_distribution<double> normal;
+    double farthest = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::Vector3d u =
+          0.1 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      farthest = std::max(farthest, enumeration->allocate(u).residual.norm());
+    }
+    EXPECT_LE(farthest, exact * (1.0 + 1e-9));
+    EXPECT_GT(farthest, 0.5 * exact);
+  }
 }
 
 TEST(AllocatorReach, NotPositivelySpanningReachesNothing) {

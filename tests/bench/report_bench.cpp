@@ -27,8 +27,8 @@ void BM_ReportConfig3(benchmark::State& state) {
 }
 BENCHMARK(BM_ReportConfig3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
-// `thrustspace compare LAYOUT` as a user runs it: every allocator's set, exact or bracketed, and the
-// required thrust after any 2 failures (issue 18 item 6: config 3 <= 1 s, config 1 <= 2 s).
+// `thrustspace compare LAYOUT` as a user runs it: every allocator's set, exact or bracketed, and
+// the required thrust after any 2 failures (issue 18 item 6: config 3 <= 1 s, config 1 <= 2 s).
 void BM_Compare(benchmark::State& state, const char* layout) {
   const std::string command = std::string("'") + THRUSTSPACE_CLI + "' compare '" +
                               THRUSTSPACE_LAYOUTS_DIR + "/" + layout + "' > /dev/null 2>&1";

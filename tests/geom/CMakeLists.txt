@@ -2,6 +2,7 @@ add_executable(geom_tests
   algebraic_feasibility_test.cpp
   attainable_set_test.cpp
   audit_test.cpp
+  covering_test.cpp
   effectiveness_test.cpp
   fast_attainable_set_test.cpp
   json_reader_test.cpp
