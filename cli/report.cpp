@@ -301,10 +301,10 @@ struct ReportContext {
   // The layout the failure analyses run on: `layout` minus `failed`.
   geom::Layout remaining = WithoutThrusters(layout, failed);
   int n = remaining.size();
-  bool viewers = false;             // three.js found: 3-D figures are interactive too
-  std::string viewer_skipped;       // why not
-  std::vector<std::string> scenes;  // scene files written
-  std::vector<Verdict> verdicts;
+  bool viewers = false;               // three.js found: 3-D figures are interactive too
+  std::string viewer_skipped{};       // why not
+  std::vector<std::string> scenes{};  // scene files written
+  std::vector<Verdict> verdicts{};
 
   // 3-D figures are drawn when either the PNG renderer (OSMesa) or the viewer (three.js) exists.
   bool draws_3d() const { return renderer || viewers; }

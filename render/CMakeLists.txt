@@ -10,14 +10,20 @@ endif()
 
 # The report's interactive viewer: viewer/viewer.js is compiled in; three.js is read at run time
 # from Debian's libjs-three (a missing package is said in the report, not a build failure).
+# viewer_js.cpp is written when CMake configures (and again whenever viewer.js changes): a build-time
+# custom command would make every render object wait for the libraries render links (CMake orders
+# a target's compilations after its dependencies when it has generated sources).
 set(THRUSTSPACE_VIEWER_JS_CPP "${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cpp")
-add_custom_command(
-  OUTPUT "${THRUSTSPACE_VIEWER_JS_CPP}"
-  COMMAND "${CMAKE_COMMAND}" -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js
-          -DOUT=${THRUSTSPACE_VIEWER_JS_CPP} -DNAME=kViewerScript
-          -DNAMESPACE=thrustspace::render -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake"
-  DEPENDS viewer/viewer.js embed_text.cmake
-  COMMENT "thrustspace: embedding viewer.js")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS viewer/viewer.js embed_text.cmake)
+set(INPUT "${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js")
+set(OUT "${THRUSTSPACE_VIEWER_JS_CPP}")
+set(NAME kViewerScript)
+set(NAMESPACE thrustspace::render)
+include(embed_text.cmake)
+unset(INPUT)
+unset(OUT)
+unset(NAME)
+unset(NAMESPACE)
 find_path(THRUSTSPACE_THREE_JS_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
 if(NOT THRUSTSPACE_THREE_JS_DIR)
   message(STATUS "thrustspace: no three.js (libjs-three): the report's 3-D viewers will say so")

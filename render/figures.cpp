@@ -57,7 +57,7 @@ Mesh3d polytope_mesh(const geom::AttainableSet& set, const Colour& colour) {
 }
 
 Lines3d polytope_edges(const geom::AttainableSet& set, const Colour& colour, double width_px) {
-  Lines3d lines{{}, colour, width_px};
+  Lines3d lines{{}, colour, width_px, ""};
   const auto point = [&](int i) { return Eigen::Vector3d(set.vertices.col(i)); };
   std::set<std::pair<int, int>> seen;
   const auto edge = [&](int a, int b) {

@@ -195,7 +195,7 @@ AxisLabels Axes(const Scene3d& scene, const Eigen::AlignedBox3d& box, const Came
   const Eigen::Vector3d forward = camera.Forward();
   const Eigen::Vector3d centre = box.center();
   const double size = box.diagonal().norm();
-  Lines3d axes{{}, {0.25, 0.25, 0.25, 1.0}, 1.2};
+  Lines3d axes{{}, {0.25, 0.25, 0.25, 1.0}, 1.2, ""};
   const bool from_above = forward.z() <= 0.0;  // camera above the x-y plane: the bottom is zmin
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
