@@ -59,6 +59,12 @@ struct ReportOptions {
 
 std::string Fixed(double v, int digits = 6) { return geom::format_number(v, digits); }
 
+// "x" for an exact value, "[lower, upper]" for a bracket.
+std::string Bracketed(double lower, double upper, int digits) {
+  return lower == upper ? Fixed(lower, digits)
+                        : "[" + Fixed(lower, digits) + ", " + Fixed(upper, digits) + "]";
+}
+
 // The shortest text that reads back as `v` (a flag value in a command line).
 std::string Exact(double v) {
   for (int digits = 1; digits < 17; ++digits) {
@@ -693,13 +699,9 @@ Section ReportContext::AllocatorSection(int samples) {
       continue;
     }
     const alloc::AllocatorReach& r = *row.reach;
-    const auto value = [&](double lower, double upper, int digits) {
-      return lower == upper ? Fixed(lower, digits)
-                            : "[" + Fixed(lower, digits) + ", " + Fixed(upper, digits) + "]";
-    };
-    compare_section.table.push_back({row.name, value(r.volume, r.volume_upper, 6),
-                                     value(r.volume_ratio, r.volume_ratio_upper, 4),
-                                     value(r.inscribed_radius, r.inscribed_radius_upper, 6),
+    compare_section.table.push_back({row.name, Bracketed(r.volume, r.volume_upper, 6),
+                                     Bracketed(r.volume_ratio, r.volume_ratio_upper, 4),
+                                     Bracketed(r.inscribed_radius, r.inscribed_radius_upper, 6),
                                      r.method});
   }
   report["allocators"] = AllocatorRowsJson(rows);
@@ -868,12 +870,8 @@ Section ReportContext::WrenchSection() {
       continue;
     }
     const alloc::AllocatorReach& r = *row.reach;
-    const auto value = [](double lower, double upper, int digits) {
-      return lower == upper ? Fixed(lower, digits)
-                            : "[" + Fixed(lower, digits) + ", " + Fixed(upper, digits) + "]";
-    };
-    section.table.push_back({row.name, value(r.volume_ratio, r.volume_ratio_upper, 4),
-                             value(r.inscribed_radius, r.inscribed_radius_upper, 6), r.method});
+    section.table.push_back({row.name, Bracketed(r.volume_ratio, r.volume_ratio_upper, 4),
+                             Bracketed(r.inscribed_radius, r.inscribed_radius_upper, 6), r.method});
   }
   report["wrench"] = {{"dimension", set.dimension},
                       {"facets", set.facets.size()},
