@@ -4,12 +4,15 @@ add_library(thrustspace_geom
   covering.cpp
   audit.cpp
   effectiveness.cpp
+  event_audit.cpp
+  failure_events.cpp
   input_error.cpp
   internal/exact.cpp
   internal/exact_attainable_set.cpp
   internal/fast_attainable_set.cpp
   internal/gltf_guard.cpp
   internal/integer_zonotope.cpp
+  internal/side_tables.cpp
   internal/thruster_values.cpp
   json_reader.cpp
   layout.cpp

@@ -15,6 +15,9 @@ namespace thrustspace::geom {
 struct AttainableSetOptions {
   Space space = Space::kTorque;
   std::vector<int> failed;  // thruster indices that produce no thrust
+  // Thruster indices stuck open at max_thrust_N (not in `failed`): the set of the others is
+  // shifted by their columns times max_thrust_N.
+  std::vector<int> stuck_on;
   // [m] wrench space only: force rows are multiplied by this length so that force and torque
   // share the unit N·m; distances (inscribed radius, facet offsets) are in that scaled space.
   double force_scale_m = 1.0;
@@ -100,6 +103,7 @@ struct AttainableSet {
   int dimension = 0;   // affine dimension: the rank of the live columns
   int generators = 0;  // distinct column directions after merging
   std::vector<int> failed;
+  std::vector<int> stuck_on;   // increasing
   double force_scale_m = 1.0;  // wrench only
   // 3-D: ambient_dimension x V. For dimension 2 the polygon in order, 1 the two ends, 0 the point.
   Eigen::MatrixXd vertices;

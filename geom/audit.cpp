@@ -15,6 +15,7 @@
 #include "geom/input_error.h"
 #include "geom/internal/exact_attainable_set.h"
 #include "geom/internal/integer_zonotope.h"
+#include "geom/internal/side_tables.h"
 #include "geom/redundancy.h"
 
 namespace thrustspace::geom {
@@ -23,19 +24,7 @@ namespace {
 using internal::Hyperplane;
 using internal::IntegerVector;
 
-// 64-bit fixed point: every value is rounded once to a multiple of 2^-k with k chosen so that the
-// largest sum stays below 2^62; sums of such integers are then exact, in any order and any thread.
-struct FixedPoint {
-  double factor = 1.0;  // value * factor = integer
-  static FixedPoint For(double largest_sum) {
-    FixedPoint f;
-    if (largest_sum > 0.0) f.factor = std::ldexp(1.0, 61 - std::ilogb(largest_sum));
-    return f;
-  }
-  int64_t Of(double value) const { return std::llround(value * factor); }
-  // factor is a power of two: multiplying by its inverse is exact.
-  double Value(int64_t x) const { return static_cast<double>(x) * (1.0 / factor); }
-};
+using internal::FixedPoint;
 
 // Everything about a layout that subsets share. Sides: index 2p is +n_p, 2p+1 is -n_p.
 struct Model {
@@ -64,14 +53,6 @@ struct Model {
   int classes = 0;
 };
 
-double Determinant3(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                    double& permanent) {
-  permanent = std::abs(a[0]) * (std::abs(b[1] * c[2]) + std::abs(b[2] * c[1])) +
-              std::abs(a[1]) * (std::abs(b[2] * c[0]) + std::abs(b[0] * c[2])) +
-              std::abs(a[2]) * (std::abs(b[0] * c[1]) + std::abs(b[1] * c[0]));
-  return a.dot(b.cross(c));
-}
-
 mpq_class ExactDeterminant(const internal::RationalMatrix& columns, const std::vector<int>& pick) {
   const int d = static_cast<int>(pick.size());
   std::vector<std::vector<mpq_class>> m(d, std::vector<mpq_class>(d));
@@ -81,55 +62,35 @@ mpq_class ExactDeterminant(const internal::RationalMatrix& columns, const std::v
   return internal::rational_determinant(std::move(m));
 }
 
-internal::RationalMatrix ScaledColumns(const Layout& layout, const AuditOptions& options) {
-  internal::RationalMatrix columns = internal::exact_effectiveness(layout, options.space);
-  if (options.space == Space::kWrench) {
-    const internal::Rational scale(options.force_scale_m);
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < columns.cols; ++c) columns(r, c) *= scale;
-    }
-  }
-  return columns;
-}
-
 Model BuildModel(const Layout& layout, const AuditOptions& options) {
   Model model;
   model.n = layout.size();
-  const internal::RationalMatrix exact = ScaledColumns(layout, options);
-  const int d = exact.rows;
+  const internal::SideTables tables =
+      internal::side_tables(layout, options.space, options.force_scale_m);
+  const internal::RationalMatrix& exact = tables.exact;
+  const Eigen::MatrixXd& columns = tables.columns;
+  const int d = tables.dimension;
   model.dimension = d;
-  Eigen::MatrixXd columns(d, model.n);
-  for (int r = 0; r < d; ++r) {
-    for (int c = 0; c < model.n; ++c) columns(r, c) = internal::to_double(exact(r, c));
-  }
+  model.rank = tables.rank;
   const internal::IntegerZonotope z = internal::integer_zonotope(exact, layout, {});
-  model.rank = internal::rank(z.direction, d);
 
   // Supports and pushes per hyperplane side, in double first.
   std::vector<std::vector<double>> share;  // [side][thruster]
   std::vector<std::vector<int32_t>> push;
-  if (model.rank == d) {
-    internal::for_each_hyperplane(z.direction, d, [&](const Hyperplane& h) {
-      const Eigen::VectorXd u = internal::unit_double(h.normal);
-      for (int side : {1, -1}) {
-        std::vector<double> s(model.n, 0.0);
-        std::vector<int32_t> p(model.n, 0);
-        for (int i = 0; i < model.n; ++i) {
-          const int c = z.class_of[i];
-          if (c < 0) continue;
-          const int sign = side * h.sign[c] * z.orientation[i];
-          if (sign == 0) continue;
-          const double along = std::abs(u.dot(columns.col(i)));
-          const Thruster& t = layout.thrusters[i];
-          // max over [min, max] of T * (+-along): the bound on the side the column points to.
-          const double reach = sign > 0 ? t.max_thrust_N : -t.min_thrust_N;
-          s[i] = reach * along;
-          p[i] = reach > 0.0 ? 1 : 0;
-        }
-        share.push_back(std::move(s));
-        push.push_back(std::move(p));
-      }
-    });
+  for (int side = 0; side < tables.sides; ++side) {
+    std::vector<double> s(model.n, 0.0);
+    std::vector<int32_t> p(model.n, 0);
+    for (int i = 0; i < model.n; ++i) {
+      const double along = tables.projection[static_cast<std::size_t>(side) * model.n + i];
+      if (along == 0.0) continue;
+      const Thruster& t = layout.thrusters[i];
+      // max over [min, max] of T * along: the bound on the side the column points to.
+      const double reach = along > 0 ? t.max_thrust_N : -t.min_thrust_N;
+      s[i] = reach * std::abs(along);
+      p[i] = reach > 0.0 ? 1 : 0;
+    }
+    share.push_back(std::move(s));
+    push.push_back(std::move(p));
   }
   model.sides = static_cast<int>(share.size());
   double largest = 0.0;
@@ -202,12 +163,8 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
     for (int i = 0; i < model.n; ++i) {
       for (int j = i + 1; j < model.n; ++j) {
         for (int k = j + 1; k < model.n; ++k) {
-          double permanent = 0.0;
-          double det = Determinant3(columns.col(i), columns.col(j), columns.col(k), permanent);
-          if (!(std::abs(det) > 64 * 0x1p-53 * permanent + 1e-290)) {
-            det = internal::to_double(ExactDeterminant(exact, {i, j, k}));
-          }
-          const double term = std::abs(det) * width[i] * width[j] * width[k];
+          const double term =
+              internal::triple_determinant(tables, i, j, k) * width[i] * width[j] * width[k];
           total += term;
           for (const auto& [a, b, c] :
                {std::array{i, j, k}, std::array{i, k, j}, std::array{j, i, k}, std::array{j, k, i},

@@ -37,6 +37,46 @@ bool Layout::is_matrix_form() const {
                       [](const Thruster& t) { return t.is_geometric(); });
 }
 
+const char* failure_mode_name(FailureMode mode) {
+  switch (mode) {
+    case FailureMode::kOff:
+      return "off";
+    case FailureMode::kOn:
+      return "on";
+    case FailureMode::kDegraded:
+      return "degraded";
+  }
+  return "off";
+}
+
+std::vector<ThrusterFailureMode> Layout::failure_modes_of(int i) const {
+  const Thruster& t = thrusters.at(i);
+  if (t.failure_modes.empty()) return {ThrusterFailureMode{}};
+  return t.failure_modes;
+}
+
+bool Layout::has_failure_events() const {
+  if (!failure_groups.empty()) return true;
+  return std::any_of(thrusters.begin(), thrusters.end(), [](const Thruster& t) {
+    return std::any_of(t.failure_modes.begin(), t.failure_modes.end(),
+                       [](const ThrusterFailureMode& m) { return m.mode != FailureMode::kOff; });
+  });
+}
+
+int Layout::group_index(const std::string& id) const {
+  for (int g = 0; g < static_cast<int>(failure_groups.size()); ++g) {
+    if (failure_groups[g].id == id) return g;
+  }
+  return -1;
+}
+
+int Layout::mode_index(const std::string& id) const {
+  for (int m = 0; m < static_cast<int>(modes.size()); ++m) {
+    if (modes[m].id == id) return m;
+  }
+  return -1;
+}
+
 std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
                                   const std::string& source) {
   std::vector<int> out;

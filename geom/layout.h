@@ -25,6 +25,20 @@ inline constexpr const char* kIdCharacters =
     "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.+#";
 inline constexpr std::size_t kMaxIdLength = 64;
 
+// How a thruster fails (layout `thrusters[].failure_modes`; a thruster that lists none fails
+// `off` only, at its failure_rate_per_s):
+//  - kOff: no thrust;
+//  - kOn: stuck open at max_thrust_N, so the others must cancel its force and torque;
+//  - kDegraded: thrust bounds scaled by the thruster's degraded_fraction.
+enum class FailureMode { kOff, kOn, kDegraded };
+const char* failure_mode_name(FailureMode mode);  // "off", "on", "degraded"
+
+struct ThrusterFailureMode {
+  FailureMode mode = FailureMode::kOff;
+  // [1/s] >= 0; for kOff the thruster's failure_rate_per_s when unset, otherwise unknown.
+  std::optional<double> failure_rate_per_s;
+};
+
 // One thruster. Frames: B is the body frame of the layout, T the thruster.
 // A thruster is given in one of two forms:
 //  - geometric: position r_TB_B_m and unit force direction u_T_B (the force on the spacecraft,
@@ -41,6 +55,8 @@ struct Thruster {
   double min_thrust_N = 0.0;                    // [N] < 0 models a two-sided actuator
   std::optional<double> isp_s;                  // [s] specific impulse, > 0
   std::optional<double> failure_rate_per_s;     // [1/s] exponential life, >= 0
+  std::vector<ThrusterFailureMode> failure_modes;  // empty: {kOff}
+  std::optional<double> degraded_fraction;         // (0, 1): kDegraded's share of the bounds
 
   bool is_geometric() const { return r_TB_B_m.has_value(); }
   bool is_two_sided() const { return min_thrust_N < 0.0; }
@@ -63,6 +79,28 @@ struct Mission {
   std::optional<double> required_force_N;    // [N] >= 0, radius of the required-force sphere
   std::optional<double> target_reliability;  // (0, 1)
   std::optional<int> redundancy_level;       // >= 0
+  // >= 0: failure events (thruster modes, group events) every combination of which must keep the
+  // required sphere (NASA's "two-fault tolerant" is 2).
+  std::optional<int> fault_tolerance;
+};
+
+// Thrusters that fail together (layout `failure_groups[]`): a pod, a propellant manifold, a valve,
+// a driver board. Its event takes every member off. `isolates`: the group's valve can be closed on
+// a member stuck on, turning that member's kOn failure into this group's event.
+struct FailureGroup {
+  std::string id;    // unique among groups; named "group:ID" in event lists
+  std::string kind;  // "pod", "manifold", "valve", "driver", ... (free text, an id)
+  std::vector<int> thrusters;               // member indices, increasing, at least one
+  std::optional<double> failure_rate_per_s;  // [1/s] >= 0
+  bool isolates = false;
+};
+
+// An operating mode with some thrusters inhibited (layout `modes[]`), e.g. docking with the jets
+// that face the target off; it may ask for its own torque sphere.
+struct InhibitMode {
+  std::string id;
+  std::vector<int> inhibited;  // thruster indices, increasing
+  std::optional<double> required_torque_Nm;  // [N·m] >= 0; the mission's when unset
 };
 
 // A triangle mesh in the body frame, used for rendering only.
@@ -89,6 +127,8 @@ struct Layout {
   Mission mission;
   Spacecraft spacecraft;
   std::vector<Thruster> thrusters;
+  std::vector<FailureGroup> failure_groups;
+  std::vector<InhibitMode> modes;
   BodyMesh body;                      // the spacecraft body: scene meshes or spacecraft.mesh
   std::vector<std::string> warnings;  // said while loading (snapped values, ignored metadata)
 
@@ -100,6 +140,13 @@ struct Layout {
   bool has_force_directions() const;
   bool is_geometric() const;    // every thruster in geometric form
   bool is_matrix_form() const;  // every thruster in matrix form
+  // The failure mode list of thruster i, {kOff} when it lists none.
+  std::vector<ThrusterFailureMode> failure_modes_of(int i) const;
+  // True when some thruster fails otherwise than off or some failure group exists: failures are
+  // then events (geom/failure_events.h), not thruster subsets.
+  bool has_failure_events() const;
+  int group_index(const std::string& id) const;  // -1 when none has it
+  int mode_index(const std::string& id) const;   // -1 when none has it
 };
 
 // The thruster indices named by a comma-separated id list ("1,8"); "" names none. Throws

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -63,7 +64,7 @@ Mission ReadMission(const Reader& in, const json& value) {
   const std::string path = "mission";
   in.Object(value, path,
             {"duration_s", "required_torque_Nm", "required_force_N", "target_reliability",
-             "redundancy_level"});
+             "redundancy_level", "fault_tolerance"});
   Mission mission;
   mission.duration_s = in.OptionalNumber(value, path, "duration_s");
   if (mission.duration_s && !(*mission.duration_s > 0.0)) {
@@ -89,6 +90,11 @@ Mission ReadMission(const Reader& in, const json& value) {
     const int level = in.Integer(value.at("redundancy_level"), "mission.redundancy_level");
     if (level < 0) in.Fail("mission.redundancy_level", "an integer >= 0", std::to_string(level));
     mission.redundancy_level = level;
+  }
+  if (value.contains("fault_tolerance")) {
+    const int level = in.Integer(value.at("fault_tolerance"), "mission.fault_tolerance");
+    if (level < 0) in.Fail("mission.fault_tolerance", "an integer >= 0", std::to_string(level));
+    mission.fault_tolerance = level;
   }
   return mission;
 }
@@ -188,12 +194,80 @@ void CheckText(const Reader& in, const std::string& text, const std::string& fie
   }
 }
 
+// A failure rate [1/s] in [0, 1e3], as failure_rate_per_s everywhere.
+std::optional<double> OptionalRate(const Reader& in, const json& object, const std::string& path) {
+  return OptionalThrusterValue(in, object, path, "failure_rate_per_s");
+}
+
+// thrusters[i].failure_modes: "off" | "on" | "degraded", or {"mode": ..., "failure_rate_per_s":
+// ...}, each mode once; and degraded_fraction in (0, 1), required by (and only with) "degraded".
+void ReadFailureModes(const Reader& in, const json& value, const std::string& path,
+                      Thruster& thruster) {
+  if (value.contains("failure_modes")) {
+    const std::string list_path = path + ".failure_modes";
+    const json& list = value.at("failure_modes");
+    if (!list.is_array() || list.empty()) {
+      in.Fail(list_path, "a non-empty array of failure modes (\"off\", \"on\", \"degraded\")",
+              describe_json(list));
+    }
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string entry_path = list_path + "[" + std::to_string(k) + "]";
+      const json& entry = list[k];
+      ThrusterFailureMode mode;
+      std::string name;
+      std::string name_path = entry_path;
+      if (entry.is_object()) {
+        in.Object(entry, entry_path, {"mode", "failure_rate_per_s"});
+        if (!entry.contains("mode")) in.Fail(entry_path + ".mode", "a failure mode", "nothing");
+        name_path = entry_path + ".mode";
+        name = in.String(entry.at("mode"), name_path);
+        mode.failure_rate_per_s = OptionalRate(in, entry, entry_path);
+      } else if (entry.is_string()) {
+        name = entry.get<std::string>();
+      } else {
+        in.Fail(entry_path, "a failure mode name or {\"mode\": ..., \"failure_rate_per_s\": ...}",
+                describe_json(entry));
+      }
+      if (name == "off") {
+        mode.mode = FailureMode::kOff;
+      } else if (name == "on") {
+        mode.mode = FailureMode::kOn;
+      } else if (name == "degraded") {
+        mode.mode = FailureMode::kDegraded;
+      } else {
+        in.Fail(name_path, "one of \"off\", \"on\", \"degraded\"", "\"" + name + "\"");
+      }
+      for (const ThrusterFailureMode& before : thruster.failure_modes) {
+        if (before.mode == mode.mode) in.Fail(name_path, "each mode once", "\"" + name + "\" again");
+      }
+      if (mode.mode == FailureMode::kOff && !mode.failure_rate_per_s) {
+        mode.failure_rate_per_s = thruster.failure_rate_per_s;
+      }
+      thruster.failure_modes.push_back(mode);
+    }
+  }
+  const bool degrades =
+      std::any_of(thruster.failure_modes.begin(), thruster.failure_modes.end(),
+                  [](const ThrusterFailureMode& m) { return m.mode == FailureMode::kDegraded; });
+  thruster.degraded_fraction = in.OptionalNumber(value, path, "degraded_fraction");
+  if (thruster.degraded_fraction && !(*thruster.degraded_fraction > 0.0 &&
+                                      *thruster.degraded_fraction < 1.0)) {
+    in.Fail(path + ".degraded_fraction", "a fraction strictly between 0 and 1",
+            internal::describe(*thruster.degraded_fraction));
+  }
+  if (degrades && !thruster.degraded_fraction) {
+    in.Fail(path + ".degraded_fraction",
+            "the degraded thrust as a fraction of the bounds (failure_modes lists \"degraded\")",
+            "nothing");
+  }
+}
+
 Thruster ReadThruster(const Reader& in, const json& value, int index,
                       const ThrusterDefaults& defaults) {
   const std::string path = "thrusters[" + std::to_string(index) + "]";
   in.Object(value, path,
             {"id", "position_m", "direction", "torque_arm_m", "force_direction", "max_thrust_N",
-             "min_thrust_N", "isp_s", "failure_rate_per_s"});
+             "min_thrust_N", "isp_s", "failure_rate_per_s", "failure_modes", "degraded_fraction"});
   Thruster thruster;
   thruster.id =
       value.contains("id") ? in.String(value.at("id"), path + ".id") : std::to_string(index + 1);
@@ -232,6 +306,7 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   given.isp_s = OptionalThrusterValue(in, value, path, "isp_s");
   given.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
   internal::apply_values(thruster, given, defaults, {in.source(), path + ".", "defaults"});
+  ReadFailureModes(in, value, path, thruster);
   return thruster;
 }
 
@@ -245,6 +320,102 @@ void CheckUniqueIds(const Reader& in, const std::vector<Thruster>& thrusters) {
               "\"" + thrusters[i].id + "\"");
     }
   }
+}
+
+// A list of thruster ids (failure_groups[g].thrusters, modes[m].inhibited) as increasing indices:
+// each a known id, once.
+std::vector<int> ThrusterList(const Reader& in, const Layout& layout, const json& value,
+                              const std::string& path, bool allow_empty) {
+  const std::vector<std::string> ids = in.Strings(value, path, "thruster ids");
+  if (ids.empty() && !allow_empty) in.Fail(path, "at least one thruster id", "an empty list");
+  std::vector<int> out;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const std::string entry = path + "[" + std::to_string(k) + "]";
+    const int index = layout.index_of(ids[k]);
+    if (index < 0) in.Fail(entry, "the id of a thruster of this layout", "\"" + ids[k] + "\"");
+    if (std::find(out.begin(), out.end(), index) != out.end()) {
+      in.Fail(entry, "each thruster once", "\"" + ids[k] + "\" again");
+    }
+    out.push_back(index);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<FailureGroup> ReadFailureGroups(const Reader& in, const Layout& layout,
+                                            const json& value) {
+  if (!value.is_array()) in.Fail("failure_groups", "an array of groups", describe_json(value));
+  std::vector<FailureGroup> groups;
+  std::vector<int> isolated_by(layout.size(), -1);
+  for (std::size_t g = 0; g < value.size(); ++g) {
+    const std::string path = "failure_groups[" + std::to_string(g) + "]";
+    const json& entry = value[g];
+    in.Object(entry, path, {"id", "kind", "thrusters", "failure_rate_per_s", "isolates"});
+    FailureGroup group;
+    if (!entry.contains("id")) in.Fail(path + ".id", "a group id", "nothing");
+    group.id = in.String(entry.at("id"), path + ".id");
+    internal::check_id(group.id, in.source(), path + ".id");
+    for (std::size_t before = 0; before < groups.size(); ++before) {
+      if (groups[before].id == group.id) {
+        in.Fail(path + ".id",
+                "a unique group id (failure_groups[" + std::to_string(before) + "] has it)",
+                "\"" + group.id + "\"");
+      }
+    }
+    if (!entry.contains("kind")) {
+      in.Fail(path + ".kind", "what fails together: pod, manifold, valve, driver, ...", "nothing");
+    }
+    group.kind = in.String(entry.at("kind"), path + ".kind");
+    internal::check_id(group.kind, in.source(), path + ".kind");
+    if (!entry.contains("thrusters")) in.Fail(path + ".thrusters", "member thruster ids", "nothing");
+    group.thrusters = ThrusterList(in, layout, entry.at("thrusters"), path + ".thrusters", false);
+    group.failure_rate_per_s = OptionalRate(in, entry, path);
+    if (entry.contains("isolates")) group.isolates = in.Boolean(entry.at("isolates"), path + ".isolates");
+    if (group.isolates) {
+      for (int i : group.thrusters) {
+        if (isolated_by[i] >= 0) {
+          in.Fail(path + ".thrusters",
+                  "thrusters in at most one isolating group (\"" + layout.thrusters[i].id +
+                      "\" is in failure_groups[" + std::to_string(isolated_by[i]) + "] too)",
+                  "\"" + layout.thrusters[i].id + "\" in two isolating groups");
+        }
+        isolated_by[i] = static_cast<int>(g);
+      }
+    }
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+std::vector<InhibitMode> ReadModes(const Reader& in, const Layout& layout, const json& value) {
+  if (!value.is_array()) in.Fail("modes", "an array of inhibit modes", describe_json(value));
+  std::vector<InhibitMode> modes;
+  for (std::size_t m = 0; m < value.size(); ++m) {
+    const std::string path = "modes[" + std::to_string(m) + "]";
+    const json& entry = value[m];
+    in.Object(entry, path, {"id", "inhibited", "required_torque_Nm"});
+    InhibitMode mode;
+    if (!entry.contains("id")) in.Fail(path + ".id", "a mode id", "nothing");
+    mode.id = in.String(entry.at("id"), path + ".id");
+    internal::check_id(mode.id, in.source(), path + ".id");
+    for (std::size_t before = 0; before < modes.size(); ++before) {
+      if (modes[before].id == mode.id) {
+        in.Fail(path + ".id", "a unique mode id (modes[" + std::to_string(before) + "] has it)",
+                "\"" + mode.id + "\"");
+      }
+    }
+    if (!entry.contains("inhibited")) {
+      in.Fail(path + ".inhibited", "the ids of the thrusters this mode inhibits", "nothing");
+    }
+    mode.inhibited = ThrusterList(in, layout, entry.at("inhibited"), path + ".inhibited", true);
+    mode.required_torque_Nm = in.OptionalNumber(entry, path, "required_torque_Nm");
+    if (mode.required_torque_Nm && !(*mode.required_torque_Nm >= 0.0)) {
+      in.Fail(path + ".required_torque_Nm", "a torque >= 0 [N·m]",
+              internal::describe(*mode.required_torque_Nm));
+    }
+    modes.push_back(std::move(mode));
+  }
+  return modes;
 }
 
 std::string Resolve(const std::string& base_dir, const std::string& file) {
@@ -262,7 +433,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
 
   in.Object(root, "",
             {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
-             "spacecraft", "thrusters", "import"});
+             "spacecraft", "thrusters", "import", "failure_groups", "modes"});
   in.Format(root, kLayoutFormat);
 
   Layout layout;
@@ -320,6 +491,10 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
       layout.body = body_mesh_from_file(mesh_path, 1.0);
     }
   }
+  if (root.contains("failure_groups")) {
+    layout.failure_groups = ReadFailureGroups(in, layout, root.at("failure_groups"));
+  }
+  if (root.contains("modes")) layout.modes = ReadModes(in, layout, root.at("modes"));
   return layout;
 }
 

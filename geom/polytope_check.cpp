@@ -52,9 +52,14 @@ Triple Scaled(const IntegerVector& v, const internal::Integer& scale) {
 }
 
 // All 2^n corner images sum_i T_i col_i, T_i in {min_i, max_i}, exactly (Gray code order).
+// Thrusters in `stuck` stay at max_thrust_N in every corner.
 std::vector<Triple> Corners(const internal::RationalMatrix& columns, const Layout& layout,
-                            const std::vector<int>& live) {
+                            const std::vector<int>& live, const std::vector<int>& stuck = {}) {
   Triple point = {0, 0, 0};
+  for (int i : stuck) {
+    const mpq_class max(layout.thrusters[i].max_thrust_N);
+    for (int k = 0; k < 3; ++k) point[k] += max * internal::to_mpq(columns(k, i));
+  }
   std::vector<Triple> step(live.size());
   for (std::size_t j = 0; j < live.size(); ++j) {
     const int i = live[j];
@@ -181,7 +186,8 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
     check.message += (check.message.empty() ? "" : "; ") + what;
   };
 
-  const std::vector<bool> failed = failure_mask(layout, options.failed);
+  std::vector<bool> failed = failure_mask(layout, options.failed);
+  for (int i : options.stuck_on) failed.at(i) = true;  // no generator: a shift
   const mpq_class closed_form = internal::closed_form_volume(exact.columns, layout, failed);
   check.closed_form_matches = closed_form == exact.volume;
   if (!check.closed_form_matches) {
@@ -248,7 +254,8 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
       plane_normal = internal::normal_of({&z.direction[0], &z.direction[1]}, 3);
     }
     const std::set<Triple> hull =
-        HullVertices(Corners(exact.columns, layout, live), exact.dimension, plane_normal);
+        HullVertices(Corners(exact.columns, layout, live, options.stuck_on), exact.dimension,
+                     plane_normal);
     const std::set<Triple> ours(vertices.begin(), vertices.end());
     check.hull_vertices = static_cast<int>(hull.size());
     check.hull_matches = hull == ours && ours.size() == vertices.size();

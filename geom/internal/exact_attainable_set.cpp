@@ -350,6 +350,8 @@ void Convert(ExactAttainableSet& exact, const Layout& layout, const AttainableSe
   out.generators = z.classes();
   out.failed = options.failed;
   std::sort(out.failed.begin(), out.failed.end());
+  out.stuck_on = options.stuck_on;
+  std::sort(out.stuck_on.begin(), out.stuck_on.end());
   out.force_scale_m = options.force_scale_m;
   out.volume = to_double(exact.volume);
   out.measure = exact.dimension == z.dimension ? out.volume : measure;
@@ -403,6 +405,13 @@ void check_attainable_set_options(const AttainableSetOptions& options) {
     throw InputError("AttainableSetOptions::sphere_radius", "", "a radius > 0",
                      std::to_string(*options.sphere_radius));
   }
+  for (int i : options.stuck_on) {
+    if (std::find(options.failed.begin(), options.failed.end(), i) != options.failed.end()) {
+      throw InputError("AttainableSetOptions::stuck_on", "",
+                       "thrusters not also in AttainableSetOptions::failed",
+                       "thruster index " + std::to_string(i) + " in both");
+    }
+  }
 }
 
 ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSetOptions& options) {
@@ -415,7 +424,10 @@ ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSe
       for (int c = 0; c < exact.columns.cols; ++c) exact.columns(r, c) *= scale;
     }
   }
-  exact.zonotope = integer_zonotope(exact.columns, layout, failure_mask(layout, options.failed));
+  exact.zonotope =
+      integer_zonotope(exact.columns, layout, failure_mask(layout, options.failed),
+                       options.stuck_on.empty() ? std::vector<bool>{}
+                                                : failure_mask(layout, options.stuck_on));
   internal::check_enumerable(exact.zonotope, layout);
   const IntegerZonotope& z = exact.zonotope;
   exact.dimension = rank(z.direction, z.dimension);

@@ -772,6 +772,7 @@ bool fast_attainable_set(const Layout& layout, const AttainableSetOptions& optio
                          AttainableSet& out, int* limbs) {
   if (limbs) *limbs = 0;
   if (options.space == Space::kWrench || !has_space(layout, options.space)) return false;
+  if (!options.stuck_on.empty()) return false;  // a shifted set: the exact engine's
   Input in;
   if (!Read(layout, options, in)) return false;
   const int m = static_cast<int>(in.p.size());

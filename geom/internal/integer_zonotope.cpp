@@ -266,7 +266,7 @@ void check_enumerable(const IntegerZonotope& z, const Layout& layout) {
 }
 
 IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& layout,
-                                 const std::vector<bool>& failed) {
+                                 const std::vector<bool>& failed, const std::vector<bool>& stuck) {
   const int d = columns.rows;
   const int n = columns.cols;
   if (n != layout.size()) throw std::invalid_argument("integer_zonotope: column count");
@@ -274,6 +274,13 @@ IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& la
   z.dimension = d;
   z.failed.assign(n, false);
   for (int i = 0; i < n && i < static_cast<int>(failed.size()); ++i) z.failed[i] = failed[i];
+  std::vector<mpq_class> shift(d);  // sum of the stuck columns times their max thrust
+  for (int i = 0; i < n && i < static_cast<int>(stuck.size()); ++i) {
+    if (!stuck[i] || z.failed[i]) continue;
+    z.failed[i] = true;
+    const mpq_class max(layout.thrusters[i].max_thrust_N);
+    for (int r = 0; r < d; ++r) shift[r] += to_mpq(columns(r, i)) * max;
+  }
   z.class_of.assign(n, -1);
   z.orientation.assign(n, 0);
   z.pushes_forward.assign(n, false);
@@ -317,8 +324,10 @@ IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& la
     mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), lower[c].get_den_mpz_t());
     mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), width[c].get_den_mpz_t());
   }
+  for (const mpq_class& x : shift) mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), x.get_den_mpz_t());
   z.scale = common;
   z.base.assign(d, 0);
+  for (int r = 0; r < d; ++r) z.base[r] = shift[r].get_num() * (common / shift[r].get_den());
   for (std::size_t c = 0; c < lower.size(); ++c) {
     const Integer coefficient = lower[c].get_num() * (common / lower[c].get_den());
     for (int r = 0; r < d; ++r) z.base[r] += coefficient * z.direction[c][r];

@@ -47,9 +47,12 @@ inline constexpr int kMaxClasses6 = 48;
 void check_enumerable(const struct IntegerZonotope& zonotope, const Layout& layout);
 
 // Builds the integer zonotope of `columns` (dimension x n, exact) with the layout's bounds,
-// leaving out thrusters marked in `failed` (size n, or empty for none).
+// leaving out thrusters marked in `failed` (size n, or empty for none). A thruster marked in
+// `stuck` (size n, or empty) is held at max_thrust_N: it is marked failed (no generator) and its
+// column times max_thrust_N is added to the base.
 IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& layout,
-                                 const std::vector<bool>& failed);
+                                 const std::vector<bool>& failed,
+                                 const std::vector<bool>& stuck = {});
 
 // A hyperplane through the origin, n . x = 0, spanned by dimension-1 independent directions.
 struct Hyperplane {

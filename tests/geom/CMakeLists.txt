@@ -4,6 +4,7 @@ add_executable(geom_tests
   audit_test.cpp
   covering_test.cpp
   effectiveness_test.cpp
+  event_audit_test.cpp
   fast_attainable_set_test.cpp
   json_reader_test.cpp
   layout_json_test.cpp

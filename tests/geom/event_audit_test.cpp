@@ -1,0 +1,343 @@
+#include "geom/event_audit.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geom/attainable_set.h"
+#include "geom/audit.h"
+#include "geom/failure_events.h"
+#include "geom/input_error.h"
+#include "geom/polytope_check.h"
+#include "geom/redundancy.h"
+#include "layout_builders.h"
+
+namespace thrustspace::geom {
+namespace {
+
+// `per_axis` one-sided jets on each of the torque directions +x, -x, +y, -y, +z, -z (matrix form,
+// unit arms), ids "+x1", "-x1", ...; the max thrust of each jet from `max`.
+Layout AxisLayout(int per_axis, double max = 1.0) {
+  Layout layout;
+  layout.name = "axes";
+  layout.source = "axes";
+  const char* names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  for (int a = 0; a < 6; ++a) {
+    for (int k = 0; k < per_axis; ++k) {
+      Thruster t;
+      t.id = std::string(names[a]) + std::to_string(k + 1);
+      Eigen::Vector3d arm = Eigen::Vector3d::Zero();
+      arm[a / 2] = a % 2 == 0 ? 1.0 : -1.0;
+      t.torque_arm_m = arm;
+      t.max_thrust_N = max;
+      layout.thrusters.push_back(t);
+    }
+  }
+  return layout;
+}
+
+void AddModes(Layout& layout, const std::string& id, std::vector<FailureMode> modes) {
+  Thruster& t = layout.thrusters[layout.index_of(id)];
+  t.failure_modes.clear();
+  for (FailureMode m : modes) t.failure_modes.push_back({m, std::nullopt});
+}
+
+int Group(Layout& layout, const std::string& id, const std::vector<std::string>& members,
+          bool isolates) {
+  FailureGroup g;
+  g.id = id;
+  g.kind = "manifold";
+  for (const std::string& m : members) g.thrusters.push_back(layout.index_of(m));
+  std::sort(g.thrusters.begin(), g.thrusters.end());
+  g.isolates = isolates;
+  layout.failure_groups.push_back(g);
+  return static_cast<int>(layout.failure_groups.size()) - 1;
+}
+
+std::vector<std::string> Names(const Layout& layout, const EventAuditSummary& s,
+                               const std::vector<int>& combination) {
+  std::vector<std::string> out;
+  for (int k : combination) out.push_back(event_name(layout, s.events[k]));
+  return out;
+}
+
+TEST(FailureEvents, BadNamesAreInputErrors) {
+  Layout layout = AxisLayout(1);
+  layout.thrusters[0].degraded_fraction = 0.5;
+  Group(layout, "M1", {"+x1"}, true);
+  EXPECT_THROW(parse_failure_events(layout, "nope", "--fail"), InputError);
+  EXPECT_THROW(parse_failure_events(layout, "+x1:sideways", "--fail"), InputError);
+  EXPECT_THROW(parse_failure_events(layout, "group:M9", "--fail"), InputError);
+  EXPECT_THROW(parse_failure_events(layout, "+x1,+x1:off", "--fail"), InputError);
+  EXPECT_THROW(parse_failure_events(layout, "+x1:on,+x1:degraded", "--fail"), InputError);
+  EXPECT_THROW(parse_failure_events(layout, "-x1:degraded", "--fail"), InputError);
+  const auto ok = parse_failure_events(layout, "+x1:degraded,group:M1", "--fail");
+  ASSERT_EQ(ok.size(), 2u);
+  EXPECT_EQ(event_name(layout, ok[0]), "+x1:degraded");
+  EXPECT_EQ(event_name(layout, ok[1]), "group:M1");
+  const FailureEffect effect = failure_effect(layout, ok);
+  EXPECT_EQ(effect.failed, std::vector<int>{0}) << "the group's off wins over degraded";
+  EXPECT_TRUE(effect.degraded.empty());
+}
+
+TEST(FailureEvents, ParsesTheContractsExample) {
+  Layout layout = AxisLayout(1);
+  Group(layout, "M2", {"-y1", "+z1"}, false);
+  layout.thrusters[2].id = "3";
+  const auto events = parse_failure_events(layout, "3:on,group:M2", "--fail");
+  ASSERT_EQ(events.size(), 2u);
+  const FailureEffect effect = failure_effect(layout, events);
+  EXPECT_EQ(effect.stuck_on, std::vector<int>{2});
+  EXPECT_EQ(effect.failed, (std::vector<int>{3, 4}));
+}
+
+// A stuck-on +x jet against one -x jet of the same thrust: the partner cancels it exactly, with
+// nothing to spare (zero torque only on the boundary); twice the thrust leaves a unit margin.
+TEST(EventAudit, StuckOnJetThatItsPartnerExactlyCancels) {
+  for (double partner : {1.0, 2.0}) {
+    Layout layout = AxisLayout(1);
+    layout.thrusters[layout.index_of("-x1")].max_thrust_N = partner;
+    AttainableSetOptions set;
+    set.stuck_on = {layout.index_of("+x1")};
+    set.sphere_radius = 0.5;
+    const AttainableSet ams = attainable_set(layout, set);
+    // x in [1 - partner, 1], y, z in [-1, 1].
+    EXPECT_EQ(ams.volume, partner * 4.0);
+    EXPECT_EQ(ams.origin_interior, partner > 1.0);
+    EXPECT_EQ(ams.inscribed_radius, partner > 1.0 ? 1.0 : 0.0);
+    EXPECT_EQ(ams.sphere_covered, partner > 1.0);
+    EXPECT_TRUE(check_attainable_set(layout, set).ok()) << check_attainable_set(layout, set).message;
+
+    AddModes(layout, "+x1", {FailureMode::kOff, FailureMode::kOn});
+    EventAuditOptions options;
+    options.max_events = 1;
+    options.sphere_radius = 0.5;
+    std::vector<EventRecord> records;
+    options.on_records = [&](const std::vector<EventRecord>& r) {
+      records.insert(records.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, options);
+    ASSERT_EQ(s.events.size(), 7u);  // +x1 off and on, five more jets off
+    ASSERT_EQ(records.size(), 8u);
+    const EventRecord& stuck = records[2];
+    EXPECT_EQ(Names(layout, s, stuck.events), std::vector<std::string>{"+x1:on"});
+    EXPECT_EQ(stuck.active, partner > 1.0);
+    EXPECT_EQ(stuck.inscribed_radius, partner > 1.0 ? 1.0 : 0.0);
+    EXPECT_EQ(stuck.covered, partner > 1.0);
+    EXPECT_EQ(s.exact_fallbacks, partner > 1.0 ? 0u : 1u) << "zero torque on the boundary";
+    // Every single jet off leaves an axis one-sided: nothing survives one event.
+    EXPECT_EQ(s.fault_tolerance.level, 0);
+  }
+}
+
+// Three jets per direction: any two single-jet losses leave every direction a jet, but two of the
+// +y jets share a pod, so the pod and the third +y jet take +y away.
+TEST(EventAudit, PodLossDefeatsALayoutThatSurvivesAnyTwoJetLosses) {
+  Layout layout = AxisLayout(3);
+  EventAuditOptions options;
+  options.max_events = 2;
+  options.sphere_radius = 0.5;
+  const EventAuditSummary jets = event_audit(layout, options);
+  EXPECT_EQ(redundancy(layout, Space::kTorque).level, 2);
+  EXPECT_EQ(jets.fault_tolerance.level, 2);
+  EXPECT_FALSE(jets.fault_tolerance.counterexample);
+
+  Group(layout, "aft", {"+y1", "+y2", "-z1"}, false);
+  const EventAuditSummary pods = event_audit(layout, options);
+  EXPECT_EQ(pods.events.size(), 19u);
+  EXPECT_EQ(pods.combinations_by_size, (std::vector<uint64_t>{1, 19, 171}));
+  EXPECT_EQ(pods.fault_tolerance.level, 1);
+  ASSERT_TRUE(pods.fault_tolerance.counterexample);
+  EXPECT_EQ(Names(layout, pods, *pods.fault_tolerance.counterexample),
+            (std::vector<std::string>{"+y3", "group:aft"}));
+  // Of the 171 pairs, only {+y3, aft} loses +y.
+  EXPECT_EQ((*pods.covered_by_size)[2], 170u);
+}
+
+// A +x jet stuck on against a -x side that can only just cancel it is catastrophic; closing its
+// manifold's valve turns it into the loss of the manifold, which the layout tolerates.
+TEST(EventAudit, IsolatingValveTurnsACatastrophicStuckOnIntoAToleratedGroupLoss) {
+  for (bool isolates : {false, true}) {
+    Layout layout = AxisLayout(2);
+    AddModes(layout, "+x1", {FailureMode::kOn});
+    // -x: 1 N in all, so a stuck +x1 (1 N) leaves zero torque on the boundary.
+    layout.thrusters[layout.index_of("-x1")].max_thrust_N = 0.5;
+    layout.thrusters[layout.index_of("-x2")].max_thrust_N = 0.5;
+    Group(layout, "M1", {"+x1", "+y1"}, isolates);
+    EventAuditOptions options;
+    options.max_events = 1;
+    options.sphere_radius = 0.25;
+    std::vector<EventRecord> records;
+    options.on_records = [&](const std::vector<EventRecord>& r) {
+      records.insert(records.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, options);
+    const EventRecord& stuck = records[1];
+    ASSERT_EQ(Names(layout, s, stuck.events), std::vector<std::string>{"+x1:on"});
+    EXPECT_EQ(stuck.covered, isolates);
+    EXPECT_EQ(stuck.isolated, isolates ? std::vector<int>{0} : std::vector<int>{});
+    if (isolates) {
+      EXPECT_EQ(stuck.unisolated_radius, 0.0);
+      // The manifold's loss: x in [-1, 1] (+x2, and -x1 + -x2 at 0.5 N), y in [-2, 1] (+y2).
+      EXPECT_EQ(stuck.inscribed_radius, 1.0);
+    }
+    EXPECT_EQ(s.fault_tolerance.level, isolates ? 1 : 0);
+  }
+}
+
+TEST(EventAudit, InhibitModeDropsTheRedundancyLevel) {
+  Layout layout = AxisLayout(3);
+  InhibitMode docking;
+  docking.id = "docking";
+  docking.inhibited = {layout.index_of("+x1")};
+  layout.modes.push_back(docking);
+  EventAuditOptions options;
+  options.max_events = 3;
+  const EventAuditSummary nominal = event_audit(layout, options);
+  EXPECT_EQ(nominal.fault_tolerance.level, 2);
+  EXPECT_EQ(Names(layout, nominal, *nominal.fault_tolerance.counterexample),
+            (std::vector<std::string>{"+x1", "+x2", "+x3"}));
+  EXPECT_EQ(nominal.worst_by_size[0].redundancy_level, 2);
+  options.mode = 0;
+  const EventAuditSummary mode = event_audit(layout, options);
+  EXPECT_EQ(mode.worst_by_size[0].redundancy_level, 1);
+  EXPECT_EQ(mode.fault_tolerance.level, 1);
+  EXPECT_EQ(mode.events.size(), 17u) << "the inhibited jet cannot fail";
+  EXPECT_EQ(Names(layout, mode, *mode.fault_tolerance.counterexample),
+            (std::vector<std::string>{"+x2", "+x3"}));
+}
+
+// With off events only, the event audit is the subset audit.
+TEST(EventAudit, OffEventsEqualTheSubsetAudit) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Layout layout = testing::RandomLatticeLayout(rng, 6, 10, [](Thruster& t, auto& r) {
+      t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+      t.min_thrust_N = std::uniform_int_distribution<int>(0, 1)(r) == 0 ? 0.0 : -1.0;
+    });
+    AuditOptions a;
+    a.max_failures = 3;
+    a.sphere_radius = 1.0;
+    std::vector<SubsetRecord> subsets;
+    a.on_records = [&](const std::vector<SubsetRecord>& r) {
+      subsets.insert(subsets.end(), r.begin(), r.end());
+    };
+    audit(layout, a);
+    EventAuditOptions e;
+    e.max_events = 3;
+    e.sphere_radius = 1.0;
+    std::vector<EventRecord> events;
+    e.on_records = [&](const std::vector<EventRecord>& r) {
+      events.insert(events.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, e);
+    ASSERT_EQ(events.size(), subsets.size());
+    const SubsetRecord& nominal = subsets[0];
+    for (std::size_t k = 0; k < events.size(); ++k) {
+      uint64_t mask = 0;
+      for (int x : events[k].events) mask |= uint64_t{1} << s.events[x].index;
+      ASSERT_EQ(mask, subsets[k].failed) << "the same order";
+      EXPECT_EQ(events[k].active, subsets[k].active);
+      EXPECT_EQ(events[k].redundancy_level, subsets[k].redundancy_level);
+      EXPECT_EQ(events[k].covered, subsets[k].covered);
+      EXPECT_NEAR(events[k].inscribed_radius, subsets[k].inscribed_radius,
+                  1e-9 * nominal.inscribed_radius + 1e-300);
+      EXPECT_NEAR(events[k].ams_volume, subsets[k].ams_volume, 1e-9 * nominal.ams_volume + 1e-300);
+    }
+  }
+}
+
+// Random layouts with random modes and groups: every record equals the exact per-combination path.
+TEST(EventAudit, FastRecordsEqualTheExactPathOnRandomLayoutsWithGroups) {
+  std::mt19937 rng(11);
+  int checked = 0, stuck_cases = 0, isolated_cases = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Layout layout = testing::RandomLatticeLayout(rng, 6, 9, [](Thruster& t, auto& r) {
+      t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+      t.min_thrust_N = std::uniform_int_distribution<int>(0, 2)(r) == 0 ? -1.0 : 0.0;
+    });
+    const int n = layout.size();
+    for (Thruster& t : layout.thrusters) {
+      const int pick = std::uniform_int_distribution<int>(0, 3)(rng);
+      t.failure_modes = {{FailureMode::kOff, std::nullopt}};
+      if (pick >= 1) t.failure_modes.push_back({FailureMode::kOn, std::nullopt});
+      if (pick >= 2) {
+        t.failure_modes.push_back({FailureMode::kDegraded, std::nullopt});
+        t.degraded_fraction = pick == 2 ? 0.5 : 0.3;
+      }
+    }
+    // Two disjoint groups (the first isolates) and one overlapping the first.
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    std::shuffle(order.begin(), order.end(), rng);
+    const auto make = [&](const std::string& id, std::vector<int> members, bool isolates) {
+      FailureGroup g;
+      g.id = id;
+      g.kind = "pod";
+      std::sort(members.begin(), members.end());
+      g.thrusters = members;
+      g.isolates = isolates;
+      layout.failure_groups.push_back(g);
+    };
+    make("A", {order[0], order[1]}, true);
+    make("B", {order[2], order[3], order[4]}, true);
+    make("C", {order[1], order[5]}, false);
+    EventAuditOptions options;
+    options.max_events = 2;
+    options.sphere_radius = 0.75;
+    std::vector<EventRecord> records;
+    options.on_records = [&](const std::vector<EventRecord>& r) {
+      records.insert(records.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, options);
+    const std::vector<uint64_t> counts = event_combination_counts(s.events, 2);
+    ASSERT_EQ(records.size(), counts[0] + counts[1] + counts[2]);
+    const EventRecord nominal = exact_event_record(layout, options, s.events, {});
+    for (const EventRecord& r : records) {
+      const EventRecord exact = exact_event_record(layout, options, s.events, r.events);
+      const std::string diff =
+          compare_event_records(r, exact, nominal.ams_volume, nominal.inscribed_radius);
+      ASSERT_TRUE(diff.empty()) << "trial " << trial << " combination "
+                                << ::testing::PrintToString(Names(layout, s, r.events)) << ": "
+                                << diff;
+      ++checked;
+      for (int k : r.events) stuck_cases += s.events[k].mode == FailureMode::kOn ? 1 : 0;
+      isolated_cases += r.isolated.empty() ? 0 : 1;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(stuck_cases, 100);
+  EXPECT_GT(isolated_cases, 10);
+}
+
+TEST(EventAudit, StuckOnSetsAgreeWithTheCornerHull) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Layout layout = testing::RandomLatticeLayout(rng, 4, 8, [](Thruster& t, auto& r) {
+      t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+      t.min_thrust_N = std::uniform_int_distribution<int>(0, 1)(r) == 0 ? -1.0 : 0.0;
+    });
+    AttainableSetOptions set;
+    set.stuck_on = {0};
+    if (layout.size() > 5) set.failed = {3};
+    const PolytopeCheck check = check_attainable_set(layout, set);
+    EXPECT_TRUE(check.ok()) << "trial " << trial << ": " << check.message;
+  }
+}
+
+TEST(EventAudit, RequiredThrustIsTheExactSizingOverEvents) {
+  Layout layout = AxisLayout(2, 2.0);
+  AddModes(layout, "+x1", {FailureMode::kOff, FailureMode::kOn});
+  EventAuditOptions options;
+  options.max_events = 1;
+  options.sphere_radius = 0.5;
+  options.tolerate = 1;
+  const EventAuditSummary s = event_audit(layout, options);
+  // Unit thrust: +x1 stuck on leaves x in [-2 + 1, 1 + 1] (radius 1); a jet off, radius 1 too.
+  ASSERT_TRUE(s.required_thrust_N);
+  EXPECT_EQ(*s.required_thrust_N, 0.5);
+  EXPECT_EQ(s.fault_tolerance.level, 1);
+}
+
+}  // namespace
+}  // namespace thrustspace::geom
