@@ -12,6 +12,7 @@ add_executable(thrustspace
   ams.cpp
   atomic_file.cpp
   audit.cpp
+  audit_events.cpp
   audit_pure.cpp
   field_flags.cpp
   info.cpp

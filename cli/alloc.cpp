@@ -67,7 +67,7 @@ void RunAlloc(const AllocOptions& o) {
       space == geom::Space::kTorque  ? ParseVector(o.torque, 3, "--torque")
       : space == geom::Space::kForce ? ParseVector(o.force, 3, "--force")
                                      : ParseVector(o.wrench, 6, "--wrench");
-  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const std::vector<int> failed = FailedThrusters(layout, o.fail);
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
   alloc::AllocatorOptions options;
   if (!o.cost.empty()) options.lp_cost = ParseVector(o.cost, layout.size(), "--cost");
@@ -130,7 +130,7 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout) {
   }
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
-  options.failed = geom::thruster_indices(layout, o.fail, "--fail");
+  options.failed = FailedThrusters(layout, o.fail);
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const alloc::PureComparison c = alloc::compare_pure(layout, options);
@@ -250,7 +250,7 @@ void RunCompare(const CompareOptions& o) {
     return;
   }
   const geom::Space space = geom::parse_space(o.space, "--space");
-  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const std::vector<int> failed = FailedThrusters(layout, o.fail);
   std::unique_ptr<AtomicFile> plot;
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;

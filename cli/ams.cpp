@@ -11,6 +11,7 @@
 #include "cli/present/pure.h"
 #include "cli/shared_options.h"
 #include "geom/attainable_set.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 #include "geom/mesh_file.h"
 #include "geom/polytope_check.h"
@@ -75,7 +76,7 @@ int RunPure(const AmsOptions& o, const geom::Layout& layout) {
   }
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
-  options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
+  options.failed = FailedThrusters(layout, o.set.fail);
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const geom::PureSet set = geom::pure_set(layout, options);
@@ -129,8 +130,13 @@ int RunPure(const AmsOptions& o, const geom::Layout& layout) {
 // Returns the exit code: 1 with --strict when the required sphere is not covered.
 int RunAms(const AmsOptions& o) {
   CheckExportPath(o.export_path);
-  const geom::Layout layout = o.set.layout.Load();
-  if (o.pure) return RunPure(o, layout);
+  const geom::Layout loaded = o.set.layout.Load();
+  if (o.pure) return RunPure(o, loaded);
+  // --fail takes every failure event here: thrusters off, stuck on, degraded, group events.
+  const std::vector<geom::FailureEvent> events =
+      geom::parse_failure_events(loaded, o.set.fail, "--fail");
+  const geom::FailureEffect effect = geom::failure_effect(loaded, events);
+  const geom::Layout layout = geom::degraded_layout(loaded, effect.degraded);
   geom::AttainableSetOptions options;
   options.space = geom::parse_space(o.set.space, "--space");
   if (o.export_path && options.space == geom::Space::kWrench) {
@@ -138,7 +144,8 @@ int RunAms(const AmsOptions& o) {
                            "a 3-D set to write as a mesh (--space torque or force, or --pure)",
                            "--space wrench (6-D)");
   }
-  options.failed = geom::thruster_indices(layout, o.set.fail, "--fail");
+  options.failed = effect.failed;
+  options.stuck_on = effect.stuck_on;
   options.force_scale_m = o.force_scale_m;
   const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
   options.sphere_radius = sphere.radius;
@@ -172,6 +179,9 @@ int RunAms(const AmsOptions& o) {
     const json out = {{"name", layout.name},
                       {"space", geom::space_name(set.space)},
                       {"failed", Ids(layout, set.failed)},
+                      {"stuck_on", Ids(layout, set.stuck_on)},
+                      {"degraded", Ids(layout, effect.degraded)},
+                      {"events", geom::event_names(layout, events)},
                       {"ambient_dimension", set.ambient_dimension},
                       {"dimension", set.dimension},
                       {"generators", set.generators},
@@ -204,7 +214,14 @@ int RunAms(const AmsOptions& o) {
   std::cout << "attainable " << geom::space_name(set.space) << " set of " << layout.name << " ("
             << layout.size()
             << " thrusters; failed: " << (set.failed.empty() ? "none" : IdList(layout, set.failed))
+            << (set.stuck_on.empty() ? "" : "; stuck on: " + IdList(layout, set.stuck_on))
+            << (effect.degraded.empty() ? "" : "; degraded: " + IdList(layout, effect.degraded))
             << ")\n";
+  if (!set.stuck_on.empty()) {
+    std::cout << "  stuck-on thrusters at max thrust: the others' set shifted by their "
+              << geom::space_name(set.space) << "; zero " << geom::space_name(set.space)
+              << " needs the origin inside it\n";
+  }
   std::cout << "  dimension " << set.dimension << " of " << set.ambient_dimension << "; "
             << set.generators << " distinct generator directions; " << set.facets.size()
             << " facets, ";
@@ -263,7 +280,7 @@ int RunAms(const AmsOptions& o) {
 int RunRedundancy(const SetOptions& o, bool strict) {
   const geom::Layout layout = o.layout.Load();
   const geom::Space space = geom::parse_space(o.space, "--space");
-  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const std::vector<int> failed = FailedThrusters(layout, o.fail);
   const geom::Redundancy r = geom::redundancy(layout, space, failed);
   const bool asked = layout.mission.redundancy_level && space == geom::Space::kTorque;
   const int verdict = strict && asked && r.level < *layout.mission.redundancy_level ? 1 : 0;

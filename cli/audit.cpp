@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "cli/atomic_file.h"
+#include "cli/audit_events.h"
 #include "cli/audit_pure.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
@@ -48,6 +49,7 @@ struct AuditCommandOptions {
   bool json = false;
   bool strict = false;
   std::optional<std::string> pure;
+  std::string mode;
   bool space_or_scale_given = false;
 };
 
@@ -135,6 +137,32 @@ Verification Verify(const geom::Layout& layout, const geom::AuditOptions& option
   return v;
 }
 
+// The fault-tolerance verdict of a subset audit (failures = thrusters off): the largest k such
+// that every subset of at most k failures keeps the sphere (or, without one, stays active).
+struct FaultToleranceVerdict {
+  int level = -1;
+  std::optional<uint64_t> counterexample;  // the worst subset of level + 1 failures
+  int checked_up_to = 0;
+};
+FaultToleranceVerdict FaultToleranceOf(const geom::AuditSummary& s) {
+  FaultToleranceVerdict v;
+  const int sizes = static_cast<int>(s.subsets_by_failures.size());
+  v.checked_up_to = sizes - 1;
+  v.level = sizes - 1;
+  for (int k = 0; k < sizes; ++k) {
+    const uint64_t kept = s.covered_states_by_failures ? (*s.covered_states_by_failures)[k]
+                                                       : s.active_states_by_failures[k];
+    if (kept < s.subsets_by_failures[k]) {
+      v.level = k - 1;
+      for (const geom::WorstRadius& w : s.worst_inscribed_radius_by_failures) {
+        if (w.failures == k) v.counterexample = w.failed;
+      }
+      break;
+    }
+  }
+  return v;
+}
+
 json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
                  const geom::AuditOptions& options, const geom::AuditSummary& s,
                  const std::string& sphere_source, const Verification* verification) {
@@ -165,6 +193,17 @@ json SummaryJson(const geom::Layout& layout, const AuditCommandOptions& o,
               {"exact_fallbacks", s.exact_fallbacks}};
   if (s.covered_states_by_failures)
     out["covered_states_by_failures"] = *s.covered_states_by_failures;
+  const FaultToleranceVerdict ft = FaultToleranceOf(s);
+  const std::optional<int> asked = layout.mission.fault_tolerance;
+  out["fault_tolerance"] = {
+      {"level", ft.level},
+      {"counterexample", ft.counterexample
+                             ? json(Ids(layout, geom::mask_indices(*ft.counterexample)))
+                             : json(nullptr)},
+      {"checked_up_to", ft.checked_up_to},
+      {"criterion", s.covered_states_by_failures ? "sphere" : "active"},
+      {"required", Optional(asked)},
+      {"met", asked ? json(ft.level >= *asked) : json(nullptr)}};
   if (verification) {
     out["verified"] = {{"checked", verification->checked},
                        {"mismatches", verification->mismatches}};
@@ -232,6 +271,10 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
   if (layout.mission.redundancy_level && s.redundancy_level < *layout.mission.redundancy_level) {
     return false;
   }
+  if (layout.mission.fault_tolerance &&
+      FaultToleranceOf(s).level < *layout.mission.fault_tolerance) {
+    return false;
+  }
   if (s.covered_states_by_failures) {
     for (int k = 0; k <= s.tolerate && k < static_cast<int>(s.subsets_by_failures.size()); ++k) {
       if ((*s.covered_states_by_failures)[k] < s.subsets_by_failures[k]) return false;
@@ -241,7 +284,33 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
 }
 
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
-  const geom::Layout layout = LoadLayout(path, o.scene);
+  const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
+  if (layout.has_failure_events()) {
+    if (o.pure || !o.plot.empty() || o.force_scale_m != 1.0) {
+      throw geom::InputError(o.pure            ? "--pure"
+                             : !o.plot.empty() ? "--plot"
+                                               : "--force-scale",
+                             "",
+                             "no --pure, --plot or --force-scale in an audit over failure events "
+                             "(the layout has failure groups or stuck-on/degraded modes)",
+                             "one of them");
+    }
+    EventAuditCommand events;
+    events.max_failures = o.max_failures;
+    events.space = o.space;
+    events.sphere = o.sphere;
+    events.tolerate = o.tolerate;
+    events.jsonl = o.jsonl;
+    events.csv = o.csv;
+    events.threads = o.threads;
+    events.verify = o.verify;
+    events.verify_sample = o.verify_sample;
+    events.seed = o.seed;
+    events.allow_long = o.allow_long;
+    events.json = o.json;
+    events.batch = batch;
+    return RunEventAudit(layout, events, met);
+  }
   if (o.pure) {
     if (o.space_or_scale_given || !o.plot.empty()) {
       throw geom::InputError("--pure", "", "no --space, --force-scale or --plot beside it",
@@ -375,8 +444,11 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                    "write one JSON summary line each")
       ->required();
   AddSceneOptions(*command, o->scene);
+  AddModeOption(*command, o->mode);
   command->add_option("--max-failures", o->max_failures,
-                      "only subsets of at most K failed thrusters (default: all 2^n)");
+                      "only subsets of at most K failed thrusters (default: all 2^n); with "
+                      "failure events in the layout, combinations of at most K events (default: "
+                      "mission.fault_tolerance + 1, else 2)");
   AddSpaceOption(command, o->space);
   AddSphereOption(command, o->sphere);
   AddPureOption(command, o->pure);
@@ -397,7 +469,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                       "with --verify: check N seeded random subsets instead of all");
   command->add_option("--seed", o->seed, "seed of --verify-sample (default 1)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
-  AddStrictFlag(command, o->strict, "the mission's redundancy level or sphere is not met");
+  AddStrictFlag(command, o->strict,
+                "the mission's redundancy level, sphere or fault tolerance is not met");
   command->callback([o, command, &exit_code] {
     o->space_or_scale_given = command->get_option("--space")->count() > 0 ||
                               command->get_option("--force-scale")->count() > 0;

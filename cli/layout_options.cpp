@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/field_flags.h"
+#include "geom/failure_events.h"
 #include "geom/layout_json.h"
 
 namespace thrustspace::cli {
@@ -21,20 +22,29 @@ void AddSceneOptions(CLI::App& command, geom::SceneOptions& scene) {
                      "snapped to, undoing single-precision noise (default 1e-6; 0 = off)");
 }
 
-geom::Layout LoadLayout(const std::string& path, const geom::SceneOptions& scene) {
+geom::Layout LoadLayout(const std::string& path, const geom::SceneOptions& scene,
+                        const std::string& mode) {
   geom::Layout layout = geom::load_layout(path, scene);
   for (const std::string& warning : layout.warnings) {
     std::cerr << "warning: " << path << ": " << AsCommandLineText(warning) << "\n";
   }
+  if (!mode.empty()) return geom::layout_in_mode(layout, mode, "--mode");
   return layout;
+}
+
+void AddModeOption(CLI::App& command, std::string& mode) {
+  command.add_option("--mode", mode,
+                     "an inhibit mode of the layout (modes[].id): its inhibited thrusters "
+                     "removed, its required_torque_Nm the mission's");
 }
 
 void LayoutOptions::AddTo(CLI::App& command) {
   command.add_option("LAYOUT", path, "layout: a thrustspace-layout/1 JSON file or a scene file")
       ->required();
   AddSceneOptions(command, scene);
+  AddModeOption(command, mode);
 }
 
-geom::Layout LayoutOptions::Load() const { return LoadLayout(path, scene); }
+geom::Layout LayoutOptions::Load() const { return LoadLayout(path, scene, mode); }
 
 }  // namespace thrustspace::cli

@@ -105,7 +105,7 @@ void AddRenderCommands(CLI::App& app) {
                                                                     : "mission.required_force_N"),
                                "none");
       }
-      const std::vector<int> failed = geom::thruster_indices(layout, o->fail, "--fail");
+      const std::vector<int> failed = FailedThrusters(layout, o->fail);
       CouplingSummary summary;
       const std::string png =
           CouplingFigurePng(layout, kind, failed, *magnitude, view, w, h, summary);
@@ -128,7 +128,7 @@ void AddRenderCommands(CLI::App& app) {
       }
       PureFigureOptions options;
       options.kind = geom::parse_pure_kind(*o->pure, "--pure");
-      options.failed = geom::thruster_indices(layout, o->fail, "--fail");
+      options.failed = FailedThrusters(layout, o->fail);
       options.sphere_radius = ResolvePureSphere(o->sphere, layout, options.kind).radius;
       options.view = view;
       options.width_px = w;
@@ -146,7 +146,7 @@ void AddRenderCommands(CLI::App& app) {
     }
     AmsFigureOptions options;
     options.space = o->space == "force" ? geom::Space::kForce : geom::Space::kTorque;
-    options.failed = geom::thruster_indices(layout, o->fail, "--fail");
+    options.failed = FailedThrusters(layout, o->fail);
     options.allocator = o->allocator;
     options.sphere_radius = ResolveSphere(o->sphere, layout, options.space).radius;
     options.view = view;

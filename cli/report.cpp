@@ -888,7 +888,7 @@ int RunReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const geom::Layout layout = o.layout.Load();
   const auto [width, height] = ParseSize(o.size, "--size");
-  const std::vector<int> failed = geom::thruster_indices(layout, o.fail, "--fail");
+  const std::vector<int> failed = FailedThrusters(layout, o.fail);
   if (!o.scenario.empty() && !std::filesystem::is_regular_file(o.scenario)) {
     throw geom::InputError("--scenario", "", "a scenario file", "\"" + o.scenario + "\"");
   }

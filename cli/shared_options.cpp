@@ -2,17 +2,37 @@
 
 #include <cmath>
 
+#include "geom/failure_events.h"
+#include "geom/input_error.h"
+
 namespace thrustspace::cli {
 
 void AddFailOption(CLI::App* command, std::string& fail, const std::string& effect) {
-  command->add_option("--fail", fail,
-                      "failed thrusters by id, comma-separated (e.g. 1,8)" +
-                          (effect.empty() ? std::string() : "; " + effect));
+  command->add_option(
+      "--fail", fail,
+      "failed thrusters by id, comma-separated (e.g. 1,8; group:GID for a failure group)" +
+          (effect.empty() ? std::string() : "; " + effect));
 }
 
 void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect) {
-  command->add_option("--fail", fail,
-                      "failed thrusters by id, comma-separated (e.g. 1,8); " + effect);
+  command->add_option(
+      "--fail", fail,
+      "failed thrusters by id, comma-separated (e.g. 1,8; group:GID for a failure group); " +
+          effect);
+}
+
+std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
+                                 const std::string& flag) {
+  const std::vector<geom::FailureEvent> events = geom::parse_failure_events(layout, text, flag);
+  for (const geom::FailureEvent& e : events) {
+    if (e.kind == geom::FailureEvent::Kind::kThruster && e.mode != geom::FailureMode::kOff) {
+      throw geom::InputError(flag, "",
+                             "thrusters off (ID, ID:off) and group events (group:GID) here; "
+                             "stuck-on and degraded thrusters are analysed by ams and audit",
+                             "\"" + geom::event_name(layout, e) + "\"");
+    }
+  }
+  return geom::failure_effect(layout, events).failed;
 }
 
 void AddSpaceOption(CLI::App* command, std::string& space, bool three_d) {

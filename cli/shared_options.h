@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geom/effectiveness.h"
 #include "geom/layout.h"
@@ -18,6 +19,12 @@ namespace thrustspace::cli {
 void AddFailOption(CLI::App* command, std::string& fail, const std::string& effect = "");
 // The same, for a command where no --fail differs from --fail "" (it overrides a scenario's list).
 void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect);
+
+// The thrusters --fail names, for a command that models thrusters that stop: "ID", "ID:off" and
+// "group:GID" (every member). Stuck-on and degraded events are refused, naming the commands that
+// take them (ams, audit). Throws geom::InputError naming `flag`.
+std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
+                                 const std::string& flag = "--fail");
 
 // --space: torque (default), force or wrench; `three_d` limits it to torque and force (figures).
 void AddSpaceOption(CLI::App* command, std::string& space, bool three_d = false);

@@ -1,5 +1,7 @@
 #include "cli/simulation_outputs.h"
 
+#include "cli/shared_options.h"
+
 #include <cstdio>
 
 namespace thrustspace::cli {
@@ -12,7 +14,7 @@ void OverrideFailedIds(const geom::Layout& layout, const std::optional<std::stri
                        std::vector<std::string>& failed_ids) {
   if (!fail) return;
   failed_ids.clear();
-  for (int i : geom::thruster_indices(layout, *fail, "--fail")) {
+  for (int i : FailedThrusters(layout, *fail)) {
     failed_ids.push_back(layout.thrusters[i].id);
   }
 }

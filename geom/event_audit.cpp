@@ -57,7 +57,7 @@ struct Model {
   // thrusters; fraction: degraded_fraction (0 when none).
   std::vector<double> t3, t2, t1, fraction;
   double v0 = 0.0;
-  std::vector<int> isolating;  // the isolating group per thruster, -1
+  std::vector<int> isolating;    // the isolating group per thruster, -1
   std::vector<uint64_t> c2, c3;  // C(x, 2), C(x, 3)
 
   const int64_t* Row(int i, int state) const {
@@ -233,7 +233,7 @@ struct TaskOut {
   bool has_worst = false;
   EventRecord worst;
   double smallest_volume = HUGE_VAL;
-  double least_radius = HUGE_VAL;                       // sizing candidates
+  double least_radius = HUGE_VAL;                          // sizing candidates
   std::vector<std::pair<double, EventRecord>> candidates;  // within 1e-9 of least_radius
   std::exception_ptr error;
   bool done = false;
@@ -292,9 +292,9 @@ class Auditor {
     std::condition_variable ready;
     std::atomic<std::size_t> next{0};
     std::atomic<bool> stop{false};
-    const int threads = std::max(
-        1, options_.threads > 0 ? options_.threads
-                                : static_cast<int>(std::thread::hardware_concurrency()));
+    const int threads =
+        std::max(1, options_.threads > 0 ? options_.threads
+                                         : static_cast<int>(std::thread::hardware_concurrency()));
     const auto work = [&] {
       Worker worker(*this, request);
       while (!stop.load()) {
@@ -343,8 +343,7 @@ class Auditor {
   class Worker {
    public:
     Worker(const Auditor& a, const PassRequest& request)
-        : a_(a), m_(a.model_), request_(request), state_(m_.base_state),
-          own_count_(m_.n, 0) {
+        : a_(a), m_(a.model_), request_(request), state_(m_.base_state), own_count_(m_.n, 0) {
       frames_.resize(request.max_events + 2);
       for (Frame& f : frames_) {
         f.support.resize(m_.sides);
@@ -656,9 +655,8 @@ class Auditor {
       if (request_.candidates) {
         if (r.inscribed_radius < out.least_radius) {
           out.least_radius = r.inscribed_radius;
-          std::erase_if(out.candidates, [&](const auto& c) {
-            return c.first > out.least_radius * (1 + 1e-9);
-          });
+          std::erase_if(out.candidates,
+                        [&](const auto& c) { return c.first > out.least_radius * (1 + 1e-9); });
         }
         if (r.inscribed_radius <= out.least_radius * (1 + 1e-9) &&
             out.candidates.size() < kMaxSizingCandidates) {
@@ -710,28 +708,31 @@ void CheckOptions(const Layout& layout, const EventAuditOptions& options,
                      "a thruster without one");
   }
   if (layout.size() > kMaxEventAuditThrusters) {
-    throw InputError(layout.source, "thrusters",
-                     "at most " + std::to_string(kMaxEventAuditThrusters) +
-                         " thrusters for an event audit",
-                     std::to_string(layout.size()));
+    throw InputError(
+        layout.source, "thrusters",
+        "at most " + std::to_string(kMaxEventAuditThrusters) + " thrusters for an event audit",
+        std::to_string(layout.size()));
   }
   if (options.max_events < 0) {
     throw InputError("EventAuditOptions::max_events", "", "a number of events >= 0",
                      std::to_string(options.max_events));
   }
-  if (options.mode && (*options.mode < 0 || *options.mode >= static_cast<int>(layout.modes.size()))) {
+  if (options.mode &&
+      (*options.mode < 0 || *options.mode >= static_cast<int>(layout.modes.size()))) {
     throw InputError("EventAuditOptions::mode", "", "an index into the layout's modes",
                      std::to_string(*options.mode));
   }
   if (static_cast<int>(events.size()) > kMaxEventAuditEvents) {
-    throw InputError(layout.source, "", "at most " + std::to_string(kMaxEventAuditEvents) + " failure events",
+    throw InputError(layout.source, "",
+                     "at most " + std::to_string(kMaxEventAuditEvents) + " failure events",
                      std::to_string(events.size()));
   }
   if (options.tolerate && *options.tolerate < 0) {
     throw InputError("EventAuditOptions::tolerate", "", "a number of events >= 0",
                      std::to_string(*options.tolerate));
   }
-  if (options.sphere_radius && !(*options.sphere_radius > 0.0 && std::isfinite(*options.sphere_radius))) {
+  if (options.sphere_radius &&
+      !(*options.sphere_radius > 0.0 && std::isfinite(*options.sphere_radius))) {
     throw InputError("EventAuditOptions::sphere_radius", "", "a radius > 0",
                      std::to_string(*options.sphere_radius));
   }
@@ -814,7 +815,8 @@ EventRecord exact_event_record(const Layout& layout, const EventAuditOptions& op
     set.vertices = false;
     const AttainableSet ams = effect_attainable_set(layout, e, set);
     active = active || ams.origin_interior;
-    if (options.sphere_radius) covered = covered.value_or(false) || ams.sphere_covered.value_or(false);
+    if (options.sphere_radius)
+      covered = covered.value_or(false) || ams.sphere_covered.value_or(false);
     if (pick == 0) unisolated = ams.inscribed_radius;
     if (pick == 0 || ams.inscribed_radius > best.inscribed_radius) {
       std::vector<int> controlled_out = e.failed;
@@ -838,7 +840,8 @@ std::string compare_event_records(const EventRecord& fast, const EventRecord& ex
                                   double nominal_volume, double nominal_radius) {
   std::ostringstream out;
   if (fast.events != exact.events) out << "different combinations; ";
-  if (fast.active != exact.active) out << "active " << fast.active << " vs " << exact.active << "; ";
+  if (fast.active != exact.active)
+    out << "active " << fast.active << " vs " << exact.active << "; ";
   if (fast.covered != exact.covered) out << "covered differs; ";
   const double radius_tolerance = 1e-9 * std::max(nominal_radius, 1e-300);
   const bool tie = fast.unisolated_radius.value_or(fast.inscribed_radius) -
@@ -871,8 +874,9 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
   for (uint64_t c : counts) total += static_cast<double>(c);
   if (!options.allow_long_runs && EstimatedSeconds(total, layout.size()) > 3600.0) {
     char found[160];
-    std::snprintf(found, sizeof found, "%.3g combinations of at most %d of %zu events, about %.2g hours",
-                  total, options.max_events, summary.events.size(),
+    std::snprintf(found, sizeof found,
+                  "%.3g combinations of at most %d of %zu events, about %.2g hours", total,
+                  options.max_events, summary.events.size(),
                   EstimatedSeconds(total, layout.size()) / 3600.0);
     throw InputError("EventAuditOptions::max_events", "",
                      "an audit estimated at most one hour (EventAuditOptions::allow_long_runs "
@@ -920,7 +924,8 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
       covered[size] += out.covered;
       summary.smallest_volume_by_size[size] =
           std::min(summary.smallest_volume_by_size[size], out.smallest_volume);
-      if (!has_worst[size] || out.worst.inscribed_radius < summary.worst_by_size[size].inscribed_radius) {
+      if (!has_worst[size] ||
+          out.worst.inscribed_radius < summary.worst_by_size[size].inscribed_radius) {
         summary.worst_by_size[size] = out.worst;
         has_worst[size] = true;
       }
@@ -974,9 +979,11 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
   double worst = HUGE_VAL;
   for (const auto& [radius, record] : candidates) {
     if (radius > least * (1 + 1e-9)) continue;
-    worst = std::min(worst, exact_event_record(unit, probe, summary.events, record.events).inscribed_radius);
+    worst = std::min(
+        worst, exact_event_record(unit, probe, summary.events, record.events).inscribed_radius);
   }
-  if (worst > 0.0 && std::isfinite(worst)) summary.required_thrust_N = *options.sphere_radius / worst;
+  if (worst > 0.0 && std::isfinite(worst))
+    summary.required_thrust_N = *options.sphere_radius / worst;
   return summary;
 }
 

@@ -21,8 +21,8 @@ inline constexpr int kMaxEventAuditEvents = 4096;
 struct EventRecord;
 
 struct EventAuditOptions {
-  Space space = Space::kTorque;  // torque or force (3-D)
-  int max_events = 1;            // K: combinations of at most K events
+  Space space = Space::kTorque;         // torque or force (3-D)
+  int max_events = 1;                   // K: combinations of at most K events
   std::optional<double> sphere_radius;  // [N·m or N] the required sphere to test
   // Events the required-thrust sizing must survive (at most max_events); when unset, the
   // mission's fault_tolerance, else its redundancy_level, else 0.
@@ -50,9 +50,9 @@ struct EventRecord {
   // Of the thrusters still controlled (neither off nor stuck): the failures they survive.
   int redundancy_level = -1;
   double ams_volume = 0.0;  // of the attainable set (a stuck jet shifts it, keeping its volume)
-  double inscribed_radius = 0.0;  // of the origin-centred ball inside it; 0 unless active
-  std::optional<bool> covered;    // sphere_radius <= inscribed radius (exact decision)
-  std::vector<int> isolated;      // groups closed by the response (indices), increasing
+  double inscribed_radius = 0.0;            // of the origin-centred ball inside it; 0 unless active
+  std::optional<bool> covered;              // sphere_radius <= inscribed radius (exact decision)
+  std::vector<int> isolated;                // groups closed by the response (indices), increasing
   std::optional<double> unisolated_radius;  // with `isolated`: the radius without closing them
 };
 

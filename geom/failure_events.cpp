@@ -59,8 +59,8 @@ std::vector<FailureEvent> parse_failure_events(const Layout& layout, const std::
       event.kind = FailureEvent::Kind::kGroup;
       event.index = layout.group_index(tail);
       if (event.index < 0) {
-        throw InputError(source, "", "a failure group of " + layout.name + " (" +
-                                         KnownGroups(layout) + ")",
+        throw InputError(source, "",
+                         "a failure group of " + layout.name + " (" + KnownGroups(layout) + ")",
                          "\"" + name + "\"");
       }
     } else {
@@ -90,7 +90,8 @@ std::vector<FailureEvent> parse_failure_events(const Layout& layout, const std::
       }
     }
     for (const FailureEvent& before : out) {
-      if (before == event) throw InputError(source, "", "each event once", "\"" + name + "\" twice");
+      if (before == event)
+        throw InputError(source, "", "each event once", "\"" + name + "\" twice");
       if (before.kind == FailureEvent::Kind::kThruster && event.kind == before.kind &&
           before.index == event.index) {
         throw InputError(source, "", "one failure mode per thruster",
@@ -174,6 +175,45 @@ AttainableSet effect_attainable_set(const Layout& layout, const FailureEffect& e
   options.stuck_on = effect.stuck_on;
   if (effect.degraded.empty()) return attainable_set(layout, options);
   return attainable_set(degraded_layout(layout, effect.degraded), options);
+}
+
+Layout layout_in_mode(const Layout& layout, const std::string& mode_id, const std::string& source) {
+  const int m = layout.mode_index(mode_id);
+  if (m < 0) {
+    std::string known;
+    for (const InhibitMode& mode : layout.modes) known += (known.empty() ? "" : " ") + mode.id;
+    throw InputError(source, "",
+                     "a mode of " + layout.name + " (" +
+                         (known.empty() ? std::string("it has none: layout key modes[]") : known) +
+                         ")",
+                     "\"" + mode_id + "\"");
+  }
+  const InhibitMode& mode = layout.modes[m];
+  Layout out = layout;
+  out.thrusters.clear();
+  std::vector<int> renumber(layout.size(), -1);
+  for (int i = 0; i < layout.size(); ++i) {
+    if (std::binary_search(mode.inhibited.begin(), mode.inhibited.end(), i)) continue;
+    renumber[i] = static_cast<int>(out.thrusters.size());
+    out.thrusters.push_back(layout.thrusters[i]);
+  }
+  if (out.thrusters.empty()) {
+    throw InputError(layout.source, "modes[" + std::to_string(m) + "].inhibited",
+                     "a mode that leaves some thruster", "every thruster inhibited");
+  }
+  out.failure_groups.clear();
+  for (const FailureGroup& g : layout.failure_groups) {
+    FailureGroup kept = g;
+    kept.thrusters.clear();
+    for (int i : g.thrusters) {
+      if (renumber[i] >= 0) kept.thrusters.push_back(renumber[i]);
+    }
+    if (!kept.thrusters.empty()) out.failure_groups.push_back(std::move(kept));
+  }
+  out.modes.clear();
+  if (mode.required_torque_Nm) out.mission.required_torque_Nm = mode.required_torque_Nm;
+  out.name = layout.name + " [mode " + mode.id + "]";
+  return out;
 }
 
 }  // namespace thrustspace::geom

@@ -57,4 +57,10 @@ Layout degraded_layout(const Layout& layout, const std::vector<int>& degraded);
 AttainableSet effect_attainable_set(const Layout& layout, const FailureEffect& effect,
                                     AttainableSetOptions options);
 
+// The layout as a mode (Layout::modes) leaves it: the inhibited thrusters removed (failure groups
+// keep their other members; a group left empty is dropped), the mode's required_torque_Nm as the
+// mission's when it has one, no modes, and the name marked "NAME [mode ID]". Throws InputError
+// naming `source` for an unknown mode id.
+Layout layout_in_mode(const Layout& layout, const std::string& mode_id, const std::string& source);
+
 }  // namespace thrustspace::geom

@@ -47,14 +47,14 @@ struct ThrusterFailureMode {
 //    matrix); u_T_B may accompany it (`force_direction` in the file) and then gives the force
 //    column.
 struct Thruster {
-  std::string id;                               // unique within the layout
-  std::optional<Eigen::Vector3d> r_TB_B_m;      // [m] geometric form only
-  std::optional<Eigen::Vector3d> u_T_B;         // [-] unit force direction
-  std::optional<Eigen::Vector3d> torque_arm_m;  // [N·m/N] matrix form only
-  double max_thrust_N = 0.0;                    // [N] > min_thrust_N, > 0
-  double min_thrust_N = 0.0;                    // [N] < 0 models a two-sided actuator
-  std::optional<double> isp_s;                  // [s] specific impulse, > 0
-  std::optional<double> failure_rate_per_s;     // [1/s] exponential life, >= 0
+  std::string id;                                  // unique within the layout
+  std::optional<Eigen::Vector3d> r_TB_B_m;         // [m] geometric form only
+  std::optional<Eigen::Vector3d> u_T_B;            // [-] unit force direction
+  std::optional<Eigen::Vector3d> torque_arm_m;     // [N·m/N] matrix form only
+  double max_thrust_N = 0.0;                       // [N] > min_thrust_N, > 0
+  double min_thrust_N = 0.0;                       // [N] < 0 models a two-sided actuator
+  std::optional<double> isp_s;                     // [s] specific impulse, > 0
+  std::optional<double> failure_rate_per_s;        // [1/s] exponential life, >= 0
   std::vector<ThrusterFailureMode> failure_modes;  // empty: {kOff}
   std::optional<double> degraded_fraction;         // (0, 1): kDegraded's share of the bounds
 
@@ -88,9 +88,9 @@ struct Mission {
 // a driver board. Its event takes every member off. `isolates`: the group's valve can be closed on
 // a member stuck on, turning that member's kOn failure into this group's event.
 struct FailureGroup {
-  std::string id;    // unique among groups; named "group:ID" in event lists
-  std::string kind;  // "pod", "manifold", "valve", "driver", ... (free text, an id)
-  std::vector<int> thrusters;               // member indices, increasing, at least one
+  std::string id;              // unique among groups; named "group:ID" in event lists
+  std::string kind;            // "pod", "manifold", "valve", "driver", ... (free text, an id)
+  std::vector<int> thrusters;  // member indices, increasing, at least one
   std::optional<double> failure_rate_per_s;  // [1/s] >= 0
   bool isolates = false;
 };
@@ -99,7 +99,7 @@ struct FailureGroup {
 // that face the target off; it may ask for its own torque sphere.
 struct InhibitMode {
   std::string id;
-  std::vector<int> inhibited;  // thruster indices, increasing
+  std::vector<int> inhibited;                // thruster indices, increasing
   std::optional<double> required_torque_Nm;  // [N·m] >= 0; the mission's when unset
 };
 

@@ -238,7 +238,8 @@ void ReadFailureModes(const Reader& in, const json& value, const std::string& pa
         in.Fail(name_path, "one of \"off\", \"on\", \"degraded\"", "\"" + name + "\"");
       }
       for (const ThrusterFailureMode& before : thruster.failure_modes) {
-        if (before.mode == mode.mode) in.Fail(name_path, "each mode once", "\"" + name + "\" again");
+        if (before.mode == mode.mode)
+          in.Fail(name_path, "each mode once", "\"" + name + "\" again");
       }
       if (mode.mode == FailureMode::kOff && !mode.failure_rate_per_s) {
         mode.failure_rate_per_s = thruster.failure_rate_per_s;
@@ -250,8 +251,8 @@ void ReadFailureModes(const Reader& in, const json& value, const std::string& pa
       std::any_of(thruster.failure_modes.begin(), thruster.failure_modes.end(),
                   [](const ThrusterFailureMode& m) { return m.mode == FailureMode::kDegraded; });
   thruster.degraded_fraction = in.OptionalNumber(value, path, "degraded_fraction");
-  if (thruster.degraded_fraction && !(*thruster.degraded_fraction > 0.0 &&
-                                      *thruster.degraded_fraction < 1.0)) {
+  if (thruster.degraded_fraction &&
+      !(*thruster.degraded_fraction > 0.0 && *thruster.degraded_fraction < 1.0)) {
     in.Fail(path + ".degraded_fraction", "a fraction strictly between 0 and 1",
             internal::describe(*thruster.degraded_fraction));
   }
@@ -367,10 +368,12 @@ std::vector<FailureGroup> ReadFailureGroups(const Reader& in, const Layout& layo
     }
     group.kind = in.String(entry.at("kind"), path + ".kind");
     internal::check_id(group.kind, in.source(), path + ".kind");
-    if (!entry.contains("thrusters")) in.Fail(path + ".thrusters", "member thruster ids", "nothing");
+    if (!entry.contains("thrusters"))
+      in.Fail(path + ".thrusters", "member thruster ids", "nothing");
     group.thrusters = ThrusterList(in, layout, entry.at("thrusters"), path + ".thrusters", false);
     group.failure_rate_per_s = OptionalRate(in, entry, path);
-    if (entry.contains("isolates")) group.isolates = in.Boolean(entry.at("isolates"), path + ".isolates");
+    if (entry.contains("isolates"))
+      group.isolates = in.Boolean(entry.at("isolates"), path + ".isolates");
     if (group.isolates) {
       for (int i : group.thrusters) {
         if (isolated_by[i] >= 0) {

@@ -253,9 +253,8 @@ PolytopeCheck check_attainable_set(const Layout& layout, const AttainableSetOpti
     if (exact.dimension == 2) {
       plane_normal = internal::normal_of({&z.direction[0], &z.direction[1]}, 3);
     }
-    const std::set<Triple> hull =
-        HullVertices(Corners(exact.columns, layout, live, options.stuck_on), exact.dimension,
-                     plane_normal);
+    const std::set<Triple> hull = HullVertices(
+        Corners(exact.columns, layout, live, options.stuck_on), exact.dimension, plane_normal);
     const std::set<Triple> ours(vertices.begin(), vertices.end());
     check.hull_vertices = static_cast<int>(hull.size());
     check.hull_matches = hull == ours && ours.size() == vertices.size();

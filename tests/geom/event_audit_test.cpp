@@ -106,7 +106,8 @@ TEST(EventAudit, StuckOnJetThatItsPartnerExactlyCancels) {
     EXPECT_EQ(ams.origin_interior, partner > 1.0);
     EXPECT_EQ(ams.inscribed_radius, partner > 1.0 ? 1.0 : 0.0);
     EXPECT_EQ(ams.sphere_covered, partner > 1.0);
-    EXPECT_TRUE(check_attainable_set(layout, set).ok()) << check_attainable_set(layout, set).message;
+    EXPECT_TRUE(check_attainable_set(layout, set).ok())
+        << check_attainable_set(layout, set).message;
 
     AddModes(layout, "+x1", {FailureMode::kOff, FailureMode::kOn});
     EventAuditOptions options;
