@@ -260,5 +260,115 @@ TEST(AuditCommand, ActiveStatesChartDrawsEveryBin) {
   }
 }
 
+// The 44-jet Shuttle-like layout: every combination of at most two events (jets off and stuck on,
+// manifolds, pods), the fault-tolerance verdict and its counterexample, records naming events.
+TEST(AuditCommand, EventAuditOfTheShuttleLikeLayout) {
+  const TempDir dir;
+  const std::string jsonl = dir.File("events.jsonl");
+  const CliResult r = RunIn(dir, "audit '" + LayoutPath("shuttle-rcs-like.json") +
+                                     "' --max-failures 2 --json --jsonl '" + jsonl + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s["counting"], "events");
+  EXPECT_EQ(s["events"].size(), 100u);
+  // 100 events; pairs leave out the 38 pairs of one jet's two modes: C(100, 2) - 38.
+  EXPECT_EQ(s["subsets_by_failures"], json({1, 100, 4950 - 38}));
+  EXPECT_EQ(s["fault_tolerance"]["level"], 1);
+  EXPECT_EQ(s["fault_tolerance"]["checked_up_to"], 2);
+  EXPECT_EQ(s["fault_tolerance"]["criterion"], "sphere");
+  EXPECT_EQ(s["fault_tolerance"]["required"], 2);
+  EXPECT_EQ(s["fault_tolerance"]["met"], false);
+  EXPECT_EQ(s["fault_tolerance"]["counterexample"], json({"group:forward", "group:left"}));
+  const std::vector<std::string> lines = Lines(jsonl);
+  ASSERT_EQ(lines.size(), 5013u);
+  int stuck = 0, isolated = 0;
+  for (const std::string& line : lines) {
+    const json rec = json::parse(line);
+    for (const auto& e : rec["failed"]) stuck += e.get<std::string>().ends_with(":on") ? 1 : 0;
+    isolated += rec["isolated"].empty() ? 0 : 1;
+  }
+  EXPECT_GT(stuck, 3000);
+  EXPECT_GT(isolated, 100);
+  EXPECT_EQ(
+      RunIn(dir, "audit '" + LayoutPath("shuttle-rcs-like.json") + "' --max-failures 2 --strict")
+          .exit_code,
+      1);
+  const CliResult text =
+      RunIn(dir, "audit '" + LayoutPath("shuttle-rcs-like.json") + "' --max-failures 1");
+  EXPECT_THAT(text.out, HasSubstr("fault tolerance at least 1"));
+  EXPECT_THAT(text.out, HasSubstr("mission asks fault tolerance 2: NOT met"));
+}
+
+// A stuck-on jet that its partner only just cancels: catastrophic without a valve, tolerated with
+// one (the manifold's loss), through the layout file and --strict.
+TEST(AuditCommand, IsolatingValveMeetsTheFaultTolerance) {
+  for (bool isolates : {false, true}) {
+    const TempDir dir;
+    const std::string layout =
+        dir.Write("valve.json",
+                  std::string(R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+      "mission": {"required_torque_Nm": 0.25, "fault_tolerance": 1},
+      "thrusters": [
+        {"id": "A", "torque_arm_m": [1, 0, 0], "failure_modes": ["off", "on"]},
+        {"id": "B", "torque_arm_m": [1, 0, 0]},
+        {"id": "C", "torque_arm_m": [-0.5, 0, 0]}, {"id": "D", "torque_arm_m": [-0.5, 0, 0]},
+        {"id": "E", "torque_arm_m": [0, 1, 0]}, {"id": "F", "torque_arm_m": [0, 1, 0]},
+        {"id": "G", "torque_arm_m": [0, -1, 0]}, {"id": "H", "torque_arm_m": [0, -1, 0]},
+        {"id": "I", "torque_arm_m": [0, 0, 1]}, {"id": "J", "torque_arm_m": [0, 0, 1]},
+        {"id": "K", "torque_arm_m": [0, 0, -1]}, {"id": "L", "torque_arm_m": [0, 0, -1]}],
+      "failure_groups": [{"id": "M1", "kind": "manifold", "thrusters": ["A", "E"],
+                          "isolates": )") +
+                      (isolates ? "true" : "false") + "}]}");
+    const CliResult r = RunIn(dir, "audit '" + layout + "' --max-failures 1 --json --strict");
+    EXPECT_EQ(r.exit_code, isolates ? 0 : 1) << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["fault_tolerance"]["level"], isolates ? 1 : 0);
+    EXPECT_EQ(s["fault_tolerance"]["counterexample"], isolates ? json(nullptr) : json({"A:on"}));
+    // ams shows the stuck-on set: zero torque on its boundary.
+    const CliResult ams = RunIn(dir, "ams '" + layout + "' --fail A:on --json");
+    ASSERT_EQ(ams.exit_code, 0) << ams.err;
+    const json set = json::parse(ams.out);
+    EXPECT_EQ(set["stuck_on"], json({"A"}));
+    EXPECT_EQ(set["origin_interior"], false);
+    EXPECT_EQ(set["inscribed_radius"], 0.0);
+    const json isolated =
+        json::parse(RunIn(dir, "ams '" + layout + "' --fail group:M1 --json").out);
+    EXPECT_EQ(isolated["failed"], json({"A", "E"}));
+    EXPECT_EQ(isolated["inscribed_radius"], 1.0);
+  }
+}
+
+// An inhibit mode through --mode: the docking mode's jets are gone in audit and ams alike, and
+// its own sphere applies.
+TEST(AuditCommand, ModeRemovesItsInhibitedJets) {
+  const TempDir dir;
+  const std::string path = LayoutPath("shuttle-rcs-like.json");
+  const json mode =
+      json::parse(RunIn(dir, "audit '" + path + "' --mode docking --max-failures 1 --json").out);
+  EXPECT_EQ(mode["thrusters"], 40);
+  EXPECT_EQ(mode["sphere_radius"], 5000.0);
+  EXPECT_EQ(mode["fault_tolerance"]["level"], 0);
+  EXPECT_EQ(mode["fault_tolerance"]["counterexample"], json({"group:left"}));
+  const json ams = json::parse(RunIn(dir, "ams '" + path + "' --mode docking --json").out);
+  const json nominal = json::parse(RunIn(dir, "ams '" + path + "' --json").out);
+  EXPECT_LT(ams["inscribed_radius"].get<double>(), nominal["inscribed_radius"].get<double>());
+  // The mode's set equals failing its jets.
+  const json failed =
+      json::parse(RunIn(dir, "ams '" + path + "' --fail FU1,FU2,FU3,FU4 --json").out);
+  EXPECT_EQ(ams["volume"], failed["volume"]);
+  EXPECT_EQ(ams["inscribed_radius"], failed["inscribed_radius"]);
+}
+
+// The subset audit gives the verdict too: configuration 3 keeps the 0.1 N·m sphere after any two
+// failures, not after three.
+TEST(AuditCommand, SubsetAuditGivesTheFaultTolerance) {
+  const TempDir dir;
+  const json s =
+      json::parse(RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' --json").out);
+  EXPECT_EQ(s["fault_tolerance"]["level"], 2);
+  EXPECT_EQ(s["fault_tolerance"]["checked_up_to"], 8);
+  EXPECT_EQ(s["fault_tolerance"]["counterexample"].size(), 3u);
+}
+
 }  // namespace
 }  // namespace thrustspace::testing
