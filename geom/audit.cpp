@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -36,10 +37,16 @@ struct Model {
   // with u_s the unit normal of side s (fixed point).
   std::vector<int64_t> support;
   // pushes[i * sides + s]: 1 when thruster i pushes strictly to side s.
-  std::vector<int32_t> pushes;
+  std::vector<int8_t> pushes;  // 0 or 1 (counts stay below 128: at most 64 thrusters)
   FixedPoint support_scale;
   // Closed-form volume terms of D-subsets (fixed point); 3-D: dense [i][j][k], 6-D: by mask.
-  std::vector<int64_t> triple;
+  // 3-D: plane x of the term table, term(i, j, x) for i < j packed row by row (PairIndex), per x.
+  std::vector<int64_t> planes;
+  std::size_t pairs = 0;                       // n (n - 1) / 2
+  std::size_t PairIndex(int i, int j) const {  // i < j
+    return static_cast<std::size_t>(i) * n - static_cast<std::size_t>(i) * (i + 1) / 2 +
+           (j - i - 1);
+  }
   std::vector<std::pair<uint64_t, int64_t>> sextuples;
   FixedPoint volume_scale;
   // With few distinct column directions (classes), the volume comes from the class widths
@@ -106,7 +113,7 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
     for (int i = 0; i < model.n; ++i) {
       model.support[static_cast<std::size_t>(i) * model.sides + s] =
           model.support_scale.Of(share[s][i]);
-      model.pushes[static_cast<std::size_t>(i) * model.sides + s] = push[s][i];
+      model.pushes[static_cast<std::size_t>(i) * model.sides + s] = static_cast<int8_t>(push[s][i]);
     }
   }
 
@@ -175,9 +182,17 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
       }
     }
     model.volume_scale = FixedPoint::For(total);
-    model.triple.resize(terms.size());
-    for (std::size_t k = 0; k < terms.size(); ++k)
-      model.triple[k] = model.volume_scale.Of(terms[k]);
+    const int n = model.n;
+    model.pairs = static_cast<std::size_t>(n) * (n - 1) / 2;
+    model.planes.resize(model.pairs * n);
+    for (int x = 0; x < n; ++x) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+          model.planes[x * model.pairs + model.PairIndex(i, j)] =
+              model.volume_scale.Of(terms[(static_cast<std::size_t>(x) * n + i) * n + j]);
+        }
+      }
+    }
   } else {
     std::vector<std::pair<uint64_t, double>> terms;
     std::vector<int> pick(d);
@@ -204,11 +219,59 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
   return model;
 }
 
-// The incremental state of one remainder (live = thrusters not failed).
+// x[k] += sign * d[k] for k < count, returning the least x[k] (the largest value of T when
+// count is 0). The audit's inner loop: compiled for AVX-512 and AVX2 as well as the baseline and
+// picked at run time (GCC's target_clones), since the builds target generic x86-64; sixteen
+// running minima, so that the vector minimum is not one long dependency chain.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+#define THRUSTSPACE_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define THRUSTSPACE_VECTOR_CLONES
+#endif
+template <typename T, bool kSubtract>
+THRUSTSPACE_VECTOR_CLONES T AddAndMinLoop(T* __restrict x, const T* __restrict d, int count) {
+  constexpr int kLanes = 128 / sizeof(T) < 16 ? 16 : 128 / sizeof(T);
+  T least[kLanes];
+  for (T& l : least) l = std::numeric_limits<T>::max();
+  int k = 0;
+  for (; k + kLanes <= count; k += kLanes) {
+    for (int j = 0; j < kLanes; ++j) {
+      const T v = static_cast<T>(kSubtract ? x[k + j] - d[k + j] : x[k + j] + d[k + j]);
+      x[k + j] = v;
+      least[j] = v < least[j] ? v : least[j];
+    }
+  }
+  for (; k < count; ++k) {
+    x[k] = static_cast<T>(kSubtract ? x[k] - d[k] : x[k] + d[k]);
+    least[0] = x[k] < least[0] ? x[k] : least[0];
+  }
+  T out = least[0];
+  for (T l : least) out = l < out ? l : out;
+  return out;
+}
+template <typename T>
+T AddAndMin(T* x, const T* d, int count, int sign) {
+  return sign > 0 ? AddAndMinLoop<T, false>(x, d, count) : AddAndMinLoop<T, true>(x, d, count);
+}
+
+// x[k] += sign * d[k] (no minimum).
+template <bool kSubtract>
+THRUSTSPACE_VECTOR_CLONES void AddLoop(int64_t* __restrict x, const int64_t* __restrict d,
+                                       std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) x[k] = kSubtract ? x[k] - d[k] : x[k] + d[k];
+}
+
+// The incremental state of one remainder (live = thrusters not failed). Each thruster toggle
+// updates the supports and weak-side counts and takes their minima in the same pass; in 3-D the
+// volume change of a toggle comes from pair sums Q[i][j] = sum over live k of term(i, j, k), kept
+// up to date by one plane of the term table per toggle (the upper triangle: Q is symmetric).
 class State {
  public:
   explicit State(const Model& model)
-      : m_(model), support_(model.sides), count_(model.sides), class_weight_(model.classes) {}
+      : m_(model), support_(model.sides), count_(model.sides), class_weight_(model.classes) {
+    if (!m_.by_class && m_.dimension == 3) pair_.assign(m_.pairs, 0);
+  }
 
   void Reset(uint64_t failed) {
     failed_ = failed;
@@ -218,19 +281,15 @@ class State {
     for (int i = 0; i < m_.n; ++i) {
       if (!IsFailed(i)) AddThruster(i, 1);
     }
+    Minima();
     volume_ = 0;
     if (m_.by_class) return;
     if (m_.dimension == 3) {
       const uint64_t live = Live();
-      for (uint64_t a = live; a != 0; a &= a - 1) {
-        const int i = std::countr_zero(a);
-        for (uint64_t b = a & (a - 1); b != 0; b &= b - 1) {
-          const int j = std::countr_zero(b);
-          for (uint64_t c = b & (b - 1); c != 0; c &= c - 1) {
-            volume_ += Triple(i, j, std::countr_zero(c));
-          }
-        }
-      }
+      std::fill(pair_.begin(), pair_.end(), 0);
+      for (uint64_t a = live; a != 0; a &= a - 1) AddPlane(std::countr_zero(a), 1);
+      for (uint64_t a = live; a != 0; a &= a - 1) volume_ += PairSum(std::countr_zero(a));
+      volume_ /= 3;  // each triple counted once per member
     } else {
       const uint64_t live = Live();
       for (const auto& [mask, term] : m_.sextuples) {
@@ -248,16 +307,8 @@ class State {
     failed_ = failed;
   }
 
-  int MinCount() const {
-    int best = INT_MAX;
-    for (int32_t c : count_) best = std::min(best, static_cast<int>(c));
-    return m_.sides == 0 ? 0 : best;
-  }
-  int64_t MinSupport() const {
-    int64_t best = INT64_MAX;
-    for (int64_t s : support_) best = std::min(best, s);
-    return m_.sides == 0 ? 0 : best;
-  }
+  int MinCount() const { return m_.sides == 0 ? 0 : min_count_; }
+  int64_t MinSupport() const { return m_.sides == 0 ? 0 : min_support_; }
   double Volume() const {
     if (!m_.by_class) return m_.volume_scale.Value(volume_);
     double volume = 0.0;
@@ -275,21 +326,46 @@ class State {
     const uint64_t all = m_.n == 64 ? ~uint64_t{0} : (uint64_t{1} << m_.n) - 1;
     return all & ~failed_;
   }
-  int64_t Triple(int i, int j, int k) const {
-    return m_.triple[(static_cast<std::size_t>(i) * m_.n + j) * m_.n + k];
+
+  void Minima() {
+    int64_t support = INT64_MAX;
+    int8_t count = std::numeric_limits<int8_t>::max();
+    for (int k = 0; k < m_.sides; ++k) {
+      support = std::min(support, support_[k]);
+      count = std::min(count, count_[k]);
+    }
+    min_support_ = support;
+    min_count_ = count;
   }
 
+  // Adds (sign 1) or removes (-1) thruster i's supports and pushes, and takes the minima.
   void AddThruster(int i, int sign) {
     // data() + offset, not &v[offset]: with no hyperplanes (a layout of rank < 3) the tables are
     // empty, and indexing an empty vector is undefined (found by layout_json_fuzzer with UBSan).
-    const int64_t* s = m_.support.data() + static_cast<std::size_t>(i) * m_.sides;
-    const int32_t* p = m_.pushes.data() + static_cast<std::size_t>(i) * m_.sides;
-    for (int k = 0; k < m_.sides; ++k) {
-      support_[k] += sign * s[k];
-      count_[k] += sign * p[k];
-    }
+    const std::size_t at = static_cast<std::size_t>(i) * m_.sides;
+    min_support_ = AddAndMin(support_.data(), m_.support.data() + at, m_.sides, sign);
+    min_count_ = AddAndMin(count_.data(), m_.pushes.data() + at, m_.sides, sign);
     if (m_.by_class && m_.class_of[i] >= 0)
       class_weight_[m_.class_of[i]] += sign * m_.class_width[i];
+  }
+
+  // Q += sign * plane x of the term table (term(i, j, x) for all i < j).
+  void AddPlane(int x, int sign) {
+    const int64_t* plane = m_.planes.data() + x * m_.pairs;
+    if (sign > 0) {
+      AddLoop<false>(pair_.data(), plane, m_.pairs);
+    } else {
+      AddLoop<true>(pair_.data(), plane, m_.pairs);
+    }
+  }
+  // 2 x the sum over live pairs j < k of term(x, j, k), from Q (Q[x][j] = Q[j][x], stored once).
+  int64_t PairSum(int x) const {
+    int64_t sum = 0;
+    for (uint64_t b = Live(); b != 0; b &= b - 1) {
+      const int j = std::countr_zero(b);
+      if (j != x) sum += pair_[j < x ? m_.PairIndex(j, x) : m_.PairIndex(x, j)];
+    }
+    return sum / 2;
   }
 
   // Thruster i becomes live (revive) or failed; failed_ is updated bit by bit.
@@ -300,15 +376,13 @@ class State {
       if (!revive) failed_ |= uint64_t{1} << i;
       return;
     }
-    const uint64_t others = Live() & ~(uint64_t{1} << i);
     int64_t delta = 0;
     if (m_.dimension == 3) {
-      for (uint64_t b = others; b != 0; b &= b - 1) {
-        const int j = std::countr_zero(b);
-        for (uint64_t c = b & (b - 1); c != 0; c &= c - 1)
-          delta += Triple(i, j, std::countr_zero(c));
-      }
+      // Q[i][j] sums over live k, and term(i, j, i) = 0: i's own state does not enter.
+      delta = PairSum(i);
+      AddPlane(i, revive ? 1 : -1);
     } else {
+      const uint64_t others = Live() & ~(uint64_t{1} << i);
       const uint64_t bit = uint64_t{1} << i;
       for (const auto& [mask, term] : m_.sextuples) {
         if ((mask & bit) && ((mask & ~bit) & others) == (mask & ~bit)) delta += term;
@@ -327,9 +401,12 @@ class State {
   const Model& m_;
   uint64_t failed_ = 0;
   std::vector<int64_t> support_;
-  std::vector<int32_t> count_;
+  std::vector<int8_t> count_;
   std::vector<int64_t> class_weight_;
+  std::vector<int64_t> pair_;  // 3-D closed form: Q[i][j] for i < j, packed as Model::planes
   int64_t volume_ = 0;
+  int64_t min_support_ = 0;
+  int8_t min_count_ = 0;
 };
 
 // One worker's results; cache-line aligned so that workers never write to a shared line.

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "geom/audit.h"
+#include "geom/event_audit.h"
 #include "geom/layout_json.h"
 #include "tests/bench/random_layout.h"
 
@@ -76,6 +77,32 @@ void BM_AuditFullRandom24(benchmark::State& state) {
   state.counters["subsets"] = static_cast<double>(subsets);
 }
 BENCHMARK(BM_AuditFullRandom24)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+// Issue 20's scale targets: every combination of at most three failure events of the 44-jet
+// Shuttle-like layout (jets off and stuck on, manifolds, pods; <= 5 s), and of a generic
+// 128-thruster layout with thrusters off (<= 30 s).
+void BM_EventAuditShuttleK3(benchmark::State& state) {
+  const Layout layout =
+      load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/shuttle-rcs-like.json");
+  EventAuditOptions options;
+  options.max_events = 3;
+  options.sphere_radius = layout.mission.required_torque_Nm;
+  uint64_t combinations = 0;
+  for (auto _ : state) combinations = event_audit(layout, options).combinations_checked;
+  state.counters["combinations"] = static_cast<double>(combinations);
+}
+BENCHMARK(BM_EventAuditShuttleK3)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+void BM_EventAuditRandom128K3(benchmark::State& state) {
+  const Layout layout = RandomLayout(128, 3);
+  EventAuditOptions options;
+  options.max_events = 3;
+  options.sphere_radius = 0.1;
+  uint64_t combinations = 0;
+  for (auto _ : state) combinations = event_audit(layout, options).combinations_checked;
+  state.counters["combinations"] = static_cast<double>(combinations);
+}
+BENCHMARK(BM_EventAuditRandom128K3)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace thrustspace::geom
