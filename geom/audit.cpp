@@ -251,7 +251,16 @@ THRUSTSPACE_VECTOR_CLONES T AddAndMinLoop(T* __restrict x, const T* __restrict d
   return out;
 }
 template <typename T>
-T AddAndMin(T* x, const T* d, int count, int sign) {
+inline T AddAndMin(T* x, const T* d, int count, int sign) {
+  if (count < 64) {
+    // Few sides (a layout with few column directions): a plain inline loop beats the dispatch.
+    T least = std::numeric_limits<T>::max();
+    for (int k = 0; k < count; ++k) {
+      x[k] = static_cast<T>(x[k] + sign * d[k]);
+      least = x[k] < least ? x[k] : least;
+    }
+    return least;
+  }
   return sign > 0 ? AddAndMinLoop<T, false>(x, d, count) : AddAndMinLoop<T, true>(x, d, count);
 }
 
