@@ -132,6 +132,14 @@ int RunReliability(const ReliabilityCommandOptions& o) {
                 {"eq20_channel_reliability", Optional(r.channel_closed_form)},
                 {"mttf_s", r.mttf_s},
                 {"birnbaum_importance", importance}};
+    if (r.over_events) {
+      json by_event = json::array();
+      for (const auto& e : r.event_importance) {
+        by_event.push_back({{"event", e.event}, {"birnbaum", e.birnbaum}});
+      }
+      out["over_events"] = true;
+      out["birnbaum_importance_by_event"] = by_event;
+    }
     if (r.channel_closed_form) {
       out["channels"] = r.channels;
       out["thrusters_per_channel"] = r.thrusters_per_channel;
@@ -176,6 +184,16 @@ int RunReliability(const ReliabilityCommandOptions& o) {
                 r.importance[k].birnbaum);
   }
   std::printf("%s\n", r.importance.size() > 12 ? " ..." : "");
+  if (r.over_events) {
+    std::printf(
+        "  over failure events: one variable per event (thruster modes as competing risks, a "
+        "stuck-on jet isolated by its valve, groups independent)\n");
+    std::printf("  Birnbaum importance by event (largest first):");
+    for (std::size_t k = 0; k < r.event_importance.size() && k < 12; ++k) {
+      std::printf(" %s:%.4g", r.event_importance[k].event.c_str(), r.event_importance[k].birnbaum);
+    }
+    std::printf("%s\n", r.event_importance.size() > 12 ? " ..." : "");
+  }
   return verdict;
 }
 

@@ -51,16 +51,46 @@ void Check(const char* what) {
 }  // namespace
 
 CutSetBdd::CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_sets)
-    : thrusters_(thrusters) {
+    : CutSetBdd(thrusters, cut_sets, {}) {}
+
+CutSetBdd::CutSetBdd(int variables, const std::vector<std::vector<int>>& cut_sets,
+                     const std::vector<std::vector<int>>& takes_out)
+    : thrusters_(variables) {
+  // The diagram's variable order: each variable where the first thruster it takes off comes
+  // (thruster order), so that a pod's or a manifold's variable sits beside its members'; unused
+  // variables last. BuDDy's variable k is then the event original[k].
+  std::vector<int> level(variables, -1), original;
+  for (const std::vector<int>& vars : takes_out) {
+    for (int v : vars) {
+      if (level.at(v) < 0) {
+        level[v] = static_cast<int>(original.size());
+        original.push_back(v);
+      }
+    }
+  }
+  for (int v = 0; v < variables; ++v) {
+    if (level[v] < 0) {
+      level[v] = static_cast<int>(original.size());
+      original.push_back(v);
+    }
+  }
   std::lock_guard<std::mutex> guard(Lock());
-  Prepare(std::max(thrusters, 1));
+  Prepare(std::max(variables, 1));
   bdd failed = bddfalse;
   for (std::size_t k = 0; k < cut_sets.size(); ++k) {
     std::vector<int> cut = cut_sets[k];
     std::sort(cut.begin(), cut.end());
     bdd all = bddtrue;
     // From the last variable up, so that each conjunction only adds a node on top (linear).
-    for (auto i = cut.rbegin(); i != cut.rend(); ++i) all &= bdd_ithvar(*i);
+    for (auto i = cut.rbegin(); i != cut.rend(); ++i) {
+      if (takes_out.empty()) {
+        all &= bdd_ithvar(*i);
+        continue;
+      }
+      bdd out = bddfalse;
+      for (int v : takes_out.at(*i)) out |= bdd_ithvar(level[v]);
+      all &= out;
+    }
     failed |= all;
     Check("building the cut-set function");
     const int size = bdd_nodecount(failed);
@@ -88,7 +118,7 @@ CutSetBdd::CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_set
     }
     const auto child = [&](int c) { return c == 0 ? -1 : c == 1 ? -2 : index.at(c); };
     index[node] = static_cast<int>(variable_.size());
-    variable_.push_back(bdd_var(node));
+    variable_.push_back(original[bdd_var(node)]);
     low_.push_back(child(bdd_low(node)));
     high_.push_back(child(bdd_high(node)));
   }

@@ -28,6 +28,11 @@ class CutSetBdd {
   // `cut_sets`: thruster indices in [0, thrusters). An empty cut set means "always failed".
   // Throws BddTooLarge when the diagram would exceed kMaxBddNodes.
   CutSetBdd(int thrusters, const std::vector<std::vector<int>>& cut_sets);
+  // The same over `variables` event variables, thruster i failed when any variable of
+  // takes_out[i] is true (a thruster's own failure, its pod's, a valve closed on it...): OR over
+  // cut sets C of AND over i in C of (OR over v in takes_out[i] of x_v).
+  CutSetBdd(int variables, const std::vector<std::vector<int>>& cut_sets,
+            const std::vector<std::vector<int>>& takes_out);
   ~CutSetBdd();
   CutSetBdd(const CutSetBdd&) = delete;
   CutSetBdd& operator=(const CutSetBdd&) = delete;

@@ -23,6 +23,11 @@ struct ReliabilityOptions {
   int curve_points = 101;  // R(t) samples on [0, duration]; 0 for none
 };
 
+struct EventImportance {
+  std::string event;      // geom::event_name
+  double birnbaum = 0.0;  // dP(system failed)/dq of the event's variable
+};
+
 struct ThrusterImportance {
   int thruster = 0;
   double birnbaum = 0.0;  // R(system | thruster works) - R(system | thruster failed)
@@ -46,9 +51,14 @@ struct LayoutReliability {
   std::optional<double> channel_closed_form;
   int channels = 0;
   int thrusters_per_channel = 0;
-  double mttf_s = 0.0;                           // integral of R(t) over [0, inf)
-  std::vector<ThrusterImportance> importance;    // Birnbaum, largest first
-  std::vector<std::pair<double, double>> curve;  // (t [s], R(t)) on [0, duration]
+  double mttf_s = 0.0;                         // integral of R(t) over [0, inf)
+  std::vector<ThrusterImportance> importance;  // Birnbaum, largest first
+  // Over failure events (a layout with failure groups or stuck-on/degraded modes): one BDD
+  // variable per event; `importance` is then each thruster's off event.
+  bool over_events = false;
+  std::vector<EventImportance> event_importance;  // Birnbaum, largest first
+  std::vector<double> event_probability;          // q of each event's variable at the end
+  std::vector<std::pair<double, double>> curve;   // (t [s], R(t)) on [0, duration]
 };
 
 // Throws geom::InputError when a thruster has no failure rate (naming the field to add), no

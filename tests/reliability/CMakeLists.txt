@@ -1,5 +1,6 @@
 add_executable(reliability_tests
   layout_optimizer_test.cpp
+  event_reliability_test.cpp
   layout_reliability_test.cpp
   mission_sizing_test.cpp
 )
