@@ -11,6 +11,7 @@
 #include "cli/mesh_export.h"
 #include "cli/present/figures.h"
 #include "cli/shared_options.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -146,18 +147,22 @@ void AddRenderCommands(CLI::App& app) {
     }
     AmsFigureOptions options;
     options.space = o->space == "force" ? geom::Space::kForce : geom::Space::kTorque;
-    options.failed = FailedThrusters(layout, o->fail);
+    // The AMS figure takes every failure event: stuck-on jets shift the set, degraded ones shrink.
+    options.events = geom::parse_failure_events(layout, o->fail, "--fail");
     options.allocator = o->allocator;
     options.sphere_radius = ResolveSphere(o->sphere, layout, options.space).radius;
     options.view = view;
     options.width_px = w;
     options.height_px = h;
     nlohmann::json failed = nlohmann::json::array();
-    for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
+    for (int i : geom::failure_effect(layout, options.events).failed) {
+      failed.push_back(layout.thrusters[i].id);
+    }
     const Figure3d figure = AmsFigure(layout, options);
     Write(*o, layout, "render", Renderer().png(figure.scene, view, w, h), w, h,
           {{"space", o->space},
            {"failed", failed},
+           {"events", geom::event_names(layout, options.events)},
            {"allocator", o->allocator ? nlohmann::json(*o->allocator) : nlohmann::json()},
            {"sphere_radius",
             options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}},

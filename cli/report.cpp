@@ -34,6 +34,8 @@
 #include "geom/algebraic_feasibility.h"
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
+#include "geom/event_audit.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 #include "reliability/layout_reliability.h"
 #include "render/scene3d.h"
@@ -279,14 +281,17 @@ void Step(const std::string& what) { ProgressStep("report", what); }
 // The layout without the given thrusters: what the report studies under --fail (ids are kept, so
 // every list of ids means the same thrusters).
 geom::Layout WithoutThrusters(const geom::Layout& layout, const std::vector<int>& failed) {
-  if (failed.empty()) return layout;
-  geom::Layout reduced = layout;
-  reduced.thrusters.clear();
-  const std::vector<bool> dead = geom::failure_mask(layout, failed);
-  for (int i = 0; i < layout.size(); ++i) {
-    if (!dead[i]) reduced.thrusters.push_back(layout.thrusters[i]);
-  }
-  return reduced;
+  return geom::layout_without_thrusters(layout, failed);
+}
+
+// The 6-D analyses (wrench set, pure sets and their coupling figures) grow as C(n, 5) facets: a
+// report runs them for at most this many thrusters, and says how to run them alone beyond.
+constexpr int kReportWrenchThrusters = 24;
+
+std::string SkippedWrench(const std::string& what, const std::string& command) {
+  return "Skipped in the report: " + what + " for more than " +
+         std::to_string(kReportWrenchThrusters) +
+         " thrusters (6-D, C(n, 5) facets). Alone: thrustspace " + command + ".";
 }
 
 // What every section of the report shares: the layout, the folder being written, the JSON, the
@@ -311,6 +316,8 @@ struct ReportContext {
   std::string viewer_skipped{};       // why not
   std::vector<std::string> scenes{};  // scene files written
   std::vector<Verdict> verdicts{};
+  std::string report_worst_stuck{};  // the stuck-on event drawn, when one is
+  bool o_sphere_given() const { return options.sphere.has_value(); }
 
   // 3-D figures are drawn when either the PNG renderer (OSMesa) or the viewer (three.js) exists.
   bool draws_3d() const { return renderer || viewers; }
@@ -376,6 +383,9 @@ struct ReportContext {
   Section WrenchSection();
   // Geometric layouts only (empty title otherwise): pure torque and pure force.
   Section PureSection();
+  // Layouts with failure events or modes only (none otherwise): the event audit, nominal and
+  // per mode, and the worst stuck-on case drawn.
+  std::vector<Section> FailureEventSections();
 };
 
 Section ReportContext::LayoutSection() {
@@ -542,11 +552,174 @@ Section ReportContext::AuditSection() {
   return audit_section;
 }
 
+std::vector<Section> ReportContext::FailureEventSections() {
+  std::vector<Section> out;
+  if (!remaining.has_failure_events() && remaining.modes.empty()) return out;
+  Step("audit over failure events");
+  const std::optional<int> asked = layout.mission.fault_tolerance;
+  const int k_max = asked ? *asked + 1 : 2;
+  json modes = json::array();
+  std::optional<geom::EventRecord> worst_stuck;
+  double worst_stuck_radius = HUGE_VAL;
+  std::vector<std::string> names;
+  // The nominal configuration, then each mode (its inhibited thrusters removed).
+  std::vector<std::string> mode_ids{""};
+  for (const geom::InhibitMode& m : remaining.modes) mode_ids.push_back(m.id);
+  for (const std::string& id : mode_ids) {
+    const geom::Layout shown =
+        id.empty() ? remaining : geom::layout_in_mode(remaining, id, "modes");
+    // A mode's own required_torque_Nm is its mission's (geom::layout_in_mode), unless --sphere.
+    const std::optional<double> mode_sphere =
+        id.empty() || o_sphere_given() ? sphere : shown.mission.required_torque_Nm;
+    geom::EventAuditOptions options;
+    options.max_events = k_max;
+    options.sphere_radius = mode_sphere && *mode_sphere > 0.0 ? mode_sphere : std::nullopt;
+    const std::vector<geom::FailureEvent> events = geom::layout_failure_events(shown);
+    if (id.empty()) {
+      options.on_records = [&](const std::vector<geom::EventRecord>& records) {
+        // The worst single stuck-on jet, as it is before any valve closes.
+        for (const geom::EventRecord& r : records) {
+          if (r.events.size() != 1) continue;
+          const geom::FailureEvent& e = events[r.events[0]];
+          if (e.kind != geom::FailureEvent::Kind::kThruster || e.mode != geom::FailureMode::kOn) {
+            continue;
+          }
+          const double radius = r.unisolated_radius.value_or(r.inscribed_radius);
+          if (radius < worst_stuck_radius) {
+            worst_stuck_radius = radius;
+            worst_stuck = r;
+          }
+        }
+      };
+    }
+    const geom::EventAuditSummary s = geom::event_audit(shown, options);
+    const geom::FaultTolerance& ft = s.fault_tolerance;
+    const auto event_list = [&](const std::vector<int>& combination) {
+      std::string text;
+      for (int e : combination)
+        text += (text.empty() ? "" : ",") + geom::event_name(shown, s.events[e]);
+      return "{" + text + "}";
+    };
+    Section section{id.empty() ? "Failure events: jets off and stuck on, groups"
+                               : "Mode " + id + ": failure events with its jets inhibited",
+                    {},
+                    {},
+                    {}};
+    int off = 0, on = 0, degraded = 0, groups = 0;
+    for (const geom::FailureEvent& e : s.events) {
+      if (e.kind == geom::FailureEvent::Kind::kGroup) {
+        ++groups;
+      } else {
+        (e.mode == geom::FailureMode::kOff  ? off
+         : e.mode == geom::FailureMode::kOn ? on
+                                            : degraded)++;
+      }
+    }
+    section.paragraphs.push_back(
+        std::to_string(shown.size()) + " thrusters, " + std::to_string(s.events.size()) +
+        " failure events (" + std::to_string(off) + " jets off, " + std::to_string(on) +
+        " stuck on, " + std::to_string(degraded) + " degraded, " + std::to_string(groups) +
+        " failure groups); every combination of at most " + std::to_string(k_max) +
+        " events checked exactly (" + std::to_string(s.combinations_checked) +
+        " combinations), a stuck-on jet isolated by its valve when that leaves more margin." +
+        (options.sphere_radius ? " Required sphere " + Fixed(*options.sphere_radius) + " N·m."
+                               : " No required sphere: the criterion is zero torque inside."));
+    std::string verdict_text;
+    if (ft.counterexample) {
+      verdict_text = ft.level < 0 ? "none: the layout without failures does not keep it"
+                                  : "level " + std::to_string(ft.level) + "; " +
+                                        event_list(*ft.counterexample) + " breaks it";
+    } else {
+      verdict_text = "at least " + std::to_string(ft.level) + " (every combination checked)";
+    }
+    section.paragraphs.push_back("Fault tolerance: " + verdict_text +
+                                 (asked ? " (mission asks " + std::to_string(*asked) + ": " +
+                                              (ft.level >= *asked ? "met" : "NOT met") + ")"
+                                        : "") +
+                                 ".");
+    if (asked && ft.level < *asked) all_met = false;
+    verdicts.push_back({id.empty() ? "Fault tolerance over events" : "Fault tolerance, mode " + id,
+                        asked ? std::optional<bool>(ft.level >= *asked) : std::nullopt,
+                        verdict_text, section.title});
+    section.table.push_back({"events", "combinations", options.sphere_radius ? "covered" : "active",
+                             "worst inscribed radius [N·m]", "worst events"});
+    json rows = json::array();
+    for (std::size_t k = 0; k < s.combinations_by_size.size(); ++k) {
+      if (s.combinations_by_size[k] == 0) continue;
+      const geom::EventRecord& w = s.worst_by_size[k];
+      const uint64_t kept = s.covered_by_size ? (*s.covered_by_size)[k] : s.active_by_size[k];
+      section.table.push_back({std::to_string(k), std::to_string(s.combinations_by_size[k]),
+                               std::to_string(kept), Fixed(w.inscribed_radius),
+                               event_list(w.events)});
+      rows.push_back({{"failures", k},
+                      {"combinations", s.combinations_by_size[k]},
+                      {"kept", kept},
+                      {"worst_inscribed_radius", w.inscribed_radius},
+                      {"worst", geom::event_names(shown, [&] {
+                         std::vector<geom::FailureEvent> list;
+                         for (int e : w.events) list.push_back(s.events[e]);
+                         return list;
+                       }())}});
+    }
+    modes.push_back(
+        {{"mode", id.empty() ? json(nullptr) : json(id)},
+         {"sphere_radius", Optional(options.sphere_radius)},
+         {"events", s.events.size()},
+         {"fault_tolerance",
+          {{"level", ft.level},
+           {"counterexample", ft.counterexample
+                                  ? json(geom::event_names(shown,
+                                                           [&] {
+                                                             std::vector<geom::FailureEvent> list;
+                                                             for (int e : *ft.counterexample)
+                                                               list.push_back(s.events[e]);
+                                                             return list;
+                                                           }()))
+                                  : json(nullptr)},
+           {"checked_up_to", ft.checked_up_to}}},
+         {"by_failures", rows}});
+    if (id.empty() && worst_stuck && draws_3d()) {
+      const geom::FailureEvent stuck_event = s.events[worst_stuck->events[0]];
+      AmsFigureOptions figure;
+      figure.sphere_radius = options.sphere_radius;
+      figure.failed = failed;
+      figure.events = {stuck_event};
+      figure.view = iso;
+      figure.width_px = width;
+      figure.height_px = height;
+      const std::string name = geom::event_name(shown, stuck_event);
+      add_figure(
+          section, "ams-worst-stuck-on.png", AmsFigure(layout, figure).scene,
+          "The worst stuck-on jet, " + name +
+              ", without isolation: the others' set shifted "
+              "by its torque, against the required sphere (inscribed radius " +
+              Fixed(worst_stuck_radius, 4) + " N·m).",
+          "thrustspace render '" + layout.source + "' --fail " +
+              [&] {
+                std::string ids;
+                for (int i : failed) ids += layout.thrusters[i].id + ",";
+                return ids;
+              }() +
+              name + sphere_flag + " --out ams-worst-stuck-on.png");
+      report_worst_stuck = name;
+    }
+    out.push_back(std::move(section));
+  }
+  report["failure_events"] = {{"max_failures", k_max}, {"modes", modes}};
+  if (!report_worst_stuck.empty()) report["failure_events"]["worst_stuck_on"] = report_worst_stuck;
+  return out;
+}
+
 Section ReportContext::PureSection() {
   Section section{"", {}, {}, {}};
   if (!geom::has_space(layout, geom::Space::kWrench)) return section;
   Step("pure torque and pure force");
   section.title = "Pure torque and pure force";
+  if (n > kReportWrenchThrusters) {
+    section.paragraphs.push_back(SkippedWrench("the pure torque and pure force sets",
+                                               "ams '" + layout.source + "' --pure torque"));
+    return section;
+  }
   section.paragraphs.push_back(
       "The torques reachable with zero net force and the forces reachable with zero torque: exact "
       "slices of the 6-D wrench set (geom/pure_set.h). The required spheres are "
@@ -838,6 +1011,11 @@ Section ReportContext::WrenchSection() {
   if (!geom::has_space(layout, geom::Space::kWrench)) return section;
   Step("wrench space (6-D)");
   section.title = "Wrench space (6-D): force and torque together";
+  if (n > kReportWrenchThrusters) {
+    section.paragraphs.push_back(SkippedWrench("the 6-D wrench set and its audit",
+                                               "ams '" + layout.source + "' --space wrench"));
+    return section;
+  }
   geom::AttainableSetOptions set_options;
   set_options.space = geom::Space::kWrench;
   set_options.failed = failed;
@@ -913,10 +1091,13 @@ int RunReport(const ReportOptions& o) {
   std::string three_js, orbit_controls_js;
   c.viewers = render::read_three_js(three_js, orbit_controls_js, c.viewer_skipped);
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
-  std::vector<Section> sections = {c.LayoutSection(),      c.AuditSection(),
-                                   c.PureSection(),        c.WrenchSection(),
-                                   c.ReliabilitySection(), c.AllocatorSection(o.samples),
-                                   c.SimulationSection(),  c.SixDofSection()};
+  std::vector<Section> sections = {c.LayoutSection(), c.AuditSection()};
+  for (Section& section : c.FailureEventSections()) sections.push_back(std::move(section));
+  for (Section section :
+       {c.PureSection(), c.WrenchSection(), c.ReliabilitySection(), c.AllocatorSection(o.samples),
+        c.SimulationSection(), c.SixDofSection()}) {
+    sections.push_back(std::move(section));
+  }
   std::erase_if(sections, [](const Section& s) { return s.title.empty(); });
   if (std::none_of(c.verdicts.begin(), c.verdicts.end(),
                    [](const Verdict& v) { return v.name.rfind("Closed loop", 0) == 0; })) {

@@ -177,6 +177,35 @@ AttainableSet effect_attainable_set(const Layout& layout, const FailureEffect& e
   return attainable_set(degraded_layout(layout, effect.degraded), options);
 }
 
+Layout layout_without_thrusters(const Layout& layout, const std::vector<int>& indices) {
+  if (indices.empty()) return layout;
+  std::vector<bool> gone(layout.size(), false);
+  for (int i : indices) gone.at(i) = true;
+  Layout out = layout;
+  out.thrusters.clear();
+  std::vector<int> renumber(layout.size(), -1);
+  for (int i = 0; i < layout.size(); ++i) {
+    if (gone[i]) continue;
+    renumber[i] = static_cast<int>(out.thrusters.size());
+    out.thrusters.push_back(layout.thrusters[i]);
+  }
+  const auto remap = [&](const std::vector<int>& list) {
+    std::vector<int> kept;
+    for (int i : list) {
+      if (renumber[i] >= 0) kept.push_back(renumber[i]);
+    }
+    return kept;
+  };
+  out.failure_groups.clear();
+  for (const FailureGroup& g : layout.failure_groups) {
+    FailureGroup kept = g;
+    kept.thrusters = remap(g.thrusters);
+    if (!kept.thrusters.empty()) out.failure_groups.push_back(std::move(kept));
+  }
+  for (InhibitMode& mode : out.modes) mode.inhibited = remap(mode.inhibited);
+  return out;
+}
+
 Layout layout_in_mode(const Layout& layout, const std::string& mode_id, const std::string& source) {
   const int m = layout.mode_index(mode_id);
   if (m < 0) {
@@ -189,27 +218,11 @@ Layout layout_in_mode(const Layout& layout, const std::string& mode_id, const st
                      "\"" + mode_id + "\"");
   }
   const InhibitMode& mode = layout.modes[m];
-  Layout out = layout;
-  out.thrusters.clear();
-  std::vector<int> renumber(layout.size(), -1);
-  for (int i = 0; i < layout.size(); ++i) {
-    if (std::binary_search(mode.inhibited.begin(), mode.inhibited.end(), i)) continue;
-    renumber[i] = static_cast<int>(out.thrusters.size());
-    out.thrusters.push_back(layout.thrusters[i]);
-  }
-  if (out.thrusters.empty()) {
+  if (static_cast<int>(mode.inhibited.size()) == layout.size()) {
     throw InputError(layout.source, "modes[" + std::to_string(m) + "].inhibited",
                      "a mode that leaves some thruster", "every thruster inhibited");
   }
-  out.failure_groups.clear();
-  for (const FailureGroup& g : layout.failure_groups) {
-    FailureGroup kept = g;
-    kept.thrusters.clear();
-    for (int i : g.thrusters) {
-      if (renumber[i] >= 0) kept.thrusters.push_back(renumber[i]);
-    }
-    if (!kept.thrusters.empty()) out.failure_groups.push_back(std::move(kept));
-  }
+  Layout out = layout_without_thrusters(layout, mode.inhibited);
   out.modes.clear();
   if (mode.required_torque_Nm) out.mission.required_torque_Nm = mode.required_torque_Nm;
   out.name = layout.name + " [mode " + mode.id + "]";

@@ -57,6 +57,11 @@ Layout degraded_layout(const Layout& layout, const std::vector<int>& degraded);
 AttainableSet effect_attainable_set(const Layout& layout, const FailureEffect& effect,
                                     AttainableSetOptions options);
 
+// The layout without the thrusters at `indices` (failure groups keep their other members, a group
+// left empty is dropped; modes keep their other inhibited thrusters, a mode left empty is kept
+// with none).
+Layout layout_without_thrusters(const Layout& layout, const std::vector<int>& indices);
+
 // The layout as a mode (Layout::modes) leaves it: the inhibited thrusters removed (failure groups
 // keep their other members; a group left empty is dropped), the mode's required_torque_Nm as the
 // mission's when it has one, no modes, and the name marked "NAME [mode ID]". Throws InputError

@@ -47,17 +47,28 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
   if (o.space == geom::Space::kWrench) {
     throw geom::InputError("--space", "", "torque or force (a figure is 3-D)", "wrench");
   }
+  // Failures as events: the given thrusters off, then the events.
+  std::vector<geom::FailureEvent> events;
+  for (int i : o.failed) events.push_back({geom::FailureEvent::Kind::kThruster, i});
+  events.insert(events.end(), o.events.begin(), o.events.end());
+  const geom::FailureEffect effect = geom::failure_effect(layout, events);
+  if (o.allocator && (!effect.stuck_on.empty() || !effect.degraded.empty())) {
+    throw geom::InputError("--allocator", "",
+                           "thrusters off only beside an allocator's set (allocators do not model "
+                           "stuck-on or degraded thrusters)",
+                           "a stuck-on or degraded thruster in --fail");
+  }
   geom::AttainableSetOptions ams_options;
   ams_options.space = o.space;
-  ams_options.failed = o.failed;
   ams_options.sphere_radius = o.sphere_radius;
-  const geom::AttainableSet ams = geom::attainable_set(layout, ams_options);
+  const geom::AttainableSet ams = geom::effect_attainable_set(layout, effect, ams_options);
   std::optional<geom::AttainableSet> nominal;
-  if (!o.failed.empty()) {
-    geom::AttainableSetOptions n = ams_options;
-    n.failed.clear();
-    nominal = geom::attainable_set(layout, n);
+  if (!events.empty()) nominal = geom::attainable_set(layout, ams_options);
+  std::string names;
+  for (const std::string& name : geom::event_names(layout, events)) {
+    names += (names.empty() ? "" : ",") + name;
   }
+  names = "{" + names + "}";
   const bool torque = o.space == geom::Space::kTorque;
   render::AmsFigure figure;
   figure.ams = &ams;
@@ -66,9 +77,10 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
   figure.unit = torque ? "N·m" : "N";
   figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
                              : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
-  const std::string failed = o.failed.empty() ? "" : ", failed " + IdList(layout, o.failed);
+  const bool only_off = effect.stuck_on.empty() && effect.degraded.empty();
+  const std::string failed = events.empty() ? "" : (only_off ? ", failed " : ", after ") + names;
   figure.ams_label = std::string(torque ? "attainable torque set" : "attainable force set") +
-                     (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed));
+                     (events.empty() ? "" : (only_off ? " after failing " : " after ") + names);
   figure.title = std::string(torque ? "Attainable torque set" : "Attainable force set") + " - " +
                  layout.name + failed + ": volume " + geom::format_number(ams.volume, 4) +
                  ", inscribed radius " + geom::format_number(ams.inscribed_radius, 4) + " " +
@@ -118,7 +130,7 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
   Figure3d out{render::ams_scene(figure),
                {},
                ExportName(std::string("attainable ") + geom::space_name(o.space) + " set", layout,
-                          o.failed)};
+                          effect.failed)};
   if (ams.dimension >= 2) out.exact = geom::surface_mesh(ams, "", "");
   return out;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geom/effectiveness.h"
+#include "geom/failure_events.h"
 #include "geom/layout.h"
 #include "geom/pure_set.h"
 #include "render/scene3d.h"
@@ -31,6 +32,9 @@ struct Figure3d {
 struct AmsFigureOptions {
   geom::Space space = geom::Space::kTorque;
   std::vector<int> failed;
+  // Failure events besides `failed` (geom/failure_events.h): stuck-on jets shift the set, degraded
+  // ones shrink it; the title names them. Not with an allocator.
+  std::vector<geom::FailureEvent> events;
   std::optional<std::string> allocator;  // draw this allocator's set inside the AMS
   std::optional<double>
       sphere_radius;  // resolved by the caller (cli/shared_options.h); empty: none

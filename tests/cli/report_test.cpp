@@ -442,5 +442,36 @@ TEST(ReportCommand, SummaryOfVerdictsLinksToTheirSections) {
   EXPECT_THAT(html, HasSubstr("name=\"viewport\""));  // readable on a phone
 }
 
+// Issue 20: a layout with failure events and an inhibit mode gets a section per mode with its
+// fault-tolerance table, and the worst stuck-on jet drawn; the 6-D sections say why they skip.
+TEST(ReportCommand, ShuttleLikeReportHasAFaultToleranceTablePerMode) {
+  const TempDir dir;
+  const std::string out = Report(dir, "shuttle-rcs-like.json", "r");
+  const json report = json::parse(ReadBytes(out + "/report.json"));
+  const json& events = report["failure_events"];
+  EXPECT_EQ(events["max_failures"], 3);
+  ASSERT_EQ(events["modes"].size(), 2u);
+  EXPECT_EQ(events["modes"][0]["mode"], nullptr);
+  EXPECT_EQ(events["modes"][0]["fault_tolerance"]["level"], 1);
+  EXPECT_EQ(events["modes"][0]["fault_tolerance"]["counterexample"],
+            json({"group:forward", "group:left"}));
+  EXPECT_EQ(events["modes"][1]["mode"], "docking");
+  EXPECT_EQ(events["modes"][1]["sphere_radius"], 5000.0);
+  EXPECT_EQ(events["modes"][1]["fault_tolerance"]["level"], 0);
+  EXPECT_EQ(events["modes"][0]["by_failures"].size(), 4u);
+  const std::string md = ReadBytes(out + "/report.md");
+  EXPECT_THAT(md, HasSubstr("## Failure events: jets off and stuck on, groups"));
+  EXPECT_THAT(md, HasSubstr("## Mode docking: failure events with its jets inhibited"));
+  EXPECT_THAT(md, HasSubstr("| events | combinations | covered | worst inscribed radius [N·m] |"));
+  EXPECT_THAT(md, HasSubstr("| Fault tolerance over events | NOT met |"));
+  EXPECT_THAT(md, HasSubstr("| Fault tolerance, mode docking | NOT met |"));
+  EXPECT_EQ(Count(md, "Skipped in the report:"), 2) << "the wrench and pure sections, 44 jets";
+#ifdef THRUSTSPACE_HAS_OSMESA
+  EXPECT_TRUE(fs::exists(out + "/ams-worst-stuck-on.png"));
+  EXPECT_TRUE(events["worst_stuck_on"].get<std::string>().ends_with(":on"));
+  EXPECT_THAT(md, HasSubstr("--fail " + events["worst_stuck_on"].get<std::string>()));
+#endif
+}
+
 }  // namespace
 }  // namespace thrustspace::testing
