@@ -46,6 +46,20 @@ json SpaceJson(const SpaceSummary& s) {
           {"positive_null_vector_skipped", f.null_vector_skipped}};
 }
 
+// A thruster's failure modes as written in a layout file ({"mode", "failure_rate_per_s"}).
+json FailureModesJson(const geom::Thruster& t) {
+  json out = json::array();
+  const std::vector<geom::ThrusterFailureMode> modes =
+      t.failure_modes.empty()
+          ? std::vector<geom::ThrusterFailureMode>{{geom::FailureMode::kOff, t.failure_rate_per_s}}
+          : t.failure_modes;
+  for (const geom::ThrusterFailureMode& m : modes) {
+    out.push_back({{"mode", geom::failure_mode_name(m.mode)},
+                   {"failure_rate_per_s", Optional(m.failure_rate_per_s)}});
+  }
+  return out;
+}
+
 json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& spaces) {
   json out;
   out["name"] = layout.name;
@@ -60,9 +74,27 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
                       {"min_thrust_N", t.min_thrust_N},
                       {"max_thrust_N", t.max_thrust_N},
                       {"isp_s", Optional(t.isp_s)},
-                      {"failure_rate_per_s", Optional(t.failure_rate_per_s)}});
+                      {"failure_rate_per_s", Optional(t.failure_rate_per_s)},
+                      {"failure_modes", FailureModesJson(t)},
+                      {"degraded_fraction", Optional(t.degraded_fraction)}});
   }
   out["thruster_values"] = bounds;
+  json groups = json::array();
+  for (const geom::FailureGroup& g : layout.failure_groups) {
+    groups.push_back({{"id", g.id},
+                      {"kind", g.kind},
+                      {"thrusters", Ids(layout, g.thrusters)},
+                      {"failure_rate_per_s", Optional(g.failure_rate_per_s)},
+                      {"isolates", g.isolates}});
+  }
+  out["failure_groups"] = groups;
+  json modes = json::array();
+  for (const geom::InhibitMode& m : layout.modes) {
+    modes.push_back({{"id", m.id},
+                     {"inhibited", Ids(layout, m.inhibited)},
+                     {"required_torque_Nm", Optional(m.required_torque_Nm)}});
+  }
+  out["modes"] = modes;
   out["center_of_mass_m"] = Vector(layout.center_of_mass_m);
   const SpaceSummary& torque = spaces.front();
   out["torque_matrix"] = Rows(torque.matrix);
@@ -78,7 +110,8 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
                     {"required_torque_Nm", Optional(layout.mission.required_torque_Nm)},
                     {"required_force_N", Optional(layout.mission.required_force_N)},
                     {"target_reliability", Optional(layout.mission.target_reliability)},
-                    {"redundancy_level", Optional(layout.mission.redundancy_level)}};
+                    {"redundancy_level", Optional(layout.mission.redundancy_level)},
+                    {"fault_tolerance", Optional(layout.mission.fault_tolerance)}};
   json inertia = nullptr;
   if (layout.spacecraft.inertia_kgm2) inertia = Rows(*layout.spacecraft.inertia_kgm2);
   out["spacecraft"] = {{"mass_kg", Optional(layout.spacecraft.mass_kg)},

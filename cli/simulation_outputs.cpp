@@ -1,8 +1,8 @@
 #include "cli/simulation_outputs.h"
 
-#include "cli/shared_options.h"
-
 #include <cstdio>
+
+#include "cli/shared_options.h"
 
 namespace thrustspace::cli {
 

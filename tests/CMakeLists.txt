@@ -19,6 +19,7 @@ set(THRUSTSPACE_LAYOUT_FILES
   ghobadi2020-config1.json
   ghobadi2020-config2.json
   ghobadi2020-config3.json
+  shuttle-rcs-like.json
   spheres.json
 )
 if(THRUSTSPACE_SANITIZE)

@@ -92,10 +92,10 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
     // These reach exactly the whole attainable set (alloc/attainable.h "exact (= AMS)"): said,
     // not drawn as a sample of it.
     figure.ams_label += " = " + *o.allocator + "'s reach (exact)";
-  } else if (const auto pinv =
-                 o.allocator && *o.allocator == "pinv"
-                     ? alloc::pinv_halfspaces(alloc::allocation_problem(layout, o.space, o.failed))
-                     : std::nullopt) {
+  } else if (const auto pinv = o.allocator && *o.allocator == "pinv"
+                                   ? alloc::pinv_halfspaces(
+                                         alloc::allocation_problem(layout, o.space, effect.failed))
+                                   : std::nullopt) {
     // pinv's exact polytope, drawn as that polytope.
     std::vector<Eigen::Vector3d> vertices;
     std::vector<std::array<int, 3>> triangles;
@@ -114,7 +114,8 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
     figure.reach = std::move(mesh);
     figure.reach_label = "pinv reach (exact polytope)";
   } else if (o.allocator) {
-    const alloc::AllocationProblem problem = alloc::allocation_problem(layout, o.space, o.failed);
+    const alloc::AllocationProblem problem =
+        alloc::allocation_problem(layout, o.space, effect.failed);
     const std::unique_ptr<alloc::Allocator> allocator =
         alloc::make_allocator(*o.allocator, problem);
     const render::Mesh3d sphere_mesh = render::unit_sphere(3);

@@ -424,10 +424,9 @@ ExactAttainableSet exact_attainable_set(const Layout& layout, const AttainableSe
       for (int c = 0; c < exact.columns.cols; ++c) exact.columns(r, c) *= scale;
     }
   }
-  exact.zonotope =
-      integer_zonotope(exact.columns, layout, failure_mask(layout, options.failed),
-                       options.stuck_on.empty() ? std::vector<bool>{}
-                                                : failure_mask(layout, options.stuck_on));
+  exact.zonotope = integer_zonotope(
+      exact.columns, layout, failure_mask(layout, options.failed),
+      options.stuck_on.empty() ? std::vector<bool>{} : failure_mask(layout, options.stuck_on));
   internal::check_enumerable(exact.zonotope, layout);
   const IntegerZonotope& z = exact.zonotope;
   exact.dimension = rank(z.direction, z.dimension);

@@ -324,7 +324,8 @@ IntegerZonotope integer_zonotope(const RationalMatrix& columns, const Layout& la
     mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), lower[c].get_den_mpz_t());
     mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), width[c].get_den_mpz_t());
   }
-  for (const mpq_class& x : shift) mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), x.get_den_mpz_t());
+  for (const mpq_class& x : shift)
+    mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), x.get_den_mpz_t());
   z.scale = common;
   z.base.assign(d, 0);
   for (int r = 0; r < d; ++r) z.base[r] = shift[r].get_num() * (common / shift[r].get_den());

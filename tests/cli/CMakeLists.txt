@@ -63,7 +63,8 @@ endforeach()
 
 # Reliability for every reference layout that carries failure rates and a mission duration.
 foreach(layout IN ITEMS ghobadi2020-config1.json ghobadi2020-config2.json
-                       ghobadi2020-config3.json example-bus.json example-bus-geometric.json)
+                       ghobadi2020-config3.json example-bus.json example-bus-geometric.json
+                       shuttle-rcs-like.json)
   add_test(NAME layout.reliability.${layout}
     COMMAND thrustspace reliability "${PROJECT_SOURCE_DIR}/layouts/${layout}" --json)
 endforeach()
