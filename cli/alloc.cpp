@@ -18,6 +18,7 @@
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -59,7 +60,7 @@ void RunAlloc(const AllocOptions& o) {
   if (given != 1) {
     throw CLI::ValidationError("--torque/--force/--wrench", "give exactly one desired vector");
   }
-  const geom::Layout layout = o.layout.Load();
+  const geom::Layout loaded = o.layout.Load();
   const geom::Space space = !o.torque.empty()  ? geom::Space::kTorque
                             : !o.force.empty() ? geom::Space::kForce
                                                : geom::Space::kWrench;
@@ -67,13 +68,24 @@ void RunAlloc(const AllocOptions& o) {
       space == geom::Space::kTorque  ? ParseVector(o.torque, 3, "--torque")
       : space == geom::Space::kForce ? ParseVector(o.force, 3, "--force")
                                      : ParseVector(o.wrench, 6, "--wrench");
-  const std::vector<int> failed = FailedThrusters(layout, o.fail);
+  // --fail takes every failure event: a degraded thruster's bounds shrink; a stuck-on one is
+  // out of the allocation, its column x max thrust taken from the demand first.
+  const std::vector<geom::FailureEvent> events =
+      geom::parse_failure_events(loaded, o.fail, "--fail");
+  const geom::FailureEffect effect = geom::failure_effect(loaded, events);
+  const geom::Layout layout = geom::degraded_layout(loaded, effect.degraded);
+  std::vector<int> failed = effect.failed;
+  failed.insert(failed.end(), effect.stuck_on.begin(), effect.stuck_on.end());
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
+  Eigen::VectorXd stuck = Eigen::VectorXd::Zero(desired.size());
+  for (int i : effect.stuck_on) stuck += layout.thrusters[i].max_thrust_N * problem.columns.col(i);
   alloc::AllocatorOptions options;
   if (!o.cost.empty()) options.lp_cost = ParseVector(o.cost, layout.size(), "--cost");
   const std::unique_ptr<alloc::Allocator> allocator =
       alloc::make_allocator(o.allocator, problem, options);
-  const alloc::Allocation a = allocator->allocate(desired);
+  alloc::Allocation a = allocator->allocate(desired - stuck);
+  for (int i : effect.stuck_on) a.thrust_N[i] = layout.thrusters[i].max_thrust_N;
+  a.achieved += stuck;  // the residual, desired - achieved, is the allocator's own
   const char* key = space == geom::Space::kTorque  ? "achieved_torque_Nm"
                     : space == geom::Space::kForce ? "achieved_force_N"
                                                    : "achieved_wrench";
@@ -81,7 +93,10 @@ void RunAlloc(const AllocOptions& o) {
     const json out = {{"name", layout.name},
                       {"allocator", allocator->name()},
                       {"space", geom::space_name(space)},
-                      {"failed", Ids(layout, failed)},
+                      {"failed", Ids(layout, effect.failed)},
+                      {"stuck_on", Ids(layout, effect.stuck_on)},
+                      {"degraded", Ids(layout, effect.degraded)},
+                      {"events", geom::event_names(layout, events)},
                       {"ids", layout.ids()},
                       {"desired", Vector(desired)},
                       {"thrust_N", Vector(a.thrust_N)},

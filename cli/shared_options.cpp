@@ -28,8 +28,8 @@ std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& 
     if (e.kind == geom::FailureEvent::Kind::kThruster && e.mode != geom::FailureMode::kOff) {
       throw geom::InputError(flag, "",
                              "thrusters off (ID, ID:off) and group events (group:GID) here; "
-                             "stuck-on and degraded thrusters are analysed by ams, render and "
-                             "audit",
+                             "stuck-on and degraded thrusters are analysed by ams, render, "
+                             "alloc and audit",
                              "\"" + geom::event_name(layout, e) + "\"");
     }
   }

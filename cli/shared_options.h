@@ -22,7 +22,7 @@ void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const st
 
 // The thrusters --fail names, for a command that models thrusters that stop: "ID", "ID:off" and
 // "group:GID" (every member). Stuck-on and degraded events are refused, naming the commands that
-// take them (ams, render, audit). Throws geom::InputError naming `flag`.
+// take them (ams, render, alloc, audit). Throws geom::InputError naming `flag`.
 std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
                                  const std::string& flag = "--fail");
 

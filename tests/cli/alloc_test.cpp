@@ -169,5 +169,40 @@ TEST(CompareCommand, QpIsExactOnIllConditionedArms) {
   }
 }
 
+// Failure events in alloc: a stuck-on jet is out of the allocation, its torque taken from the
+// demand first; a degraded jet's bounds shrink. x is then reachable on [1 - 2, 1 + 0.5].
+TEST(AllocCommand, StuckOnJetIsCancelledAndDegradedBoundsShrink) {
+  const TempDir dir;
+  const std::string layout = dir.Write("events.json", R"({"format": "thrustspace-layout/1",
+    "defaults": {"max_thrust_N": 1}, "thrusters": [
+      {"id": "A", "torque_arm_m": [1, 0, 0], "failure_modes": ["off", "on"]},
+      {"id": "B", "torque_arm_m": [1, 0, 0], "failure_modes": ["off", "degraded"],
+       "degraded_fraction": 0.5},
+      {"id": "C", "torque_arm_m": [-1, 0, 0]}, {"id": "D", "torque_arm_m": [-1, 0, 0]},
+      {"id": "E", "torque_arm_m": [0, 1, 0]}, {"id": "F", "torque_arm_m": [0, -1, 0]},
+      {"id": "I", "torque_arm_m": [0, 0, 1]}, {"id": "K", "torque_arm_m": [0, 0, -1]}]})");
+  for (const char* allocator : {"lp", "direct", "qp", "pinv"}) {
+    SCOPED_TRACE(allocator);
+    const CliResult r =
+        RunIn(dir, "alloc '" + layout + "' --fail A:on,B:degraded --torque=0.5,0.2,0" +
+                       " --allocator " + allocator + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json a = json::parse(r.out);
+    EXPECT_EQ(a["stuck_on"], json({"A"}));
+    EXPECT_EQ(a["degraded"], json({"B"}));
+    EXPECT_EQ(a["events"], json({"A:on", "B:degraded"}));
+    EXPECT_EQ(a["thrust_N"][0], 1.0) << "stuck at max";
+    EXPECT_LE(a["thrust_N"][1].get<double>(), 0.5 + 1e-12) << "degraded bound";
+    EXPECT_EQ(a["status"], "exact");
+    EXPECT_NEAR(a["achieved_torque_Nm"][0].get<double>(), 0.5, 1e-9);
+    EXPECT_NEAR(a["achieved_torque_Nm"][1].get<double>(), 0.2, 1e-9);
+  }
+  // Beyond the shifted set: -1.5 about x needs more than C and D can give against A.
+  const json out = json::parse(
+      RunIn(dir, "alloc '" + layout + "' --fail A:on --torque=-1.5,0,0 --allocator lp --json").out);
+  EXPECT_NE(out["status"], "exact");
+  EXPECT_EQ(out["thrust_N"][0], 1.0);
+}
+
 }  // namespace
 }  // namespace thrustspace::testing
