@@ -340,5 +340,80 @@ TEST(EventAudit, RequiredThrustIsTheExactSizingOverEvents) {
   EXPECT_EQ(s.fault_tolerance.level, 1);
 }
 
+// EventAuditOptions::mode and geom::layout_in_mode (what --mode does) give the same audit.
+TEST(EventAudit, ModeOptionEqualsTheLayoutInThatMode) {
+  Layout layout = AxisLayout(3);
+  AddModes(layout, "+y1", {FailureMode::kOff, FailureMode::kOn});
+  Group(layout, "M1", {"+x1", "+y1", "-z2"}, true);
+  Group(layout, "P", {"+x2", "+x3"}, false);
+  InhibitMode docking;
+  docking.id = "docking";
+  docking.inhibited = {layout.index_of("+x1"), layout.index_of("-y3")};
+  docking.required_torque_Nm = 0.75;
+  layout.modes.push_back(docking);
+  EventAuditOptions options;
+  options.max_events = 2;
+  options.sphere_radius = 0.75;
+  options.mode = 0;
+  const EventAuditSummary by_option = event_audit(layout, options);
+  options.mode.reset();
+  const Layout moded = layout_in_mode(layout, "docking", "test");
+  EXPECT_EQ(moded.size(), 16);
+  EXPECT_EQ(moded.mission.required_torque_Nm, 0.75);
+  EXPECT_EQ(moded.failure_groups[0].thrusters.size(), 2u) << "+x1 left M1";
+  const EventAuditSummary by_layout = event_audit(moded, options);
+  EXPECT_EQ(by_option.combinations_by_size, by_layout.combinations_by_size);
+  EXPECT_EQ(by_option.active_by_size, by_layout.active_by_size);
+  EXPECT_EQ(by_option.covered_by_size, by_layout.covered_by_size);
+  EXPECT_EQ(by_option.fault_tolerance.level, by_layout.fault_tolerance.level);
+  for (std::size_t k = 0; k < by_option.worst_by_size.size(); ++k) {
+    EXPECT_NEAR(by_option.worst_by_size[k].inscribed_radius,
+                by_layout.worst_by_size[k].inscribed_radius, 1e-12);
+  }
+}
+
+// Force space on a geometric layout (SPHERES-like: twelve jets on a cube's faces).
+TEST(EventAudit, ForceSpaceRecordsEqualTheExactPath) {
+  Layout layout;
+  layout.source = "cube";
+  int id = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign : {1, -1}) {
+      for (int k : {1, -1}) {
+        Eigen::Vector3d u = Eigen::Vector3d::Zero();
+        u[axis] = sign;
+        Eigen::Vector3d r = Eigen::Vector3d::Zero();
+        r[(axis + 1) % 3] = 0.1 * k;
+        r[axis] = -0.1 * sign;
+        Thruster t = testing::GeometricThruster(std::to_string(++id), r, u, 0.1);
+        t.failure_modes = {{FailureMode::kOff, std::nullopt}, {FailureMode::kOn, std::nullopt}};
+        layout.thrusters.push_back(t);
+      }
+    }
+  }
+  layout.failure_groups.push_back({"V1", "valve", {0, 1}, std::nullopt, true});
+  layout.failure_groups.push_back({"V2", "valve", {4, 6}, std::nullopt, true});
+  for (Space space : {Space::kForce, Space::kTorque}) {
+    EventAuditOptions options;
+    options.space = space;
+    options.max_events = 2;
+    options.sphere_radius = space == Space::kForce ? 0.05 : 0.005;
+    std::vector<EventRecord> records;
+    options.on_records = [&](const std::vector<EventRecord>& r) {
+      records.insert(records.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, options);
+    const EventRecord nominal = exact_event_record(layout, options, s.events, {});
+    for (const EventRecord& r : records) {
+      const std::string diff =
+          compare_event_records(r, exact_event_record(layout, options, s.events, r.events),
+                                nominal.ams_volume, nominal.inscribed_radius);
+      ASSERT_TRUE(diff.empty()) << ::testing::PrintToString(Names(layout, s, r.events)) << ": "
+                                << diff;
+    }
+    EXPECT_EQ(records.size(), 1u + 26u + 26u * 25u / 2u - 12u);
+  }
+}
+
 }  // namespace
 }  // namespace thrustspace::geom
