@@ -136,7 +136,8 @@ struct CompareOptions {
 };
 
 // compare --pure: the allocators with 6-D demands (0, x) against the exact pure set.
-void RunComparePure(const CompareOptions& o, const geom::Layout& layout) {
+void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
+                    const std::vector<int>& failed) {
   if (o.other_given) {
     throw geom::InputError("--pure", "",
                            "no --space, --max-failures, --tolerate or --plot beside it (audit "
@@ -145,7 +146,7 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout) {
   }
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
-  options.failed = FailedThrusters(layout, o.fail);
+  options.failed = failed;
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const alloc::PureComparison c = alloc::compare_pure(layout, options);
@@ -259,13 +260,15 @@ void PrintComparison(const geom::Layout& layout, geom::Space space, const std::v
 }
 
 void RunCompare(const CompareOptions& o) {
-  const geom::Layout layout = o.layout.Load();
+  // Degraded thrusters are the layout's bounds scaled: every allocator sees them.
+  const SelectedFailures selected = SelectFailures(o.layout.Load(), o.fail);
+  const geom::Layout& layout = selected.layout;
   if (o.pure) {
-    RunComparePure(o, layout);
+    RunComparePure(o, layout, selected.failed);
     return;
   }
   const geom::Space space = geom::parse_space(o.space, "--space");
-  const std::vector<int> failed = FailedThrusters(layout, o.fail);
+  const std::vector<int>& failed = selected.failed;
   std::unique_ptr<AtomicFile> plot;
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;

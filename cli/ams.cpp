@@ -1,5 +1,6 @@
 #include "cli/ams.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -67,16 +68,19 @@ void PrintExported(const std::vector<std::string>& paths) {
 }
 
 // ams --pure: the pure-torque or pure-force slice of the wrench set.
-int RunPure(const AmsOptions& o, const geom::Layout& layout) {
+int RunPure(const AmsOptions& o, const geom::Layout& loaded) {
   if (o.space_or_scale_given) {
     throw geom::InputError("--pure", "",
                            "no --space or --force-scale beside it (the pure sets are "
                            "slices of the wrench set, in N·m and N)",
                            "--space or --force-scale");
   }
+  // Degraded thrusters: the layout's bounds scaled.
+  const SelectedFailures selected = SelectFailures(loaded, o.set.fail);
+  const geom::Layout& layout = selected.layout;
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
-  options.failed = FailedThrusters(layout, o.set.fail);
+  options.failed = selected.failed;
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const geom::PureSet set = geom::pure_set(layout, options);
@@ -280,7 +284,15 @@ int RunAms(const AmsOptions& o) {
 int RunRedundancy(const SetOptions& o, bool strict) {
   const geom::Layout layout = o.layout.Load();
   const geom::Space space = geom::parse_space(o.space, "--space");
-  const std::vector<int> failed = FailedThrusters(layout, o.fail);
+  // Every failure event: a stuck-on jet is out of control as an off one is (its torque, which
+  // the others must cancel, is ams's shifted set); a degraded jet keeps its direction, so the
+  // hyperplane counts do not change.
+  const std::vector<geom::FailureEvent> events =
+      geom::parse_failure_events(layout, o.fail, "--fail");
+  const geom::FailureEffect effect = geom::failure_effect(layout, events);
+  std::vector<int> failed = effect.failed;
+  failed.insert(failed.end(), effect.stuck_on.begin(), effect.stuck_on.end());
+  std::sort(failed.begin(), failed.end());
   const geom::Redundancy r = geom::redundancy(layout, space, failed);
   const bool asked = layout.mission.redundancy_level && space == geom::Space::kTorque;
   const int verdict = strict && asked && r.level < *layout.mission.redundancy_level ? 1 : 0;
@@ -295,7 +307,9 @@ int RunRedundancy(const SetOptions& o, bool strict) {
     for (const auto& cut : r.minimal_cut_sets) cuts.push_back(Ids(layout, cut));
     const json out = {{"name", layout.name},
                       {"space", geom::space_name(space)},
-                      {"failed", Ids(layout, failed)},
+                      {"failed", Ids(layout, effect.failed)},
+                      {"stuck_on", Ids(layout, effect.stuck_on)},
+                      {"degraded", Ids(layout, effect.degraded)},
                       {"rank", r.rank},
                       {"redundancy_level", r.level},
                       {"positively_spanning", r.positively_spanning},
@@ -306,7 +320,12 @@ int RunRedundancy(const SetOptions& o, bool strict) {
     return verdict;
   }
   std::cout << "redundancy of " << layout.name << " in " << geom::space_name(space) << " space"
-            << (failed.empty() ? "" : " after failing " + IdList(layout, failed)) << "\n";
+            << (effect.failed.empty() ? "" : " after failing " + IdList(layout, effect.failed))
+            << "\n";
+  if (!effect.stuck_on.empty()) {
+    std::cout << "  of the thrusters still controlled: " << IdList(layout, effect.stuck_on)
+              << " stuck on (their torque must be cancelled: ams --fail gives the shifted set)\n";
+  }
   std::cout << "  rank " << r.rank << " of " << r.dimension << "; " << r.hyperplanes
             << " hyperplanes spanned by columns checked exactly\n";
   std::cout << "  redundancy level " << r.level

@@ -286,13 +286,10 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
   if (layout.has_failure_events()) {
-    if (o.pure || !o.plot.empty() || o.force_scale_m != 1.0) {
-      throw geom::InputError(o.pure            ? "--pure"
-                             : !o.plot.empty() ? "--plot"
-                                               : "--force-scale",
-                             "",
-                             "no --pure, --plot or --force-scale in an audit over failure events "
-                             "(the layout has failure groups or stuck-on/degraded modes)",
+    if (o.pure || o.force_scale_m != 1.0) {
+      throw geom::InputError(o.pure ? "--pure" : "--force-scale", "",
+                             "no --pure or --force-scale in an audit over failure events (the "
+                             "layout has failure groups or stuck-on/degraded modes)",
                              "one of them");
     }
     EventAuditCommand events;
@@ -302,6 +299,7 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
     events.tolerate = o.tolerate;
     events.jsonl = o.jsonl;
     events.csv = o.csv;
+    events.plot = o.plot;
     events.threads = o.threads;
     events.verify = o.verify;
     events.verify_sample = o.verify_sample;

@@ -11,6 +11,7 @@
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
 #include "cli/output_guard.h"
+#include "cli/present/plots.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/event_audit.h"
@@ -105,8 +106,9 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
   const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
   options.sphere_radius = sphere.radius;
 
-  std::unique_ptr<AtomicFile> jsonl, csv;
+  std::unique_ptr<AtomicFile> jsonl, csv, plot;
   if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
+  if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   if (!o.csv.empty()) {
     csv = std::make_unique<AtomicFile>(o.csv);
     csv->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered,"
@@ -172,6 +174,12 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
                              std::to_string(check->mismatches) +
                              " event combinations; first: " + check->first);
     }
+  }
+  if (plot) {
+    const std::string png =
+        ActiveStatesPng(layout.name, summary.combinations_by_size, summary.active_by_size, true);
+    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+    plot->Commit();
   }
   if (jsonl) jsonl->Commit();
   if (csv) csv->Commit();

@@ -15,7 +15,7 @@ struct EventAuditCommand {
   std::string space = "torque";
   std::optional<double> sphere;
   std::optional<int> tolerate;
-  std::string jsonl, csv;
+  std::string jsonl, csv, plot;
   int threads = 0;
   bool verify = false;
   std::optional<uint64_t> verify_sample;

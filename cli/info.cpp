@@ -11,6 +11,7 @@
 #include "cli/shared_options.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/effectiveness.h"
+#include "geom/failure_events.h"
 
 namespace thrustspace::cli {
 namespace {
@@ -200,6 +201,25 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
   if (sc.mass_kg || sc.inertia_kgm2) std::cout << "\n";
   if (!layout.body.empty()) {
     std::cout << "  body mesh: " << layout.body.triangles.rows() << " triangles\n";
+  }
+  if (layout.has_failure_events() || !layout.modes.empty()) {
+    const std::vector<geom::FailureEvent> events = geom::layout_failure_events(layout);
+    int on = 0, degraded = 0;
+    for (const geom::FailureEvent& e : events) {
+      on += e.kind == geom::FailureEvent::Kind::kThruster && e.mode == geom::FailureMode::kOn;
+      degraded +=
+          e.kind == geom::FailureEvent::Kind::kThruster && e.mode == geom::FailureMode::kDegraded;
+    }
+    std::cout << "  failure events: " << events.size() << " (" << on << " stuck on, " << degraded
+              << " degraded, " << layout.failure_groups.size() << " groups)\n";
+    for (const geom::FailureGroup& g : layout.failure_groups) {
+      std::cout << "    group " << g.id << " (" << g.kind << (g.isolates ? ", isolates" : "")
+                << "): " << IdList(layout, g.thrusters) << "\n";
+    }
+    for (const geom::InhibitMode& m : layout.modes) {
+      std::cout << "    mode " << m.id << ": inhibits "
+                << (m.inhibited.empty() ? "none" : IdList(layout, m.inhibited)) << "\n";
+    }
   }
   for (const SpaceSummary& s : spaces) PrintMatrix(layout, s);
   if (!layout.has_force_directions()) {

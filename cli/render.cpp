@@ -106,10 +106,11 @@ void AddRenderCommands(CLI::App& app) {
                                                                     : "mission.required_force_N"),
                                "none");
       }
-      const std::vector<int> failed = FailedThrusters(layout, o->fail);
+      const SelectedFailures selected = SelectFailures(layout, o->fail);
+      const std::vector<int>& failed = selected.failed;
       CouplingSummary summary;
       const std::string png =
-          CouplingFigurePng(layout, kind, failed, *magnitude, view, w, h, summary);
+          CouplingFigurePng(selected.layout, kind, failed, *magnitude, view, w, h, summary);
       nlohmann::json ids = nlohmann::json::array();
       for (int i : failed) ids.push_back(layout.thrusters[i].id);
       Write(*o, layout, "render", png, w, h,
@@ -129,14 +130,15 @@ void AddRenderCommands(CLI::App& app) {
       }
       PureFigureOptions options;
       options.kind = geom::parse_pure_kind(*o->pure, "--pure");
-      options.failed = FailedThrusters(layout, o->fail);
+      const SelectedFailures selected = SelectFailures(layout, o->fail);
+      options.failed = selected.failed;
       options.sphere_radius = ResolvePureSphere(o->sphere, layout, options.kind).radius;
       options.view = view;
       options.width_px = w;
       options.height_px = h;
       nlohmann::json failed = nlohmann::json::array();
       for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
-      const Figure3d figure = PureFigure(layout, options);
+      const Figure3d figure = PureFigure(selected.layout, options);
       Write(*o, layout, "render", Renderer().png(figure.scene, view, w, h), w, h,
             {{"pure", *o->pure},
              {"failed", failed},

@@ -439,6 +439,9 @@ Section ReportContext::AuditSection() {
   Step("audit of the failure subsets");
   geom::AuditOptions audit_options;
   audit_options.sphere_radius = sphere;
+  // The failures to tolerate: the mission's redundancy level, else its fault tolerance.
+  audit_options.tolerate =
+      layout.mission.redundancy_level.value_or(layout.mission.fault_tolerance.value_or(0));
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
   }

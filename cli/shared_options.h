@@ -22,9 +22,18 @@ void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const st
 
 // The thrusters --fail names, for a command that models thrusters that stop: "ID", "ID:off" and
 // "group:GID" (every member). Stuck-on and degraded events are refused, naming the commands that
-// take them (ams, render, alloc, audit). Throws geom::InputError naming `flag`.
+// take them (ams, render, alloc, redundancy, audit). Throws geom::InputError naming `flag`.
 std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
                                  const std::string& flag = "--fail");
+
+// The same for a command that also models degraded thrusters: the layout with their bounds
+// scaled (geom::degraded_layout) and the thrusters off. Stuck-on events are refused as above.
+struct SelectedFailures {
+  geom::Layout layout;
+  std::vector<int> failed;
+};
+SelectedFailures SelectFailures(const geom::Layout& layout, const std::string& text,
+                                const std::string& flag = "--fail");
 
 // --space: torque (default), force or wrench; `three_d` limits it to torque and force (figures).
 void AddSpaceOption(CLI::App* command, std::string& space, bool three_d = false);

@@ -92,17 +92,26 @@ std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::Simul
 }
 
 std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary& s) {
+  return ActiveStatesPng(layout, s.subsets_by_failures, s.active_states_by_failures, false);
+}
+
+std::string ActiveStatesPng(const std::string& layout, const std::vector<uint64_t>& subsets,
+                            const std::vector<uint64_t>& active_states, bool events) {
   render::BarFigure f;
-  f.title = "Active states by number of failures - " + layout;
-  f.x_label = "failed thrusters";
-  f.y_label = "failure subsets";
-  render::BarSeries all{"subsets", {}}, active{"active (still positively spanning)", {}};
+  f.title = std::string(events ? "Active states by number of failure events - "
+                               : "Active states by number of failures - ") +
+            layout;
+  f.x_label = events ? "failure events" : "failed thrusters";
+  f.y_label = events ? "event combinations" : "failure subsets";
+  render::BarSeries all{events ? "combinations" : "subsets", {}},
+      active{"active (zero torque inside)", {}};
+  if (!events) active.name = "active (still positively spanning)";
   // Every number of failures the audit visited, those with no active state too.
-  for (std::size_t k = 0; k < s.active_states_by_failures.size(); ++k) {
-    if (s.subsets_by_failures[k] == 0) continue;  // beyond --max-failures: not visited
+  for (std::size_t k = 0; k < active_states.size(); ++k) {
+    if (subsets[k] == 0) continue;  // beyond --max-failures: not visited
     f.categories.push_back(std::to_string(k));
-    all.values.push_back(static_cast<double>(s.subsets_by_failures[k]));
-    active.values.push_back(static_cast<double>(s.active_states_by_failures[k]));
+    all.values.push_back(static_cast<double>(subsets[k]));
+    active.values.push_back(static_cast<double>(active_states[k]));
   }
   f.series = {all, active};
   return render::bar_chart_png(f);

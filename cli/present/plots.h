@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,9 @@ namespace thrustspace::cli {
 
 // Subsets and active states by number of failures (paper 1 Table 9 as bars).
 std::string ActiveStatesPng(const std::string& layout, const geom::AuditSummary& summary);
+// The same from counts by number of failures (`events`: of an event audit, labelled so).
+std::string ActiveStatesPng(const std::string& layout, const std::vector<uint64_t>& subsets,
+                            const std::vector<uint64_t>& active_states, bool events);
 // R(t) over the mission.
 std::string ReliabilityCurvePng(const std::string& layout, const reliability::LayoutReliability& r);
 // Attainable-volume ratio of every applicable allocator.

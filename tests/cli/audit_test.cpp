@@ -242,10 +242,14 @@ TEST(AuditCommand, ActiveStatesChartDrawsEveryBin) {
   const TempDir dir;
   for (const auto& [file, bins] :
        {std::pair{"ghobadi2020-config1.json", 19}, std::pair{"ghobadi2020-config3.json", 9},
-        std::pair{"spheres.json", 13}}) {
+        std::pair{"spheres.json", 13}, std::pair{"shuttle-rcs-like.json", 3}}) {
     SCOPED_TRACE(file);
     const std::string png = dir.File(std::string(file) + ".png");
-    ASSERT_EQ(RunIn(dir, "audit '" + LayoutPath(file) + "' --plot '" + png + "'").exit_code, 0);
+    // The Shuttle-like layout's audit counts events: at most 2 here, so bins 0, 1, 2.
+    const std::string bound =
+        std::string(file) == "shuttle-rcs-like.json" ? " --max-failures 2" : "";
+    ASSERT_EQ(RunIn(dir, "audit '" + LayoutPath(file) + "' --plot '" + png + "'" + bound).exit_code,
+              0);
     const render::Image image = render::image_from_png(ReadBytes(png));
     const int y = image.height - 64 - 1;
     int runs = 0;
