@@ -179,13 +179,14 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
   std::cout << "\n";
   const geom::Mission& m = layout.mission;
   if (m.duration_s || m.required_torque_Nm || m.required_force_N || m.target_reliability ||
-      m.redundancy_level) {
+      m.redundancy_level || m.fault_tolerance) {
     std::cout << "  mission:";
     if (m.duration_s) std::cout << " duration " << *m.duration_s << " s;";
     if (m.required_torque_Nm) std::cout << " required torque " << *m.required_torque_Nm << " N·m;";
     if (m.required_force_N) std::cout << " required force " << *m.required_force_N << " N;";
     if (m.target_reliability) std::cout << " target reliability " << *m.target_reliability << ";";
-    if (m.redundancy_level) std::cout << " redundancy level " << *m.redundancy_level;
+    if (m.redundancy_level) std::cout << " redundancy level " << *m.redundancy_level << ";";
+    if (m.fault_tolerance) std::cout << " fault tolerance " << *m.fault_tolerance << " events;";
     std::cout << "\n";
   }
   const geom::Spacecraft& sc = layout.spacecraft;

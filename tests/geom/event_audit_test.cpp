@@ -415,5 +415,44 @@ TEST(EventAudit, ForceSpaceRecordsEqualTheExactPath) {
   }
 }
 
+// The records and the summary do not depend on the number of threads.
+TEST(EventAudit, SameRecordsOnOneThreadAndOnMany) {
+  std::mt19937 rng(23);
+  Layout layout = testing::RandomLatticeLayout(rng, 9, 9, [](Thruster& t, auto& r) {
+    t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+    t.min_thrust_N = 0.0;
+  });
+  for (Thruster& t : layout.thrusters) {
+    t.failure_modes = {{FailureMode::kOff, std::nullopt}, {FailureMode::kOn, std::nullopt}};
+  }
+  layout.failure_groups.push_back({"A", "pod", {0, 1, 2}, std::nullopt, true});
+  layout.failure_groups.push_back({"B", "pod", {3, 4}, std::nullopt, false});
+  const auto run = [&](int threads) {
+    EventAuditOptions options;
+    options.max_events = 3;
+    options.sphere_radius = 0.5;
+    options.threads = threads;
+    std::vector<EventRecord> records;
+    options.on_records = [&](const std::vector<EventRecord>& r) {
+      records.insert(records.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, options);
+    return std::pair{s, records};
+  };
+  const auto [one, one_records] = run(1);
+  const auto [many, many_records] = run(5);
+  ASSERT_EQ(one_records.size(), many_records.size());
+  for (std::size_t k = 0; k < one_records.size(); ++k) {
+    ASSERT_EQ(one_records[k].events, many_records[k].events);
+    EXPECT_EQ(one_records[k].inscribed_radius, many_records[k].inscribed_radius);
+    EXPECT_EQ(one_records[k].ams_volume, many_records[k].ams_volume);
+    EXPECT_EQ(one_records[k].covered, many_records[k].covered);
+    EXPECT_EQ(one_records[k].isolated, many_records[k].isolated);
+  }
+  EXPECT_EQ(one.covered_by_size, many.covered_by_size);
+  EXPECT_EQ(one.fault_tolerance.counterexample, many.fault_tolerance.counterexample);
+  EXPECT_EQ(one.required_thrust_N, many.required_thrust_N);
+}
+
 }  // namespace
 }  // namespace thrustspace::geom
