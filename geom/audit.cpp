@@ -297,8 +297,12 @@ class State {
       const uint64_t live = Live();
       std::fill(pair_.begin(), pair_.end(), 0);
       for (uint64_t a = live; a != 0; a &= a - 1) AddPlane(std::countr_zero(a), 1);
-      for (uint64_t a = live; a != 0; a &= a - 1) volume_ += PairSum(std::countr_zero(a));
-      volume_ /= 3;  // each triple counted once per member
+      // Each triple is counted once per member: 3 V, which may pass 2^63 (V < 2^62) but not 2^64.
+      uint64_t thrice = 0;
+      for (uint64_t a = live; a != 0; a &= a - 1) {
+        thrice += static_cast<uint64_t>(PairSum(std::countr_zero(a)));
+      }
+      volume_ = static_cast<int64_t>(thrice / 3);
     } else {
       const uint64_t live = Live();
       for (const auto& [mask, term] : m_.sextuples) {

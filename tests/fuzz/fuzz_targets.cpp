@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "geom/redundancy.h"
@@ -105,8 +107,14 @@ void fail_expression_input(const uint8_t* data, std::size_t size) {
         t.id = l == 0 ? ids[k] : odd[k];
         t.torque_arm_m = Eigen::Vector3d(k % 3 == 0, k % 3 == 1, k % 3 == 2) * (k < 4 ? 1.0 : -1.0);
         t.max_thrust_N = 1.0;
+        if (k % 2 == 0) t.degraded_fraction = 0.5;
         out[l].thrusters.push_back(t);
       }
+    }
+    // Failure groups, one isolating, for the event names ("group:M2").
+    for (geom::Layout& layout : out) {
+      layout.failure_groups.push_back({"M1", "manifold", {0, 1, 2}, std::nullopt, true});
+      layout.failure_groups.push_back({"M2", "pod", {2, 5, 7}, std::nullopt, false});
     }
     return out;
   }();
@@ -127,6 +135,36 @@ void fail_expression_input(const uint8_t* data, std::size_t size) {
       }
     }
     geom::failure_mask(layout, indices);
+  }
+  // Every command now reads --fail as failure events (geom/failure_events.h).
+  for (const geom::Layout& layout : layouts) {
+    std::vector<geom::FailureEvent> events;
+    try {
+      events = geom::parse_failure_events(layout, text, "--fail");
+    } catch (const geom::InputError&) {
+      continue;
+    }
+    std::string names;
+    for (const geom::FailureEvent& e : events) {
+      const int limit = e.kind == geom::FailureEvent::Kind::kGroup
+                            ? static_cast<int>(layout.failure_groups.size())
+                            : layout.size();
+      if (e.index < 0 || e.index >= limit) throw std::logic_error("--fail gave a bad event index");
+      names += (names.empty() ? "" : ",") + geom::event_name(layout, e);
+    }
+    // The names round-trip, and the effect is a partition of some thrusters.
+    if (geom::parse_failure_events(layout, names, "--fail") != events) {
+      throw std::logic_error("event names do not parse back to the same events");
+    }
+    const geom::FailureEffect effect = geom::failure_effect(layout, events);
+    std::vector<int> all = effect.failed;
+    all.insert(all.end(), effect.stuck_on.begin(), effect.stuck_on.end());
+    all.insert(all.end(), effect.degraded.begin(), effect.degraded.end());
+    std::sort(all.begin(), all.end());
+    if (std::adjacent_find(all.begin(), all.end()) != all.end()) {
+      throw std::logic_error("a thruster in two failure states");
+    }
+    geom::failure_mask(layout, all);
   }
 }
 
