@@ -271,10 +271,8 @@ class Auditor {
 
   const Model& model() const { return model_; }
 
-  // Every combination of sizes 0..request.max_events, task by task (a task: one size and one
-  // first event), emitted in order.
-  std::vector<TaskOut> Run(const PassRequest& request,
-                           const std::function<void(TaskOut&)>& emit) const {
+  // Every combination of sizes 0..request.max_events, task by task, emitted in order.
+  void Run(const PassRequest& request, const std::function<void(TaskOut&)>& emit) const {
     // A task: one size and the combinations' last (largest) event, so that tasks in order give
     // the combinations by size, then in colexicographic order (by largest event, then the next
     // largest, ...: for thruster events alone, by increasing failure mask as in geom/audit.h).
@@ -336,7 +334,6 @@ class Auditor {
     stop = true;
     for (std::thread& w : pool) w.join();
     if (error) std::rethrow_exception(error);
-    return outs;
   }
 
  private:
@@ -916,7 +913,7 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
       candidates.push_back(std::move(c));
     }
   };
-  std::vector<TaskOut> outs = auditor.Run(request, [&](TaskOut& out) {
+  auditor.Run(request, [&](TaskOut& out) {
     const int size = out.has_worst ? static_cast<int>(out.worst.events.size()) : 0;
     if (out.combinations > 0) {
       summary.combinations_by_size[size] += out.combinations;
