@@ -110,14 +110,7 @@ Verification Verify(const geom::Layout& layout, const geom::AuditOptions& option
                     unsigned seed) {
   Verification v;
   const geom::SubsetRecord nominal = geom::exact_subset_record(layout, options, 0);
-  std::vector<std::size_t> picks(records.size());
-  for (std::size_t k = 0; k < picks.size(); ++k) picks[k] = k;
-  if (sample && *sample < records.size()) {
-    std::mt19937_64 rng(seed);
-    std::shuffle(picks.begin(), picks.end(), rng);
-    picks.resize(*sample);
-    std::sort(picks.begin(), picks.end());
-  }
+  const std::vector<std::size_t> picks = VerifyPicks(records.size(), sample, seed);
   Progress progress("verify", "subsets");
   for (std::size_t k : picks) {
     const geom::SubsetRecord exact = geom::exact_subset_record(layout, options, records[k].failed);

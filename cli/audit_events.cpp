@@ -22,13 +22,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> EventNames(const geom::Layout& layout, const geom::EventAuditSummary& s,
-                                    const std::vector<int>& combination) {
-  std::vector<std::string> out;
-  for (int k : combination) out.push_back(geom::event_name(layout, s.events[k]));
-  return out;
-}
-
 std::string Joined(const std::vector<std::string>& names, const char* separator = ",") {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : separator) + n;
@@ -43,7 +36,7 @@ std::vector<std::string> GroupIds(const geom::Layout& layout, const std::vector<
 
 json RecordJson(const geom::Layout& layout, const geom::EventAuditSummary& s,
                 const geom::EventRecord& r) {
-  json out = {{"failed", EventNames(layout, s, r.events)},
+  json out = {{"failed", geom::combination_names(layout, s.events, r.events)},
               {"failures", r.events.size()},
               {"active", r.active},
               {"redundancy_level", r.redundancy_level},
@@ -59,7 +52,7 @@ std::string RecordCsv(const geom::Layout& layout, const geom::EventAuditSummary&
                       const geom::EventRecord& r) {
   char numbers[96];
   std::snprintf(numbers, sizeof numbers, "%.17g,%.17g", r.ams_volume, r.inscribed_radius);
-  return "\"" + Joined(EventNames(layout, s, r.events), " ") + "\"," +
+  return "\"" + Joined(geom::combination_names(layout, s.events, r.events), " ") + "\"," +
          std::to_string(r.events.size()) + "," + (r.active ? "true" : "false") + "," +
          std::to_string(r.redundancy_level) + "," + numbers + "," +
          (r.covered ? (*r.covered ? "true" : "false") : "") + ",\"" +
@@ -93,6 +86,19 @@ struct Check {
 };
 
 }  // namespace
+
+std::vector<std::size_t> VerifyPicks(std::size_t count, std::optional<uint64_t> sample,
+                                     unsigned seed) {
+  std::vector<std::size_t> picks(count);
+  for (std::size_t k = 0; k < count; ++k) picks[k] = k;
+  if (sample && *sample < count) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(picks.begin(), picks.end(), rng);
+    picks.resize(*sample);
+    std::sort(picks.begin(), picks.end());
+  }
+  return picks;
+}
 
 int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& met) {
   geom::EventAuditOptions options;
@@ -141,14 +147,7 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
   if (o.verify) {
     check.emplace();
     const geom::EventRecord nominal = geom::exact_event_record(layout, options, summary.events, {});
-    std::vector<std::size_t> picks(kept.size());
-    for (std::size_t k = 0; k < picks.size(); ++k) picks[k] = k;
-    if (o.verify_sample && *o.verify_sample < picks.size()) {
-      std::mt19937_64 rng(o.seed);
-      std::shuffle(picks.begin(), picks.end(), rng);
-      picks.resize(*o.verify_sample);
-      std::sort(picks.begin(), picks.end());
-    }
+    const std::vector<std::size_t> picks = VerifyPicks(kept.size(), o.verify_sample, o.seed);
     Progress verify("verify", "event combinations");
     for (std::size_t k : picks) {
       const geom::EventRecord exact =
@@ -157,7 +156,8 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
           geom::compare_event_records(kept[k], exact, nominal.ams_volume, nominal.inscribed_radius);
       ++check->checked;
       if (!diff.empty() && check->mismatches++ == 0) {
-        check->first = Joined(EventNames(layout, summary, kept[k].events)) + ": " + diff;
+        check->first =
+            Joined(geom::combination_names(layout, summary.events, kept[k].events)) + ": " + diff;
       }
       verify.Update(check->checked, picks.size());
       if (CaughtSignal() != 0) {
@@ -200,36 +200,37 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
       const geom::EventRecord& w = summary.worst_by_size[k];
       worst.push_back({{"failures", k},
                        {"inscribed_radius", w.inscribed_radius},
-                       {"failed", EventNames(layout, summary, w.events)},
+                       {"failed", geom::combination_names(layout, summary.events, w.events)},
                        {"isolated", GroupIds(layout, w.isolated)}});
     }
-    json out = {{"name", layout.name},
-                {"source", layout.source},
-                {"space", geom::space_name(options.space)},
-                {"thrusters", summary.thrusters},
-                {"counting", "events"},
-                {"events", geom::event_names(layout, summary.events)},
-                {"max_failures", options.max_events},
-                {"subsets_checked", summary.combinations_checked},
-                {"subsets_by_failures", summary.combinations_by_size},
-                {"redundancy_level", nominal_level},
-                {"active_states_by_failures", summary.active_by_size},
-                {"worst_inscribed_radius_by_failures", worst},
-                {"smallest_volume_by_failures", summary.smallest_volume_by_size},
-                {"sphere_radius", Optional(options.sphere_radius)},
-                {"sphere_source", sphere.source},
-                {"tolerate", summary.tolerate},
-                {"required_thrust_N", Optional(summary.required_thrust_N)},
-                {"exact_fallbacks", summary.exact_fallbacks},
-                {"fault_tolerance",
-                 {{"level", ft.level},
-                  {"counterexample", ft.counterexample
-                                         ? json(EventNames(layout, summary, *ft.counterexample))
-                                         : json(nullptr)},
-                  {"checked_up_to", ft.checked_up_to},
-                  {"criterion", ft.by_sphere ? "sphere" : "active"},
-                  {"required", Optional(asked)},
-                  {"met", asked ? json(ft.level >= *asked) : json(nullptr)}}}};
+    json out = {
+        {"name", layout.name},
+        {"source", layout.source},
+        {"space", geom::space_name(options.space)},
+        {"thrusters", summary.thrusters},
+        {"counting", "events"},
+        {"events", geom::event_names(layout, summary.events)},
+        {"max_failures", options.max_events},
+        {"subsets_checked", summary.combinations_checked},
+        {"subsets_by_failures", summary.combinations_by_size},
+        {"redundancy_level", nominal_level},
+        {"active_states_by_failures", summary.active_by_size},
+        {"worst_inscribed_radius_by_failures", worst},
+        {"smallest_volume_by_failures", summary.smallest_volume_by_size},
+        {"sphere_radius", Optional(options.sphere_radius)},
+        {"sphere_source", sphere.source},
+        {"tolerate", summary.tolerate},
+        {"required_thrust_N", Optional(summary.required_thrust_N)},
+        {"exact_fallbacks", summary.exact_fallbacks},
+        {"fault_tolerance",
+         {{"level", ft.level},
+          {"counterexample", ft.counterexample ? json(geom::combination_names(
+                                                     layout, summary.events, *ft.counterexample))
+                                               : json(nullptr)},
+          {"checked_up_to", ft.checked_up_to},
+          {"criterion", ft.by_sphere ? "sphere" : "active"},
+          {"required", Optional(asked)},
+          {"met", asked ? json(ft.level >= *asked) : json(nullptr)}}}};
     if (summary.covered_by_size) out["covered_states_by_failures"] = *summary.covered_by_size;
     if (check) out["verified"] = {{"checked", check->checked}, {"mismatches", check->mismatches}};
     std::cout << (o.batch ? out.dump() : out.dump(2)) << "\n";
@@ -259,7 +260,8 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
     std::snprintf(radius, sizeof radius, "%.6g", w.inscribed_radius);
     std::string worst =
         std::string(radius) + " " +
-        (w.events.empty() ? "(none)" : Joined(EventNames(layout, summary, w.events)));
+        (w.events.empty() ? "(none)"
+                          : Joined(geom::combination_names(layout, summary.events, w.events)));
     if (!w.isolated.empty()) worst += " (isolating " + Joined(GroupIds(layout, w.isolated)) + ")";
     std::printf(
         "  %6d %12llu %12llu %12s  %s\n", k,
@@ -274,9 +276,10 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
       std::printf("  fault tolerance none: the layout without failures does not keep the %s\n",
                   ft.by_sphere ? "sphere" : "origin inside");
     } else {
-      std::printf("  fault tolerance %d: every combination of at most %s %s; %s breaks it\n",
-                  ft.level, Events(ft.level).c_str(), criterion,
-                  Joined(EventNames(layout, summary, *ft.counterexample)).c_str());
+      std::printf(
+          "  fault tolerance %d: every combination of at most %s %s; %s breaks it\n", ft.level,
+          Events(ft.level).c_str(), criterion,
+          Joined(geom::combination_names(layout, summary.events, *ft.counterexample)).c_str());
     }
   } else {
     std::printf("  fault tolerance at least %d: every combination checked (up to %s) %s\n",

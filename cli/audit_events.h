@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geom/layout.h"
 
@@ -24,6 +26,11 @@ struct EventAuditCommand {
   bool json = false;
   bool batch = false;
 };
+
+// The records --verify checks: all `count`, or `sample` of them drawn with `seed`, increasing
+// (the subset audit's and the event audit's --verify-sample).
+std::vector<std::size_t> VerifyPicks(std::size_t count, std::optional<uint64_t> sample,
+                                     unsigned seed);
 
 // Runs it on one loaded layout; `met` is whether the mission's fault tolerance (and redundancy
 // level) holds. Returns the exit code.

@@ -598,10 +598,7 @@ std::vector<Section> ReportContext::FailureEventSections() {
     const geom::EventAuditSummary s = geom::event_audit(shown, options);
     const geom::FaultTolerance& ft = s.fault_tolerance;
     const auto event_list = [&](const std::vector<int>& combination) {
-      std::string text;
-      for (int e : combination)
-        text += (text.empty() ? "" : ",") + geom::event_name(shown, s.events[e]);
-      return "{" + text + "}";
+      return "{" + JoinIds(geom::combination_names(shown, s.events, combination)) + "}";
     };
     Section section{id.empty() ? "Failure events: jets off and stuck on, groups"
                                : "Mode " + id + ": failure events with its jets inhibited",
@@ -658,11 +655,7 @@ std::vector<Section> ReportContext::FailureEventSections() {
                       {"combinations", s.combinations_by_size[k]},
                       {"kept", kept},
                       {"worst_inscribed_radius", w.inscribed_radius},
-                      {"worst", geom::event_names(shown, [&] {
-                         std::vector<geom::FailureEvent> list;
-                         for (int e : w.events) list.push_back(s.events[e]);
-                         return list;
-                       }())}});
+                      {"worst", geom::combination_names(shown, s.events, w.events)}});
     }
     modes.push_back(
         {{"mode", id.empty() ? json(nullptr) : json(id)},
@@ -670,15 +663,9 @@ std::vector<Section> ReportContext::FailureEventSections() {
          {"events", s.events.size()},
          {"fault_tolerance",
           {{"level", ft.level},
-           {"counterexample", ft.counterexample
-                                  ? json(geom::event_names(shown,
-                                                           [&] {
-                                                             std::vector<geom::FailureEvent> list;
-                                                             for (int e : *ft.counterexample)
-                                                               list.push_back(s.events[e]);
-                                                             return list;
-                                                           }()))
-                                  : json(nullptr)},
+           {"counterexample",
+            ft.counterexample ? json(geom::combination_names(shown, s.events, *ft.counterexample))
+                              : json(nullptr)},
            {"checked_up_to", ft.checked_up_to}}},
          {"by_failures", rows}});
     if (id.empty() && worst_stuck && draws_3d()) {

@@ -79,7 +79,7 @@ Model BuildModel(const Layout& layout, const AuditOptions& options) {
   const int d = tables.dimension;
   model.dimension = d;
   model.rank = tables.rank;
-  const internal::IntegerZonotope z = internal::integer_zonotope(exact, layout, {});
+  const internal::IntegerZonotope& z = tables.zonotope;
 
   // Supports and pushes per hyperplane side, in double first.
   std::vector<std::vector<double>> share;  // [side][thruster]

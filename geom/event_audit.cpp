@@ -613,7 +613,8 @@ class Auditor {
       ++out.combinations;
       EventRecord r;
       r.events.assign(combo_.rbegin(), combo_.rend());
-      Decided best = Decide(first);
+      const Decided unisolated = Decide(first);
+      Decided best = unisolated;
       bool sure = best.sure;
       const Outcome* chosen = &first;
       bool active = best.active;
@@ -640,7 +641,7 @@ class Auditor {
         r.inscribed_radius = best.radius;
         r.covered = covered;
         r.isolated = chosen->isolated;
-        if (!r.isolated.empty()) r.unisolated_radius = Decide(first).radius;
+        if (!r.isolated.empty()) r.unisolated_radius = unisolated.radius;
       }
       if (r.active) ++out.active;
       if (r.covered.value_or(false)) ++out.covered;
@@ -748,6 +749,14 @@ double EstimatedSeconds(double combinations, int thrusters) {
 }
 
 }  // namespace
+
+std::vector<std::string> combination_names(const Layout& layout,
+                                           const std::vector<FailureEvent>& events,
+                                           const std::vector<int>& combination) {
+  std::vector<std::string> out;
+  for (int k : combination) out.push_back(event_name(layout, events.at(k)));
+  return out;
+}
 
 std::vector<uint64_t> event_combination_counts(const std::vector<FailureEvent>& events,
                                                int max_events) {

@@ -89,6 +89,11 @@ struct EventAuditSummary {
   bool cancelled = false;
 };
 
+// The names of a combination's events (indices into `events`, e.g. EventAuditSummary::events).
+std::vector<std::string> combination_names(const Layout& layout,
+                                           const std::vector<FailureEvent>& events,
+                                           const std::vector<int>& combination);
+
 // The number of combinations of at most `max_events` of `events` (two modes of one thruster never
 // combine), by size.
 std::vector<uint64_t> event_combination_counts(const std::vector<FailureEvent>& events,

@@ -28,7 +28,8 @@ SideTables side_tables(const Layout& layout, Space space, double force_scale_m) 
   for (int r = 0; r < d; ++r) {
     for (int c = 0; c < n; ++c) t.columns(r, c) = to_double(t.exact(r, c));
   }
-  const IntegerZonotope z = integer_zonotope(t.exact, layout, {});
+  t.zonotope = integer_zonotope(t.exact, layout, {});
+  const IntegerZonotope& z = t.zonotope;
   t.rank = rank(z.direction, d);
   if (t.rank < d) return t;
   for_each_hyperplane(z.direction, d, [&](const Hyperplane& h) {

@@ -10,6 +10,7 @@
 
 #include "geom/effectiveness.h"
 #include "geom/internal/exact.h"
+#include "geom/internal/integer_zonotope.h"
 #include "geom/layout.h"
 
 namespace thrustspace::geom::internal {
@@ -40,6 +41,7 @@ struct SideTables {
   std::vector<double> projection;
   Eigen::MatrixXd columns;  // dimension x n, the exact columns rounded
   RationalMatrix exact{0, 0};
+  IntegerZonotope zonotope;  // of every thruster (its classes span the hyperplanes)
 };
 // Empty (no sides) when the columns do not span the space.
 SideTables side_tables(const Layout& layout, Space space, double force_scale_m);

@@ -56,9 +56,7 @@ int Group(Layout& layout, const std::string& id, const std::vector<std::string>&
 
 std::vector<std::string> Names(const Layout& layout, const EventAuditSummary& s,
                                const std::vector<int>& combination) {
-  std::vector<std::string> out;
-  for (int k : combination) out.push_back(event_name(layout, s.events[k]));
-  return out;
+  return combination_names(layout, s.events, combination);
 }
 
 TEST(FailureEvents, BadNamesAreInputErrors) {
