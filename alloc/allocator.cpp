@@ -119,6 +119,54 @@ class NoLiveThrusters final : public Allocator {
 
 std::vector<std::string> allocator_names() { return {"pinv", "rpi", "direct", "lp", "qp", "enum"}; }
 
+namespace {
+
+class StuckOn : public Allocator {
+ public:
+  StuckOn(std::unique_ptr<Allocator> inner, const AllocationProblem& problem,
+          const std::vector<int>& stuck_on)
+      : inner_(std::move(inner)), stuck_on_(stuck_on), share_(stuck_share(problem, stuck_on)) {
+    for (int i : stuck_on) max_.push_back(problem.layout.thrusters.at(i).max_thrust_N);
+  }
+  const char* name() const override { return inner_->name(); }
+  Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const override {
+    Allocation a = inner_->allocate(desired - share_);
+    for (std::size_t k = 0; k < stuck_on_.size(); ++k) a.thrust_N[stuck_on_[k]] = max_[k];
+    a.achieved += share_;
+    return a;
+  }
+
+ private:
+  std::unique_ptr<Allocator> inner_;
+  std::vector<int> stuck_on_;
+  std::vector<double> max_;
+  Eigen::VectorXd share_;
+};
+
+}  // namespace
+
+Eigen::VectorXd stuck_share(const AllocationProblem& problem, const std::vector<int>& stuck_on) {
+  Eigen::VectorXd share = Eigen::VectorXd::Zero(problem.dimension());
+  for (int i : stuck_on) {
+    share += problem.columns.col(i) * problem.layout.thrusters.at(i).max_thrust_N;
+  }
+  return share;
+}
+
+std::unique_ptr<Allocator> with_stuck_on(std::unique_ptr<Allocator> inner,
+                                         const AllocationProblem& problem,
+                                         const std::vector<int>& stuck_on) {
+  for (int i : stuck_on) {
+    if (i < 0 || i >= problem.thrusters() || !problem.failed[i]) {
+      throw geom::InputError("with_stuck_on(stuck_on)", "",
+                             "indices of thrusters failed in the inner allocator's problem",
+                             std::to_string(i));
+    }
+  }
+  if (stuck_on.empty()) return inner;
+  return std::make_unique<StuckOn>(std::move(inner), problem, stuck_on);
+}
+
 std::unique_ptr<Allocator> make_allocator(const std::string& name, const AllocationProblem& problem,
                                           const AllocatorOptions& options) {
   const std::vector<std::string> names = allocator_names();

@@ -55,6 +55,16 @@ class Allocator {
   virtual Allocation allocate(const Eigen::Ref<const Eigen::VectorXd>& desired) const = 0;
 };
 
+// The allocator of a layout with jets stuck open at max_thrust_N: `inner` allocates on
+// `problem`, where the stuck jets (`stuck_on`, indices of problem.layout) are failed; given a
+// demand it allocates the demand minus their columns x max, reports them at max and the achieved
+// vector with their share (the residual stays the inner allocator's). Its name is the inner one's.
+std::unique_ptr<Allocator> with_stuck_on(std::unique_ptr<Allocator> inner,
+                                         const AllocationProblem& problem,
+                                         const std::vector<int>& stuck_on);
+// The stuck jets' share: sum of their columns x max_thrust_N.
+Eigen::VectorXd stuck_share(const AllocationProblem& problem, const std::vector<int>& stuck_on);
+
 inline constexpr double kLexicographicThrustWeight = 1e-6;
 
 struct AllocatorOptions {

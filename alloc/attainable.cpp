@@ -532,6 +532,49 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
   return Bracket(name, *allocator, ams, d, 0.0, ams.volume, 0.0, RadiusDirections(samples));
 }
 
+AllocatorReach shifted_allocator_reach(const std::string& name, const AllocationProblem& problem,
+                                       const geom::AttainableSet& controlled,
+                                       const geom::AttainableSet& ams, const Eigen::VectorXd& shift,
+                                       int samples, const AllocatorOptions& options) {
+  if (name == "enum") return Exact(name, "finite set", 0.0, 0.0, ams);
+  const int d = problem.dimension();
+  if (problem.live().empty() || !ams.origin_interior || ams.dimension < d) {
+    AllocatorReach out = Exact(name, "exact", 0.0, 0.0, ams);
+    out.volume = out.volume_upper = out.volume_ratio = out.volume_ratio_upper = 0.0;
+    return out;
+  }
+  if (name == "lp" || name == "direct" ||
+      (name == "qp" && options.qp_thrust_weight <= kLexicographicThrustWeight)) {
+    return Exact(name, "exact (= AMS)", ams.volume, ams.inscribed_radius, ams);
+  }
+  if (name == "pinv" && d == 3) {
+    Halfspaces h;
+    if (PinvHalfspaces(problem, h)) {
+      // { x : a (x - shift) <= b }: each bound grows by a . shift.
+      for (std::size_t k = 0; k < h.size(); ++k) h.bounds[k] += h.Row(k).dot(shift);
+      const double radius = std::max(0.0, h.BallRadius());
+      const double volume = radius > 0.0 ? h.Volume(Eigen::Vector3d::Zero()) : -1.0;
+      if (volume >= 0.0) return Exact(name, "exact", volume, radius, ams);
+    }
+  }
+  AllocatorReach out;
+  if (controlled.origin_interior && controlled.dimension == d) {
+    out = allocator_reach(name, problem, controlled, samples, options);
+  } else {
+    out.allocator = name;
+    out.volume = out.volume_ratio = out.inscribed_radius = 0.0;
+    out.volume_upper = ams.volume;
+    out.volume_ratio_upper = 1.0;
+    out.inscribed_radius_upper = ams.inscribed_radius;
+  }
+  out.method = "bracket";
+  const double s = shift.norm();
+  out.inscribed_radius = std::max(0.0, out.inscribed_radius - s);
+  out.inscribed_radius_upper = std::min(ams.inscribed_radius, out.inscribed_radius_upper + s);
+  out.inscribed_radius = std::min(out.inscribed_radius, out.inscribed_radius_upper);
+  return out;
+}
+
 std::optional<std::pair<Eigen::MatrixXd, Eigen::VectorXd>> pinv_halfspaces(
     const AllocationProblem& problem) {
   Halfspaces h;

@@ -52,6 +52,25 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
                                const geom::AttainableSet& ams, int samples = 2000,
                                const AllocatorOptions& options = {});
 
+// The same with jets stuck on: the allocator commands the others (`problem`) and is given the
+// demand minus `shift`, the stuck jets' wrench, so it reaches shift + its own reach. `ams` is the
+// set with the stuck jets at max (shifted; geom::AttainableSetOptions::stuck_on), `controlled`
+// the commanded thrusters' own set. Volumes do not change with the shift; the radius about the
+// origin does:
+//   lp, direct, qp     "exact (= AMS)": the shifted AMS;
+//   pinv               "exact": its polytope's half-spaces moved by the shift (3-D);
+//   rpi and the rest   "bracket": the volume bracket of their own reach, and the radius within
+//                      [r_low - |shift|, min(r_up + |shift|, AMS radius)] (a ball of radius r
+//                      about the origin in the own reach holds the ball of radius r - |shift|
+//                      about the origin in the shifted one; a demand shown unreached at distance
+//                      r_up moves to within r_up + |shift|); [0, AMS] when the own set does
+//                      not surround the origin (no own bracket then);
+//   enum               "finite set".
+AllocatorReach shifted_allocator_reach(const std::string& name, const AllocationProblem& problem,
+                                       const geom::AttainableSet& controlled,
+                                       const geom::AttainableSet& ams, const Eigen::VectorXd& shift,
+                                       int samples = 2000, const AllocatorOptions& options = {});
+
 // enum's covering radius of the sphere of radius `sphere_radius` about the origin (3-D): each
 // vertex of an icosphere net (10 x 4^level + 2 points) is allocated, the largest residual is the
 // lower bound and the net's covering radius (bounded per triangle) is added for the upper.

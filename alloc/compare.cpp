@@ -2,20 +2,35 @@
 
 #include "alloc/allocator.h"
 #include "geom/audit.h"
+#include "geom/effectiveness.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::alloc {
 
 AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space space,
                                        const std::vector<int>& failed, int samples,
-                                       std::optional<double> sphere_radius) {
+                                       std::optional<double> sphere_radius,
+                                       const std::vector<int>& stuck_on) {
   geom::AttainableSetOptions options;
   options.space = space;
   options.failed = failed;
+  options.stuck_on = stuck_on;
   options.vertices = false;
   AllocatorComparison out;
   out.ams = geom::attainable_set(layout, options);
-  const AllocationProblem problem = allocation_problem(layout, space, failed);
+  // The allocators command the thrusters neither off nor stuck.
+  std::vector<int> uncommanded = failed;
+  uncommanded.insert(uncommanded.end(), stuck_on.begin(), stuck_on.end());
+  const AllocationProblem problem = allocation_problem(layout, space, uncommanded);
+  std::optional<geom::AttainableSet> controlled;
+  Eigen::VectorXd shift = Eigen::VectorXd::Zero(problem.dimension());
+  if (!stuck_on.empty()) {
+    options.failed = uncommanded;
+    options.stuck_on.clear();
+    controlled = geom::attainable_set(layout, options);
+    const Eigen::MatrixXd columns = geom::effectiveness_matrix(layout, space);
+    for (int i : stuck_on) shift += columns.col(i) * layout.thrusters[i].max_thrust_N;
+  }
   AllocatorOptions allocator_options;
   // enum's covering radius allocates at every net point (10,242): searches of more commands
   // per call than this are not run (the row says why).
@@ -28,15 +43,28 @@ AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space s
   for (const std::string& name : allocator_names()) {
     AllocatorComparisonRow row{name, std::nullopt, ""};
     try {
-      row.reach = allocator_reach(name, problem, out.ams, samples, allocator_options);
+      row.reach = controlled ? shifted_allocator_reach(name, problem, *controlled, out.ams, shift,
+                                                       samples, allocator_options)
+                             : allocator_reach(name, problem, out.ams, samples, allocator_options);
     } catch (const geom::InputError& error) {
       row.skipped = reason(error);
     }
+    if (row.reach && controlled && row.reach->method == "bracket") {
+      row.skipped = "with jets stuck on: the radius from its own reach moved by the stuck " +
+                    std::string(space == geom::Space::kTorque ? "torque" : "wrench") +
+                    " (|s| = " + geom::format_number(shift.norm(), 4) + ")";
+    }
     if (row.reach && name == "enum" && sphere_radius && !problem.live().empty()) {
-      try {
-        enum_covering_radius(problem, *sphere_radius, allocator_options, *row.reach);
-      } catch (const geom::InputError& error) {
-        row.skipped = "covering radius not computed: " + reason(error);
+      if (controlled) {
+        row.skipped =
+            "covering radius not computed with jets stuck on (the sphere would be about minus "
+            "their torque)";
+      } else {
+        try {
+          enum_covering_radius(problem, *sphere_radius, allocator_options, *row.reach);
+        } catch (const geom::InputError& error) {
+          row.skipped = "covering radius not computed: " + reason(error);
+        }
       }
     }
     out.rows.push_back(std::move(row));
@@ -47,7 +75,8 @@ AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space s
 FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space space,
                                     const std::vector<int>& failed, int max_failures, int tolerate,
                                     int samples,
-                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+                                    const std::function<void(std::size_t, std::size_t)>& progress,
+                                    const std::vector<int>& stuck_on) {
   const int n = layout.size();
   geom::require(n <= geom::kMaxAuditThrusters, layout.source, "thrusters",
                 "at most " + std::to_string(geom::kMaxAuditThrusters) +
@@ -55,13 +84,19 @@ FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space spac
                 n);
   FailureSweep out;
   const geom::Layout unit = geom::unit_thrust_layout(layout);
-  const std::vector<uint64_t> subsets = geom::audit_subsets(n, max_failures);
+  uint64_t stuck = 0;  // never in a failure subset
+  for (int i : stuck_on) stuck |= uint64_t{1} << i;
+  std::vector<uint64_t> subsets;
+  for (uint64_t mask : geom::audit_subsets(n, max_failures)) {
+    if ((mask & stuck) == 0) subsets.push_back(mask);
+  }
   std::size_t done = 0;
   for (uint64_t mask : subsets) {
     std::vector<int> f = failed;
     for (int i : geom::mask_indices(mask, n)) f.push_back(i);
     const int k = __builtin_popcountll(mask);
-    for (const AllocatorComparisonRow& row : compare_allocators(unit, space, f, samples).rows) {
+    for (const AllocatorComparisonRow& row :
+         compare_allocators(unit, space, f, samples, std::nullopt, stuck_on).rows) {
       if (!row.reach) continue;
       const AllocatorReach& r = *row.reach;
       WorstRatio& w = out.worst[k][row.name];

@@ -37,9 +37,13 @@ struct AllocatorComparison {
 // enumeration allocator's search is kept to 5,000 combinations here; where it (or any allocator)
 // cannot take the problem, its row says why instead of failing the comparison.
 // With `sphere_radius` (3-D), enum's row also gets its covering radius of that sphere.
+// With `stuck_on` (jets held at max_thrust_N, not in `failed`): the AMS is the shifted set and each
+// allocator, commanding the others, is given the demand minus the stuck wrench
+// (shifted_allocator_reach); enum's covering radius is not computed then (its row says so).
 AllocatorComparison compare_allocators(const geom::Layout& layout, geom::Space space,
                                        const std::vector<int>& failed, int samples,
-                                       std::optional<double> sphere_radius = std::nullopt);
+                                       std::optional<double> sphere_radius = std::nullopt,
+                                       const std::vector<int>& stuck_on = {});
 
 // A value proven to lie in [lower, upper] (lower == upper: exact).
 struct Bracket {
@@ -71,10 +75,12 @@ struct FailureSweep {
 // Compares the allocators on each failure subset of up to `max_failures` thrusters
 // (compare_allocators with `samples` directions); `progress(done, total)` after each subset.
 // Throws InputError for a layout beyond geom::kMaxAuditThrusters.
+// `stuck_on` as in compare_allocators (never in a failure subset).
 FailureSweep compare_under_failures(
     const geom::Layout& layout, geom::Space space, const std::vector<int>& failed, int max_failures,
     int tolerate, int samples,
-    const std::function<void(std::size_t, std::size_t)>& progress = nullptr);
+    const std::function<void(std::size_t, std::size_t)>& progress = nullptr,
+    const std::vector<int>& stuck_on = {});
 
 // The thrust that covers a sphere of `sphere_radius` given the smallest radius at unit thrust:
 // sphere / radius, bracketed [sphere / upper, sphere / lower]; +inf where no ball is proven

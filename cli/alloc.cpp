@@ -77,15 +77,11 @@ void RunAlloc(const AllocOptions& o) {
   std::vector<int> failed = effect.failed;
   failed.insert(failed.end(), effect.stuck_on.begin(), effect.stuck_on.end());
   const alloc::AllocationProblem problem = alloc::allocation_problem(layout, space, failed);
-  Eigen::VectorXd stuck = Eigen::VectorXd::Zero(desired.size());
-  for (int i : effect.stuck_on) stuck += layout.thrusters[i].max_thrust_N * problem.columns.col(i);
   alloc::AllocatorOptions options;
   if (!o.cost.empty()) options.lp_cost = ParseVector(o.cost, layout.size(), "--cost");
-  const std::unique_ptr<alloc::Allocator> allocator =
-      alloc::make_allocator(o.allocator, problem, options);
-  alloc::Allocation a = allocator->allocate(desired - stuck);
-  for (int i : effect.stuck_on) a.thrust_N[i] = layout.thrusters[i].max_thrust_N;
-  a.achieved += stuck;  // the residual, desired - achieved, is the allocator's own
+  const std::unique_ptr<alloc::Allocator> allocator = alloc::with_stuck_on(
+      alloc::make_allocator(o.allocator, problem, options), problem, effect.stuck_on);
+  const alloc::Allocation a = allocator->allocate(desired);
   const char* key = space == geom::Space::kTorque  ? "achieved_torque_Nm"
                     : space == geom::Space::kForce ? "achieved_force_N"
                                                    : "achieved_wrench";
@@ -137,7 +133,7 @@ struct CompareOptions {
 
 // compare --pure: the allocators with 6-D demands (0, x) against the exact pure set.
 void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
-                    const std::vector<int>& failed) {
+                    const std::vector<int>& failed, const std::vector<int>& stuck_on) {
   if (o.other_given) {
     throw geom::InputError("--pure", "",
                            "no --space, --max-failures, --tolerate or --plot beside it (audit "
@@ -147,6 +143,7 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
   options.failed = failed;
+  options.stuck_on = stuck_on;
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const alloc::PureComparison c = alloc::compare_pure(layout, options);
@@ -168,6 +165,7 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
   const json out = {{"name", layout.name},
                     {"pure", geom::pure_kind_name(options.kind)},
                     {"failed", Ids(layout, c.set.failed)},
+                    {"stuck_on", Ids(layout, c.set.stuck_on)},
                     {"pure_set", PureSetJson(layout, c.set, sphere.source, false)},
                     {"allocators", rows}};
   if (o.json) {
@@ -175,9 +173,11 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
     return;
   }
   const char* unit = PureUnit(options.kind);
-  std::printf("allocators on %s, %s with 6-D demands (failed: %s): %s\n", layout.name.c_str(),
-              PureTitle(options.kind).c_str(), IdList(layout, c.set.failed).c_str(),
-              PureSummary(c.set).c_str());
+  std::printf(
+      "allocators on %s, %s with 6-D demands (failed: %s%s): %s\n", layout.name.c_str(),
+      PureTitle(options.kind).c_str(), IdList(layout, c.set.failed).c_str(),
+      c.set.stuck_on.empty() ? "" : ("; stuck on: " + IdList(layout, c.set.stuck_on)).c_str(),
+      PureSummary(c.set).c_str());
   std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
   for (const alloc::PureComparisonRow& row : c.rows) {
     if (!row.reach) {
@@ -204,12 +204,14 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
 // The comparison as text: the table of allocators, each with its required thrust after any
 // `tolerate` failures when a sphere is set.
 void PrintComparison(const geom::Layout& layout, geom::Space space, const std::vector<int>& failed,
-                     const alloc::AllocatorComparison& comparison, const alloc::FailureSweep& swept,
-                     std::optional<double> sphere, int tolerate, const json& out) {
+                     const std::vector<int>& stuck_on, const alloc::AllocatorComparison& comparison,
+                     const alloc::FailureSweep& swept, std::optional<double> sphere, int tolerate,
+                     const json& out) {
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& nominal = comparison.rows;
-  std::printf("allocators on %s (%s space; failed: %s): AMS volume %.6g, inscribed radius %.6g\n",
+  std::printf("allocators on %s (%s space; failed: %s%s): AMS volume %.6g, inscribed radius %.6g\n",
               layout.name.c_str(), geom::space_name(space), IdList(layout, failed).c_str(),
+              stuck_on.empty() ? "" : ("; stuck on: " + IdList(layout, stuck_on)).c_str(),
               ams.volume, ams.inscribed_radius);
   std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
   for (const alloc::AllocatorComparisonRow& row : nominal) {
@@ -264,7 +266,7 @@ void RunCompare(const CompareOptions& o) {
   const SelectedFailures selected = SelectFailures(o.layout.Load(), o.fail);
   const geom::Layout& layout = selected.layout;
   if (o.pure) {
-    RunComparePure(o, layout, selected.failed);
+    RunComparePure(o, layout, selected.failed, selected.stuck_on);
     return;
   }
   const geom::Space space = geom::parse_space(o.space, "--space");
@@ -272,8 +274,9 @@ void RunCompare(const CompareOptions& o) {
   std::unique_ptr<AtomicFile> plot;
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;
+  const std::vector<int>& stuck_on = selected.stuck_on;
   const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, space, failed, o.samples, sphere);
+      alloc::compare_allocators(layout, space, failed, o.samples, sphere, stuck_on);
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& nominal = comparison.rows;
   if (plot) {
@@ -283,6 +286,7 @@ void RunCompare(const CompareOptions& o) {
   json out = {{"name", layout.name},
               {"space", geom::space_name(space)},
               {"failed", Ids(layout, failed)},
+              {"stuck_on", Ids(layout, stuck_on)},
               {"ams_volume", ams.volume},
               {"ams_inscribed_radius", ams.inscribed_radius},
               {"allocators", AllocatorRowsJson(nominal)}};
@@ -301,7 +305,7 @@ void RunCompare(const CompareOptions& o) {
     Progress progress("compare", "failure subsets");
     swept = alloc::compare_under_failures(
         layout, space, failed, sweep, tolerate, o.sweep_samples,
-        [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+        [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, stuck_on);
     progress.Finish();
   }
   for (const auto& [k, per] : swept.worst) {
@@ -342,7 +346,7 @@ void RunCompare(const CompareOptions& o) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  PrintComparison(layout, space, failed, comparison, swept, sphere, tolerate, out);
+  PrintComparison(layout, space, failed, stuck_on, comparison, swept, sphere, tolerate, out);
 }
 
 }  // namespace

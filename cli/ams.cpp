@@ -75,12 +75,13 @@ int RunPure(const AmsOptions& o, const geom::Layout& loaded) {
                            "slices of the wrench set, in N·m and N)",
                            "--space or --force-scale");
   }
-  // Degraded thrusters: the layout's bounds scaled.
+  // Degraded thrusters: the layout's bounds scaled; stuck-on ones held at max.
   const SelectedFailures selected = SelectFailures(loaded, o.set.fail);
   const geom::Layout& layout = selected.layout;
   geom::PureSetOptions options;
   options.kind = geom::parse_pure_kind(*o.pure, "--pure");
   options.failed = selected.failed;
+  options.stuck_on = selected.stuck_on;
   const RequiredSphere sphere = ResolvePureSphere(o.sphere, layout, options.kind);
   options.sphere_radius = sphere.radius;
   const geom::PureSet set = geom::pure_set(layout, options);
@@ -99,6 +100,7 @@ int RunPure(const AmsOptions& o, const geom::Layout& loaded) {
   const char* unit = PureUnit(set.kind);
   std::cout << PureTitle(set.kind) << " set of " << layout.name << " (" << layout.size()
             << " thrusters; failed: " << (set.failed.empty() ? "none" : IdList(layout, set.failed))
+            << (set.stuck_on.empty() ? "" : "; stuck on: " + IdList(layout, set.stuck_on))
             << "): the "
             << (set.kind == geom::PureKind::kTorque ? "torques with zero net force"
                                                     : "forces with zero torque")

@@ -18,6 +18,18 @@ inline std::string JoinIds(const std::vector<std::string>& ids) {
   return out;
 }
 
+// How a run's failures read in titles and text: ", failed {1,5}, stuck on {3}, degraded {4}"
+// (each part only when it has ids; empty without failures).
+inline std::string FailureSuffix(const std::vector<std::string>& off,
+                                 const std::vector<std::string>& stuck_on = {},
+                                 const std::vector<std::string>& degraded = {}) {
+  std::string out;
+  if (!off.empty()) out += ", failed {" + JoinIds(off) + "}";
+  if (!stuck_on.empty()) out += ", stuck on {" + JoinIds(stuck_on) + "}";
+  if (!degraded.empty()) out += ", degraded {" + JoinIds(degraded) + "}";
+  return out;
+}
+
 inline nlohmann::json Rows(const Eigen::MatrixXd& matrix) {
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < matrix.rows(); ++r) {
@@ -55,6 +67,16 @@ inline std::string IdList(const geom::Layout& layout, std::span<const int> indic
     out += (k ? "," : "") + layout.thrusters[indices[k]].id;
   }
   return out + "}";
+}
+
+// ", failed {1,8}, stuck on {3}" by layout indices (each part only when it has any): how a
+// figure's title names its failures.
+inline std::string FailureText(const geom::Layout& layout, std::span<const int> failed,
+                               std::span<const int> stuck_on = {}) {
+  std::string out;
+  if (!failed.empty()) out += ", failed " + IdList(layout, failed);
+  if (!stuck_on.empty()) out += ", stuck on " + IdList(layout, stuck_on);
+  return out;
 }
 
 }  // namespace thrustspace::cli

@@ -7,6 +7,7 @@
 
 #include "alloc/allocator.h"
 #include "cli/atomic_file.h"
+#include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/mesh_export.h"
 #include "cli/present/figures.h"
@@ -109,13 +110,12 @@ void AddRenderCommands(CLI::App& app) {
       const SelectedFailures selected = SelectFailures(layout, o->fail);
       const std::vector<int>& failed = selected.failed;
       CouplingSummary summary;
-      const std::string png =
-          CouplingFigurePng(selected.layout, kind, failed, *magnitude, view, w, h, summary);
-      nlohmann::json ids = nlohmann::json::array();
-      for (int i : failed) ids.push_back(layout.thrusters[i].id);
+      const std::string png = CouplingFigurePng(selected.layout, kind, failed, selected.stuck_on,
+                                                *magnitude, view, w, h, summary);
       Write(*o, layout, "render", png, w, h,
             {{"coupling", *o->coupling},
-             {"failed", ids},
+             {"failed", Ids(layout, failed)},
+             {"stuck_on", Ids(layout, selected.stuck_on)},
              {"magnitude", *magnitude},
              {"directions", summary.directions},
              {"free_directions", summary.free},
@@ -132,16 +132,16 @@ void AddRenderCommands(CLI::App& app) {
       options.kind = geom::parse_pure_kind(*o->pure, "--pure");
       const SelectedFailures selected = SelectFailures(layout, o->fail);
       options.failed = selected.failed;
+      options.stuck_on = selected.stuck_on;
       options.sphere_radius = ResolvePureSphere(o->sphere, layout, options.kind).radius;
       options.view = view;
       options.width_px = w;
       options.height_px = h;
-      nlohmann::json failed = nlohmann::json::array();
-      for (int i : options.failed) failed.push_back(layout.thrusters[i].id);
       const Figure3d figure = PureFigure(selected.layout, options);
       Write(*o, layout, "render", Renderer().png(figure.scene, view, w, h), w, h,
             {{"pure", *o->pure},
-             {"failed", failed},
+             {"failed", Ids(layout, options.failed)},
+             {"stuck_on", Ids(layout, options.stuck_on)},
              {"sphere_radius",
               options.sphere_radius ? nlohmann::json(*options.sphere_radius) : nlohmann::json()}},
             &figure);

@@ -306,21 +306,44 @@ struct ReportContext {
   int width = 0, height = 0;
   std::optional<double> sphere;  // torque space: --sphere, else the mission's
   std::string sphere_flag;       // " --sphere R" when it came from the flag, else ""
-  std::vector<int> failed;       // --fail, indices of `layout`
+  std::vector<int> failed;       // --fail, indices of `layout`: off
+  std::vector<int> stuck_on;     // --fail's stuck-on jets (indices of `layout`)
+  std::vector<int> degraded;     // --fail's degraded jets: their bounds already scaled in `layout`
   const ReportOptions& options;
-  bool all_met = true;  // every verdict stated (redundancy, reliability target, simulation)
-  // The layout the failure analyses run on: `layout` minus `failed`.
+  const geom::Layout& drawn;  // the layout as loaded (the simulations apply --fail themselves)
+  bool all_met = true;        // every verdict stated (redundancy, reliability target, simulation)
+  // The layout the failure analyses run on: `layout` minus `failed` (the stuck jets stay, held on).
   geom::Layout remaining = WithoutThrusters(layout, failed);
   int n = remaining.size();
+  std::vector<int> stuck_remaining = RemainingIndices(stuck_on);  // indices of `remaining`
   bool viewers = false;               // three.js found: 3-D figures are interactive too
   std::string viewer_skipped{};       // why not
   std::vector<std::string> scenes{};  // scene files written
   std::vector<Verdict> verdicts{};
   std::string report_worst_stuck{};  // the stuck-on event drawn, when one is
   bool o_sphere_given() const { return options.sphere.has_value(); }
+  // --fail as the simulations take it (their scenario's failures replaced), unset without it.
+  std::optional<std::string> FailFlag() const {
+    return options.fail.empty() ? std::nullopt : std::optional<std::string>(options.fail);
+  }
 
   // 3-D figures are drawn when either the PNG renderer (OSMesa) or the viewer (three.js) exists.
   bool draws_3d() const { return renderer || viewers; }
+
+  // Indices of `layout` as indices of `remaining` (by id).
+  std::vector<int> RemainingIndices(const std::vector<int>& layout_indices) const {
+    std::vector<int> out;
+    for (int i : layout_indices) out.push_back(remaining.index_of(layout.thrusters[i].id));
+    return out;
+  }
+  // The stuck-on jets as failure events of `layout` (for the figures).
+  std::vector<geom::FailureEvent> StuckEvents() const {
+    std::vector<geom::FailureEvent> out;
+    for (int i : stuck_on) {
+      out.push_back({geom::FailureEvent::Kind::kThruster, i, geom::FailureMode::kOn});
+    }
+    return out;
+  }
 
   // Indices of `remaining` as indices of `layout`, with --fail's thrusters added: what the
   // commands that take the whole layout are given.
@@ -335,14 +358,32 @@ struct ReportContext {
     return out;
   }
 
-  // "thrustspace COMMAND 'LAYOUT' --fail IDS --sphere R ARGS --out FILE": the figure alone.
+  // "thrustspace COMMAND 'LAYOUT' --fail EVENTS --sphere R ARGS --out FILE": the figure alone.
+  // EVENTS: --fail's, then the thrusters of `fail` it does not name (render-layout takes none).
   std::string Command(const std::string& command, const std::vector<int>& fail,
                       const std::string& args, const std::string& file) const {
-    std::string ids;
-    for (int i : fail) ids += (ids.empty() ? "" : ",") + layout.thrusters[i].id;
+    std::string events;
+    const auto listed = [](const std::vector<int>& list, int i) {
+      return std::find(list.begin(), list.end(), i) != list.end();
+    };
+    if (command != "render-layout") {
+      // --fail's events, less those of a thruster `fail` turns off (off wins over its mode).
+      for (const geom::FailureEvent& e :
+           geom::parse_failure_events(layout, options.fail, "--fail")) {
+        if (e.kind == geom::FailureEvent::Kind::kThruster && !listed(failed, e.index) &&
+            listed(fail, e.index)) {
+          continue;
+        }
+        events += (events.empty() ? "" : ",") + geom::event_name(layout, e);
+      }
+    }
+    for (int i : fail) {
+      if (listed(failed, i)) continue;
+      events += (events.empty() ? "" : ",") + layout.thrusters[i].id;
+    }
     const std::string size = options.size == kDefaultFigureSize ? "" : " --size " + options.size;
     return "thrustspace " + command + " '" + layout.source + "'" +
-           (ids.empty() ? "" : " --fail " + ids) + args + size + " --out " + file;
+           (events.empty() ? "" : " --fail " + events) + args + size + " --out " + file;
   }
 
   void add_figure(Section& section, const std::string& file, std::string bytes,
@@ -395,10 +436,20 @@ Section ReportContext::LayoutSection() {
       geom::algebraic_feasibility(layout, geom::Space::kTorque);
   Section info{"Layout", {}, {}, {}};
   info.paragraphs.push_back(layout.description.empty() ? "(no description)" : layout.description);
-  if (!failed.empty()) {
-    info.paragraphs.push_back("Failed for this whole report (--fail): " + IdList(layout, failed) +
-                              ". The failure analyses below are of the " + std::to_string(n) +
-                              " remaining thrusters; figures show the nominal sets as wireframes.");
+  if (!options.fail.empty()) {
+    std::string what = failed.empty() ? "" : "off " + IdList(layout, failed);
+    if (!stuck_on.empty())
+      what += std::string(what.empty() ? "" : ", ") + "stuck on " + IdList(layout, stuck_on);
+    if (!degraded.empty())
+      what += std::string(what.empty() ? "" : ", ") + "degraded " + IdList(layout, degraded);
+    info.paragraphs.push_back(
+        "Failure events for this whole report (--fail " + options.fail + "): " + what +
+        ". The failure analyses below are of the " + std::to_string(n) + " remaining thrusters" +
+        (stuck_on.empty() ? ""
+                          : ", the stuck jets firing at max thrust throughout (the sets shifted "
+                            "by their torque, the allocators given the demand minus it)") +
+        (degraded.empty() ? "" : ", the degraded jets at their degraded_fraction") +
+        "; figures show the nominal sets as wireframes.");
   }
   info.paragraphs.push_back(
       std::to_string(layout.size()) + " thrusters (" +
@@ -417,6 +468,8 @@ Section ReportContext::LayoutSection() {
       {"thrusters", layout.size()},
       {"ids", layout.ids()},
       {"failed", Ids(layout, failed)},
+      {"stuck_on", Ids(layout, stuck_on)},
+      {"degraded", Ids(layout, degraded)},
       {"rank", feasibility.rank},
       {"positively_spanning", feasibility.is_positively_spanning},
       {"torque_matrix", Rows(geom::effectiveness_matrix(layout, geom::Space::kTorque))}};
@@ -444,6 +497,11 @@ Section ReportContext::AuditSection() {
       layout.mission.redundancy_level.value_or(layout.mission.fault_tolerance.value_or(0));
   if (n > geom::kMaxFullEnumerationThrusters) {
     audit_options.max_failures = layout.mission.redundancy_level.value_or(2) + 1;
+  }
+  if (!stuck_on.empty()) {
+    // Jets stuck on: each subset by the exact path (geom/audit.h), up to one past the tolerance.
+    audit_options.stuck_on = stuck_remaining;
+    audit_options.max_failures = *audit_options.tolerate + 1;
   }
   const geom::AuditSummary audit = geom::audit(remaining, audit_options);
   Section audit_section{"Failures: redundancy, active states, minimal cut sets", {}, {}, {}};
@@ -495,7 +553,14 @@ Section ReportContext::AuditSection() {
                   : " (mission asks " + std::to_string(required_level) + ": NOT met)")
            : "") +
       "; " + std::to_string(audit.subsets_checked) + " failure subsets checked exactly; " +
-      std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets.");
+      std::to_string(audit.minimal_cut_sets.size()) + " minimal cut sets" +
+      (stuck_on.empty() ? ""
+                        : " (with " + IdList(layout, stuck_on) +
+                              " stuck on: failures of the other jets, up to " +
+                              std::to_string(*audit_options.max_failures) +
+                              "; active means the others still cancel the stuck torque with "
+                              "room to spare, and a level equal to that bound means at least)") +
+      ".");
   std::string cuts;
   for (std::size_t k = 0; k < audit.minimal_cut_sets.size() && k < 40; ++k) {
     cuts += (k ? " " : "") + IdList(remaining, audit.minimal_cut_sets[k]);
@@ -532,6 +597,7 @@ Section ReportContext::AuditSection() {
     AmsFigureOptions ams_options;
     ams_options.sphere_radius = sphere;
     ams_options.failed = failed;
+    ams_options.events = StuckEvents();
     ams_options.view = iso;
     ams_options.width_px = width;
     ams_options.height_px = height;
@@ -558,6 +624,19 @@ Section ReportContext::AuditSection() {
 std::vector<Section> ReportContext::FailureEventSections() {
   std::vector<Section> out;
   if (!remaining.has_failure_events() && remaining.modes.empty()) return out;
+  if (!stuck_on.empty()) {
+    Section skipped{"Failure events: jets off and stuck on, groups", {}, {}, {}};
+    const std::string why =
+        "the event audit counts events from the layout without any; with " +
+        IdList(layout, stuck_on) +
+        " stuck on for the whole report it is not run. Every combination that includes that "
+        "jet's stuck-on event is in: thrustspace audit '" +
+        layout.source + "' --max-failures K";
+    skipped.paragraphs.push_back("Skipped: " + why + ".");
+    report["failure_events"] = {{"skipped", why}};
+    out.push_back(std::move(skipped));
+    return out;
+  }
   Step("audit over failure events");
   const std::optional<int> asked = layout.mission.fault_tolerance;
   const int k_max = asked ? *asked + 1 : 2;
@@ -678,19 +757,14 @@ std::vector<Section> ReportContext::FailureEventSections() {
       figure.width_px = width;
       figure.height_px = height;
       const std::string name = geom::event_name(shown, stuck_event);
-      add_figure(
-          section, "ams-worst-stuck-on.png", AmsFigure(layout, figure).scene,
-          "The worst stuck-on jet, " + name +
-              ", without isolation: the others' set shifted "
-              "by its torque, against the required sphere (inscribed radius " +
-              Fixed(worst_stuck_radius, 4) + " N·m).",
-          "thrustspace render '" + layout.source + "' --fail " +
-              [&] {
-                std::string ids;
-                for (int i : failed) ids += layout.thrusters[i].id + ",";
-                return ids;
-              }() +
-              name + sphere_flag + " --out ams-worst-stuck-on.png");
+      add_figure(section, "ams-worst-stuck-on.png", AmsFigure(layout, figure).scene,
+                 "The worst stuck-on jet, " + name +
+                     ", without isolation: the others' set shifted "
+                     "by its torque, against the required sphere (inscribed radius " +
+                     Fixed(worst_stuck_radius, 4) + " N·m).",
+                 "thrustspace render '" + layout.source + "' --fail " +
+                     (this->options.fail.empty() ? "" : this->options.fail + ",") + name +
+                     sphere_flag + " --out ams-worst-stuck-on.png");
       report_worst_stuck = name;
     }
     out.push_back(std::move(section));
@@ -725,14 +799,18 @@ Section ReportContext::PureSection() {
         kind == geom::PureKind::kTorque ? options.sphere : std::nullopt;
     const RequiredSphere required = ResolvePureSphere(flag, layout, kind);
     const std::string flag_text = flag ? " --sphere " + Exact(*flag) : "";
-    const geom::PureSet nominal = geom::pure_set(layout, {kind, failed, required.radius});
+    geom::PureSetOptions set_options{kind, failed, required.radius};
+    set_options.stuck_on = stuck_on;
+    const geom::PureSet nominal = geom::pure_set(layout, set_options);
     json entry = PureSetJson(layout, nominal, required.source, false);
     std::vector<std::string> row{PureTitle(kind), PureSummary(nominal),
                                  required.radius
                                      ? Fixed(*required.radius) + " " + PureUnit(kind) +
                                            (*nominal.sphere_covered ? " covered" : " NOT covered")
                                      : "-"};
-    if (n <= geom::kMaxAuditThrusters && n <= 24) {
+    if (!stuck_on.empty()) {
+      row.insert(row.end(), {"not run (a jet stuck on: the pure audit models jets off)", "-", "-"});
+    } else if (n <= geom::kMaxAuditThrusters && n <= 24) {
       geom::PureAuditOptions audit;
       audit.kind = kind;
       audit.max_failures = std::min(tolerate, n);
@@ -760,6 +838,7 @@ Section ReportContext::PureSection() {
       PureFigureOptions figure;
       figure.kind = kind;
       figure.failed = failed;
+      figure.stuck_on = stuck_on;
       figure.sphere_radius = required.radius;
       figure.view = iso;
       figure.width_px = width;
@@ -775,7 +854,8 @@ Section ReportContext::PureSection() {
       if (required.radius) {
         CouplingSummary coupling;
         const render::Scene3d scene =
-            CouplingScene(layout, kind, failed, *required.radius, coupling, /*subdivisions=*/2);
+            CouplingScene(layout, kind, failed, stuck_on, *required.radius, coupling,
+                          /*subdivisions=*/2);
         const std::string name = std::string("coupling-") + geom::pure_kind_name(kind) + ".png";
         add_figure(
             section, name, scene,
@@ -801,6 +881,17 @@ Section ReportContext::ReliabilitySection() {
   // --- reliability ---
   Step("reliability");
   Section reliability_section{"Reliability", {}, {}, {}};
+  if (!stuck_on.empty()) {
+    const std::string why = "with " + IdList(layout, stuck_on) +
+                            " stuck on for the whole report, success means the other jets "
+                            "cancelling it, which the thruster-off reliability model does not "
+                            "describe (reliability over failure events treats a stuck-on jet "
+                            "with an isolating valve: reliability/README.md)";
+    reliability_section.paragraphs.push_back("Skipped: " + why + ".");
+    verdicts.push_back({"Reliability", std::nullopt, why, reliability_section.title, false});
+    report["reliability"] = {{"skipped", why}};
+    return reliability_section;
+  }
   try {
     const reliability::LayoutReliability r = reliability::layout_reliability(remaining, {});
     if (layout.mission.target_reliability &&
@@ -845,8 +936,8 @@ Section ReportContext::ReliabilitySection() {
 Section ReportContext::AllocatorSection(int samples) {
   // --- compare ---
   Step("allocators (" + std::to_string(samples) + " samples where a set is bracketed)");
-  const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, geom::Space::kTorque, failed, samples);
+  const alloc::AllocatorComparison comparison = alloc::compare_allocators(
+      layout, geom::Space::kTorque, failed, samples, std::nullopt, stuck_on);
   const geom::AttainableSet& ams = comparison.ams;
   const std::vector<alloc::AllocatorComparisonRow>& rows = comparison.rows;
   Section compare_section{"Allocators", {}, {}, {}};
@@ -875,6 +966,7 @@ Section ReportContext::AllocatorSection(int samples) {
     AmsFigureOptions reach_options;
     reach_options.sphere_radius = sphere;
     reach_options.failed = failed;
+    reach_options.events = StuckEvents();
     reach_options.view = iso;
     reach_options.width_px = width;
     reach_options.height_px = height;
@@ -899,27 +991,28 @@ Section ReportContext::SimulationSection() {
   // --- simulate ---
   Section sim_section{"Closed-loop manoeuvre (paper 1)", {}, {}, {}};
   const bool from_file = !options.scenario.empty() && !IsSixDofScenarioFile(options.scenario);
-  if (layout.spacecraft.inertia_kgm2) {
+  if (drawn.spacecraft.inertia_kgm2) {
     Step("simulation");
     try {
       alloc::sim::Scenario scenario = from_file
                                           ? alloc::sim::scenario_from_json_file(options.scenario)
                                           : alloc::sim::Scenario{};
-      if (!failed.empty()) OverrideFailedIds(layout, options.fail, scenario.failed_ids);
+      OverrideFailures(drawn, FailFlag(), scenario.failed_ids, scenario.stuck_on_ids,
+                       scenario.degraded_ids);
       alloc::sim::check_scenario(scenario, ScenarioSource(from_file ? options.scenario : ""));
-      const alloc::sim::SimulationResult r = alloc::sim::simulate(layout, scenario);
+      const alloc::sim::SimulationResult r = alloc::sim::simulate(drawn, scenario);
       if (!r.passed) all_met = false;
       verdicts.push_back({"Closed loop (attitude)", r.passed, r.reason, sim_section.title});
       sim_section.paragraphs.push_back(
           std::string(from_file ? "Scenario " + options.scenario : "The default scenario") + ": " +
           r.allocator + " + " + r.modulator +
-          (scenario.failed_ids.empty() ? "" : ", failed {" + JoinIds(scenario.failed_ids) + "}") +
-          ": verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
+          FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids) + ": verdict " +
+          (r.passed ? "PASS" : "FAIL") + " - " + r.reason + ". Propellant " +
           Fixed(r.propellant_kg) + " kg, total impulse " + Fixed(r.total_impulse_Ns) +
           " N·s; propulsion mass estimate " + Fixed(r.mass.total_kg, 4) +
           " kg. Alone: " + "thrustspace simulate '" + layout.source + "'" +
           (from_file ? " --scenario '" + options.scenario + "'" : "") +
-          (failed.empty() ? "" : " --fail " + options.fail) + " --out DIR");
+          (options.fail.empty() ? "" : " --fail " + options.fail) + " --out DIR");
       for (auto& [name, bytes] : SimulationPngs(r, scenario)) {
         add_figure(sim_section, "simulation-" + name, std::move(bytes),
                    "Simulation: " + name.substr(0, name.size() - 4));
@@ -950,10 +1043,11 @@ Section ReportContext::SixDofSection() {
   alloc::sim::SixDofScenario scenario =
       from_file ? alloc::sim::six_dof_scenario_from_json_file(options.scenario)
                 : alloc::sim::SixDofScenario{};
-  if (!failed.empty()) OverrideFailedIds(layout, options.fail, scenario.failed_ids);
+  OverrideFailures(drawn, FailFlag(), scenario.failed_ids, scenario.stuck_on_ids,
+                   scenario.degraded_ids);
   try {
     alloc::sim::check_six_dof_scenario(scenario, ScenarioSource(from_file ? options.scenario : ""));
-    alloc::sim::six_dof_policy_problems(layout, scenario);  // not SPHERES-type: InputError
+    alloc::sim::six_dof_policy_problems(drawn, scenario);  // not SPHERES-type: InputError
   } catch (const geom::InputError&) {
     if (from_file) throw;
     return section;  // not a layout for paper 2's controller: no section
@@ -963,7 +1057,7 @@ Section ReportContext::SixDofSection() {
   alloc::sim::SixDofOptions six;
   six.policy_cache_dir =
       options.policy_cache ? *options.policy_cache : alloc::sim::default_policy_cache_dir();
-  const alloc::sim::SixDofResult r = alloc::sim::simulate_six_dof(layout, scenario, six);
+  const alloc::sim::SixDofResult r = alloc::sim::simulate_six_dof(drawn, scenario, six);
   if (!r.passed) all_met = false;
   verdicts.push_back({"Closed loop (6-DOF)", r.passed, r.reason, section.title});
   std::string policies;
@@ -972,14 +1066,14 @@ Section ReportContext::SixDofSection() {
   }
   section.paragraphs.push_back(
       std::string(from_file ? "Scenario " + options.scenario : "Paper 2's scenario") + " (" +
-      r.scenario + (r.failed_ids.empty() ? "" : ", failed {" + JoinIds(r.failed_ids) + "}") +
-      "), " + Fixed(r.duration_s) + " s: verdict " + (r.passed ? "PASS" : "FAIL") + " - " +
-      r.reason + ". Total impulse " + Fixed(r.total_impulse_Ns, 4) + " N·s" +
+      r.scenario + FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids) + "), " +
+      Fixed(r.duration_s) + " s: verdict " + (r.passed ? "PASS" : "FAIL") + " - " + r.reason +
+      ". Total impulse " + Fixed(r.total_impulse_Ns, 4) + " N·s" +
       (r.settling_time_s ? "; settled at " + Fixed(*r.settling_time_s, 4) + " s" : "") +
       " (paper 2 Table 4, nominal: 238.5 s, 2.03 N·s). DP policies: " + policies +
       ". Alone: thrustspace simulate-6dof '" + layout.source + "'" +
       (from_file ? " --scenario '" + options.scenario + "'" : "") +
-      (failed.empty() ? "" : " --fail " + options.fail) + " --out DIR");
+      (options.fail.empty() ? "" : " --fail " + options.fail) + " --out DIR");
   section.table.push_back({"channel", "band", "settled at [s]", "final error"});
   for (const alloc::sim::ChannelSettling& c : r.channels) {
     const bool angle = c.name.rfind("theta", 0) == 0;
@@ -1009,11 +1103,16 @@ Section ReportContext::WrenchSection() {
   geom::AttainableSetOptions set_options;
   set_options.space = geom::Space::kWrench;
   set_options.failed = failed;
+  set_options.stuck_on = stuck_on;
   const geom::AttainableSet set = geom::attainable_set(layout, set_options);
   const std::optional<long long> vertices = geom::vertex_count(set);
   geom::AuditOptions audit_options;
   audit_options.space = geom::Space::kWrench;
   if (n > geom::kMaxFullEnumerationThrusters) audit_options.max_failures = 3;
+  if (!stuck_on.empty()) {
+    audit_options.stuck_on = stuck_remaining;
+    audit_options.max_failures = 2;  // the exact path per subset (6-D)
+  }
   const geom::AuditSummary audit = geom::audit(remaining, audit_options);
   section.paragraphs.push_back(
       "The exact 6-D attainable wrench set (force rows scaled by 1 m, so that force and torque "
@@ -1028,9 +1127,9 @@ Section ReportContext::WrenchSection() {
       std::to_string(audit.subsets_checked) +
       " failure subsets checked exactly). Alone: "
       "thrustspace ams '" +
-      layout.source + "' --space wrench" + (failed.empty() ? "" : " --fail " + options.fail));
-  const alloc::AllocatorComparison comparison =
-      alloc::compare_allocators(layout, geom::Space::kWrench, failed, options.samples);
+      layout.source + "' --space wrench" + (options.fail.empty() ? "" : " --fail " + options.fail));
+  const alloc::AllocatorComparison comparison = alloc::compare_allocators(
+      layout, geom::Space::kWrench, failed, options.samples, std::nullopt, stuck_on);
   section.table.push_back({"allocator", "volume ratio", "inscribed radius", "method"});
   for (const alloc::AllocatorComparisonRow& row : comparison.rows) {
     if (!row.reach) {
@@ -1054,9 +1153,12 @@ Section ReportContext::WrenchSection() {
 
 int RunReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const geom::Layout layout = o.layout.Load();
+  const geom::Layout drawn = o.layout.Load();
   const auto [width, height] = ParseSize(o.size, "--size");
-  const std::vector<int> failed = FailedThrusters(layout, o.fail);
+  // --fail takes every failure event: the degraded bounds scaled, the stuck jets held on.
+  const SelectedFailures selected = SelectFailures(drawn, o.fail);
+  const geom::Layout& layout = selected.layout;
+  const std::vector<int>& failed = selected.failed;
   if (!o.scenario.empty() && !std::filesystem::is_regular_file(o.scenario)) {
     throw geom::InputError("--scenario", "", "a scenario file", "\"" + o.scenario + "\"");
   }
@@ -1077,7 +1179,10 @@ int RunReport(const ReportOptions& o) {
                   ResolveSphere(o.sphere, layout, geom::Space::kTorque).radius,
                   o.sphere ? " --sphere " + Exact(*o.sphere) : "",
                   failed,
-                  o};
+                  selected.stuck_on,
+                  selected.degraded,
+                  o,
+                  drawn};
   std::string three_js, orbit_controls_js;
   c.viewers = render::read_three_js(three_js, orbit_controls_js, c.viewer_skipped);
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
@@ -1105,6 +1210,8 @@ int RunReport(const ReportOptions& o) {
   }
   report["summary"] = summary;
   report["options"] = {{"failed", Ids(layout, failed)},
+                       {"stuck_on", Ids(layout, selected.stuck_on)},
+                       {"degraded", Ids(layout, selected.degraded)},
                        {"sphere_radius", Optional(c.sphere)},
                        {"scenario", o.scenario.empty() ? json(nullptr) : json(o.scenario)}};
 

@@ -10,51 +10,25 @@ namespace thrustspace::cli {
 void AddFailOption(CLI::App* command, std::string& fail, const std::string& effect) {
   command->add_option(
       "--fail", fail,
-      "failed thrusters by id, comma-separated (e.g. 1,8; group:GID for a failure group)" +
+      "failure events, comma-separated: ID or ID:off, ID:on (stuck on), ID:degraded, "
+      "group:GID (e.g. 1,8 or 3:on,group:M2)" +
           (effect.empty() ? std::string() : "; " + effect));
 }
 
 void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect) {
   command->add_option(
       "--fail", fail,
-      "failed thrusters by id, comma-separated (e.g. 1,8; group:GID for a failure group); " +
+      "failure events, comma-separated: ID or ID:off, ID:on (stuck on), ID:degraded, "
+      "group:GID (e.g. 1,8 or 3:on,group:M2); " +
           effect);
-}
-
-namespace {
-
-// The events of `text`, refusing those the command does not model.
-std::vector<geom::FailureEvent> CheckedEvents(const geom::Layout& layout, const std::string& text,
-                                              const std::string& flag, bool degraded) {
-  const std::vector<geom::FailureEvent> events = geom::parse_failure_events(layout, text, flag);
-  for (const geom::FailureEvent& e : events) {
-    if (e.kind != geom::FailureEvent::Kind::kThruster || e.mode == geom::FailureMode::kOff) {
-      continue;
-    }
-    if (degraded && e.mode == geom::FailureMode::kDegraded) continue;
-    throw geom::InputError(
-        flag, "",
-        std::string("thrusters off (ID, ID:off)") + (degraded ? ", degraded (ID:degraded)" : "") +
-            " and group events (group:GID) here; stuck-on" + (degraded ? "" : " and degraded") +
-            " thrusters are analysed by ams, render, alloc, redundancy and "
-            "audit",
-        "\"" + geom::event_name(layout, e) + "\"");
-  }
-  return events;
-}
-
-}  // namespace
-
-std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
-                                 const std::string& flag) {
-  return geom::failure_effect(layout, CheckedEvents(layout, text, flag, false)).failed;
 }
 
 SelectedFailures SelectFailures(const geom::Layout& layout, const std::string& text,
                                 const std::string& flag) {
   const geom::FailureEffect effect =
-      geom::failure_effect(layout, CheckedEvents(layout, text, flag, true));
-  return {geom::degraded_layout(layout, effect.degraded), effect.failed};
+      geom::failure_effect(layout, geom::parse_failure_events(layout, text, flag));
+  return {geom::degraded_layout(layout, effect.degraded), effect.failed, effect.stuck_on,
+          effect.degraded};
 }
 
 void AddSpaceOption(CLI::App* command, std::string& space, bool three_d) {

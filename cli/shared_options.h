@@ -20,17 +20,13 @@ void AddFailOption(CLI::App* command, std::string& fail, const std::string& effe
 // The same, for a command where no --fail differs from --fail "" (it overrides a scenario's list).
 void AddFailOption(CLI::App* command, std::optional<std::string>& fail, const std::string& effect);
 
-// The thrusters --fail names, for a command that models thrusters that stop: "ID", "ID:off" and
-// "group:GID" (every member). Stuck-on and degraded events are refused, naming the commands that
-// take them (ams, render, alloc, redundancy, audit). Throws geom::InputError naming `flag`.
-std::vector<int> FailedThrusters(const geom::Layout& layout, const std::string& text,
-                                 const std::string& flag = "--fail");
-
-// The same for a command that also models degraded thrusters: the layout with their bounds
-// scaled (geom::degraded_layout) and the thrusters off. Stuck-on events are refused as above.
+// Every failure event --fail names (geom::failure_effect): the layout with the degraded
+// thrusters' bounds scaled (geom::degraded_layout), the thrusters off and those stuck on.
 struct SelectedFailures {
   geom::Layout layout;
   std::vector<int> failed;
+  std::vector<int> stuck_on;
+  std::vector<int> degraded;  // already scaled in `layout`
 };
 SelectedFailures SelectFailures(const geom::Layout& layout, const std::string& text,
                                 const std::string& flag = "--fail");

@@ -84,6 +84,8 @@ nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r,
           {"allocator", r.allocator},
           {"modulator", r.modulator},
           {"failed", r.failed_ids},
+          {"stuck_on", r.stuck_on_ids},
+          {"degraded", r.degraded_ids},
           {"failure_time_s", r.failure_time_s},
           {"duration_s", r.duration_s},
           {"step_s", r.step_s},
@@ -119,7 +121,8 @@ int RunSimulate(const SimulateOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::Scenario scenario =
       o.scenario.empty() ? sim::Scenario{} : sim::scenario_from_json_file(o.scenario);
-  OverrideFailedIds(layout, o.fail, scenario.failed_ids);
+  OverrideFailures(layout, o.fail, scenario.failed_ids, scenario.stuck_on_ids,
+                   scenario.degraded_ids);
   if (o.fail_at) scenario.failure_time_s = *o.fail_at;
   if (o.allocator) scenario.allocator = *o.allocator;
   if (o.duration) scenario.duration_s = *o.duration;
@@ -140,10 +143,9 @@ int RunSimulate(const SimulateOptions& o) {
                         sim::scenario_to_json(scenario)};
   const json summary = SimulationSummaryJson(r, SimulationPaths(o.out, files));
   if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
-  const std::string failed = JoinIds(r.failed_ids);
   std::printf("simulate %s: %s + %s, %.1f s at %.3g s steps%s\n", r.layout.c_str(),
               r.allocator.c_str(), r.modulator.c_str(), r.duration_s, r.step_s,
-              failed.empty() ? "" : (", failed {" + failed + "}").c_str());
+              FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids).c_str());
   std::printf("  verdict:          %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
   if (r.settling_time_s) std::printf("  settling time:    %.2f s\n", *r.settling_time_s);
   std::printf("  final error:      %.4g deg (max %.4g deg)\n", r.final_error_deg, r.max_error_deg);

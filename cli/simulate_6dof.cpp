@@ -36,12 +36,7 @@ struct Simulate6DofOptions {
 
 std::string Title(const sim::SixDofResult& r, const std::string& what) {
   std::string title = what + " - " + r.layout + ", " + r.scenario;
-  if (!r.failed_ids.empty()) {
-    title += ", failed {";
-    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
-    title += "}";
-  }
-  return title;
+  return title + FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids);
 }
 
 render::Series Component(const std::string& name, const std::vector<double>& t,
@@ -55,7 +50,8 @@ int Run(const Simulate6DofOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::SixDofScenario scenario =
       o.scenario.empty() ? sim::SixDofScenario{} : sim::six_dof_scenario_from_json_file(o.scenario);
-  OverrideFailedIds(layout, o.fail, scenario.failed_ids);
+  OverrideFailures(layout, o.fail, scenario.failed_ids, scenario.stuck_on_ids,
+                   scenario.degraded_ids);
   if (o.duration) scenario.duration_s = *o.duration;
   sim::check_six_dof_scenario(scenario, ScenarioSource(o.scenario));
   sim::six_dof_policy_problems(layout, scenario);  // clear errors before any work or output
@@ -81,10 +77,10 @@ int Run(const Simulate6DofOptions& o) {
   const SimulationFiles files{SixDofCsv(r), SixDofPngs(r), sim::six_dof_scenario_to_json(scenario)};
   const json summary = SixDofSummaryJson(r, SimulationPaths(o.out, files));
   if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
-  const std::string failed = JoinIds(r.failed_ids);
-  const bool nominal = failed.empty();
+  const std::string failures = FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids);
+  const bool nominal = failures.empty();
   std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(),
-              r.duration_s, nominal ? "" : (", failed {" + failed + "}").c_str());
+              r.duration_s, failures.c_str());
   std::printf("  verdict:            %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
   if (r.settling_time_s) {
     std::printf("  settling time:      %.1f s%s\n", *r.settling_time_s,
@@ -171,6 +167,8 @@ json SixDofSummaryJson(const sim::SixDofResult& r, const std::vector<std::string
   return {{"layout", r.layout},
           {"scenario", r.scenario},
           {"failed", r.failed_ids},
+          {"stuck_on", r.stuck_on_ids},
+          {"degraded", r.degraded_ids},
           {"duration_s", r.duration_s},
           {"verdict", r.passed ? "pass" : "fail"},
           {"reason", r.reason},

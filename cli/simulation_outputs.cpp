@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli/shared_options.h"
+#include "geom/failure_events.h"
 
 namespace thrustspace::cli {
 
@@ -10,13 +11,20 @@ std::string ScenarioSource(const std::string& scenario_path) {
   return scenario_path.empty() ? "flags" : scenario_path;
 }
 
-void OverrideFailedIds(const geom::Layout& layout, const std::optional<std::string>& fail,
-                       std::vector<std::string>& failed_ids) {
+void OverrideFailures(const geom::Layout& layout, const std::optional<std::string>& fail,
+                      std::vector<std::string>& failed_ids, std::vector<std::string>& stuck_on_ids,
+                      std::vector<std::string>& degraded_ids) {
   if (!fail) return;
-  failed_ids.clear();
-  for (int i : FailedThrusters(layout, *fail)) {
-    failed_ids.push_back(layout.thrusters[i].id);
-  }
+  const geom::FailureEffect effect =
+      geom::failure_effect(layout, geom::parse_failure_events(layout, *fail, "--fail"));
+  const auto ids = [&](const std::vector<int>& indices) {
+    std::vector<std::string> out;
+    for (int i : indices) out.push_back(layout.thrusters[i].id);
+    return out;
+  };
+  failed_ids = ids(effect.failed);
+  stuck_on_ids = ids(effect.stuck_on);
+  degraded_ids = ids(effect.degraded);
 }
 
 std::vector<std::string> SimulationPaths(const std::string& out, const SimulationFiles& files) {

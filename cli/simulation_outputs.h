@@ -18,9 +18,11 @@ namespace thrustspace::cli {
 // The name range errors of a scenario are reported under: the file, or "flags".
 std::string ScenarioSource(const std::string& scenario_path);
 
-// With --fail given, the scenario's failed ids become those thrusters.
-void OverrideFailedIds(const geom::Layout& layout, const std::optional<std::string>& fail,
-                       std::vector<std::string>& failed_ids);
+// With --fail given (failure events: ID, ID:off, ID:on, ID:degraded, group:GID), the scenario's
+// failed, stuck-on and degraded ids become those of the events (geom::failure_effect).
+void OverrideFailures(const geom::Layout& layout, const std::optional<std::string>& fail,
+                      std::vector<std::string>& failed_ids, std::vector<std::string>& stuck_on_ids,
+                      std::vector<std::string>& degraded_ids);
 
 struct SimulationFiles {
   std::string csv;                                        // simulation.csv

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -697,12 +699,15 @@ SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& optio
   set.force_scale_m = options.force_scale_m;
   set.sphere_radius = options.sphere_radius;
   set.failed = mask_indices(failed, layout.size());
+  set.stuck_on = options.stuck_on;
   const AttainableSet ams = attainable_set(layout, set);
-  const Redundancy red = redundancy(layout, options.space, set.failed);
+  std::vector<int> uncommanded = set.failed;
+  uncommanded.insert(uncommanded.end(), options.stuck_on.begin(), options.stuck_on.end());
+  const Redundancy red = redundancy(layout, options.space, uncommanded);
   SubsetRecord r;
   r.failed = failed;
   r.failures = std::popcount(failed);
-  r.active = red.positively_spanning;
+  r.active = options.stuck_on.empty() ? red.positively_spanning : ams.origin_interior;
   r.redundancy_level = red.level;
   r.ams_volume = ams.volume;
   r.inscribed_radius = ams.inscribed_radius;
@@ -729,7 +734,130 @@ std::string compare_records(const SubsetRecord& fast, const SubsetRecord& exact,
   return out.str();
 }
 
+namespace {
+
+// The audit with jets stuck on: every subset (not touching them) by the exact per-subset path.
+AuditSummary StuckAudit(const Layout& layout, const AuditOptions& options) {
+  const int n = layout.size();
+  uint64_t stuck = 0;
+  for (int i : options.stuck_on) {
+    require(i >= 0 && i < n, layout.source, "AuditOptions::stuck_on", "thruster indices", i);
+    stuck |= uint64_t{1} << i;
+  }
+  const int controlled = n - std::popcount(stuck);
+  const int bound = std::min(options.max_failures.value_or(controlled), controlled);
+  require(audit_work_estimate(controlled, bound).subsets <= double(kMaxStuckAuditSubsets),
+          layout.source, "AuditOptions::max_failures",
+          "at most " + std::to_string(kMaxStuckAuditSubsets) +
+              " subsets with jets stuck on (each takes the exact path): fewer failures",
+          bound);
+  // Subsets of the commanded thrusters, by size then lexicographically, as bits of the layout.
+  std::vector<int> commanded;
+  for (int i = 0; i < n; ++i) {
+    if (!((stuck >> i) & 1)) commanded.push_back(i);
+  }
+  std::vector<uint64_t> masks;
+  for (uint64_t compact : LimitedSubsets(controlled, bound)) {
+    uint64_t mask = 0;
+    for (int j : mask_indices(compact, controlled)) mask |= uint64_t{1} << commanded[j];
+    masks.push_back(mask);
+  }
+  std::vector<SubsetRecord> records(masks.size());
+  const int threads =
+      std::max(1, std::min<int>(static_cast<int>(masks.size()),
+                                options.threads > 0
+                                    ? options.threads
+                                    : static_cast<int>(std::thread::hardware_concurrency())));
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&] {
+      for (std::size_t k; (k = next.fetch_add(1)) < masks.size();) {
+        if (options.cancel && options.cancel->load()) return;
+        records[k] = exact_subset_record(layout, options, masks[k]);
+      }
+    });
+  }
+  for (std::thread& w : workers) w.join();
+
+  AuditSummary summary;
+  summary.thrusters = n;
+  summary.active_states_by_failures.assign(bound + 1, 0);
+  summary.subsets_by_failures.assign(bound + 1, 0);
+  summary.smallest_volume_by_failures.assign(bound + 1, HUGE_VAL);
+  std::vector<uint64_t> covered(bound + 1, 0);
+  std::vector<bool> has_worst(bound + 1, false);
+  std::vector<WorstRadius> worst(bound + 1);
+  std::set<uint64_t> inactive;
+  for (const SubsetRecord& r : records) {
+    const int f = r.failures;
+    ++summary.subsets_by_failures[f];
+    if (r.active) ++summary.active_states_by_failures[f];
+    if (!r.active) inactive.insert(r.failed);
+    if (r.covered && *r.covered) ++covered[f];
+    summary.smallest_volume_by_failures[f] =
+        std::min(summary.smallest_volume_by_failures[f], r.ams_volume);
+    if (!has_worst[f] || r.inscribed_radius < worst[f].inscribed_radius) {
+      worst[f] = {f, r.inscribed_radius, r.failed};
+      has_worst[f] = true;
+    }
+  }
+  if (options.cancel && options.cancel->load()) summary.cancelled = true;
+  for (uint64_t c : summary.subsets_by_failures) summary.subsets_checked += c;
+  for (int f = 0; f <= bound; ++f) {
+    if (has_worst[f]) summary.worst_inscribed_radius_by_failures.push_back(worst[f]);
+  }
+  if (options.sphere_radius) summary.covered_states_by_failures = covered;
+  // Activity is monotone: a subset is a minimal cut set when no subset one smaller is one.
+  summary.redundancy_level = bound;
+  for (uint64_t mask : inactive) {
+    bool minimal = true;
+    for (uint64_t rest = mask; rest && minimal; rest &= rest - 1) {
+      minimal = inactive.count(mask & ~(rest & -rest)) == 0;
+    }
+    if (!minimal) continue;
+    summary.minimal_cut_sets.push_back(mask_indices(mask, n));
+    summary.redundancy_level =
+        std::min(summary.redundancy_level, static_cast<int>(std::popcount(mask)) - 1);
+  }
+  std::sort(summary.minimal_cut_sets.begin(), summary.minimal_cut_sets.end(),
+            [](const std::vector<int>& a, const std::vector<int>& b) {
+              return a.size() != b.size() ? a.size() < b.size() : a < b;
+            });
+  summary.tolerate = options.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
+  if (options.sphere_radius && !summary.cancelled) {
+    // At a common max thrust T every set (the stuck jets' shift too) scales by T: the sphere over
+    // the least exact radius at unit thrust, over the subsets of at most `tolerate` failures.
+    const Layout unit = unit_thrust_layout(layout);
+    mpq_class best = -1;
+    for (uint64_t mask : masks) {
+      if (std::popcount(mask) > summary.tolerate) continue;
+      AttainableSetOptions set;
+      set.space = options.space;
+      set.force_scale_m = options.force_scale_m;
+      set.failed = mask_indices(mask, n);
+      set.stuck_on = options.stuck_on;
+      const mpq_class q = internal::exact_attainable_set(unit, set).inscribed_radius_squared;
+      if (sgn(best) < 0 || q < best) best = q;
+    }
+    if (sgn(best) > 0) {
+      summary.required_thrust_N = *options.sphere_radius / std::sqrt(internal::to_double(best));
+    }
+  }
+  if (options.on_records) options.on_records(records);
+  if (options.on_progress) options.on_progress(records.size(), records.size());
+  return summary;
+}
+
+}  // namespace
+
 AuditSummary audit(const Layout& layout, const AuditOptions& options) {
+  if (!options.stuck_on.empty()) {
+    require(layout.size() <= kMaxAuditThrusters, layout.source, "thrusters",
+            "at most " + std::to_string(kMaxAuditThrusters) + " thrusters for an audit",
+            layout.size());
+    return StuckAudit(layout, options);
+  }
   CheckAuditable(layout, options);
   const int n = layout.size();
   const Auditor auditor(layout, options);

@@ -36,7 +36,16 @@ struct AuditOptions {
   std::function<void(uint64_t, uint64_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;  // set to stop early; the summary says so
   bool allow_long_runs = false;  // run even when the estimate exceeds kMaxAuditEstimate_s
+  // Thruster indices stuck open at max_thrust_N throughout: never in a failure subset; each
+  // subset's set is the others' shifted by their wrench (AttainableSetOptions::stuck_on). Such an
+  // audit takes the exact per-subset path (exact_subset_record) and at most
+  // kMaxStuckAuditSubsets subsets; `active` is then the origin strictly inside the shifted set
+  // (failures only shrink it, so activity stays monotone), the redundancy level and minimal cut
+  // sets are of that activity over the subsets checked (a level equal to the largest size
+  // checked means "at least").
+  std::vector<int> stuck_on;
 };
+inline constexpr uint64_t kMaxStuckAuditSubsets = 50000;
 
 // How many subsets an audit visits and about how long that takes (one core).
 struct AuditWork {
@@ -91,7 +100,9 @@ struct AuditSummary {
 // kMaxFullEnumerationThrusters, or bad options.
 AuditSummary audit(const Layout& layout, const AuditOptions& options);
 
-// The exact per-subset path: the exact attainable set and redundancy of the remainder.
+// The exact per-subset path: the exact attainable set and redundancy of the remainder (with
+// options.stuck_on: the shifted set; `active` its origin strictly inside, the redundancy level
+// that of the thrusters still commanded).
 SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& options,
                                  uint64_t failed);
 

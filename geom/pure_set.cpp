@@ -282,11 +282,19 @@ void ByProjection(const Layout& layout, const PureSetOptions& options, PureSet& 
       zero[static_cast<std::size_t>(r) * n + j] = mpq_class(w(other + r, j).mpq());
     }
   }
+  const auto listed = [](const std::vector<int>& list, int j) {
+    return std::find(list.begin(), list.end(), j) != list.end();
+  };
   for (int j = 0; j < n; ++j) {
-    const bool failed =
-        std::find(options.failed.begin(), options.failed.end(), j) != options.failed.end();
-    lower[j] = failed ? 0.0 : layout.thrusters[j].min_thrust_N;
-    upper[j] = failed ? 0.0 : layout.thrusters[j].max_thrust_N;
+    const Thruster& t = layout.thrusters[j];
+    if (listed(options.failed, j)) {
+      lower[j] = upper[j] = 0.0;
+    } else if (listed(options.stuck_on, j)) {
+      lower[j] = upper[j] = t.max_thrust_N;  // held open
+    } else {
+      lower[j] = t.min_thrust_N;
+      upper[j] = t.max_thrust_N;
+    }
   }
   const auto support = [&](const RationalPoint& c) {
     return internal::slice_support_point(keep, zero, target, lower, upper, c);
@@ -430,12 +438,15 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options) {
   AttainableSetOptions wrench;
   wrench.space = Space::kWrench;
   wrench.failed = options.failed;
+  wrench.stuck_on = options.stuck_on;
   wrench.vertices = false;
   const internal::ExactAttainableSet w = internal::exact_attainable_set(layout, wrench);
   PureSet out;
   out.kind = options.kind;
   out.failed = options.failed;
   std::sort(out.failed.begin(), out.failed.end());
+  out.stuck_on = options.stuck_on;
+  std::sort(out.stuck_on.begin(), out.stuck_on.end());
   out.wrench_rank = w.dimension;
   out.sphere_radius = options.sphere_radius;
   if (options.method == PureMethod::kFacets) {
@@ -481,10 +492,18 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
   CheckSphere(layout, options);
   const internal::RationalMatrix all = internal::exact_effectiveness(layout, Space::kWrench);
   std::vector<int> live;
+  std::vector<mpq_class> stuck(6);  // s: the stuck-on jets' wrench
   for (int j = 0; j < all.cols; ++j) {
-    if (std::find(options.failed.begin(), options.failed.end(), j) == options.failed.end()) {
-      live.push_back(j);
+    const auto listed = [j](const std::vector<int>& list) {
+      return std::find(list.begin(), list.end(), j) != list.end();
+    };
+    if (listed(options.failed)) continue;
+    if (listed(options.stuck_on)) {
+      const mpq_class max(layout.thrusters[j].max_thrust_N);
+      for (int r = 0; r < 6; ++r) stuck[r] += mpq_class(all(r, j).mpq()) * max;
+      continue;
     }
+    live.push_back(j);
   }
   const int n = static_cast<int>(live.size());
   std::vector<std::vector<mpq_class>> b(6, std::vector<mpq_class>(n));
@@ -525,6 +544,8 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
   out.kind = options.kind;
   out.failed = options.failed;
   std::sort(out.failed.begin(), out.failed.end());
+  out.stuck_on = options.stuck_on;
+  std::sort(out.stuck_on.begin(), out.stuck_on.end());
   out.wrench_rank = rank;
   out.method = PureMethod::kFacets;
   out.sphere_radius = options.sphere_radius;
@@ -534,8 +555,14 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options) {
     for (int k = 0; k < 3; ++k) {
       for (int r = 0; r < 6; ++r) a[k] += b[r][i] * m[r][6 + first + k];
     }
+    // u_i = a . x - c_i with c = B+ s: the bounds of a . x shift by c_i.
+    mpq_class c = 0;
+    for (int r = 0; r < 6; ++r) {
+      if (sgn(stuck[r]) == 0) continue;
+      for (int q = 0; q < 6; ++q) c += b[q][i] * m[q][6 + r] * stuck[r];
+    }
     const Thruster& t = layout.thrusters[live[i]];
-    const mpq_class low(t.min_thrust_N), high(t.max_thrust_N);
+    const mpq_class low = mpq_class(t.min_thrust_N) + c, high = mpq_class(t.max_thrust_N) + c;
     if (IsZero(a)) {
       if (sgn(low) > 0 || sgn(high) < 0) {  // u_i = 0 for every pure demand, outside its bounds
         MarkEmpty(out);
@@ -619,12 +646,14 @@ double FlatDistanceFromOrigin(const PureSet& p) {
 
 std::vector<double> least_parasitic(const Layout& layout, PureKind kind,
                                     const std::vector<int>& failed, double magnitude,
-                                    const std::vector<Eigen::Vector3d>& directions) {
+                                    const std::vector<Eigen::Vector3d>& directions,
+                                    const std::vector<int>& stuck_on) {
   require(std::isfinite(magnitude) && magnitude > 0.0, layout.source, "least_parasitic(magnitude)",
           "a magnitude > 0", magnitude);
   AttainableSetOptions wrench;
   wrench.space = Space::kWrench;
   wrench.failed = failed;
+  wrench.stuck_on = stuck_on;
   wrench.vertices = false;
   const internal::ExactAttainableSet w = internal::exact_attainable_set(layout, wrench);
   if (w.dimension < 6) {
@@ -632,6 +661,7 @@ std::vector<double> least_parasitic(const Layout& layout, PureKind kind,
     PureSetOptions other;
     other.kind = kind == PureKind::kTorque ? PureKind::kForce : PureKind::kTorque;
     other.failed = failed;
+    other.stuck_on = stuck_on;
     std::vector<double> out;
     for (const Eigen::Vector3d& d : directions) {
       const Eigen::Vector3d target = magnitude * d;

@@ -35,6 +35,10 @@ struct PureSetOptions {
   std::vector<int> failed = {};                        // thruster indices that produce no thrust
   std::optional<double> sphere_radius = std::nullopt;  // [N·m or N] required sphere to test, > 0
   PureMethod method = PureMethod::kAuto;
+  // Thruster indices stuck open at max_thrust_N (not in `failed`): W is the others' zonotope
+  // shifted by their wrench, so the slice is of the shifted set (what is reachable with zero net
+  // force, the stuck jets firing).
+  std::vector<int> stuck_on = {};
 };
 
 // What the slice is.
@@ -47,7 +51,8 @@ const char* pure_status_name(PureStatus status);  // "full", "flat", "empty"
 
 struct PureSet {
   PureKind kind = PureKind::kTorque;
-  std::vector<int> failed;  // sorted
+  std::vector<int> failed;    // sorted
+  std::vector<int> stuck_on;  // sorted
   PureStatus status = PureStatus::kFull;
   int wrench_rank = 0;  // rank of the live wrench columns (6 for a full-rank layout)
   PureMethod method = PureMethod::kFacets;  // the one used (never kAuto)
@@ -82,7 +87,8 @@ PureSet pure_set(const Layout& layout, const PureSetOptions& options = {});
 // columns, exact (B+ in rationals). A subset of the pure set. kFlat with dimension -1 when it has
 // no interior (e.g. one-sided thrusters, whose pseudo-inverse commands go negative). Throws
 // InputError when the live wrench columns have rank below 6 (then pinv misses pure demands
-// outside its range).
+// outside its range). With stuck-on jets, pinv is given (0, x) minus their wrench on the others:
+// the bounds of each row shift by (B+ s)_i.
 PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options);
 
 // Coupling: for each unit direction d (of torque for PureKind::kTorque, of force for kForce) and
@@ -92,9 +98,11 @@ PureSet pinv_pure_set(const Layout& layout, const PureSetOptions& options);
 // (magnitude x d on the boundary of what is reachable: not computed). The set is cut exactly from
 // W's facets (rank 6 needed: InputError otherwise, as for a torque-only layout); the distance is
 // then computed in double from its exact vertices.
+// `stuck_on`: jets held at max_thrust_N, as in PureSetOptions.
 std::vector<double> least_parasitic(const Layout& layout, PureKind kind,
                                     const std::vector<int>& failed, double magnitude,
-                                    const std::vector<Eigen::Vector3d>& directions);
+                                    const std::vector<Eigen::Vector3d>& directions,
+                                    const std::vector<int>& stuck_on = {});
 
 // The pure set under every failure subset of at most `max_failures` thrusters (all 2^n when
 // unset; at most geom::kMaxAuditThrusters thrusters), at the layout's thrust and at unit common

@@ -47,6 +47,8 @@ void Fields(Archive& a, Scenario& s) {
   a("min_on_time_s", s.modulator.min_on_time_s, Range::Closed(0.0, 10.0, "a time in [0, 10] [s]"));
   a.Group("failures", [&](auto& f) {
     f("ids", s.failed_ids, "thruster ids");
+    f("stuck_on_ids", s.stuck_on_ids, "thruster ids");
+    f("degraded_ids", s.degraded_ids, "thruster ids");
     f("at_s", s.failure_time_s, Range::AtLeast(0.0, "a time >= 0 [s]"));
   });
   a.Group("verdict", [&](auto& v) {

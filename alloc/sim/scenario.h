@@ -46,7 +46,12 @@ struct Scenario {
   PdGains gains;
   ModulatorSettings modulator;
   std::vector<std::string> failed_ids;  // thrusters dead from failure_time_s on
-  double failure_time_s = 0.0;          // [s]
+  // Thrusters stuck open at max_thrust_N from failure_time_s on (the controller, told of it,
+  // cancels their torque with the others), and thrusters whose thrust drops to their layout's
+  // degraded_fraction then (the controller allocates with the lower bound).
+  std::vector<std::string> stuck_on_ids;
+  std::vector<std::string> degraded_ids;
+  double failure_time_s = 0.0;  // [s]
   VerdictRule verdict;
   MassInputs mass;
   bool control = true;  // false: no thrust at all (a free-tumbling check of the dynamics)

@@ -11,6 +11,7 @@
 #include "alloc/sim/modulator.h"
 #include "alloc/sim/pd_control.h"
 #include "geom/effectiveness.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::alloc::sim {
@@ -21,14 +22,18 @@ constexpr double kDegree = M_PI / 180.0;
 struct Loop {
   Eigen::MatrixXd columns;  // 3 x n torque columns
   Eigen::VectorXd max_thrust_N;
-  Eigen::VectorXd mass_flow_kgps;  // when on
+  Eigen::VectorXd mass_flow_kgps;  // when on at max_thrust_N
   std::unique_ptr<Allocator> nominal;
-  std::unique_ptr<Allocator> degraded;  // after the failure time (null without failures)
-  std::vector<bool> failed;
+  // After the failure time (null without failures): the allocator on the thrusters still
+  // commanded, with degraded bounds, given the command minus the stuck-on thrusters' torque.
+  std::unique_ptr<Allocator> after_failure;
+  Eigen::VectorXd after_thrust_N;  // [N] per thruster when on after the failure time (0 if off)
+  std::vector<bool> stuck_on;
+  Eigen::Vector3d stuck_torque_Nm = Eigen::Vector3d::Zero();
 };
 
 Loop MakeLoop(const geom::Layout& layout, const Scenario& scenario,
-              const std::vector<int>& failed) {
+              const internal::ScenarioFailures& failures) {
   Loop loop;
   const int n = layout.size();
   loop.max_thrust_N.resize(n);
@@ -51,12 +56,20 @@ Loop MakeLoop(const geom::Layout& layout, const Scenario& scenario,
   const AllocationProblem nominal = allocation_problem(layout, geom::Space::kTorque);
   loop.columns = nominal.columns;
   loop.nominal = make_allocator(scenario.allocator, nominal);
-  if (!failed.empty()) {
-    loop.degraded = make_allocator(scenario.allocator,
-                                   allocation_problem(layout, geom::Space::kTorque, failed));
+  loop.after_thrust_N = loop.max_thrust_N;
+  loop.stuck_on.assign(n, false);
+  if (!failures.empty()) {
+    const geom::Layout degraded = geom::degraded_layout(layout, failures.degraded);
+    loop.after_failure =
+        make_allocator(scenario.allocator,
+                       allocation_problem(degraded, geom::Space::kTorque, failures.uncommanded()));
+    for (int i : failures.degraded) loop.after_thrust_N[i] = degraded.thrusters[i].max_thrust_N;
+    for (int i : failures.off) loop.after_thrust_N[i] = 0.0;
+    for (int i : failures.stuck_on) {
+      loop.stuck_on[i] = true;
+      loop.stuck_torque_Nm += loop.columns.col(i) * loop.max_thrust_N[i];
+    }
   }
-  loop.failed.assign(n, false);
-  for (int i : failed) loop.failed[i] = true;
   return loop;
 }
 
@@ -98,8 +111,8 @@ void CheckSimulable(const geom::Layout& layout) {
 // A result naming what is simulated, before any step: layout, scenario, allocator, modulator,
 // failures, and one (empty) use record per thruster.
 SimulationResult ResultHeader(const geom::Layout& layout, const Scenario& scenario,
-                              const std::string& allocator, const std::vector<int>& failed,
-                              double h) {
+                              const std::string& allocator,
+                              const internal::ScenarioFailures& failures, double h) {
   SimulationResult r;
   r.layout = layout.name;
   r.scenario = scenario.name;
@@ -107,7 +120,9 @@ SimulationResult ResultHeader(const geom::Layout& layout, const Scenario& scenar
   r.modulator = modulator_name(scenario.modulator.kind);
   r.step_s = h;
   r.failure_time_s = scenario.failure_time_s;
-  for (int i : failed) r.failed_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.off) r.failed_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.stuck_on) r.stuck_on_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.degraded) r.degraded_ids.push_back(layout.thrusters[i].id);
   r.band_deg = scenario.verdict.band_deg;
   r.thrusters.resize(layout.size());
   for (int i = 0; i < layout.size(); ++i) r.thrusters[i].id = layout.thrusters[i].id;
@@ -122,8 +137,9 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   CheckSimulable(layout);
   const Eigen::Matrix3d inertia = *layout.spacecraft.inertia_kgm2;
   const Eigen::Matrix3d inverse_inertia = inertia.inverse();
-  const std::vector<int> failed = internal::failed_thruster_indices(layout, scenario.failed_ids);
-  const Loop loop = MakeLoop(layout, scenario, failed);
+  const internal::ScenarioFailures failures = internal::scenario_failures(
+      layout, scenario.failed_ids, scenario.stuck_on_ids, scenario.degraded_ids);
+  const Loop loop = MakeLoop(layout, scenario, failures);
   const int n = layout.size();
 
   const double duration = scenario.duration_s.value_or(layout.mission.duration_s.value_or(400.0));
@@ -138,7 +154,7 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
       std::max<long long>(1, std::llround(scenario.output_interval_s / h));
   const long long failure_step = std::llround(scenario.failure_time_s / h);
 
-  SimulationResult r = ResultHeader(layout, scenario, loop.nominal->name(), failed, h);
+  SimulationResult r = ResultHeader(layout, scenario, loop.nominal->name(), failures, h);
 
   AttitudeState state;
   state.q_NB =
@@ -185,10 +201,13 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
     Eigen::Vector3d command = Eigen::Vector3d::Zero();
     const double propellant_before = propellant;
     if (k < steps && !diverged) {
-      const bool failures_active = loop.degraded && k >= failure_step;
+      const bool failures_active = loop.after_failure && k >= failure_step;
+      const Eigen::VectorXd& level = failures_active ? loop.after_thrust_N : loop.max_thrust_N;
       if (scenario.control) {
         command = pd_torque_Nm(dcm_BN, dcm_TN, state.omega_BN_B_radps, scenario.gains);
-        const Allocation a = (failures_active ? *loop.degraded : *loop.nominal).allocate(command);
+        const Allocation a = failures_active
+                                 ? loop.after_failure->allocate(command - loop.stuck_torque_Nm)
+                                 : loop.nominal->allocate(command);
         switch (a.status) {
           case AllocationStatus::kExact:
             ++r.allocations_exact;
@@ -200,12 +219,13 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
             ++r.allocations_infeasible;
             break;
         }
-        for (int i = 0; i < n; ++i) fraction[i] = a.thrust_N[i] / loop.max_thrust_N[i];
+        for (int i = 0; i < n; ++i) fraction[i] = level[i] > 0.0 ? a.thrust_N[i] / level[i] : 0.0;
       }
       const std::vector<bool>& on = modulator.Step(fraction);
       for (int i = 0; i < n; ++i) {
-        const bool fires = on[i] && !(failures_active && loop.failed[i]);
-        thrust[i] = fires ? loop.max_thrust_N[i] : 0.0;
+        const bool fires = (failures_active && loop.stuck_on[i]) || (on[i] && level[i] > 0.0);
+        thrust[i] = fires ? level[i] : 0.0;
+        const double flow = loop.mass_flow_kgps[i] * thrust[i] / loop.max_thrust_N[i];
         ThrusterUse& use = r.thrusters[i];
         if (fires) {
           if (on_since[i] < 0.0) {
@@ -214,8 +234,8 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
           }
           use.on_time_s += h;
           use.impulse_Ns += thrust[i] * h;
-          use.propellant_kg += loop.mass_flow_kgps[i] * h;
-          propellant += loop.mass_flow_kgps[i] * h;
+          use.propellant_kg += flow * h;
+          propellant += flow * h;
         } else if (on_since[i] >= 0.0) {
           use.firings.emplace_back(on_since[i], t);
           on_since[i] = -1.0;

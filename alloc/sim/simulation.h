@@ -41,10 +41,12 @@ struct SimulationResult {
   std::string scenario;
   std::string allocator;
   std::string modulator;
-  double duration_s = 0.0;  // [s] simulated (shorter than asked when it diverged)
-  double step_s = 0.0;      // [s]
-  std::vector<std::string> failed_ids;
-  double failure_time_s = 0.0;  // [s]
+  double duration_s = 0.0;                // [s] simulated (shorter than asked when it diverged)
+  double step_s = 0.0;                    // [s]
+  std::vector<std::string> failed_ids;    // off from failure_time_s
+  std::vector<std::string> stuck_on_ids;  // at max_thrust_N from failure_time_s
+  std::vector<std::string> degraded_ids;  // at degraded_fraction x max_thrust_N from then
+  double failure_time_s = 0.0;            // [s]
 
   bool passed = false;
   std::string reason;                         // why it passed or failed, one sentence
@@ -69,9 +71,12 @@ struct SimulationResult {
 // Runs the closed loop (alloc/sim/README.md): attitude dynamics with the layout's
 // spacecraft.inertia_kgm2, PD law, the scenario's allocator on the torque columns of the layout
 // minus the failed thrusters, per-thruster modulator, on/off thrusters at max_thrust_N, propellant
-// by F / (Isp g0). Throws geom::InputError when the layout lacks what the run needs (inertia,
-// isp_s, a torque space), names an unknown failed id or an unknown allocator.
-// `progress` receives the fraction done, about every 1 %.
+// by F / (Isp g0). From failure_time_s on, stuck-on thrusters fire continuously and the allocator
+// (without them) is given the command minus their torque; degraded thrusters fire at their
+// degraded_fraction of max_thrust_N and the allocator knows their lower bound. Throws
+// geom::InputError when the layout lacks what the run needs (inertia, isp_s, a torque space), names
+// an unknown failed id or an unknown allocator. `progress` receives the fraction done, about every
+// 1 %.
 SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
                           const std::function<void(double)>& progress = {});
 

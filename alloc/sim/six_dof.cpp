@@ -12,6 +12,7 @@
 #include "alloc/allocator.h"
 #include "alloc/sim/internal/failed_thrusters.h"
 #include "geom/effectiveness.h"
+#include "geom/failure_events.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::alloc::sim {
@@ -248,9 +249,10 @@ std::vector<SixDofChannel> six_dof_channels(const geom::Layout& layout) {
 std::vector<DpProblem> six_dof_policy_problems(const geom::Layout& layout,
                                                const SixDofScenario& scenario) {
   check_six_dof_scenario(scenario, "scenario");
-  return Plan(layout, scenario, six_dof_channels(layout),
-              internal::failed_thruster_indices(layout, scenario.failed_ids))
-      .problems;
+  const internal::ScenarioFailures failures = internal::scenario_failures(
+      layout, scenario.failed_ids, scenario.stuck_on_ids, scenario.degraded_ids);
+  const geom::Layout flown = geom::degraded_layout(layout, failures.degraded);
+  return Plan(flown, scenario, six_dof_channels(flown), failures.uncommanded()).problems;
 }
 
 namespace {
@@ -310,18 +312,25 @@ std::vector<Tracker> SettlingTrackers(const SixDofScenario& s, const Eigen::Vect
 
 }  // namespace
 
-SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& s,
+SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s,
                               const SixDofOptions& options) {
   check_six_dof_scenario(s, "scenario");
+  const internal::ScenarioFailures failures =
+      internal::scenario_failures(drawn, s.failed_ids, s.stuck_on_ids, s.degraded_ids);
+  // The layout as flown: degraded thrusters at their fraction for the whole run.
+  const geom::Layout layout = geom::degraded_layout(drawn, failures.degraded);
   const std::vector<SixDofChannel> channels = six_dof_channels(layout);
-  const std::vector<int> failed = internal::failed_thruster_indices(layout, s.failed_ids);
+  // Off and stuck-on thrusters are not commanded; only the off ones steer the side logic below.
+  const std::vector<int> failed = failures.uncommanded();
   const PolicyPlan plan = Plan(layout, s, channels, failed);
   const int n = layout.size();
 
   SixDofResult result;
   result.layout = layout.name;
   result.scenario = s.name;
-  for (int i : failed) result.failed_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.off) result.failed_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.stuck_on) result.stuck_on_ids.push_back(layout.thrusters[i].id);
+  for (int i : failures.degraded) result.degraded_ids.push_back(layout.thrusters[i].id);
 
   // Policies (cached on disk by their parameters).
   const std::vector<DpPolicy> policies = LoadPolicies(plan, s, options, result);
@@ -353,6 +362,14 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
   const Eigen::MatrixXd wrench = effectiveness_matrix(layout, geom::Space::kWrench);
   Eigen::VectorXd u_on(n);
   for (int i = 0; i < n; ++i) u_on[i] = layout.thrusters[i].max_thrust_N;
+  // Stuck-on thrusters fire through every step: their wrench, a period's mean, is taken off the
+  // policies' demand before allocation (the others' means are duty x u_on at most).
+  std::vector<bool> stuck(n, false);
+  Eigen::VectorXd stuck_wrench = Eigen::VectorXd::Zero(6);
+  for (int i : failures.stuck_on) {
+    stuck[i] = true;
+    stuck_wrench += u_on[i] * wrench.col(i);
+  }
 
   // Initial state: rho, rho_dot in RSW; the attitude from the Eq. 16 angles relative to RSW.
   Eigen::Quaterniond q_RB;
@@ -364,7 +381,7 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     double sign;
   };
   std::vector<FailedPush> pushes;
-  for (int i : failed) {
+  for (int i : failures.off) {
     for (int r = 0; r < 3; ++r) {
       if (wrench(r, i) != 0.0) pushes.push_back({r, wrench(r, i) > 0 ? 1.0 : -1.0});
     }
@@ -454,7 +471,7 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
       }
       Eigen::VectorXd desired(6);
       desired << force_command, torque_command;
-      const Allocation a = allocator_for(w_mf).allocate(desired);
+      const Allocation a = allocator_for(w_mf).allocate(desired - stuck_wrench);
       for (int i = 0; i < n; ++i) {
         on_steps[i] =
             problem.max_thrust_N[i] > 0.0
@@ -466,7 +483,7 @@ SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& 
     const long long in_period = step % per_period;
     Eigen::Vector3d force_B = Eigen::Vector3d::Zero(), torque_B = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
-      const bool on = in_period < on_steps[i];
+      const bool on = stuck[i] || in_period < on_steps[i];
       SixDofThrusterUse& use = result.thrusters[i];
       if (on) {
         force_B += u_on[i] * wrench.col(i).head<3>();

@@ -69,6 +69,8 @@ struct SixDofResult {
   std::string layout;
   std::string scenario;
   std::vector<std::string> failed_ids;
+  std::vector<std::string> stuck_on_ids;
+  std::vector<std::string> degraded_ids;
   double duration_s = 0.0;  // [s] simulated
   bool passed = false;
   std::string reason;

@@ -65,7 +65,11 @@ void Fields(Archive& a, SixDofScenario& s) {
     DpChannelSettings* settings = channel.second;
     a.Group(channel.first, [&](auto& g) { Fields(g, *settings); });
   }
-  a.Group("failures", [&](auto& f) { f("ids", s.failed_ids, "thruster ids"); });
+  a.Group("failures", [&](auto& f) {
+    f("ids", s.failed_ids, "thruster ids");
+    f("stuck_on_ids", s.stuck_on_ids, "thruster ids");
+    f("degraded_ids", s.degraded_ids, "thruster ids");
+  });
   const Range weight = Range::AboveUpTo(0.0, 1e6, "a weight in (0, 1e6]");
   const Range distance = Range::Closed(0.0, 1e4, "a distance in [0, 1e4] [m]");
   a("w_mf", s.w_mf, weight);

@@ -66,7 +66,11 @@ struct SixDofScenario {
   AngleError attitude_error = AngleError::kHalfAngleSine;
 
   std::vector<std::string> failed_ids;  // failed for the whole run (known to the controller)
-  double w_mf = 1.0;                    // W_mf with all thrusters operative (section 4.1)
+  // Stuck open at max_thrust_N for the whole run (the controller cancels their wrench with the
+  // others), and degraded to their layout's degraded_fraction (the controller allocates with it).
+  std::vector<std::string> stuck_on_ids;
+  std::vector<std::string> degraded_ids;
+  double w_mf = 1.0;  // W_mf with all thrusters operative (section 4.1)
   // With a failed thruster (section 3.3): W_mf approaching from the side with two operative
   // thrusters (paper: 0.93; its per-failure tuning may need another value, alloc/sim/README.md) ...
   double w_mf_failure = 0.93;

@@ -52,12 +52,12 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
   for (int i : o.failed) events.push_back({geom::FailureEvent::Kind::kThruster, i});
   events.insert(events.end(), o.events.begin(), o.events.end());
   const geom::FailureEffect effect = geom::failure_effect(layout, events);
-  if (o.allocator && (!effect.stuck_on.empty() || !effect.degraded.empty())) {
-    throw geom::InputError("--allocator", "",
-                           "thrusters off only beside an allocator's set (allocators do not model "
-                           "stuck-on or degraded thrusters)",
-                           "a stuck-on or degraded thruster in --fail");
-  }
+  // An allocator commands the thrusters neither off nor stuck, with the degraded bounds, and is
+  // given the demand minus the stuck jets' share (alloc::with_stuck_on).
+  std::vector<int> uncommanded = effect.failed;
+  uncommanded.insert(uncommanded.end(), effect.stuck_on.begin(), effect.stuck_on.end());
+  const alloc::AllocationProblem problem = alloc::allocation_problem(
+      geom::degraded_layout(layout, effect.degraded), o.space, uncommanded);
   geom::AttainableSetOptions ams_options;
   ams_options.space = o.space;
   ams_options.sphere_radius = o.sphere_radius;
@@ -92,11 +92,10 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
     // These reach exactly the whole attainable set (alloc/attainable.h "exact (= AMS)"): said,
     // not drawn as a sample of it.
     figure.ams_label += " = " + *o.allocator + "'s reach (exact)";
-  } else if (const auto pinv = o.allocator && *o.allocator == "pinv"
-                                   ? alloc::pinv_halfspaces(
-                                         alloc::allocation_problem(layout, o.space, effect.failed))
-                                   : std::nullopt) {
-    // pinv's exact polytope, drawn as that polytope.
+  } else if (auto pinv = o.allocator && *o.allocator == "pinv" ? alloc::pinv_halfspaces(problem)
+                                                               : std::nullopt) {
+    // pinv's exact polytope, drawn as that polytope (moved by the stuck jets' share).
+    pinv->second += pinv->first * alloc::stuck_share(problem, effect.stuck_on);
     std::vector<Eigen::Vector3d> vertices;
     std::vector<std::array<int, 3>> triangles;
     geom::halfspace_intersection_mesh(pinv->first, pinv->second, vertices, triangles);
@@ -114,10 +113,8 @@ Figure3d AmsFigure(const geom::Layout& layout, const AmsFigureOptions& o) {
     figure.reach = std::move(mesh);
     figure.reach_label = "pinv reach (exact polytope)";
   } else if (o.allocator) {
-    const alloc::AllocationProblem problem =
-        alloc::allocation_problem(layout, o.space, effect.failed);
-    const std::unique_ptr<alloc::Allocator> allocator =
-        alloc::make_allocator(*o.allocator, problem);
+    const std::unique_ptr<alloc::Allocator> allocator = alloc::with_stuck_on(
+        alloc::make_allocator(*o.allocator, problem), problem, effect.stuck_on);
     const render::Mesh3d sphere_mesh = render::unit_sphere(3);
     std::vector<Eigen::Vector3d> directions;
     for (Eigen::Index i = 0; i < sphere_mesh.vertices.rows(); ++i) {
@@ -141,12 +138,15 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& o) 
 }
 
 Figure3d PureFigure(const geom::Layout& layout, const PureFigureOptions& o) {
-  const geom::PureSet set = geom::pure_set(layout, {o.kind, o.failed, o.sphere_radius});
+  geom::PureSetOptions options{o.kind, o.failed, o.sphere_radius};
+  options.stuck_on = o.stuck_on;
+  const geom::PureSet set = geom::pure_set(layout, options);
   const geom::AttainableSet shown = PureAsAttainableSet(set);
   const bool torque = o.kind == geom::PureKind::kTorque;
+  const bool nominal = o.failed.empty() && o.stuck_on.empty();
   std::optional<geom::AttainableSet> context;
   std::string context_label;
-  if (!o.failed.empty()) {
+  if (!nominal) {
     context = PureAsAttainableSet(geom::pure_set(layout, {o.kind, {}, std::nullopt}));
     context_label = "nominal " + PureTitle(o.kind) + " set (wireframe)";
   } else {
@@ -164,13 +164,11 @@ Figure3d PureFigure(const geom::Layout& layout, const PureFigureOptions& o) {
   figure.unit = PureUnit(o.kind);
   figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
                              : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
-  const std::string failed = o.failed.empty() ? "" : ", failed " + IdList(layout, o.failed);
+  const std::string failures = FailureText(layout, o.failed, o.stuck_on);
   std::string title = PureTitle(o.kind);
   title[0] = static_cast<char>(std::toupper(title[0]));
-  figure.ams_label = PureTitle(o.kind) + " set" +
-                     (o.failed.empty() ? "" : " after failing " + IdList(layout, o.failed)) + ": " +
-                     PureSummary(set);
-  figure.title = title + " set - " + layout.name + failed;
+  figure.ams_label = PureTitle(o.kind) + " set" + failures + ": " + PureSummary(set);
+  figure.title = title + " set - " + layout.name + failures;
   Figure3d out{
       render::ams_scene(figure), {}, ExportName(PureTitle(o.kind) + " set", layout, o.failed)};
   if (set.dimension >= 2) out.exact = geom::surface_mesh(set, "", "");
@@ -182,8 +180,8 @@ std::string PureFigurePng(const geom::Layout& layout, const PureFigureOptions& o
 }
 
 render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
-                              const std::vector<int>& failed, double magnitude,
-                              CouplingSummary& summary, int subdivisions) {
+                              const std::vector<int>& failed, const std::vector<int>& stuck_on,
+                              double magnitude, CouplingSummary& summary, int subdivisions) {
   const bool torque = kind == geom::PureKind::kTorque;
   render::CouplingFigure figure;
   figure.sphere = render::unit_sphere(subdivisions);
@@ -191,7 +189,7 @@ render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
   for (Eigen::Index i = 0; i < figure.sphere.vertices.rows(); ++i) {
     directions.push_back(figure.sphere.vertices.row(i).transpose().normalized());
   }
-  figure.values = geom::least_parasitic(layout, kind, failed, magnitude, directions);
+  figure.values = geom::least_parasitic(layout, kind, failed, magnitude, directions, stuck_on);
   summary = CouplingSummary{};
   summary.directions = static_cast<int>(directions.size());
   for (double v : figure.values) {
@@ -208,19 +206,20 @@ render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
   figure.value_unit = torque ? "N" : "N·m";
   figure.axis_names = torque ? std::array<std::string, 3>{"Mx", "My", "Mz"}
                              : std::array<std::string, 3>{"Fx", "Fy", "Fz"};
-  const std::string failed_text = failed.empty() ? "" : ", failed " + IdList(layout, failed);
-  figure.title = "Coupling - " + layout.name + failed_text + ": least parasitic " +
-                 (torque ? "force" : "torque") + " for " + geom::format_number(magnitude, 4) + " " +
+  figure.title = "Coupling - " + layout.name + FailureText(layout, failed, stuck_on) +
+                 ": least parasitic " + (torque ? "force" : "torque") + " for " +
+                 geom::format_number(magnitude, 4) + " " +
                  (torque ? "N·m of torque" : "N of force") + " by direction";
   return render::coupling_scene(figure);
 }
 
 std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
-                              const std::vector<int>& failed, double magnitude,
-                              const render::View3d& view, int width_px, int height_px,
-                              CouplingSummary& summary, int subdivisions) {
-  return Renderer().png(CouplingScene(layout, kind, failed, magnitude, summary, subdivisions), view,
-                        width_px, height_px);
+                              const std::vector<int>& failed, const std::vector<int>& stuck_on,
+                              double magnitude, const render::View3d& view, int width_px,
+                              int height_px, CouplingSummary& summary, int subdivisions) {
+  return Renderer().png(
+      CouplingScene(layout, kind, failed, stuck_on, magnitude, summary, subdivisions), view,
+      width_px, height_px);
 }
 
 render::Scene3d LayoutScene(const geom::Layout& layout) {

@@ -33,7 +33,7 @@ struct AmsFigureOptions {
   geom::Space space = geom::Space::kTorque;
   std::vector<int> failed;
   // Failure events besides `failed` (geom/failure_events.h): stuck-on jets shift the set, degraded
-  // ones shrink it; the title names them. Not with an allocator.
+  // ones shrink it; the title names them. An allocator is given the demand minus the stuck share.
   std::vector<geom::FailureEvent> events;
   std::optional<std::string> allocator;  // draw this allocator's set inside the AMS
   std::optional<double>
@@ -53,6 +53,7 @@ std::string AmsFigurePng(const geom::Layout& layout, const AmsFigureOptions& opt
 struct PureFigureOptions {
   geom::PureKind kind = geom::PureKind::kTorque;
   std::vector<int> failed;
+  std::vector<int> stuck_on;  // held at max_thrust_N (geom::PureSetOptions::stuck_on)
   std::optional<double> sphere_radius;
   render::View3d view;
   int width_px = 1024, height_px = 1024;
@@ -71,13 +72,14 @@ struct CouplingSummary {
   int boundary = 0;     // on the reachable boundary, not computed
   double largest = 0.0;
 };
+// `stuck_on`: jets held at max_thrust_N (geom::least_parasitic).
 render::Scene3d CouplingScene(const geom::Layout& layout, geom::PureKind kind,
-                              const std::vector<int>& failed, double magnitude,
-                              CouplingSummary& summary, int subdivisions = 3);
+                              const std::vector<int>& failed, const std::vector<int>& stuck_on,
+                              double magnitude, CouplingSummary& summary, int subdivisions = 3);
 std::string CouplingFigurePng(const geom::Layout& layout, geom::PureKind kind,
-                              const std::vector<int>& failed, double magnitude,
-                              const render::View3d& view, int width_px, int height_px,
-                              CouplingSummary& summary, int subdivisions = 3);
+                              const std::vector<int>& failed, const std::vector<int>& stuck_on,
+                              double magnitude, const render::View3d& view, int width_px,
+                              int height_px, CouplingSummary& summary, int subdivisions = 3);
 
 // Paper 1 Figs. 1-3: the body with the thruster arrows and ids.
 render::Scene3d LayoutScene(const geom::Layout& layout);

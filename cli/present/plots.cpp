@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli/json_util.h"
 #include "render/plot.h"
 
 namespace thrustspace::cli {
@@ -20,12 +21,7 @@ render::Series Component(const std::string& name, const std::vector<double>& t,
 
 std::string Title(const sim::SimulationResult& r, const std::string& what) {
   std::string title = what + " - " + r.layout + ", " + r.allocator + " + " + r.modulator;
-  if (!r.failed_ids.empty()) {
-    title += ", failed {";
-    for (std::size_t k = 0; k < r.failed_ids.size(); ++k) title += (k ? "," : "") + r.failed_ids[k];
-    title += "}";
-  }
-  return title;
+  return title + FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids);
 }
 
 }  // namespace

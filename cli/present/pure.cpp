@@ -19,6 +19,7 @@ json PureSetJson(const geom::Layout& layout, const geom::PureSet& set,
                  const std::string& sphere_source, bool with_geometry) {
   json out = {{"pure", geom::pure_kind_name(set.kind)},
               {"failed", Ids(layout, set.failed)},
+              {"stuck_on", Ids(layout, set.stuck_on)},
               {"status", geom::pure_status_name(set.status)},
               {"dimension", set.dimension},
               {"wrench_rank", set.wrench_rank},

@@ -93,6 +93,68 @@ TEST(AllocatorReach, LpDirectAndQpReproduceEveryAmsVertexAndRandomFacetPoints) {
   }
 }
 
+// A jet stuck on (compare_allocators' stuck_on): each allocator commands the others and is given
+// the demand minus the stuck torque. lp, direct and qp reproduce every vertex of the shifted AMS;
+// pinv reaches its moved polytope (a ball of its radius inside, a point just past its nearest
+// face outside) with the volume of the others' own pinv reach; rpi's bracket is proven.
+TEST(AllocatorReach, WithAStuckJetEachAllocatorReachesItsShiftedSet) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const char* file : {"ghobadi2020-config1.json", "ghobadi2020-config3.json"}) {
+    SCOPED_TRACE(file);
+    const geom::Layout layout = thrustspace::testing::LoadLayout(file);
+    const std::vector<int> stuck = {2};
+    const AllocatorComparison c =
+        compare_allocators(layout, geom::Space::kTorque, {}, 400, std::nullopt, stuck);
+    geom::AttainableSetOptions shifted;
+    shifted.stuck_on = stuck;
+    const geom::AttainableSet ams = geom::attainable_set(layout, shifted);
+    EXPECT_EQ(c.ams.inscribed_radius, ams.inscribed_radius);
+    ASSERT_GT(ams.inscribed_radius, 0.0);
+    const AllocationProblem problem = allocation_problem(layout, geom::Space::kTorque, stuck);
+    const AllocatorComparison own = compare_allocators(layout, geom::Space::kTorque, stuck, 400);
+    for (const AllocatorComparisonRow& row : c.rows) {
+      SCOPED_TRACE(row.name);
+      ASSERT_TRUE(row.reach) << row.skipped;
+      const AllocatorReach& r = *row.reach;
+      if (row.name == "enum") {
+        EXPECT_EQ(r.method, "finite set");
+        continue;
+      }
+      const std::unique_ptr<Allocator> allocator =
+          with_stuck_on(make_allocator(row.name, problem), problem, stuck);
+      if (r.method == "exact (= AMS)") {
+        EXPECT_EQ(r.inscribed_radius, ams.inscribed_radius);
+        for (int v = 0; v < ams.vertices.cols(); ++v) {
+          ExpectReproduced(*allocator, ams.vertices.col(v), "shifted vertex");
+        }
+        continue;
+      }
+      // Volumes do not move with the shift.
+      const AllocatorReach& unshifted = *own.rows[&row - &c.rows[0]].reach;
+      EXPECT_NEAR(r.volume, unshifted.volume, 1e-9 * ams.volume);
+      EXPECT_LE(r.inscribed_radius, r.inscribed_radius_upper);
+      EXPECT_LE(r.inscribed_radius_upper, ams.inscribed_radius);
+      for (int k = 0; k < 300 && r.inscribed_radius > 0.0; ++k) {
+        const Eigen::Vector3d d =
+            Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+        ExpectReproduced(*allocator, 0.999 * r.inscribed_radius * d, "inside the proven ball");
+      }
+      if (row.name == "pinv") {
+        EXPECT_EQ(r.method, "exact");
+        auto h = pinv_halfspaces(problem);
+        ASSERT_TRUE(h);
+        h->second += h->first * stuck_share(problem, stuck);
+        Eigen::Index nearest = 0;
+        (h->second.array() / h->first.rowwise().norm().array()).minCoeff(&nearest);
+        const Eigen::Vector3d normal_out = h->first.row(nearest).normalized();
+        EXPECT_NE(allocator->allocate(1.001 * r.inscribed_radius * normal_out).status,
+                  AllocationStatus::kExact);
+      }
+    }
+  }
+}
+
 TEST(AllocatorReach, QpIsTheExactMinimumNormSolutionOnIllConditionedArms) {
   // Issue 18: qp answered 0.49999967 N, "saturated", where 0.5 N is exact.
   const AllocationProblem problem = allocation_problem(IllConditioned(), geom::Space::kTorque);

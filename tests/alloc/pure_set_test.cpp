@@ -38,8 +38,9 @@ std::optional<double> Solve(glp_prob* lp, std::vector<int>& ia, std::vector<int>
 }
 
 // max c . (B_keep u) s.t. B_zero u = 0, min_i <= u_i <= max_i (failed: 0); nullopt if infeasible.
+// `stuck`: held at max_thrust_N.
 std::optional<double> LpSupport(const Layout& layout, PureKind kind, const std::vector<int>& failed,
-                                const Eigen::Vector3d& c) {
+                                const Eigen::Vector3d& c, const std::vector<int>& stuck = {}) {
   const Eigen::MatrixXd w = effectiveness_matrix(layout, Space::kWrench);
   const int keep = kind == PureKind::kTorque ? 3 : 0, zero = 3 - keep;
   const int n = layout.size();
@@ -52,9 +53,14 @@ std::optional<double> LpSupport(const Layout& layout, PureKind kind, const std::
   std::vector<double> ar{0.0};
   for (int i = 0; i < n; ++i) {
     const bool dead = std::find(failed.begin(), failed.end(), i) != failed.end();
+    const bool held = std::find(stuck.begin(), stuck.end(), i) != stuck.end();
     const Thruster& t = layout.thrusters[i];
-    glp_set_col_bnds(lp, i + 1, dead ? GLP_FX : GLP_DB, dead ? 0.0 : t.min_thrust_N,
-                     dead ? 0.0 : t.max_thrust_N);
+    if (held) {
+      glp_set_col_bnds(lp, i + 1, GLP_FX, t.max_thrust_N, t.max_thrust_N);
+    } else {
+      glp_set_col_bnds(lp, i + 1, dead ? GLP_FX : GLP_DB, dead ? 0.0 : t.min_thrust_N,
+                       dead ? 0.0 : t.max_thrust_N);
+    }
     glp_set_obj_coef(lp, i + 1, c.dot(w.block<3, 1>(keep, i)));
     for (int r = 0; r < 3; ++r) {
       ia.push_back(r + 1);
@@ -275,6 +281,87 @@ TEST(PureAudit, RowsAreTheSubsetsAndTheRequiredThrustCovers) {
 // compare --pure's claims, checked by allocating: lp, direct and qp meet 6-D demands (0, x) for
 // points x of the pure set (zero force to round-off); pinv meets them inside its exact reach and
 // leaves its bounds just outside it.
+// A jet stuck on: both exact methods give the same slice of the shifted wrench set, and its
+// support along every direction is the LP's with that jet held at max.
+TEST(PureSet, StuckOnJetIsTheSliceOfTheShiftedSet) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int full = 0;
+  for (const char* file : {"spheres.json", "example-bus-geometric.json"}) {
+    const Layout layout = thrustspace::testing::LoadLayout(file);
+    const bool rank6 = pure_set(layout, {}).wrench_rank == 6;
+    for (PureKind kind : {PureKind::kTorque, PureKind::kForce}) {
+      for (int i = 0; i < layout.size(); i += 3) {
+        SCOPED_TRACE(std::string(file) + " " + pure_kind_name(kind) + " stuck " +
+                     std::to_string(i));
+        PureSetOptions options{kind, {}, std::nullopt, PureMethod::kProjection};
+        options.stuck_on = {i};
+        const PureSet b = pure_set(layout, options);
+        EXPECT_EQ(b.stuck_on, std::vector<int>{i});
+        if (rank6) {
+          options.method = PureMethod::kFacets;
+          const PureSet a = pure_set(layout, options);
+          ASSERT_EQ(a.status, b.status);
+          EXPECT_EQ(a.volume, b.volume);
+          EXPECT_EQ(a.inscribed_radius, b.inscribed_radius);
+          EXPECT_EQ(a.vertices.cols(), b.vertices.cols());
+        }
+        if (b.status != PureStatus::kFull) continue;
+        ++full;
+        double size = 0.0;
+        for (int v = 0; v < b.vertices.cols(); ++v) size = std::max(size, b.vertices.col(v).norm());
+        for (int k = 0; k < 40; ++k) {
+          const Eigen::Vector3d c =
+              Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+          const std::optional<double> lp = LpSupport(layout, kind, {}, c, {i});
+          ASSERT_TRUE(lp);
+          EXPECT_NEAR((c.transpose() * b.vertices).maxCoeff(), *lp, 1e-9 * size);
+        }
+      }
+    }
+  }
+  EXPECT_GT(full, 4);
+}
+
+// pinv with a stuck jet: given (0, x) minus the stuck wrench on the others, it reaches exactly
+// pinv_pure_set with that jet stuck (random two-sided jets, whose pinv reach has an interior).
+TEST(PureSet, PinvReachWithAStuckJetIsItsShiftedRows) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Layout two_sided;
+  two_sided.source = "two-sided";
+  for (int i = 0; i < 9; ++i) {
+    Thruster t;
+    t.id = std::to_string(i + 1);
+    t.r_TB_B_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    t.u_T_B = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    t.max_thrust_N = 1.0;
+    t.min_thrust_N = -1.0;
+    two_sided.thrusters.push_back(t);
+  }
+  two_sided.thrusters[0].max_thrust_N = 0.2;  // a small stuck jet leaves an interior
+  PureSetOptions options{PureKind::kTorque};
+  options.stuck_on = {0};
+  const PureSet reach = pinv_pure_set(two_sided, options);
+  ASSERT_EQ(reach.status, PureStatus::kFull);
+  EXPECT_LE(reach.volume, pure_set(two_sided, options).volume);
+  const alloc::AllocationProblem problem =
+      alloc::allocation_problem(two_sided, Space::kWrench, {0});
+  const std::unique_ptr<alloc::Allocator> pinv =
+      alloc::with_stuck_on(alloc::make_allocator("pinv", problem), problem, {0});
+  const Eigen::Vector3d centre = reach.vertices.rowwise().mean();
+  for (int v = 0; v < reach.vertices.cols(); ++v) {
+    Eigen::VectorXd demand = Eigen::VectorXd::Zero(6);
+    demand.tail<3>() = centre + 0.999 * (reach.vertices.col(v) - centre);
+    const alloc::Allocation a = pinv->allocate(demand);
+    EXPECT_EQ(a.status, alloc::AllocationStatus::kExact) << v;
+    EXPECT_EQ(a.thrust_N[0], 0.2);
+    EXPECT_LT((a.achieved - demand).norm(), 1e-9);
+    demand.tail<3>() = centre + 1.001 * (reach.vertices.col(v) - centre);
+    EXPECT_NE(pinv->allocate(demand).status, alloc::AllocationStatus::kExact) << v;
+  }
+}
+
 TEST(ComparePure, AllocatorsMeetPureDemandsWhereClaimed) {
   const Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
   const alloc::PureComparison c = alloc::compare_pure(spheres, {PureKind::kTorque});

@@ -204,5 +204,33 @@ TEST(AllocCommand, StuckOnJetIsCancelledAndDegradedBoundsShrink) {
   EXPECT_EQ(out["thrust_N"][0], 1.0);
 }
 
+// compare --fail with a stuck-on jet: the AMS is `ams --fail` of the same event (shifted), lp,
+// direct and qp reach exactly it, and each row says how its radius was found.
+TEST(CompareCommand, StuckOnJetShiftsEveryAllocatorsSet) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const CliResult r = RunIn(dir, "compare '" + layout + "' --fail 3:on --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json c = json::parse(r.out);
+  EXPECT_EQ(c["stuck_on"], json({"3"}));
+  const json ams = json::parse(RunIn(dir, "ams '" + layout + "' --fail 3:on --json").out);
+  EXPECT_EQ(c["ams_inscribed_radius"], ams["inscribed_radius"]);
+  EXPECT_EQ(c["ams_volume"], ams["volume"]);
+  for (const json& row : c["allocators"]) {
+    SCOPED_TRACE(row["name"].get<std::string>());
+    if (row["name"] == "lp" || row["name"] == "direct" || row["name"] == "qp") {
+      EXPECT_EQ(row["method"], "exact (= AMS)");
+      EXPECT_EQ(row["inscribed_radius"], ams["inscribed_radius"]);
+    }
+    if (row["name"] == "pinv") EXPECT_EQ(row["method"], "exact");
+    if (row["name"] == "rpi") EXPECT_EQ(row["method"], "bracket");
+  }
+  // The pure comparison takes it too (spheres: a stuck jet its pair cancels at the boundary).
+  const CliResult pure =
+      RunIn(dir, "compare '" + LayoutPath("spheres.json") + "' --pure torque --fail 1:on --json");
+  ASSERT_EQ(pure.exit_code, 0) << pure.err;
+  EXPECT_EQ(json::parse(pure.out)["stuck_on"], json({"1"}));
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

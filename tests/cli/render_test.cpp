@@ -118,6 +118,18 @@ TEST(RenderCommand, PureTorqueFigures) {
   const nlohmann::json b = run("spheres.json", "--fail 1", "b.png");
   EXPECT_EQ(b["failed"], nlohmann::json::parse(R"(["1"])"));
   EXPECT_NE(ReadBytes(dir.File("a.png")), ReadBytes(dir.File("b.png")));
+  // A stuck-on jet: the slice of the shifted wrench set, named in the summary; the coupling
+  // figure too.
+  const nlohmann::json stuck = run("spheres.json", "--fail 1:on", "s.png");
+  EXPECT_EQ(stuck["stuck_on"], nlohmann::json::parse(R"(["1"])"));
+  EXPECT_EQ(stuck["failed"], nlohmann::json::array());
+  EXPECT_NE(ReadBytes(dir.File("s.png")), ReadBytes(dir.File("b.png")));
+  const CliResult coupling =
+      RunIn(dir, "render '" + LayoutPath("spheres.json") +
+                     "' --coupling torque --sphere 0.01 --fail 1:on --size 320x320 --json --out '" +
+                     dir.File("k.png") + "'");
+  ASSERT_EQ(coupling.exit_code, 0) << coupling.err;
+  EXPECT_EQ(nlohmann::json::parse(coupling.out)["stuck_on"], nlohmann::json::parse(R"(["1"])"));
   const nlohmann::json c = run("example-bus-geometric.json", "", "c.png");
   EXPECT_EQ(c["sphere_radius"], 0.2);  // mission.required_torque_Nm
   EXPECT_EQ(PngSize(ReadBytes(dir.File("c.png"))), (std::pair{320, 320}));

@@ -363,6 +363,56 @@ TEST(ReportCommand, TextNamesOnlyFlagsThatExist) {
   }
 }
 
+// Runs each figure's "Alone:" command of `md` (the report in `out`) and expects the same bytes;
+// returns how many it ran.
+int ReproduceFigures(const TempDir& dir, const std::string& out, const std::string& md) {
+  std::istringstream lines(md);
+  int reproduced = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const std::string prefix = "`thrustspace ";
+    if (line.rfind(prefix, 0) != 0) continue;
+    std::string command = line.substr(prefix.size(), line.size() - prefix.size() - 1);
+    const std::size_t at = command.rfind(" --out ");
+    EXPECT_NE(at, std::string::npos) << command;
+    if (at == std::string::npos) continue;
+    const std::string file = command.substr(at + 7);
+    command = command.substr(0, at) + " --out '" + dir.File("alone-" + file) + "'";
+    SCOPED_TRACE(command);
+    EXPECT_EQ(RunIn(dir, command).exit_code, 0);
+    EXPECT_EQ(ReadBytes(dir.File("alone-" + file)), ReadBytes(out + "/" + file));
+    ++reproduced;
+  }
+  return reproduced;
+}
+
+// --fail with a stuck-on jet: the audit is of the other jets' failures with it firing (the exact
+// path), reliability says why it is not assessed, the simulation flies it stuck, and each figure's
+// own command (with the stuck event) draws the same bytes.
+TEST(ReportCommand, StuckOnJetForTheWholeReport) {
+#ifndef THRUSTSPACE_HAS_OSMESA
+  GTEST_SKIP() << "built without OSMesa: 3-D figures are off";
+#else
+  const TempDir dir;
+  const std::string out = dir.File("r");
+  const CliResult r = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") + "' --out '" +
+                                     out + "' --fail 3:on --size 200x200");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json report = json::parse(ReadBytes(out + "/report.json"));
+  EXPECT_EQ(report["options"]["stuck_on"], json::array({"3"}));
+  EXPECT_EQ(report["options"]["failed"], json::array());
+  // Thruster 4 is the one that cancels 3's torque best: losing it breaks the layout at once.
+  EXPECT_EQ(report["audit"]["redundancy_level"], 0);
+  EXPECT_EQ(report["audit"]["minimal_cut_sets"][0], json::array({"4"}));
+  EXPECT_TRUE(report["reliability"].contains("skipped"));
+  EXPECT_EQ(report["simulation"]["stuck_on"], json::array({"3"}));
+  EXPECT_EQ(report["simulation"]["verdict"], "pass");
+  const std::string md = ReadBytes(out + "/report.md");
+  EXPECT_THAT(md, HasSubstr("stuck on {3}"));
+  EXPECT_THAT(md, HasSubstr("--fail 3:on,1,4 --size 200x200 --out ams-worst-double-failure.png"));
+  EXPECT_EQ(ReproduceFigures(dir, out, md), 4);  // layout, AMS, worst double failure, pinv
+#endif
+}
+
 // The shared options: --fail and --sphere apply to the whole report, and each 3-D figure's
 // "Alone:" command draws the same PNG, byte for byte.
 TEST(ReportCommand, SharedOptionsAndEachFiguresOwnCommand) {
@@ -379,23 +429,8 @@ TEST(ReportCommand, SharedOptionsAndEachFiguresOwnCommand) {
   EXPECT_EQ(report["options"]["sphere_radius"], 0.05);
   EXPECT_EQ(report["audit"]["worst_double_failure"], json::array({"1", "3"}));
   const std::string md = ReadBytes(out + "/report.md");
-  std::istringstream lines(md);
-  int reproduced = 0;
-  for (std::string line; std::getline(lines, line);) {
-    const std::string prefix = "`thrustspace ";
-    if (line.rfind(prefix, 0) != 0) continue;
-    std::string command = line.substr(prefix.size(), line.size() - prefix.size() - 1);
-    const std::size_t at = command.rfind(" --out ");
-    ASSERT_NE(at, std::string::npos) << command;
-    const std::string file = command.substr(at + 7);
-    command = command.substr(0, at) + " --out '" + dir.File("alone-" + file) + "'";
-    SCOPED_TRACE(command);
-    ASSERT_EQ(RunIn(dir, command).exit_code, 0);
-    EXPECT_EQ(ReadBytes(dir.File("alone-" + file)), ReadBytes(out + "/" + file));
-    ++reproduced;
-  }
-  EXPECT_EQ(reproduced, 4);  // layout, AMS, worst double failure, pinv
-  EXPECT_THAT(md, HasSubstr("--fail 1,2,3 --sphere 0.05 --size 200x200 --out ams-worst-double"));
+  EXPECT_EQ(ReproduceFigures(dir, out, md), 4);  // layout, AMS, worst double failure, pinv
+  EXPECT_THAT(md, HasSubstr("--fail 2,1,3 --sphere 0.05 --size 200x200 --out ams-worst-double"));
   // A bad --fail or --scenario is an error before anything is written.
   const CliResult bad = RunIn(dir, "report '" + LayoutPath("ghobadi2020-config3.json") +
                                        "' --out '" + dir.File("bad") + "' --fail 9");

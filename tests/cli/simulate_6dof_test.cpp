@@ -97,6 +97,25 @@ TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
   EXPECT_THAT(r.out, HasSubstr("verdict:            fail"));
 }
 
+// --fail takes failure events here too: a stuck-on jet (it fires through the run; paper 2's
+// firing window leaves the others too little to cancel it, so the run diverges).
+TEST(Simulate6DofCommand, StuckOnEventFromFailFlag) {
+  const TempDir dir;
+  const CliResult r =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                     CoarseScenario(dir) + "' --fail 1:on --policy-cache '" +
+                     THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + dir.File("run") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["stuck_on"], json({"1"}));
+  EXPECT_EQ(summary["failed"], json::array());
+  EXPECT_EQ(summary["verdict"], "fail");
+  EXPECT_NEAR(summary["thrusters"][1]["on_time_s"].get<double>(),
+              summary["duration_s"].get<double>(), 1e-9);
+  const json scenario = json::parse(ReadBytes(dir.File("run") + "/scenario.json"));
+  EXPECT_EQ(scenario["failures"]["stuck_on_ids"], json({"1"}));
+}
+
 TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
   const TempDir dir;
   struct Case {

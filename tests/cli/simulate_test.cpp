@@ -78,6 +78,29 @@ TEST(SimulateCommand, WrittenScenarioRepeatsTheRun) {
             ReadBytes(dir.File("b") + "/simulation.csv"));
 }
 
+// --fail takes failure events: a stuck-on jet goes to the scenario's stuck_on_ids (and so into
+// the written scenario, which repeats the run), and the summary lists it.
+TEST(SimulateCommand, StuckOnEventFromFailFlag) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const CliResult r = RunIn(dir, "simulate '" + layout + "' --duration 60 --fail 3:on,1 --out '" +
+                                     dir.File("a") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["failed"], json({"1"}));
+  EXPECT_EQ(summary["stuck_on"], json({"3"}));
+  EXPECT_EQ(summary["degraded"], json::array());
+  EXPECT_NEAR(summary["thrusters"][2]["on_time_s"].get<double>(), 60.0, 1e-6);
+  const json scenario = json::parse(ReadBytes(dir.File("a") + "/scenario.json"));
+  EXPECT_EQ(scenario["failures"]["stuck_on_ids"], json({"3"}));
+  const CliResult text = RunIn(dir, "simulate '" + layout + "' --scenario '" + dir.File("a") +
+                                        "/scenario.json' --out '" + dir.File("b") + "'");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr(", failed {1}, stuck on {3}"));
+  EXPECT_EQ(ReadBytes(dir.File("a") + "/simulation.csv"),
+            ReadBytes(dir.File("b") + "/simulation.csv"));
+}
+
 TEST(SimulateCommand, Config2WithFailures1And8FailsAndStrictExits1) {
   const TempDir dir;
   const std::string command = "simulate '" + LayoutPath("ghobadi2020-config2.json") +

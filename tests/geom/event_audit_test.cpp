@@ -309,6 +309,80 @@ TEST(EventAudit, FastRecordsEqualTheExactPathOnRandomLayoutsWithGroups) {
   EXPECT_GT(isolated_cases, 10);
 }
 
+// The subset audit with a jet stuck on throughout (AuditOptions::stuck_on, the exact per-subset
+// path) against the event audit's fast path for the same events: that jet's stuck-on event with
+// every combination of at most two other jets off (no isolation).
+TEST(StuckOnAudit, EqualsTheEventAuditOfTheStuckEventWithJetsOff) {
+  std::mt19937 rng(23);
+  int compared = 0, inactive = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    Layout layout = testing::RandomLatticeLayout(rng, 7, 9, [](Thruster& t, auto& r) {
+      t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+      t.min_thrust_N = std::uniform_int_distribution<int>(0, 2)(r) == 0 ? -1.0 : 0.0;
+    });
+    const int n = layout.size();
+    const int stuck = std::uniform_int_distribution<int>(0, n - 1)(rng);
+    for (Thruster& t : layout.thrusters) t.failure_modes = {{FailureMode::kOff, std::nullopt}};
+    layout.thrusters[stuck].failure_modes = {{FailureMode::kOn, std::nullopt}};
+
+    AuditOptions audit_options;
+    audit_options.stuck_on = {stuck};
+    audit_options.max_failures = 2;
+    audit_options.sphere_radius = 0.5;
+    audit_options.tolerate = 1;
+    std::vector<SubsetRecord> subsets;
+    audit_options.on_records = [&](const std::vector<SubsetRecord>& r) {
+      subsets.insert(subsets.end(), r.begin(), r.end());
+    };
+    const AuditSummary summary = audit(layout, audit_options);
+    ASSERT_EQ(subsets.size(), 1u + (n - 1) + (n - 1) * (n - 2) / 2);
+
+    EventAuditOptions event_options;
+    event_options.max_events = 3;
+    event_options.sphere_radius = 0.5;
+    event_options.isolation = false;
+    std::vector<EventRecord> events;
+    event_options.on_records = [&](const std::vector<EventRecord>& r) {
+      events.insert(events.end(), r.begin(), r.end());
+    };
+    const EventAuditSummary s = event_audit(layout, event_options);
+    const double nominal_volume = attainable_set(layout).volume;
+    for (const SubsetRecord& r : subsets) {
+      EXPECT_EQ((r.failed >> stuck) & 1, 0u);
+      // The event combination: the stuck event and the jets of the subset off.
+      std::vector<int> combination;
+      for (std::size_t e = 0; e < s.events.size(); ++e) {
+        const FailureEvent& ev = s.events[e];
+        if (ev.index == stuck || ((r.failed >> ev.index) & 1)) combination.push_back(int(e));
+      }
+      const auto match = std::find_if(events.begin(), events.end(), [&](const EventRecord& x) {
+        return x.events == combination;
+      });
+      ASSERT_NE(match, events.end());
+      SCOPED_TRACE("trial " + std::to_string(trial) + " subset " + std::to_string(r.failed));
+      EXPECT_EQ(r.active, match->active);
+      EXPECT_EQ(r.redundancy_level, match->redundancy_level);
+      EXPECT_EQ(r.covered, match->covered);
+      EXPECT_NEAR(r.ams_volume, match->ams_volume, 1e-9 * nominal_volume);
+      EXPECT_NEAR(r.inscribed_radius, match->inscribed_radius, 1e-9);
+      inactive += r.active ? 0 : 1;
+      ++compared;
+    }
+    // Minimal cut sets: inactive, every subset one smaller active; the level below the smallest.
+    for (const std::vector<int>& cut : summary.minimal_cut_sets) {
+      uint64_t mask = 0;
+      for (int i : cut) mask |= uint64_t{1} << i;
+      for (const SubsetRecord& r : subsets) {
+        if (r.failed == mask) EXPECT_FALSE(r.active);
+        if ((r.failed & mask) == r.failed && r.failed != mask) EXPECT_TRUE(r.active);
+      }
+      EXPECT_LE(summary.redundancy_level, static_cast<int>(cut.size()) - 1);
+    }
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(inactive, 10);
+}
+
 TEST(EventAudit, StuckOnSetsAgreeWithTheCornerHull) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 20; ++trial) {

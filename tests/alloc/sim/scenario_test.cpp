@@ -33,7 +33,7 @@ TEST(Scenario, ReadsEveryKey) {
     "duration_s": 100, "step_s": 0.005, "output_interval_s": 0.05, "allocator": "qp",
     "gains": {"kp": [1, 2, 3], "kd": [-1, -2, -3]},
     "modulator": {"type": "pwm", "km": 4, "tm_s": 0.2, "u_on": 0.5, "u_off": 0.1, "period_s": 0.2},
-    "min_on_time_s": 0.02, "failures": {"ids": ["1", "8"], "at_s": 50},
+    "min_on_time_s": 0.02, "failures": {"ids": ["1", "8"], "stuck_on_ids": ["3"], "degraded_ids": ["4"], "at_s": 50},
     "verdict": {"band_deg": 1, "hold_s": 10, "divergence_deg": 60, "max_rate_radps": 0.5},
     "mass": {"thruster_unit_mass_kg": 0.1, "tank_mass_kg": 1, "other_mass_kg": 3},
     "control": true})",
@@ -47,6 +47,8 @@ TEST(Scenario, ReadsEveryKey) {
   EXPECT_EQ(s.modulator.pwm.period_s, 0.2);
   EXPECT_EQ(s.modulator.min_on_time_s, 0.02);
   EXPECT_EQ(s.failed_ids, (std::vector<std::string>{"1", "8"}));
+  EXPECT_EQ(s.stuck_on_ids, (std::vector<std::string>{"3"}));
+  EXPECT_EQ(s.degraded_ids, (std::vector<std::string>{"4"}));
   EXPECT_EQ(s.failure_time_s, 50.0);
   EXPECT_EQ(s.verdict.band_deg, 1.0);
   EXPECT_EQ(*s.mass.other_mass_kg, 3.0);

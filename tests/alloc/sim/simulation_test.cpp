@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "alloc/sim/attitude.h"
+#include "geom/effectiveness.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "tests/test_support.h"
@@ -92,6 +93,62 @@ TEST(Simulation, PropellantImpulseAndPulsesAreConsistent) {
               r.mass.thrusters_kg + r.mass.propellant_kg + r.mass.tank_kg + r.mass.other_kg, 1e-12);
 }
 
+// Configuration 3's thruster 3 sticks open at 50 s: it fires without a break to the end, the
+// controller (told of it) cancels its torque with the others, and the manoeuvre still settles; the
+// torque applied once settled averages out to ~0 although the stuck jet alone gives ~2.8 N x arm.
+TEST(Simulation, StuckOnJetFiresToTheEndAndTheOthersCancelIt) {
+  const geom::Layout layout = Config(3);
+  Scenario scenario;
+  scenario.stuck_on_ids = {"3"};
+  scenario.failure_time_s = 50.0;
+  const SimulationResult r = simulate(layout, scenario);
+  EXPECT_TRUE(r.passed) << r.reason;
+  EXPECT_EQ(r.stuck_on_ids, (std::vector<std::string>{"3"}));
+  EXPECT_TRUE(r.failed_ids.empty());
+  const ThrusterUse& stuck = r.thrusters[2];
+  ASSERT_FALSE(stuck.firings.empty());
+  EXPECT_NEAR(stuck.firings.back().first, 50.0, 1e-9);
+  EXPECT_NEAR(stuck.firings.back().second, 400.0, 1e-9);
+  EXPECT_NEAR(stuck.impulse_Ns, stuck.on_time_s * layout.thrusters[2].max_thrust_N, 1e-9);
+  const Eigen::Vector3d stuck_torque =
+      geom::effectiveness_matrix(layout, geom::Space::kTorque).col(2) *
+      layout.thrusters[2].max_thrust_N;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  int rows = 0;
+  for (std::size_t k = 0; k < r.history.time_s.size(); ++k) {
+    if (r.history.time_s[k] <= 300.0) continue;
+    mean += r.history.torque_applied_Nm[k];
+    ++rows;
+  }
+  mean /= rows;
+  EXPECT_LT(mean.norm(), 0.01 * stuck_torque.norm()) << mean.transpose();
+  // Without the compensation it could not settle: the same jet stuck with every other jet off
+  // (no control) tumbles the vehicle.
+  Scenario free = scenario;
+  free.control = false;
+  EXPECT_FALSE(simulate(layout, free).passed);
+}
+
+// A degraded jet fires at its fraction of max_thrust_N from the failure time, and uses propellant
+// in proportion; the allocator knows the lower bound, so the manoeuvre still settles.
+TEST(Simulation, DegradedJetFiresAtItsFraction) {
+  geom::Layout layout = Config(1);
+  layout.thrusters[0].degraded_fraction = 0.5;
+  Scenario scenario;
+  scenario.degraded_ids = {"1"};
+  const SimulationResult r = simulate(layout, scenario);
+  EXPECT_TRUE(r.passed) << r.reason;
+  EXPECT_EQ(r.degraded_ids, (std::vector<std::string>{"1"}));
+  const ThrusterUse& use = r.thrusters[0];
+  const geom::Thruster& t = layout.thrusters[0];
+  ASSERT_GT(use.on_time_s, 0.0);
+  EXPECT_NEAR(use.impulse_Ns, use.on_time_s * 0.5 * t.max_thrust_N, 1e-9);
+  EXPECT_NEAR(use.propellant_kg, use.impulse_Ns / (*t.isp_s * kStandardGravity_mps2), 1e-12);
+  for (const Eigen::VectorXd& thrust : r.history.thrust_N) {
+    EXPECT_LE(thrust[0], 0.5 * t.max_thrust_N + 1e-12);
+  }
+}
+
 TEST(Simulation, FreeTumbleConservesInertialMomentum) {
   geom::Layout layout = Config(1);
   Eigen::Matrix3d inertia;
@@ -156,6 +213,17 @@ TEST(Simulation, MissingInputsAreNamed) {
   unknown.failed_ids = {"1", "99"};
   EXPECT_THAT([&] { simulate(Config(1), unknown); },
               ThrowsMessage<E>(HasSubstr("failures.ids[1]: expected a thruster id of the layout")));
+  Scenario twice;
+  twice.failed_ids = {"1"};
+  twice.stuck_on_ids = {"2", "1"};
+  EXPECT_THAT([&] { simulate(Config(1), twice); },
+              ThrowsMessage<E>(HasSubstr("failures.stuck_on_ids[1]: expected a thruster not "
+                                         "already in failures.ids")));
+  Scenario no_fraction;
+  no_fraction.degraded_ids = {"2"};
+  EXPECT_THAT([&] { simulate(Config(1), no_fraction); },
+              ThrowsMessage<E>(HasSubstr("thrusters[1].degraded_fraction: expected the degraded "
+                                         "thrust fraction of thruster 2")));
   Scenario allocator;
   allocator.allocator = "magic";
   EXPECT_THAT([&] { simulate(Config(1), allocator); }, ThrowsMessage<E>(HasSubstr("magic")));

@@ -166,6 +166,31 @@ TEST(SixDof, PairsNeverFireTogetherAndFailedThrustersStayOff) {
   }
 }
 
+// A stuck-on jet fires through every step of the run; a degraded one at its fraction. Paper 2's
+// firing window leaves the others at most 0.2 u_on each on the period's mean, so no pair can
+// cancel a stuck jet's full u_on: the run diverges (alloc/sim/README.md), where closing the valve
+// (the jet off) flies.
+TEST(SixDof, StuckOnJetFiresEveryStepAndDegradedAtItsFraction) {
+  SixDofScenario s = Coarse(20.0);
+  s.stuck_on_ids = {"0"};
+  const SixDofResult stuck = simulate_six_dof(Spheres(), s, Cached());
+  EXPECT_EQ(stuck.stuck_on_ids, (std::vector<std::string>{"0"}));
+  ASSERT_EQ(stuck.thrusters[0].firings.size(), 1u);
+  EXPECT_EQ(stuck.thrusters[0].firings[0].first, 0.0);
+  EXPECT_NEAR(stuck.thrusters[0].on_time_s, stuck.duration_s, 1e-9);
+  EXPECT_NEAR(stuck.thrusters[0].impulse_Ns, stuck.duration_s * Spheres().thrusters[0].max_thrust_N,
+              1e-9);
+
+  geom::Layout layout = Spheres();
+  layout.thrusters[4].degraded_fraction = 0.5;
+  s.stuck_on_ids.clear();
+  s.degraded_ids = {"4"};
+  const SixDofResult degraded = simulate_six_dof(layout, s, Cached());
+  EXPECT_EQ(degraded.degraded_ids, (std::vector<std::string>{"4"}));
+  const SixDofThrusterUse& use = degraded.thrusters[4];
+  EXPECT_NEAR(use.impulse_Ns, use.on_time_s * 0.5 * layout.thrusters[4].max_thrust_N, 1e-9);
+}
+
 TEST(SixDof, ApproachSideDecidesTheAllocatorWeight) {
   // Paper 2 section 3.3: with u5 (+z) failed and the target ahead along +z, braking uses the two
   // -z thrusters: W_mf stays 0.93 throughout. With u10 (-y) failed and the target ahead along +y,
