@@ -591,7 +591,11 @@ Section ReportContext::AuditSection() {
                      {"required_thrust_N", Optional(audit.required_thrust_N)}};
   add_figure(
       audit_section, "active-states.png", ActiveStatesPng(layout.name, audit),
-      "Failure subsets and the active ones (still positively spanning) by number of failures.");
+      stuck_on.empty()
+          ? "Failure subsets and the active ones (still positively spanning) by number of "
+            "failures."
+          : "Failure subsets of the other jets and the active ones (zero torque still strictly "
+            "inside: the others cancel the stuck torque) by number of failures.");
   if (draws_3d()) {
     Step("attainable-set figures");
     AmsFigureOptions ams_options;
