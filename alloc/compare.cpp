@@ -1,5 +1,10 @@
 #include "alloc/compare.h"
 
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
 #include "alloc/allocator.h"
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
@@ -90,13 +95,43 @@ FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space spac
   for (uint64_t mask : geom::audit_subsets(n, max_failures)) {
     if ((mask & stuck) == 0) subsets.push_back(mask);
   }
-  std::size_t done = 0;
-  for (uint64_t mask : subsets) {
-    std::vector<int> f = failed;
-    for (int i : geom::mask_indices(mask, n)) f.push_back(i);
+  // Each subset's comparison on its own (its allocators built and used in one thread: GLPK's
+  // environment is per thread), spread over the cores; merged below in subset order.
+  std::vector<std::vector<AllocatorComparisonRow>> compared(subsets.size());
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::mutex progress_mutex;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    for (std::size_t s; (s = next.fetch_add(1)) < subsets.size();) {
+      try {
+        std::vector<int> f = failed;
+        for (int i : geom::mask_indices(subsets[s], n)) f.push_back(i);
+        compared[s] = compare_allocators(unit, space, f, samples, std::nullopt, stuck_on).rows;
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = subsets.size();
+        return;
+      }
+      const std::size_t count = ++finished;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(count, subsets.size());
+      }
+    }
+  };
+  const int threads = static_cast<int>(
+      std::min<std::size_t>(subsets.size(), std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+  for (std::size_t s = 0; s < subsets.size(); ++s) {
+    const uint64_t mask = subsets[s];
     const int k = __builtin_popcountll(mask);
-    for (const AllocatorComparisonRow& row :
-         compare_allocators(unit, space, f, samples, std::nullopt, stuck_on).rows) {
+    for (const AllocatorComparisonRow& row : compared[s]) {
       if (!row.reach) continue;
       const AllocatorReach& r = *row.reach;
       WorstRatio& w = out.worst[k][row.name];
@@ -109,7 +144,6 @@ FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space spac
         b.upper = std::min(b.upper, r.inscribed_radius_upper);
       }
     }
-    if (progress) progress(++done, subsets.size());
   }
   return out;
 }

@@ -73,7 +73,9 @@ struct FailureSweep {
 };
 
 // Compares the allocators on each failure subset of up to `max_failures` thrusters
-// (compare_allocators with `samples` directions); `progress(done, total)` after each subset.
+// (compare_allocators with `samples` directions), the subsets spread over the cores (the result
+// does not depend on how); `progress(done, total)` after each subset, from any of those threads
+// one call at a time.
 // Throws InputError for a layout beyond geom::kMaxAuditThrusters.
 // `stuck_on` as in compare_allocators (never in a failure subset).
 FailureSweep compare_under_failures(

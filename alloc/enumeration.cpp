@@ -6,13 +6,14 @@
 // 41 x 41 = 1681 commands each (861 in a channel with one failed thruster), not 41^6.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <numeric>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 #include "alloc/internal/allocators.h"
 #include "geom/input_error.h"
@@ -146,18 +147,37 @@ class Enumeration final : public Allocator {
           return h;
         }
       };
-      // Each partial sum keeps its projections on the normals, so that a candidate's bound is
-      // one addition per normal.
+      // A candidate's bound is one addition per normal: its partial sum's projections (computed
+      // once per partial sum from its block rows, where every column of the block lives) plus the
+      // offset's.
       const std::size_t normal_count = normals.size();
       struct Layer {
         std::vector<Key> keys;
         std::vector<Sum> sums;
-        std::vector<double> along;  // normal_count per sum
       };
-      Layer layer;
+      Layer layer, next;  // swapped per group: their storage is reused
       layer.keys.push_back(Key{});
       layer.sums.push_back(Sum{});
-      layer.along.assign(normal_count, 0.0);
+      std::vector<double> normal_rows(normal_count * rows);  // normals restricted to the rows
+      for (std::size_t k = 0; k < normal_count; ++k) {
+        for (std::size_t r = 0; r < rows; ++r) {
+          normal_rows[k * rows + r] = normals[k][block.rows[r]];
+        }
+      }
+      std::vector<double> base(normal_count);
+      // An open-addressing index of next.keys (slot: key index + 1, 0 empty), doubled at half load.
+      std::vector<uint32_t> slots;
+      std::size_t mask = 0;
+      const KeyHash hash;
+      const auto rehash = [&](std::size_t capacity) {
+        slots.assign(capacity, 0);
+        mask = capacity - 1;
+        for (std::size_t e = 0; e < next.keys.size(); ++e) {
+          std::size_t at = hash(next.keys[e]) & mask;
+          while (slots[at] != 0) at = (at + 1) & mask;
+          slots[at] = static_cast<uint32_t>(e + 1);
+        }
+      };
       for (std::size_t g = 0; g < n; ++g) {
         const Group& group = block.groups[g];
         std::vector<Sum> offsets;
@@ -175,11 +195,18 @@ class Enumeration final : public Allocator {
           }
         }
         const double bound = radius * (1.0 + 1e-12) + grid;
-        Layer next;
-        std::unordered_map<Key, std::size_t, KeyHash> index;
+        next.keys.clear();
+        next.sums.clear();
+        rehash(std::max<std::size_t>(1024, std::bit_ceil(2 * layer.keys.size())));
         std::vector<double> along(normal_count);
         for (std::size_t e = 0; e < layer.sums.size(); ++e) {
-          const double* base = &layer.along[e * normal_count];
+          for (std::size_t k = 0; k < normal_count; ++k) {
+            double dot = 0.0;
+            for (std::size_t r = 0; r < rows; ++r) {
+              dot += normal_rows[k * rows + r] * layer.sums[e][r];
+            }
+            base[k] = dot;
+          }
           for (std::size_t o = 0; o < offsets.size(); ++o) {
             const double* add = &offset_along[o * normal_count];
             bool reachable = true;
@@ -194,14 +221,23 @@ class Enumeration final : public Allocator {
               sum[r] = layer.sums[e][r] + offsets[o][r];
               key[r] = std::llround(sum[r] / grid);
             }
-            if (!index.emplace(key, next.sums.size()).second) continue;
+            std::size_t at = hash(key) & mask;
+            bool seen = false;
+            for (; slots[at] != 0; at = (at + 1) & mask) {
+              if (next.keys[slots[at] - 1] == key) {
+                seen = true;
+                break;
+              }
+            }
+            if (seen) continue;
+            slots[at] = static_cast<uint32_t>(next.keys.size() + 1);
             next.keys.push_back(key);
             next.sums.push_back(sum);
-            next.along.insert(next.along.end(), along.begin(), along.end());
             if (next.sums.size() > 10 * limit) return std::nullopt;  // partial sums: 10x the room
+            if (2 * next.keys.size() > slots.size()) rehash(2 * slots.size());
           }
         }
-        layer = std::move(next);
+        std::swap(layer, next);
       }
       per_block.emplace_back();
       // In key order: the same points in the same order whatever the search visited first.
@@ -214,6 +250,10 @@ class Enumeration final : public Allocator {
         for (std::size_t r = 0; r < rows; ++r) v[block.rows[r]] = layer.sums[e][r];
         if (v.norm() <= radius) per_block.back().push_back(std::move(v));
       }
+    }
+    if (per_block.size() == 1) {  // one block: its sums are the commands
+      if (per_block[0].size() > limit) return std::nullopt;
+      return std::move(per_block[0]);
     }
     std::vector<Eigen::VectorXd> out{Eigen::VectorXd::Zero(d)};
     for (const std::vector<Eigen::VectorXd>& block : per_block) {

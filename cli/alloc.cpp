@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -275,6 +276,21 @@ void RunCompare(const CompareOptions& o) {
   if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
   const std::optional<double> sphere = ResolveSphere(o.sphere, layout, space).radius;
   const std::vector<int>& stuck_on = selected.stuck_on;
+  // The failure sweep (worst case per number of failures, the required thrust per allocator)
+  // runs beside the nominal comparison: independent work, one result whatever the order.
+  const int n = layout.size();
+  const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
+  const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
+  const bool sweep_runs = sweep > 0 && n <= geom::kMaxAuditThrusters;
+  Progress progress("compare", "failure subsets");
+  std::future<alloc::FailureSweep> sweeping;
+  if (sweep_runs) {
+    sweeping = std::async(std::launch::async, [&] {
+      return alloc::compare_under_failures(
+          layout, space, failed, sweep, tolerate, o.sweep_samples,
+          [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, stuck_on);
+    });
+  }
   const alloc::AllocatorComparison comparison =
       alloc::compare_allocators(layout, space, failed, o.samples, sphere, stuck_on);
   const geom::AttainableSet& ams = comparison.ams;
@@ -291,21 +307,14 @@ void RunCompare(const CompareOptions& o) {
               {"ams_inscribed_radius", ams.inscribed_radius},
               {"allocators", AllocatorRowsJson(nominal)}};
 
-  // Worst case per number of failures, and the required thrust per allocator.
-  const int n = layout.size();
-  const int tolerate = o.tolerate.value_or(layout.mission.redundancy_level.value_or(0));
-  const int sweep = std::max(o.max_failures.value_or(0), sphere ? tolerate : 0);
   json worst = json::array();
   alloc::FailureSweep swept;
-  if (sweep > 0 && n > geom::kMaxAuditThrusters) {
+  if (sweep > 0 && !sweep_runs) {
     out["sweep_skipped"] = "the failure sweep takes at most " +
                            std::to_string(geom::kMaxAuditThrusters) + " thrusters, found " +
                            std::to_string(n);
-  } else if (sweep > 0) {
-    Progress progress("compare", "failure subsets");
-    swept = alloc::compare_under_failures(
-        layout, space, failed, sweep, tolerate, o.sweep_samples,
-        [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, stuck_on);
+  } else if (sweep_runs) {
+    swept = sweeping.get();
     progress.Finish();
   }
   for (const auto& [k, per] : swept.worst) {
