@@ -15,6 +15,7 @@
 
 #include "alloc/compare.h"
 #include "alloc/sim/dp_policy.h"
+#include "alloc/sim/failure_sweep.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
 #include "alloc/sim/six_dof.h"
@@ -418,6 +419,8 @@ struct ReportContext {
   Section ReliabilitySection();
   Section AllocatorSection(int samples);
   Section SimulationSection();
+  // With an inertia and no --fail: the closed loop under every failure subset (issue 22).
+  Section FailureSweepSection();
   // SPHERES-type layouts only (empty title otherwise): paper 2's 6-DOF run.
   Section SixDofSection();
   // Geometric layouts only (empty title otherwise): the 6-D wrench set.
@@ -1041,6 +1044,105 @@ Section ReportContext::SimulationSection() {
   return sim_section;
 }
 
+Section ReportContext::FailureSweepSection() {
+  Section section{"", {}, {}, {}};
+  if (!drawn.spacecraft.inertia_kgm2 || !report.contains("simulation") ||
+      report["simulation"].contains("skipped") || n > geom::kMaxAuditThrusters) {
+    return section;
+  }
+  section.title = "Closed loop under every failure";
+  const bool from_file = !options.scenario.empty() && !IsSixDofScenarioFile(options.scenario);
+  if (!options.fail.empty()) {
+    const std::string why =
+        "the sweep flies every failure subset of the layout itself, not on top of --fail; alone: "
+        "thrustspace simulate '" +
+        layout.source + "' --fail-all K --out DIR";
+    section.paragraphs.push_back("Skipped: " + why + ".");
+    report["closed_loop_failures"] = {{"skipped", why}};
+    return section;
+  }
+  // As many failures as the mission tolerates (at least one), fewer when that is over 64 runs.
+  const int tolerate = std::max(
+      1, layout.mission.redundancy_level.value_or(layout.mission.fault_tolerance.value_or(1)));
+  int k = std::min(tolerate, n);
+  const auto runs = [&](int size) {
+    double total = 0.0, c = 1.0;
+    for (int j = 0; j <= size; ++j) {
+      total += c;
+      c = c * (n - j) / (j + 1);
+    }
+    return total;
+  };
+  while (k > 1 && runs(k) > 64) --k;
+  Step("closed loop under every failure subset of at most " + std::to_string(k));
+  alloc::sim::Scenario scenario =
+      from_file ? alloc::sim::scenario_from_json_file(options.scenario) : alloc::sim::Scenario{};
+  alloc::sim::FailureSweepOptions sweep_options;
+  sweep_options.max_failures = k;
+  sweep_options.sphere_radius = sphere;
+  const alloc::sim::FailureSweep sweep =
+      alloc::sim::fly_every_failure(drawn, scenario, sweep_options);
+  const int total = static_cast<int>(sweep.runs.size());
+  const bool all = sweep.passed == total;
+  if (!all) all_met = false;
+  const std::string criterion =
+      sphere ? "the " + Fixed(*sphere) + " N·m sphere covered" : "zero torque strictly inside";
+  verdicts.push_back({"Closed loop under failures", all,
+                      std::to_string(sweep.passed) + " of " + std::to_string(total) +
+                          " failure subsets of at most " + std::to_string(k) + " fly; " +
+                          std::to_string(sweep.disagreements) + " disagree with the static verdict",
+                      section.title});
+  section.paragraphs.push_back(
+      "The manoeuvre flown once per failure subset of at most " + std::to_string(k) +
+      " thrusters (" + scenario.allocator + " + " +
+      alloc::sim::modulator_name(scenario.modulator.kind) +
+      "), beside the static verdict of the "
+      "same subset (" +
+      criterion +
+      ", exact). Static coverage is necessary, not sufficient: "
+      "where they differ the loop fails although the set keeps the sphere. Alone: thrustspace "
+      "simulate '" +
+      layout.source + "'" + (from_file ? " --scenario '" + options.scenario + "'" : "") +
+      " --fail-all " + std::to_string(k) + " --out DIR");
+  section.table.push_back({"failures", "runs", "fly", "static verdict holds", "disagree"});
+  for (const alloc::sim::FailureSweepRow& row : sweep.by_failures) {
+    section.table.push_back({std::to_string(row.failures), std::to_string(row.runs),
+                             std::to_string(row.passed), std::to_string(row.static_passed),
+                             std::to_string(row.disagreements)});
+  }
+  json disagree = json::array();
+  std::string listed;
+  for (const alloc::sim::FailureRun& run : sweep.runs) {
+    if (run.agrees()) continue;
+    disagree.push_back({{"failed", Ids(layout, run.failed)},
+                        {"verdict", run.passed ? "pass" : "fail"},
+                        {"reason", run.reason},
+                        {"static_inscribed_radius_Nm", run.static_radius_Nm}});
+    listed += std::string(listed.empty() ? "" : "; ") + IdList(layout, run.failed) + ": static " +
+              (run.static_pass() ? "holds" : "fails") + " (radius " +
+              Fixed(run.static_radius_Nm, 4) + " N·m), closed loop " +
+              (run.passed ? "flies" : "fails") + " - " + run.reason;
+  }
+  if (!listed.empty()) section.paragraphs.push_back("Where they disagree: " + listed + ".");
+  add_figure(section, "fail-all.png", FailureSweepPng(layout.name, sweep),
+             "Settling time (failed runs at the time flown) and propellant per failure subset, "
+             "in order of size then ids; failed runs and disagreements marked.");
+  json rows = json::array();
+  for (const alloc::sim::FailureSweepRow& row : sweep.by_failures) {
+    rows.push_back({{"failures", row.failures},
+                    {"runs", row.runs},
+                    {"passed", row.passed},
+                    {"static_passed", row.static_passed},
+                    {"disagreements", row.disagreements}});
+  }
+  report["closed_loop_failures"] = {{"max_failures", k},
+                                    {"runs", total},
+                                    {"passed", sweep.passed},
+                                    {"by_failures", rows},
+                                    {"disagreements", disagree}};
+  return section;
+}
+
 Section ReportContext::SixDofSection() {
   Section section{"", {}, {}, {}};
   const bool from_file = !options.scenario.empty() && IsSixDofScenarioFile(options.scenario);
@@ -1194,7 +1296,7 @@ int RunReport(const ReportOptions& o) {
   for (Section& section : c.FailureEventSections()) sections.push_back(std::move(section));
   for (Section section :
        {c.PureSection(), c.WrenchSection(), c.ReliabilitySection(), c.AllocatorSection(o.samples),
-        c.SimulationSection(), c.SixDofSection()}) {
+        c.SimulationSection(), c.FailureSweepSection(), c.SixDofSection()}) {
     sections.push_back(std::move(section));
   }
   std::erase_if(sections, [](const Section& s) { return s.title.empty(); });

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "alloc/allocator.h"
+#include "alloc/sim/failure_sweep.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
 #include "cli/json_util.h"
@@ -32,6 +33,8 @@ struct SimulateOptions {
   std::optional<std::string> allocator;
   std::optional<std::string> modulator;
   std::optional<double> duration;
+  std::optional<int> fail_all;
+  int threads = 0;
   std::string out;
   bool json = false;
   bool strict = false;
@@ -117,6 +120,152 @@ nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r,
 
 namespace {
 
+// One run of the sweep as a JSON record (fail-all.jsonl).
+json FailureRunJson(const geom::Layout& layout, const sim::FailureRun& run) {
+  return {{"failed", Ids(layout, run.failed)},
+          {"failures", run.failed.size()},
+          {"verdict", run.passed ? "pass" : "fail"},
+          {"reason", run.reason},
+          {"settling_time_s", Optional(run.settling_time_s)},
+          {"duration_s", run.duration_s},
+          {"final_error_deg", run.final_error_deg},
+          {"max_error_deg", run.max_error_deg},
+          {"propellant_kg", run.propellant_kg},
+          {"saturation_fraction", run.saturation_fraction},
+          {"static",
+           {{"active", run.static_active},
+            {"inscribed_radius_Nm", run.static_radius_Nm},
+            {"covered", Optional(run.static_covered)},
+            {"verdict", run.static_pass() ? "pass" : "fail"}}},
+          {"agrees", run.agrees()}};
+}
+
+std::string FailureSweepCsv(const geom::Layout& layout, const sim::FailureSweep& sweep) {
+  std::ostringstream out;
+  out << "failed,failures,verdict,settling_time_s,duration_s,final_error_deg,max_error_deg,"
+         "propellant_kg,saturation_fraction,static_active,static_inscribed_radius_Nm,"
+         "static_covered,static_verdict,agrees\n";
+  char cell[64];
+  const auto put = [&](double v) {
+    std::snprintf(cell, sizeof cell, ",%.9g", v + 0.0);
+    out << cell;
+  };
+  for (const sim::FailureRun& run : sweep.runs) {
+    std::string ids;
+    for (int i : run.failed) ids += (ids.empty() ? "" : " ") + layout.thrusters[i].id;
+    out << "\"" << ids << "\"," << run.failed.size() << "," << (run.passed ? "pass" : "fail")
+        << ",";
+    if (run.settling_time_s) {
+      std::snprintf(cell, sizeof cell, "%.9g", *run.settling_time_s);
+      out << cell;
+    }
+    put(run.duration_s);
+    put(run.final_error_deg);
+    put(run.max_error_deg);
+    put(run.propellant_kg);
+    put(run.saturation_fraction);
+    out << "," << (run.static_active ? "true" : "false");
+    put(run.static_radius_Nm);
+    out << "," << (run.static_covered ? (*run.static_covered ? "true" : "false") : "") << ","
+        << (run.static_pass() ? "pass" : "fail") << "," << (run.agrees() ? "true" : "false")
+        << "\n";
+  }
+  return out.str();
+}
+
+// simulate --fail-all K: the scenario under every failure subset of at most K thrusters.
+int RunFailAll(const SimulateOptions& o, const geom::Layout& layout,
+               const sim::Scenario& scenario) {
+  if (o.fail) {
+    throw geom::InputError("--fail-all", "", "no --fail beside it (it flies every subset)",
+                           "--fail " + *o.fail);
+  }
+  const RequiredSphere sphere = ResolveSphere(std::nullopt, layout, geom::Space::kTorque);
+  OutputFolder folder(o.out, "--out");
+  sim::FailureSweepOptions options;
+  options.max_failures = *o.fail_all;
+  options.sphere_radius = sphere.radius;
+  options.threads = o.threads;
+  Progress progress("simulate", "runs");
+  options.progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
+  const sim::FailureSweep sweep = sim::fly_every_failure(layout, scenario, options, "--fail-all");
+  progress.Finish();
+
+  std::string jsonl;
+  for (const sim::FailureRun& run : sweep.runs) jsonl += FailureRunJson(layout, run).dump() + "\n";
+  // Disagreements first, then the other failed runs: what a reader looks for.
+  json disagreements = json::array(), failed = json::array(), rows = json::array();
+  for (const sim::FailureRun& run : sweep.runs) {
+    if (!run.agrees()) disagreements.push_back(FailureRunJson(layout, run));
+  }
+  for (const sim::FailureRun& run : sweep.runs) {
+    if (run.agrees() && !run.passed) failed.push_back(FailureRunJson(layout, run));
+  }
+  for (const sim::FailureSweepRow& row : sweep.by_failures) {
+    rows.push_back({{"failures", row.failures},
+                    {"runs", row.runs},
+                    {"passed", row.passed},
+                    {"static_passed", row.static_passed},
+                    {"disagreements", row.disagreements}});
+  }
+  const std::vector<std::string> names = {"fail-all.jsonl", "fail-all.csv", "fail-all.png",
+                                          "scenario.json", "summary.json"};
+  const json summary = {{"layout", layout.name},
+                        {"scenario", scenario.name},
+                        {"allocator", scenario.allocator},
+                        {"max_failures", sweep.max_failures},
+                        {"runs", sweep.runs.size()},
+                        {"passed", sweep.passed},
+                        {"disagreements_count", sweep.disagreements},
+                        {"sphere_radius", Optional(sweep.sphere_radius)},
+                        {"sphere_source", sphere.source},
+                        {"static_criterion", sweep.sphere_radius ? "sphere covered" : "active"},
+                        {"by_failures", rows},
+                        {"disagreements", disagreements},
+                        {"failed_runs", failed},
+                        {"files", OutputPaths(o.out, names)}};
+  folder.Add("fail-all.jsonl", jsonl);
+  folder.Add("fail-all.csv", FailureSweepCsv(layout, sweep));
+  folder.Add("fail-all.png", FailureSweepPng(layout.name, sweep));
+  folder.Add("scenario.json", sim::scenario_to_json(scenario).dump(2) + "\n");
+  const int verdict = o.strict && sweep.passed < static_cast<int>(sweep.runs.size()) ? 1 : 0;
+  if (CommitWithSummary(folder, summary.dump(2), o.json)) return verdict;
+  std::printf("simulate %s --fail-all %d: %zu runs (%s + %s), %d pass; static verdict: %s\n",
+              layout.name.c_str(), sweep.max_failures, sweep.runs.size(),
+              scenario.allocator.c_str(), sim::modulator_name(scenario.modulator.kind),
+              sweep.passed,
+              sweep.sphere_radius ? ("the " + geom::format_number(*sweep.sphere_radius, 6) +
+                                     " N·m sphere (" + sphere.source + ") covered")
+                                        .c_str()
+                                  : "zero torque strictly inside");
+  std::printf("  %8s %6s %8s %14s %13s\n", "failures", "runs", "passed", "static passes",
+              "disagreements");
+  for (const sim::FailureSweepRow& row : sweep.by_failures) {
+    std::printf("  %8d %6d %8d %14d %13d\n", row.failures, row.runs, row.passed, row.static_passed,
+                row.disagreements);
+  }
+  int shown = 0;
+  const auto show = [&](const sim::FailureRun& run) {
+    if (++shown > 30) return;
+    std::printf("  %-12s static %s (radius %.4g N·m), closed loop %s - %s\n",
+                IdList(layout, run.failed).c_str(), run.static_pass() ? "pass" : "fail",
+                run.static_radius_Nm, run.passed ? "pass" : "fail", run.reason.c_str());
+  };
+  if (sweep.disagreements > 0) std::printf("  static and closed loop disagree:\n");
+  for (const sim::FailureRun& run : sweep.runs) {
+    if (!run.agrees()) show(run);
+  }
+  for (const sim::FailureRun& run : sweep.runs) {
+    if (run.agrees() && !run.passed) show(run);
+  }
+  if (shown > 30) std::printf("  ... %d more in fail-all.jsonl\n", shown - 30);
+  std::printf(
+      "  wrote %s/{fail-all.jsonl, fail-all.csv, fail-all.png, scenario.json, "
+      "summary.json}\n",
+      o.out.c_str());
+  return verdict;
+}
+
 int RunSimulate(const SimulateOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::Scenario scenario =
@@ -131,6 +280,7 @@ int RunSimulate(const SimulateOptions& o) {
         *o.modulator == "pwm" ? sim::ModulatorKind::kPwm : sim::ModulatorKind::kPwpf;
   }
   sim::check_scenario(scenario, ScenarioSource(o.scenario));
+  if (o.fail_all) return RunFailAll(o, layout, scenario);
   OutputFolder folder(o.out, "--out");
 
   Progress progress("simulation");
@@ -177,6 +327,13 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
   AddFailOption(command, options->fail, "overrides the scenario");
   command->add_option("--fail-at", options->fail_at, "time the failures start [s] (default 0)")
       ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--fail-all", options->fail_all,
+                   "fly every failure subset of at most K thrusters (from --fail-at), each beside "
+                   "the static verdict of its attainable set (the mission's sphere covered, else "
+                   "zero torque inside): fail-all.jsonl, .csv, .png and a summary")
+      ->check(CLI::Range(0, 64));
+  AddThreadsOption(command, options->threads, "--fail-all's runs");
   command->add_option("--allocator", options->allocator, "allocator (default lp, as in paper 1)")
       ->check(CLI::IsMember(alloc::allocator_names()));
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
@@ -190,7 +347,7 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();
   AddJsonFlag(command, options->json, "the summary as JSON");
-  AddStrictFlag(command, options->strict, "the verdict is fail");
+  AddStrictFlag(command, options->strict, "the verdict is fail (with --fail-all: any run fails)");
   command->callback([options, &exit_code] { exit_code = RunSimulate(*options); });
 }
 

@@ -1,6 +1,7 @@
 add_library(thrustspace_sim
   attitude.cpp
   dp_policy.cpp
+  failure_sweep.cpp
   internal/failed_thrusters.cpp
   modulator.cpp
   pd_control.cpp

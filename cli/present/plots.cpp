@@ -1,6 +1,7 @@
 #include "cli/present/plots.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -25,6 +26,53 @@ std::string Title(const sim::SimulationResult& r, const std::string& what) {
 }
 
 }  // namespace
+
+std::string FailureSweepPng(const std::string& layout, const sim::FailureSweep& sweep) {
+  // Each run in one series (no marker hides another): passed or failed, and whether the static
+  // verdict says the same.
+  const char* names[4] = {"passed", "failed (at the time flown)",
+                          "failed (time flown), static set covers: disagree",
+                          "passed, static set fails: disagree"};
+  std::array<render::Series, 4> time, fuel;
+  for (int k = 0; k < 4; ++k) {
+    time[k] = render::Series{names[k], {}, {}, false, true};
+    fuel[k] = render::Series{names[k], {}, {}, false, true};
+  }
+  for (std::size_t k = 0; k < sweep.runs.size(); ++k) {
+    const sim::FailureRun& run = sweep.runs[k];
+    const int which = run.agrees() ? (run.passed ? 0 : 1) : (run.passed ? 3 : 2);
+    const double x = static_cast<double>(k + 1);
+    time[which].x.push_back(x);
+    time[which].y.push_back(run.settling_time_s.value_or(run.duration_s));
+    fuel[which].x.push_back(x);
+    fuel[which].y.push_back(run.propellant_kg);
+  }
+  std::string ranges;
+  int first = 1;
+  for (const sim::FailureSweepRow& row : sweep.by_failures) {
+    if (row.runs == 0) continue;
+    ranges += std::string(ranges.empty() ? "" : "; ") + std::to_string(row.failures) +
+              " failed: " + std::to_string(first) +
+              (row.runs > 1 ? "-" + std::to_string(first + row.runs - 1) : "");
+    first += row.runs;
+  }
+  render::LineFigure figure{
+      "Closed loop under every failure subset - " + layout + " (" + std::to_string(sweep.passed) +
+          " of " + std::to_string(sweep.runs.size()) + " pass, " +
+          std::to_string(sweep.disagreements) + " disagree with the static set)",
+      "run (" + ranges + ")",
+      {}};
+  render::Panel time_panel{"settling time [s]", {}, std::nullopt, {}};
+  render::Panel fuel_panel{"propellant [kg]", {}, std::nullopt, {}};
+  for (int k = 0; k < 4; ++k) {
+    if (time[k].x.empty()) continue;
+    time_panel.series.push_back(time[k]);
+    fuel[k].name.clear();  // one legend, in the upper panel
+    fuel_panel.series.push_back(fuel[k]);
+  }
+  figure.panels = {time_panel, fuel_panel};
+  return render::line_plot_png(figure);
+}
 
 std::vector<std::pair<std::string, std::string>> SimulationPngs(const sim::SimulationResult& r,
                                                                 const sim::Scenario& scenario) {

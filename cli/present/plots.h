@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "alloc/compare.h"
+#include "alloc/sim/failure_sweep.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
 #include "geom/audit.h"
@@ -25,6 +26,9 @@ std::string ReliabilityCurvePng(const std::string& layout, const reliability::La
 // Attainable-volume ratio of every applicable allocator.
 std::string AllocatorRatiosPng(const std::string& layout,
                                const std::vector<alloc::AllocatorComparisonRow>& rows);
+// The closed-loop failure sweep: settling time (failed runs at the time flown) and propellant per
+// run, failed runs and static/closed-loop disagreements marked.
+std::string FailureSweepPng(const std::string& layout, const alloc::sim::FailureSweep& sweep);
 // The simulation's plots: (file name, bytes) for euler, rates, error, propellant and firings.
 std::vector<std::pair<std::string, std::string>> SimulationPngs(
     const alloc::sim::SimulationResult& r, const alloc::sim::Scenario& scenario);

@@ -38,6 +38,7 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 if(NOT THRUSTSPACE_SANITIZE)
   thrustspace_sim_tests(sim_long_tests
     sim/dp_policy_test.cpp
+    sim/failure_sweep_test.cpp
     sim/simulation_test.cpp
     sim/six_dof_test.cpp
   )

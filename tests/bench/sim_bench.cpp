@@ -4,6 +4,7 @@
 // Figures and the machine are in BENCHMARKS.md.
 #include <benchmark/benchmark.h>
 
+#include "alloc/sim/failure_sweep.h"
 #include "alloc/sim/simulation.h"
 #include "geom/layout_json.h"
 
@@ -30,6 +31,21 @@ BENCHMARK_CAPTURE(BM_Simulate400s, qp_config3, "qp", "ghobadi2020-config3.json")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Simulate400s, direct_config3, "direct", "ghobadi2020-config3.json")
     ->Unit(benchmark::kMillisecond);
+
+// Issue 22: every subset of at most two failures of configuration 3 (37 runs of 400 s), on every
+// core; BM_Simulate400s/lp_config3 is the single run to compare it with (target <= 3 s wall).
+void BM_FailAllConfig3(benchmark::State& state) {
+  const geom::Layout layout =
+      geom::load_layout(std::string(THRUSTSPACE_LAYOUTS_DIR) + "/ghobadi2020-config3.json");
+  FailureSweepOptions options;
+  options.max_failures = 2;
+  options.sphere_radius = 0.1;
+  for (auto _ : state) {
+    const FailureSweep sweep = fly_every_failure(layout, Scenario{}, options);
+    benchmark::DoNotOptimize(sweep.passed);
+  }
+}
+BENCHMARK(BM_FailAllConfig3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 }  // namespace thrustspace::alloc::sim

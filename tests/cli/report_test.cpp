@@ -67,7 +67,16 @@ TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   std::vector<std::string> expected = {"active-states.png",     "reliability.png",
                                        "allocators.png",        "simulation-euler.png",
                                        "simulation-rates.png",  "simulation-propellant.png",
-                                       "simulation-firings.png"};
+                                       "simulation-firings.png", "fail-all.png"};
+  // Issue 22: the closed loop under every subset of at most two failures (the mission's level),
+  // where {1,5} and {5,8} fail although the static set keeps the sphere.
+  const json& sweep = report["closed_loop_failures"];
+  EXPECT_EQ(sweep["max_failures"], 2);
+  EXPECT_EQ(sweep["runs"], 37);
+  EXPECT_EQ(sweep["passed"], 35);
+  ASSERT_EQ(sweep["disagreements"].size(), 2u);
+  EXPECT_EQ(sweep["disagreements"][0]["failed"], json::parse(R"(["1", "5"])"));
+  EXPECT_EQ(sweep["disagreements"][1]["failed"], json::parse(R"(["5", "8"])"));
 #ifdef THRUSTSPACE_HAS_OSMESA
   for (const char* f : {"layout.png", "ams.png", "ams-worst-double-failure.png", "ams-pinv.png"}) {
     expected.push_back(f);

@@ -101,6 +101,58 @@ TEST(SimulateCommand, StuckOnEventFromFailFlag) {
             ReadBytes(dir.File("b") + "/simulation.csv"));
 }
 
+// simulate --fail-all K: one record per subset (JSONL, CSV), the figure, a summary by number of
+// failures with the disagreements first; --strict exits 1 when any run fails.
+TEST(SimulateCommand, FailAllFliesEverySubsetBesideItsStaticVerdict) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config2.json");
+  const CliResult r = RunIn(dir, "simulate '" + layout + "' --fail-all 1 --duration 100 --out '" +
+                                     dir.File("a") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["runs"], 9);
+  EXPECT_EQ(summary["max_failures"], 1);
+  EXPECT_EQ(summary["sphere_source"], "mission.required_torque_Nm");
+  ASSERT_EQ(summary["by_failures"].size(), 2u);
+  EXPECT_EQ(summary["by_failures"][1]["runs"], 8);
+  std::istringstream jsonl(ReadBytes(dir.File("a") + "/fail-all.jsonl"));
+  int lines = 0, passed = 0;
+  for (std::string line; std::getline(jsonl, line); ++lines) {
+    const json run = json::parse(line);
+    passed += run["verdict"] == "pass" ? 1 : 0;
+    EXPECT_EQ(run["agrees"], (run["verdict"] == run["static"]["verdict"]));
+  }
+  EXPECT_EQ(lines, 9);
+  EXPECT_EQ(summary["passed"], passed);
+  EXPECT_EQ(ReadBytes(dir.File("a") + "/fail-all.png").compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  std::istringstream csv(ReadBytes(dir.File("a") + "/fail-all.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("failed,failures,verdict,settling_time_s"));
+  // The single run of a subset is the sweep's record of it.
+  const json single =
+      json::parse(RunIn(dir, "simulate '" + layout + "' --fail 3 --duration 100 --json --out '" +
+                                 dir.File("b") + "'")
+                      .out);
+  std::istringstream again(ReadBytes(dir.File("a") + "/fail-all.jsonl"));
+  std::string line;
+  for (int k = 0; k < 4; ++k) std::getline(again, line);  // runs: {}, {1}, {2}, {3}
+  const json run = json::parse(line);
+  EXPECT_EQ(run["failed"], json({"3"}));
+  EXPECT_EQ(run["propellant_kg"], single["propellant_kg"]);
+  EXPECT_EQ(run["verdict"], single["verdict"]);
+  // --strict: 1 when any run fails (100 s is too short for none to); --fail beside it is refused.
+  const int strict = RunIn(dir, "simulate '" + layout + "' --fail-all 1 --duration 100 --strict " +
+                                    "--out '" + dir.File("c") + "'")
+                         .exit_code;
+  EXPECT_EQ(strict, passed == 9 ? 0 : 1);
+  const CliResult both =
+      RunIn(dir, "simulate '" + layout + "' --fail-all 1 --fail 2 --out '" + dir.File("d") + "'");
+  EXPECT_EQ(both.exit_code, 3);
+  EXPECT_THAT(both.err, HasSubstr("--fail-all: expected no --fail beside it"));
+  EXPECT_FALSE(fs::exists(dir.File("d")));
+}
+
 TEST(SimulateCommand, Config2WithFailures1And8FailsAndStrictExits1) {
   const TempDir dir;
   const std::string command = "simulate '" + LayoutPath("ghobadi2020-config2.json") +

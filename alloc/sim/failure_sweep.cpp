@@ -1,0 +1,156 @@
+#include "alloc/sim/failure_sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "alloc/sim/internal/failed_thrusters.h"
+#include "alloc/sim/simulation.h"
+#include "geom/audit.h"
+#include "geom/failure_events.h"
+#include "geom/input_error.h"
+
+namespace thrustspace::alloc::sim {
+namespace {
+
+// Every subset of at most k of `candidates`, by size, then lexicographically.
+std::vector<std::vector<int>> Subsets(const std::vector<int>& candidates, int k) {
+  std::vector<std::vector<int>> out{{}};
+  const int m = static_cast<int>(candidates.size());
+  for (int size = 1; size <= k; ++size) {
+    std::vector<int> pick(size);
+    for (int i = 0; i < size; ++i) pick[i] = i;
+    while (true) {
+      std::vector<int> subset;
+      for (int i : pick) subset.push_back(candidates[i]);
+      out.push_back(subset);
+      int i = size - 1;
+      while (i >= 0 && pick[i] == m - size + i) --i;
+      if (i < 0) break;
+      ++pick[i];
+      for (int j = i + 1; j < size; ++j) pick[j] = pick[j - 1] + 1;
+    }
+  }
+  return out;
+}
+
+double Choose(int n, int k) {
+  double c = 1.0;
+  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+  return c;
+}
+
+}  // namespace
+
+FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scenario,
+                               const FailureSweepOptions& options, const std::string& field) {
+  check_scenario(scenario, "scenario");
+  const internal::ScenarioFailures fixed =
+      internal::scenario_failures(layout, {}, scenario.stuck_on_ids, scenario.degraded_ids);
+  const int n = layout.size();
+  geom::require(n <= geom::kMaxAuditThrusters, layout.source, "thrusters",
+                "at most " + std::to_string(geom::kMaxAuditThrusters) +
+                    " thrusters for a closed-loop failure sweep (static verdicts per subset)",
+                n);
+  std::vector<int> candidates;
+  for (int i = 0; i < n; ++i) {
+    const auto listed = [i](const std::vector<int>& list) {
+      return std::find(list.begin(), list.end(), i) != list.end();
+    };
+    if (!listed(fixed.stuck_on) && !listed(fixed.degraded)) candidates.push_back(i);
+  }
+  const int m = static_cast<int>(candidates.size());
+  geom::require(options.max_failures >= 0 && options.max_failures <= m, field, "",
+                "a number of failures in [0, " + std::to_string(m) + "]", options.max_failures);
+  double total = 0.0;
+  for (int k = 0; k <= options.max_failures; ++k) total += Choose(m, k);
+  geom::require(
+      total <= double(kMaxFailureSweepRuns), field, "",
+      "at most " + std::to_string(kMaxFailureSweepRuns) + " runs (one per subset): fewer failures",
+      options.max_failures);
+  const std::vector<std::vector<int>> subsets = Subsets(candidates, options.max_failures);
+  // Clear errors (inertia, isp, allocator) before any thread starts: the nominal run's checks.
+  Scenario probe = scenario;
+  probe.failed_ids.clear();
+  probe.duration_s = probe.step_s;
+  simulate(layout, probe);
+
+  // The static side: the layout as the scenario leaves it (degraded bounds, stuck jets held on).
+  const geom::Layout static_layout = geom::degraded_layout(layout, fixed.degraded);
+  geom::AuditOptions audit;
+  audit.sphere_radius = options.sphere_radius;
+  audit.stuck_on = fixed.stuck_on;
+
+  FailureSweep out;
+  out.max_failures = options.max_failures;
+  out.sphere_radius = options.sphere_radius;
+  out.runs.resize(subsets.size());
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::mutex progress_mutex, failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    for (std::size_t s; (s = next.fetch_add(1)) < subsets.size();) {
+      try {
+        Scenario flown = scenario;
+        flown.failed_ids.clear();
+        for (int i : subsets[s]) flown.failed_ids.push_back(layout.thrusters[i].id);
+        const SimulationResult r = simulate(layout, flown);
+        FailureRun& run = out.runs[s];
+        run.failed = subsets[s];
+        run.passed = r.passed;
+        run.reason = r.reason;
+        run.settling_time_s = r.settling_time_s;
+        run.duration_s = r.duration_s;
+        run.final_error_deg = r.final_error_deg;
+        run.max_error_deg = r.max_error_deg;
+        run.propellant_kg = r.propellant_kg;
+        const int allocations =
+            r.allocations_exact + r.allocations_saturated + r.allocations_infeasible;
+        run.saturation_fraction =
+            allocations ? double(r.allocations_saturated + r.allocations_infeasible) / allocations
+                        : 0.0;
+        uint64_t mask = 0;
+        for (int i : subsets[s]) mask |= uint64_t{1} << i;
+        const geom::SubsetRecord record = geom::exact_subset_record(static_layout, audit, mask);
+        run.static_active = record.active;
+        run.static_radius_Nm = record.inscribed_radius;
+        run.static_covered = record.covered;
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = subsets.size();
+        return;
+      }
+      const std::size_t count = ++finished;
+      if (options.progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(count, subsets.size());
+      }
+    }
+  };
+  const int threads = static_cast<int>(std::min<std::size_t>(
+      subsets.size(), options.threads > 0 ? static_cast<std::size_t>(options.threads)
+                                          : std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+
+  out.by_failures.resize(options.max_failures + 1);
+  for (int k = 0; k <= options.max_failures; ++k) out.by_failures[k].failures = k;
+  for (const FailureRun& run : out.runs) {
+    FailureSweepRow& row = out.by_failures[run.failed.size()];
+    ++row.runs;
+    row.passed += run.passed ? 1 : 0;
+    row.static_passed += run.static_pass() ? 1 : 0;
+    row.disagreements += run.agrees() ? 0 : 1;
+    out.passed += run.passed ? 1 : 0;
+    out.disagreements += run.agrees() ? 0 : 1;
+  }
+  return out;
+}
+
+}  // namespace thrustspace::alloc::sim

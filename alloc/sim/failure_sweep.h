@@ -1,0 +1,74 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "alloc/sim/scenario.h"
+#include "geom/layout.h"
+
+namespace thrustspace::alloc::sim {
+
+// The closed loop under every failure subset (issue 22): the scenario flown once per subset of at
+// most K thrusters off (from failures.at_s, as `simulate --fail`), beside the static audit's
+// verdict for the same subset, so that the two can be compared.
+
+// One subset's run and its static verdict.
+struct FailureRun {
+  std::vector<int> failed;  // layout indices, increasing
+  bool passed = false;
+  std::string reason;
+  std::optional<double> settling_time_s;  // [s]
+  double duration_s = 0.0;                // [s] flown (shorter when it diverged)
+  double final_error_deg = 0.0;           // [deg]
+  double max_error_deg = 0.0;             // [deg]
+  double propellant_kg = 0.0;             // [kg]
+  // Share of the control steps whose allocation saturated or was infeasible.
+  double saturation_fraction = 0.0;
+  // The exact attainable torque set of the remaining thrusters (geom::exact_subset_record).
+  bool static_active = false;     // zero torque strictly inside (the others cancel any stuck jet)
+  double static_radius_Nm = 0.0;  // its inscribed radius
+  std::optional<bool> static_covered;  // the required sphere inside it, when one is given
+  // The static verdict: covered when a sphere is given, else active.
+  bool static_pass() const { return static_covered.value_or(static_active); }
+  bool agrees() const { return static_pass() == passed; }
+};
+
+// Per number of failures.
+struct FailureSweepRow {
+  int failures = 0;
+  int runs = 0;
+  int passed = 0;
+  int static_passed = 0;
+  int disagreements = 0;  // static and closed-loop verdicts differ
+};
+
+struct FailureSweep {
+  int max_failures = 0;
+  std::optional<double> sphere_radius;  // [N·m] the static verdict's sphere
+  std::vector<FailureRun> runs;         // by number of failures, then lexicographically by ids
+  std::vector<FailureSweepRow> by_failures;
+  int passed = 0;
+  int disagreements = 0;
+};
+
+struct FailureSweepOptions {
+  int max_failures = 1;                 // K: every subset of at most K thrusters
+  std::optional<double> sphere_radius;  // for the static verdict (else: zero torque inside)
+  int threads = 0;                      // 0: one per core
+  // (done, total) after each run, one call at a time, from any worker thread.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+// The subsets range over the thrusters the scenario does not already fail (its stuck-on and
+// degraded ones stay as it says, in the runs and the static sets; its failures.ids are replaced by
+// each subset). Throws geom::InputError as simulate() does, and for K outside [0, thrusters] or
+// more than kMaxFailureSweepRuns runs (naming `field`, default "max_failures").
+FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scenario,
+                               const FailureSweepOptions& options,
+                               const std::string& field = "FailureSweepOptions::max_failures");
+inline constexpr std::size_t kMaxFailureSweepRuns = 100000;
+
+}  // namespace thrustspace::alloc::sim
