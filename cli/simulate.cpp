@@ -120,59 +120,6 @@ nlohmann::json SimulationSummaryJson(const alloc::sim::SimulationResult& r,
 
 namespace {
 
-// One run of the sweep as a JSON record (fail-all.jsonl).
-json FailureRunJson(const geom::Layout& layout, const sim::FailureRun& run) {
-  return {{"failed", Ids(layout, run.failed)},
-          {"failures", run.failed.size()},
-          {"verdict", run.passed ? "pass" : "fail"},
-          {"reason", run.reason},
-          {"settling_time_s", Optional(run.settling_time_s)},
-          {"duration_s", run.duration_s},
-          {"final_error_deg", run.final_error_deg},
-          {"max_error_deg", run.max_error_deg},
-          {"propellant_kg", run.propellant_kg},
-          {"saturation_fraction", run.saturation_fraction},
-          {"static",
-           {{"active", run.static_active},
-            {"inscribed_radius_Nm", run.static_radius_Nm},
-            {"covered", Optional(run.static_covered)},
-            {"verdict", run.static_pass() ? "pass" : "fail"}}},
-          {"agrees", run.agrees()}};
-}
-
-std::string FailureSweepCsv(const geom::Layout& layout, const sim::FailureSweep& sweep) {
-  std::ostringstream out;
-  out << "failed,failures,verdict,settling_time_s,duration_s,final_error_deg,max_error_deg,"
-         "propellant_kg,saturation_fraction,static_active,static_inscribed_radius_Nm,"
-         "static_covered,static_verdict,agrees\n";
-  char cell[64];
-  const auto put = [&](double v) {
-    std::snprintf(cell, sizeof cell, ",%.9g", v + 0.0);
-    out << cell;
-  };
-  for (const sim::FailureRun& run : sweep.runs) {
-    std::string ids;
-    for (int i : run.failed) ids += (ids.empty() ? "" : " ") + layout.thrusters[i].id;
-    out << "\"" << ids << "\"," << run.failed.size() << "," << (run.passed ? "pass" : "fail")
-        << ",";
-    if (run.settling_time_s) {
-      std::snprintf(cell, sizeof cell, "%.9g", *run.settling_time_s);
-      out << cell;
-    }
-    put(run.duration_s);
-    put(run.final_error_deg);
-    put(run.max_error_deg);
-    put(run.propellant_kg);
-    put(run.saturation_fraction);
-    out << "," << (run.static_active ? "true" : "false");
-    put(run.static_radius_Nm);
-    out << "," << (run.static_covered ? (*run.static_covered ? "true" : "false") : "") << ","
-        << (run.static_pass() ? "pass" : "fail") << "," << (run.agrees() ? "true" : "false")
-        << "\n";
-  }
-  return out.str();
-}
-
 // simulate --fail-all K: the scenario under every failure subset of at most K thrusters.
 int RunFailAll(const SimulateOptions& o, const geom::Layout& layout,
                const sim::Scenario& scenario) {
@@ -190,80 +137,14 @@ int RunFailAll(const SimulateOptions& o, const geom::Layout& layout,
   options.progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
   const sim::FailureSweep sweep = sim::fly_every_failure(layout, scenario, options, "--fail-all");
   progress.Finish();
-
-  std::string jsonl;
-  for (const sim::FailureRun& run : sweep.runs) jsonl += FailureRunJson(layout, run).dump() + "\n";
-  // Disagreements first, then the other failed runs: what a reader looks for.
-  json disagreements = json::array(), failed = json::array(), rows = json::array();
-  for (const sim::FailureRun& run : sweep.runs) {
-    if (!run.agrees()) disagreements.push_back(FailureRunJson(layout, run));
-  }
-  for (const sim::FailureRun& run : sweep.runs) {
-    if (run.agrees() && !run.passed) failed.push_back(FailureRunJson(layout, run));
-  }
-  for (const sim::FailureSweepRow& row : sweep.by_failures) {
-    rows.push_back({{"failures", row.failures},
-                    {"runs", row.runs},
-                    {"passed", row.passed},
-                    {"static_passed", row.static_passed},
-                    {"disagreements", row.disagreements}});
-  }
-  const std::vector<std::string> names = {"fail-all.jsonl", "fail-all.csv", "fail-all.png",
-                                          "scenario.json", "summary.json"};
-  const json summary = {{"layout", layout.name},
-                        {"scenario", scenario.name},
-                        {"allocator", scenario.allocator},
-                        {"max_failures", sweep.max_failures},
-                        {"runs", sweep.runs.size()},
-                        {"passed", sweep.passed},
-                        {"disagreements_count", sweep.disagreements},
-                        {"sphere_radius", Optional(sweep.sphere_radius)},
-                        {"sphere_source", sphere.source},
-                        {"static_criterion", sweep.sphere_radius ? "sphere covered" : "active"},
-                        {"by_failures", rows},
-                        {"disagreements", disagreements},
-                        {"failed_runs", failed},
-                        {"files", OutputPaths(o.out, names)}};
-  folder.Add("fail-all.jsonl", jsonl);
-  folder.Add("fail-all.csv", FailureSweepCsv(layout, sweep));
-  folder.Add("fail-all.png", FailureSweepPng(layout.name, sweep));
-  folder.Add("scenario.json", sim::scenario_to_json(scenario).dump(2) + "\n");
-  const int verdict = o.strict && sweep.passed < static_cast<int>(sweep.runs.size()) ? 1 : 0;
-  if (CommitWithSummary(folder, summary.dump(2), o.json)) return verdict;
-  std::printf("simulate %s --fail-all %d: %zu runs (%s + %s), %d pass; static verdict: %s\n",
-              layout.name.c_str(), sweep.max_failures, sweep.runs.size(),
-              scenario.allocator.c_str(), sim::modulator_name(scenario.modulator.kind),
-              sweep.passed,
-              sweep.sphere_radius ? ("the " + geom::format_number(*sweep.sphere_radius, 6) +
-                                     " N·m sphere (" + sphere.source + ") covered")
-                                        .c_str()
-                                  : "zero torque strictly inside");
-  std::printf("  %8s %6s %8s %14s %13s\n", "failures", "runs", "passed", "static passes",
-              "disagreements");
-  for (const sim::FailureSweepRow& row : sweep.by_failures) {
-    std::printf("  %8d %6d %8d %14d %13d\n", row.failures, row.runs, row.passed, row.static_passed,
-                row.disagreements);
-  }
-  int shown = 0;
-  const auto show = [&](const sim::FailureRun& run) {
-    if (++shown > 30) return;
-    std::printf("  %-12s static %s (radius %.4g N·m), closed loop %s - %s\n",
-                IdList(layout, run.failed).c_str(), run.static_pass() ? "pass" : "fail",
-                run.static_radius_Nm, run.passed ? "pass" : "fail", run.reason.c_str());
-  };
-  if (sweep.disagreements > 0) std::printf("  static and closed loop disagree:\n");
-  for (const sim::FailureRun& run : sweep.runs) {
-    if (!run.agrees()) show(run);
-  }
-  for (const sim::FailureRun& run : sweep.runs) {
-    if (run.agrees() && !run.passed) show(run);
-  }
-  if (shown > 30) std::printf("  ... %d more in fail-all.jsonl\n", shown - 30);
-  std::printf(
-      "  wrote %s/{fail-all.jsonl, fail-all.csv, fail-all.png, scenario.json, "
-      "summary.json}\n",
-      o.out.c_str());
-  return verdict;
+  const FailureSweepText text{
+      "simulate", scenario.allocator + " + " + sim::modulator_name(scenario.modulator.kind),
+      sweep.sphere_radius ? "the " + geom::format_number(*sweep.sphere_radius, 6) +
+                                " N·m sphere (" + sphere.source + ") covered"
+                          : "zero torque strictly inside",
+      sphere.source};
+  return WriteFailureSweep(folder, layout, sweep, o.out, sim::scenario_to_json(scenario), text,
+                           o.json, o.strict);
 }
 
 int RunSimulate(const SimulateOptions& o) {

@@ -28,6 +28,7 @@ struct Simulate6DofOptions {
   std::optional<std::string> fail;
   std::optional<double> duration;
   std::optional<std::string> policy_cache;
+  std::optional<int> fail_all;
   int threads = 0;
   std::string out;
   bool json = false;
@@ -55,11 +56,33 @@ int Run(const Simulate6DofOptions& o) {
   if (o.duration) scenario.duration_s = *o.duration;
   sim::check_six_dof_scenario(scenario, ScenarioSource(o.scenario));
   sim::six_dof_policy_problems(layout, scenario);  // clear errors before any work or output
+  if (o.fail_all && o.fail) {
+    throw geom::InputError("--fail-all", "", "no --fail beside it (it flies every subset)",
+                           "--fail " + *o.fail);
+  }
   OutputFolder folder(o.out, "--out");
 
   sim::SixDofOptions options;
   options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
   options.threads = o.threads;
+  if (o.fail_all) {
+    // Every failure subset of at most K thrusters, the runs spread over the cores (each run's
+    // policies from the cache, computed once by whichever run needs one first).
+    sim::FailureSweepOptions sweep_options;
+    sweep_options.max_failures = *o.fail_all;
+    Progress progress("simulate-6dof", "runs");
+    sweep_options.progress = [&](std::size_t done, std::size_t total) {
+      progress.Update(done, total);
+    };
+    const sim::FailureSweep sweep =
+        sim::fly_every_failure(layout, scenario, sweep_options, options, "--fail-all");
+    progress.Finish();
+    const FailureSweepText text{"simulate-6dof", "DP policies + enum with W_mf",
+                                "zero wrench strictly inside (every force and torque direction)",
+                                "none"};
+    return WriteFailureSweep(folder, layout, sweep, o.out, sim::six_dof_scenario_to_json(scenario),
+                             text, o.json, o.strict);
+  }
   Progress policies("DP policies");
   Progress simulation("simulation");
   options.progress = [&](const std::string& what, double f) {
@@ -288,11 +311,16 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
                       "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");
+  command
+      ->add_option("--fail-all", options->fail_all,
+                   "fly every failure subset of at most K thrusters, each beside the static "
+                   "verdict of its exact wrench set: fail-all.jsonl, .csv, .png and a summary")
+      ->check(CLI::Range(0, 64));
   AddThreadsOption(command, options->threads, "computing the policies");
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();
   AddJsonFlag(command, options->json, "the summary as JSON");
-  AddStrictFlag(command, options->strict, "the verdict is fail");
+  AddStrictFlag(command, options->strict, "the verdict is fail (with --fail-all: any run fails)");
   command->callback([options, &exit_code] { exit_code = Run(*options); });
 }
 

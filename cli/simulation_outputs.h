@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "alloc/sim/failure_sweep.h"
 #include "cli/output_folder.h"
 #include "geom/layout.h"
 
@@ -38,6 +39,20 @@ std::vector<std::string> SimulationPaths(const std::string& out, const Simulatio
 // goes to stdout and true is returned.
 bool WriteSimulation(OutputFolder& folder, const SimulationFiles& files,
                      const nlohmann::json& summary, bool print_json);
+
+// --fail-all (simulate, simulate-6dof): the sweep's files in `folder` (fail-all.jsonl, .csv, .png,
+// scenario.json, summary.json) and its text, or with `print_json` the summary on stdout. Returns
+// the exit code: 1 with `strict` when any run fails.
+struct FailureSweepText {
+  std::string command;        // "simulate"
+  std::string controller;     // "lp + pwpf"
+  std::string criterion;      // the static verdict's, as a phrase
+  std::string sphere_source;  // "mission.required_torque_Nm", "none"
+};
+int WriteFailureSweep(OutputFolder& folder, const geom::Layout& layout,
+                      const alloc::sim::FailureSweep& sweep, const std::string& out,
+                      const nlohmann::json& scenario, const FailureSweepText& text, bool print_json,
+                      bool strict);
 
 // "  wrote OUT/{simulation.csv, scenario.json, summary.json, euler, rates .png}"
 void PrintWrote(const std::string& out, const SimulationFiles& files);

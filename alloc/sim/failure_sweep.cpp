@@ -8,6 +8,7 @@
 
 #include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/simulation.h"
+#include "alloc/sim/six_dof.h"
 #include "geom/audit.h"
 #include "geom/failure_events.h"
 #include "geom/input_error.h"
@@ -42,47 +43,40 @@ double Choose(int n, int k) {
   return c;
 }
 
-}  // namespace
-
-FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scenario,
-                               const FailureSweepOptions& options, const std::string& field) {
-  check_scenario(scenario, "scenario");
-  const internal::ScenarioFailures fixed =
-      internal::scenario_failures(layout, {}, scenario.stuck_on_ids, scenario.degraded_ids);
-  const int n = layout.size();
-  geom::require(n <= geom::kMaxAuditThrusters, layout.source, "thrusters",
-                "at most " + std::to_string(geom::kMaxAuditThrusters) +
-                    " thrusters for a closed-loop failure sweep (static verdicts per subset)",
-                n);
-  std::vector<int> candidates;
-  for (int i = 0; i < n; ++i) {
-    const auto listed = [i](const std::vector<int>& list) {
-      return std::find(list.begin(), list.end(), i) != list.end();
-    };
-    if (!listed(fixed.stuck_on) && !listed(fixed.degraded)) candidates.push_back(i);
-  }
+// The subsets of at most `max_failures` of `candidates`, after the checks on their number.
+std::vector<std::vector<int>> CheckedSubsets(const std::vector<int>& candidates, int max_failures,
+                                             const std::string& field) {
   const int m = static_cast<int>(candidates.size());
-  geom::require(options.max_failures >= 0 && options.max_failures <= m, field, "",
-                "a number of failures in [0, " + std::to_string(m) + "]", options.max_failures);
+  geom::require(max_failures >= 0 && max_failures <= m, field, "",
+                "a number of failures in [0, " + std::to_string(m) + "]", max_failures);
   double total = 0.0;
-  for (int k = 0; k <= options.max_failures; ++k) total += Choose(m, k);
+  for (int k = 0; k <= max_failures; ++k) total += Choose(m, k);
   geom::require(
       total <= double(kMaxFailureSweepRuns), field, "",
       "at most " + std::to_string(kMaxFailureSweepRuns) + " runs (one per subset): fewer failures",
-      options.max_failures);
-  const std::vector<std::vector<int>> subsets = Subsets(candidates, options.max_failures);
-  // Clear errors (inertia, isp, allocator) before any thread starts: the nominal run's checks.
-  Scenario probe = scenario;
-  probe.failed_ids.clear();
-  probe.duration_s = probe.step_s;
-  simulate(layout, probe);
+      max_failures);
+  return Subsets(candidates, max_failures);
+}
 
-  // The static side: the layout as the scenario leaves it (degraded bounds, stuck jets held on).
-  const geom::Layout static_layout = geom::degraded_layout(layout, fixed.degraded);
-  geom::AuditOptions audit;
-  audit.sphere_radius = options.sphere_radius;
-  audit.stuck_on = fixed.stuck_on;
+// The thrusters a sweep may fail: those the scenario leaves working.
+std::vector<int> Candidates(const geom::Layout& layout, const internal::ScenarioFailures& fixed) {
+  geom::require(layout.size() <= geom::kMaxAuditThrusters, layout.source, "thrusters",
+                "at most " + std::to_string(geom::kMaxAuditThrusters) +
+                    " thrusters for a closed-loop failure sweep (static verdicts per subset)",
+                layout.size());
+  std::vector<int> out;
+  for (int i = 0; i < layout.size(); ++i) {
+    const auto listed = [i](const std::vector<int>& list) {
+      return std::find(list.begin(), list.end(), i) != list.end();
+    };
+    if (!listed(fixed.stuck_on) && !listed(fixed.degraded)) out.push_back(i);
+  }
+  return out;
+}
 
+// Runs `fly(subset, run)` for every subset on the workers, then the table by size.
+FailureSweep Sweep(const std::vector<std::vector<int>>& subsets, const FailureSweepOptions& options,
+                   const std::function<void(const std::vector<int>&, FailureRun&)>& fly) {
   FailureSweep out;
   out.max_failures = options.max_failures;
   out.sphere_radius = options.sphere_radius;
@@ -93,30 +87,8 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scena
   const auto work = [&] {
     for (std::size_t s; (s = next.fetch_add(1)) < subsets.size();) {
       try {
-        Scenario flown = scenario;
-        flown.failed_ids.clear();
-        for (int i : subsets[s]) flown.failed_ids.push_back(layout.thrusters[i].id);
-        const SimulationResult r = simulate(layout, flown);
-        FailureRun& run = out.runs[s];
-        run.failed = subsets[s];
-        run.passed = r.passed;
-        run.reason = r.reason;
-        run.settling_time_s = r.settling_time_s;
-        run.duration_s = r.duration_s;
-        run.final_error_deg = r.final_error_deg;
-        run.max_error_deg = r.max_error_deg;
-        run.propellant_kg = r.propellant_kg;
-        const int allocations =
-            r.allocations_exact + r.allocations_saturated + r.allocations_infeasible;
-        run.saturation_fraction =
-            allocations ? double(r.allocations_saturated + r.allocations_infeasible) / allocations
-                        : 0.0;
-        uint64_t mask = 0;
-        for (int i : subsets[s]) mask |= uint64_t{1} << i;
-        const geom::SubsetRecord record = geom::exact_subset_record(static_layout, audit, mask);
-        run.static_active = record.active;
-        run.static_radius_Nm = record.inscribed_radius;
-        run.static_covered = record.covered;
+        out.runs[s].failed = subsets[s];
+        fly(subsets[s], out.runs[s]);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -150,6 +122,97 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scena
     out.passed += run.passed ? 1 : 0;
     out.disagreements += run.agrees() ? 0 : 1;
   }
+  return out;
+}
+
+void StaticVerdict(const geom::Layout& layout, const geom::AuditOptions& audit,
+                   const std::vector<int>& failed, FailureRun& run) {
+  uint64_t mask = 0;
+  for (int i : failed) mask |= uint64_t{1} << i;
+  const geom::SubsetRecord record = geom::exact_subset_record(layout, audit, mask);
+  run.static_active = record.active;
+  run.static_radius_Nm = record.inscribed_radius;
+  run.static_covered = record.covered;
+}
+
+std::vector<std::string> Ids(const geom::Layout& layout, const std::vector<int>& indices) {
+  std::vector<std::string> out;
+  for (int i : indices) out.push_back(layout.thrusters[i].id);
+  return out;
+}
+
+}  // namespace
+
+FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scenario,
+                               const FailureSweepOptions& options, const std::string& field) {
+  check_scenario(scenario, "scenario");
+  const internal::ScenarioFailures fixed =
+      internal::scenario_failures(layout, {}, scenario.stuck_on_ids, scenario.degraded_ids);
+  const std::vector<std::vector<int>> subsets =
+      CheckedSubsets(Candidates(layout, fixed), options.max_failures, field);
+  // Clear errors (inertia, isp, allocator) before any thread starts: the nominal run's checks.
+  Scenario probe = scenario;
+  probe.failed_ids.clear();
+  probe.duration_s = probe.step_s;
+  simulate(layout, probe);
+  // The static side: the layout as the scenario leaves it (degraded bounds, stuck jets held on).
+  const geom::Layout static_layout = geom::degraded_layout(layout, fixed.degraded);
+  geom::AuditOptions audit;
+  audit.sphere_radius = options.sphere_radius;
+  audit.stuck_on = fixed.stuck_on;
+  FailureSweep out = Sweep(subsets, options, [&](const std::vector<int>& failed, FailureRun& run) {
+    Scenario flown = scenario;
+    flown.failed_ids = Ids(layout, failed);
+    const SimulationResult r = simulate(layout, flown);
+    run.passed = r.passed;
+    run.reason = r.reason;
+    run.settling_time_s = r.settling_time_s;
+    run.duration_s = r.duration_s;
+    run.final_error_deg = r.final_error_deg;
+    run.max_error_deg = r.max_error_deg;
+    run.propellant_kg = r.propellant_kg;
+    run.impulse_Ns = r.total_impulse_Ns;
+    const int allocations =
+        r.allocations_exact + r.allocations_saturated + r.allocations_infeasible;
+    run.saturation_fraction =
+        allocations ? double(r.allocations_saturated + r.allocations_infeasible) / allocations
+                    : 0.0;
+    StaticVerdict(static_layout, audit, failed, run);
+  });
+  return out;
+}
+
+FailureSweep fly_every_failure(const geom::Layout& layout, const SixDofScenario& scenario,
+                               const FailureSweepOptions& options, const SixDofOptions& six_dof,
+                               const std::string& field) {
+  check_six_dof_scenario(scenario, "scenario");
+  const internal::ScenarioFailures fixed =
+      internal::scenario_failures(layout, {}, scenario.stuck_on_ids, scenario.degraded_ids);
+  const std::vector<std::vector<int>> subsets =
+      CheckedSubsets(Candidates(layout, fixed), options.max_failures, field);
+  six_dof_policy_problems(layout, scenario);  // not SPHERES-type, no mass: before any thread
+  const geom::Layout static_layout = geom::degraded_layout(layout, fixed.degraded);
+  geom::AuditOptions audit;
+  audit.space = geom::Space::kWrench;
+  audit.stuck_on = fixed.stuck_on;
+  SixDofOptions quiet = six_dof;
+  quiet.progress = nullptr;
+  FailureSweepOptions unsized = options;
+  unsized.sphere_radius.reset();
+  FailureSweep out = Sweep(subsets, unsized, [&](const std::vector<int>& failed, FailureRun& run) {
+    SixDofScenario flown = scenario;
+    flown.failed_ids = Ids(layout, failed);
+    const SixDofResult r = simulate_six_dof(layout, flown, quiet);
+    run.passed = r.passed;
+    run.reason = r.reason;
+    run.settling_time_s = r.settling_time_s;
+    run.duration_s = r.duration_s;
+    run.final_error_deg = r.final_attitude_error_deg;
+    run.final_position_error_m = r.final_position_error_m;
+    run.impulse_Ns = r.total_impulse_Ns;
+    StaticVerdict(static_layout, audit, failed, run);
+  });
+  out.space = "wrench";
   return out;
 }
 

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "alloc/sim/scenario.h"
+#include "alloc/sim/six_dof.h"
+#include "alloc/sim/six_dof_scenario.h"
 #include "geom/layout.h"
 
 namespace thrustspace::alloc::sim {
@@ -20,14 +22,17 @@ struct FailureRun {
   std::vector<int> failed;  // layout indices, increasing
   bool passed = false;
   std::string reason;
-  std::optional<double> settling_time_s;  // [s]
-  double duration_s = 0.0;                // [s] flown (shorter when it diverged)
-  double final_error_deg = 0.0;           // [deg]
-  double max_error_deg = 0.0;             // [deg]
-  double propellant_kg = 0.0;             // [kg]
+  std::optional<double> settling_time_s;         // [s]
+  double duration_s = 0.0;                       // [s] flown (shorter when it diverged)
+  double final_error_deg = 0.0;                  // [deg]
+  double max_error_deg = 0.0;                    // [deg]
+  double propellant_kg = 0.0;                    // [kg] (simulate)
+  double impulse_Ns = 0.0;                       // [N·s] total
+  std::optional<double> final_position_error_m;  // [m] simulate-6dof
   // Share of the control steps whose allocation saturated or was infeasible.
   double saturation_fraction = 0.0;
-  // The exact attainable torque set of the remaining thrusters (geom::exact_subset_record).
+  // The exact attainable set of the remaining thrusters (geom::exact_subset_record), torque
+  // space for `simulate`, wrench space for `simulate-6dof`.
   bool static_active = false;     // zero torque strictly inside (the others cancel any stuck jet)
   double static_radius_Nm = 0.0;  // its inscribed radius
   std::optional<bool> static_covered;  // the required sphere inside it, when one is given
@@ -46,6 +51,7 @@ struct FailureSweepRow {
 };
 
 struct FailureSweep {
+  std::string space = "torque";  // of the static verdicts: torque, or wrench (6-DOF)
   int max_failures = 0;
   std::optional<double> sphere_radius;  // [N·m] the static verdict's sphere
   std::vector<FailureRun> runs;         // by number of failures, then lexicographically by ids
@@ -70,5 +76,13 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scena
                                const FailureSweepOptions& options,
                                const std::string& field = "FailureSweepOptions::max_failures");
 inline constexpr std::size_t kMaxFailureSweepRuns = 100000;
+
+// The same for paper 2's 6-DOF controller (simulate_six_dof): each subset flown for the whole run
+// (failures.ids replaced), the static verdict that of the exact wrench set (zero wrench strictly
+// inside: every force and torque direction reachable; options.sphere_radius is not used).
+// `six_dof` gives the policy cache and the policies' threads.
+FailureSweep fly_every_failure(const geom::Layout& layout, const SixDofScenario& scenario,
+                               const FailureSweepOptions& options, const SixDofOptions& six_dof,
+                               const std::string& field = "FailureSweepOptions::max_failures");
 
 }  // namespace thrustspace::alloc::sim

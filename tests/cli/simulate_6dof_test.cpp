@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/cli/cli_run.h"
 #include "tests/test_support.h"
@@ -114,6 +115,30 @@ TEST(Simulate6DofCommand, StuckOnEventFromFailFlag) {
               summary["duration_s"].get<double>(), 1e-9);
   const json scenario = json::parse(ReadBytes(dir.File("run") + "/scenario.json"));
   EXPECT_EQ(scenario["failures"]["stuck_on_ids"], json({"1"}));
+}
+
+// --fail-all K: every failure subset flown, one JSONL record each, the wrench set's static
+// verdict beside it.
+TEST(Simulate6DofCommand, FailAllFliesEverySingleFailure) {
+  const TempDir dir;
+  const CliResult r =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                     CoarseScenario(dir) + "' --fail-all 1 --policy-cache '" +
+                     THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + dir.File("run") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["runs"], 13);
+  EXPECT_EQ(summary["space"], "wrench");
+  EXPECT_EQ(summary["command"], "simulate-6dof");
+  EXPECT_EQ(summary["by_failures"][1]["static_passed"], 0);
+  std::istringstream jsonl(ReadBytes(dir.File("run") + "/fail-all.jsonl"));
+  int lines = 0;
+  for (std::string line; std::getline(jsonl, line); ++lines) {
+    EXPECT_TRUE(json::parse(line).contains("final_position_error_m"));
+  }
+  EXPECT_EQ(lines, 13);
+  EXPECT_EQ(json::parse(ReadBytes(dir.File("run") + "/scenario.json"))["format"],
+            "thrustspace-scenario-6dof/1");
 }
 
 TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "alloc/sim/failure_sweep.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "tests/test_support.h"
@@ -189,6 +190,31 @@ TEST(SixDof, StuckOnJetFiresEveryStepAndDegradedAtItsFraction) {
   EXPECT_EQ(degraded.degraded_ids, (std::vector<std::string>{"4"}));
   const SixDofThrusterUse& use = degraded.thrusters[4];
   EXPECT_NEAR(use.impulse_Ns, use.on_time_s * 0.5 * layout.thrusters[4].max_thrust_N, 1e-9);
+}
+
+// simulate-6dof --fail-all: every single failure of SPHERES flown beside the static verdict of
+// its exact wrench set (no single failure keeps every wrench direction: static fails for each),
+// each run the single run of that failure.
+TEST(SixDof, FailureSweepFliesEverySingleFailureBesideTheWrenchSet) {
+  const SixDofScenario s = Coarse(30.0);
+  FailureSweepOptions options;
+  options.max_failures = 1;
+  const FailureSweep sweep = fly_every_failure(Spheres(), s, options, Cached());
+  ASSERT_EQ(sweep.runs.size(), 13u);
+  EXPECT_EQ(sweep.space, "wrench");
+  EXPECT_TRUE(sweep.runs[0].static_pass());
+  for (std::size_t k = 1; k < sweep.runs.size(); ++k) {
+    EXPECT_FALSE(sweep.runs[k].static_pass()) << k;
+    EXPECT_EQ(sweep.runs[k].static_radius_Nm, 0.0);
+  }
+  for (std::size_t k : {std::size_t{0}, std::size_t{5}, std::size_t{10}}) {
+    SixDofScenario alone = s;
+    for (int i : sweep.runs[k].failed) alone.failed_ids.push_back(Spheres().thrusters[i].id);
+    const SixDofResult r = simulate_six_dof(Spheres(), alone, Cached());
+    EXPECT_EQ(sweep.runs[k].passed, r.passed);
+    EXPECT_EQ(sweep.runs[k].impulse_Ns, r.total_impulse_Ns);
+    EXPECT_EQ(*sweep.runs[k].final_position_error_m, r.final_position_error_m);
+  }
 }
 
 TEST(SixDof, ApproachSideDecidesTheAllocatorWeight) {
