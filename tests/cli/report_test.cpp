@@ -64,9 +64,9 @@ TEST(ReportCommand, Config3HasEverySectionAndFigure) {
   EXPECT_NEAR(report["reliability"]["layout_reliability"].get<double>(), 0.999105, 5e-7);
   EXPECT_EQ(report["simulation"]["verdict"], "pass");
   EXPECT_EQ(report["allocators"].size(), 6u);
-  std::vector<std::string> expected = {"active-states.png",     "reliability.png",
-                                       "allocators.png",        "simulation-euler.png",
-                                       "simulation-rates.png",  "simulation-propellant.png",
+  std::vector<std::string> expected = {"active-states.png",      "reliability.png",
+                                       "allocators.png",         "simulation-euler.png",
+                                       "simulation-rates.png",   "simulation-propellant.png",
                                        "simulation-firings.png", "fail-all.png"};
   // Issue 22: the closed loop under every subset of at most two failures (the mission's level),
   // where {1,5} and {5,8} fail although the static set keeps the sphere.
