@@ -1,14 +1,10 @@
 #include "alloc/compare.h"
 
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
-
 #include "alloc/allocator.h"
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
 #include "geom/input_error.h"
+#include "geom/parallel.h"
 
 namespace thrustspace::alloc {
 
@@ -98,36 +94,14 @@ FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space spac
   // Each subset's comparison on its own (its allocators built and used in one thread: GLPK's
   // environment is per thread), spread over the cores; merged below in subset order.
   std::vector<std::vector<AllocatorComparisonRow>> compared(subsets.size());
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::mutex progress_mutex;
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto work = [&] {
-    for (std::size_t s; (s = next.fetch_add(1)) < subsets.size();) {
-      try {
+  geom::parallel_for(
+      subsets.size(), 0,
+      [&](std::size_t s) {
         std::vector<int> f = failed;
         for (int i : geom::mask_indices(subsets[s], n)) f.push_back(i);
         compared[s] = compare_allocators(unit, space, f, samples, std::nullopt, stuck_on).rows;
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = subsets.size();
-        return;
-      }
-      const std::size_t count = ++finished;
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(count, subsets.size());
-      }
-    }
-  };
-  const int threads = static_cast<int>(
-      std::min<std::size_t>(subsets.size(), std::max(1u, std::thread::hardware_concurrency())));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      progress);
   for (std::size_t s = 0; s < subsets.size(); ++s) {
     const uint64_t mask = subsets[s];
     const int k = __builtin_popcountll(mask);

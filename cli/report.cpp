@@ -1127,18 +1127,10 @@ Section ReportContext::FailureSweepSection() {
   add_figure(section, "fail-all.png", FailureSweepPng(layout.name, sweep),
              "Settling time (failed runs at the time flown) and propellant per failure subset, "
              "in order of size then ids; failed runs and disagreements marked.");
-  json rows = json::array();
-  for (const alloc::sim::FailureSweepRow& row : sweep.by_failures) {
-    rows.push_back({{"failures", row.failures},
-                    {"runs", row.runs},
-                    {"passed", row.passed},
-                    {"static_passed", row.static_passed},
-                    {"disagreements", row.disagreements}});
-  }
   report["closed_loop_failures"] = {{"max_failures", k},
                                     {"runs", total},
                                     {"passed", sweep.passed},
-                                    {"by_failures", rows},
+                                    {"by_failures", FailureSweepRowsJson(sweep)},
                                     {"disagreements", disagree}};
   return section;
 }

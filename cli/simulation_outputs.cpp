@@ -121,6 +121,18 @@ std::string FailureSweepCsv(const geom::Layout& layout, const alloc::sim::Failur
 
 }  // namespace
 
+nlohmann::json FailureSweepRowsJson(const alloc::sim::FailureSweep& sweep) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const alloc::sim::FailureSweepRow& row : sweep.by_failures) {
+    rows.push_back({{"failures", row.failures},
+                    {"runs", row.runs},
+                    {"passed", row.passed},
+                    {"static_passed", row.static_passed},
+                    {"disagreements", row.disagreements}});
+  }
+  return rows;
+}
+
 int WriteFailureSweep(OutputFolder& folder, const geom::Layout& layout,
                       const alloc::sim::FailureSweep& sweep, const std::string& out,
                       const nlohmann::json& scenario, const FailureSweepText& text, bool print_json,
@@ -137,13 +149,7 @@ int WriteFailureSweep(OutputFolder& folder, const geom::Layout& layout,
   for (const alloc::sim::FailureRun& run : sweep.runs) {
     if (run.agrees() && !run.passed) failed.push_back(FailureRunJson(layout, run));
   }
-  for (const alloc::sim::FailureSweepRow& row : sweep.by_failures) {
-    rows.push_back({{"failures", row.failures},
-                    {"runs", row.runs},
-                    {"passed", row.passed},
-                    {"static_passed", row.static_passed},
-                    {"disagreements", row.disagreements}});
-  }
+  rows = FailureSweepRowsJson(sweep);
   const std::vector<std::string> names = {"fail-all.jsonl", "fail-all.csv", "fail-all.png",
                                           "scenario.json", "summary.json"};
   const json summary = {{"layout", layout.name},

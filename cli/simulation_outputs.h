@@ -49,6 +49,8 @@ struct FailureSweepText {
   std::string criterion;      // the static verdict's, as a phrase
   std::string sphere_source;  // "mission.required_torque_Nm", "none"
 };
+// The sweep's table by number of failures as JSON rows (summary.json, the report).
+nlohmann::json FailureSweepRowsJson(const alloc::sim::FailureSweep& sweep);
 int WriteFailureSweep(OutputFolder& folder, const geom::Layout& layout,
                       const alloc::sim::FailureSweep& sweep, const std::string& out,
                       const nlohmann::json& scenario, const FailureSweepText& text, bool print_json,

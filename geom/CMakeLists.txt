@@ -17,6 +17,7 @@ add_library(thrustspace_geom
   json_reader.cpp
   layout.cpp
   layout_json.cpp
+  parallel.cpp
   mesh_file.cpp
   halfspace_volume.cpp
   icosphere.cpp

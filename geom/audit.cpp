@@ -19,6 +19,7 @@
 #include "geom/internal/exact_attainable_set.h"
 #include "geom/internal/integer_zonotope.h"
 #include "geom/internal/side_tables.h"
+#include "geom/parallel.h"
 #include "geom/redundancy.h"
 
 namespace thrustspace::geom {
@@ -763,22 +764,10 @@ AuditSummary StuckAudit(const Layout& layout, const AuditOptions& options) {
     masks.push_back(mask);
   }
   std::vector<SubsetRecord> records(masks.size());
-  const int threads =
-      std::max(1, std::min<int>(static_cast<int>(masks.size()),
-                                options.threads > 0
-                                    ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency())));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> workers;
-  for (int t = 0; t < threads; ++t) {
-    workers.emplace_back([&] {
-      for (std::size_t k; (k = next.fetch_add(1)) < masks.size();) {
-        if (options.cancel && options.cancel->load()) return;
-        records[k] = exact_subset_record(layout, options, masks[k]);
-      }
-    });
-  }
-  for (std::thread& w : workers) w.join();
+  parallel_for(
+      masks.size(), options.threads,
+      [&](std::size_t k) { records[k] = exact_subset_record(layout, options, masks[k]); }, {},
+      options.cancel);
 
   AuditSummary summary;
   summary.thrusters = n;

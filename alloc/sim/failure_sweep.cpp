@@ -1,10 +1,6 @@
 #include "alloc/sim/failure_sweep.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/simulation.h"
@@ -12,6 +8,7 @@
 #include "geom/audit.h"
 #include "geom/failure_events.h"
 #include "geom/input_error.h"
+#include "geom/parallel.h"
 
 namespace thrustspace::alloc::sim {
 namespace {
@@ -81,35 +78,13 @@ FailureSweep Sweep(const std::vector<std::vector<int>>& subsets, const FailureSw
   out.max_failures = options.max_failures;
   out.sphere_radius = options.sphere_radius;
   out.runs.resize(subsets.size());
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::mutex progress_mutex, failure_mutex;
-  std::exception_ptr failure;
-  const auto work = [&] {
-    for (std::size_t s; (s = next.fetch_add(1)) < subsets.size();) {
-      try {
+  geom::parallel_for(
+      subsets.size(), options.threads,
+      [&](std::size_t s) {
         out.runs[s].failed = subsets[s];
         fly(subsets[s], out.runs[s]);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = subsets.size();
-        return;
-      }
-      const std::size_t count = ++finished;
-      if (options.progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(count, subsets.size());
-      }
-    }
-  };
-  const int threads = static_cast<int>(std::min<std::size_t>(
-      subsets.size(), options.threads > 0 ? static_cast<std::size_t>(options.threads)
-                                          : std::max(1u, std::thread::hardware_concurrency())));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      options.progress);
 
   out.by_failures.resize(options.max_failures + 1);
   for (int k = 0; k <= options.max_failures; ++k) out.by_failures[k].failures = k;

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <random>
 
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
 #include "geom/failure_events.h"
 #include "geom/input_error.h"
+#include "geom/parallel.h"
 #include "geom/polytope_check.h"
 #include "geom/redundancy.h"
 #include "layout_builders.h"
@@ -381,6 +383,31 @@ TEST(StuckOnAudit, EqualsTheEventAuditOfTheStuckEventWithJetsOff) {
   }
   EXPECT_GT(compared, 200);
   EXPECT_GT(inactive, 10);
+}
+
+// The pool the audits and sweeps share: each index once, every progress call counted, the first
+// exception rethrown on the caller's thread.
+TEST(ParallelFor, EachIndexOnceProgressCountedExceptionsRethrown) {
+  for (int threads : {0, 1, 3, 64}) {
+    std::vector<std::atomic<int>> seen(1000);
+    std::size_t calls = 0, last = 0;
+    parallel_for(
+        seen.size(), threads, [&](std::size_t k) { ++seen[k]; },
+        [&](std::size_t done, std::size_t total) {
+          ++calls;
+          last = std::max(last, done);
+          EXPECT_EQ(total, seen.size());
+        });
+    for (const std::atomic<int>& s : seen) EXPECT_EQ(s.load(), 1);
+    EXPECT_EQ(calls, seen.size());
+    EXPECT_EQ(last, seen.size());
+  }
+  EXPECT_THROW(parallel_for(100, 2,
+                            [](std::size_t k) {
+                              if (k == 37) throw InputError("x", "", "no 37", "37");
+                            }),
+               InputError);
+  parallel_for(0, 4, [](std::size_t) { FAIL(); });
 }
 
 TEST(EventAudit, StuckOnSetsAgreeWithTheCornerHull) {

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+
+namespace thrustspace::geom {
+
+// Calls work(k) once for each k in [0, count), on `threads` threads (0: one per core; the calling
+// thread is one of them, none more than count). After each call, progress(done, count), one call
+// at a time from any of the threads. The first exception a call throws stops the threads taking
+// further indices and is rethrown here; `cancel`, when set, stops them too (no exception).
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work,
+                  const std::function<void(std::size_t, std::size_t)>& progress = {},
+                  const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace thrustspace::geom
