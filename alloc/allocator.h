@@ -65,6 +65,11 @@ std::unique_ptr<Allocator> with_stuck_on(std::unique_ptr<Allocator> inner,
 // The stuck jets' share: sum of their columns x max_thrust_N.
 Eigen::VectorXd stuck_share(const AllocationProblem& problem, const std::vector<int>& stuck_on);
 
+// Frees the LP solver's per-thread environment (GLPK keeps one per thread that used it, not freed
+// when the thread ends). Call at the end of a thread that built lp allocators, once none of them
+// is alive any more.
+void release_thread_lp_environment();
+
 inline constexpr double kLexicographicThrustWeight = 1e-6;
 
 struct AllocatorOptions {

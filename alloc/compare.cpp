@@ -101,7 +101,7 @@ FailureSweep compare_under_failures(const geom::Layout& layout, geom::Space spac
         for (int i : geom::mask_indices(subsets[s], n)) f.push_back(i);
         compared[s] = compare_allocators(unit, space, f, samples, std::nullopt, stuck_on).rows;
       },
-      progress);
+      progress, nullptr, release_thread_lp_environment);
   for (std::size_t s = 0; s < subsets.size(); ++s) {
     const uint64_t mask = subsets[s];
     const int k = __builtin_popcountll(mask);

@@ -156,3 +156,9 @@ std::unique_ptr<Allocator> make_lp(const AllocationProblem& problem,
 }
 
 }  // namespace thrustspace::alloc::internal
+
+namespace thrustspace::alloc {
+
+void release_thread_lp_environment() { glp_free_env(); }
+
+}  // namespace thrustspace::alloc

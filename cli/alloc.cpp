@@ -286,9 +286,11 @@ void RunCompare(const CompareOptions& o) {
   std::future<alloc::FailureSweep> sweeping;
   if (sweep_runs) {
     sweeping = std::async(std::launch::async, [&] {
-      return alloc::compare_under_failures(
+      alloc::FailureSweep swept = alloc::compare_under_failures(
           layout, space, failed, sweep, tolerate, o.sweep_samples,
           [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, stuck_on);
+      alloc::release_thread_lp_environment();  // this thread's lp allocators are gone
+      return swept;
     });
   }
   const alloc::AllocatorComparison comparison =

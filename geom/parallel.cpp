@@ -10,7 +10,7 @@ namespace thrustspace::geom {
 
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work,
                   const std::function<void(std::size_t, std::size_t)>& progress,
-                  const std::atomic<bool>* cancel) {
+                  const std::atomic<bool>* cancel, const std::function<void()>& worker_exit) {
   std::atomic<std::size_t> next{0}, finished{0};
   std::mutex progress_mutex, failure_mutex;
   std::exception_ptr failure;
@@ -37,7 +37,12 @@ void parallel_for(std::size_t count, int threads, const std::function<void(std::
                                  : std::max<std::size_t>(1, std::thread::hardware_concurrency());
   const std::size_t used = std::max<std::size_t>(1, std::min(count, wanted));
   std::vector<std::thread> workers;
-  for (std::size_t t = 1; t < used; ++t) workers.emplace_back(run);
+  for (std::size_t t = 1; t < used; ++t) {
+    workers.emplace_back([&] {
+      run();
+      if (worker_exit) worker_exit();
+    });
+  }
   run();
   for (std::thread& w : workers) w.join();
   if (failure) std::rethrow_exception(failure);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "alloc/allocator.h"
 #include "alloc/sim/internal/failed_thrusters.h"
 #include "alloc/sim/simulation.h"
 #include "alloc/sim/six_dof.h"
@@ -84,7 +85,7 @@ FailureSweep Sweep(const std::vector<std::vector<int>>& subsets, const FailureSw
         out.runs[s].failed = subsets[s];
         fly(subsets[s], out.runs[s]);
       },
-      options.progress);
+      options.progress, nullptr, release_thread_lp_environment);
 
   out.by_failures.resize(options.max_failures + 1);
   for (int k = 0; k <= options.max_failures; ++k) out.by_failures[k].failures = k;

@@ -375,8 +375,12 @@ TEST(StuckOnAudit, EqualsTheEventAuditOfTheStuckEventWithJetsOff) {
       uint64_t mask = 0;
       for (int i : cut) mask |= uint64_t{1} << i;
       for (const SubsetRecord& r : subsets) {
-        if (r.failed == mask) EXPECT_FALSE(r.active);
-        if ((r.failed & mask) == r.failed && r.failed != mask) EXPECT_TRUE(r.active);
+        if (r.failed == mask) {
+          EXPECT_FALSE(r.active);
+        }
+        if ((r.failed & mask) == r.failed && r.failed != mask) {
+          EXPECT_TRUE(r.active);
+        }
       }
       EXPECT_LE(summary.redundancy_level, static_cast<int>(cut.size()) - 1);
     }
