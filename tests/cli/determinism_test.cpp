@@ -36,7 +36,17 @@ TEST(Determinism, AuditRenderAndReportTwiceGiveTheSameBytes) {
                   .exit_code,
               0);
 #endif
-    ASSERT_EQ(RunIn(dir, "report '" + config3 + "' --out '" + d + "/report'").exit_code, 0);
+#ifdef THRUSTSPACE_SANITIZED
+    // The report flies its manoeuvre once per failure subset (37 runs): 60 s each here.
+    const std::string scenario =
+        dir.Write("short.json", R"({"format": "thrustspace-scenario/1", "duration_s": 60})");
+    const std::string short_run = " --scenario '" + scenario + "'";
+#else
+    const std::string short_run;
+#endif
+    ASSERT_EQ(
+        RunIn(dir, "report '" + config3 + "'" + short_run + " --out '" + d + "/report'").exit_code,
+        0);
   }
   const std::string audit = ReadBytes(dir.File("a/audit.jsonl"));
   EXPECT_EQ(static_cast<std::size_t>(std::count(audit.begin(), audit.end(), '\n')), audit_lines);
