@@ -1065,15 +1065,7 @@ Section ReportContext::FailureSweepSection() {
   const int tolerate = std::max(
       1, layout.mission.redundancy_level.value_or(layout.mission.fault_tolerance.value_or(1)));
   int k = std::min(tolerate, n);
-  const auto runs = [&](int size) {
-    double total = 0.0, c = 1.0;
-    for (int j = 0; j <= size; ++j) {
-      total += c;
-      c = c * (n - j) / (j + 1);
-    }
-    return total;
-  };
-  while (k > 1 && runs(k) > 64) --k;
+  while (k > 1 && geom::audit_work_estimate(n, k).subsets > 64) --k;
   Step("closed loop under every failure subset of at most " + std::to_string(k));
   alloc::sim::Scenario scenario =
       from_file ? alloc::sim::scenario_from_json_file(options.scenario) : alloc::sim::Scenario{};

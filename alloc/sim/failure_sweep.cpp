@@ -35,20 +35,13 @@ std::vector<std::vector<int>> Subsets(const std::vector<int>& candidates, int k)
   return out;
 }
 
-double Choose(int n, int k) {
-  double c = 1.0;
-  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
-  return c;
-}
-
 // The subsets of at most `max_failures` of `candidates`, after the checks on their number.
 std::vector<std::vector<int>> CheckedSubsets(const std::vector<int>& candidates, int max_failures,
                                              const std::string& field) {
   const int m = static_cast<int>(candidates.size());
   geom::require(max_failures >= 0 && max_failures <= m, field, "",
                 "a number of failures in [0, " + std::to_string(m) + "]", max_failures);
-  double total = 0.0;
-  for (int k = 0; k <= max_failures; ++k) total += Choose(m, k);
+  const double total = geom::audit_work_estimate(m, max_failures).subsets;
   geom::require(
       total <= double(kMaxFailureSweepRuns), field, "",
       "at most " + std::to_string(kMaxFailureSweepRuns) + " runs (one per subset): fewer failures",
