@@ -25,6 +25,7 @@ add_executable(thrustspace
   progress.cpp
   reliability.cpp
   report.cpp
+  robust.cpp
   render.cpp
   simulate.cpp
   simulate_6dof.cpp
@@ -34,6 +35,7 @@ add_executable(thrustspace
   present/figures.cpp
   present/plots.cpp
   present/pure.cpp
+  present/robust.cpp
   "${THRUSTSPACE_VERSION_CPP}"
 )
 add_dependencies(thrustspace thrustspace_version)

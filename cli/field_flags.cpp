@@ -45,6 +45,10 @@ constexpr FieldFlag kFieldFlags[] = {
     {"mission_sizing(failure_rate_per_s)", "--failure-rate"},
     {"mission_sizing(target_reliability)", "--target"},
     {"SceneOptions::thruster_prefix", "--thruster-prefix"},
+    {"RobustOptions::space", "--space"},
+    {"MonteCarloOptions::space", "--space"},
+    {"MonteCarloOptions::samples", "--samples"},
+    {"MarginOptions::sphere_radius", "--sphere"},
     {"SceneOptions::snap_grid_m", "--snap-grid"},
     {"SceneOptions::mesh_scale", "--mesh-scale"},
 };

@@ -16,6 +16,7 @@
 #include "cli/reliability.h"
 #include "cli/render.h"
 #include "cli/report.h"
+#include "cli/robust.h"
 #include "cli/simulate.h"
 #include "cli/simulate_6dof.h"
 #include "cli/version.h"
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddSimulate6DofCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);
+  thrustspace::cli::AddRobustCommand(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -25,6 +25,8 @@ add_library(thrustspace_geom
   polytope_check.cpp
   pure_set.cpp
   redundancy.cpp
+  robust.cpp
+  dispersion.cpp
   scene.cpp
 )
 thrustspace_library(thrustspace_geom geom)

@@ -77,6 +77,17 @@ int Layout::mode_index(const std::string& id) const {
   return -1;
 }
 
+bool Layout::has_uncertainty() const {
+  if (uncertainty.center_of_mass_box_m.maxCoeff() > 0.0) return true;
+  const auto& path = uncertainty.center_of_mass_path_m;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (path[k].position_m != path[0].position_m) return true;
+  }
+  if (!path.empty() && path[0].position_m != center_of_mass_m) return true;
+  return std::any_of(thrusters.begin(), thrusters.end(),
+                     [](const Thruster& t) { return t.errors.any(); });
+}
+
 std::vector<int> thruster_indices(const Layout& layout, const std::string& ids,
                                   const std::string& source) {
   std::vector<int> out;

@@ -39,6 +39,20 @@ struct ThrusterFailureMode {
   std::optional<double> failure_rate_per_s;
 };
 
+// How far a built thruster may differ from its drawing (layout `uncertainty`, overridden per
+// thruster by `thrusters[].uncertainty`); zero when the layout says nothing. A position error needs
+// the geometric form; in matrix form (no position) the direction error is a cone about the torque
+// column (its magnitude kept) and about force_direction.
+struct ThrusterErrors {
+  double direction_error_deg = 0.0;    // [deg] in [0, 90): half-angle of the cone about u_T_B
+  double thrust_error_fraction = 0.0;  // [-] in [0, 1): realised thrust (1 + e) T with |e| <= it
+  double position_error_m = 0.0;       // [m] >= 0: half-width of the box about r_TB_B_m
+
+  bool any() const {
+    return direction_error_deg > 0.0 || thrust_error_fraction > 0.0 || position_error_m > 0.0;
+  }
+};
+
 // One thruster. Frames: B is the body frame of the layout, T the thruster.
 // A thruster is given in one of two forms:
 //  - geometric: position r_TB_B_m and unit force direction u_T_B (the force on the spacecraft,
@@ -57,6 +71,7 @@ struct Thruster {
   std::optional<double> failure_rate_per_s;        // [1/s] exponential life, >= 0
   std::vector<ThrusterFailureMode> failure_modes;  // empty: {kOff}
   std::optional<double> degraded_fraction;         // (0, 1): kDegraded's share of the bounds
+  ThrusterErrors errors;                           // as built: the layout's uncertainty
 
   bool is_geometric() const { return r_TB_B_m.has_value(); }
   bool is_two_sided() const { return min_thrust_N < 0.0; }
@@ -103,6 +118,22 @@ struct InhibitMode {
   std::optional<double> required_torque_Nm;  // [N·m] >= 0; the mission's when unset
 };
 
+// A point of the centre of mass's travel over the mission (e.g. as propellant is used).
+struct CenterOfMassPoint {
+  double t_s = 0.0;                                      // [s] mission time, increasing
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // [m] in B
+};
+
+// Where the built vehicle's centre of mass may be (layout `uncertainty`): anywhere in the box of
+// half-widths center_of_mass_box_m about center_of_mass_m or, with a path, about any point of the
+// path (piecewise linear in time between its points). Per-thruster errors are in
+// Thruster::errors; `defaults` is what the file gave at the top level.
+struct Uncertainty {
+  ThrusterErrors defaults;
+  Eigen::Vector3d center_of_mass_box_m = Eigen::Vector3d::Zero();  // [m] half-widths >= 0
+  std::vector<CenterOfMassPoint> center_of_mass_path_m;            // empty: no travel
+};
+
 // A triangle mesh in the body frame, used for rendering only.
 struct BodyMesh {
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> vertices_m;  // [m] V x 3
@@ -129,6 +160,7 @@ struct Layout {
   std::vector<Thruster> thrusters;
   std::vector<FailureGroup> failure_groups;
   std::vector<InhibitMode> modes;
+  Uncertainty uncertainty;
   BodyMesh body;                      // the spacecraft body: scene meshes or spacecraft.mesh
   std::vector<std::string> warnings;  // said while loading (snapped values, ignored metadata)
 
@@ -147,6 +179,9 @@ struct Layout {
   bool has_failure_events() const;
   int group_index(const std::string& id) const;  // -1 when none has it
   int mode_index(const std::string& id) const;   // -1 when none has it
+  // True when some thruster has an error or the centre of mass moves (a box or a path of more
+  // than one distinct point): the layout is then a set of admissible realisations.
+  bool has_uncertainty() const;
 };
 
 // The thruster indices named by a comma-separated id list ("1,8"); "" names none. Throws

@@ -263,12 +263,115 @@ void ReadFailureModes(const Reader& in, const json& value, const std::string& pa
   }
 }
 
+// Uncertainty values (layout `uncertainty`, `thrusters[].uncertainty`) over `base`.
+ThrusterErrors ReadErrors(const Reader& in, const json& object, const std::string& path,
+                          ThrusterErrors errors) {
+  if (auto angle = in.OptionalNumber(object, path, "direction_error_deg")) {
+    if (!(*angle >= 0.0 && *angle < 90.0)) {
+      in.Fail(Reader::Join(path, "direction_error_deg"),
+              "a cone half-angle in [0, 90) [deg] (a cone of 90 deg or more admits thrust "
+              "sideways or backwards)",
+              internal::describe(*angle));
+    }
+    errors.direction_error_deg = *angle;
+  }
+  if (auto fraction = in.OptionalNumber(object, path, "thrust_error_fraction")) {
+    if (!(*fraction >= 0.0 && *fraction < 1.0)) {
+      in.Fail(Reader::Join(path, "thrust_error_fraction"), "a fraction in [0, 1)",
+              internal::describe(*fraction));
+    }
+    errors.thrust_error_fraction = *fraction;
+  }
+  if (auto half_width = in.OptionalNumber(object, path, "position_error_m")) {
+    if (!(*half_width >= 0.0 && *half_width <= kMaxCoordinate_m)) {
+      in.Fail(Reader::Join(path, "position_error_m"), "a box half-width in [0, 1e6] [m]",
+              internal::describe(*half_width));
+    }
+    errors.position_error_m = *half_width;
+  }
+  return errors;
+}
+
+Uncertainty ReadUncertainty(const Reader& in, const json& value) {
+  const std::string path = "uncertainty";
+  in.Object(value, path,
+            {"direction_error_deg", "thrust_error_fraction", "position_error_m",
+             "center_of_mass_box_m", "center_of_mass_path_m"});
+  Uncertainty uncertainty;
+  uncertainty.defaults = ReadErrors(in, value, path, {});
+  if (value.contains("center_of_mass_box_m")) {
+    const std::string field = path + ".center_of_mass_box_m";
+    const Eigen::Vector3d box = Coordinates(in, value.at("center_of_mass_box_m"), field);
+    if (!(box.minCoeff() >= 0.0)) {
+      in.Fail(field, "half-widths >= 0 [m] about the centre of mass",
+              describe_json(value.at("center_of_mass_box_m")));
+    }
+    uncertainty.center_of_mass_box_m = box;
+  }
+  if (value.contains("center_of_mass_path_m")) {
+    const std::string field = path + ".center_of_mass_path_m";
+    const json& list = value.at("center_of_mass_path_m");
+    if (!list.is_array() || list.empty()) {
+      in.Fail(field, "a non-empty array of {\"t_s\": time [s], \"position_m\": [x, y, z]}",
+              describe_json(list));
+    }
+    if (list.size() > 100000) in.Fail(field, "at most 100000 points", std::to_string(list.size()));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string at = field + "[" + std::to_string(k) + "]";
+      const json& point = list[k];
+      if (!point.is_object()) {
+        in.Fail(at, "an object {\"t_s\": time [s], \"position_m\": [x, y, z]}",
+                describe_json(point));
+      }
+      in.Object(point, at, {"t_s", "position_m"});
+      if (!point.contains("t_s")) in.Fail(at + ".t_s", "the point's mission time [s]", "nothing");
+      if (!point.contains("position_m")) {
+        in.Fail(at + ".position_m", "the centre of mass [m] at t_s", "nothing");
+      }
+      CenterOfMassPoint p;
+      p.t_s = in.Number(point.at("t_s"), at + ".t_s");
+      if (k > 0 && !(p.t_s > uncertainty.center_of_mass_path_m.back().t_s)) {
+        in.Fail(at + ".t_s",
+                "a time after the previous point's (" +
+                    internal::describe(uncertainty.center_of_mass_path_m.back().t_s) + " s)",
+                internal::describe(p.t_s));
+      }
+      p.position_m = Coordinates(in, point.at("position_m"), at + ".position_m");
+      uncertainty.center_of_mass_path_m.push_back(p);
+    }
+  }
+  return uncertainty;
+}
+
+// A thruster's errors need what they perturb: a position error the geometric form, a moving
+// centre of mass a force direction. (A matrix-form thruster's direction error is a cone about its
+// torque column and about its force_direction, geom/robust.h.)
+void CheckErrorsFit(const Reader& in, const Thruster& thruster, const std::string& path,
+                    bool own_errors, const Uncertainty& uncertainty, bool com_moves) {
+  const std::string where = own_errors ? path + ".uncertainty." : "uncertainty.";
+  if (!thruster.is_geometric()) {
+    if (thruster.errors.position_error_m > 0.0) {
+      in.Fail(where + "position_error_m",
+              "a position error only for geometric thrusters (position_m + direction)",
+              path + " in matrix form (torque_arm_m)");
+    }
+    if (com_moves && !thruster.has_force_direction()) {
+      const bool box = uncertainty.center_of_mass_box_m.maxCoeff() > 0.0;
+      in.Fail(
+          std::string("uncertainty.") + (box ? "center_of_mass_box_m" : "center_of_mass_path_m"),
+          "a moving centre of mass only when every thruster has a force direction",
+          path + " in matrix form without force_direction");
+    }
+  }
+}
+
 Thruster ReadThruster(const Reader& in, const json& value, int index,
-                      const ThrusterDefaults& defaults) {
+                      const ThrusterDefaults& defaults, const Uncertainty& uncertainty) {
   const std::string path = "thrusters[" + std::to_string(index) + "]";
   in.Object(value, path,
             {"id", "position_m", "direction", "torque_arm_m", "force_direction", "max_thrust_N",
-             "min_thrust_N", "isp_s", "failure_rate_per_s", "failure_modes", "degraded_fraction"});
+             "min_thrust_N", "isp_s", "failure_rate_per_s", "failure_modes", "degraded_fraction",
+             "uncertainty"});
   Thruster thruster;
   thruster.id =
       value.contains("id") ? in.String(value.at("id"), path + ".id") : std::to_string(index + 1);
@@ -308,6 +411,14 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   given.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
   internal::apply_values(thruster, given, defaults, {in.source(), path + ".", "defaults"});
   ReadFailureModes(in, value, path, thruster);
+  thruster.errors = uncertainty.defaults;
+  const bool own_errors = value.contains("uncertainty");
+  if (own_errors) {
+    const json& own = value.at("uncertainty");
+    in.Object(own, path + ".uncertainty",
+              {"direction_error_deg", "thrust_error_fraction", "position_error_m"});
+    thruster.errors = ReadErrors(in, own, path + ".uncertainty", thruster.errors);
+  }
   return thruster;
 }
 
@@ -436,7 +547,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
 
   in.Object(root, "",
             {"format", "name", "description", "center_of_mass_m", "defaults", "mission",
-             "spacecraft", "thrusters", "import", "failure_groups", "modes"});
+             "spacecraft", "thrusters", "import", "failure_groups", "modes", "uncertainty"});
   in.Format(root, kLayoutFormat);
 
   Layout layout;
@@ -454,6 +565,8 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
   if (root.contains("defaults")) layout.defaults = ReadDefaults(in, root.at("defaults"));
   if (root.contains("mission")) layout.mission = ReadMission(in, root.at("mission"));
   if (root.contains("spacecraft")) layout.spacecraft = ReadSpacecraft(in, root.at("spacecraft"));
+  if (root.contains("uncertainty"))
+    layout.uncertainty = ReadUncertainty(in, root.at("uncertainty"));
 
   const bool has_import = root.contains("import");
   if (has_import && root.contains("thrusters")) {
@@ -471,6 +584,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
     layout.thrusters = std::move(scene.thrusters);
     layout.body = std::move(scene.body);
     layout.warnings = std::move(scene.warnings);
+    for (Thruster& thruster : layout.thrusters) thruster.errors = layout.uncertainty.defaults;
   } else {
     if (!root.contains("thrusters")) {
       in.Fail("thrusters", "a list of thrusters (or an import of a scene)", "nothing");
@@ -483,7 +597,7 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
               std::to_string(list.size()) + " thrusters");
     }
     for (int i = 0; i < static_cast<int>(list.size()); ++i) {
-      layout.thrusters.push_back(ReadThruster(in, list[i], i, layout.defaults));
+      layout.thrusters.push_back(ReadThruster(in, list[i], i, layout.defaults, layout.uncertainty));
     }
     CheckUniqueIds(in, layout.thrusters);
     if (layout.spacecraft.mesh) {
@@ -498,6 +612,14 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
     layout.failure_groups = ReadFailureGroups(in, layout, root.at("failure_groups"));
   }
   if (root.contains("modes")) layout.modes = ReadModes(in, layout, root.at("modes"));
+  const bool com_moves =
+      layout.has_uncertainty() && (layout.uncertainty.center_of_mass_box_m.maxCoeff() > 0.0 ||
+                                   !layout.uncertainty.center_of_mass_path_m.empty());
+  for (int i = 0; i < layout.size(); ++i) {
+    const bool own = !has_import && root.at("thrusters")[i].contains("uncertainty");
+    CheckErrorsFit(in, layout.thrusters[i], "thrusters[" + std::to_string(i) + "]", own,
+                   layout.uncertainty, com_moves);
+  }
   return layout;
 }
 

@@ -222,8 +222,12 @@ TEST(CompareCommand, StuckOnJetShiftsEveryAllocatorsSet) {
       EXPECT_EQ(row["method"], "exact (= AMS)");
       EXPECT_EQ(row["inscribed_radius"], ams["inscribed_radius"]);
     }
-    if (row["name"] == "pinv") EXPECT_EQ(row["method"], "exact");
-    if (row["name"] == "rpi") EXPECT_EQ(row["method"], "bracket");
+    if (row["name"] == "pinv") {
+      EXPECT_EQ(row["method"], "exact");
+    }
+    if (row["name"] == "rpi") {
+      EXPECT_EQ(row["method"], "bracket");
+    }
   }
   // The pure comparison takes it too (spheres: a stuck jet its pair cancels at the boundary).
   const CliResult pure =

@@ -12,6 +12,7 @@ add_executable(geom_tests
   layouts_test.cpp
   mesh_file_test.cpp
   redundancy_test.cpp
+  robust_test.cpp
   scene_test.cpp
 )
 thrustspace_module(geom_tests)
