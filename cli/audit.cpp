@@ -18,6 +18,7 @@
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
 #include "cli/present/plots.h"
+#include "cli/present/robust.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -51,6 +52,7 @@ struct AuditCommandOptions {
   std::optional<std::string> pure;
   std::string mode;
   bool space_or_scale_given = false;
+  bool uncertain = false;
 };
 
 // Files named on the command line, with each directory replaced by its layout files, sorted.
@@ -276,8 +278,104 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
   return true;
 }
 
+// audit --uncertain: each failure subset's certified bracket under the layout's uncertainty
+// (geom/robust.h), one record per subset.
+int RunUncertainAudit(const geom::Layout& layout, const AuditCommandOptions& o, bool batch,
+                      bool& met) {
+  if (o.pure || o.force_scale_m != 1.0 || o.verify || !o.plot.empty() || o.tolerate) {
+    throw geom::InputError("--uncertain", "",
+                           "no --pure, --force-scale, --verify, --plot or --tolerate beside it",
+                           "one of them");
+  }
+  if (layout.has_failure_events()) {
+    throw geom::InputError("--uncertain", "",
+                           "a layout whose failures are thrusters off (this one has failure "
+                           "groups or stuck-on/degraded modes: audit them without --uncertain)",
+                           "failure events");
+  }
+  geom::RobustOptions options;
+  options.space = geom::parse_space(o.space, "--space");
+  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
+  options.sphere_radius = sphere.radius;
+  // The subsets: at most K failures (default the mission's redundancy level, else 2).
+  const int k = o.max_failures.value_or(layout.mission.redundancy_level.value_or(2));
+  std::unique_ptr<AtomicFile> jsonl, csv;
+  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
+  if (!o.csv.empty()) csv = std::make_unique<AtomicFile>(o.csv);
+  Progress progress("audit --uncertain", "subsets");
+  const std::vector<geom::RobustSubset> subsets = geom::certified_radius_by_subset(
+      layout, options, k, o.threads,
+      [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  progress.Finish();
+  if (CaughtSignal() != 0) {
+    std::cerr << "interrupted: no output files written\n";
+    return 128 + CaughtSignal();
+  }
+  if (jsonl) {
+    for (const geom::RobustSubset& s : subsets) {
+      jsonl->stream() << RobustSubsetJson(layout, s).dump() << "\n";
+    }
+    jsonl->Commit();
+  }
+  if (csv) {
+    csv->stream() << "failed,failures,guaranteed_lower,witness_upper,relative_gap,verdict\n";
+    for (const geom::RobustSubset& s : subsets) {
+      std::vector<std::string> ids;
+      for (int i : s.failed) ids.push_back(layout.thrusters[i].id);
+      char numbers[128];
+      std::snprintf(numbers, sizeof numbers, "%.17g,%.17g,%.6g", s.bracket.guaranteed_lower,
+                    s.bracket.witness_upper, s.bracket.relative_gap);
+      csv->stream() << "\"" << JoinIds(ids) << "\"," << s.failed.size() << "," << numbers << ","
+                    << (s.bracket.verdict ? geom::robust_verdict_name(*s.bracket.verdict) : "")
+                    << "\n";
+    }
+    csv->Commit();
+  }
+  const std::vector<RobustFailureRow> rows = RobustByFailures(subsets, 0);
+  met = std::all_of(subsets.begin(), subsets.end(), [](const geom::RobustSubset& s) {
+    return !s.bracket.verdict || *s.bracket.verdict == geom::RobustVerdict::kGuaranteed;
+  });
+  json worst_lower = json::array(), worst_upper = json::array();
+  for (const RobustFailureRow& row : rows) {
+    worst_lower.push_back(row.worst_lower);
+    worst_upper.push_back(row.worst_upper);
+  }
+  const json out = {{"name", layout.name},
+                    {"thrusters", layout.size()},
+                    {"uncertain", true},
+                    {"uncertainty", UncertaintySummary(layout)},
+                    {"space", geom::space_name(options.space)},
+                    {"max_failures", k},
+                    {"subsets_checked", subsets.size()},
+                    {"sphere_radius", Optional(sphere.radius)},
+                    {"sphere_source", sphere.source},
+                    {"guaranteed_lower_by_failures", worst_lower},
+                    {"witness_upper_by_failures", worst_upper},
+                    {"by_failures", RobustFailureRowsJson(layout, rows)},
+                    {"sphere_guaranteed", sphere.radius ? json(met) : json(nullptr)}};
+  if (batch) {
+    std::cout << out.dump() << "\n";
+  } else if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "audit under uncertainty of " << layout.name << " (" << layout.size()
+              << " thrusters, every subset of at most " << k << " failed; "
+              << UncertaintySummary(layout) << ")\n";
+    std::cout << "  largest sphere inside every realisation, certified bracket [guaranteed "
+                 "lower, witness upper] per number failed:\n";
+    std::cout << RobustFailureRowsText(layout, rows, options.space, sphere.radius.has_value());
+    if (sphere.radius) {
+      std::cout << "  required sphere " << *sphere.radius << " (" << sphere.source << "): "
+                << (met ? "guaranteed after every subset" : "NOT guaranteed after every subset")
+                << "\n";
+    }
+  }
+  return 0;
+}
+
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
+  if (o.uncertain) return RunUncertainAudit(layout, o, batch, met);
   if (layout.has_failure_events()) {
     if (o.pure || o.force_scale_m != 1.0) {
       throw geom::InputError(o.pure ? "--pure" : "--force-scale", "",
@@ -459,6 +557,10 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
   command->add_option("--verify-sample", o->verify_sample,
                       "with --verify: check N seeded random subsets instead of all");
   command->add_option("--seed", o->seed, "seed of --verify-sample (default 1)");
+  command->add_flag("--uncertain", o->uncertain,
+                    "each subset's certified bracket [guaranteed_lower, witness_upper] on the "
+                    "largest sphere inside every realisation of the layout's `uncertainty` "
+                    "(default --max-failures: the mission's redundancy level, else 2)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
   AddStrictFlag(command, o->strict,
                 "the mission's redundancy level, sphere or fault tolerance is not met");

@@ -27,6 +27,7 @@
 #include "cli/present/figures.h"
 #include "cli/present/plots.h"
 #include "cli/present/pure.h"
+#include "cli/present/robust.h"
 #include "cli/progress.h"
 #include "cli/shared_options.h"
 #include "cli/simulate.h"
@@ -430,6 +431,9 @@ struct ReportContext {
   // Layouts with failure events or modes only (none otherwise): the event audit, nominal and
   // per mode, and the worst stuck-on case drawn.
   std::vector<Section> FailureEventSections();
+  // With a torque sphere: the tolerance margins; with the layout's `uncertainty` also the
+  // certified bracket, the Monte Carlo histogram and the witness drawn (issue 21).
+  Section RobustSection();
 };
 
 Section ReportContext::LayoutSection() {
@@ -1127,6 +1131,143 @@ Section ReportContext::FailureSweepSection() {
   return section;
 }
 
+Section ReportContext::RobustSection() {
+  Section section{"", {}, {}, {}};
+  const bool uncertain = layout.has_uncertainty();
+  if (!uncertain && (!sphere || *sphere <= 0.0)) return section;
+  section.title = "Built as drawn? Guarantees under uncertainty";
+  if (!stuck_on.empty()) {
+    const std::string why =
+        "a jet stuck on for the whole report: the guarantee is over the jets still commanded "
+        "(thrustspace robust takes jets off)";
+    section.paragraphs.push_back("Skipped: " + why + ".");
+    report["robust"] = {{"skipped", why}};
+    return section;
+  }
+  // As many failures as the mission tolerates, fewer when that is over 200 subsets.
+  const int tolerate =
+      layout.mission.redundancy_level.value_or(layout.mission.fault_tolerance.value_or(1));
+  int k = std::clamp(tolerate, 0, n);
+  while (k > 0 && geom::audit_work_estimate(n, k).subsets > 200) --k;
+  Step("guarantees under uncertainty (any " + std::to_string(k) + " failed)");
+  RobustRequest request;
+  request.failed = failed;
+  request.sphere = {sphere, sphere_flag.empty() ? "mission.required_torque_Nm" : "--sphere"};
+  request.max_failures = k;
+  request.samples = uncertain ? 1000 : 0;
+  request.margins = sphere && *sphere > 0.0;
+  request.progress = false;
+  const RobustRun run = RunRobust(layout, request);
+  const std::vector<geom::Margin>& margins = run.margins;
+  const std::string alone = "thrustspace robust '" + layout.source + "'" +
+                            (options.fail.empty() ? "" : " --fail " + options.fail) + sphere_flag +
+                            " --max-failures " + std::to_string(k);
+  section.paragraphs.push_back(
+      "Uncertainty in the layout: " + UncertaintySummary(layout) +
+      ". The guarantee is the largest torque sphere inside the attainable set of every admissible "
+      "realisation, bracketed: the lower bound proven (branch and bound over the unit sphere on "
+      "bounds of each thruster's worst support), the upper bound the exact radius of a concrete "
+      "realisation. Alone: " +
+      alone);
+  json out = RobustJson(run);
+  if (uncertain) {
+    const geom::RobustBracket& b = run.bracket;
+    std::string line = "Largest sphere inside every realisation: [" + Fixed(b.guaranteed_lower, 5) +
+                       ", " + Fixed(b.witness_upper, 5) + "] N·m (gap " +
+                       Fixed(100.0 * b.relative_gap, 2) + " %; witness: " + run.witness_source +
+                       ")";
+    if (b.verdict) line += std::string("; the sphere: ") + geom::robust_verdict_name(*b.verdict);
+    section.paragraphs.push_back(line + ".");
+    section.table.push_back({"failed", "subsets", "guaranteed lower [N·m]", "witness upper [N·m]",
+                             "worst subset", "guaranteed", "undecided", "violated"});
+    bool all = true;
+    for (const RobustFailureRow& row : run.by_failures) {
+      section.table.push_back({std::to_string(row.failures), std::to_string(row.subsets),
+                               Fixed(row.worst_lower, 5), Fixed(row.worst_upper, 5),
+                               IdList(layout, row.worst_failed), std::to_string(row.guaranteed),
+                               std::to_string(row.undecided), std::to_string(row.violated)});
+      all = all && row.guaranteed == row.subsets;
+    }
+    if (sphere && *sphere > 0.0) {
+      if (!all) all_met = false;
+      verdicts.push_back({"Guarantee under uncertainty", all,
+                          "the " + Fixed(*sphere) + " N·m sphere " +
+                              (all ? "guaranteed" : "not guaranteed") + " after every subset of " +
+                              "at most " + std::to_string(k) + " failed, for every realisation",
+                          section.title});
+    }
+    if (run.monte_carlo) {
+      add_figure(section, "robust-monte-carlo.png", RobustHistogramPng(run),
+                 "Inscribed radius of 1,000 seeded realisations (each the exact set), with the "
+                 "certified lower bound and the witness: no sample may fall left of the bound.");
+    }
+    if (draws_3d()) {
+      AmsFigureOptions figure;
+      figure.failed = failed;
+      figure.sphere_radius = sphere;
+      figure.view = iso;
+      figure.width_px = width;
+      figure.height_px = height;
+      geom::Layout worst = geom::realised_layout(layout, run.bracket.witness);
+      worst.name += " as built (worst realisation found)";
+      add_figure(section, "robust-witness.png", AmsFigure(worst, figure).scene,
+                 "The worst realisation found (the witness: " + run.witness_source +
+                     "), its exact attainable set against the sphere; thrustspace robust --json "
+                     "lists its directions, positions and thrusts.",
+                 "");
+    }
+  }
+  if (!margins.empty()) {
+    std::vector<std::string> header = {"uncertainty, alone, every thruster alike"};
+    for (int f = 0; f <= k; ++f) {
+      header.push_back(f == 0 ? "nominal" : "any " + std::to_string(f) + " failed");
+    }
+    std::vector<std::vector<std::string>> rows;
+    for (const geom::Margin& m : margins) {
+      if (m.failures == 0) rows.push_back({geom::margin_parameter_name(m.parameter)});
+      std::string cell;
+      if (!m.not_applicable.empty()) {
+        cell = "n/a";
+      } else if (!m.covered_as_drawn) {
+        cell = "none (not covered as drawn)";
+      } else if (!m.not_tolerated) {
+        cell = ">= " + MarginValue(m.parameter, m.tolerated);
+      } else {
+        cell = MarginValue(m.parameter, m.tolerated) + " (not " +
+               MarginValue(m.parameter, *m.not_tolerated) + ")";
+      }
+      rows.back().push_back(cell);
+    }
+    section.paragraphs.push_back(
+        "Tolerance margins: the largest value of each uncertainty alone for which the sphere stays "
+        "guaranteed (proven); in brackets the first value not certified. \"n/a\": the centre "
+        "of mass needs force directions.");
+    if (section.table.empty()) {
+      section.table.push_back(header);
+      for (auto& r : rows) section.table.push_back(r);
+    } else {
+      std::string text;
+      for (const auto& r : rows) {
+        text += (text.empty() ? "" : "; ") + r[0] + ":";
+        for (std::size_t c = 1; c < r.size(); ++c) text += " " + header[c] + " " + r[c] + ",";
+        text.pop_back();
+      }
+      section.paragraphs.push_back(text + ".");
+    }
+    json list = json::array();
+    for (const geom::Margin& m : margins) {
+      list.push_back({{"parameter", geom::margin_parameter_name(m.parameter)},
+                      {"failures", m.failures},
+                      {"tolerated", m.tolerated},
+                      {"not_tolerated", Optional(m.not_tolerated)},
+                      {"violation_proven", m.violation_proven}});
+    }
+    out["margins"] = list;
+  }
+  report["robust"] = out;
+  return section;
+}
+
 Section ReportContext::SixDofSection() {
   Section section{"", {}, {}, {}};
   const bool from_file = !options.scenario.empty() && IsSixDofScenarioFile(options.scenario);
@@ -1278,6 +1419,7 @@ int RunReport(const ReportOptions& o) {
   // With --strict, a verdict that is not met makes the exit code 1, after the report is written.
   std::vector<Section> sections = {c.LayoutSection(), c.AuditSection()};
   for (Section& section : c.FailureEventSections()) sections.push_back(std::move(section));
+  sections.push_back(c.RobustSection());
   for (Section section :
        {c.PureSection(), c.WrenchSection(), c.ReliabilitySection(), c.AllocatorSection(o.samples),
         c.SimulationSection(), c.FailureSweepSection(), c.SixDofSection()}) {

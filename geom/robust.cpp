@@ -887,8 +887,8 @@ Probe Certify(const Layout& layout, const MarginOptions& options, MarginParamete
   o.stop_when_decided = true;
   // A yes/no question near the margin's edge straddles the sphere: a bounded effort, after which
   // the value counts as not certified (the bisection's tolerated value stays proven).
-  o.max_cells = 200'000;
-  o.max_regions = 16;
+  o.max_cells = 50'000;
+  o.max_regions = 8;
   const RobustBracket b = certified_radius(with_uniform_error(layout, parameter, value), o);
   return {*b.verdict == RobustVerdict::kGuaranteed, *b.verdict == RobustVerdict::kViolated};
 }

@@ -44,8 +44,10 @@ json Distribution(std::vector<double> values) {
           {"max", values.back()}};
 }
 
-std::vector<RobustFailureRow> ByFailures(const std::vector<geom::RobustSubset>& subsets,
-                                         std::size_t base) {
+}  // namespace
+
+std::vector<RobustFailureRow> RobustByFailures(const std::vector<geom::RobustSubset>& subsets,
+                                               std::size_t base) {
   std::vector<RobustFailureRow> rows;
   for (const geom::RobustSubset& s : subsets) {
     const int k = static_cast<int>(s.failed.size() - base);
@@ -69,6 +71,40 @@ std::vector<RobustFailureRow> ByFailures(const std::vector<geom::RobustSubset>& 
   }
   return rows;
 }
+
+json RobustFailureRowsJson(const geom::Layout& layout, const std::vector<RobustFailureRow>& rows) {
+  json out = json::array();
+  for (const RobustFailureRow& row : rows) {
+    out.push_back({{"failures", row.failures},
+                   {"subsets", row.subsets},
+                   {"worst_guaranteed_lower", row.worst_lower},
+                   {"worst_witness_upper", row.worst_upper},
+                   {"worst_failed", Ids(layout, row.worst_failed)},
+                   {"guaranteed", row.guaranteed},
+                   {"violated", row.violated},
+                   {"undecided", row.undecided}});
+  }
+  return out;
+}
+
+std::string RobustFailureRowsText(const geom::Layout& layout,
+                                  const std::vector<RobustFailureRow>& rows, geom::Space space,
+                                  bool with_sphere) {
+  std::ostringstream out;
+  for (const RobustFailureRow& row : rows) {
+    out << "    " << row.failures << " failed: " << row.subsets << " subsets, worst ["
+        << Fmt("%.6g", row.worst_lower) << ", " << Fmt("%.6g", row.worst_upper) << "] "
+        << Unit(space) << " at " << IdList(layout, row.worst_failed);
+    if (with_sphere) {
+      out << "; " << row.guaranteed << " guaranteed, " << row.undecided << " undecided, "
+          << row.violated << " violated";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+namespace {
 
 json BracketJson(const geom::RobustBracket& b) {
   return {{"guaranteed_lower", b.guaranteed_lower},
@@ -145,7 +181,7 @@ RobustRun RunRobust(const geom::Layout& layout, const RobustRequest& request) {
                                            if (request.progress) bar.Update(done, total);
                                          });
     bar.Finish();
-    run.by_failures = ByFailures(run.subsets, request.failed.size());
+    run.by_failures = RobustByFailures(run.subsets, request.failed.size());
   }
   if (request.margins && request.sphere.radius && *request.sphere.radius > 0.0) {
     Progress bar("robust: tolerance margins", "uncertainties");
@@ -242,18 +278,7 @@ json RobustJson(const RobustRun& run) {
   out["worst_direction"] = Vector(run.bracket.worst_direction);
   out["witness"] = RealisationJson(layout, run.bracket.witness);
   out["witness_source"] = run.witness_source;
-  json rows = json::array();
-  for (const RobustFailureRow& row : run.by_failures) {
-    rows.push_back({{"failures", row.failures},
-                    {"subsets", row.subsets},
-                    {"worst_guaranteed_lower", row.worst_lower},
-                    {"worst_witness_upper", row.worst_upper},
-                    {"worst_failed", Ids(layout, row.worst_failed)},
-                    {"guaranteed", row.guaranteed},
-                    {"violated", row.violated},
-                    {"undecided", row.undecided}});
-  }
-  out["by_failures"] = rows;
+  out["by_failures"] = RobustFailureRowsJson(layout, run.by_failures);
   json margins = json::array();
   for (const geom::Margin& m : run.margins) {
     margins.push_back(
@@ -328,16 +353,7 @@ std::string RobustText(const RobustRun& run) {
   }
   if (!run.by_failures.empty()) {
     out << "  per failure subset (guaranteed lower / witness upper, worst subset):\n";
-    for (const RobustFailureRow& row : run.by_failures) {
-      out << "    " << row.failures << " failed: " << row.subsets << " subsets, worst ["
-          << Fmt("%.6g", row.worst_lower) << ", " << Fmt("%.6g", row.worst_upper) << "] " << unit
-          << " at " << IdList(layout, row.worst_failed);
-      if (q.sphere.radius) {
-        out << "; " << row.guaranteed << " guaranteed, " << row.undecided << " undecided, "
-            << row.violated << " violated";
-      }
-      out << "\n";
-    }
+    out << RobustFailureRowsText(layout, run.by_failures, q.space, q.sphere.radius.has_value());
   }
   if (!run.margins.empty()) {
     out << "  tolerance margins (each uncertainty alone, every thruster alike; the sphere "
@@ -398,6 +414,10 @@ std::string RobustHistogramPng(const RobustRun& run) {
   double lo = std::min(*std::min_element(r.begin(), r.end()), lower);
   double hi = *std::max_element(r.begin(), r.end());
   if (!(hi > lo)) hi = lo + std::max(1e-12, 1e-6 * std::abs(lo));
+  // A margin on both sides, so that a bound at the data's edge is not drawn on the frame.
+  const double pad = 0.05 * (hi - lo);
+  lo -= pad;
+  hi += pad;
   const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(r.size()))), 5, 60);
   const double width = (hi - lo) / bins;
   std::vector<long long> count(bins, 0);

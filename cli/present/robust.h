@@ -50,6 +50,16 @@ struct RobustRun {
 
 RobustRun RunRobust(const geom::Layout& layout, const RobustRequest& request);
 
+// The per-size summary of per-subset brackets (`base` thrusters off in every subset).
+std::vector<RobustFailureRow> RobustByFailures(const std::vector<geom::RobustSubset>& subsets,
+                                               std::size_t base);
+nlohmann::json RobustFailureRowsJson(const geom::Layout& layout,
+                                     const std::vector<RobustFailureRow>& rows);
+// The rows as text lines, indented.
+std::string RobustFailureRowsText(const geom::Layout& layout,
+                                  const std::vector<RobustFailureRow>& rows, geom::Space space,
+                                  bool with_sphere);
+
 // The command's --json object (stable keys: guaranteed_lower, witness_upper, verdict, margins,
 // monte_carlo).
 nlohmann::json RobustJson(const RobustRun& run);

@@ -51,3 +51,7 @@ endforeach()
 foreach(bench IN ITEMS report_bench six_dof_bench)
   add_test(NAME bench.${bench}_smoke COMMAND ${bench} --benchmark_list_tests=true)
 endforeach()
+add_executable(robust_bench robust_bench.cpp)
+thrustspace_module(robust_bench)
+target_link_libraries(robust_bench PRIVATE thrustspace::geom thrustspace_test_support
+  benchmark::benchmark)
