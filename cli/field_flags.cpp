@@ -49,6 +49,7 @@ constexpr FieldFlag kFieldFlags[] = {
     {"MonteCarloOptions::space", "--space"},
     {"MonteCarloOptions::samples", "--samples"},
     {"MarginOptions::sphere_radius", "--sphere"},
+    {"certified_radius_by_subset(max_failures)", "--max-failures"},
     {"SceneOptions::snap_grid_m", "--snap-grid"},
     {"SceneOptions::mesh_scale", "--mesh-scale"},
 };

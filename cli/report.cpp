@@ -1254,15 +1254,6 @@ Section ReportContext::RobustSection() {
       }
       section.paragraphs.push_back(text + ".");
     }
-    json list = json::array();
-    for (const geom::Margin& m : margins) {
-      list.push_back({{"parameter", geom::margin_parameter_name(m.parameter)},
-                      {"failures", m.failures},
-                      {"tolerated", m.tolerated},
-                      {"not_tolerated", Optional(m.not_tolerated)},
-                      {"violation_proven", m.violation_proven}});
-    }
-    out["margins"] = list;
   }
   report["robust"] = out;
   return section;

@@ -563,6 +563,42 @@ void CheckSpace(const Layout& layout, const RobustOptions& options) {
   failure_mask(layout, options.failed);
 }
 
+// Every failure subset of at most `max_failures` thrusters besides `failed` (always off), by size
+// then lexicographic: by_size[k] lists those with k more.
+std::vector<std::vector<std::vector<int>>> SubsetsBySize(const Layout& layout,
+                                                         const std::vector<int>& failed,
+                                                         int max_failures) {
+  const std::vector<bool> base = failure_mask(layout, failed);
+  std::vector<int> live;
+  for (int i = 0; i < layout.size(); ++i) {
+    if (!base[i]) live.push_back(i);
+  }
+  const int top = std::min<int>(std::max(0, max_failures), static_cast<int>(live.size()));
+  std::vector<std::vector<std::vector<int>>> by_size(top + 1);
+  std::size_t total = 0;
+  for (int k = 0; k <= top; ++k) {
+    std::vector<int> pick(k);
+    for (int j = 0; j < k; ++j) pick[j] = j;
+    while (true) {
+      std::vector<int> subset = failed;
+      for (int j : pick) subset.push_back(live[j]);
+      std::sort(subset.begin(), subset.end());
+      by_size[k].push_back(std::move(subset));
+      if (++total > 5'000'000) {
+        throw InputError(layout.source, "certified_radius_by_subset(max_failures)",
+                         "at most 5,000,000 failure subsets",
+                         "more at " + std::to_string(max_failures) + " failures");
+      }
+      int j = k - 1;
+      while (j >= 0 && pick[j] == static_cast<int>(live.size()) - k + j) --j;
+      if (j < 0) break;
+      ++pick[j];
+      for (int m = j + 1; m < k; ++m) pick[m] = pick[m - 1] + 1;
+    }
+  }
+  return by_size;
+}
+
 }  // namespace
 
 const char* robust_verdict_name(RobustVerdict verdict) {
@@ -793,32 +829,9 @@ std::vector<RobustSubset> certified_radius_by_subset(
     const Layout& layout, const RobustOptions& options, int max_failures, int threads,
     const std::function<void(std::size_t, std::size_t)>& progress) {
   CheckSpace(layout, options);
-  const std::vector<bool> base = failure_mask(layout, options.failed);
-  std::vector<int> live;
-  for (int i = 0; i < layout.size(); ++i) {
-    if (!base[i]) live.push_back(i);
-  }
   std::vector<std::vector<int>> subsets;
-  const int top = std::min<int>(std::max(0, max_failures), static_cast<int>(live.size()));
-  for (int k = 0; k <= top; ++k) {
-    std::vector<int> pick(k);
-    for (int j = 0; j < k; ++j) pick[j] = j;
-    while (true) {
-      std::vector<int> failed = options.failed;
-      for (int j : pick) failed.push_back(live[j]);
-      std::sort(failed.begin(), failed.end());
-      subsets.push_back(std::move(failed));
-      if (subsets.size() > 5'000'000) {
-        throw InputError(layout.source, "thrusters",
-                         "at most 5,000,000 failure subsets for the guarantee per subset",
-                         "more at " + std::to_string(max_failures) + " failures");
-      }
-      int j = k - 1;
-      while (j >= 0 && pick[j] == static_cast<int>(live.size()) - k + j) --j;
-      if (j < 0) break;
-      ++pick[j];
-      for (int m = j + 1; m < k; ++m) pick[m] = pick[m - 1] + 1;
-    }
+  for (auto& size : SubsetsBySize(layout, options.failed, max_failures)) {
+    for (auto& subset : size) subsets.push_back(std::move(subset));
   }
   std::vector<RobustSubset> out(subsets.size());
   parallel_for(
@@ -925,28 +938,8 @@ std::vector<Margin> tolerance_margins(const Layout& layout, const MarginOptions&
   check.failed = options.failed;
   CheckSpace(layout, check);
   // Every subset, by size, as certified_radius_by_subset lists them (no bracket computed here).
-  const std::vector<bool> base = failure_mask(layout, options.failed);
-  std::vector<int> live;
-  for (int i = 0; i < layout.size(); ++i) {
-    if (!base[i]) live.push_back(i);
-  }
-  const int top = std::min<int>(std::max(0, options.max_failures), static_cast<int>(live.size()));
-  std::vector<std::vector<std::vector<int>>> by_size(top + 1);
-  for (int k = 0; k <= top; ++k) {
-    std::vector<int> pick(k);
-    for (int j = 0; j < k; ++j) pick[j] = j;
-    while (true) {
-      std::vector<int> failed = options.failed;
-      for (int j : pick) failed.push_back(live[j]);
-      std::sort(failed.begin(), failed.end());
-      by_size[k].push_back(std::move(failed));
-      int j = k - 1;
-      while (j >= 0 && pick[j] == static_cast<int>(live.size()) - k + j) --j;
-      if (j < 0) break;
-      ++pick[j];
-      for (int m = j + 1; m < k; ++m) pick[m] = pick[m - 1] + 1;
-    }
-  }
+  const auto by_size = SubsetsBySize(layout, options.failed, options.max_failures);
+  const int top = static_cast<int>(by_size.size()) - 1;
   const std::size_t parameters = options.parameters.size();
   std::vector<std::vector<Margin>> results(parameters);
   parallel_for(

@@ -35,6 +35,7 @@ thrustspace_cli_tests(cli_tests
   reliability_test.cpp
   render_test.cpp
   robustness_test.cpp
+  robust_test.cpp
 )
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 if(NOT THRUSTSPACE_SANITIZE)
