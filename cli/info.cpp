@@ -8,6 +8,7 @@
 
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/present/robust.h"
 #include "cli/shared_options.h"
 #include "geom/algebraic_feasibility.h"
 #include "geom/effectiveness.h"
@@ -77,7 +78,10 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
                       {"isp_s", Optional(t.isp_s)},
                       {"failure_rate_per_s", Optional(t.failure_rate_per_s)},
                       {"failure_modes", FailureModesJson(t)},
-                      {"degraded_fraction", Optional(t.degraded_fraction)}});
+                      {"degraded_fraction", Optional(t.degraded_fraction)},
+                      {"direction_error_deg", t.errors.direction_error_deg},
+                      {"thrust_error_fraction", t.errors.thrust_error_fraction},
+                      {"position_error_m", t.errors.position_error_m}});
   }
   out["thruster_values"] = bounds;
   json groups = json::array();
@@ -97,6 +101,14 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
   }
   out["modes"] = modes;
   out["center_of_mass_m"] = Vector(layout.center_of_mass_m);
+  json path = json::array();
+  for (const geom::CenterOfMassPoint& p : layout.uncertainty.center_of_mass_path_m) {
+    path.push_back({{"t_s", p.t_s}, {"position_m", Vector(p.position_m)}});
+  }
+  out["uncertainty"] = {{"summary", UncertaintySummary(layout)},
+                        {"any", layout.has_uncertainty()},
+                        {"center_of_mass_box_m", Vector(layout.uncertainty.center_of_mass_box_m)},
+                        {"center_of_mass_path_m", path}};
   const SpaceSummary& torque = spaces.front();
   out["torque_matrix"] = Rows(torque.matrix);
   out["rank"] = torque.feasibility.rank;
@@ -202,6 +214,9 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
   if (sc.mass_kg || sc.inertia_kgm2) std::cout << "\n";
   if (!layout.body.empty()) {
     std::cout << "  body mesh: " << layout.body.triangles.rows() << " triangles\n";
+  }
+  if (layout.has_uncertainty()) {
+    std::cout << "  uncertainty: " << UncertaintySummary(layout) << " (thrustspace robust)\n";
   }
   if (layout.has_failure_events() || !layout.modes.empty()) {
     const std::vector<geom::FailureEvent> events = geom::layout_failure_events(layout);

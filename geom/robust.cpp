@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <queue>
+#include <tuple>
 
 #include "geom/attainable_set.h"
 #include "geom/input_error.h"
@@ -173,16 +174,21 @@ std::vector<Term> Terms(const Layout& layout, const std::vector<bool>& off, Spac
   return terms;
 }
 
+// The least and largest v.d' over the cone of half-angle alpha about `axis` (a spherical cap):
+// |v| cos(theta +- alpha), theta the angle of v to the axis; exact.
+std::pair<double, double> ConeRange(const Vector3d& v, const Vector3d& axis, double alpha) {
+  const double nv = v.norm();
+  if (nv == 0.0) return {0.0, 0.0};
+  const double theta = Angle(v, axis);
+  return {nv * std::cos(std::min(theta + alpha, kPi)), nv * std::cos(std::max(theta - alpha, 0.0))};
+}
+
 // [lo, hi] contains u.g / s for every admissible column g = s col of the term (thrust scale s),
 // u unit.
 std::pair<double, double> Interval(const Term& t, const Vector3d& u) {
   double lo = 0.0, hi = 0.0;
   const auto cone = [&](const Vector3d& v, const Vector3d& axis) {
-    const double nv = v.norm();
-    if (nv == 0.0) return;
-    const double theta = Angle(v, axis);
-    lo = nv * std::cos(std::min(theta + t.alpha, kPi));
-    hi = nv * std::cos(std::max(theta - t.alpha, 0.0));
+    std::tie(lo, hi) = ConeRange(v, axis, t.alpha);
   };
   if (t.kind == Term::kForce) {
     cone(u, t.d);
@@ -262,11 +268,7 @@ double SharedBound(const std::vector<Term>& terms, const Vector3d& u, double wid
     const Vector3d q = t.d.cross(u);
     double lo = 0.0, hi = 0.0, rho = 0.0;
     const auto cone = [&](const Vector3d& v, const Vector3d& axis) {
-      const double nv = v.norm();
-      if (nv == 0.0) return;
-      const double theta = Angle(v, axis);
-      lo = nv * std::cos(std::min(theta + t.alpha, kPi));
-      hi = nv * std::cos(std::max(theta - t.alpha, 0.0));
+      std::tie(lo, hi) = ConeRange(v, axis, t.alpha);
     };
     if (t.kind == Term::kGeometric) {
       cone(u.cross(t.a0), t.d);
