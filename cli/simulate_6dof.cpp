@@ -122,6 +122,12 @@ int Run(const Simulate6DofOptions& o) {
   std::printf("  steady-state error: %.3g cm position, %.3g deg attitude (max after settling)\n",
               100.0 * r.max_position_error_after_settling_m,
               r.max_attitude_error_after_settling_deg);
+  std::printf(
+      "  late window:        %.3g cm mean, %.3g cm max position; %.3g deg mean, %.3g deg max "
+      "attitude (from %.0f s to the end)%s\n",
+      100.0 * r.late_position_error_mean_m, 100.0 * r.late_position_error_max_m,
+      r.late_attitude_error_mean_deg, r.late_attitude_error_max_deg, r.late_window_start_s,
+      nominal ? " (paper 2 Table 4, nominal: 14.01 cm, 0.52 deg)" : "");
   std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
   for (const sim::PolicyUse& p : r.policies) {
     std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
@@ -201,6 +207,11 @@ json SixDofSummaryJson(const sim::SixDofResult& r, const std::vector<std::string
           {"impulse_to_settling_Ns", r.impulse_to_settling_Ns},
           {"max_position_error_after_settling_m", r.max_position_error_after_settling_m},
           {"max_attitude_error_after_settling_deg", r.max_attitude_error_after_settling_deg},
+          {"late_window_start_s", r.late_window_start_s},
+          {"late_position_error_mean_m", r.late_position_error_mean_m},
+          {"late_position_error_max_m", r.late_position_error_max_m},
+          {"late_attitude_error_mean_deg", r.late_attitude_error_mean_deg},
+          {"late_attitude_error_max_deg", r.late_attitude_error_max_deg},
           {"final_position_error_m", r.final_position_error_m},
           {"final_attitude_error_deg", r.final_attitude_error_deg},
           {"w_mf_switches", r.w_mf_switches},

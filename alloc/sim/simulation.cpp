@@ -284,6 +284,18 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
                 "(saturation)",
                 100.0 * short_share)
           : "";
+  {
+    r.late_window_start_s = 0.75 * end_time;
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t s = 0; s < r.history.time_s.size(); ++s) {
+      if (r.history.time_s[s] < r.late_window_start_s) continue;
+      sum += r.history.error_deg[s];
+      r.late_error_max_deg = std::max(r.late_error_max_deg, r.history.error_deg[s]);
+      ++count;
+    }
+    r.late_error_mean_deg = count > 0 ? sum / count : r.final_error_deg;
+  }
   if (diverged) {
     r.passed = false;
     r.reason = divergence + saturation;

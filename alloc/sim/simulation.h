@@ -55,9 +55,14 @@ struct SimulationResult {
   double final_error_deg = 0.0;               // [deg]
   double max_error_deg = 0.0;                 // [deg]
   double max_error_after_settling_deg = 0.0;  // [deg]
-  double max_rate_radps = 0.0;                // [rad/s]
-  double propellant_kg = 0.0;                 // [kg]
-  double total_impulse_Ns = 0.0;              // [N·s]
+  // The steady state: the error over the last quarter of the run (from late_window_start_s), its
+  // mean and max, not the band's edge.
+  double late_window_start_s = 0.0;  // [s]
+  double late_error_mean_deg = 0.0;  // [deg]
+  double late_error_max_deg = 0.0;   // [deg]
+  double max_rate_radps = 0.0;       // [rad/s]
+  double propellant_kg = 0.0;        // [kg]
+  double total_impulse_Ns = 0.0;     // [N·s]
   int steps = 0;
   int allocations_exact = 0;  // allocator statuses over all steps
   int allocations_saturated = 0;

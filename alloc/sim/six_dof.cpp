@@ -588,6 +588,26 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
       }
     }
   }
+  {
+    result.late_window_start_s = 0.75 * end;
+    double position = 0.0, attitude = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+      if (error_times[k] < result.late_window_start_s) continue;
+      const double rho = std::sqrt(errors[k][0] * errors[k][0] + errors[k][1] * errors[k][1] +
+                                   errors[k][2] * errors[k][2]);
+      const double theta = std::max({errors[k][3], errors[k][4], errors[k][5]});
+      position += rho;
+      attitude += theta;
+      result.late_position_error_max_m = std::max(result.late_position_error_max_m, rho);
+      result.late_attitude_error_max_deg = std::max(result.late_attitude_error_max_deg, theta);
+      ++count;
+    }
+    if (count > 0) {
+      result.late_position_error_mean_m = position / count;
+      result.late_attitude_error_mean_deg = attitude / count;
+    }
+  }
   result.final_position_error_m = x.rho.norm();
   {
     const Eigen::Quaterniond q = AttitudeRelativeToRsw(target_state(plant.orbit, end), x);

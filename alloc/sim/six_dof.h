@@ -82,9 +82,16 @@ struct SixDofResult {
   double impulse_to_settling_Ns = 0.0;
   double max_position_error_after_settling_m = 0.0;    // [m] max |rho_i| after settling
   double max_attitude_error_after_settling_deg = 0.0;  // [deg] max |theta_i| after settling
-  double final_position_error_m = 0.0;                 // [m] |rho| at the end
-  double final_attitude_error_deg = 0.0;               // [deg] rotation angle body-RSW at the end
-  int w_mf_switches = 0;                               // changes of W_mf during the run
+  // The steady state over the last quarter of the run (from late_window_start_s), not the band's
+  // edge: |rho| and the largest |theta_i|, mean and max (paper 2 Table 4's "steady-state error").
+  double late_window_start_s = 0.0;           // [s]
+  double late_position_error_mean_m = 0.0;    // [m]
+  double late_position_error_max_m = 0.0;     // [m]
+  double late_attitude_error_mean_deg = 0.0;  // [deg]
+  double late_attitude_error_max_deg = 0.0;   // [deg]
+  double final_position_error_m = 0.0;        // [m] |rho| at the end
+  double final_attitude_error_deg = 0.0;      // [deg] rotation angle body-RSW at the end
+  int w_mf_switches = 0;                      // changes of W_mf during the run
   std::vector<PolicyUse> policies;
   SixDofHistory history;
   std::vector<SixDofThrusterUse> thrusters;

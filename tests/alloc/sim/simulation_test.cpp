@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 
 #include "alloc/sim/attitude.h"
 #include "geom/effectiveness.h"
@@ -57,6 +59,33 @@ TEST(Simulation, Config3UsesMorePropellantThanConfigs1And2) {
   EXPECT_GT(p3, p1);
   EXPECT_GT(p3, p2);
   EXPECT_GT(p1, 0.0);
+}
+
+// Issue 22 item 5: no manoeuvre beats the physical minimum. A rest-to-rest slew covering
+// theta - band in time T passes |H| >= I_min (theta - band) / T and must give and take it back;
+// a thrust of T_i N gives at most T_i max|b| N·m, so the impulse to settling is at least
+// 2 |H| / max|b|. And the late window is the steady state: inside the band, mean <= max.
+TEST(Simulation, ImpulseAboveThePhysicalMinimumAndTheLateWindowIsTheSteadyState) {
+  for (int config : {1, 2, 3}) {
+    SCOPED_TRACE(config);
+    const geom::Layout layout = Config(config);
+    const SimulationResult r = Fly(config);
+    ASSERT_TRUE(r.passed) << r.reason;
+    Scenario scenario;
+    const Eigen::Matrix3d target =
+        dcm_from_euler_321(scenario.target_euler_deg * 3.14159265358979323846 / 180.0);
+    const double theta = std::acos(std::clamp((target.trace() - 1.0) / 2.0, -1.0, 1.0));
+    const double i_min = layout.spacecraft.inertia_kgm2->diagonal().minCoeff();
+    double arm = 0.0;
+    for (const geom::Thruster& t : layout.thrusters) arm = std::max(arm, t.torque_arm_m->norm());
+    const double covered = theta - r.band_deg * 3.14159265358979323846 / 180.0;
+    const double minimum_Ns = 2.0 * i_min * covered / (*r.settling_time_s * arm);
+    EXPECT_GT(r.total_impulse_Ns, minimum_Ns);
+    EXPECT_DOUBLE_EQ(r.late_window_start_s, 0.75 * r.duration_s);
+    EXPECT_LE(r.late_error_mean_deg, r.late_error_max_deg);
+    EXPECT_LT(r.late_error_max_deg, r.band_deg);
+    EXPECT_GT(r.late_error_mean_deg, 0.0);
+  }
 }
 
 TEST(Simulation, PropellantImpulseAndPulsesAreConsistent) {

@@ -267,6 +267,14 @@ TEST(SixDof, NominalManoeuvreSettlesNearPaperTable4) {
   EXPECT_LT(r.max_attitude_error_after_settling_deg, 1.0);
   for (const ChannelSettling& c : r.channels) EXPECT_TRUE(c.settling_time_s) << c.name;
   EXPECT_EQ(r.w_mf_switches, 0);
+  // The steady state over the last quarter (issue 22 item 5), against Table 4's 14.01 cm and
+  // 0.52 deg: inside the band's edge values, and of the paper's order.
+  EXPECT_DOUBLE_EQ(r.late_window_start_s, 375.0);
+  EXPECT_LE(r.late_position_error_mean_m, r.late_position_error_max_m);
+  EXPECT_LE(r.late_position_error_max_m, r.max_position_error_after_settling_m);
+  EXPECT_LE(r.late_attitude_error_max_deg, r.max_attitude_error_after_settling_deg);
+  EXPECT_NEAR(r.late_position_error_mean_m, 0.1401, 0.5 * 0.1401);
+  EXPECT_NEAR(r.late_attitude_error_mean_deg, 0.52, 0.7 * 0.52);
 }
 
 TEST(SixDof, LostMinusYThrusterApproachesFromTheGoodSide) {
