@@ -1,6 +1,7 @@
 // The NSGA-II layout search of optimize_layout (reliability/layout_optimizer.h), built as the
 // plugin libthrustspace_nsga2.so so that pagmo2, Boost and TBB are loaded only when it runs.
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -119,39 +120,82 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
   std::vector<pagmo::vector_double> xs = population.get_x();
   std::vector<pagmo::vector_double> fs = population.get_f();
 
-  // Polish: (1+1)-ES with the 1/5 success rule on the continuous variables of the most reliable
-  // feasible member (ties: the lowest thrust), accepting only moves that keep its reliability.
+  // Polish: (1+1)-ES with the 1/5 success rule on the continuous variables, accepting only moves
+  // that keep the reliability and lower the thrust. One start lands in whichever basin NSGA-II
+  // left it (seeds 2 and 3 ended at 8.7 N and 4.8 N where seed 1 found 2.67 N), so it runs from
+  // up to kStarts starts at once: the most reliable feasible members of the lowest thrusts
+  // (distinct), each for a share of the budget; the better half goes on with a fresh step, and so
+  // on until one remains, which takes what is left. Each start has its own seeded stream, so the
+  // result does not depend on the thread count.
   if (o.polish_evaluations > 0) {
-    std::size_t best = fs.size();
-    for (std::size_t k = 0; k < fs.size(); ++k) {
-      if (fs[k][0] <= 1.0 && (best == fs.size() || fs[k] < fs[best])) best = k;
+    std::vector<std::size_t> candidates;
+    double most_reliable = 2.0;
+    for (const auto& f : fs) {
+      if (f[0] <= 1.0) most_reliable = std::min(most_reliable, f[0]);
     }
-    if (best < fs.size()) {
-      std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + 7);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      pagmo::vector_double x = xs[best], f = fs[best];
-      double sigma = 0.05;
-      int successes = 0;
+    for (std::size_t k = 0; k < fs.size(); ++k) {
+      if (fs[k][0] == most_reliable) candidates.push_back(k);
+    }
+    std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
+      return fs[a] != fs[b] ? fs[a] < fs[b] : xs[a] < xs[b];
+    });
+    std::vector<std::size_t> starts;
+    for (std::size_t k : candidates) {
+      if (!starts.empty() && fs[starts.back()] == fs[k] && xs[starts.back()] == xs[k]) continue;
+      starts.push_back(k);
+      if (starts.size() == 8) break;
+    }
+    if (!starts.empty()) {
       const auto [lo, hi] = udp.get_bounds();
-      for (int k = 1; k <= o.polish_evaluations; ++k) {
-        pagmo::vector_double y = x;
-        for (int v = 0; v < 3 * o.thrusters; ++v) {
-          y[v] = std::clamp(y[v] + sigma * normal(rng), lo[v], hi[v]);
-        }
-        const pagmo::vector_double g = udp.fitness(y);
-        ++result.polish_evaluations;
-        if (g[0] <= f[0] && g[1] < f[1]) {
-          x = y, f = g;
-          ++successes;
-        }
-        if (k % 20 == 0) {
-          sigma *= successes > 4 ? 1.5 : 0.7;
-          sigma = std::clamp(sigma, 1e-6, 0.5);
-          successes = 0;
-        }
+      struct Run {
+        pagmo::vector_double x, f;
+        double sigma = 0.05;
+        std::mt19937_64 rng;
+      };
+      std::vector<Run> runs;
+      for (std::size_t s = 0; s < starts.size(); ++s) {
+        runs.push_back({xs[starts[s]], fs[starts[s]], 0.05,
+                        std::mt19937_64(o.seed * 0x9E3779B97F4A7C15ull + 7 + 1000003ull * s)});
       }
-      xs.push_back(x);
-      fs.push_back(f);
+      const auto polish = [&](Run& run, int evaluations) {
+        std::normal_distribution<double> normal(0.0, 1.0);
+        int successes = 0;
+        for (int k = 1; k <= evaluations; ++k) {
+          pagmo::vector_double y = run.x;
+          for (int v = 0; v < 3 * o.thrusters; ++v) {
+            y[v] = std::clamp(y[v] + run.sigma * normal(run.rng), lo[v], hi[v]);
+          }
+          const pagmo::vector_double g = udp.fitness(y);
+          if (g[0] <= run.f[0] && g[1] < run.f[1]) {
+            run.x = y, run.f = g;
+            ++successes;
+          }
+          if (k % 20 == 0) {
+            run.sigma = std::clamp(run.sigma * (successes > 4 ? 1.5 : 0.7), 1e-6, 0.5);
+            successes = 0;
+          }
+        }
+      };
+      int budget = o.polish_evaluations;
+      while (true) {
+        const int rounds_left = runs.size() > 1 ? 2 : 1;
+        const int share = runs.size() > 1
+                              ? std::max(20, budget / (rounds_left * static_cast<int>(runs.size())))
+                              : budget;
+        tbb::parallel_for(std::size_t{0}, runs.size(),
+                          [&](std::size_t r) { polish(runs[r], share); });
+        budget -= share * static_cast<int>(runs.size());
+        result.polish_evaluations += static_cast<unsigned long long>(share) * runs.size();
+        std::stable_sort(runs.begin(), runs.end(),
+                         [](const Run& a, const Run& b) { return a.f < b.f; });
+        if (runs.size() == 1 || budget <= 0) break;
+        runs.resize((runs.size() + 1) / 2);
+        for (Run& run : runs) run.sigma = 0.05;  // a fresh step for the survivors
+      }
+      for (const Run& run : runs) {
+        xs.push_back(run.x);
+        fs.push_back(run.f);
+      }
     }
   }
 
