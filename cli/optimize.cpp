@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "alloc/sim/failure_sweep.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
@@ -29,6 +30,7 @@ namespace fs = std::filesystem;
 struct OptimizeOptions {
   reliability::OptimizerOptions optimizer;
   std::optional<std::string> reference;
+  std::optional<int> closed_loop;  // --closed-loop K: fly every subset of at most K failures
   std::string out;
   bool json = false;
 };
@@ -78,6 +80,7 @@ struct Reference {
   std::optional<double> required_thrust_N;
   double ams_volume = 0.0;
   double max_thrust_N = 0.0;
+  geom::Spacecraft spacecraft;  // the vehicle the closed-loop constraint flies
 };
 
 std::optional<Reference> LoadReference(const OptimizeOptions& o) {
@@ -102,6 +105,7 @@ std::optional<Reference> LoadReference(const OptimizeOptions& o) {
   r.required_thrust_N = s.required_thrust_N;
   r.ams_volume = AmsVolume(layout);
   r.max_thrust_N = layout.thrusters.front().max_thrust_N;
+  r.spacecraft = layout.spacecraft;
   return r;
 }
 
@@ -120,6 +124,13 @@ int RunOptimize(const OptimizeOptions& o) {
   OutputFolder folder(o.out, "--out");
   reliability::check_optimizer_options(o.optimizer);  // before the reference uses them
   const std::optional<Reference> reference = LoadReference(o);
+  if (o.closed_loop && (!reference || !reference->spacecraft.inertia_kgm2)) {
+    // Before the search: the constraint needs a vehicle to fly.
+    throw geom::InputError("--closed-loop", "",
+                           "a --reference layout with spacecraft.inertia_kgm2 (the vehicle the "
+                           "front's layouts fly)",
+                           reference ? "no inertia in " + reference->path : "no reference");
+  }
   reliability::OptimizerOptions options = o.optimizer;
   Progress progress("optimize", "generations");
   options.on_generation = [&](int g, int total, double best) {
@@ -128,6 +139,46 @@ int RunOptimize(const OptimizeOptions& o) {
   };
   const reliability::OptimizerResult result = reliability::optimize_layout(options);
   progress.Finish();
+
+  // --closed-loop K (issue 22 item 6): each front member flies paper 1's manoeuvre under every
+  // failure subset of at most K (simulate --fail-all K) on the reference's vehicle; a member with
+  // a subset that does not fly leaves the front.
+  std::vector<bool> kept(result.front.size(), true);
+  std::vector<json> closed_loop(result.front.size(), nullptr);
+  json rejected = json::array();
+  if (o.closed_loop) {
+    for (std::size_t k = 0; k < result.front.size(); ++k) {
+      geom::Layout flying = result.front[k].layout;
+      flying.spacecraft = reference->spacecraft;
+      flying.spacecraft.mesh.reset();
+      flying.mission.duration_s = o.optimizer.duration_s;
+      flying.mission.required_torque_Nm = o.optimizer.sphere_radius_Nm;
+      for (geom::Thruster& t : flying.thrusters) {
+        if (!t.isp_s) t.isp_s = 72.0;
+      }
+      alloc::sim::FailureSweepOptions sweep_options;
+      sweep_options.max_failures = *o.closed_loop;
+      sweep_options.sphere_radius = o.optimizer.sphere_radius_Nm;
+      sweep_options.threads = o.optimizer.threads;
+      const alloc::sim::FailureSweep sweep = alloc::sim::fly_every_failure(
+          flying, alloc::sim::Scenario{}, sweep_options, "--closed-loop");
+      json failing = json::array();
+      for (const alloc::sim::FailureRun& run : sweep.runs) {
+        if (!run.passed) failing.push_back(Ids(flying, run.failed));
+      }
+      closed_loop[k] = {{"max_failures", *o.closed_loop},
+                        {"runs", sweep.runs.size()},
+                        {"passed", sweep.passed},
+                        {"failing_subsets", failing}};
+      if (sweep.passed != static_cast<int>(sweep.runs.size())) {
+        kept[k] = false;
+        rejected.push_back({{"required_thrust_N", result.front[k].required_thrust_N},
+                            {"reliability", result.front[k].reliability},
+                            {"variables", result.front[k].variables},
+                            {"closed_loop", closed_loop[k]}});
+      }
+    }
+  }
 
   json front = json::array();
   render::Series cloud{"feasible layouts of the final population", {}, {}, false, true};
@@ -140,10 +191,13 @@ int RunOptimize(const OptimizeOptions& o) {
   }
   render::Series front_series{"Pareto front (NSGA-II)", {}, {}, false, true};
   std::vector<double> volumes;
+  std::vector<std::size_t> members;  // the front members kept, in order
   for (std::size_t k = 0; k < result.front.size(); ++k) {
+    if (!kept[k]) continue;
+    members.push_back(k);
     const reliability::OptimizedLayout& f = result.front[k];
     char file[32];
-    std::snprintf(file, sizeof file, "front-%02zu.json", k + 1);
+    std::snprintf(file, sizeof file, "front-%02zu.json", members.size());
     const double volume = AmsVolume(f.layout);
     volumes.push_back(volume);
     const std::string description =
@@ -164,6 +218,7 @@ int RunOptimize(const OptimizeOptions& o) {
                      {"reliability", f.reliability},
                      {"required_thrust_N", f.required_thrust_N},
                      {"ams_volume", volume},
+                     {"closed_loop", closed_loop[k]},
                      {"variables", f.variables}});
     front_series.x.push_back(f.required_thrust_N);
     front_series.y.push_back(1.0 - f.reliability);
@@ -179,6 +234,8 @@ int RunOptimize(const OptimizeOptions& o) {
               {"evaluations", result.evaluations},
               {"polish_evaluations", result.polish_evaluations},
               {"feasible_in_final_population", result.feasible_in_final_population},
+              {"closed_loop_max_failures", Optional(o.closed_loop)},
+              {"rejected_by_closed_loop", rejected},
               {"front", front}};
   render::LineFigure plot{
       "Pareto front - " + std::to_string(o.optimizer.thrusters) + " thrusters, redundancy >= " +
@@ -227,16 +284,25 @@ int RunOptimize(const OptimizeOptions& o) {
      << "| layout | redundancy | active states (by failures) | all | reliability | required thrust "
         "[N] | AMS volume at that thrust [(N·m)³] |\n"
      << "|---|---|---|---|---|---|---|\n";
-  if (result.front.empty()) {
+  if (members.empty() && result.front.empty()) {
     md << "| (no feasible layout: none of the " << result.evaluations
        << " evaluated meets the redundancy) | | | | | | |\n";
+  } else if (members.empty()) {
+    md << "| (every front layout has a failure subset that does not fly: --closed-loop) | | | | | "
+          "| |\n";
   }
-  for (std::size_t k = 0; k < result.front.size() && k < 5; ++k) {
+  for (std::size_t m = 0; m < members.size() && m < 5; ++m) {
+    const std::size_t k = members[m];
     const auto& f = result.front[k];
-    md << "| front-" << (k < 9 ? "0" : "") << k + 1 << " | " << f.redundancy_level << " | "
+    md << "| front-" << (m < 9 ? "0" : "") << m + 1 << " | " << f.redundancy_level << " | "
        << Counts(f.active_states_by_failures) << " | " << f.active_states << " | "
        << Number(f.reliability, 7) << " | " << Number(f.required_thrust_N, 4) << " | "
-       << Number(volumes[k], 4) << " |\n";
+       << Number(volumes[m], 4) << " |\n";
+  }
+  if (o.closed_loop) {
+    md << "\nClosed-loop constraint: every member flies paper 1's manoeuvre (simulate --fail-all "
+       << *o.closed_loop << ") on the reference's vehicle; " << rejected.size()
+       << " member(s) left the front for a subset that does not fly.\n";
   }
   if (reference) {
     md << "| " << reference->name << " (reference, at its " << Number(reference->max_thrust_N)
@@ -255,12 +321,12 @@ int RunOptimize(const OptimizeOptions& o) {
   std::printf(
       "optimize: %zu layouts on the front (%llu evaluations); wrote %s/{front.json, "
       "front.png, summary.md%s}\n",
-      result.front.size(), result.evaluations, o.out.c_str(),
-      result.front.empty() ? ""
-      : result.front.size() == 1
+      members.size(), result.evaluations, o.out.c_str(),
+      members.empty() ? ""
+      : members.size() == 1
           ? ", front-01.json"
-          : (", front-01.json .. front-" + std::string(result.front.size() < 10 ? "0" : "") +
-             std::to_string(result.front.size()) + ".json")
+          : (", front-01.json .. front-" + std::string(members.size() < 10 ? "0" : "") +
+             std::to_string(members.size()) + ".json")
                 .c_str());
   std::cout << md.str().substr(md.str().find("| layout"));
   return 0;
@@ -289,6 +355,12 @@ void AddOptimizeCommand(CLI::App& app) {
                       "evaluations of the thrust polish after NSGA-II (default 4000; 0: none)");
   command->add_option("--failure-rate", p.failure_rate_per_s, "per thruster [1/s] (default 1e-4)");
   command->add_option("--duration", p.duration_s, "mission duration [s] (default 400)");
+  command
+      ->add_option("--closed-loop", o->closed_loop,
+                   "keep on the front only layouts that fly paper 1's manoeuvre under every "
+                   "failure subset of at most K (simulate --fail-all K, on the reference's "
+                   "spacecraft)")
+      ->check(CLI::Range(0, 3));
   command->add_option("--reference", o->reference,
                       std::string("layout to compare with (default ") + kDefaultReference + ")");
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")

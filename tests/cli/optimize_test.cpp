@@ -36,6 +36,40 @@ TEST(OptimizeCommand, NoFeasibleLayoutIsSaidNotDrawn) {
   EXPECT_EQ(json::parse(ReadBytes(out + "/front.json"))["front"].size(), 0u);
 }
 
+// Issue 22 item 6: --closed-loop K flies every failure subset of at most K for each front member
+// on the reference's vehicle; a member with a subset that does not fly leaves the front (listed
+// with the subsets). Without a vehicle it is refused before the search.
+TEST(OptimizeCommand, ClosedLoopConstraintFliesEveryFrontMember) {
+  const TempDir dir;
+  const std::string out = dir.File("opt");
+  const CliResult r =
+      RunIn(dir,
+            "optimize --thrusters 8 --redundancy 2 --population 100 --generations 20 "
+            "--polish 100 --seed 5 --threads 2 --closed-loop 1 --reference '" +
+                LayoutPath("ghobadi2020-config3.json") + "' --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s["closed_loop_max_failures"], 1);
+  for (const json& member : s["front"]) {
+    EXPECT_EQ(member["closed_loop"]["runs"], 9);  // nominal and the 8 single failures
+    EXPECT_EQ(member["closed_loop"]["passed"], 9);
+  }
+  for (const json& member : s["rejected_by_closed_loop"]) {
+    EXPECT_FALSE(member["closed_loop"]["failing_subsets"].empty());
+    EXPECT_LT(member["closed_loop"]["passed"].get<int>(), 9);
+  }
+  EXPECT_GE(s["front"].size() + s["rejected_by_closed_loop"].size(), 1u);
+  const std::string bare =
+      dir.Write("bare.json", R"({"format": "thrustspace-layout/1", "defaults": {"max_thrust_N": 1},
+        "thrusters": [{"torque_arm_m": [1, 0, 0]}]})");
+  const CliResult refused = RunIn(dir, "optimize --thrusters 8 --closed-loop 1 --reference '" +
+                                           bare + "' --out '" + dir.File("opt2") + "'");
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_THAT(refused.err, HasSubstr("--closed-loop: expected a --reference layout with "
+                                     "spacecraft.inertia_kgm2"));
+  EXPECT_FALSE(fs::exists(dir.File("opt2")));
+}
+
 TEST(OptimizeCommand, WritesFrontLayoutsPlotAndSummary) {
   const TempDir dir;
   const std::string out = dir.File("opt");
