@@ -146,7 +146,10 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
       if (starts.size() == 8) break;
     }
     if (!starts.empty()) {
-      const auto [lo, hi] = udp.get_bounds();
+      // Not a structured binding: clang 14 cannot capture one in the lambdas below.
+      const auto bounds = udp.get_bounds();
+      const pagmo::vector_double& lo = bounds.first;
+      const pagmo::vector_double& hi = bounds.second;
       struct Run {
         pagmo::vector_double x, f;
         double sigma = 0.05;
