@@ -23,6 +23,7 @@ class Direct final : public Allocator {
     const geom::AttainableSet ams = geom::attainable_set(problem.layout, options);
     interior_ = ams.origin_interior;
     const int f = static_cast<int>(ams.facets.size());
+    double entries = 0.0;
     normals_.resize(f, problem.dimension());
     offsets_.resize(f);
     for (int k = 0; k < f; ++k) {
@@ -32,6 +33,13 @@ class Direct final : public Allocator {
       facets_.push_back({{facet.at_max.begin(), facet.at_max.end()},
                          {facet.at_min.begin(), facet.at_min.end()},
                          {facet.free.begin(), facet.free.end()}});
+      entries += static_cast<double>(facet.free.size()) * (problem.dimension() + facet.free.size());
+    }
+    // Each facet's fixed thrust and its free thrusters' least-squares system, prepared once when
+    // they fit in memory (every call then solves only the small box QP; a 6-D set of many jets,
+    // with millions of facets, builds them per call instead).
+    if (entries <= kMaxPreparedEntries) {
+      for (int k = 0; k < f; ++k) prepared_.push_back(Prepare(facets_[k]));
     }
     // A preimage of 0 near the middle of the box (all zero for one-sided thrusters).
     zero_ = Eigen::VectorXd::Zero(problem.thrusters())
@@ -79,30 +87,52 @@ class Direct final : public Allocator {
     std::vector<int> at_max, at_min, free;
   };
 
-  Eigen::VectorXd BoundaryThrust(int k, const Eigen::VectorXd& point) const {
-    const Facet& facet = facets_[k];
-    Eigen::VectorXd t = Eigen::VectorXd::Zero(problem_.thrusters());
-    for (int i : facet.at_max) t[i] = problem_.max_thrust_N[i];
-    for (int i : facet.at_min) t[i] = problem_.min_thrust_N[i];
-    const Eigen::VectorXd rest = point - problem_.columns * t;
+  // A facet's thrusters off its plane at their bounds, and the free ones' regularised
+  // least-squares system min |B t - rest|^2 + epsilon |t - middle|^2 within their bounds.
+  struct Prepared {
+    Eigen::VectorXd fixed;           // n: the off-plane thrusters at their bounds, 0 elsewhere
+    Eigen::VectorXd fixed_achieved;  // D: columns * fixed
+    Eigen::MatrixXd bt;              // m x D: the free columns, transposed
+    Eigen::MatrixXd h;               // m x m: B^T B + epsilon I
+    Eigen::VectorXd lower, upper, regularisation;  // m; regularisation = epsilon * middle
+  };
+  static constexpr double kMaxPreparedEntries = 4e6;
+
+  Prepared Prepare(const Facet& facet) const {
+    Prepared p;
+    p.fixed = Eigen::VectorXd::Zero(problem_.thrusters());
+    for (int i : facet.at_max) p.fixed[i] = problem_.max_thrust_N[i];
+    for (int i : facet.at_min) p.fixed[i] = problem_.min_thrust_N[i];
+    p.fixed_achieved = problem_.columns * p.fixed;
     const int m = static_cast<int>(facet.free.size());
-    if (m == 0) return t;
-    // The thrusters in the facet's plane reach `rest` within the facet (a 2-D zonotope in 3-D):
-    // bounded least squares, slightly regularised toward the middle of their ranges.
     Eigen::MatrixXd b(problem_.dimension(), m);
-    Eigen::VectorXd lower(m), upper(m), middle(m);
+    p.lower.resize(m);
+    p.upper.resize(m);
     for (int j = 0; j < m; ++j) {
       const int i = facet.free[j];
       b.col(j) = problem_.columns.col(i);
-      lower[j] = problem_.min_thrust_N[i];
-      upper[j] = problem_.max_thrust_N[i];
-      middle[j] = 0.5 * (lower[j] + upper[j]);
+      p.lower[j] = problem_.min_thrust_N[i];
+      p.upper[j] = problem_.max_thrust_N[i];
     }
+    // The thrusters in the facet's plane reach `rest` within the facet (a 2-D zonotope in 3-D):
+    // bounded least squares, slightly regularised toward the middle of their ranges.
     const double epsilon = 1e-14 * (1.0 + b.squaredNorm());
-    const Eigen::MatrixXd h = b.transpose() * b + epsilon * Eigen::MatrixXd::Identity(m, m);
-    const Eigen::VectorXd g = b.transpose() * rest + epsilon * middle;
-    const Eigen::VectorXd solution = box_qp(h, g, lower, upper);
-    for (int j = 0; j < m; ++j) t[facet.free[j]] = solution[j];
+    p.bt = b.transpose();
+    p.h = p.bt * b + epsilon * Eigen::MatrixXd::Identity(m, m);
+    p.regularisation = epsilon * 0.5 * (p.lower + p.upper);
+    return p;
+  }
+
+  Eigen::VectorXd BoundaryThrust(int k, const Eigen::VectorXd& point) const {
+    const Facet& facet = facets_[k];
+    const Prepared built = prepared_.empty() ? Prepare(facet) : Prepared{};
+    const Prepared& p = prepared_.empty() ? built : prepared_[static_cast<std::size_t>(k)];
+    Eigen::VectorXd t = p.fixed;
+    if (facet.free.empty()) return t;
+    const Eigen::VectorXd g = p.bt * (point - p.fixed_achieved) + p.regularisation;
+    const Eigen::VectorXd solution = box_qp(p.h, g, p.lower, p.upper);
+    for (std::size_t j = 0; j < facet.free.size(); ++j)
+      t[facet.free[j]] = solution[static_cast<Eigen::Index>(j)];
     return t;
   }
 
@@ -111,6 +141,7 @@ class Direct final : public Allocator {
   Eigen::MatrixXd normals_;
   Eigen::VectorXd offsets_;
   std::vector<Facet> facets_;
+  std::vector<Prepared> prepared_;  // per facet, or empty (then built per call)
   Eigen::VectorXd zero_;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 
 #include "alloc/internal/allocators.h"
 #include "geom/effectiveness.h"
@@ -54,7 +55,13 @@ class Rpi final : public Allocator {
   // exactly, which costs rational arithmetic), then shared by every later call.
   const Eigen::MatrixXd& Inverse(const std::vector<bool>& fixed,
                                  const std::vector<int>& free) const {
-    const std::lock_guard<std::mutex> guard(lock_);
+    {
+      // Found by every thread at once (a vectorised batch): readers share the lock.
+      const std::shared_lock<std::shared_mutex> reading(lock_);
+      const auto found = inverses_.find(fixed);
+      if (found != inverses_.end()) return found->second;
+    }
+    const std::unique_lock<std::shared_mutex> writing(lock_);
     auto it = inverses_.find(fixed);
     if (it == inverses_.end()) {
       Eigen::MatrixXd b(live_.columns.rows(), free.size());
@@ -66,7 +73,7 @@ class Rpi final : public Allocator {
 
   const AllocationProblem problem_;
   LiveColumns live_;
-  mutable std::mutex lock_;
+  mutable std::shared_mutex lock_;
   mutable std::map<std::vector<bool>, Eigen::MatrixXd> inverses_;
 };
 
