@@ -141,6 +141,29 @@ add_subdirectory(alloc)
 add_subdirectory(render)
 add_subdirectory(cli)
 
+# The Python module (python/README.md): on by default when pybind11 and Python's headers are found
+# (Debian's pybind11-dev, python3-dev); never in the sanitizer build (an instrumented extension
+# needs the sanitizer runtime preloaded into the interpreter).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  # Debian's numpy and pytest are /usr/bin/python3's, not a pyenv's or a virtualenv's.
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+if(pybind11_FOUND AND NOT THRUSTSPACE_SANITIZE)
+  set(python_default ON)
+else()
+  set(python_default OFF)
+endif()
+option(THRUSTSPACE_PYTHON "Build the Python module thrustspace (needs pybind11-dev, python3-dev)"
+       ${python_default})
+if(THRUSTSPACE_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The installed package: `cmake --install build --prefix P` gives P/bin/thrustspace, the module
 # libraries, their public headers (P/include/thrustspace/...) and find_package(Thrustspace) files.
 include(CMakePackageConfigHelpers)

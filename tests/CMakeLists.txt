@@ -41,6 +41,24 @@ add_subdirectory(cli)
 add_subdirectory(fuzz)
 add_subdirectory(property)
 add_subdirectory(install)
+
+# The Python module's pytest suite (python/tests): the bindings against the CLI's --json on the
+# shipped layouts, the install into the site path, and the examples run on small inputs.
+if(TARGET thrustspace_python)
+  add_test(NAME python.pytest
+    COMMAND "${THRUSTSPACE_PYTHON_EXECUTABLE}" -m pytest -q -p no:cacheprovider
+            "${PROJECT_SOURCE_DIR}/python/tests"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+  # The vectorised-allocation benchmark once, briefly, as a smoke (BENCHMARKS.md has the real run).
+  add_test(NAME bench.python_allocate_smoke
+    COMMAND "${THRUSTSPACE_PYTHON_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/tests/bench/python_allocate_bench.py"
+            --demands 1000 --repeat 1
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(bench.python_allocate_smoke PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  set_tests_properties(python.pytest PROPERTIES LABELS "python" TIMEOUT 900 COST 120
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;THRUSTSPACE_CLI=$<TARGET_FILE:thrustspace>;THRUSTSPACE_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
 add_subdirectory(lint)
 if(THRUSTSPACE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

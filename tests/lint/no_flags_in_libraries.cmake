@@ -2,7 +2,7 @@
 # (`AuditOptions::max_failures`, a file's JSON path); cli/field_flags.cpp maps them to flags.
 # Input: SOURCE_DIR.
 set(offenders "")
-foreach(module IN ITEMS geom alloc reliability render)
+foreach(module IN ITEMS geom alloc reliability render python)
   file(GLOB_RECURSE sources "${SOURCE_DIR}/${module}/*.h" "${SOURCE_DIR}/${module}/*.cpp")
   foreach(source IN LISTS sources)
     # A string literal that names a flag: "--x..." or "... --x ..." inside quotes.
