@@ -60,6 +60,7 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(tinyxml2 9 REQUIRED)  # SDF and URDF layouts (geom/xml_formats.cpp only)
 
 # One helper sets standard, warnings and include root for every module.
 function(thrustspace_module target)

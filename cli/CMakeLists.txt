@@ -16,6 +16,7 @@ add_executable(thrustspace
   audit_pure.cpp
   field_flags.cpp
   info.cpp
+  convert.cpp
   layout_options.cpp
   mesh_export.cpp
   optimize.cpp

@@ -8,6 +8,7 @@
 #include "cli/alloc.h"
 #include "cli/ams.h"
 #include "cli/audit.h"
+#include "cli/convert.h"
 #include "cli/field_flags.h"
 #include "cli/info.h"
 #include "cli/optimize.h"
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   // Commands that print a verdict set the exit code (1 with --strict when it is not met).
   int exit_code = 0;
   thrustspace::cli::AddInfoCommand(app);
+  thrustspace::cli::AddConvertCommand(app);
   thrustspace::cli::AddAmsCommand(app, exit_code);
   thrustspace::cli::AddRedundancyCommand(app, exit_code);
   thrustspace::cli::AddAllocCommand(app);

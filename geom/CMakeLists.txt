@@ -6,6 +6,8 @@ add_library(thrustspace_geom
   effectiveness.cpp
   event_audit.cpp
   failure_events.cpp
+  formats.cpp
+  xml_formats.cpp
   input_error.cpp
   internal/exact.cpp
   internal/exact_attainable_set.cpp
@@ -32,7 +34,7 @@ add_library(thrustspace_geom
 thrustspace_library(thrustspace_geom geom)
 target_link_libraries(thrustspace_geom
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL gmpxx gmp mpfr ${CMAKE_DL_LIBS})
+  PRIVATE CGAL::CGAL gmpxx gmp mpfr tinyxml2::tinyxml2 ${CMAKE_DL_LIBS})
 target_compile_definitions(thrustspace_geom PRIVATE
   "THRUSTSPACE_PLUGIN_DIRS=\"${CMAKE_INSTALL_FULL_LIBDIR}\",\"${CMAKE_LIBRARY_OUTPUT_DIRECTORY}\"")
 

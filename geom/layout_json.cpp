@@ -13,6 +13,7 @@
 #include <sstream>
 #include <vector>
 
+#include "geom/formats.h"
 #include "geom/input_error.h"
 #include "geom/internal/thruster_values.h"
 #include "geom/json_reader.h"
@@ -629,7 +630,20 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
 }
 
 Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
-  if (lowercase_extension(path) == ".json") return layout_from_json_file(path, scene_options);
+  const std::string extension = lowercase_extension(path);
+  if (extension == ".json") {
+    if (format_of_path(path, false) == LayoutFormat::kBasiliskJson) {
+      return import_layout(path, LayoutFormat::kBasiliskJson);
+    }
+    return layout_from_json_file(path, scene_options);
+  }
+  // Other tools' formats (geom/formats.h) by their extensions; anything else is a scene.
+  for (const LayoutFormatInfo& format : layout_formats()) {
+    if (format.imports && format.format != LayoutFormat::kThrustspace &&
+        format.format != LayoutFormat::kBasiliskJson && extension == format.extensions) {
+      return import_layout(path, format.format);
+    }
+  }
   if (!fs::exists(path))
     throw InputError(path, "", "a layout file (.json or a scene)", "no such file");
   return layout_from_scene(path, scene_options);

@@ -21,7 +21,9 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
 Layout layout_from_json_text(const std::string& text, const std::string& source,
                              const std::string& base_dir, const SceneOptions& scene_overrides = {});
 
-// A JSON layout (by extension .json) or a scene file (anything else assimp reads).
+// A JSON layout (by extension .json; a Basilisk THRArrayConfigMsgPayload dump is recognised by its
+// keys), another tool's format by its extension (.sdf, .urdf, .params, .lua, .py, .42:
+// geom/formats.h) or a scene file (anything else assimp reads).
 Layout load_layout(const std::string& path, const SceneOptions& scene_options = {});
 
 }  // namespace thrustspace::geom

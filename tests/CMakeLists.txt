@@ -5,7 +5,8 @@ include(GoogleTest)
 add_library(thrustspace_test_support INTERFACE)
 target_include_directories(thrustspace_test_support INTERFACE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(thrustspace_test_support INTERFACE
-  THRUSTSPACE_LAYOUTS_DIR="${PROJECT_SOURCE_DIR}/layouts")
+  THRUSTSPACE_LAYOUTS_DIR="${PROJECT_SOURCE_DIR}/layouts"
+  THRUSTSPACE_FORMATS_DIR="${PROJECT_SOURCE_DIR}/tests/data/formats")
 # Every test may read a scene, draw or optimise: the plugins are built before it (followed through
 # this interface library).
 thrustspace_needs_plugins(thrustspace_test_support)

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "geom/formats.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "python/src/bindings.h"
@@ -321,6 +322,36 @@ The effectiveness matrix (3 or 6, n): torque b_i = (r_i - c) x u_i [N·m/N], for
         return "<thrustspace.Layout '" + l.name + "': " + std::to_string(l.size()) + " thrusters>";
       });
 
+  m.attr("LAYOUT_FORMATS") = [] {
+    std::vector<std::string> names;
+    for (const geom::LayoutFormatInfo& f : geom::layout_formats()) names.push_back(f.name);
+    return names;
+  }();
+  m.def(
+      "import_layout",
+      [](const std::string& path, const std::string& format) {
+        const geom::LayoutFormat f =
+            format.empty() ? geom::format_of_path(path, false)
+                           : geom::parse_layout_format(format, "import_layout(format)");
+        py::gil_scoped_release release;
+        return std::make_shared<geom::Layout>(geom::import_layout(path, f));
+      },
+      py::arg("path"), py::arg("format") = "", R"doc(
+Reads a layout in another tool's format (LAYOUT_FORMATS: thrustspace, sdf, urdf, px4, ardupilot,
+basilisk-json, basilisk, 42), by extension unless `format` names it (e.g. a PX4 airframe script
+without one). layouts/README.md has each format's mapping and units.)doc");
+  m.def(
+      "export_layout",
+      [](const LayoutPtr& layout, const std::string& format) {
+        const geom::LayoutFormat f = geom::parse_layout_format(format, "export_layout(format)");
+        std::vector<std::string> dropped;
+        std::string text = geom::export_layout(*layout, f, &dropped);
+        return py::make_tuple(text, dropped);
+      },
+      py::arg("layout"), py::arg("format"), R"doc(
+The layout as text in `format` (LAYOUT_FORMATS) and the list of what that format cannot carry
+(e.g. failure modes); InputError when the layout cannot be expressed in it at all.)doc");
+
   m.def(
       "load_layout",
       [](const std::string& path) {
@@ -328,7 +359,8 @@ The effectiveness matrix (3 or 6, n): torque b_i = (r_i - c) x u_i [N·m/N], for
         return std::make_shared<geom::Layout>(geom::load_layout(path));
       },
       py::arg("path"), R"doc(
-Reads a layout: a `thrustspace-layout/1` JSON file (by its .json extension) or a scene (glTF, OBJ,
+Reads a layout: a `thrustspace-layout/1` JSON file (by its .json extension), another tool's file by
+its extension (.sdf, .urdf, .params, .lua, .py, .42; a Basilisk dump .json by its keys) or a scene (glTF, OBJ,
 ... through assimp). InputError names the file and the field.)doc");
 }
 

@@ -101,3 +101,27 @@ def test_factory_errors_name_the_parameter():
         ts.Layout.from_torque_columns(np.ones((2, 4)), 0, 1)
     with pytest.raises(ts.InputError, match=r"umin\[0\]"):
         ts.Layout.from_torque_columns(np.eye(3), [2, 0, 0], 1)
+
+
+@pytest.mark.parametrize("fmt", ["sdf", "urdf", "px4", "ardupilot", "basilisk-json", "basilisk", "42"])
+def test_export_and_import_other_formats_like_the_cli(tmp_path, fmt):
+    layout = ts.load_layout(str(REPO / "layouts" / "example-bus-geometric.json"))
+    text, dropped = ts.export_layout(layout, fmt)
+    extension = {"sdf": ".sdf", "urdf": ".urdf", "px4": ".params", "ardupilot": ".lua",
+                 "basilisk-json": ".json", "basilisk": ".py", "42": ".42"}[fmt]
+    path = tmp_path / ("bus" + extension)
+    path.write_text(text)
+    back = ts.import_layout(str(path), fmt)
+    np.testing.assert_allclose(back.wrench_matrix(), layout.wrench_matrix(), rtol=0, atol=1e-12)
+    assert all(isinstance(d, str) for d in dropped)
+    cli_out = tmp_path / ("cli" + extension)
+    run_cli("convert", REPO / "layouts" / "example-bus-geometric.json", cli_out, "--to", fmt)
+    assert cli_out.read_text() == text  # the same bytes as the CLI writes
+
+
+def test_hand_written_px4_airframe_imports():
+    layout = ts.import_layout(str(REPO / "tests" / "data" / "formats" / "quad_x_airframe"), "px4")
+    np.testing.assert_allclose(layout.torque_matrix()[2], [0.05, 0.05, -0.05, -0.05])
+    assert "PX4 defaults used" in layout.warnings[0]
+    with pytest.raises(ts.InputError, match=r"import_layout\(format\)"):
+        ts.import_layout("x", "gazebo")

@@ -16,6 +16,7 @@ expected, as the command-line tool's does.
 from . import _thrustspace
 from ._thrustspace import (  # noqa: F401
     ALLOCATORS,
+    LAYOUT_FORMATS,
     STATUS_NAMES,
     Allocation,
     Allocator,
@@ -30,6 +31,8 @@ from ._thrustspace import (  # noqa: F401
     audit,
     audit_records,
     compare,
+    export_layout,
+    import_layout,
     load_layout,
     make_allocator,
     mask_ids,
@@ -56,6 +59,7 @@ def status_names(status_code):
 
 __all__ = [
     "ALLOCATORS",
+    "LAYOUT_FORMATS",
     "AUDIT_RECORD_DTYPE",
     "STATUS_NAMES",
     "Allocation",
@@ -71,6 +75,8 @@ __all__ = [
     "audit",
     "audit_records",
     "compare",
+    "export_layout",
+    "import_layout",
     "load_layout",
     "make_allocator",
     "mask_ids",

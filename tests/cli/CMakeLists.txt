@@ -32,6 +32,7 @@ thrustspace_cli_tests(cli_tests
   contract_test.cpp
   determinism_test.cpp
   info_test.cpp
+  convert_test.cpp
   reliability_test.cpp
   render_test.cpp
   robustness_test.cpp

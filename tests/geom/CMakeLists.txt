@@ -14,6 +14,7 @@ add_executable(geom_tests
   redundancy_test.cpp
   robust_test.cpp
   scene_test.cpp
+  formats_test.cpp
 )
 thrustspace_module(geom_tests)
 thrustspace_pch(geom_tests test)
