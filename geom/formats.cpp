@@ -134,6 +134,17 @@ using internal::exact;
 using internal::exact_float;
 using internal::ImportedLayout;
 
+// Line-based formats are matched line by line with std::regex, whose matcher recurses per
+// character: a line longer than any real parameter or factory line is refused first.
+constexpr std::size_t kMaxLineLength = 1024;
+void check_line(const std::string& line, int number, const std::string& source) {
+  if (line.size() > kMaxLineLength) {
+    throw InputError(source, "line " + std::to_string(number),
+                     "a line of at most " + std::to_string(kMaxLineLength) + " characters",
+                     std::to_string(line.size()) + " characters");
+  }
+}
+
 const std::vector<LayoutFormatInfo> kFormats = {
     {LayoutFormat::kThrustspace, "thrustspace", ".json", true, true, "thrustspace-layout/1 JSON"},
     {LayoutFormat::kSdf, "sdf", ".sdf", true, true,
@@ -173,6 +184,7 @@ std::map<std::string, Px4Parameter> read_px4(const std::string& text, const std:
   static const std::regex script(R"(^\s*param\s+set(?:-default)?\s+([A-Za-z0-9_]+)\s+(\S+)\s*$)");
   while (std::getline(in, line)) {
     ++number;
+    check_line(line, number, source);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::size_t hash = line.find('#');
     const std::string body = hash == std::string::npos ? line : line.substr(0, hash);
@@ -439,6 +451,7 @@ ArduPilotTable parse_ardupilot_table(const std::string& text, const std::string&
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
+    check_line(line, number, source);
     std::smatch m;
     if (!std::regex_search(line, m, motor)) {
       if (line.find("add_motor") != std::string::npos && line.rfind("--", 0) != 0) {
@@ -726,6 +739,7 @@ Layout import_basilisk_python(const std::string& text, const std::string& source
   };
   while (std::getline(in, line)) {
     ++number_line;
+    check_line(line, number_line, source);
     const std::string code = line.substr(0, line.find('#'));
     std::smatch m;
     const std::string where = "line " + std::to_string(number_line);

@@ -62,7 +62,8 @@ fuzz_smoke() {
   # target and its seed folders (tests/fuzz/README.md); one libFuzzer process per core at a time,
   # each with its log, all waited for (a crash fails the stage and prints its log).
   local -a targets=("layout_json_fuzzer layouts" "scene_fuzzer tests/fuzz/scene-seeds"
-                    "scenario_fuzzer alloc/sim/scenarios tests/fuzz/scenario-seeds" "fail_expression_fuzzer tests/fuzz/fail-seeds")
+                    "scenario_fuzzer alloc/sim/scenarios tests/fuzz/scenario-seeds" "fail_expression_fuzzer tests/fuzz/fail-seeds"
+                    "formats_fuzzer tests/data/formats")
   local entry target seeds failed=0
   local -a running=()
   run_fuzzer() {

@@ -10,11 +10,13 @@ target_link_libraries(fuzz_regression_tests PRIVATE thrustspace_fuzz_targets thr
   GTest::gtest_main)
 target_compile_definitions(fuzz_regression_tests PRIVATE
   THRUSTSPACE_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  THRUSTSPACE_FORMAT_SEEDS_DIR="${PROJECT_SOURCE_DIR}/tests/data/formats"
   THRUSTSPACE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/alloc/sim/scenarios")
 gtest_discover_tests(fuzz_regression_tests DISCOVERY_TIMEOUT 60)
 
 if(THRUSTSPACE_FUZZ)
-  foreach(target IN ITEMS layout_json_fuzzer scene_fuzzer scenario_fuzzer fail_expression_fuzzer)
+  foreach(target IN ITEMS layout_json_fuzzer scene_fuzzer scenario_fuzzer fail_expression_fuzzer
+                          formats_fuzzer)
     add_executable(${target} ${target}.cpp)
     thrustspace_module(${target})
     target_link_libraries(${target} PRIVATE thrustspace_fuzz_targets)

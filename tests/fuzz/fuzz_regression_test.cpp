@@ -37,6 +37,8 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
       EXPECT_NO_THROW(scene_input(data, bytes.size(), scratch.path().string()));
     } else if (name.rfind("scenario-", 0) == 0) {
       EXPECT_NO_THROW(scenario_input(data, bytes.size()));
+    } else if (name.rfind("formats-", 0) == 0) {
+      EXPECT_NO_THROW(formats_input(data, bytes.size()));
     } else if (name.rfind("fail-", 0) == 0) {
       EXPECT_NO_THROW(fail_expression_input(data, bytes.size()));
     } else {
@@ -73,6 +75,12 @@ TEST(FuzzRegressions, SavedInputsAndSeedsPass) {
     const std::string bytes = ReadBytes(file);
     EXPECT_NO_THROW(
         fail_expression_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    ++replayed;
+  }
+  for (const fs::path& file : Files(THRUSTSPACE_FORMAT_SEEDS_DIR)) {
+    SCOPED_TRACE(file.string());
+    const std::string bytes = ReadBytes(file);
+    EXPECT_NO_THROW(formats_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
     ++replayed;
   }
   EXPECT_GT(replayed, 16);

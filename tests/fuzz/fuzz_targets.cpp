@@ -12,6 +12,7 @@
 #include "geom/audit.h"
 #include "geom/effectiveness.h"
 #include "geom/failure_events.h"
+#include "geom/formats.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "geom/redundancy.h"
@@ -165,6 +166,31 @@ void fail_expression_input(const uint8_t* data, std::size_t size) {
       throw std::logic_error("a thruster in two failure states");
     }
     geom::failure_mask(layout, all);
+  }
+}
+
+void formats_input(const uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  for (const geom::LayoutFormatInfo& format : geom::layout_formats()) {
+    if (!format.imports || format.format == geom::LayoutFormat::kThrustspace) continue;
+    geom::Layout layout;
+    try {
+      layout = geom::import_layout_text(text, "<fuzz>", format.format);
+    } catch (const geom::InputError&) {
+      continue;
+    }
+    Exercise(layout);
+    for (const geom::LayoutFormatInfo& out : geom::layout_formats()) {
+      std::string written;
+      try {
+        written = geom::export_layout(layout, out.format, nullptr);
+      } catch (const geom::InputError&) {
+        continue;  // a layout the format cannot express: refused, named
+      }
+      const geom::Layout back = geom::import_layout_text(written, "<fuzz-written>", out.format);
+      if (back.size() != layout.size())
+        throw std::logic_error("a written layout reads back otherwise");
+    }
   }
 }
 

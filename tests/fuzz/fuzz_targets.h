@@ -27,4 +27,9 @@ void scenario_input(const uint8_t* data, std::size_t size);
 // ids use every allowed character; accepted indices must be valid, distinct and named by the text.
 void fail_expression_input(const uint8_t* data, std::size_t size);
 
+// Bytes as a file in every other tool's format (geom/formats.h: SDF, URDF, PX4, ArduPilot,
+// Basilisk, 42); an accepted layout is exercised, then written in every format that can express it
+// and read back (the same number of thrusters).
+void formats_input(const uint8_t* data, std::size_t size);
+
 }  // namespace thrustspace::fuzz
