@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "cli/atomic_file.h"
@@ -53,6 +54,8 @@ struct AuditCommandOptions {
   std::string mode;
   bool space_or_scale_given = false;
   bool uncertain = false;
+  std::string shard;      // "I/N": only shard I (0-based) of N, into shard_out
+  std::string shard_out;  // the shard file (thrustspace-shard/1)
 };
 
 // Files named on the command line, with each directory replaced by its layout files, sorted.
@@ -373,8 +376,417 @@ int RunUncertainAudit(const geom::Layout& layout, const AuditCommandOptions& o, 
   return 0;
 }
 
+// The outputs of one layout's audit: per-subset files opened before the work (a bad path fails
+// first; nothing half-written stays), records streamed in, the summary last. A merge of shards
+// writes through the same object, so that its files are the unsharded run's byte for byte.
+class AuditOutputs {
+ public:
+  explicit AuditOutputs(const AuditCommandOptions& o) {
+    // Two outputs naming one file would interleave: refuse before any work.
+    const std::vector<std::pair<std::string, std::string>> outputs = {
+        {"--jsonl", o.jsonl}, {"--csv", o.csv}, {"--plot", o.plot}};
+    for (std::size_t a = 0; a < outputs.size(); ++a) {
+      for (std::size_t b = a + 1; b < outputs.size(); ++b) {
+        if (outputs[a].second.empty() || outputs[b].second.empty()) continue;
+        std::error_code ignored;
+        if (std::filesystem::weakly_canonical(outputs[a].second, ignored) ==
+            std::filesystem::weakly_canonical(outputs[b].second, ignored)) {
+          throw geom::InputError(outputs[b].first, "",
+                                 "a file other than " + outputs[a].first + "'s",
+                                 "the same file " + outputs[b].second);
+        }
+      }
+    }
+    if (!o.jsonl.empty()) jsonl_ = std::make_unique<AtomicFile>(o.jsonl);
+    if (!o.plot.empty()) plot_ = std::make_unique<AtomicFile>(o.plot);
+    if (!o.csv.empty()) {
+      csv_ = std::make_unique<AtomicFile>(o.csv);
+      csv_->stream()
+          << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
+    }
+  }
+  bool WantsRecords() const { return jsonl_ || csv_; }
+  void Record(const geom::Layout& layout, const geom::SubsetRecord& r) {
+    if (jsonl_) jsonl_->stream() << RecordJson(layout, r).dump() << "\n";
+    if (csv_) csv_->stream() << RecordCsv(layout, r);
+  }
+  void Finish(const AuditCommandOptions& o, const geom::Layout& layout,
+              const geom::AuditOptions& options, const geom::AuditSummary& summary,
+              const std::string& sphere_source, double seconds, const Verification* verification,
+              bool batch, bool& met) {
+    if (plot_) {
+      const std::string png = ActiveStatesPng(layout.name, summary);
+      plot_->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+    }
+    if (jsonl_) jsonl_->Commit();
+    if (csv_) csv_->Commit();
+    if (plot_) plot_->Commit();
+    met = MissionMet(layout, summary);
+    const json out = SummaryJson(layout, o, options, summary, sphere_source, verification);
+    if (batch) {
+      std::cout << out.dump() << "\n";
+    } else if (o.json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      PrintSummary(layout, options, summary, sphere_source, seconds);
+    }
+  }
+
+ private:
+  std::unique_ptr<AtomicFile> jsonl_, csv_, plot_;
+};
+
+// ---- shards (--shard I/N, merge) ---------------------------------------------------------------
+
+constexpr const char* kShardFormat = "thrustspace-shard/1";
+
+// FNV-1a, 64 bits, as 16 hex digits: the input's and the records' fingerprint in a shard file.
+class Fnv1a {
+ public:
+  void Add(const std::string& bytes) {
+    for (unsigned char c : bytes) hash_ = (hash_ ^ c) * 0x100000001b3ULL;
+  }
+  std::string Hex() const {
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
+    return out;
+  }
+
+ private:
+  uint64_t hash_ = 0xcbf29ce484222325ULL;
+};
+
+std::string FileFingerprint(const std::string& path) {
+  Fnv1a h;
+  h.Add(geom::read_text_file(path));
+  return h.Hex();
+}
+
+// The options that decide an audit's output, as recorded in a shard (not --shard, --threads).
+json OptionsJson(const AuditCommandOptions& o) {
+  return {{"layout", o.layouts.front()},
+          {"max_failures", Optional(o.max_failures)},
+          {"allow_long", o.allow_long},
+          {"space", o.space},
+          {"sphere", Optional(o.sphere)},
+          {"tolerate", Optional(o.tolerate)},
+          {"force_scale_m", o.force_scale_m},
+          {"jsonl", o.jsonl},
+          {"csv", o.csv},
+          {"plot", o.plot},
+          {"json", o.json},
+          {"strict", o.strict},
+          {"mode", o.mode},
+          {"thruster_prefix", Optional(o.scene.thruster_prefix)},
+          {"thrust_axis", Optional(o.scene.thrust_axis)},
+          {"mesh_scale", Optional(o.scene.mesh_scale)},
+          {"snap_grid_m", Optional(o.scene.snap_grid_m)}};
+}
+
+template <typename T>
+std::optional<T> OptionalField(const json& j, const char* key) {
+  return j.at(key).is_null() ? std::nullopt : std::optional<T>(j.at(key).get<T>());
+}
+
+AuditCommandOptions OptionsFromJson(const json& j) {
+  AuditCommandOptions o;
+  o.layouts = {j.at("layout").get<std::string>()};
+  o.max_failures = OptionalField<int>(j, "max_failures");
+  o.allow_long = j.at("allow_long").get<bool>();
+  o.space = j.at("space").get<std::string>();
+  o.sphere = OptionalField<double>(j, "sphere");
+  o.tolerate = OptionalField<int>(j, "tolerate");
+  o.force_scale_m = j.at("force_scale_m").get<double>();
+  o.jsonl = j.at("jsonl").get<std::string>();
+  o.csv = j.at("csv").get<std::string>();
+  o.plot = j.at("plot").get<std::string>();
+  o.json = j.at("json").get<bool>();
+  o.strict = j.at("strict").get<bool>();
+  o.mode = j.at("mode").get<std::string>();
+  o.scene.thruster_prefix = OptionalField<std::string>(j, "thruster_prefix");
+  o.scene.thrust_axis = OptionalField<std::string>(j, "thrust_axis");
+  o.scene.mesh_scale = OptionalField<double>(j, "mesh_scale");
+  o.scene.snap_grid_m = OptionalField<double>(j, "snap_grid_m");
+  return o;
+}
+
+// A partial summary with every digit (doubles as JSON numbers read back exactly).
+json PartialJson(const geom::AuditSummary& s) {
+  json worst = json::array();
+  for (const geom::WorstRadius& w : s.worst_inscribed_radius_by_failures) {
+    worst.push_back({w.failures, w.inscribed_radius, w.failed});
+  }
+  return {{"thrusters", s.thrusters},
+          {"subsets_checked", s.subsets_checked},
+          {"redundancy_level", s.redundancy_level},
+          {"active_states_by_failures", s.active_states_by_failures},
+          {"subsets_by_failures", s.subsets_by_failures},
+          {"minimal_cut_sets", s.minimal_cut_sets},
+          {"worst", worst},
+          {"smallest_volume_by_failures", s.smallest_volume_by_failures},
+          {"covered_states_by_failures",
+           s.covered_states_by_failures ? json(*s.covered_states_by_failures) : json(nullptr)},
+          {"required_thrust_N", Optional(s.required_thrust_N)},
+          {"tolerate", s.tolerate},
+          {"exact_fallbacks", s.exact_fallbacks}};
+}
+
+geom::AuditSummary PartialFromJson(const json& j) {
+  geom::AuditSummary s;
+  s.thrusters = j.at("thrusters").get<int>();
+  s.subsets_checked = j.at("subsets_checked").get<uint64_t>();
+  s.redundancy_level = j.at("redundancy_level").get<int>();
+  s.active_states_by_failures = j.at("active_states_by_failures").get<std::vector<uint64_t>>();
+  s.subsets_by_failures = j.at("subsets_by_failures").get<std::vector<uint64_t>>();
+  s.minimal_cut_sets = j.at("minimal_cut_sets").get<std::vector<std::vector<int>>>();
+  for (const json& w : j.at("worst")) {
+    s.worst_inscribed_radius_by_failures.push_back(
+        {w.at(0).get<int>(), w.at(1).get<double>(), w.at(2).get<uint64_t>()});
+  }
+  // Empty sizes keep their +inf (written as null by JSON).
+  for (const json& v : j.at("smallest_volume_by_failures")) {
+    s.smallest_volume_by_failures.push_back(v.is_null() ? HUGE_VAL : v.get<double>());
+  }
+  if (!j.at("covered_states_by_failures").is_null()) {
+    s.covered_states_by_failures = j.at("covered_states_by_failures").get<std::vector<uint64_t>>();
+  }
+  s.required_thrust_N = OptionalField<double>(j, "required_thrust_N");
+  s.tolerate = j.at("tolerate").get<int>();
+  s.exact_fallbacks = j.at("exact_fallbacks").get<uint64_t>();
+  return s;
+}
+
+json RecordLine(const geom::SubsetRecord& r) {
+  return {r.failed,
+          r.failures,
+          r.active,
+          r.redundancy_level,
+          r.ams_volume,
+          r.inscribed_radius,
+          r.covered ? json(*r.covered ? 1 : 0) : json(-1)};
+}
+
+geom::SubsetRecord RecordFromLine(const json& j) {
+  geom::SubsetRecord r;
+  r.failed = j.at(0).get<uint64_t>();
+  r.failures = j.at(1).get<int>();
+  r.active = j.at(2).get<bool>();
+  r.redundancy_level = j.at(3).get<int>();
+  r.ams_volume = j.at(4).get<double>();
+  r.inscribed_radius = j.at(5).get<double>();
+  const int covered = j.at(6).get<int>();
+  if (covered >= 0) r.covered = covered == 1;
+  return r;
+}
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  int i = -1, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 ||
+      i < 0 || i >= n) {
+    throw geom::InputError("--shard", "", "I/N with 0 <= I < N (e.g. 0/4: the first of four parts)",
+                           "\"" + text + "\"");
+  }
+  return {i, n};
+}
+
+// audit --shard I/N --shard-out FILE: the I-th of N consecutive ranges of the record order, its
+// records and partial summary in one file, written atomically; `merge` combines the N files.
+int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::AuditOptions options,
+             const std::string& sphere_source) {
+  (void)sphere_source;
+  if (o.shard_out.empty())
+    throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
+  if (o.verify)
+    throw geom::InputError("--verify", "", "no --verify beside --shard (verify the merged run)",
+                           "--verify");
+  const auto [shard, shards] = ParseShard(o.shard);
+  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
+  const std::pair<uint64_t, uint64_t> range = geom::audit_shard_range(total, shard, shards);
+  options.record_range = range;
+  AtomicFile file(o.shard_out);
+  file.stream() << json{{"format", kShardFormat},
+                        {"command", "audit"},
+                        {"options", OptionsJson(o)},
+                        {"input_fnv1a64", FileFingerprint(o.layouts.front())},
+                        {"shard", shard},
+                        {"shards", shards},
+                        {"range", {range.first, range.second}},
+                        {"total", total}}
+                       .dump()
+                << "\n";
+  Fnv1a checksum;
+  uint64_t written = 0;
+  options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
+    for (const geom::SubsetRecord& r : records) {
+      const std::string line = RecordLine(r).dump() + "\n";
+      checksum.Add(line);
+      file.stream() << line;
+      ++written;
+    }
+  };
+  Progress progress("audit shard", "subsets");
+  options.on_progress = [&](uint64_t done, uint64_t all) { progress.Update(done, all); };
+  const geom::AuditSummary summary = geom::audit(layout, options);
+  progress.Finish();
+  if (summary.cancelled || CaughtSignal() != 0) {
+    std::cerr << "interrupted: no output files written\n";
+    return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+  }
+  file.stream() << json{{"summary", PartialJson(summary)},
+                        {"records", written},
+                        {"records_fnv1a64", checksum.Hex()},
+                        {"seconds", progress.Seconds()}}
+                       .dump()
+                << "\n";
+  file.Commit();
+  const json out = {{"shard", shard},
+                    {"shards", shards},
+                    {"range", {range.first, range.second}},
+                    {"records", written},
+                    {"file", o.shard_out}};
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::printf("audit shard %d/%d of %s: subsets [%llu, %llu) of %llu -> %s\n", shard, shards,
+                layout.name.c_str(), static_cast<unsigned long long>(range.first),
+                static_cast<unsigned long long>(range.second),
+                static_cast<unsigned long long>(total), o.shard_out.c_str());
+  }
+  return 0;
+}
+
+struct ShardFile {
+  std::string path;
+  json header;
+  json footer;
+  std::vector<std::string> record_lines;
+};
+
+ShardFile ReadShard(const std::string& path) {
+  ShardFile shard;
+  shard.path = path;
+  std::istringstream in(geom::read_text_file(path));
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  const auto parse = [&](const std::string& text, const std::string& what) {
+    try {
+      return json::parse(text);
+    } catch (const json::parse_error&) {
+      throw geom::InputError(path, what, "a JSON line of a thrustspace-shard/1 file",
+                             "\"" + text.substr(0, 60) + "\"");
+    }
+  };
+  if (lines.empty())
+    throw geom::InputError(path, "", "a thrustspace-shard/1 file", "an empty file");
+  shard.header = parse(lines.front(), "line 1");
+  if (!shard.header.is_object() || shard.header.value("format", "") != kShardFormat) {
+    throw geom::InputError(path, "line 1", std::string("a ") + kShardFormat + " header",
+                           lines.front().substr(0, 60));
+  }
+  const json last =
+      lines.size() > 1 ? parse(lines.back(), "line " + std::to_string(lines.size())) : json();
+  if (!last.is_object() || !last.contains("summary")) {
+    throw geom::InputError(path, "", "a complete shard (ending in its summary line)",
+                           "a file that stops early: rerun this shard");
+  }
+  shard.footer = last;
+  shard.record_lines.assign(lines.begin() + 1, lines.end() - 1);
+  Fnv1a checksum;
+  for (const std::string& l : shard.record_lines) checksum.Add(l + "\n");
+  const auto range = shard.header.at("range");
+  if (shard.record_lines.size() != range.at(1).get<uint64_t>() - range.at(0).get<uint64_t>() ||
+      checksum.Hex() != shard.footer.value("records_fnv1a64", "")) {
+    throw geom::InputError(path, "records", "the records its summary line counts and fingerprints",
+                           "a damaged shard: rerun it");
+  }
+  return shard;
+}
+
+int RunMerge(const std::vector<std::string>& paths) {
+  std::vector<ShardFile> files;
+  for (const std::string& path : paths) files.push_back(ReadShard(path));
+  const ShardFile& first = files.front();
+  const int shards = first.header.at("shards").get<int>();
+  // One audit: the same command, options, input and number of shards in every file.
+  for (const ShardFile& f : files) {
+    for (const char* key : {"command", "options", "input_fnv1a64", "shards", "total"}) {
+      if (f.header.at(key) != first.header.at(key)) {
+        throw geom::InputError(
+            f.path, key,
+            "the same " + std::string(key) + " as " + first.path + " (a shard of one audit)",
+            "a foreign shard");
+      }
+    }
+  }
+  std::vector<const ShardFile*> by_index(static_cast<std::size_t>(shards), nullptr);
+  for (const ShardFile& f : files) {
+    const int i = f.header.at("shard").get<int>();
+    if (i < 0 || i >= shards)
+      throw geom::InputError(f.path, "shard", "an index below shards", std::to_string(i));
+    if (by_index[static_cast<std::size_t>(i)]) {
+      throw geom::InputError(f.path, "shard", "each shard once",
+                             "shard " + std::to_string(i) + " again (also " +
+                                 by_index[static_cast<std::size_t>(i)]->path + ")");
+    }
+    by_index[static_cast<std::size_t>(i)] = &f;
+  }
+  std::string missing;
+  for (int i = 0; i < shards; ++i) {
+    if (!by_index[static_cast<std::size_t>(i)])
+      missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+  }
+  if (!missing.empty()) {
+    throw geom::InputError(
+        "merge", "", "all " + std::to_string(shards) + " shards of the audit",
+        "shards missing: " + missing + " (run them with --shard I/" + std::to_string(shards) + ")");
+  }
+  const AuditCommandOptions o = OptionsFromJson(first.header.at("options"));
+  if (FileFingerprint(o.layouts.front()) != first.header.at("input_fnv1a64").get<std::string>()) {
+    throw geom::InputError(o.layouts.front(), "",
+                           "the layout the shards were computed from (fingerprint " +
+                               first.header.at("input_fnv1a64").get<std::string>() + ")",
+                           "a file that has changed since");
+  }
+  const geom::Layout layout = LoadLayout(o.layouts.front(), o.scene, o.mode);
+  geom::AuditOptions options;
+  options.space = geom::parse_space(o.space, "--space");
+  options.max_failures = o.max_failures;
+  options.tolerate = o.tolerate;
+  options.force_scale_m = o.force_scale_m;
+  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
+  options.sphere_radius = sphere.radius;
+  std::vector<geom::AuditSummary> parts;
+  double seconds = 0.0;
+  for (const ShardFile* f : by_index) {
+    parts.push_back(PartialFromJson(f->footer.at("summary")));
+    seconds += f->footer.value("seconds", 0.0);
+  }
+  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
+  AuditOutputs outputs(o);
+  if (outputs.WantsRecords()) {
+    for (const ShardFile* f : by_index) {
+      for (const std::string& line : f->record_lines)
+        outputs.Record(layout, RecordFromLine(json::parse(line)));
+    }
+  }
+  bool met = true;
+  outputs.Finish(o, layout, options, summary, sphere.source, seconds, nullptr, false, met);
+  return o.strict && !met ? 1 : 0;
+}
+
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
+  if (!o.shard.empty() && (batch || o.uncertain || o.pure || layout.has_failure_events())) {
+    throw geom::InputError("--shard", "",
+                           "a thruster-subset audit of one layout (not a batch, --pure, "
+                           "--uncertain or failure events, yet)",
+                           batch         ? "several layouts"
+                           : o.pure      ? "--pure"
+                           : o.uncertain ? "--uncertain"
+                                         : "a layout with failure events");
+  }
   if (o.uncertain) return RunUncertainAudit(layout, o, batch, met);
   if (layout.has_failure_events()) {
     if (o.pure || o.force_scale_m != 1.0) {
@@ -421,35 +833,13 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   options.sphere_radius = sphere.radius;
   const std::string& sphere_source = sphere.source;
 
-  // Two outputs naming one file would interleave: refuse before any work.
-  const std::vector<std::pair<std::string, std::string>> outputs = {
-      {"--jsonl", o.jsonl}, {"--csv", o.csv}, {"--plot", o.plot}};
-  for (std::size_t a = 0; a < outputs.size(); ++a) {
-    for (std::size_t b = a + 1; b < outputs.size(); ++b) {
-      if (outputs[a].second.empty() || outputs[b].second.empty()) continue;
-      std::error_code ignored;
-      if (std::filesystem::weakly_canonical(outputs[a].second, ignored) ==
-          std::filesystem::weakly_canonical(outputs[b].second, ignored)) {
-        throw geom::InputError(outputs[b].first, "", "a file other than " + outputs[a].first + "'s",
-                               "the same file " + outputs[b].second);
-      }
-    }
-  }
-  // Open the outputs first: a bad path fails before the work, and nothing half-written stays.
-  std::unique_ptr<AtomicFile> jsonl, csv, plot;
-  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
-  if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
-  if (!o.csv.empty()) {
-    csv = std::make_unique<AtomicFile>(o.csv);
-    csv->stream()
-        << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered\n";
-  }
+  if (!o.shard.empty()) return RunShard(o, layout, options, sphere_source);
+  AuditOutputs outputs(o);
   std::vector<geom::SubsetRecord> kept;
-  if (jsonl || csv || o.verify) {
+  if (outputs.WantsRecords() || o.verify) {
     options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
       for (const geom::SubsetRecord& r : records) {
-        if (jsonl) jsonl->stream() << RecordJson(layout, r).dump() << "\n";
-        if (csv) csv->stream() << RecordCsv(layout, r);
+        outputs.Record(layout, r);
         if (o.verify) kept.push_back(r);
       }
     };
@@ -478,29 +868,17 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
                              " subsets; first: " + verification->first);
     }
   }
-  if (plot) {
-    const std::string png = ActiveStatesPng(layout.name, summary);
-    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
-  }
-  if (jsonl) jsonl->Commit();
-  if (csv) csv->Commit();
-  if (plot) plot->Commit();
-  met = MissionMet(layout, summary);
-  const json out = SummaryJson(layout, o, options, summary, sphere_source,
-                               verification ? &*verification : nullptr);
-  if (batch) {
-    std::cout << out.dump() << "\n";
-  } else if (o.json) {
-    std::cout << out.dump(2) << "\n";
-  } else {
-    PrintSummary(layout, options, summary, sphere_source, seconds);
-  }
+  outputs.Finish(o, layout, options, summary, sphere_source, seconds,
+                 verification ? &*verification : nullptr, batch, met);
   return 0;
 }
 
 int RunAudit(const AuditCommandOptions& o) {
   const std::vector<std::string> paths = Expand(o.layouts);
   const bool batch = paths.size() > 1;
+  if (!o.shard_out.empty() && o.shard.empty()) {
+    throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
+  }
   if (batch && (!o.jsonl.empty() || !o.csv.empty() || !o.plot.empty())) {
     throw CLI::ValidationError("--jsonl/--csv/--plot",
                                "per-subset files take one layout; a batch writes one summary line "
@@ -561,6 +939,12 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                     "each subset's certified bracket [guaranteed_lower, witness_upper] on the "
                     "largest sphere inside every realisation of the layout's `uncertainty` "
                     "(default --max-failures: the mission's redundancy level, else 2)");
+  command->add_option(
+      "--shard", o->shard,
+      "I/N: only the I-th (0-based) of N equal consecutive parts of the subsets, into "
+      "--shard-out; `thrustspace merge` combines the N shard files into this command's "
+      "output, byte for byte");
+  command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
   AddStrictFlag(command, o->strict,
                 "the mission's redundancy level, sphere or fault tolerance is not met");
@@ -568,6 +952,20 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
     o->space_or_scale_given = command->get_option("--space")->count() > 0 ||
                               command->get_option("--force-scale")->count() > 0;
     exit_code = RunAudit(*o);
+  });
+}
+
+void AddMergeCommand(CLI::App& app, int& exit_code) {
+  auto paths = std::make_shared<std::vector<std::string>>();
+  CLI::App* command =
+      app.add_subcommand("merge",
+                         "combine the shard files of `audit --shard I/N` into the output of the "
+                         "unsharded command (its "
+                         "--jsonl, --csv, --plot files and summary, byte for byte)");
+  command->add_option("SHARD", *paths, "every shard file of one audit, in any order")->required();
+  command->callback([paths, &exit_code] {
+    const SignalWatch watch;
+    exit_code = RunMerge(*paths);
   });
 }
 

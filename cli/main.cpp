@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   thrustspace::cli::AddSimulateCommand(app, exit_code);
   thrustspace::cli::AddSimulate6DofCommand(app, exit_code);
   thrustspace::cli::AddAuditCommand(app, exit_code);
+  thrustspace::cli::AddMergeCommand(app, exit_code);
   thrustspace::cli::AddRobustCommand(app, exit_code);
 
   try {

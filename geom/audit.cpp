@@ -840,7 +840,81 @@ AuditSummary StuckAudit(const Layout& layout, const AuditOptions& options) {
 
 }  // namespace
 
+uint64_t audit_subset_count(int thrusters, std::optional<int> max_failures) {
+  if (!max_failures || *max_failures >= thrusters) return uint64_t{1} << thrusters;
+  uint64_t sum = 0, c = 1;  // C(n, k), exact in 64 bits for n <= 64 and the counts audits allow
+  for (int k = 0; k <= *max_failures; ++k) {
+    sum += c;
+    c = c * static_cast<uint64_t>(thrusters - k) / static_cast<uint64_t>(k + 1);
+  }
+  return sum;
+}
+
+std::pair<uint64_t, uint64_t> audit_shard_range(uint64_t total, int shard, int shards) {
+  require(shards >= 1, "audit_shard_range(shards)", "", "at least one shard", shards);
+  require(shard >= 0 && shard < shards, "audit_shard_range(shard)", "",
+          "a shard index in [0, " + std::to_string(shards) + ")", shard);
+  const auto edge = [&](uint64_t i) {
+    // floor(i total / shards) without overflow: total = q shards + r, i r < shards^2 < 2^62.
+    const uint64_t q = total / static_cast<uint64_t>(shards),
+                   r = total % static_cast<uint64_t>(shards);
+    return i * q + i * r / static_cast<uint64_t>(shards);
+  };
+  return {edge(static_cast<uint64_t>(shard)), edge(static_cast<uint64_t>(shard) + 1)};
+}
+
+AuditSummary merge_audit_summaries(const std::vector<AuditSummary>& parts) {
+  require(!parts.empty(), "merge_audit_summaries(parts)", "", "at least one part", 0);
+  AuditSummary out = parts.front();
+  const auto differ = [](const char* what) {
+    throw InputError("merge_audit_summaries(parts)", what,
+                     "the same in every part (shards of one audit)", "parts that differ");
+  };
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    const AuditSummary& s = parts[p];
+    if (s.thrusters != out.thrusters) differ("thrusters");
+    if (s.redundancy_level != out.redundancy_level) differ("redundancy_level");
+    if (s.minimal_cut_sets != out.minimal_cut_sets) differ("minimal_cut_sets");
+    if (s.tolerate != out.tolerate) differ("tolerate");
+    if (s.required_thrust_N != out.required_thrust_N) differ("required_thrust_N");
+    if (s.subsets_by_failures.size() != out.subsets_by_failures.size())
+      differ("subsets_by_failures");
+    if (s.covered_states_by_failures.has_value() != out.covered_states_by_failures.has_value()) {
+      differ("covered_states_by_failures");
+    }
+    out.subsets_checked += s.subsets_checked;
+    out.exact_fallbacks += s.exact_fallbacks;
+    out.cancelled = out.cancelled || s.cancelled;
+    for (std::size_t k = 0; k < s.subsets_by_failures.size(); ++k) {
+      out.subsets_by_failures[k] += s.subsets_by_failures[k];
+      out.active_states_by_failures[k] += s.active_states_by_failures[k];
+      out.smallest_volume_by_failures[k] =
+          std::min(out.smallest_volume_by_failures[k], s.smallest_volume_by_failures[k]);
+      if (s.covered_states_by_failures)
+        (*out.covered_states_by_failures)[k] += (*s.covered_states_by_failures)[k];
+    }
+    // Per number of failures, the worst radius; a later part replaces only a strictly smaller one
+    // (the first subset in record order attains it, as in one run).
+    for (const WorstRadius& w : s.worst_inscribed_radius_by_failures) {
+      auto it = std::find_if(out.worst_inscribed_radius_by_failures.begin(),
+                             out.worst_inscribed_radius_by_failures.end(),
+                             [&](const WorstRadius& o) { return o.failures == w.failures; });
+      if (it == out.worst_inscribed_radius_by_failures.end()) {
+        out.worst_inscribed_radius_by_failures.push_back(w);
+      } else if (w.inscribed_radius < it->inscribed_radius) {
+        *it = w;
+      }
+    }
+  }
+  std::sort(out.worst_inscribed_radius_by_failures.begin(),
+            out.worst_inscribed_radius_by_failures.end(),
+            [](const WorstRadius& a, const WorstRadius& b) { return a.failures < b.failures; });
+  return out;
+}
+
 AuditSummary audit(const Layout& layout, const AuditOptions& options) {
+  require(!(options.record_range && !options.stuck_on.empty()), layout.source,
+          "AuditOptions::record_range", "no shard of an audit with jets stuck on", 1);
   if (!options.stuck_on.empty()) {
     require(layout.size() <= kMaxAuditThrusters, layout.source, "thrusters",
             "at most " + std::to_string(kMaxAuditThrusters) + " thrusters for an audit",
@@ -861,8 +935,14 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
 
   const bool full = !options.max_failures || *options.max_failures >= n;
   const int bound = full ? n : *options.max_failures;
-  const uint64_t total =
-      full ? uint64_t{1} << n : static_cast<uint64_t>(audit_work_estimate(n, bound).subsets);
+  const uint64_t subsets = audit_subset_count(n, options.max_failures);
+  // A shard visits [begin, total) of the record order; every chunk starts from scratch, so its
+  // records are those of the whole run.
+  const uint64_t begin = options.record_range ? options.record_range->first : 0;
+  const uint64_t total = options.record_range ? options.record_range->second : subsets;
+  require(begin <= total && total <= subsets, layout.source, "AuditOptions::record_range",
+          "a range of record indices within [0, " + std::to_string(subsets) + "]",
+          static_cast<double>(total));
   // A full enumeration runs in Gray-code order: one thruster toggles from each subset to the next.
   // A bounded one ranks its subsets, so that none is listed in memory beforehand.
   const auto gray = [](uint64_t k) { return k ^ (k >> 1); };
@@ -910,7 +990,7 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
     }
     return batch;
   };
-  std::unique_ptr<Batch> current = launch(0);
+  std::unique_ptr<Batch> current = begin < total ? launch(begin) : nullptr;
   while (current && current->first < total) {
     for (std::thread& w : current->workers) w.join();
     const bool stop = options.cancel && options.cancel->load();
@@ -933,7 +1013,7 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options) {
         options.on_records(p.records);
       }
     }
-    if (options.on_progress) options.on_progress(current->last, total);
+    if (options.on_progress) options.on_progress(current->last - begin, total - begin);
     if (stop) {
       summary.cancelled = current->last < total;
       break;

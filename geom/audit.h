@@ -44,6 +44,12 @@ struct AuditOptions {
   // sets are of that activity over the subsets checked (a level equal to the largest size
   // checked means "at least").
   std::vector<int> stuck_on;
+  // A shard: only the subsets of record index [first, last) in the record order above
+  // (audit_shard_range). The summary's counts, volumes and worst radii are then of those subsets;
+  // its redundancy level, minimal cut sets and required thrust are of the whole layout as always
+  // (the same in every shard), so merge_audit_summaries of the shards in order is the whole audit.
+  // Not with stuck_on.
+  std::optional<std::pair<uint64_t, uint64_t>> record_range;
 };
 inline constexpr uint64_t kMaxStuckAuditSubsets = 50000;
 
@@ -105,6 +111,18 @@ AuditSummary audit(const Layout& layout, const AuditOptions& options);
 // that of the thrusters still commanded).
 SubsetRecord exact_subset_record(const Layout& layout, const AuditOptions& options,
                                  uint64_t failed);
+
+// How many subsets an audit visits, exactly: 2^n, or sum_{k <= K} C(n, k).
+uint64_t audit_subset_count(int thrusters, std::optional<int> max_failures);
+// The record indices of shard `shard` (0-based) of `shards`: consecutive ranges of sizes differing
+// by at most one (every subset costs about the same on the fast path). Throws InputError naming
+// `audit_shard_range(shard)` for shard outside [0, shards) or shards < 1.
+std::pair<uint64_t, uint64_t> audit_shard_range(uint64_t total, int shard, int shards);
+// The summary of consecutive shards (in shard order) as one audit's: counts summed, the least
+// volume, the worst radius the first in record order; the whole-layout fields taken from the first
+// part after checking that every part has the same. Throws InputError
+// (`merge_audit_summaries(parts)`) for parts that disagree on them (not of one audit).
+AuditSummary merge_audit_summaries(const std::vector<AuditSummary>& parts);
 
 // The subsets `audit` visits, in its record order.
 std::vector<uint64_t> audit_subsets(int thrusters, std::optional<int> max_failures);

@@ -33,6 +33,7 @@ thrustspace_cli_tests(cli_tests
   determinism_test.cpp
   info_test.cpp
   convert_test.cpp
+  shard_test.cpp
   reliability_test.cpp
   render_test.cpp
   robustness_test.cpp
