@@ -40,6 +40,28 @@ add_executable(thrustspace
   "${THRUSTSPACE_VERSION_CPP}"
 )
 add_dependencies(thrustspace thrustspace_version)
+
+# `audit --mpi`: OpenMPI in a plugin loaded on first use (cli/internal/mpi_runner.h), so that no
+# other command loads it. On by default when Debian's libopenmpi-dev is found; never in the
+# sanitizer build (OpenMPI's own allocations would be reported as leaks).
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND AND NOT THRUSTSPACE_SANITIZE)
+  set(mpi_default ON)
+else()
+  set(mpi_default OFF)
+endif()
+option(THRUSTSPACE_MPI "Build the MPI backend of audit --mpi (needs libopenmpi-dev)" ${mpi_default})
+if(THRUSTSPACE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(thrustspace_mpi MODULE mpi_plugin.cpp)
+  thrustspace_module(thrustspace_mpi)
+  set_target_properties(thrustspace_mpi PROPERTIES PREFIX "lib")
+  target_link_libraries(thrustspace_mpi PRIVATE MPI::MPI_CXX)
+  install(TARGETS thrustspace_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  add_dependencies(thrustspace thrustspace_mpi)
+endif()
+set(THRUSTSPACE_HAS_MPI ${THRUSTSPACE_MPI} CACHE INTERNAL "audit --mpi built")
+set(THRUSTSPACE_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "mpirun for the tests")
 # Every command file includes CLI11, nlohmann-json and Eigen: compiled in batches (a unity build),
 # their templates are instantiated once per batch instead of once per file. The files whose
 # file-local helpers share a name with another's are compiled alone.

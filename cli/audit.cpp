@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -15,6 +17,7 @@
 #include "cli/atomic_file.h"
 #include "cli/audit_events.h"
 #include "cli/audit_pure.h"
+#include "cli/internal/mpi_runner.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_guard.h"
@@ -26,6 +29,8 @@
 #include "geom/input_error.h"
 #include "geom/json_reader.h"
 #include "geom/layout_json.h"
+#include "geom/plugin.h"
+#include "geom/redundancy.h"
 
 namespace thrustspace::cli {
 namespace {
@@ -56,6 +61,7 @@ struct AuditCommandOptions {
   bool uncertain = false;
   std::string shard;      // "I/N": only shard I (0-based) of N, into shard_out
   std::string shard_out;  // the shard file (thrustspace-shard/1)
+  bool mpi = false;       // spread the subsets over the MPI ranks (mpirun -np P)
 };
 
 // Files named on the command line, with each directory replaced by its layout files, sorted.
@@ -612,19 +618,23 @@ int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::Aud
                         {"shard", shard},
                         {"shards", shards},
                         {"range", {range.first, range.second}},
-                        {"total", total}}
+                        {"total", total},
+                        {"records", !o.jsonl.empty() || !o.csv.empty()}}
                        .dump()
                 << "\n";
   Fnv1a checksum;
   uint64_t written = 0;
-  options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
-    for (const geom::SubsetRecord& r : records) {
-      const std::string line = RecordLine(r).dump() + "\n";
-      checksum.Add(line);
-      file.stream() << line;
-      ++written;
-    }
-  };
+  // The records travel in the shard only when the command writes per-subset files.
+  if (!o.jsonl.empty() || !o.csv.empty()) {
+    options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
+      for (const geom::SubsetRecord& r : records) {
+        const std::string line = RecordLine(r).dump() + "\n";
+        checksum.Add(line);
+        file.stream() << line;
+        ++written;
+      }
+    };
+  }
   Progress progress("audit shard", "subsets");
   options.on_progress = [&](uint64_t done, uint64_t all) { progress.Update(done, all); };
   const geom::AuditSummary summary = geom::audit(layout, options);
@@ -660,48 +670,69 @@ struct ShardFile {
   std::string path;
   json header;
   json footer;
-  std::vector<std::string> record_lines;
+  uint64_t records = 0;  // record lines between header and footer
 };
 
+// Checks a shard file in one streaming pass (shard files of big audits are large): its header,
+// its summary line last, and its records counted and fingerprinted against that line.
 ShardFile ReadShard(const std::string& path) {
   ShardFile shard;
   shard.path = path;
-  std::istringstream in(geom::read_text_file(path));
-  std::string line;
-  std::vector<std::string> lines;
-  while (std::getline(in, line)) lines.push_back(line);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw geom::InputError(path, "", "a readable shard file", "no such file");
   const auto parse = [&](const std::string& text, const std::string& what) {
     try {
       return json::parse(text);
     } catch (const json::parse_error&) {
       throw geom::InputError(path, what, "a JSON line of a thrustspace-shard/1 file",
-                             "\"" + text.substr(0, 60) + "\"");
+                             "\"" + text.substr(0, 60) + "\" (a damaged shard: rerun it)");
     }
   };
-  if (lines.empty())
+  std::string line;
+  if (!std::getline(in, line))
     throw geom::InputError(path, "", "a thrustspace-shard/1 file", "an empty file");
-  shard.header = parse(lines.front(), "line 1");
+  shard.header = parse(line, "line 1");
   if (!shard.header.is_object() || shard.header.value("format", "") != kShardFormat) {
     throw geom::InputError(path, "line 1", std::string("a ") + kShardFormat + " header",
-                           lines.front().substr(0, 60));
+                           line.substr(0, 60));
   }
-  const json last =
-      lines.size() > 1 ? parse(lines.back(), "line " + std::to_string(lines.size())) : json();
+  // Every line after the header but the last is a record; the last is the summary.
+  Fnv1a checksum;
+  std::string previous;
+  bool have_previous = false;
+  while (std::getline(in, line)) {
+    if (have_previous) {
+      checksum.Add(previous + "\n");
+      ++shard.records;
+    }
+    previous = std::move(line);
+    have_previous = true;
+  }
+  const json last = have_previous ? json::parse(previous, nullptr, false) : json();
   if (!last.is_object() || !last.contains("summary")) {
     throw geom::InputError(path, "", "a complete shard (ending in its summary line)",
                            "a file that stops early: rerun this shard");
   }
   shard.footer = last;
-  shard.record_lines.assign(lines.begin() + 1, lines.end() - 1);
-  Fnv1a checksum;
-  for (const std::string& l : shard.record_lines) checksum.Add(l + "\n");
   const auto range = shard.header.at("range");
-  if (shard.record_lines.size() != range.at(1).get<uint64_t>() - range.at(0).get<uint64_t>() ||
-      checksum.Hex() != shard.footer.value("records_fnv1a64", "")) {
+  const uint64_t expected = shard.header.value("records", true)
+                                ? range.at(1).get<uint64_t>() - range.at(0).get<uint64_t>()
+                                : 0;
+  if (shard.records != expected || checksum.Hex() != shard.footer.value("records_fnv1a64", "")) {
     throw geom::InputError(path, "records", "the records its summary line counts and fingerprints",
                            "a damaged shard: rerun it");
   }
   return shard;
+}
+
+// The record lines of a checked shard, streamed.
+void ForEachRecord(const ShardFile& shard,
+                   const std::function<void(const geom::SubsetRecord&)>& take) {
+  std::ifstream in(shard.path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);  // the header
+  for (uint64_t k = 0; k < shard.records && std::getline(in, line); ++k)
+    take(RecordFromLine(json::parse(line)));
 }
 
 int RunMerge(const std::vector<std::string>& paths) {
@@ -767,8 +798,7 @@ int RunMerge(const std::vector<std::string>& paths) {
   AuditOutputs outputs(o);
   if (outputs.WantsRecords()) {
     for (const ShardFile* f : by_index) {
-      for (const std::string& line : f->record_lines)
-        outputs.Record(layout, RecordFromLine(json::parse(line)));
+      ForEachRecord(*f, [&](const geom::SubsetRecord& r) { outputs.Record(layout, r); });
     }
   }
   bool met = true;
@@ -776,9 +806,96 @@ int RunMerge(const std::vector<std::string>& paths) {
   return o.strict && !met ? 1 : 0;
 }
 
+// audit --mpi under mpirun: the subsets in consecutive pieces handed out by rank 0 as ranks
+// finish (dynamic balancing), each piece a record range whose partial summary and records travel
+// to rank 0, which writes them in order through the same outputs as one process: the result is
+// the single-process run's byte for byte. Only rank 0 writes files or stdout.
+int RunMpi(const AuditCommandOptions& o, const geom::Layout& layout, geom::AuditOptions options,
+           const std::string& sphere_source) {
+  if (o.verify || !o.shard.empty()) {
+    throw geom::InputError("--mpi", "", "no --verify or --shard beside --mpi",
+                           o.verify ? "--verify" : "--shard");
+  }
+  static const auto entry = [] {
+    std::string error;
+    void* address =
+        geom::plugin_entry(internal::kMpiPluginFile, internal::kMpiPluginEntry,
+                           reinterpret_cast<const void*>(&geom::audit_shard_range), error);
+    return std::make_pair(reinterpret_cast<internal::MpiRunnerEntry>(address), error);
+  }();
+  if (entry.first == nullptr) {
+    throw std::runtime_error(
+        "audit --mpi: this build has no MPI backend (install libopenmpi-dev and rebuild): " +
+        entry.second);
+  }
+  internal::MpiRunner& mpi = *entry.first();
+  const bool lead = mpi.Rank() == 0;
+  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
+  // Pieces: enough for balancing (16 per rank); with per-subset files asked, at most 2^20
+  // subsets each, so that a piece's records stay far below MPI's 2 GiB message. Never empty.
+  const bool files = !o.jsonl.empty() || !o.csv.empty();
+  const uint64_t wanted =
+      std::max<uint64_t>(16 * static_cast<uint64_t>(mpi.Size()), files ? (total >> 20) + 1 : 1);
+  const uint64_t pieces = std::max<uint64_t>(1, std::min(total, wanted));
+  std::unique_ptr<AuditOutputs> outputs;
+  if (lead) outputs = std::make_unique<AuditOutputs>(o);
+  const bool records = files;
+  std::vector<geom::AuditSummary> parts;
+  const auto start = std::chrono::steady_clock::now();
+  const auto compute = [&](uint64_t piece) -> std::string {
+    try {
+      geom::AuditOptions part = options;
+      part.record_range =
+          geom::audit_shard_range(total, static_cast<int>(piece), static_cast<int>(pieces));
+      std::string lines;
+      if (records) {
+        part.on_records = [&](const std::vector<geom::SubsetRecord>& batch) {
+          for (const geom::SubsetRecord& r : batch) lines += RecordLine(r).dump() + "\n";
+        };
+      }
+      geom::AuditSummary summary = geom::audit(layout, part);
+      if (summary.cancelled) mpi.Abort(130);
+      // The minimal cut sets are the whole layout's, the same in every piece: rank 0 has them
+      // (whole_layout below); leaving them out keeps a piece's message small (eager, unblocking).
+      summary.minimal_cut_sets.clear();
+      return PartialJson(summary).dump() + "\n" + lines;
+    } catch (const std::exception& error) {
+      std::cerr << "error: audit --mpi, rank " << mpi.Rank() << ": " << error.what() << "\n";
+      mpi.Abort(4);
+    }
+    return {};  // not reached: Abort ends every rank
+  };
+  uint64_t received = 0;
+  const std::vector<std::vector<int>> whole_layout =
+      lead ? geom::redundancy(layout, options.space).minimal_cut_sets
+           : std::vector<std::vector<int>>{};
+  const auto consume = [&](uint64_t, std::string&& bytes) {
+    received += bytes.size();
+    std::istringstream in(bytes);
+    std::string line;
+    std::getline(in, line);
+    parts.push_back(PartialFromJson(json::parse(line)));
+    parts.back().minimal_cut_sets = whole_layout;
+    while (std::getline(in, line)) outputs->Record(layout, RecordFromLine(json::parse(line)));
+  };
+  mpi.Run(pieces, compute, consume);
+  if (!lead) return 0;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
+  bool met = true;
+  outputs->Finish(o, layout, options, summary, sphere_source, seconds, nullptr, false, met);
+  if (std::getenv("THRUSTSPACE_MPI_STATS")) {
+    std::cerr << "audit --mpi: " << mpi.Size() << " ranks, " << pieces << " pieces, " << received
+              << " bytes of results at rank 0, " << seconds << " s\n";
+  }
+  return o.strict && !met ? 1 : 0;
+}
+
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
-  if (!o.shard.empty() && (batch || o.uncertain || o.pure || layout.has_failure_events())) {
+  if ((!o.shard.empty() || o.mpi) &&
+      (batch || o.uncertain || o.pure || layout.has_failure_events())) {
     throw geom::InputError("--shard", "",
                            "a thruster-subset audit of one layout (not a batch, --pure, "
                            "--uncertain or failure events, yet)",
@@ -834,6 +951,7 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   const std::string& sphere_source = sphere.source;
 
   if (!o.shard.empty()) return RunShard(o, layout, options, sphere_source);
+  if (o.mpi) return RunMpi(o, layout, options, sphere_source);
   AuditOutputs outputs(o);
   std::vector<geom::SubsetRecord> kept;
   if (outputs.WantsRecords() || o.verify) {
@@ -945,6 +1063,10 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
       "--shard-out; `thrustspace merge` combines the N shard files into this command's "
       "output, byte for byte");
   command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
+  command->add_flag(
+      "--mpi", o->mpi,
+      "under mpirun: spread the subsets over the ranks (rank 0 hands out pieces as ranks "
+      "finish and writes the single-process output, byte for byte)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
   AddStrictFlag(command, o->strict,
                 "the mission's redundancy level, sphere or fault tolerance is not met");

@@ -99,6 +99,23 @@ void add_spacecraft(json& document, const Layout& layout) {
   document["spacecraft"] = spacecraft;
 }
 
+void require_one_sided_geometric(const Layout& layout, const std::string& format,
+                                 const std::string& why_pose, const std::string& why_min) {
+  for (int i = 0; i < layout.size(); ++i) {
+    const Thruster& t = layout.thrusters[static_cast<std::size_t>(i)];
+    if (!t.is_geometric()) {
+      throw InputError("export_layout(" + format + ")", "thrusters[" + std::to_string(i) + "]",
+                       "a thruster with position_m and direction (" + why_pose + ")",
+                       "torque_arm_m (matrix form)");
+    }
+    if (t.min_thrust_N != 0.0) {
+      throw InputError("export_layout(" + format + ")",
+                       "thrusters[" + std::to_string(i) + "].min_thrust_N", "0 (" + why_min + ")",
+                       exact(t.min_thrust_N));
+    }
+  }
+}
+
 std::vector<std::string> not_carried(const Layout& layout, const std::string& format,
                                      bool carries_isp, bool carries_rates, bool carries_mission) {
   std::vector<std::string> out;
@@ -628,19 +645,8 @@ std::string basilisk_label(const Thruster& t, int k) {
 }
 
 void require_geometric(const Layout& layout, const std::string& format) {
-  for (int i = 0; i < layout.size(); ++i) {
-    const Thruster& t = layout.thrusters[static_cast<std::size_t>(i)];
-    if (!t.is_geometric()) {
-      throw InputError("export_layout(" + format + ")", "thrusters[" + std::to_string(i) + "]",
-                       "a thruster with position_m and direction (geometric form)",
-                       "torque_arm_m (matrix form)");
-    }
-    if (t.min_thrust_N != 0.0) {
-      throw InputError(
-          "export_layout(" + format + ")", "thrusters[" + std::to_string(i) + "].min_thrust_N",
-          "0 (the format's thrusters fire from 0 to their max)", exact(t.min_thrust_N));
-    }
-  }
+  internal::require_one_sided_geometric(layout, format, "geometric form",
+                                        "the format's thrusters fire from 0 to their max");
 }
 
 std::string export_basilisk_json(const Layout& layout) {

@@ -482,19 +482,8 @@ Layout import_urdf(const std::string& text, const std::string& source) {
 namespace {
 
 void require_plugin_thrusters(const Layout& layout, const std::string& format) {
-  for (int i = 0; i < layout.size(); ++i) {
-    const Thruster& t = layout.thrusters[static_cast<std::size_t>(i)];
-    if (!t.is_geometric()) {
-      throw InputError("export_layout(" + format + ")", "thrusters[" + std::to_string(i) + "]",
-                       "a thruster with position_m and direction (a link has a pose)",
-                       "torque_arm_m (matrix form)");
-    }
-    if (t.min_thrust_N != 0.0) {
-      throw InputError("export_layout(" + format + ")",
-                       "thrusters[" + std::to_string(i) + "].min_thrust_N",
-                       "0 (the plugin fires from 0 to maxThrust)", exact(t.min_thrust_N));
-    }
-  }
+  require_one_sided_geometric(layout, format, "a link has a pose",
+                              "the plugin fires from 0 to maxThrust");
 }
 
 std::string triple(const Eigen::Vector3d& v) {

@@ -58,7 +58,7 @@ endif()
 # Whatever may read a scene, draw in 3-D or optimise builds the plugins with it (a plugin links the
 # library that loads it, so that library itself cannot depend on it).
 function(thrustspace_needs_plugins target)
-  foreach(plugin IN ITEMS thrustspace_osmesa thrustspace_nsga2 thrustspace_assimp)
+  foreach(plugin IN ITEMS thrustspace_osmesa thrustspace_nsga2 thrustspace_assimp thrustspace_mpi)
     if(TARGET ${plugin})
       add_dependencies(${target} ${plugin})
     endif()

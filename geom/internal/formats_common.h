@@ -31,6 +31,10 @@ Eigen::Matrix3d rotation_rpy(double roll, double pitch, double yaw);
 // (roll, pitch, yaw) of a rotation taking +z to `axis` (roll 0).
 Eigen::Vector3d rpy_of_axis(const Eigen::Vector3d& axis);
 void add_spacecraft(nlohmann::json& document, const Layout& layout);
+// Throws InputError("export_layout(FORMAT)", ...) for a thruster that is not geometric or not
+// one-sided, saying why the format needs it.
+void require_one_sided_geometric(const Layout& layout, const std::string& format,
+                                 const std::string& why_pose, const std::string& why_min);
 // What a format cannot carry of the layout, one sentence each.
 std::vector<std::string> not_carried(const Layout& layout, const std::string& format,
                                      bool carries_isp, bool carries_rates, bool carries_mission);

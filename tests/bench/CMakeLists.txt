@@ -32,6 +32,12 @@ thrustspace_module(six_dof_bench)
 target_link_libraries(six_dof_bench PRIVATE thrustspace::sim thrustspace_test_support
   benchmark::benchmark)
 
+# The audit --mpi speed-up script, once on a small layout (no timing asserted; BENCHMARKS.md).
+if(THRUSTSPACE_HAS_MPI)
+  add_test(NAME bench.mpi_audit_smoke
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi_audit_bench.sh" "$<TARGET_FILE:thrustspace>" 12)
+endif()
+
 # The start-up benchmark script, once as a smoke so that it cannot rot (no timing asserted).
 add_test(NAME bench.startup_smoke
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/startup_bench.sh" "$<TARGET_FILE:thrustspace>" 1)

@@ -14,6 +14,9 @@ function(thrustspace_cli_tests target)
     THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache"
     THRUSTSPACE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
   add_dependencies(${target} thrustspace)
+  if(THRUSTSPACE_HAS_MPI AND THRUSTSPACE_MPIEXEC)
+    target_compile_definitions(${target} PRIVATE THRUSTSPACE_MPIEXEC="${THRUSTSPACE_MPIEXEC}")
+  endif()
   if(THRUSTSPACE_HAS_OSMESA)
     target_compile_definitions(${target} PRIVATE THRUSTSPACE_HAS_OSMESA)
   endif()
@@ -34,6 +37,7 @@ thrustspace_cli_tests(cli_tests
   info_test.cpp
   convert_test.cpp
   shard_test.cpp
+  mpi_test.cpp
   reliability_test.cpp
   render_test.cpp
   robustness_test.cpp

@@ -1,0 +1,162 @@
+// libthrustspace_mpi.so: the MpiRunner of cli/internal/mpi_runner.h over OpenMPI (the only file
+// that includes mpi.h).
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "cli/internal/mpi_runner.h"
+
+namespace thrustspace::cli::internal {
+namespace {
+
+constexpr int kWorkTag = 1;    // rank 0 -> worker: an item index, or kStop
+constexpr int kResultTag = 2;  // worker -> rank 0: [item index, then the bytes]
+constexpr uint64_t kStop = ~uint64_t{0};
+
+class OpenMpiRunner final : public MpiRunner {
+ public:
+  OpenMpiRunner() {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      // Results up to 32 kB go eagerly over shared memory (OpenMPI's default is 4 kB, above which
+      // a send waits for rank 0 to post its receive): unless the user set it.
+      setenv("OMPI_MCA_btl_vader_eager_limit", "32768", 0);
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      std::atexit([] {
+        int finalised = 0;
+        MPI_Finalized(&finalised);
+        if (!finalised) MPI_Finalize();
+      });
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  int Rank() const override { return rank_; }
+  int Size() const override { return size_; }
+  uint64_t BytesSent() const override { return bytes_; }
+  [[noreturn]] void Abort(int code) override {
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::abort();
+  }
+
+  void Run(uint64_t count, const std::function<std::string(uint64_t)>& compute,
+           const std::function<void(uint64_t, std::string&&)>& consume) override {
+    if (rank_ != 0) {
+      Work(compute);
+    } else {
+      Lead(count, compute, consume);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+
+ private:
+  void Work(const std::function<std::string(uint64_t)>& compute) {
+    // Results leave by non-blocking sends: above MPI's eager limit a send waits for rank 0 to
+    // post its receive, which it does between its own items; the worker computes on meanwhile.
+    std::deque<std::pair<MPI_Request, std::string>> sending;
+    const auto reap = [&] {
+      while (!sending.empty()) {
+        int done = 0;
+        MPI_Test(&sending.front().first, &done, MPI_STATUS_IGNORE);
+        if (!done) return;
+        sending.pop_front();
+      }
+    };
+    for (;;) {
+      uint64_t item = 0;
+      MPI_Recv(&item, 1, MPI_UINT64_T, 0, kWorkTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (item == kStop) break;
+      std::string bytes(sizeof item, '\0');
+      std::memcpy(bytes.data(), &item, sizeof item);
+      bytes += compute(item);
+      if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) {
+        throw std::runtime_error("audit --mpi: one work item's result exceeds 2 GiB");
+      }
+      bytes_ += bytes.size();
+      sending.emplace_back(MPI_REQUEST_NULL, std::move(bytes));
+      std::string& buffer = sending.back().second;
+      MPI_Isend(buffer.data(), static_cast<int>(buffer.size()), MPI_BYTE, 0, kResultTag,
+                MPI_COMM_WORLD, &sending.back().first);
+      reap();
+    }
+    for (auto& [request, buffer] : sending) MPI_Wait(&request, MPI_STATUS_IGNORE);
+  }
+
+  void Lead(uint64_t count, const std::function<std::string(uint64_t)>& compute,
+            const std::function<void(uint64_t, std::string&&)>& consume) {
+    uint64_t next = 0, consumed = 0;
+    int busy = 0;
+    std::map<uint64_t, std::string> waiting;  // results that arrived before an earlier item
+    std::vector<bool> stopped(static_cast<std::size_t>(size_), false);
+    const auto hand_out = [&](int worker) {
+      if (stopped[static_cast<std::size_t>(worker)]) return;  // it was told to stop: once only
+      const uint64_t item = next < count ? next++ : kStop;
+      MPI_Send(&item, 1, MPI_UINT64_T, worker, kWorkTag, MPI_COMM_WORLD);
+      if (item != kStop) ++busy;
+      if (item == kStop) stopped[static_cast<std::size_t>(worker)] = true;
+    };
+    const auto drain = [&] {
+      for (auto it = waiting.find(consumed); it != waiting.end(); it = waiting.find(consumed)) {
+        consume(consumed, std::move(it->second));
+        waiting.erase(it);
+        ++consumed;
+      }
+    };
+    const auto receive = [&](const MPI_Status& status) {
+      int size = 0;
+      MPI_Get_count(&status, MPI_BYTE, &size);
+      std::string bytes(static_cast<std::size_t>(size), '\0');
+      MPI_Recv(bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      uint64_t item = 0;
+      std::memcpy(&item, bytes.data(), sizeof item);
+      waiting.emplace(item, bytes.substr(sizeof item));
+      --busy;
+      hand_out(status.MPI_SOURCE);
+    };
+    // Two items in flight per worker: while rank 0 computes an item of its own, a worker that
+    // finishes starts on the one queued (the reply comes at rank 0's next poll).
+    for (int round = 0; round < 2; ++round) {
+      for (int worker = 1; worker < size_; ++worker) hand_out(worker);
+    }
+    while (consumed < count) {
+      // Results first (a waiting worker is idle); otherwise rank 0 takes an item itself.
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &flag, &status);
+      if (flag) {
+        receive(status);
+      } else if (next < count) {
+        const uint64_t item = next++;
+        waiting.emplace(item, compute(item));
+      } else if (busy > 0) {
+        MPI_Probe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &status);
+        receive(status);
+      }
+      drain();
+    }
+    // Every worker was sent kStop when it asked for work after the last item (hand_out).
+  }
+
+  int rank_ = 0;
+  int size_ = 1;
+  uint64_t bytes_ = 0;
+};
+
+}  // namespace
+}  // namespace thrustspace::cli::internal
+
+extern "C" thrustspace::cli::internal::MpiRunner* thrustspace_mpi_runner() {
+  static thrustspace::cli::internal::OpenMpiRunner runner;
+  return &runner;
+}

@@ -1,0 +1,85 @@
+// audit --mpi under mpirun (-np 2 and 3 on localhost, --oversubscribe): the outputs equal the
+// single-process run's byte for byte, full and k-bounded; skipped where the build has no MPI.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "tests/cli/cli_run.h"
+#include "tests/test_support.h"
+
+namespace thrustspace::testing {
+namespace {
+
+#ifdef THRUSTSPACE_MPIEXEC
+CliResult RunMpi(const TempDir& dir, int ranks, const std::string& arguments) {
+  // As root (CI containers) OpenMPI needs both variables; --oversubscribe: more ranks than cores.
+  const std::string command = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
+                              std::string(THRUSTSPACE_MPIEXEC) + "' --oversubscribe -np " +
+                              std::to_string(ranks) + " '" + THRUSTSPACE_CLI + "' " + arguments +
+                              " 2> '" + dir.File("mpi-stderr.txt") + "'";
+  CliResult result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.err = ReadBytes(dir.File("mpi-stderr.txt"));
+  return result;
+}
+#endif
+
+void ExpectMpiEqualsOneProcess(const std::string& layout, const std::string& extra) {
+#ifndef THRUSTSPACE_MPIEXEC
+  (void)layout;
+  (void)extra;
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  const std::string args = "audit '" + LayoutPath(layout) + "' --jsonl '" + dir.File("r.jsonl") +
+                           "' --csv '" + dir.File("r.csv") + "' --json --threads 1 " + extra;
+  const CliResult one = RunIn(dir, args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::string jsonl = ReadBytes(dir.File("r.jsonl")), csv = ReadBytes(dir.File("r.csv"));
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    std::filesystem::remove(dir.File("r.jsonl"));
+    std::filesystem::remove(dir.File("r.csv"));
+    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, one.out);  // rank 0 alone prints
+    EXPECT_EQ(ReadBytes(dir.File("r.jsonl")), jsonl);
+    EXPECT_EQ(ReadBytes(dir.File("r.csv")), csv);
+  }
+#endif
+}
+
+TEST(MpiAudit, FullAuditEqualsOneProcess) {
+  ExpectMpiEqualsOneProcess("ghobadi2020-config3.json", "");
+}
+
+TEST(MpiAudit, BoundedAuditEqualsOneProcess) {
+  ExpectMpiEqualsOneProcess("ghobadi2020-config1.json", "--max-failures 3");
+}
+
+TEST(MpiAudit, LargeFullAuditSummaryEqualsOneProcess) {
+#ifndef THRUSTSPACE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  const std::string args =
+      "audit '" + LayoutPath("ghobadi2020-config1.json") + "' --json --threads 1";
+  const CliResult one = RunIn(dir, args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const CliResult mpi = RunMpi(dir, 3, args + " --mpi");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+  EXPECT_EQ(mpi.out, one.out);
+#endif
+}
+
+}  // namespace
+}  // namespace thrustspace::testing
