@@ -275,7 +275,7 @@ Layout import_px4(const std::string& text, const std::string& source) {
     const Rotor& r = rotors[static_cast<std::size_t>(i)];
     json t = {{"id", "rotor" + std::to_string(i)},
               {"max_thrust_N", r.ct},
-              {"min_thrust_N", (reversible >> i) & 1 ? -r.ct : 0.0}};
+              {"min_thrust_N", i < 31 && ((reversible >> i) & 1) ? -r.ct : 0.0}};
     if (any_km) {
       // The rotor's reaction torque -KM CT a_hat (PX4's effectiveness) joins its moment arm:
       // matrix form, torque per newton (p x a_hat) - KM a_hat, force along a_hat.
