@@ -981,17 +981,20 @@ LayoutFormat parse_layout_format(const std::string& name, const std::string& sou
   throw InputError(source, "", "one of " + format_names(), "\"" + name + "\"");
 }
 
+bool is_basilisk_dump(const std::string& text) {
+  // A thrustspace layout always has its "format" key: the parse happens only for a likely dump.
+  if (text.find("\"rThrust_B\"") == std::string::npos) return false;
+  const json document = json::parse(text, nullptr, false);
+  return document.is_object() && !document.contains("format") && document.contains("thrusters") &&
+         document["thrusters"].is_array() && !document["thrusters"].empty() &&
+         document["thrusters"][0].is_object() && document["thrusters"][0].contains("rThrust_B");
+}
+
 LayoutFormat format_of_path(const std::string& path, bool for_export) {
   const std::string extension = lowercase_extension(path);
   if (extension == ".json") {
-    if (!for_export && fs::exists(path)) {
-      const std::string text = read_text_file(path);
-      const json document = json::parse(text, nullptr, false);
-      if (document.is_object() && !document.contains("format") && document.contains("thrusters") &&
-          document["thrusters"].is_array() && !document["thrusters"].empty() &&
-          document["thrusters"][0].is_object() && document["thrusters"][0].contains("rThrust_B")) {
-        return LayoutFormat::kBasiliskJson;
-      }
+    if (!for_export && fs::exists(path) && is_basilisk_dump(read_text_file(path))) {
+      return LayoutFormat::kBasiliskJson;
     }
     return LayoutFormat::kThrustspace;
   }

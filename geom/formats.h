@@ -37,6 +37,9 @@ LayoutFormat parse_layout_format(const std::string& name, const std::string& sou
 // it has no "format" key and its thrusters carry rThrust_B. InputError naming the file when no
 // format has that extension (or, for `for_export`, when the one that has it cannot be written).
 LayoutFormat format_of_path(const std::string& path, bool for_export);
+// True when a .json text is a Basilisk THRArrayConfigMsgPayload dump (no "format" key, thrusters
+// with rThrust_B); parsed only when it names rThrust_B at all.
+bool is_basilisk_dump(const std::string& text);
 
 // Reads a layout in one of the importable formats. Throws InputError naming the file, the element
 // or line and what was expected; nothing is guessed silently (values a format leaves to the tool's

@@ -632,10 +632,10 @@ Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_
 Layout load_layout(const std::string& path, const SceneOptions& scene_options) {
   const std::string extension = lowercase_extension(path);
   if (extension == ".json") {
-    if (format_of_path(path, false) == LayoutFormat::kBasiliskJson) {
-      return import_layout(path, LayoutFormat::kBasiliskJson);
-    }
-    return layout_from_json_file(path, scene_options);
+    // Read once: the text is told apart and loaded from the same bytes.
+    const std::string text = read_text_file(path);
+    if (is_basilisk_dump(text)) return import_layout_text(text, path, LayoutFormat::kBasiliskJson);
+    return layout_from_json_text(text, path, fs::path(path).parent_path().string(), scene_options);
   }
   // Other tools' formats (geom/formats.h) by their extensions; anything else is a scene.
   for (const LayoutFormatInfo& format : layout_formats()) {
