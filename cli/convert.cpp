@@ -7,6 +7,7 @@
 
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
+#include "cli/layout_options.h"
 #include "cli/shared_options.h"
 #include "geom/effectiveness.h"
 #include "geom/formats.h"
@@ -23,6 +24,7 @@ struct ConvertOptions {
   std::string output;
   std::string from;
   std::string to;
+  geom::SceneOptions scene;
   bool json = false;
 };
 
@@ -51,13 +53,27 @@ json MatrixCheck(const geom::Layout& a, const geom::Layout& b) {
   return out;
 }
 
+// Whether `path` names one of the formats by its extension (anything else is read as a scene).
+bool HasFormatExtension(const std::string& path) {
+  try {
+    geom::format_of_path(path, false);
+    return true;
+  } catch (const geom::InputError&) {
+    return false;
+  }
+}
+
 void RunConvert(const ConvertOptions& o) {
-  const geom::LayoutFormat from = o.from.empty() ? geom::format_of_path(o.input, false)
-                                                 : geom::parse_layout_format(o.from, "--from");
+  // Without --from, a scene (glTF, FBX, ...) is read like every command reads it.
+  const bool scene = o.from.empty() && !HasFormatExtension(o.input);
+  const geom::LayoutFormat from = !o.from.empty() ? geom::parse_layout_format(o.from, "--from")
+                                  : scene         ? geom::LayoutFormat::kThrustspace
+                                                  : geom::format_of_path(o.input, false);
+  const std::string from_name = scene ? "scene" : geom::format_info(from).name;
   const geom::LayoutFormat to =
       o.to.empty() ? geom::format_of_path(o.output, true) : geom::parse_layout_format(o.to, "--to");
   const geom::Layout layout =
-      o.from.empty() ? geom::load_layout(o.input) : geom::import_layout(o.input, from);
+      o.from.empty() ? geom::load_layout(o.input, o.scene) : geom::import_layout(o.input, from);
   std::vector<std::string> dropped;
   const std::string text = geom::export_layout(layout, to, &dropped);
   // Read back what was written: the same thrusters, the same matrices (to rounding).
@@ -72,19 +88,15 @@ void RunConvert(const ConvertOptions& o) {
   file.stream() << text;
   file.Commit();
   if (o.json) {
-    std::cout << json{{"input", o.input},
-                      {"output", o.output},
-                      {"from", geom::format_info(from).name},
-                      {"to", geom::format_info(to).name},
-                      {"thrusters", layout.size()},
-                      {"warnings", layout.warnings},
-                      {"not_carried", dropped},
-                      {"read_back_max_difference", check}}
+    std::cout << json{{"input", o.input},           {"output", o.output},
+                      {"from", from_name},          {"to", geom::format_info(to).name},
+                      {"thrusters", layout.size()}, {"warnings", layout.warnings},
+                      {"not_carried", dropped},     {"read_back_max_difference", check}}
                      .dump(2)
               << "\n";
     return;
   }
-  std::printf("%s (%s, %d thrusters) -> %s (%s)\n", o.input.c_str(), geom::format_info(from).name,
+  std::printf("%s (%s, %d thrusters) -> %s (%s)\n", o.input.c_str(), from_name.c_str(),
               layout.size(), o.output.c_str(), geom::format_info(to).name);
   for (const std::string& w : layout.warnings) std::printf("  note: %s\n", w.c_str());
   for (const std::string& d : dropped) std::printf("  not carried: %s\n", d.c_str());
@@ -115,6 +127,7 @@ void AddConvertCommand(CLI::App& app) {
   command->add_option("OUT", o->output, "file to write (atomically)")->required();
   command->add_option("--from", o->from, "input format: " + formats + " (default: by extension)");
   command->add_option("--to", o->to, "output format, as --from (default: by extension)");
+  AddSceneOptions(*command, o->scene);
   AddJsonFlag(command, o->json);
   command->callback([o] { RunConvert(*o); });
 }

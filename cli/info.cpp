@@ -77,6 +77,7 @@ json InfoJson(const geom::Layout& layout, const std::vector<SpaceSummary>& space
                       {"max_thrust_N", t.max_thrust_N},
                       {"isp_s", Optional(t.isp_s)},
                       {"failure_rate_per_s", Optional(t.failure_rate_per_s)},
+                      {"min_on_time_s", Optional(t.min_on_time_s)},
                       {"failure_modes", FailureModesJson(t)},
                       {"degraded_fraction", Optional(t.degraded_fraction)},
                       {"direction_error_deg", t.errors.direction_error_deg},

@@ -117,13 +117,15 @@ void require_one_sided_geometric(const Layout& layout, const std::string& format
 }
 
 std::vector<std::string> not_carried(const Layout& layout, const std::string& format,
-                                     bool carries_isp, bool carries_rates, bool carries_mission) {
+                                     bool carries_isp, bool carries_rates, bool carries_mission,
+                                     bool carries_on_time) {
   std::vector<std::string> out;
   const auto say = [&](const std::string& what) {
     out.push_back(format + ": no place for " + what);
   };
-  bool isp = false, rate = false, modes = false, errors = false;
+  bool isp = false, rate = false, modes = false, errors = false, on_time = false;
   for (const Thruster& t : layout.thrusters) {
+    on_time = on_time || t.min_on_time_s.has_value();
     isp = isp || t.isp_s.has_value();
     rate = rate || t.failure_rate_per_s.has_value();
     modes = modes || !t.failure_modes.empty() || t.degraded_fraction.has_value();
@@ -131,6 +133,7 @@ std::vector<std::string> not_carried(const Layout& layout, const std::string& fo
   }
   if (isp && !carries_isp) say("the specific impulses (isp_s)");
   if (rate && !carries_rates) say("the failure rates (failure_rate_per_s)");
+  if (on_time && !carries_on_time) say("the minimum on-times (min_on_time_s)");
   if (modes) say("the failure modes (failure_modes, degraded_fraction)");
   if (!layout.failure_groups.empty()) say("the failure groups");
   if (!layout.modes.empty()) say("the inhibit modes");
@@ -617,16 +620,15 @@ Layout import_basilisk_json(const std::string& text, const std::string& source) 
       entry["direction"] = internal::vector_json(u);
     }
     if (t.contains("steadyIsp") && t["steadyIsp"].is_number()) entry["isp_s"] = t["steadyIsp"];
+    if (t.contains("MinOnTime") && t["MinOnTime"].is_number())
+      entry["min_on_time_s"] = t["MinOnTime"];
     thrusters.push_back(entry);
     imported.thruster_element.push_back(element);
   }
-  imported.key_names = {{"position_m", "rThrust_B"},
-                        {"direction", "tHatThrust_B"},
-                        {"max_thrust_N", "maxThrust"},
-                        {"force_direction", "tHatThrust_B"},
-                        {"torque_arm_m", "swirlTorque"},
-                        {"isp_s", "steadyIsp"},
-                        {"id", "label"},
+  imported.key_names = {{"position_m", "rThrust_B"},     {"direction", "tHatThrust_B"},
+                        {"max_thrust_N", "maxThrust"},   {"force_direction", "tHatThrust_B"},
+                        {"torque_arm_m", "swirlTorque"}, {"isp_s", "steadyIsp"},
+                        {"min_on_time_s", "MinOnTime"},  {"id", "label"},
                         {"center_of_mass_m", "r_BcB_B"}};
   imported.document = {
       {"format", kLayoutFormat},
@@ -660,6 +662,7 @@ std::string export_basilisk_json(const Layout& layout) {
                   {"swirlTorque", 0.0},
                   {"label", basilisk_label(t, k)}};
     if (t.isp_s) entry["steadyIsp"] = *t.isp_s;
+    if (t.min_on_time_s) entry["MinOnTime"] = *t.min_on_time_s;
     thrusters.push_back(entry);
   }
   const json dump = {{"numThrusters", layout.size()},
@@ -687,6 +690,9 @@ std::string export_basilisk_python(const Layout& layout) {
         << exact_float(u.y()) << ", " << exact_float(u.z())
         << "], MaxThrust=" << exact_float(t.max_thrust_N);
     if (t.isp_s) out << ", steadyIsp=" << exact_float(*t.isp_s);
+    // Basilisk applies MinOnTime only with useMinPulseTime=True (create() zeroes it otherwise).
+    if (t.min_on_time_s)
+      out << ", MinOnTime=" << exact_float(*t.min_on_time_s) << ", useMinPulseTime=True";
     out << ", label='" << basilisk_label(t, k) << "')";
     if (basilisk_label(t, k) != t.id) out << "  # id " << t.id;
     out << "\n";
@@ -701,17 +707,21 @@ std::string export_basilisk_python(const Layout& layout) {
 
 // Basilisk's thruster types (simIncludeThruster.thrusterFactory): max thrust [N], steady Isp [s];
 // MaxThrust= / steadyIsp= in create() override them, as in Basilisk.
+// MinOnTime [s] is the type's (create() sets 0.020 before the type's own), in force only with
+// useMinPulseTime=True.
 struct BasiliskType {
   const char* name;
   double max_thrust_N;
   double isp_s;
+  double min_on_time_s;
 };
 constexpr BasiliskType kBasiliskTypes[] = {
-    {"MOOG_Monarc_1", 0.9, 227.5},     {"MOOG_Monarc_5", 4.5, 226.1},
-    {"MOOG_Monarc_22_6", 22.0, 229.5}, {"MOOG_Monarc_22_12", 22.0, 228.1},
-    {"MOOG_Monarc_90LT", 90.0, 232.1}, {"MOOG_Monarc_90HT", 116.0, 234.0},
-    {"MOOG_Monarc_445", 445.0, 234.0}, {"TEST_Thruster", 0.9, 227.5},
+    {"MOOG_Monarc_1", 0.9, 227.5, 0.020},     {"MOOG_Monarc_5", 4.5, 226.1, 0.020},
+    {"MOOG_Monarc_22_6", 22.0, 229.5, 0.020}, {"MOOG_Monarc_22_12", 22.0, 228.1, 0.020},
+    {"MOOG_Monarc_90LT", 90.0, 232.1, 0.020}, {"MOOG_Monarc_90HT", 116.0, 234.0, 0.010},
+    {"MOOG_Monarc_445", 445.0, 234.0, 0.025}, {"TEST_Thruster", 0.9, 227.5, 0.020},
 };
+constexpr double kBasiliskDefaultMinOnTime_s = 0.020;
 
 Layout import_basilisk_python(const std::string& text, const std::string& source) {
   static const std::regex number(R"(\s*([-+0-9.eE]+)\s*)");
@@ -726,6 +736,7 @@ Layout import_basilisk_python(const std::string& text, const std::string& source
   std::string line;
   int number_line = 0;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  std::vector<std::string> notes;
   const auto parse = [&](const std::string& cell, const std::string& field) {
     char* end = nullptr;
     const std::string trimmed = std::regex_replace(cell, std::regex(R"(^\s+|\s+$)"), "");
@@ -746,9 +757,23 @@ Layout import_basilisk_python(const std::string& text, const std::string& source
   while (std::getline(in, line)) {
     ++number_line;
     check_line(line, number_line, source);
-    const std::string code = line.substr(0, line.find('#'));
-    std::smatch m;
+    std::string code = line.substr(0, line.find('#'));
     const std::string where = "line " + std::to_string(number_line);
+    // A call continues over the following lines until its brackets close (Python's implicit
+    // line joining), as multi-line create(...) calls are written.
+    const auto open_brackets = [](const std::string& text) {
+      long depth = 0;
+      for (char ch : text) depth += (ch == '(' || ch == '[') - (ch == ')' || ch == ']');
+      return depth;
+    };
+    const int first_line = number_line;
+    while (open_brackets(code) > 0 && number_line - first_line < 50 && std::getline(in, line)) {
+      ++number_line;
+      check_line(line, number_line, source);
+      code += " " + line.substr(0, line.find('#'));
+    }
+    line = code;
+    std::smatch m;
     if (std::regex_search(code, m, com)) {
       c = {parse(m[1], where + ": r_BcB_B"), parse(m[2], where + ": r_BcB_B"),
            parse(m[3], where + ": r_BcB_B")};
@@ -756,31 +781,50 @@ Layout import_basilisk_python(const std::string& text, const std::string& source
     }
     if (code.find(".create(") == std::string::npos) continue;
     if (!std::regex_search(code, m, create)) {
-      throw InputError(
-          source, where,
-          "thFactory.create('TYPE', [x, y, z], [dx, dy, dz], MaxThrust=..., ...) on one line",
-          "\"" + line + "\"");
+      throw InputError(source, where,
+                       "thFactory.create('TYPE', [x, y, z], [dx, dy, dz], MaxThrust=..., ...)",
+                       "\"" + line + "\"");
     }
     json entry = {{"position_m", internal::vector_json(triple(m[2], where + ": r_B"))},
                   {"direction", internal::vector_json(triple(m[3], where + ": tHat_B"))},
                   {"min_thrust_N", 0.0}};
     const std::string type = m[1];
+    double min_on_time_s = kBasiliskDefaultMinOnTime_s;
     for (const BasiliskType& known : kBasiliskTypes) {
       if (type == known.name) {
         entry["max_thrust_N"] = known.max_thrust_N;
         entry["isp_s"] = known.isp_s;
+        min_on_time_s = known.min_on_time_s;
       }
     }
     std::string id = std::to_string(thrusters.size() + 1);
     const std::string keywords = m[4];
+    bool min_on_time_given = false, min_pulse = false;
     for (std::sregex_iterator k(keywords.begin(), keywords.end(), keyword), end; k != end; ++k) {
       const std::string key = (*k)[1], value = (*k)[2];
-      if (key == "MaxThrust")
+      const std::string bare = std::regex_replace(value, std::regex(R"(^\s+|\s+$)"), "");
+      if (key == "MaxThrust") {
         entry["max_thrust_N"] = parse(value, where + ": MaxThrust");
-      else if (key == "steadyIsp")
+      } else if (key == "steadyIsp") {
         entry["isp_s"] = parse(value, where + ": steadyIsp");
-      else if (key == "label")
+      } else if (key == "MinOnTime") {
+        min_on_time_s = parse(value, where + ": MinOnTime");
+        min_on_time_given = true;
+      } else if (key == "useMinPulseTime") {
+        if (bare != "True" && bare != "False")
+          throw InputError(source, where + ": useMinPulseTime", "True or False",
+                           "\"" + bare + "\"");
+        min_pulse = bare == "True";
+      } else if (key == "label") {
         id = std::regex_replace(value, std::regex(R"(^\s*['"]|['"]\s*$)"), "");
+      }
+    }
+    if (min_pulse) {
+      entry["min_on_time_s"] = min_on_time_s;
+    } else if (min_on_time_given) {
+      notes.push_back(where +
+                      ": MinOnTime without useMinPulseTime=True, which Basilisk's create() "
+                      "sets to 0; not read");
     }
     if (!entry.contains("max_thrust_N")) {
       throw InputError(
@@ -794,17 +838,17 @@ Layout import_basilisk_python(const std::string& text, const std::string& source
   }
   if (thrusters.empty())
     throw InputError(source, "thFactory.create", "at least one thruster", "none");
-  imported.key_names = {{"position_m", "r_B"},
-                        {"direction", "tHat_B"},
-                        {"max_thrust_N", "MaxThrust"},
-                        {"isp_s", "steadyIsp"},
-                        {"id", "label"}};
+  imported.key_names = {{"position_m", "r_B"},          {"direction", "tHat_B"},
+                        {"max_thrust_N", "MaxThrust"},  {"isp_s", "steadyIsp"},
+                        {"min_on_time_s", "MinOnTime"}, {"id", "label"}};
   imported.document = {{"format", kLayoutFormat},
                        {"name", fs::path(source).stem().string()},
                        {"description", "imported from the Basilisk snippet " + source},
                        {"center_of_mass_m", internal::vector_json(c)},
                        {"thrusters", thrusters}};
-  return internal::build_layout(imported, source);
+  Layout layout = internal::build_layout(imported, source);
+  for (const std::string& note : notes) layout.warnings.push_back(note);
+  return layout;
 }
 
 // ---- NASA 42 ---------------------------------------------------------------------------------
@@ -943,6 +987,7 @@ std::string export_thrustspace(const Layout& layout) {
   if (m.fault_tolerance) mission["fault_tolerance"] = *m.fault_tolerance;
   if (!mission.empty()) document["mission"] = mission;
   internal::add_spacecraft(document, layout);
+  if (layout.spacecraft.mesh) document["spacecraft"]["mesh"] = *layout.spacecraft.mesh;
   json thrusters = json::array();
   for (const Thruster& t : layout.thrusters) {
     json entry = {{"id", t.id}};
@@ -957,9 +1002,74 @@ std::string export_thrustspace(const Layout& layout) {
     entry["min_thrust_N"] = t.min_thrust_N;
     if (t.isp_s) entry["isp_s"] = *t.isp_s;
     if (t.failure_rate_per_s) entry["failure_rate_per_s"] = *t.failure_rate_per_s;
+    if (t.min_on_time_s) entry["min_on_time_s"] = *t.min_on_time_s;
+    if (!t.failure_modes.empty()) {
+      json modes = json::array();
+      for (const ThrusterFailureMode& mode : t.failure_modes) {
+        if (mode.failure_rate_per_s) {
+          modes.push_back({{"mode", failure_mode_name(mode.mode)},
+                           {"failure_rate_per_s", *mode.failure_rate_per_s}});
+        } else {
+          modes.push_back(failure_mode_name(mode.mode));
+        }
+      }
+      entry["failure_modes"] = modes;
+    }
+    if (t.degraded_fraction) entry["degraded_fraction"] = *t.degraded_fraction;
+    const ThrusterErrors& e = t.errors;
+    const ThrusterErrors& base = layout.uncertainty.defaults;
+    if (e.direction_error_deg != base.direction_error_deg ||
+        e.thrust_error_fraction != base.thrust_error_fraction ||
+        e.position_error_m != base.position_error_m) {
+      entry["uncertainty"] = {{"direction_error_deg", e.direction_error_deg},
+                              {"thrust_error_fraction", e.thrust_error_fraction}};
+      if (t.is_geometric()) entry["uncertainty"]["position_error_m"] = e.position_error_m;
+    }
     thrusters.push_back(entry);
   }
   document["thrusters"] = thrusters;
+  const Uncertainty& u = layout.uncertainty;
+  if (u.defaults.any() || u.center_of_mass_box_m.maxCoeff() > 0.0 ||
+      !u.center_of_mass_path_m.empty()) {
+    json uncertainty = {{"direction_error_deg", u.defaults.direction_error_deg},
+                        {"thrust_error_fraction", u.defaults.thrust_error_fraction}};
+    if (u.defaults.position_error_m > 0.0)
+      uncertainty["position_error_m"] = u.defaults.position_error_m;
+    if (u.center_of_mass_box_m.maxCoeff() > 0.0)
+      uncertainty["center_of_mass_box_m"] = internal::vector_json(u.center_of_mass_box_m);
+    if (!u.center_of_mass_path_m.empty()) {
+      json path = json::array();
+      for (const CenterOfMassPoint& point : u.center_of_mass_path_m)
+        path.push_back(
+            {{"t_s", point.t_s}, {"position_m", internal::vector_json(point.position_m)}});
+      uncertainty["center_of_mass_path_m"] = path;
+    }
+    document["uncertainty"] = uncertainty;
+  }
+  const auto ids = [&](const std::vector<int>& indices) {
+    json out = json::array();
+    for (int i : indices) out.push_back(layout.thrusters[static_cast<std::size_t>(i)].id);
+    return out;
+  };
+  if (!layout.failure_groups.empty()) {
+    json groups = json::array();
+    for (const FailureGroup& g : layout.failure_groups) {
+      json group = {{"id", g.id}, {"kind", g.kind}, {"thrusters", ids(g.thrusters)}};
+      if (g.failure_rate_per_s) group["failure_rate_per_s"] = *g.failure_rate_per_s;
+      if (g.isolates) group["isolates"] = true;
+      groups.push_back(group);
+    }
+    document["failure_groups"] = groups;
+  }
+  if (!layout.modes.empty()) {
+    json modes = json::array();
+    for (const InhibitMode& m : layout.modes) {
+      json mode = {{"id", m.id}, {"inhibited", ids(m.inhibited)}};
+      if (m.required_torque_Nm) mode["required_torque_Nm"] = *m.required_torque_Nm;
+      modes.push_back(mode);
+    }
+    document["modes"] = modes;
+  }
   return document.dump(2) + "\n";
 }
 
@@ -1041,35 +1151,36 @@ std::string export_layout(const Layout& layout, LayoutFormat format,
   std::string text;
   switch (format) {
     case LayoutFormat::kThrustspace:
-      lost = internal::not_carried(layout, "this writer", true, true, true);
+      if (layout.body.vertices_m.rows() > 0 && !layout.spacecraft.mesh)
+        lost.push_back("this writer: no place for the scene's body mesh (figures draw none)");
       text = export_thrustspace(layout);
       break;
     case LayoutFormat::kSdf:
-      lost = internal::not_carried(layout, "SDF", true, true, false);
+      lost = internal::not_carried(layout, "SDF", true, true, false, false);
       text = internal::export_sdf(layout);
       break;
     case LayoutFormat::kUrdf:
-      lost = internal::not_carried(layout, "URDF", true, true, false);
+      lost = internal::not_carried(layout, "URDF", true, true, false, false);
       text = internal::export_urdf(layout);
       break;
     case LayoutFormat::kPx4:
-      lost = internal::not_carried(layout, "PX4's CA_ROTOR parameters", false, false, false);
+      lost = internal::not_carried(layout, "PX4's CA_ROTOR parameters", false, false, false, false);
       text = export_px4(layout);
       break;
     case LayoutFormat::kArduPilot:
-      lost = internal::not_carried(layout, "ArduPilot's factor table", false, false, false);
+      lost = internal::not_carried(layout, "ArduPilot's factor table", false, false, false, false);
       text = export_ardupilot(layout);
       break;
     case LayoutFormat::kBasiliskJson:
-      lost = internal::not_carried(layout, "THRArrayConfigMsgPayload", true, false, false);
+      lost = internal::not_carried(layout, "THRArrayConfigMsgPayload", true, false, false, true);
       text = export_basilisk_json(layout);
       break;
     case LayoutFormat::kBasiliskPython:
-      lost = internal::not_carried(layout, "the Basilisk snippet", true, false, false);
+      lost = internal::not_carried(layout, "the Basilisk snippet", true, false, false, true);
       text = export_basilisk_python(layout);
       break;
     case LayoutFormat::kNasa42:
-      lost = internal::not_carried(layout, "42's thruster block", false, false, false);
+      lost = internal::not_carried(layout, "42's thruster block", false, false, false, false);
       if (layout.center_of_mass_m != Eigen::Vector3d::Zero()) {
         lost.push_back(
             "42's thruster block has no centre of mass: set the body's \"Location of mass center\" "

@@ -61,14 +61,17 @@ struct ThrusterErrors {
 //    matrix); u_T_B may accompany it (`force_direction` in the file) and then gives the force
 //    column.
 struct Thruster {
-  std::string id;                                  // unique within the layout
-  std::optional<Eigen::Vector3d> r_TB_B_m;         // [m] geometric form only
-  std::optional<Eigen::Vector3d> u_T_B;            // [-] unit force direction
-  std::optional<Eigen::Vector3d> torque_arm_m;     // [N·m/N] matrix form only
-  double max_thrust_N = 0.0;                       // [N] > min_thrust_N, > 0
-  double min_thrust_N = 0.0;                       // [N] < 0 models a two-sided actuator
-  std::optional<double> isp_s;                     // [s] specific impulse, > 0
-  std::optional<double> failure_rate_per_s;        // [1/s] exponential life, >= 0
+  std::string id;                               // unique within the layout
+  std::optional<Eigen::Vector3d> r_TB_B_m;      // [m] geometric form only
+  std::optional<Eigen::Vector3d> u_T_B;         // [-] unit force direction
+  std::optional<Eigen::Vector3d> torque_arm_m;  // [N·m/N] matrix form only
+  double max_thrust_N = 0.0;                    // [N] > min_thrust_N, > 0
+  double min_thrust_N = 0.0;                    // [N] < 0 models a two-sided actuator
+  std::optional<double> isp_s;                  // [s] specific impulse, > 0
+  std::optional<double> failure_rate_per_s;     // [1/s] exponential life, >= 0
+  // [s] in [0, 10]: the shortest pulse the valve gives (the simulation's modulator never fires
+  // this thruster for less; Basilisk's MinOnTime).
+  std::optional<double> min_on_time_s;
   std::vector<ThrusterFailureMode> failure_modes;  // empty: {kOff}
   std::optional<double> degraded_fraction;         // (0, 1): kDegraded's share of the bounds
   ThrusterErrors errors;                           // as built: the layout's uncertainty
@@ -84,6 +87,10 @@ struct ThrusterDefaults {
   std::optional<double> min_thrust_N;        // [N]; 0 when neither thruster nor defaults give it
   std::optional<double> isp_s;               // [s]
   std::optional<double> failure_rate_per_s;  // [1/s]
+  std::optional<double> min_on_time_s;       // [s]
+  // The layout's `uncertainty` values, under which a thruster's own uncertainty applies (a scene
+  // read for a sidecar layout gets them here).
+  ThrusterErrors errors;
 };
 
 // What the mission asks of the layout. Every value is optional; a command that needs a missing one
@@ -108,6 +115,9 @@ struct FailureGroup {
   std::vector<int> thrusters;  // member indices, increasing, at least one
   std::optional<double> failure_rate_per_s;  // [1/s] >= 0
   bool isolates = false;
+  // Where a scene's thruster extras first named the group (for messages); empty for a group of
+  // the layout file's failure_groups.
+  std::string origin;
 };
 
 // An operating mode with some thrusters inhibited (layout `modes[]`), e.g. docking with the jets

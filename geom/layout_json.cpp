@@ -15,6 +15,8 @@
 
 #include "geom/formats.h"
 #include "geom/input_error.h"
+#include "geom/internal/scene_plugin.h"
+#include "geom/internal/thruster_extras.h"
 #include "geom/internal/thruster_values.h"
 #include "geom/json_reader.h"
 
@@ -46,12 +48,14 @@ Eigen::Vector3d Coordinates(const Reader& in, const json& value, const std::stri
 
 ThrusterDefaults ReadDefaults(const Reader& in, const json& value) {
   const std::string path = "defaults";
-  in.Object(value, path, {"max_thrust_N", "min_thrust_N", "isp_s", "failure_rate_per_s"});
+  in.Object(value, path,
+            {"max_thrust_N", "min_thrust_N", "isp_s", "failure_rate_per_s", "min_on_time_s"});
   ThrusterDefaults defaults;
   defaults.max_thrust_N = OptionalThrusterValue(in, value, path, "max_thrust_N");
   defaults.min_thrust_N = OptionalThrusterValue(in, value, path, "min_thrust_N");
   defaults.isp_s = OptionalThrusterValue(in, value, path, "isp_s");
   defaults.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
+  defaults.min_on_time_s = OptionalThrusterValue(in, value, path, "min_on_time_s");
   if (defaults.max_thrust_N && defaults.min_thrust_N &&
       !(*defaults.min_thrust_N < *defaults.max_thrust_N)) {
     in.Fail("defaults.min_thrust_N", "min_thrust_N < max_thrust_N",
@@ -371,8 +375,8 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   const std::string path = "thrusters[" + std::to_string(index) + "]";
   in.Object(value, path,
             {"id", "position_m", "direction", "torque_arm_m", "force_direction", "max_thrust_N",
-             "min_thrust_N", "isp_s", "failure_rate_per_s", "failure_modes", "degraded_fraction",
-             "uncertainty"});
+             "min_thrust_N", "isp_s", "failure_rate_per_s", "min_on_time_s", "failure_modes",
+             "degraded_fraction", "uncertainty"});
   Thruster thruster;
   thruster.id =
       value.contains("id") ? in.String(value.at("id"), path + ".id") : std::to_string(index + 1);
@@ -410,6 +414,7 @@ Thruster ReadThruster(const Reader& in, const json& value, int index,
   given.min_thrust_N = OptionalThrusterValue(in, value, path, "min_thrust_N");
   given.isp_s = OptionalThrusterValue(in, value, path, "isp_s");
   given.failure_rate_per_s = OptionalThrusterValue(in, value, path, "failure_rate_per_s");
+  given.min_on_time_s = OptionalThrusterValue(in, value, path, "min_on_time_s");
   internal::apply_values(thruster, given, defaults, {in.source(), path + ".", "defaults"});
   ReadFailureModes(in, value, path, thruster);
   thruster.errors = uncertainty.defaults;
@@ -455,11 +460,16 @@ std::vector<int> ThrusterList(const Reader& in, const Layout& layout, const json
   return out;
 }
 
-std::vector<FailureGroup> ReadFailureGroups(const Reader& in, const Layout& layout,
-                                            const json& value) {
+// failure_groups[]: the layout file's groups. With a scene, `layout.failure_groups` holds on entry
+// the groups its nodes' extras name: an entry with such a group's id gives (or overrides) its
+// kind, rate and isolation and lists no thrusters (the members are the nodes that name it); the
+// scene's other groups follow the file's. `fields` gets each group's name for messages.
+void ReadFailureGroups(const Reader& in, Layout& layout, const json& value,
+                       std::vector<std::string>& fields) {
   if (!value.is_array()) in.Fail("failure_groups", "an array of groups", describe_json(value));
+  std::vector<FailureGroup> scene = std::move(layout.failure_groups);
+  std::vector<bool> scene_used(scene.size(), false);
   std::vector<FailureGroup> groups;
-  std::vector<int> isolated_by(layout.size(), -1);
   for (std::size_t g = 0; g < value.size(); ++g) {
     const std::string path = "failure_groups[" + std::to_string(g) + "]";
     const json& entry = value[g];
@@ -475,31 +485,44 @@ std::vector<FailureGroup> ReadFailureGroups(const Reader& in, const Layout& layo
                 "\"" + group.id + "\"");
       }
     }
-    if (!entry.contains("kind")) {
+    const auto in_scene = std::find_if(scene.begin(), scene.end(),
+                                       [&](const FailureGroup& s) { return s.id == group.id; });
+    const FailureGroup* named = in_scene == scene.end() ? nullptr : &*in_scene;
+    if (named != nullptr) {
+      scene_used[static_cast<std::size_t>(in_scene - scene.begin())] = true;
+      group = *named;
+    }
+    if (entry.contains("kind")) {
+      group.kind = in.String(entry.at("kind"), path + ".kind");
+      internal::check_id(group.kind, in.source(), path + ".kind");
+    } else if (group.kind.empty()) {
       in.Fail(path + ".kind", "what fails together: pod, manifold, valve, driver, ...", "nothing");
     }
-    group.kind = in.String(entry.at("kind"), path + ".kind");
-    internal::check_id(group.kind, in.source(), path + ".kind");
-    if (!entry.contains("thrusters"))
-      in.Fail(path + ".thrusters", "member thruster ids", "nothing");
-    group.thrusters = ThrusterList(in, layout, entry.at("thrusters"), path + ".thrusters", false);
-    group.failure_rate_per_s = OptionalRate(in, entry, path);
+    if (named != nullptr) {
+      if (entry.contains("thrusters")) {
+        in.Fail(path + ".thrusters",
+                "no thrusters list for a group the scene's extras name (its members are the "
+                "nodes that name it, first " +
+                    named->origin + ")",
+                "a list");
+      }
+    } else {
+      if (!entry.contains("thrusters"))
+        in.Fail(path + ".thrusters", "member thruster ids", "nothing");
+      group.thrusters = ThrusterList(in, layout, entry.at("thrusters"), path + ".thrusters", false);
+    }
+    if (auto rate = OptionalRate(in, entry, path)) group.failure_rate_per_s = rate;
     if (entry.contains("isolates"))
       group.isolates = in.Boolean(entry.at("isolates"), path + ".isolates");
-    if (group.isolates) {
-      for (int i : group.thrusters) {
-        if (isolated_by[i] >= 0) {
-          in.Fail(path + ".thrusters",
-                  "thrusters in at most one isolating group (\"" + layout.thrusters[i].id +
-                      "\" is in failure_groups[" + std::to_string(isolated_by[i]) + "] too)",
-                  "\"" + layout.thrusters[i].id + "\" in two isolating groups");
-        }
-        isolated_by[i] = static_cast<int>(g);
-      }
-    }
     groups.push_back(std::move(group));
+    fields.push_back(path);
   }
-  return groups;
+  for (std::size_t k = 0; k < scene.size(); ++k) {
+    if (scene_used[k]) continue;
+    fields.push_back(scene[k].origin);
+    groups.push_back(std::move(scene[k]));
+  }
+  layout.failure_groups = std::move(groups);
 }
 
 std::vector<InhibitMode> ReadModes(const Reader& in, const Layout& layout, const json& value) {
@@ -580,12 +603,14 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
       in.Fail("spacecraft.mesh", "no body mesh beside import.mesh (the scene gives the body)",
               "\"" + *layout.spacecraft.mesh + "\"");
     }
-    Layout scene = layout_from_scene(Resolve(base_dir, mesh),
-                                     scene_overrides.overriding(import_options), layout.defaults);
+    // The scene's thrusters take their own uncertainty (extras) over the layout's.
+    layout.defaults.errors = layout.uncertainty.defaults;
+    Layout scene = internal::read_scene_unchecked(
+        Resolve(base_dir, mesh), scene_overrides.overriding(import_options), layout.defaults);
     layout.thrusters = std::move(scene.thrusters);
+    layout.failure_groups = std::move(scene.failure_groups);
     layout.body = std::move(scene.body);
     layout.warnings = std::move(scene.warnings);
-    for (Thruster& thruster : layout.thrusters) thruster.errors = layout.uncertainty.defaults;
   } else {
     if (!root.contains("thrusters")) {
       in.Fail("thrusters", "a list of thrusters (or an import of a scene)", "nothing");
@@ -609,9 +634,13 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
       layout.body = body_mesh_from_file(mesh_path, 1.0);
     }
   }
+  std::vector<std::string> group_fields;
   if (root.contains("failure_groups")) {
-    layout.failure_groups = ReadFailureGroups(in, layout, root.at("failure_groups"));
+    ReadFailureGroups(in, layout, root.at("failure_groups"), group_fields);
+  } else {
+    for (const FailureGroup& group : layout.failure_groups) group_fields.push_back(group.origin);
   }
+  internal::check_failure_groups(layout, group_fields);
   if (root.contains("modes")) layout.modes = ReadModes(in, layout, root.at("modes"));
   const bool com_moves =
       layout.has_uncertainty() && (layout.uncertainty.center_of_mass_box_m.maxCoeff() > 0.0 ||
@@ -623,6 +652,218 @@ Layout layout_from_json_text(const std::string& text, const std::string& source,
   }
   return layout;
 }
+
+namespace internal {
+
+namespace {
+
+// A text "a, b" as the array ["a", "b"]: glTF writers (Blender's custom properties) give lists of
+// names most easily as one string.
+json NameList(const json& value) {
+  if (!value.is_string()) return value;
+  json out = json::array();
+  std::stringstream cells(value.get<std::string>());
+  std::string cell;
+  while (std::getline(cells, cell, ',')) {
+    const auto first = cell.find_first_not_of(" \t");
+    const auto last = cell.find_last_not_of(" \t");
+    out.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+  }
+  return out;
+}
+
+bool LooksLikeThrusterKey(std::string key) {
+  for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"thrust", "isp", "failure", "rate", "on_time", "degraded", "uncert"}) {
+    if (key.find(word) != std::string::npos) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+NodeExtras read_node_extras(const json& extras, const std::string& source,
+                            const std::string& node_field, bool strict,
+                            const ThrusterDefaults& defaults, Thruster& thruster,
+                            std::vector<std::string>& warnings) {
+  static const std::vector<std::string> kKeys = {"id",
+                                                 "max_thrust_N",
+                                                 "min_thrust_N",
+                                                 "isp_s",
+                                                 "failure_rate_per_s",
+                                                 "min_on_time_s",
+                                                 "failure_modes",
+                                                 "degraded_fraction",
+                                                 "uncertainty",
+                                                 "failure_groups"};
+  const Reader in(source);
+  const std::string path = node_field + " extras";
+  json known = json::object();
+  for (const auto& [key, value] : extras.items()) {
+    if (std::find(kKeys.begin(), kKeys.end(), key) != kKeys.end()) {
+      known[key] = key == "failure_modes" || key == "failure_groups" ? NameList(value) : value;
+      continue;
+    }
+    if (strict) {
+      std::string names;
+      for (const std::string& k : kKeys) names += (names.empty() ? "" : ", ") + k;
+      in.Fail(path + "." + key, "one of the keys " + names, "unknown key \"" + key + "\"");
+    }
+    if (LooksLikeThrusterKey(key)) {
+      warnings.push_back(path + "." + key + " is not a thruster key; ignored");
+    }
+  }
+  NodeExtras out;
+  if (known.contains("id")) {
+    out.id = in.String(known.at("id"), path + ".id");
+    if (out.id->empty()) in.Fail(path + ".id", "a non-empty id", "\"\"");
+  }
+  ThrusterValues given;
+  given.max_thrust_N = OptionalThrusterValue(in, known, path, "max_thrust_N");
+  given.min_thrust_N = OptionalThrusterValue(in, known, path, "min_thrust_N");
+  given.isp_s = OptionalThrusterValue(in, known, path, "isp_s");
+  given.failure_rate_per_s = OptionalThrusterValue(in, known, path, "failure_rate_per_s");
+  given.min_on_time_s = OptionalThrusterValue(in, known, path, "min_on_time_s");
+  apply_values(thruster, given, defaults, {source, path + ".", "the sidecar layout's defaults"});
+  ReadFailureModes(in, known, path, thruster);
+  thruster.errors = defaults.errors;
+  if (known.contains("uncertainty")) {
+    const json& own = known.at("uncertainty");
+    in.Object(own, path + ".uncertainty",
+              {"direction_error_deg", "thrust_error_fraction", "position_error_m"});
+    thruster.errors = ReadErrors(in, own, path + ".uncertainty", thruster.errors);
+  }
+  if (known.contains("failure_groups")) {
+    const std::string list_path = path + ".failure_groups";
+    const json& list = known.at("failure_groups");
+    if (!list.is_array()) {
+      in.Fail(list_path,
+              "group ids, or {\"id\", \"kind\", \"failure_rate_per_s\", \"isolates\"} objects",
+              describe_json(list));
+    }
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string entry_path = list_path + "[" + std::to_string(k) + "]";
+      const json& entry = list[k];
+      ExtrasGroup group;
+      group.field = entry_path;
+      if (entry.is_string()) {
+        group.id = entry.get<std::string>();
+        check_id(group.id, source, entry_path);
+      } else if (entry.is_object()) {
+        in.Object(entry, entry_path, {"id", "kind", "failure_rate_per_s", "isolates"});
+        if (!entry.contains("id")) in.Fail(entry_path + ".id", "a group id", "nothing");
+        group.id = in.String(entry.at("id"), entry_path + ".id");
+        check_id(group.id, source, entry_path + ".id");
+        if (entry.contains("kind")) {
+          group.kind = in.String(entry.at("kind"), entry_path + ".kind");
+          check_id(*group.kind, source, entry_path + ".kind");
+        }
+        group.failure_rate_per_s = OptionalRate(in, entry, entry_path);
+        if (entry.contains("isolates"))
+          group.isolates = in.Boolean(entry.at("isolates"), entry_path + ".isolates");
+      } else {
+        in.Fail(entry_path, "a group id or {\"id\": ..., \"kind\": ...}", describe_json(entry));
+      }
+      for (const ExtrasGroup& before : out.groups) {
+        if (before.id == group.id) {
+          in.Fail(entry_path, "each group once (" + before.field + " names it)",
+                  "\"" + group.id + "\" again");
+        }
+      }
+      out.groups.push_back(std::move(group));
+    }
+  }
+  return out;
+}
+
+std::vector<FailureGroup> scene_failure_groups(
+    const std::vector<std::vector<ExtrasGroup>>& memberships, const std::string& source) {
+  struct Defined {
+    std::string kind, rate, isolates;  // the field that gave each, empty: not yet
+    std::optional<bool> isolates_value;
+  };
+  std::vector<FailureGroup> groups;
+  std::vector<Defined> defined;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < memberships.size(); ++i) {
+    for (const ExtrasGroup& entry : memberships[i]) {
+      auto [it, inserted] = index.emplace(entry.id, groups.size());
+      if (inserted) {
+        FailureGroup group;
+        group.id = entry.id;
+        group.origin = entry.field;
+        groups.push_back(std::move(group));
+        defined.emplace_back();
+      }
+      FailureGroup& group = groups[it->second];
+      Defined& by = defined[it->second];
+      group.thrusters.push_back(static_cast<int>(i));
+      const auto disagree = [&](const std::string& key, const std::string& first,
+                                const std::string& had, const std::string& now) {
+        throw InputError(source, entry.field + "." + key,
+                         "the group's " + key + " as " + first + " gives it (" + had + ")", now);
+      };
+      if (entry.kind) {
+        if (by.kind.empty()) {
+          group.kind = *entry.kind;
+          by.kind = entry.field;
+        } else if (*entry.kind != group.kind) {
+          disagree("kind", by.kind, "\"" + group.kind + "\"", "\"" + *entry.kind + "\"");
+        }
+      }
+      if (entry.failure_rate_per_s) {
+        if (by.rate.empty()) {
+          group.failure_rate_per_s = entry.failure_rate_per_s;
+          by.rate = entry.field;
+        } else if (*entry.failure_rate_per_s != *group.failure_rate_per_s) {
+          disagree("failure_rate_per_s", by.rate, describe(*group.failure_rate_per_s),
+                   describe(*entry.failure_rate_per_s));
+        }
+      }
+      if (entry.isolates) {
+        if (by.isolates.empty()) {
+          group.isolates = *entry.isolates;
+          by.isolates = entry.field;
+        } else if (*entry.isolates != group.isolates) {
+          disagree("isolates", by.isolates, group.isolates ? "true" : "false",
+                   *entry.isolates ? "true" : "false");
+        }
+      }
+    }
+  }
+  return groups;
+}
+
+void check_failure_groups(const Layout& layout, const std::vector<std::string>& fields) {
+  std::vector<int> isolated_by(static_cast<std::size_t>(layout.size()), -1);
+  for (std::size_t g = 0; g < layout.failure_groups.size(); ++g) {
+    const FailureGroup& group = layout.failure_groups[g];
+    const std::string& field = fields[g];
+    const bool from_file = group.origin.empty();
+    if (group.kind.empty()) {
+      throw InputError(layout.source, field,
+                       "the kind of group \"" + group.id +
+                           "\" (pod, manifold, valve, ...): {\"id\": \"" + group.id +
+                           "\", \"kind\": ...} in a member's extras.failure_groups, or an "
+                           "entry of a sidecar layout's failure_groups",
+                       "only its id");
+    }
+    if (!group.isolates) continue;
+    for (int i : group.thrusters) {
+      const int before = isolated_by[static_cast<std::size_t>(i)];
+      if (before >= 0) {
+        const std::string& id = layout.thrusters[static_cast<std::size_t>(i)].id;
+        throw InputError(layout.source, from_file ? field + ".thrusters" : field,
+                         "thrusters in at most one isolating group (\"" + id + "\" is in " +
+                             fields[static_cast<std::size_t>(before)] + " too)",
+                         "\"" + id + "\" in two isolating groups");
+      }
+      isolated_by[static_cast<std::size_t>(i)] = static_cast<int>(g);
+    }
+  }
+}
+
+}  // namespace internal
 
 Layout layout_from_json_file(const std::string& path, const SceneOptions& scene_overrides) {
   return layout_from_json_text(read_text_file(path), path, fs::path(path).parent_path().string(),

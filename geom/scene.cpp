@@ -10,6 +10,7 @@
 #include "geom/input_error.h"
 #include "geom/internal/gltf_guard.h"
 #include "geom/internal/scene_plugin.h"
+#include "geom/internal/thruster_extras.h"
 #include "geom/plugin.h"
 
 namespace thrustspace::geom {
@@ -71,9 +72,22 @@ Layout ReadScene(const std::string& path, const SceneOptions& options,
 
 }  // namespace
 
+namespace internal {
+
+Layout read_scene_unchecked(const std::string& path, const SceneOptions& options,
+                            const ThrusterDefaults& defaults) {
+  return ReadScene(path, options, defaults, false);
+}
+
+}  // namespace internal
+
 Layout layout_from_scene(const std::string& path, const SceneOptions& options,
                          const ThrusterDefaults& defaults) {
-  return ReadScene(path, options, defaults, false);
+  Layout layout = ReadScene(path, options, defaults, false);
+  std::vector<std::string> fields;
+  for (const FailureGroup& group : layout.failure_groups) fields.push_back(group.origin);
+  internal::check_failure_groups(layout, fields);
+  return layout;
 }
 
 BodyMesh body_mesh_from_file(const std::string& path, double scale) {

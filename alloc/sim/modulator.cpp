@@ -9,16 +9,31 @@ const char* modulator_name(ModulatorKind kind) {
   return kind == ModulatorKind::kPwpf ? "pwpf" : "pwm";
 }
 
-Modulator::Modulator(const ModulatorSettings& settings, int thrusters, double step_s)
+std::vector<double> min_on_times_s(const ModulatorSettings& settings,
+                                   const std::vector<std::optional<double>>& own) {
+  std::vector<double> out;
+  for (const std::optional<double>& t : own)
+    out.push_back(std::max(settings.min_on_time_s, t.value_or(0.0)));
+  return out;
+}
+
+Modulator::Modulator(const ModulatorSettings& settings, int thrusters, double step_s,
+                     const std::vector<double>& min_on_time_s)
     : settings_(settings),
       decay_(std::exp(-step_s / settings.pwpf.tm_s)),
-      min_on_steps_(
-          std::max(1, static_cast<int>(std::ceil(settings.min_on_time_s / step_s - 1e-9)))),
+      min_on_steps_(thrusters),
       period_steps_(std::max(1, static_cast<int>(std::lround(settings.pwm.period_s / step_s)))),
       filter_(thrusters, 0.0),
       on_steps_left_(thrusters, 0),
       on_(thrusters, false),
-      pulses_(thrusters, 0) {}
+      pulses_(thrusters, 0) {
+  for (int i = 0; i < thrusters; ++i) {
+    const double t =
+        min_on_time_s.empty() ? settings.min_on_time_s : min_on_time_s[static_cast<std::size_t>(i)];
+    min_on_steps_[static_cast<std::size_t>(i)] =
+        std::max(1, static_cast<int>(std::ceil(t / step_s - 1e-9)));
+  }
+}
 
 const std::vector<bool>& Modulator::Step(const std::vector<double>& fraction) {
   const int n = static_cast<int>(on_.size());
@@ -36,7 +51,7 @@ const std::vector<bool>& Modulator::Step(const std::vector<double>& fraction) {
     } else {
       if (period_start) {
         int width = static_cast<int>(std::lround(r * period_steps_));
-        if (width > 0 && width < min_on_steps_) width = 0;  // below the minimum impulse bit
+        if (width > 0 && width < min_on_steps_[i]) width = 0;  // below the minimum impulse bit
         on_steps_left_[i] = width;
         on = width > 0;
       } else {
@@ -45,7 +60,7 @@ const std::vector<bool>& Modulator::Step(const std::vector<double>& fraction) {
     }
     if (on && !was_on) {
       ++pulses_[i];
-      if (settings_.kind == ModulatorKind::kPwpf) on_steps_left_[i] = min_on_steps_;
+      if (settings_.kind == ModulatorKind::kPwpf) on_steps_left_[i] = min_on_steps_[i];
     }
     if (on) {
       --on_steps_left_[i];

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 namespace thrustspace::alloc::sim {
@@ -36,10 +37,17 @@ struct ModulatorSettings {
   double min_on_time_s = 0.01;  // [s] a thruster, once on, stays on at least this long
 };
 
+// Thruster i's shortest pulse [s]: the larger of the modulator's min_on_time_s and the thruster's
+// own (layout `thrusters[].min_on_time_s`, the valve's), so that the pulse obeys both.
+std::vector<double> min_on_times_s(const ModulatorSettings& settings,
+                                   const std::vector<std::optional<double>>& own);
+
 // One modulator per thruster; advanced once per fixed step. Durations are rounded to whole steps.
 class Modulator {
  public:
-  Modulator(const ModulatorSettings& settings, int thrusters, double step_s);
+  // `min_on_time_s`: per thruster (min_on_times_s); empty: settings.min_on_time_s for all.
+  Modulator(const ModulatorSettings& settings, int thrusters, double step_s,
+            const std::vector<double>& min_on_time_s = {});
 
   // Commands r_i in [0, 1] (clamped) for the coming step; returns which thrusters fire during it.
   const std::vector<bool>& Step(const std::vector<double>& fraction);
@@ -49,8 +57,8 @@ class Modulator {
 
  private:
   ModulatorSettings settings_;
-  double decay_;  // exp(-step / Tm)
-  int min_on_steps_;
+  double decay_;                   // exp(-step / Tm)
+  std::vector<int> min_on_steps_;  // per thruster
   int period_steps_;
   long long step_count_ = 0;
   std::vector<double> filter_;      // PWPF pre-filter state

@@ -162,7 +162,9 @@ SimulationResult simulate(const geom::Layout& layout, const Scenario& scenario,
   state.omega_BN_B_radps = scenario.initial_rate_radps;
   const Eigen::Matrix3d dcm_TN = dcm_from_euler_321(scenario.target_euler_deg * kDegree);
 
-  Modulator modulator(scenario.modulator, n, h);
+  std::vector<std::optional<double>> own_min_on;
+  for (const geom::Thruster& t : layout.thrusters) own_min_on.push_back(t.min_on_time_s);
+  Modulator modulator(scenario.modulator, n, h, min_on_times_s(scenario.modulator, own_min_on));
   std::vector<double> fraction(n, 0.0);
   std::vector<double> on_since(n, -1.0);
   Eigen::VectorXd thrust = Eigen::VectorXd::Zero(n);

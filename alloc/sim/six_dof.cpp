@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 
@@ -362,6 +363,25 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   const Eigen::MatrixXd wrench = effectiveness_matrix(layout, geom::Space::kWrench);
   Eigen::VectorXd u_on(n);
   for (int i = 0; i < n; ++i) u_on[i] = layout.thrusters[i].max_thrust_N;
+  // A valve's minimum on-time (layout min_on_time_s): a shorter pulse is lengthened to it, as
+  // Basilisk's thruster model does; it must fit in the firing window.
+  const auto Number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  std::vector<int> min_on_steps(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (!layout.thrusters[i].min_on_time_s) continue;
+    min_on_steps[i] =
+        static_cast<int>(std::ceil(*layout.thrusters[i].min_on_time_s / s.step_s - 1e-9));
+    if (min_on_steps[i] > levels) {
+      throw geom::InputError(layout.source, "thrusters[" + std::to_string(i) + "].min_on_time_s",
+                             "a minimum on-time within the scenario's firing window (" +
+                                 Number(s.firing_window_s) + " s)",
+                             Number(*layout.thrusters[i].min_on_time_s) + " s");
+    }
+  }
   // Stuck-on thrusters fire through every step: their wrench, a period's mean, is taken off the
   // policies' demand before allocation (the others' means are duty x u_on at most).
   std::vector<bool> stuck(n, false);
@@ -477,6 +497,7 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
             problem.max_thrust_N[i] > 0.0
                 ? static_cast<int>(std::lround(a.thrust_N[i] / problem.max_thrust_N[i] * levels))
                 : 0;
+        if (on_steps[i] > 0) on_steps[i] = std::max(on_steps[i], min_on_steps[i]);
       }
     }
     // Pulse modulation: thruster i is on for the first on_steps[i] steps of the period.

@@ -10,12 +10,14 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string_view>
 #include <vector>
 
 #include "geom/input_error.h"
 #include "geom/internal/gltf_guard.h"
 #include "geom/internal/scene_plugin.h"
+#include "geom/internal/thruster_extras.h"
 #include "geom/internal/thruster_values.h"
 #include "geom/json_reader.h"
 #include "geom/scene.h"
@@ -127,6 +129,7 @@ class SceneReader {
     layout_.source = path_;
     layout_.name = fs::path(path_).stem().string();
     layout_.defaults = defaults_;
+    layout_.failure_groups = internal::scene_failure_groups(memberships_, path_);
     return std::move(layout_);
   }
 
@@ -249,14 +252,11 @@ class SceneReader {
     if (axis.isZero(0.0)) throw InputError(path_, field, "a non-zero thrust axis", "a zero one");
     thruster.u_T_B = unit_direction(axis);
 
-    internal::ThrusterValues given;
-    std::optional<std::string> id;
-    ReadMetadata(node, field, given, id);
-    thruster.id = id ? *id : DefaultId(name);
+    internal::NodeExtras extras = ReadMetadata(node, field, thruster);
+    thruster.id = extras.id ? *extras.id : DefaultId(name);
     internal::check_id(thruster.id, path_,
-                       field + (id ? " extras.id" : " (the id its name gives)"));
-    internal::apply_values(thruster, given, defaults_,
-                           {path_, field + " extras.", "the sidecar layout's defaults"});
+                       field + (extras.id ? " extras.id" : " (the id its name gives)"));
+    memberships_.push_back(std::move(extras.groups));
     layout_.thrusters.push_back(std::move(thruster));
     node_names_.push_back(name);
   }
@@ -268,54 +268,44 @@ class SceneReader {
     return rest.empty() ? std::to_string(layout_.thrusters.size() + 1) : rest;
   }
 
-  void ReadMetadata(const aiNode* node, const std::string& field, internal::ThrusterValues& given,
-                    std::optional<std::string>& id) {
-    const aiMetadata* meta = node->mMetaData;
-    if (meta == nullptr) return;
-    for (unsigned i = 0; i < meta->mNumProperties; ++i) {
-      const std::string key = meta->mKeys[i].C_Str();
-      const aiMetadataEntry& entry = meta->mValues[i];
-      const std::string key_field = field + " extras." + key;
-      if (key == "id") {
-        if (entry.mType != AI_AISTRING) {
-          throw InputError(path_, key_field, "a string", "a value of another type");
-        }
-        id = static_cast<const aiString*>(entry.mData)->C_Str();
-        if (id->empty()) throw InputError(path_, key_field, "a non-empty id", "\"\"");
-        continue;
-      }
-      std::optional<double>* slot = key == "max_thrust_N"         ? &given.max_thrust_N
-                                    : key == "min_thrust_N"       ? &given.min_thrust_N
-                                    : key == "isp_s"              ? &given.isp_s
-                                    : key == "failure_rate_per_s" ? &given.failure_rate_per_s
-                                                                  : nullptr;
-      if (slot == nullptr) {
-        if (strict_metadata_) {
-          throw InputError(path_, key_field,
-                           "one of the keys id, max_thrust_N, min_thrust_N, isp_s, "
-                           "failure_rate_per_s",
-                           "unknown key \"" + key + "\"");
-        }
-        // Other formats carry bookkeeping of their own (FBX: IsNull, InheritType, ...); only a
-        // key that looks like a misspelt thruster key is worth a warning.
-        if (LooksLikeThrusterKey(key)) {
-          layout_.warnings.push_back(key_field + " is not a thruster key; ignored");
-        }
-        continue;
-      }
-      const std::optional<double> number = Number(entry);
-      if (!number) throw InputError(path_, key_field, "a number", "a value of another type");
-      internal::check_value(key, *number, path_, key_field);
-      *slot = number;
+  // The node's metadata as JSON: assimp gives a glTF array as nested metadata whose entries all
+  // carry the array's name, an object as nested metadata with its own keys.
+  static nlohmann::json ToJson(const aiMetadata& meta, const std::string& name, int depth) {
+    bool is_array = !name.empty() && meta.mNumProperties > 0;
+    for (unsigned i = 0; i < meta.mNumProperties && is_array; ++i) {
+      is_array = name == meta.mKeys[i].C_Str();
     }
+    nlohmann::json out = is_array ? nlohmann::json::array() : nlohmann::json::object();
+    for (unsigned i = 0; i < meta.mNumProperties; ++i) {
+      const aiMetadataEntry& entry = meta.mValues[i];
+      const std::string key = meta.mKeys[i].C_Str();
+      nlohmann::json value;
+      if (entry.mType == AI_AISTRING) {
+        value = static_cast<const aiString*>(entry.mData)->C_Str();
+      } else if (entry.mType == AI_BOOL) {
+        value = *static_cast<const bool*>(entry.mData);
+      } else if (entry.mType == AI_AIMETADATA) {
+        // The glTF guard bounds the JSON's nesting; other formats do not nest metadata this deep.
+        if (depth < kMaxJsonDepth)
+          value = ToJson(*static_cast<const aiMetadata*>(entry.mData), key, depth + 1);
+      } else if (const std::optional<double> number = Number(entry)) {
+        value = *number;
+      }  // other types (vectors) stay null: "expected a number, found null"
+      if (is_array)
+        out.push_back(std::move(value));
+      else
+        out[key] = std::move(value);
+    }
+    return out;
   }
 
-  static bool LooksLikeThrusterKey(std::string key) {
-    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (const char* word : {"thrust", "isp", "failure", "rate"}) {
-      if (key.find(word) != std::string::npos) return true;
-    }
-    return false;
+  internal::NodeExtras ReadMetadata(const aiNode* node, const std::string& field,
+                                    Thruster& thruster) {
+    const nlohmann::json extras = node->mMetaData == nullptr
+                                      ? nlohmann::json::object()
+                                      : ToJson(*node->mMetaData, std::string(), 0);
+    return internal::read_node_extras(extras, path_, field, strict_metadata_, defaults_, thruster,
+                                      layout_.warnings);
   }
 
   static std::optional<double> Number(const aiMetadataEntry& entry) {
@@ -342,6 +332,7 @@ class SceneReader {
   int node_count_ = 0;
   Layout layout_;
   std::vector<std::string> node_names_;
+  std::vector<std::vector<internal::ExtrasGroup>> memberships_;  // per thruster
 };
 
 }  // namespace

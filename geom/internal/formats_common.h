@@ -37,7 +37,8 @@ void require_one_sided_geometric(const Layout& layout, const std::string& format
                                  const std::string& why_pose, const std::string& why_min);
 // What a format cannot carry of the layout, one sentence each.
 std::vector<std::string> not_carried(const Layout& layout, const std::string& format,
-                                     bool carries_isp, bool carries_rates, bool carries_mission);
+                                     bool carries_isp, bool carries_rates, bool carries_mission,
+                                     bool carries_on_time);
 
 Layout import_sdf(const std::string& text, const std::string& source);
 Layout import_urdf(const std::string& text, const std::string& source);

@@ -37,4 +37,9 @@ using ExportEntry = void (*)(const BodyMesh&, const char*, const std::string&,
                              std::exception_ptr&);
 inline constexpr const char* kExportPluginEntry = "thrustspace_export_mesh";
 
+// A scene's layout before its failure groups are checked: a sidecar layout may still give the
+// kinds of groups its nodes' extras name (geom/layout_json.cpp). layout_from_scene checks them.
+Layout read_scene_unchecked(const std::string& path, const SceneOptions& options,
+                            const ThrusterDefaults& defaults);
+
 }  // namespace thrustspace::geom::internal

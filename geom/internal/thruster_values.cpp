@@ -50,6 +50,9 @@ void check_value(const std::string& key, double value, const std::string& source
   if (key == "failure_rate_per_s" && !(value >= 0.0 && value <= 1e3)) {
     throw InputError(source, field, "a failure rate in [0, 1e3] [1/s]", describe(value));
   }
+  if (key == "min_on_time_s" && !(value >= 0.0 && value <= 10.0)) {
+    throw InputError(source, field, "a minimum on-time in [0, 10] [s]", describe(value));
+  }
 }
 
 void apply_values(Thruster& thruster, const ThrusterValues& given, const ThrusterDefaults& defaults,
@@ -70,6 +73,7 @@ void apply_values(Thruster& thruster, const ThrusterValues& given, const Thruste
   thruster.min_thrust_N = pick(given.min_thrust_N, defaults.min_thrust_N).value_or(0.0);
   thruster.isp_s = pick(given.isp_s, defaults.isp_s);
   thruster.failure_rate_per_s = pick(given.failure_rate_per_s, defaults.failure_rate_per_s);
+  thruster.min_on_time_s = pick(given.min_on_time_s, defaults.min_on_time_s);
 
   if (!(thruster.min_thrust_N < thruster.max_thrust_N)) {
     const bool min_is_own = given.min_thrust_N.has_value() || !given.max_thrust_N.has_value();

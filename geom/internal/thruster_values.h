@@ -13,6 +13,7 @@ struct ThrusterValues {
   std::optional<double> min_thrust_N;
   std::optional<double> isp_s;
   std::optional<double> failure_rate_per_s;
+  std::optional<double> min_on_time_s;
 };
 
 // Where the values came from, for messages: `field_prefix` + key names the field

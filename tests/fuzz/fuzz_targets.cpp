@@ -114,8 +114,8 @@ void fail_expression_input(const uint8_t* data, std::size_t size) {
     }
     // Failure groups, one isolating, for the event names ("group:M2").
     for (geom::Layout& layout : out) {
-      layout.failure_groups.push_back({"M1", "manifold", {0, 1, 2}, std::nullopt, true});
-      layout.failure_groups.push_back({"M2", "pod", {2, 5, 7}, std::nullopt, false});
+      layout.failure_groups.push_back({"M1", "manifold", {0, 1, 2}, std::nullopt, true, ""});
+      layout.failure_groups.push_back({"M2", "pod", {2, 5, 7}, std::nullopt, false, ""});
     }
     return out;
   }();

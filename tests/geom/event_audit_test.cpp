@@ -494,8 +494,8 @@ TEST(EventAudit, ForceSpaceRecordsEqualTheExactPath) {
       }
     }
   }
-  layout.failure_groups.push_back({"V1", "valve", {0, 1}, std::nullopt, true});
-  layout.failure_groups.push_back({"V2", "valve", {4, 6}, std::nullopt, true});
+  layout.failure_groups.push_back({"V1", "valve", {0, 1}, std::nullopt, true, ""});
+  layout.failure_groups.push_back({"V2", "valve", {4, 6}, std::nullopt, true, ""});
   for (Space space : {Space::kForce, Space::kTorque}) {
     EventAuditOptions options;
     options.space = space;
@@ -528,8 +528,8 @@ TEST(EventAudit, SameRecordsOnOneThreadAndOnMany) {
   for (Thruster& t : layout.thrusters) {
     t.failure_modes = {{FailureMode::kOff, std::nullopt}, {FailureMode::kOn, std::nullopt}};
   }
-  layout.failure_groups.push_back({"A", "pod", {0, 1, 2}, std::nullopt, true});
-  layout.failure_groups.push_back({"B", "pod", {3, 4}, std::nullopt, false});
+  layout.failure_groups.push_back({"A", "pod", {0, 1, 2}, std::nullopt, true, ""});
+  layout.failure_groups.push_back({"B", "pod", {3, 4}, std::nullopt, false, ""});
   const auto run = [&](int threads) {
     EventAuditOptions options;
     options.max_events = 3;

@@ -105,6 +105,56 @@ TEST(Formats, HandWrittenBasiliskFilesImport) {
   EXPECT_EQ(*snippet.thrusters[0].isp_s, 227.5);
   EXPECT_EQ(snippet.thrusters[1].max_thrust_N, 1.5);
   EXPECT_EQ(*snippet.thrusters[2].isp_s, 60.0);
+  // MinOnTime in force only with useMinPulseTime=True (the type's 20 ms, an explicit 50 ms); the
+  // second's MinOnTime without it is what Basilisk zeroes, said in a warning.
+  EXPECT_EQ(*snippet.thrusters[0].min_on_time_s, 0.020);
+  EXPECT_FALSE(snippet.thrusters[1].min_on_time_s.has_value());
+  EXPECT_EQ(*snippet.thrusters[2].min_on_time_s, 0.05);
+  ASSERT_EQ(snippet.warnings.size(), 1u);
+  EXPECT_THAT(snippet.warnings[0], HasSubstr("MinOnTime without useMinPulseTime=True"));
+  // Both Basilisk writers carry it back.
+  for (LayoutFormat format : {LayoutFormat::kBasiliskPython, LayoutFormat::kBasiliskJson}) {
+    std::vector<std::string> dropped;
+    const Layout back =
+        import_layout_text(export_layout(snippet, format, &dropped), "back", format);
+    EXPECT_EQ(*back.thrusters[0].min_on_time_s, 0.020);
+    EXPECT_FALSE(back.thrusters[1].min_on_time_s.has_value());
+    EXPECT_EQ(*back.thrusters[2].min_on_time_s, 0.05);
+    EXPECT_TRUE(dropped.empty()) << dropped.front();
+  }
+  std::vector<std::string> dropped;
+  export_layout(snippet, LayoutFormat::kSdf, &dropped);
+  EXPECT_THAT(dropped, ::testing::Contains(HasSubstr("the minimum on-times (min_on_time_s)")));
+}
+
+// Our own format is lossless: every shipped layout (failure modes, groups, inhibit modes,
+// uncertainty, mission, spacecraft) writes, reads back and writes again to the same text, and
+// says it dropped nothing.
+TEST(Formats, ThrustspaceFormatCarriesEverything) {
+  int layouts = 0, with_events = 0;
+  for (const std::string& name : ListedLayouts()) {
+    if (name.find(".json") == std::string::npos) continue;
+    SCOPED_TRACE(name);
+    const Layout layout = load_layout(LayoutPath(name));
+    std::vector<std::string> dropped;
+    const std::string text = export_layout(layout, LayoutFormat::kThrustspace, &dropped);
+    if (layout.body.vertices_m.rows() == 0) EXPECT_TRUE(dropped.empty()) << dropped.front();
+    const Layout back = import_layout_text(text, LayoutPath(name), LayoutFormat::kThrustspace);
+    EXPECT_EQ(export_layout(back, LayoutFormat::kThrustspace, nullptr), text);
+    ASSERT_EQ(back.failure_groups.size(), layout.failure_groups.size());
+    ASSERT_EQ(back.modes.size(), layout.modes.size());
+    EXPECT_EQ(back.has_uncertainty(), layout.has_uncertainty());
+    for (int i = 0; i < layout.size(); ++i) {
+      EXPECT_EQ(back.thrusters[i].failure_modes.size(), layout.thrusters[i].failure_modes.size());
+      EXPECT_EQ(back.thrusters[i].degraded_fraction, layout.thrusters[i].degraded_fraction);
+      EXPECT_EQ(back.thrusters[i].errors.direction_error_deg,
+                layout.thrusters[i].errors.direction_error_deg);
+    }
+    with_events += !layout.failure_groups.empty();
+    ++layouts;
+  }
+  EXPECT_GE(layouts, 7);
+  EXPECT_GE(with_events, 1);
 }
 
 TEST(Formats, HandWritten42ThrusterBlockImports) {

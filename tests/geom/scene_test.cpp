@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geom/effectiveness.h"
+#include "geom/formats.h"
 #include "geom/input_error.h"
 #include "geom/layout_json.h"
 #include "tests/test_support.h"
@@ -244,6 +245,163 @@ TEST(Scene, BodyMeshExcludesThrusterSubtreesAndIsInWorldCoordinates) {
   EXPECT_TRUE(layout_from_scene(path2, {}).body.empty());
   // spacecraft.mesh reads every mesh of a file.
   EXPECT_EQ(body_mesh_from_file(path2, 1.0).triangles.rows(), 12);
+}
+
+// Every per-thruster value of the extras schema (layouts/README.md): failure modes (names and
+// objects, and as one comma-separated string, the form Blender's custom properties give),
+// degraded fraction, minimum on-time, uncertainty and failure groups, read exactly as a layout
+// file's thrusters[] would give them.
+TEST(Scene, ExtrasCarryFailureModesGroupsOnTimeAndUncertainty) {
+  const thrustspace::testing::TempDir dir;
+  const json pod = {{"id", "podA"}, {"kind", "pod"}, {"failure_rate_per_s", 2e-7}};
+  const std::string path = dir.Write(
+      "x.gltf",
+      Gltf(json::array(
+          {{{"name", "root"}, {"children", {1, 2, 3}}},
+           Node("thruster_1", {1, 0, 0}, {0, 0, 0, 1},
+                {{"max_thrust_N", 1},
+                 {"min_on_time_s", 0.02},
+                 {"failure_modes",
+                  json::array({"off", {{"mode", "on"}, {"failure_rate_per_s", 3e-6}}, "degraded"})},
+                 {"degraded_fraction", 0.5},
+                 {"uncertainty", {{"direction_error_deg", 0.5}, {"position_error_m", 0.001}}},
+                 {"failure_groups", json::array({pod, "valve1"})}}),
+           Node("thruster_2", {-1, 0, 0}, {0, 0, 0, 1},
+                {{"max_thrust_N", 1},
+                 {"failure_modes", "off, on"},
+                 {"failure_groups", json::array({"podA"})}}),
+           Node("thruster_3", {0, 1, 0}, {0, 0, 0, 1},
+                {{"max_thrust_N", 1},
+                 {"failure_groups",
+                  json::array({{{"id", "valve1"}, {"kind", "valve"}, {"isolates", true}}})}})})));
+  const Layout layout = layout_from_scene(path, {});
+  ASSERT_EQ(layout.size(), 3);
+  const Thruster& a = layout.thrusters[0];
+  EXPECT_EQ(*a.min_on_time_s, 0.02);
+  ASSERT_EQ(a.failure_modes.size(), 3u);
+  EXPECT_EQ(a.failure_modes[1].mode, FailureMode::kOn);
+  EXPECT_EQ(*a.failure_modes[1].failure_rate_per_s, 3e-6);
+  EXPECT_EQ(a.failure_modes[2].mode, FailureMode::kDegraded);
+  EXPECT_EQ(*a.degraded_fraction, 0.5);
+  EXPECT_EQ(a.errors.direction_error_deg, 0.5);
+  EXPECT_EQ(a.errors.position_error_m, 0.001);
+  EXPECT_EQ(a.errors.thrust_error_fraction, 0.0);
+  const Thruster& b = layout.thrusters[1];
+  ASSERT_EQ(b.failure_modes.size(), 2u);
+  EXPECT_EQ(b.failure_modes[1].mode, FailureMode::kOn);
+  EXPECT_FALSE(b.min_on_time_s.has_value());
+  EXPECT_FALSE(b.errors.any());
+  ASSERT_EQ(layout.failure_groups.size(), 2u);
+  const auto& g0 = layout.failure_groups[0];
+  EXPECT_EQ(g0.id, "podA");
+  EXPECT_EQ(g0.kind, "pod");
+  EXPECT_EQ(g0.thrusters, (std::vector<int>{0, 1}));
+  EXPECT_EQ(*g0.failure_rate_per_s, 2e-7);
+  EXPECT_FALSE(g0.isolates);
+  const auto& g1 = layout.failure_groups[1];
+  EXPECT_EQ(g1.id, "valve1");
+  EXPECT_EQ(g1.kind, "valve");  // defined by the third node, named by the first
+  EXPECT_EQ(g1.thrusters, (std::vector<int>{0, 2}));
+  EXPECT_TRUE(g1.isolates);
+
+  // The same thrusters written as a layout file give the same layout.
+  const std::string file = dir.Write("x.json", R"({"format": "thrustspace-layout/1",
+    "thrusters": [
+      {"id": "1", "position_m": [1, 0, 0], "direction": [0, 0, 1], "max_thrust_N": 1,
+       "min_on_time_s": 0.02,
+       "failure_modes": ["off", {"mode": "on", "failure_rate_per_s": 3e-6}, "degraded"],
+       "degraded_fraction": 0.5,
+       "uncertainty": {"direction_error_deg": 0.5, "position_error_m": 0.001}},
+      {"id": "2", "position_m": [-1, 0, 0], "direction": [0, 0, 1], "max_thrust_N": 1,
+       "failure_modes": ["off", "on"]},
+      {"id": "3", "position_m": [0, 1, 0], "direction": [0, 0, 1], "max_thrust_N": 1}],
+    "failure_groups": [
+      {"id": "podA", "kind": "pod", "thrusters": ["1", "2"], "failure_rate_per_s": 2e-7},
+      {"id": "valve1", "kind": "valve", "thrusters": ["1", "3"], "isolates": true}]})");
+  const Layout same = layout_from_json_file(file);
+  EXPECT_EQ(export_layout(same, LayoutFormat::kThrustspace, nullptr),
+            export_layout(
+                [&] {
+                  Layout l = layout;
+                  l.name = same.name;
+                  return l;
+                }(),
+                LayoutFormat::kThrustspace, nullptr));
+}
+
+// A sidecar gives the kind of a group the scene only names, and its uncertainty sits under a
+// node's own; a sidecar entry may not list members for a group the scene's nodes name.
+TEST(Scene, SidecarCompletesSceneGroupsAndUncertainty) {
+  const thrustspace::testing::TempDir dir;
+  dir.Write(
+      "g.gltf",
+      Gltf(Wrapped(json::array(
+          {{{"name", "bus"}, {"children", {1, 2}}},
+           Node("thruster_1", {0.3, 0, 0.3}, {0, 0, 0, 1},
+                {{"failure_groups", "m1"}, {"uncertainty", {{"direction_error_deg", 1}}}}),
+           Node("thruster_2", {-0.3, 0, 0.3}, {0, 0, 0, 1}, {{"failure_groups", "m1, m2"}})}))));
+  const auto sidecar = [&](const std::string& groups) {
+    return dir.Write("g.json", R"({
+    "format": "thrustspace-layout/1", "import": {"mesh": "g.gltf"},
+    "defaults": {"max_thrust_N": 1},
+    "uncertainty": {"direction_error_deg": 0.25, "thrust_error_fraction": 0.02},
+    "failure_groups": )" + groups + "}");
+  };
+  const Layout layout = layout_from_json_file(
+      sidecar(R"([{"id": "m2", "kind": "manifold", "failure_rate_per_s": 1e-7},
+                  {"id": "extra", "kind": "driver", "thrusters": ["1"]},
+                  {"id": "m1", "kind": "pod"}])"));
+  ASSERT_EQ(layout.failure_groups.size(), 3u);
+  EXPECT_EQ(layout.failure_groups[0].id, "m2");
+  EXPECT_EQ(layout.failure_groups[0].thrusters, (std::vector<int>{1}));
+  EXPECT_EQ(*layout.failure_groups[0].failure_rate_per_s, 1e-7);
+  EXPECT_EQ(layout.failure_groups[1].id, "extra");
+  EXPECT_EQ(layout.failure_groups[2].id, "m1");
+  EXPECT_EQ(layout.failure_groups[2].kind, "pod");
+  EXPECT_EQ(layout.failure_groups[2].thrusters, (std::vector<int>{0, 1}));
+  EXPECT_EQ(layout.thrusters[0].errors.direction_error_deg, 1.0);  // its own
+  EXPECT_EQ(layout.thrusters[0].errors.thrust_error_fraction, 0.02);
+  EXPECT_EQ(layout.thrusters[1].errors.direction_error_deg, 0.25);  // the layout's
+
+  // m1 has no kind anywhere: an error naming the node that names it.
+  const auto names_m1 = ThrowsMessage<InputError>(
+      ::testing::AllOf(HasSubstr("node \"thruster_1\" extras.failure_groups[0]"),
+                       HasSubstr("the kind of group \"m1\"")));
+  EXPECT_THAT([&] { layout_from_json_file(sidecar(R"([{"id": "m2", "kind": "manifold"}])")); },
+              names_m1);
+  ThrusterDefaults defaults;
+  defaults.max_thrust_N = 1.0;
+  EXPECT_THAT([&] { layout_from_scene(dir.File("g.gltf"), {}, defaults); }, names_m1);
+  EXPECT_THAT(
+      [&] {
+        layout_from_json_file(sidecar(R"([{"id": "m1", "kind": "pod", "thrusters": ["1"]}])"));
+      },
+      ThrowsMessage<InputError>(::testing::AllOf(HasSubstr("failure_groups[0].thrusters"),
+                                                 HasSubstr("no thrusters list for a group"))));
+}
+
+TEST(SceneBadInput, ExtrasFailureValuesAreCheckedLikeALayoutFile) {
+  const thrustspace::testing::TempDir dir;
+  const auto fails = [&](json extras, const std::string& message) {
+    extras["max_thrust_N"] = 1;
+    const std::string path = dir.Write(
+        "b.gltf", Gltf(json::array({Node("thruster_1", {0, 0, 0}, {0, 0, 0, 1}, extras)})));
+    EXPECT_THAT([&] { layout_from_scene(path, {}); }, ThrowsMessage<InputError>(HasSubstr(message)))
+        << extras.dump();
+  };
+  fails({{"failure_modes", "off, stuck"}},
+        "node \"thruster_1\" extras.failure_modes[1]: expected one of \"off\", \"on\"");
+  fails({{"failure_modes", json::array({"degraded"})}},
+        "extras.degraded_fraction: expected the degraded thrust");
+  fails({{"min_on_time_s", -0.01}}, "extras.min_on_time_s: expected a minimum on-time in [0, 10]");
+  fails({{"uncertainty", {{"direction_error_deg", 95}}}},
+        "extras.uncertainty.direction_error_deg: expected a cone half-angle");
+  fails({{"uncertainty", {{"center_of_mass_box_m", {1, 1, 1}}}}},
+        "extras.uncertainty.center_of_mass_box_m");
+  fails({{"failure_groups", json::array({{{"kind", "pod"}}})}},
+        "extras.failure_groups[0].id: expected a group id");
+  fails({{"failure_groups", "a, a"}}, "extras.failure_groups[1]: expected each group once");
+  fails({{"failure_groups", "has space"}}, "extras.failure_groups[0]: expected an id");
 }
 
 TEST(Scene, SidecarJsonImportsTheSceneWithItsDefaultsAndMission) {

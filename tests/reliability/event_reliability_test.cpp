@@ -43,9 +43,9 @@ geom::Layout RandomEventLayout(std::mt19937& rng) {
     layout.thrusters.push_back(t);
   }
   // Every stuck-on jet (0, 2, 4) sits in an isolating group; one pod overlaps them.
-  layout.failure_groups.push_back({"M1", "manifold", {0, 1}, 2e-6, true});
-  layout.failure_groups.push_back({"M2", "manifold", {2, 3, 4}, 3e-6, true});
-  layout.failure_groups.push_back({"pod", "pod", {1, 4, 5}, 1e-6, false});
+  layout.failure_groups.push_back({"M1", "manifold", {0, 1}, 2e-6, true, ""});
+  layout.failure_groups.push_back({"M2", "manifold", {2, 3, 4}, 3e-6, true, ""});
+  layout.failure_groups.push_back({"pod", "pod", {1, 4, 5}, 1e-6, false, ""});
   return layout;
 }
 

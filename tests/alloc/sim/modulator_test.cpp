@@ -71,6 +71,33 @@ TEST(Modulator, MinimumOnTimeHoldsPulses) {
   EXPECT_GE(shortest, 5);  // 50 ms at 10 ms steps
 }
 
+// A thruster's own minimum on-time (layout min_on_time_s) and the modulator's: each pulse obeys
+// the larger, per thruster.
+TEST(Modulator, PerThrusterMinimumOnTimeIsTheLargerOfTheTwo) {
+  ModulatorSettings settings;
+  settings.min_on_time_s = 0.02;
+  const std::vector<double> own = min_on_times_s(settings, {std::nullopt, 0.01, 0.08});
+  EXPECT_EQ(own, (std::vector<double>{0.02, 0.02, 0.08}));
+  Modulator m(settings, 3, 0.01, own);
+  const std::vector<double> r{0.12, 0.12, 0.12};
+  std::vector<int> run(3, 0), shortest(3, 1 << 30);
+  for (int k = 0; k < 20000; ++k) {
+    const std::vector<bool>& on = m.Step(r);
+    for (int i = 0; i < 3; ++i) {
+      if (on[i]) {
+        ++run[i];
+      } else if (run[i] > 0) {
+        shortest[i] = std::min(shortest[i], run[i]);
+        run[i] = 0;
+      }
+    }
+  }
+  EXPECT_EQ(shortest[0], shortest[1]);  // both 20 ms: the thruster's 10 ms is below it
+  EXPECT_GE(shortest[0], 2);
+  EXPECT_GE(shortest[2], 8);                // 80 ms
+  EXPECT_LT(m.pulses()[2], m.pulses()[0]);  // longer pulses, fewer of them
+}
+
 TEST(Modulator, PwmWidthAndMinimumImpulseBit) {
   ModulatorSettings settings;
   settings.kind = ModulatorKind::kPwm;
