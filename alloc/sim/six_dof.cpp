@@ -333,13 +333,33 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   for (int i : failures.stuck_on) result.stuck_on_ids.push_back(layout.thrusters[i].id);
   for (int i : failures.degraded) result.degraded_ids.push_back(layout.thrusters[i].id);
 
+  const int levels = static_cast<int>(std::llround(s.firing_window_s / s.step_s));
+  // A valve's minimum on-time (layout min_on_time_s): a shorter pulse is lengthened to it, as
+  // Basilisk's thruster model does; it must fit in the firing window.
+  const auto Number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  std::vector<int> min_on_steps(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (!layout.thrusters[i].min_on_time_s) continue;
+    min_on_steps[i] =
+        static_cast<int>(std::ceil(*layout.thrusters[i].min_on_time_s / s.step_s - 1e-9));
+    if (min_on_steps[i] > levels) {
+      throw geom::InputError(layout.source, "thrusters[" + std::to_string(i) + "].min_on_time_s",
+                             "a minimum on-time within the scenario's firing window (" +
+                                 Number(s.firing_window_s) + " s)",
+                             Number(*layout.thrusters[i].min_on_time_s) + " s");
+    }
+  }
+
   // Policies (cached on disk by their parameters).
   const std::vector<DpPolicy> policies = LoadPolicies(plan, s, options, result);
 
   // Allocation: enum over the wrench columns of the operative thrusters, one block per channel,
   // thrust scaled to the period's mean (u_max = duty x u_on), levels of one step each.
   const double duty = s.firing_window_s / s.control_period_s;
-  const int levels = static_cast<int>(std::llround(s.firing_window_s / s.step_s));
   AllocationProblem problem = allocation_problem(layout, geom::Space::kWrench, failed);
   problem.max_thrust_N *= duty;
   std::map<double, std::unique_ptr<Allocator>> allocators;
@@ -363,25 +383,6 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   const Eigen::MatrixXd wrench = effectiveness_matrix(layout, geom::Space::kWrench);
   Eigen::VectorXd u_on(n);
   for (int i = 0; i < n; ++i) u_on[i] = layout.thrusters[i].max_thrust_N;
-  // A valve's minimum on-time (layout min_on_time_s): a shorter pulse is lengthened to it, as
-  // Basilisk's thruster model does; it must fit in the firing window.
-  const auto Number = [](double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", v);
-    return std::string(text);
-  };
-  std::vector<int> min_on_steps(n, 0);
-  for (int i = 0; i < n; ++i) {
-    if (!layout.thrusters[i].min_on_time_s) continue;
-    min_on_steps[i] =
-        static_cast<int>(std::ceil(*layout.thrusters[i].min_on_time_s / s.step_s - 1e-9));
-    if (min_on_steps[i] > levels) {
-      throw geom::InputError(layout.source, "thrusters[" + std::to_string(i) + "].min_on_time_s",
-                             "a minimum on-time within the scenario's firing window (" +
-                                 Number(s.firing_window_s) + " s)",
-                             Number(*layout.thrusters[i].min_on_time_s) + " s");
-    }
-  }
   // Stuck-on thrusters fire through every step: their wrench, a period's mean, is taken off the
   // policies' demand before allocation (the others' means are duty x u_on at most).
   std::vector<bool> stuck(n, false);

@@ -39,6 +39,31 @@ TEST(ConvertCommand, EveryExportReadsBackToTheSameMatrices) {
   }
 }
 
+// A scene is a layout source: its thrusters and their extras become a layout file that reads
+// back to the same matrices (the example bus scene alone, its extras giving max_thrust_N).
+TEST(ConvertCommand, ASceneConvertsToALayoutFile) {
+  const TempDir dir;
+  const std::string out = dir.File("bus.json");
+  const CliResult r =
+      RunIn(dir, "convert '" + LayoutPath("example-bus.gltf") + "' '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["from"], "scene");
+  EXPECT_EQ(summary["thrusters"], 8);
+  EXPECT_EQ(summary["read_back_max_difference"]["torque"], 0.0);
+  EXPECT_THAT(summary["not_carried"].dump(), HasSubstr("body mesh"));
+  const CliResult scene = RunIn(dir, "info '" + LayoutPath("example-bus.gltf") + "' --json");
+  const CliResult file = RunIn(dir, "info '" + out + "' --json");
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(json::parse(scene.out)["torque_matrix"], json::parse(file.out)["torque_matrix"]);
+  // The scene flags apply: another thrust axis gives other matrices.
+  const CliResult flipped = RunIn(dir, "convert '" + LayoutPath("example-bus.gltf") + "' '" +
+                                           dir.File("flipped.json") + "' --thrust-axis -z");
+  ASSERT_EQ(flipped.exit_code, 0) << flipped.err;
+  const CliResult info = RunIn(dir, "info '" + dir.File("flipped.json") + "' --json");
+  EXPECT_NE(json::parse(info.out)["torque_matrix"], json::parse(file.out)["torque_matrix"]);
+}
+
 TEST(ConvertCommand, AuditsARealPx4AirframeAndSaysWhatIsDefaulted) {
   const TempDir dir;
   const std::string out = dir.File("quad.json");

@@ -148,7 +148,14 @@ TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
     std::string message;
   };
   const std::string spheres = "'" + LayoutPath("spheres.json") + "'";
+  // A valve that cannot pulse within the firing window.
+  nlohmann::json slow = nlohmann::json::parse(std::ifstream(LayoutPath("spheres.json")));
+  slow["thrusters"][3]["min_on_time_s"] = 5.0;
+  const std::string slow_valve = "'" + dir.Write("slow.json", slow.dump()) + "'";
   const std::vector<Case> cases = {
+      {slow_valve,
+       "thrusters[3].min_on_time_s: expected a minimum on-time within the scenario's "
+       "firing window"},
       {"'" + LayoutPath("ghobadi2020-config3.json") + "'", "SPHERES-type"},
       {spheres + " --fail 12", "12"},
       {spheres + " --scenario '" + CoarseScenario(dir, R"(, "w_mf": 0)") + "'", "w_mf"},
