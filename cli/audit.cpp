@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -59,9 +60,10 @@ struct AuditCommandOptions {
   std::string mode;
   bool space_or_scale_given = false;
   bool uncertain = false;
-  std::string shard;      // "I/N": only shard I (0-based) of N, into shard_out
-  std::string shard_out;  // the shard file (thrustspace-shard/1)
-  bool mpi = false;       // spread the subsets over the MPI ranks (mpirun -np P)
+  std::string shard;       // "I/N": only shard I (0-based) of N, into shard_out
+  std::string shard_out;   // the shard file (thrustspace-shard/1)
+  bool mpi = false;        // spread the subsets over the MPI ranks (mpirun -np P)
+  std::string checkpoint;  // save completed pieces here; a rerun continues from them
 };
 
 // Files named on the command line, with each directory replaced by its layout files, sorted.
@@ -892,11 +894,161 @@ int RunMpi(const AuditCommandOptions& o, const geom::Layout& layout, geom::Audit
   return o.strict && !met ? 1 : 0;
 }
 
+// ---- checkpoints (--checkpoint FILE) ------------------------------------------------------------
+
+constexpr const char* kCheckpointFormat = "thrustspace-checkpoint/1";
+
+// audit --checkpoint FILE: the subsets in consecutive pieces of the record order, computed in
+// order; after each piece its range, records and partial summary are appended to FILE and flushed.
+// Pieces start at 4,096 subsets and double while one takes under half a second, so that the
+// per-piece cost stays small and a kill loses about a second of work. A rerun of the same command
+// reads the complete pieces (a piece cut short by a kill is dropped), computes the rest, and
+// writes the outputs from the file, the uninterrupted run's byte for byte; the checkpoint is
+// removed once they are written. Interrupted, it leaves no output file.
+// THRUSTSPACE_STOP_AFTER_PIECES=K (a test aid) stops as if interrupted once K pieces are saved.
+int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
+                    geom::AuditOptions options, const std::string& sphere_source) {
+  if (o.verify) {
+    throw geom::InputError("--checkpoint", "", "no --verify beside --checkpoint", "--verify");
+  }
+  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
+  const bool records = !o.jsonl.empty() || !o.csv.empty();
+  const json header = {{"format", kCheckpointFormat},
+                       {"command", "audit"},
+                       {"options", OptionsJson(o)},
+                       {"input_fnv1a64", FileFingerprint(o.layouts.front())},
+                       {"total", total},
+                       {"records", records}};
+  AuditOutputs outputs(o);  // a bad output path fails before any work
+  std::vector<geom::AuditSummary> parts;
+  double seconds = 0.0;
+  uint64_t done = 0;  // subsets [0, done) are in the checkpoint
+  // Resume: the complete pieces of an existing checkpoint of this command.
+  const std::string& path = o.checkpoint;
+  if (std::filesystem::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || json::parse(line, nullptr, false) != header) {
+      throw geom::InputError(path, "line 1",
+                             "a checkpoint of this audit (the same command, options and layout)",
+                             "a checkpoint of another run, or another file (remove it, or name "
+                             "another --checkpoint)");
+    }
+    uint64_t good_bytes = static_cast<uint64_t>(in.tellg());
+    Fnv1a checksum;
+    uint64_t count = 0;
+    while (std::getline(in, line) && !in.eof()) {  // at eof: a last line without its newline
+      const json j = json::parse(line, nullptr, false);
+      if (j.is_array()) {
+        checksum.Add(line + "\n");
+        ++count;
+        continue;
+      }
+      if (!j.is_object() || !j.contains("range") || !j["range"].is_array() ||
+          j["range"].size() != 2)
+        break;
+      const uint64_t first = j["range"][0].get<uint64_t>(), last = j["range"][1].get<uint64_t>();
+      if (first != done || last <= first || last > total || count != (records ? last - first : 0) ||
+          j.value("records_fnv1a64", "") != checksum.Hex()) {
+        break;  // damaged from here on: recomputed
+      }
+      parts.push_back(PartialFromJson(j.at("summary")));
+      seconds += j.value("seconds", 0.0);
+      done = last;
+      good_bytes = static_cast<uint64_t>(in.tellg());
+      checksum = Fnv1a();
+      count = 0;
+    }
+    in.close();
+    std::filesystem::resize_file(path, good_bytes);
+    if (!parts.empty()) {
+      std::cerr << "audit: resuming from " << path << ": " << done << " of " << total
+                << " subsets done in " << parts.size() << " pieces\n";
+    }
+  } else {
+    std::ofstream create(path, std::ios::binary);
+    if (!(create << header.dump() << "\n")) {
+      throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
+    }
+  }
+  std::ofstream file(path, std::ios::binary | std::ios::app);
+  if (!file) throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
+  const char* stop_env = std::getenv("THRUSTSPACE_STOP_AFTER_PIECES");
+  const uint64_t stop_after =
+      stop_env ? std::strtoull(stop_env, nullptr, 10) : std::numeric_limits<uint64_t>::max();
+  Progress progress("audit", "subsets");
+  uint64_t size = 4096;
+  while (done < total) {
+    const std::pair<uint64_t, uint64_t> range{done, done + std::min(size, total - done)};
+    geom::AuditOptions part = options;
+    part.record_range = range;
+    Fnv1a checksum;
+    uint64_t written = 0;
+    if (records) {
+      part.on_records = [&](const std::vector<geom::SubsetRecord>& batch) {
+        for (const geom::SubsetRecord& r : batch) {
+          const std::string line = RecordLine(r).dump() + "\n";
+          checksum.Add(line);
+          file << line;
+          ++written;
+        }
+      };
+    }
+    part.on_progress = [&](uint64_t piece_done, uint64_t) {
+      progress.Update(done + piece_done, total);
+    };
+    const auto start = std::chrono::steady_clock::now();
+    const geom::AuditSummary summary = geom::audit(layout, part);
+    if (summary.cancelled || CaughtSignal() != 0 || parts.size() >= stop_after) {
+      progress.Finish();
+      file.close();
+      std::cerr << "interrupted: no output files written; " << done << " of " << total
+                << " subsets saved in " << path << " (" << parts.size()
+                << " pieces; rerun the same command to continue)\n";
+      return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+    }
+    const double piece_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    file << json{{"range", {range.first, range.second}},
+                 {"summary", PartialJson(summary)},
+                 {"records", written},
+                 {"records_fnv1a64", checksum.Hex()},
+                 {"seconds", piece_seconds}}
+                .dump()
+         << "\n";
+    file.flush();
+    if (!file) throw std::runtime_error(path + ": writing the checkpoint failed");
+    parts.push_back(summary);
+    seconds += piece_seconds;
+    done = range.second;
+    if (piece_seconds < 0.5) size *= 2;
+  }
+  progress.Finish();
+  file.close();
+  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
+  if (outputs.WantsRecords()) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      if (!line.empty() && line.front() == '[')
+        outputs.Record(layout, RecordFromLine(json::parse(line)));
+    }
+  }
+  bool met = true;
+  outputs.Finish(o, layout, options, summary, sphere_source, seconds, nullptr, false, met);
+  std::filesystem::remove(path);
+  return o.strict && !met ? 1 : 0;
+}
+
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
-  if ((!o.shard.empty() || o.mpi) &&
+  if ((!o.shard.empty() || o.mpi || !o.checkpoint.empty()) &&
       (batch || o.uncertain || o.pure || layout.has_failure_events())) {
-    throw geom::InputError("--shard", "",
+    throw geom::InputError(!o.shard.empty() ? "--shard"
+                           : o.mpi          ? "--mpi"
+                                            : "--checkpoint",
+                           "",
                            "a thruster-subset audit of one layout (not a batch, --pure, "
                            "--uncertain or failure events, yet)",
                            batch         ? "several layouts"
@@ -950,8 +1102,14 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   options.sphere_radius = sphere.radius;
   const std::string& sphere_source = sphere.source;
 
+  if (!o.checkpoint.empty() && (!o.shard.empty() || o.mpi)) {
+    throw geom::InputError("--checkpoint", "",
+                           "no --shard or --mpi beside it (rerun a shard alone instead)",
+                           o.mpi ? "--mpi" : "--shard");
+  }
   if (!o.shard.empty()) return RunShard(o, layout, options, sphere_source);
   if (o.mpi) return RunMpi(o, layout, options, sphere_source);
+  if (!o.checkpoint.empty()) return RunCheckpointed(o, layout, options, sphere_source);
   AuditOutputs outputs(o);
   std::vector<geom::SubsetRecord> kept;
   if (outputs.WantsRecords() || o.verify) {
@@ -1063,6 +1221,10 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
       "--shard-out; `thrustspace merge` combines the N shard files into this command's "
       "output, byte for byte");
   command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
+  command->add_option("--checkpoint", o->checkpoint,
+                      "save completed pieces of the audit in FILE as it goes; the same command "
+                      "run again continues from them (FILE is removed when the outputs are "
+                      "written)");
   command->add_flag(
       "--mpi", o->mpi,
       "under mpirun: spread the subsets over the ranks (rank 0 hands out pieces as ranks "

@@ -1,9 +1,12 @@
 // `audit --shard I/N` + `merge`: the merged output is the unsharded run's byte for byte (summary,
 // JSONL, CSV) for N = 1, 2, 3, 7, full and k-bounded audits; merge refuses a missing, a duplicated,
-// a foreign and a damaged shard with exit 3 naming it.
+// a foreign and a damaged shard with exit 3 naming it. `audit --checkpoint`: a run stopped after
+// some pieces, or killed, continues on the same command to the unsharded run's output.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "tests/cli/cli_run.h"
@@ -119,6 +122,111 @@ TEST(ShardMerge, RefusesMissingDuplicatedForeignAndDamagedShards) {
   r = RunIn(dir, "audit '" + config3 + "' --shard 3/3 --shard-out '" + dir.File("x") + "'");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.err, HasSubstr("--shard: expected I/N with 0 <= I < N"));
+}
+
+// A layout of n generic thrusters (arms spread over the sphere): 2^n subsets to audit.
+std::string GenericLayout(const TempDir& dir, int n) {
+  std::string thrusters;
+  for (int i = 0; i < n; ++i) {
+    const double a = 0.7 * i + 0.1, b = 1.3 * i * i + 0.2;
+    thrusters += std::string(i ? "," : "") + "{\"torque_arm_m\": [" + std::to_string(std::cos(a)) +
+                 ", " + std::to_string(std::sin(a) * std::cos(b)) + ", " +
+                 std::to_string(std::sin(a) * std::sin(b)) + "]}";
+  }
+  return dir.Write("generic" + std::to_string(n) + ".json",
+                   "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                   "\"thrusters\": [" +
+                       thrusters + "]}");
+}
+
+// Stopped after 0, 1 and 2 pieces (4,096, then 8,192 subsets: 0, 4096 and 12288 of the 2^14
+// subsets of a 14-thruster layout) (the test aid
+// THRUSTSPACE_STOP_AFTER_PIECES stands for a kill at that point), with half a line left at the
+// end as a kill mid-write leaves it: the rerun continues and writes the whole run's files.
+TEST(Checkpoint, ResumedRunIsTheWholeRunByteForByte) {
+  const TempDir dir;
+  const std::string layout = GenericLayout(dir, 14);
+  const std::string command = "audit '" + layout + "' --sphere 0.2 --jsonl '" +
+                              dir.File("r.jsonl") + "' --csv '" + dir.File("r.csv") + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const Outputs expected = Take(dir, whole);
+  const std::string checkpoint = dir.File("run.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (const auto& [stop, saved] :
+       std::vector<std::pair<int, int>>{{0, 0}, {1, 4096}, {2, 12288}}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " pieces");
+    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
+    EXPECT_EQ(cut.exit_code, 130) << cut.err;
+    EXPECT_THAT(cut.err, HasSubstr(std::to_string(saved) + " of 16384 subsets saved"));
+    EXPECT_EQ(cut.out, "");
+    EXPECT_FALSE(std::filesystem::exists(dir.File("r.jsonl")));
+    EXPECT_FALSE(std::filesystem::exists(dir.File("r.csv")));
+    ASSERT_TRUE(std::filesystem::exists(checkpoint));
+    {
+      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
+      std::fputs("[12345,3,true,0,0.5", f);  // a record cut short
+      std::fclose(f);
+    }
+    const CliResult resumed = RunIn(dir, with);
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    if (stop > 0) {
+      EXPECT_THAT(resumed.err, HasSubstr(std::to_string(saved) + " of 16384 subsets done"));
+    }
+    const Outputs got = Take(dir, resumed);
+    EXPECT_EQ(got.summary, expected.summary);
+    EXPECT_EQ(got.jsonl, expected.jsonl);
+    EXPECT_EQ(got.csv, expected.csv);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));  // removed once the outputs are written
+  }
+  // A checkpoint of another command is refused, naming it, and left alone.
+  ASSERT_EQ(RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=1").exit_code, 130);
+  const CliResult other =
+      RunIn(dir, "audit '" + layout + "' --max-failures 3 --checkpoint '" + checkpoint + "'");
+  EXPECT_EQ(other.exit_code, 3);
+  EXPECT_THAT(other.err, HasSubstr(checkpoint + ": line 1: expected a checkpoint of this audit"));
+  EXPECT_TRUE(std::filesystem::exists(checkpoint));
+  const CliResult beside = RunIn(dir, with + " --shard 0/2 --shard-out '" + dir.File("s") + "'");
+  EXPECT_EQ(beside.exit_code, 3);
+  EXPECT_THAT(beside.err, HasSubstr("--checkpoint: expected no --shard or --mpi"));
+}
+
+// A real SIGINT: sent once the checkpoint holds a piece (the sign, however slow the machine);
+// the run leaves no output and the rerun gives the whole run's summary. (Should the audit have
+// finished first, the comparison still holds.)
+TEST(Checkpoint, InterruptedBySignalThenResumed) {
+  const TempDir dir;
+  const std::string layout = GenericLayout(dir, 22);  // 4 M subsets in 256 pieces
+  const std::string command = "audit '" + layout + "' --json --sphere 0.3";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string checkpoint = dir.File("run.checkpoint");
+  const std::string script = "'" + std::string(THRUSTSPACE_CLI) + "' " + command +
+                             " --checkpoint '" + checkpoint + "' >'" + dir.File("out") + "' 2>'" +
+                             dir.File("err") +
+                             "' & pid=$!; while kill -0 $pid 2>/dev/null && ! grep -q "
+                             "'\"range\":' '" +
+                             checkpoint +
+                             "' 2>/dev/null; do sleep 0.01; done; kill -INT $pid; "
+                             "wait $pid; echo $?";
+  FILE* pipe = ::popen(script.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[64] = {};
+  const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, pipe);
+  ::pclose(pipe);
+  const std::string status(buffer, n);
+  if (status == "130\n") {
+    EXPECT_EQ(ReadBytes(dir.File("out")), "");
+    EXPECT_TRUE(std::filesystem::exists(checkpoint));
+    const CliResult resumed = RunIn(dir, command + " --checkpoint '" + checkpoint + "'");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    EXPECT_THAT(resumed.err, HasSubstr("subsets done"));
+    EXPECT_EQ(resumed.out, whole.out);
+  } else {
+    EXPECT_EQ(status, "0\n") << ReadBytes(dir.File("err"));
+    EXPECT_EQ(ReadBytes(dir.File("out")), whole.out);
+  }
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
 }
 
 }  // namespace
