@@ -12,6 +12,8 @@ add_executable(thrustspace
   ams.cpp
   atomic_file.cpp
   audit.cpp
+  shard_file.cpp
+  failure_sweep_spread.cpp
   audit_events.cpp
   audit_pure.cpp
   field_flags.cpp

@@ -18,6 +18,7 @@
 #include "cli/atomic_file.h"
 #include "cli/audit_events.h"
 #include "cli/audit_pure.h"
+#include "cli/failure_sweep_spread.h"
 #include "cli/internal/mpi_runner.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
@@ -25,6 +26,7 @@
 #include "cli/present/plots.h"
 #include "cli/present/robust.h"
 #include "cli/progress.h"
+#include "cli/shard_file.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
@@ -446,30 +448,6 @@ class AuditOutputs {
 
 // ---- shards (--shard I/N, merge) ---------------------------------------------------------------
 
-constexpr const char* kShardFormat = "thrustspace-shard/1";
-
-// FNV-1a, 64 bits, as 16 hex digits: the input's and the records' fingerprint in a shard file.
-class Fnv1a {
- public:
-  void Add(const std::string& bytes) {
-    for (unsigned char c : bytes) hash_ = (hash_ ^ c) * 0x100000001b3ULL;
-  }
-  std::string Hex() const {
-    char out[17];
-    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
-    return out;
-  }
-
- private:
-  uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
-
-std::string FileFingerprint(const std::string& path) {
-  Fnv1a h;
-  h.Add(geom::read_text_file(path));
-  return h.Hex();
-}
-
 // The options that decide an audit's output, as recorded in a shard (not --shard, --threads).
 json OptionsJson(const AuditCommandOptions& o) {
   return {{"layout", o.layouts.front()},
@@ -489,11 +467,6 @@ json OptionsJson(const AuditCommandOptions& o) {
           {"thrust_axis", Optional(o.scene.thrust_axis)},
           {"mesh_scale", Optional(o.scene.mesh_scale)},
           {"snap_grid_m", Optional(o.scene.snap_grid_m)}};
-}
-
-template <typename T>
-std::optional<T> OptionalField(const json& j, const char* key) {
-  return j.at(key).is_null() ? std::nullopt : std::optional<T>(j.at(key).get<T>());
 }
 
 AuditCommandOptions OptionsFromJson(const json& j) {
@@ -587,17 +560,6 @@ geom::SubsetRecord RecordFromLine(const json& j) {
   return r;
 }
 
-std::pair<int, int> ParseShard(const std::string& text) {
-  int i = -1, n = 0;
-  char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 ||
-      i < 0 || i >= n) {
-    throw geom::InputError("--shard", "", "I/N with 0 <= I < N (e.g. 0/4: the first of four parts)",
-                           "\"" + text + "\"");
-  }
-  return {i, n};
-}
-
 // audit --shard I/N --shard-out FILE: the I-th of N consecutive ranges of the record order, its
 // records and partial summary in one file, written atomically; `merge` combines the N files.
 int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::AuditOptions options,
@@ -668,113 +630,9 @@ int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::Aud
   return 0;
 }
 
-struct ShardFile {
-  std::string path;
-  json header;
-  json footer;
-  uint64_t records = 0;  // record lines between header and footer
-};
-
-// Checks a shard file in one streaming pass (shard files of big audits are large): its header,
-// its summary line last, and its records counted and fingerprinted against that line.
-ShardFile ReadShard(const std::string& path) {
-  ShardFile shard;
-  shard.path = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw geom::InputError(path, "", "a readable shard file", "no such file");
-  const auto parse = [&](const std::string& text, const std::string& what) {
-    try {
-      return json::parse(text);
-    } catch (const json::parse_error&) {
-      throw geom::InputError(path, what, "a JSON line of a thrustspace-shard/1 file",
-                             "\"" + text.substr(0, 60) + "\" (a damaged shard: rerun it)");
-    }
-  };
-  std::string line;
-  if (!std::getline(in, line))
-    throw geom::InputError(path, "", "a thrustspace-shard/1 file", "an empty file");
-  shard.header = parse(line, "line 1");
-  if (!shard.header.is_object() || shard.header.value("format", "") != kShardFormat) {
-    throw geom::InputError(path, "line 1", std::string("a ") + kShardFormat + " header",
-                           line.substr(0, 60));
-  }
-  // Every line after the header but the last is a record; the last is the summary.
-  Fnv1a checksum;
-  std::string previous;
-  bool have_previous = false;
-  while (std::getline(in, line)) {
-    if (have_previous) {
-      checksum.Add(previous + "\n");
-      ++shard.records;
-    }
-    previous = std::move(line);
-    have_previous = true;
-  }
-  const json last = have_previous ? json::parse(previous, nullptr, false) : json();
-  if (!last.is_object() || !last.contains("summary")) {
-    throw geom::InputError(path, "", "a complete shard (ending in its summary line)",
-                           "a file that stops early: rerun this shard");
-  }
-  shard.footer = last;
-  const auto range = shard.header.at("range");
-  const uint64_t expected = shard.header.value("records", true)
-                                ? range.at(1).get<uint64_t>() - range.at(0).get<uint64_t>()
-                                : 0;
-  if (shard.records != expected || checksum.Hex() != shard.footer.value("records_fnv1a64", "")) {
-    throw geom::InputError(path, "records", "the records its summary line counts and fingerprints",
-                           "a damaged shard: rerun it");
-  }
-  return shard;
-}
-
-// The record lines of a checked shard, streamed.
-void ForEachRecord(const ShardFile& shard,
-                   const std::function<void(const geom::SubsetRecord&)>& take) {
-  std::ifstream in(shard.path, std::ios::binary);
-  std::string line;
-  std::getline(in, line);  // the header
-  for (uint64_t k = 0; k < shard.records && std::getline(in, line); ++k)
-    take(RecordFromLine(json::parse(line)));
-}
-
-int RunMerge(const std::vector<std::string>& paths) {
-  std::vector<ShardFile> files;
-  for (const std::string& path : paths) files.push_back(ReadShard(path));
-  const ShardFile& first = files.front();
-  const int shards = first.header.at("shards").get<int>();
-  // One audit: the same command, options, input and number of shards in every file.
-  for (const ShardFile& f : files) {
-    for (const char* key : {"command", "options", "input_fnv1a64", "shards", "total"}) {
-      if (f.header.at(key) != first.header.at(key)) {
-        throw geom::InputError(
-            f.path, key,
-            "the same " + std::string(key) + " as " + first.path + " (a shard of one audit)",
-            "a foreign shard");
-      }
-    }
-  }
-  std::vector<const ShardFile*> by_index(static_cast<std::size_t>(shards), nullptr);
-  for (const ShardFile& f : files) {
-    const int i = f.header.at("shard").get<int>();
-    if (i < 0 || i >= shards)
-      throw geom::InputError(f.path, "shard", "an index below shards", std::to_string(i));
-    if (by_index[static_cast<std::size_t>(i)]) {
-      throw geom::InputError(f.path, "shard", "each shard once",
-                             "shard " + std::to_string(i) + " again (also " +
-                                 by_index[static_cast<std::size_t>(i)]->path + ")");
-    }
-    by_index[static_cast<std::size_t>(i)] = &f;
-  }
-  std::string missing;
-  for (int i = 0; i < shards; ++i) {
-    if (!by_index[static_cast<std::size_t>(i)])
-      missing += (missing.empty() ? "" : ", ") + std::to_string(i);
-  }
-  if (!missing.empty()) {
-    throw geom::InputError(
-        "merge", "", "all " + std::to_string(shards) + " shards of the audit",
-        "shards missing: " + missing + " (run them with --shard I/" + std::to_string(shards) + ")");
-  }
+// `merge` of audit shards (cli/shard_file.h has checked them: one run, every shard once).
+int MergeAuditShards(const std::vector<const ShardFile*>& by_index) {
+  const ShardFile& first = *by_index.front();
   const AuditCommandOptions o = OptionsFromJson(first.header.at("options"));
   if (FileFingerprint(o.layouts.front()) != first.header.at("input_fnv1a64").get<std::string>()) {
     throw geom::InputError(o.layouts.front(), "",
@@ -800,7 +658,9 @@ int RunMerge(const std::vector<std::string>& paths) {
   AuditOutputs outputs(o);
   if (outputs.WantsRecords()) {
     for (const ShardFile* f : by_index) {
-      ForEachRecord(*f, [&](const geom::SubsetRecord& r) { outputs.Record(layout, r); });
+      ForEachRecordLine(*f, [&](const std::string& line) {
+        outputs.Record(layout, RecordFromLine(json::parse(line)));
+      });
     }
   }
   bool met = true;
@@ -818,19 +678,7 @@ int RunMpi(const AuditCommandOptions& o, const geom::Layout& layout, geom::Audit
     throw geom::InputError("--mpi", "", "no --verify or --shard beside --mpi",
                            o.verify ? "--verify" : "--shard");
   }
-  static const auto entry = [] {
-    std::string error;
-    void* address =
-        geom::plugin_entry(internal::kMpiPluginFile, internal::kMpiPluginEntry,
-                           reinterpret_cast<const void*>(&geom::audit_shard_range), error);
-    return std::make_pair(reinterpret_cast<internal::MpiRunnerEntry>(address), error);
-  }();
-  if (entry.first == nullptr) {
-    throw std::runtime_error(
-        "audit --mpi: this build has no MPI backend (install libopenmpi-dev and rebuild): " +
-        entry.second);
-  }
-  internal::MpiRunner& mpi = *entry.first();
+  internal::MpiRunner& mpi = LoadMpiRunner("audit --mpi");
   const bool lead = mpi.Rank() == 0;
   const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
   // Pieces: enough for balancing (16 per rank); with per-subset files asked, at most 2^20
@@ -1249,7 +1097,11 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
   command->add_option("SHARD", *paths, "every shard file of one audit, in any order")->required();
   command->callback([paths, &exit_code] {
     const SignalWatch watch;
-    exit_code = RunMerge(*paths);
+    const std::vector<ShardFile> files = ReadShardSet(*paths);
+    std::vector<const ShardFile*> by_index;
+    for (const ShardFile& f : files) by_index.push_back(&f);
+    const std::string command = files.front().header.at("command").get<std::string>();
+    exit_code = command == "audit" ? MergeAuditShards(by_index) : MergeFailureSweepShards(by_index);
   });
 }
 

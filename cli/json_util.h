@@ -54,6 +54,12 @@ nlohmann::json Optional(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
+// The inverse of Optional: j[key] as a T, or nothing when it is null.
+template <typename T>
+std::optional<T> OptionalField(const nlohmann::json& j, const char* key) {
+  return j.at(key).is_null() ? std::nullopt : std::optional<T>(j.at(key).get<T>());
+}
+
 // Thruster indices as their ids.
 inline nlohmann::json Ids(const geom::Layout& layout, std::span<const int> indices) {
   nlohmann::json out = nlohmann::json::array();

@@ -10,6 +10,7 @@
 #include "alloc/sim/failure_sweep.h"
 #include "alloc/sim/scenario.h"
 #include "alloc/sim/simulation.h"
+#include "cli/failure_sweep_spread.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
@@ -38,6 +39,7 @@ struct SimulateOptions {
   std::string out;
   bool json = false;
   bool strict = false;
+  SweepSpread spread;  // --shard, --shard-out, --mpi (with --fail-all)
 };
 
 }  // namespace
@@ -131,23 +133,31 @@ int RunFailAll(const SimulateOptions& o, const geom::Layout& layout,
                            "--fail " + *o.fail);
   }
   const RequiredSphere sphere = ResolveSphere(std::nullopt, layout, geom::Space::kTorque);
-  OutputFolder folder(o.out, "--out");
   sim::FailureSweepOptions options;
   options.max_failures = *o.fail_all;
   options.sphere_radius = sphere.radius;
   options.threads = o.threads;
   Progress progress("simulate", "runs");
   options.progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
-  const sim::FailureSweep sweep = sim::fly_every_failure(layout, scenario, options, "--fail-all");
-  progress.Finish();
-  const FailureSweepText text{
-      "simulate", scenario.allocator + " + " + sim::modulator_name(scenario.modulator.kind),
-      sweep.sphere_radius ? "the " + geom::format_number(*sweep.sphere_radius, 6) +
-                                " N·m sphere (" + sphere.source + ") covered"
-                          : "zero torque strictly inside",
-      sphere.source};
-  return WriteFailureSweep(folder, layout, sweep, o.out, sim::scenario_to_json(scenario), text,
-                           o.json, o.strict);
+  SweepJob job;
+  job.command = "simulate";
+  job.layout_path = o.layout.path;
+  job.scene = o.layout.scene;
+  job.mode = o.layout.mode;
+  job.scenario = sim::scenario_to_json(scenario);
+  job.text = {"simulate", scenario.allocator + " + " + sim::modulator_name(scenario.modulator.kind),
+              sphere.radius ? "the " + geom::format_number(*sphere.radius, 6) + " N·m sphere (" +
+                                  sphere.source + ") covered"
+                            : "zero torque strictly inside",
+              sphere.source};
+  job.out = o.out;
+  job.json = o.json;
+  job.strict = o.strict;
+  return RunFailureSweep(job, layout, o.spread, options, [&](const sim::FailureSweepOptions& part) {
+    sim::FailureSweep sweep = sim::fly_every_failure(layout, scenario, part, "--fail-all");
+    progress.Finish();
+    return sweep;
+  });
 }
 
 int RunSimulate(const SimulateOptions& o) {
@@ -165,6 +175,7 @@ int RunSimulate(const SimulateOptions& o) {
   }
   sim::check_scenario(scenario, ScenarioSource(o.scenario));
   if (o.fail_all) return RunFailAll(o, layout, scenario);
+  RequireFailAllForSpread(o.spread);
   OutputFolder folder(o.out, "--out");
 
   Progress progress("simulation");
@@ -218,6 +229,7 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
                    "zero torque inside): fail-all.jsonl, .csv, .png and a summary")
       ->check(CLI::Range(0, 64));
   AddThreadsOption(command, options->threads, "--fail-all's runs");
+  AddSweepSpreadOptions(*command, options->spread);
   command->add_option("--allocator", options->allocator, "allocator (default lp, as in paper 1)")
       ->check(CLI::IsMember(alloc::allocator_names()));
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")

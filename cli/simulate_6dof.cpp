@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli/failure_sweep_spread.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
@@ -33,6 +34,7 @@ struct Simulate6DofOptions {
   std::string out;
   bool json = false;
   bool strict = false;
+  SweepSpread spread;  // --shard, --shard-out, --mpi (with --fail-all)
 };
 
 std::string Title(const sim::SixDofResult& r, const std::string& what) {
@@ -60,8 +62,7 @@ int Run(const Simulate6DofOptions& o) {
     throw geom::InputError("--fail-all", "", "no --fail beside it (it flies every subset)",
                            "--fail " + *o.fail);
   }
-  OutputFolder folder(o.out, "--out");
-
+  if (!o.fail_all) RequireFailAllForSpread(o.spread);
   sim::SixDofOptions options;
   options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
   options.threads = o.threads;
@@ -74,15 +75,26 @@ int Run(const Simulate6DofOptions& o) {
     sweep_options.progress = [&](std::size_t done, std::size_t total) {
       progress.Update(done, total);
     };
-    const sim::FailureSweep sweep =
-        sim::fly_every_failure(layout, scenario, sweep_options, options, "--fail-all");
-    progress.Finish();
-    const FailureSweepText text{"simulate-6dof", "DP policies + enum with W_mf",
-                                "zero wrench strictly inside (every force and torque direction)",
-                                "none"};
-    return WriteFailureSweep(folder, layout, sweep, o.out, sim::six_dof_scenario_to_json(scenario),
-                             text, o.json, o.strict);
+    SweepJob job;
+    job.command = "simulate-6dof";
+    job.layout_path = o.layout.path;
+    job.scene = o.layout.scene;
+    job.mode = o.layout.mode;
+    job.scenario = sim::six_dof_scenario_to_json(scenario);
+    job.text = {"simulate-6dof", "DP policies + enum with W_mf",
+                "zero wrench strictly inside (every force and torque direction)", "none"};
+    job.out = o.out;
+    job.json = o.json;
+    job.strict = o.strict;
+    return RunFailureSweep(
+        job, layout, o.spread, sweep_options, [&](const sim::FailureSweepOptions& part) {
+          sim::FailureSweep sweep =
+              sim::fly_every_failure(layout, scenario, part, options, "--fail-all");
+          progress.Finish();
+          return sweep;
+        });
   }
+  OutputFolder folder(o.out, "--out");
   Progress policies("DP policies");
   Progress simulation("simulation");
   options.progress = [&](const std::string& what, double f) {
@@ -328,6 +340,7 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
                    "verdict of its exact wrench set: fail-all.jsonl, .csv, .png and a summary")
       ->check(CLI::Range(0, 64));
   AddThreadsOption(command, options->threads, "computing the policies");
+  AddSweepSpreadOptions(*command, options->spread);
   command->add_option("--out", options->out, "output folder (created; its parent must exist)")
       ->required();
   AddJsonFlag(command, options->json, "the summary as JSON");

@@ -1,6 +1,7 @@
 #include "alloc/sim/failure_sweep.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "alloc/allocator.h"
 #include "alloc/sim/internal/failed_thrusters.h"
@@ -66,11 +67,23 @@ std::vector<int> Candidates(const geom::Layout& layout, const internal::Scenario
 }
 
 // Runs `fly(subset, run)` for every subset on the workers, then the table by size.
-FailureSweep Sweep(const std::vector<std::vector<int>>& subsets, const FailureSweepOptions& options,
+FailureSweep Sweep(const std::vector<std::vector<int>>& all, const FailureSweepOptions& options,
                    const std::function<void(const std::vector<int>&, FailureRun&)>& fly) {
+  geom::require(options.parts >= 1 && options.part >= 0 && options.part < options.parts,
+                "FailureSweepOptions::part", "", "a part in [0, parts)", options.part);
   FailureSweep out;
   out.max_failures = options.max_failures;
   out.sphere_radius = options.sphere_radius;
+  out.total_runs = all.size();
+  const std::size_t parts = static_cast<std::size_t>(options.parts);
+  const auto at = [&](std::size_t k) {
+    return (all.size() / parts) * k + (all.size() % parts) * k / parts;
+  };
+  out.first_run = at(static_cast<std::size_t>(options.part));
+  const std::size_t end = at(static_cast<std::size_t>(options.part) + 1);
+  const std::vector<std::vector<int>> subsets(
+      all.begin() + static_cast<std::ptrdiff_t>(out.first_run),
+      all.begin() + static_cast<std::ptrdiff_t>(end));
   out.runs.resize(subsets.size());
   geom::parallel_for(
       subsets.size(), options.threads,
@@ -79,18 +92,7 @@ FailureSweep Sweep(const std::vector<std::vector<int>>& subsets, const FailureSw
         fly(subsets[s], out.runs[s]);
       },
       options.progress, nullptr, release_thread_lp_environment);
-
-  out.by_failures.resize(options.max_failures + 1);
-  for (int k = 0; k <= options.max_failures; ++k) out.by_failures[k].failures = k;
-  for (const FailureRun& run : out.runs) {
-    FailureSweepRow& row = out.by_failures[run.failed.size()];
-    ++row.runs;
-    row.passed += run.passed ? 1 : 0;
-    row.static_passed += run.static_pass() ? 1 : 0;
-    row.disagreements += run.agrees() ? 0 : 1;
-    out.passed += run.passed ? 1 : 0;
-    out.disagreements += run.agrees() ? 0 : 1;
-  }
+  tabulate_failure_sweep(out);
   return out;
 }
 
@@ -111,6 +113,41 @@ std::vector<std::string> Ids(const geom::Layout& layout, const std::vector<int>&
 }
 
 }  // namespace
+
+void tabulate_failure_sweep(FailureSweep& sweep) {
+  sweep.by_failures.assign(static_cast<std::size_t>(sweep.max_failures + 1), FailureSweepRow{});
+  for (int k = 0; k <= sweep.max_failures; ++k) sweep.by_failures[k].failures = k;
+  sweep.passed = 0;
+  sweep.disagreements = 0;
+  for (const FailureRun& run : sweep.runs) {
+    FailureSweepRow& row = sweep.by_failures.at(run.failed.size());
+    ++row.runs;
+    row.passed += run.passed ? 1 : 0;
+    row.static_passed += run.static_pass() ? 1 : 0;
+    row.disagreements += run.agrees() ? 0 : 1;
+    sweep.passed += run.passed ? 1 : 0;
+    sweep.disagreements += run.agrees() ? 0 : 1;
+  }
+}
+
+FailureSweep merge_failure_sweeps(const std::vector<FailureSweep>& parts) {
+  if (parts.empty()) throw std::invalid_argument("merge_failure_sweeps: no parts");
+  FailureSweep out = parts.front();
+  out.runs.clear();
+  out.first_run = 0;
+  for (const FailureSweep& part : parts) {
+    if (part.first_run != out.runs.size() || part.total_runs != out.total_runs ||
+        part.max_failures != out.max_failures || part.space != out.space) {
+      throw std::invalid_argument(
+          "merge_failure_sweeps: parts of different sweeps or out of order");
+    }
+    out.runs.insert(out.runs.end(), part.runs.begin(), part.runs.end());
+  }
+  if (out.runs.size() != out.total_runs)
+    throw std::invalid_argument("merge_failure_sweeps: runs missing");
+  tabulate_failure_sweep(out);
+  return out;
+}
 
 FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scenario,
                                const FailureSweepOptions& options, const std::string& field) {

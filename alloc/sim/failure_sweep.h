@@ -56,6 +56,10 @@ struct FailureSweep {
   std::optional<double> sphere_radius;  // [N·m] the static verdict's sphere
   std::vector<FailureRun> runs;         // by number of failures, then lexicographically by ids
   std::vector<FailureSweepRow> by_failures;
+  // The runs of all the subsets, and where `runs` starts among them (a part, when
+  // FailureSweepOptions::parts > 1; the table above is then the part's).
+  std::size_t total_runs = 0;
+  std::size_t first_run = 0;
   int passed = 0;
   int disagreements = 0;
 };
@@ -66,7 +70,18 @@ struct FailureSweepOptions {
   int threads = 0;                      // 0: one per core
   // (done, total) after each run, one call at a time, from any worker thread.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Only the part-th (0-based) of `parts` consecutive, near-equal parts of the runs in their
+  // order: shards and MPI pieces; merge_failure_sweeps joins the parts.
+  int part = 0;
+  int parts = 1;
 };
+
+// The parts of one sweep, in part order, as one sweep (runs concatenated, tables recomputed).
+// Throws std::invalid_argument when they do not join up.
+FailureSweep merge_failure_sweeps(const std::vector<FailureSweep>& parts);
+
+// The table by number of failures and the totals, from `sweep.runs`.
+void tabulate_failure_sweep(FailureSweep& sweep);
 
 // The subsets range over the thrusters the scenario does not already fail (its stuck-on and
 // degraded ones stay as it says, in the runs and the static sets; its failures.ids are replaced by

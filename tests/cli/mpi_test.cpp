@@ -1,11 +1,13 @@
-// audit --mpi under mpirun (-np 2 and 3 on localhost, --oversubscribe): the outputs equal the
-// single-process run's byte for byte, full and k-bounded; skipped where the build has no MPI.
+// audit --mpi and simulate --fail-all --mpi under mpirun (-np 2 and 3 on localhost,
+// --oversubscribe): the outputs equal the single-process run's byte for byte, full and k-bounded
+// audits and a failure sweep; skipped where the build has no MPI.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tests/cli/cli_run.h"
 #include "tests/test_support.h"
@@ -78,6 +80,35 @@ TEST(MpiAudit, LargeFullAuditSummaryEqualsOneProcess) {
   const CliResult mpi = RunMpi(dir, 3, args + " --mpi");
   ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
   EXPECT_EQ(mpi.out, one.out);
+#endif
+}
+
+// simulate --fail-all --mpi: the output folder and stdout equal one process's byte for byte.
+TEST(MpiFailAll, SweepEqualsOneProcess) {
+#ifndef THRUSTSPACE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  const std::string out = dir.File("sweep");
+  const std::string args = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                           "' --fail-all 2 --duration 40 --threads 1 --json --out '" + out + "'";
+  const CliResult one = RunIn(dir, args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  std::vector<std::string> names, bytes;
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    names.push_back(entry.path().filename().string());
+    bytes.push_back(ReadBytes(entry.path().string()));
+  }
+  ASSERT_EQ(names.size(), 5u);
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    std::filesystem::remove_all(out);
+    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, one.out);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      EXPECT_EQ(ReadBytes(out + "/" + names[k]), bytes[k]) << names[k];
+  }
 #endif
 }
 

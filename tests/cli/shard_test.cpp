@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "tests/cli/cli_run.h"
 #include "tests/test_support.h"
@@ -227,6 +228,67 @@ TEST(Checkpoint, InterruptedBySignalThenResumed) {
     EXPECT_EQ(ReadBytes(dir.File("out")), whole.out);
   }
   EXPECT_FALSE(std::filesystem::exists(checkpoint));
+}
+
+// The files of an output folder, by name.
+std::map<std::string, std::string> FolderFiles(const std::string& folder) {
+  std::map<std::string, std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    out[entry.path().filename().string()] = ReadBytes(entry.path().string());
+  return out;
+}
+
+// simulate --fail-all: N = 1, 2, 3, 7 shards merge into the unsharded run's folder (fail-all
+// JSONL, CSV, PNG, scenario.json, summary.json) and stdout byte for byte; shards of the sweep
+// written in any order; a shard of another sweep refused.
+TEST(ShardMerge, FailAllSweepMergesByteForByte) {
+  const TempDir dir;
+  const std::string out = dir.File("sweep");
+  const std::string command = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                              "' --fail-all 2 --duration 40 --out '" + out + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::map<std::string, std::string> expected = FolderFiles(out);
+  ASSERT_EQ(expected.size(), 5u);
+  EXPECT_THAT(expected.at("summary.json"), HasSubstr("\"runs\": 37"));  // 1 + 8 + 28
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    std::filesystem::remove_all(out);
+    std::string shards;
+    for (int i = n - 1; i >= 0; --i) {
+      const std::string file = dir.File("sweep" + std::to_string(i) + ".shard");
+      const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
+                                            std::to_string(n) + " --shard-out '" + file + "'");
+      ASSERT_EQ(part.exit_code, 0) << part.err;
+      EXPECT_FALSE(std::filesystem::exists(out));  // a shard writes its file only
+      shards += " '" + file + "'";
+    }
+    const CliResult merged = RunIn(dir, "merge" + shards);
+    ASSERT_EQ(merged.exit_code, 0) << merged.err;
+    EXPECT_EQ(merged.out, whole.out);
+    EXPECT_EQ(FolderFiles(out), expected);
+  }
+  // A shard of the same sweep with another duration is foreign.
+  ASSERT_EQ(RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                           "' --fail-all 2 --duration 41 --out '" + out + "' --json --shard 1/2 " +
+                           "--shard-out '" + dir.File("other.shard") + "'")
+                .exit_code,
+            0);
+  ASSERT_EQ(
+      RunIn(dir, command + " --shard 0/2 --shard-out '" + dir.File("s0.shard") + "'").exit_code, 0);
+  const CliResult foreign =
+      RunIn(dir, "merge '" + dir.File("s0.shard") + "' '" + dir.File("other.shard") + "'");
+  EXPECT_EQ(foreign.exit_code, 3);
+  EXPECT_THAT(foreign.err, HasSubstr("expected the same options"));
+  const CliResult missing = RunIn(dir, "merge '" + dir.File("s0.shard") + "'");
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_THAT(missing.err, HasSubstr("shards missing: 1"));
+  // Nothing to spread without --fail-all.
+  const CliResult single =
+      RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") + "' --duration 5 --out '" +
+                     dir.File("one") + "' --shard 0/2 --shard-out '" + dir.File("x") + "'");
+  EXPECT_EQ(single.exit_code, 3);
+  EXPECT_THAT(single.err, HasSubstr("--fail-all K beside it"));
 }
 
 }  // namespace

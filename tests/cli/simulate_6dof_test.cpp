@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -121,10 +122,11 @@ TEST(Simulate6DofCommand, StuckOnEventFromFailFlag) {
 // verdict beside it.
 TEST(Simulate6DofCommand, FailAllFliesEverySingleFailure) {
   const TempDir dir;
+  const std::string scenario = CoarseScenario(dir);
   const CliResult r =
-      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
-                     CoarseScenario(dir) + "' --fail-all 1 --policy-cache '" +
-                     THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + dir.File("run") + "' --json");
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" + scenario +
+                     "' --fail-all 1 --policy-cache '" + THRUSTSPACE_TEST_POLICY_CACHE +
+                     "' --out '" + dir.File("run") + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json summary = json::parse(r.out);
   EXPECT_EQ(summary["runs"], 13);
@@ -139,6 +141,29 @@ TEST(Simulate6DofCommand, FailAllFliesEverySingleFailure) {
   EXPECT_EQ(lines, 13);
   EXPECT_EQ(json::parse(ReadBytes(dir.File("run") + "/scenario.json"))["format"],
             "thrustspace-scenario-6dof/1");
+  // In three shards, merged: the same folder and summary byte for byte.
+  std::map<std::string, std::string> whole;
+  for (const auto& entry : fs::directory_iterator(dir.File("run")))
+    whole[entry.path().filename().string()] = ReadBytes(entry.path().string());
+  fs::remove_all(dir.File("run"));
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const std::string file = dir.File("part" + std::to_string(i));
+    const CliResult part =
+        RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                       dir.File("coarse1.json") + "' --fail-all 1 --policy-cache '" +
+                       THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + dir.File("run") +
+                       "' --json --shard " + std::to_string(i) + "/3 --shard-out '" + file + "'");
+    ASSERT_EQ(part.exit_code, 0) << part.err;
+    shards += " '" + file + "'";
+  }
+  const CliResult merged = RunIn(dir, "merge" + shards);
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(merged.out, r.out);
+  std::map<std::string, std::string> joined;
+  for (const auto& entry : fs::directory_iterator(dir.File("run")))
+    joined[entry.path().filename().string()] = ReadBytes(entry.path().string());
+  EXPECT_EQ(joined, whole);
 }
 
 TEST(Simulate6DofCommand, BadInputIsRefusedWithoutOutput) {
