@@ -26,6 +26,7 @@
 #include "cli/present/plots.h"
 #include "cli/present/robust.h"
 #include "cli/progress.h"
+#include "cli/robust.h"
 #include "cli/shard_file.h"
 #include "cli/shared_options.h"
 #include "geom/audit.h"
@@ -1101,7 +1102,9 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
     std::vector<const ShardFile*> by_index;
     for (const ShardFile& f : files) by_index.push_back(&f);
     const std::string command = files.front().header.at("command").get<std::string>();
-    exit_code = command == "audit" ? MergeAuditShards(by_index) : MergeFailureSweepShards(by_index);
+    exit_code = command == "audit"    ? MergeAuditShards(by_index)
+                : command == "robust" ? MergeRobustShards(by_index)
+                                      : MergeFailureSweepShards(by_index);
   });
 }
 

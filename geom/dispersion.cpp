@@ -2,6 +2,7 @@
 // exact attainable set of each.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "geom/attainable_set.h"
 #include "geom/input_error.h"
@@ -157,9 +158,10 @@ MonteCarloResult monte_carlo(const Layout& layout, const MonteCarloOptions& opti
   failure_mask(layout, options.failed);
   const std::size_t n = static_cast<std::size_t>(options.samples);
   MonteCarloResult out;
+  out.first_sample = options.first_sample;
   out.inscribed_radius.assign(n, 0.0);
   out.volume.assign(n, 0.0);
-  std::vector<char> covered(n, 0);
+  out.sample_covered.assign(n, 0);
   AttainableSetOptions o;
   o.space = options.space;
   o.failed = options.failed;
@@ -168,19 +170,43 @@ MonteCarloResult monte_carlo(const Layout& layout, const MonteCarloOptions& opti
   parallel_for(
       n, options.threads,
       [&](std::size_t k) {
-        const Realisation r = sample_realisation(layout, options.seed, k, options.distribution);
+        const Realisation r = sample_realisation(layout, options.seed, options.first_sample + k,
+                                                 options.distribution);
         const AttainableSet set = attainable_set(realised_layout(layout, r), o);
         out.inscribed_radius[k] = set.inscribed_radius;
         out.volume[k] = set.volume;
-        covered[k] = set.sphere_covered.value_or(false) ? 1 : 0;
+        out.sample_covered[k] = set.sphere_covered.value_or(false) ? 1 : 0;
       },
       options.progress);
-  out.covered = std::count(covered.begin(), covered.end(), 1);
-  out.worst_index = std::min_element(out.inscribed_radius.begin(), out.inscribed_radius.end()) -
-                    out.inscribed_radius.begin();
-  out.worst_covered = covered[out.worst_index] != 0;
-  out.worst = sample_realisation(layout, options.seed, static_cast<uint64_t>(out.worst_index),
-                                 options.distribution);
+  return merge_monte_carlo(layout, {std::move(out)}, options.seed, options.distribution);
+}
+
+MonteCarloResult merge_monte_carlo(const Layout& layout, const std::vector<MonteCarloResult>& parts,
+                                   uint64_t seed, ThrustErrorDistribution distribution) {
+  if (parts.empty()) throw std::invalid_argument("merge_monte_carlo: no parts");
+  MonteCarloResult out;
+  out.first_sample = parts.front().first_sample;
+  for (const MonteCarloResult& part : parts) {
+    if (part.first_sample != out.first_sample + out.inscribed_radius.size() ||
+        part.volume.size() != part.inscribed_radius.size() ||
+        part.sample_covered.size() != part.inscribed_radius.size()) {
+      throw std::invalid_argument("merge_monte_carlo: parts out of order or incomplete");
+    }
+    out.inscribed_radius.insert(out.inscribed_radius.end(), part.inscribed_radius.begin(),
+                                part.inscribed_radius.end());
+    out.volume.insert(out.volume.end(), part.volume.begin(), part.volume.end());
+    out.sample_covered.insert(out.sample_covered.end(), part.sample_covered.begin(),
+                              part.sample_covered.end());
+  }
+  if (out.inscribed_radius.empty()) throw std::invalid_argument("merge_monte_carlo: no samples");
+  out.covered = std::count(out.sample_covered.begin(), out.sample_covered.end(), 1);
+  const std::size_t worst = static_cast<std::size_t>(
+      std::min_element(out.inscribed_radius.begin(), out.inscribed_radius.end()) -
+      out.inscribed_radius.begin());
+  out.worst_index = static_cast<long long>(out.first_sample + worst);
+  out.worst_covered = out.sample_covered[worst] != 0;
+  out.worst =
+      sample_realisation(layout, seed, static_cast<uint64_t>(out.worst_index), distribution);
   return out;
 }
 

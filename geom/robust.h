@@ -167,6 +167,9 @@ struct MonteCarloOptions {
   std::vector<int> failed;
   long long samples = 1000;  // >= 1
   uint64_t seed = 1;
+  // The samples are realisations first_sample .. first_sample + samples - 1 of the seeded stream
+  // (a part of a larger run: shards, MPI pieces; merge_monte_carlo joins the parts).
+  uint64_t first_sample = 0;
   ThrustErrorDistribution distribution = ThrustErrorDistribution::kUniform;
   std::optional<double> sphere_radius;
   int threads = 0;
@@ -174,15 +177,23 @@ struct MonteCarloOptions {
 };
 
 struct MonteCarloResult {
+  uint64_t first_sample = 0;             // the stream index of inscribed_radius[0]
   std::vector<double> inscribed_radius;  // per sample, exact (the exact attainable set)
   std::vector<double> volume;
-  long long covered = 0;       // samples covering the sphere (exact predicate)
-  long long worst_index = 0;   // smallest radius (first of equals)
-  bool worst_covered = false;  // the worst sample covers the sphere (exact predicate)
+  std::vector<char> sample_covered;  // per sample: covers the sphere (exact predicate)
+  long long covered = 0;             // samples covering the sphere
+  long long worst_index = 0;         // stream index of the smallest radius (first of equals)
+  bool worst_covered = false;        // the worst sample covers the sphere (exact predicate)
   Realisation worst;
 };
 
 MonteCarloResult monte_carlo(const Layout& layout, const MonteCarloOptions& options);
+
+// Consecutive parts of one run (in stream order) as one result, the same as the whole run's;
+// `worst` is drawn again from (seed, worst_index). Throws std::invalid_argument when the parts do
+// not join up.
+MonteCarloResult merge_monte_carlo(const Layout& layout, const std::vector<MonteCarloResult>& parts,
+                                   uint64_t seed, ThrustErrorDistribution distribution);
 
 // The two-sided Clopper-Pearson interval for a binomial proportion at `confidence`: an estimate's
 // confidence interval (not a bound the truth cannot leave).

@@ -163,6 +163,24 @@ std::string UncertaintySummary(const geom::Layout& layout) {
   return out;
 }
 
+void ApplyMonteCarlo(RobustRun& run, geom::MonteCarloResult result) {
+  run.monte_carlo = std::move(result);
+  const double worst = run.monte_carlo->inscribed_radius[run.monte_carlo->worst_index];
+  geom::RobustBracket& b = run.bracket;
+  if (worst < b.witness_upper) {
+    b.witness_upper = worst;
+    b.witness = run.monte_carlo->worst;
+    b.guaranteed_lower = std::min(b.guaranteed_lower, worst);
+    b.relative_gap = worst > 0.0 ? (worst - b.guaranteed_lower) / worst : 0.0;
+    b.converged = b.relative_gap <= run.request.relative_gap;
+    run.witness_source = "Monte Carlo sample #" + std::to_string(run.monte_carlo->worst_index);
+    if (b.verdict && *b.verdict == geom::RobustVerdict::kUndecided &&
+        !run.monte_carlo->worst_covered) {
+      b.verdict = geom::RobustVerdict::kViolated;
+    }
+  }
+}
+
 RobustRun RunRobust(const geom::Layout& layout, const RobustRequest& request) {
   RobustRun run;
   run.layout = layout;
@@ -210,22 +228,9 @@ RobustRun RunRobust(const geom::Layout& layout, const RobustRequest& request) {
     mc.progress = [&](std::size_t done, std::size_t total) {
       if (request.progress) bar.Update(done, total);
     };
-    run.monte_carlo = geom::monte_carlo(layout, mc);
+    geom::MonteCarloResult result = geom::monte_carlo(layout, mc);
     bar.Finish();
-    const double worst = run.monte_carlo->inscribed_radius[run.monte_carlo->worst_index];
-    geom::RobustBracket& b = run.bracket;
-    if (worst < b.witness_upper) {
-      b.witness_upper = worst;
-      b.witness = run.monte_carlo->worst;
-      b.guaranteed_lower = std::min(b.guaranteed_lower, worst);
-      b.relative_gap = worst > 0.0 ? (worst - b.guaranteed_lower) / worst : 0.0;
-      b.converged = b.relative_gap <= request.relative_gap;
-      run.witness_source = "Monte Carlo sample #" + std::to_string(run.monte_carlo->worst_index);
-      if (b.verdict && *b.verdict == geom::RobustVerdict::kUndecided &&
-          !run.monte_carlo->worst_covered) {
-        b.verdict = geom::RobustVerdict::kViolated;
-      }
-    }
+    ApplyMonteCarlo(run, std::move(result));
   }
   return run;
 }

@@ -49,6 +49,10 @@ struct RobustRun {
 };
 
 RobustRun RunRobust(const geom::Layout& layout, const RobustRequest& request);
+// The Monte Carlo result into the run: its worst sample lowers the witness when below it (and
+// decides an undecided verdict when it misses the sphere). RunRobust calls it; a merge of
+// Monte Carlo shards too, on a run made with request.samples = 0 (then restored).
+void ApplyMonteCarlo(RobustRun& run, geom::MonteCarloResult result);
 
 // The per-size summary of per-subset brackets (`base` thrusters off in every subset).
 std::vector<RobustFailureRow> RobustByFailures(const std::vector<geom::RobustSubset>& subsets,

@@ -112,5 +112,33 @@ TEST(MpiFailAll, SweepEqualsOneProcess) {
 #endif
 }
 
+// robust --mpi: the Monte Carlo samples over the ranks, the output one process's byte for byte.
+TEST(MpiRobust, MonteCarloEqualsOneProcess) {
+#ifndef THRUSTSPACE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  const std::string layout =
+      dir.Write("uncertain.json",
+                "{\"format\": \"thrustspace-layout/1\", \"defaults\": {\"max_thrust_N\": 1}, "
+                "\"uncertainty\": {\"direction_error_deg\": 3}, \"thrusters\": ["
+                "{\"position_m\": [1, 0, 0], \"direction\": [0, 1, 0]},"
+                "{\"position_m\": [1, 0, 0], \"direction\": [0, -1, 0]},"
+                "{\"position_m\": [0, 1, 0], \"direction\": [0, 0, 1]},"
+                "{\"position_m\": [0, 1, 0], \"direction\": [0, 0, -1]},"
+                "{\"position_m\": [0, 0, 1], \"direction\": [1, 0, 0]},"
+                "{\"position_m\": [0, 0, 1], \"direction\": [-1, 0, 0]}]}");
+  const std::string args = "robust '" + layout + "' --samples 40 --threads 1 --json";
+  const CliResult one = RunIn(dir, args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, one.out);
+  }
+#endif
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

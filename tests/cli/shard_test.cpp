@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_run.h"
 #include "tests/test_support.h"
@@ -289,6 +291,43 @@ TEST(ShardMerge, FailAllSweepMergesByteForByte) {
                      dir.File("one") + "' --shard 0/2 --shard-out '" + dir.File("x") + "'");
   EXPECT_EQ(single.exit_code, 3);
   EXPECT_THAT(single.err, HasSubstr("--fail-all K beside it"));
+}
+
+// robust: the Monte Carlo in N = 1, 2, 3, 7 shards (7 > a shard's share of 20 samples: some
+// shards hold 2), merged: the same --json summary and --jsonl as one run.
+TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
+  const TempDir dir;
+  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
+  nlohmann::json layout = nlohmann::json::parse(in);
+  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
+  const std::string path = dir.Write("uncertain.json", layout.dump());
+  const std::string command = "robust '" + path + "' --samples 20 --max-failures 1 --no-margins " +
+                              "--jsonl '" + dir.File("r.jsonl") + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string jsonl = ReadBytes(dir.File("r.jsonl"));
+  EXPECT_THAT(whole.out, HasSubstr("\"monte_carlo\""));
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    std::filesystem::remove(dir.File("r.jsonl"));
+    std::string shards;
+    for (int i = 0; i < n; ++i) {
+      const std::string file = dir.File("mc" + std::to_string(i) + ".shard");
+      const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
+                                            std::to_string(n) + " --shard-out '" + file + "'");
+      ASSERT_EQ(part.exit_code, 0) << part.err;
+      EXPECT_FALSE(std::filesystem::exists(dir.File("r.jsonl")));
+      shards += " '" + file + "'";
+    }
+    const CliResult merged = RunIn(dir, "merge" + shards);
+    ASSERT_EQ(merged.exit_code, 0) << merged.err;
+    EXPECT_EQ(merged.out, whole.out);
+    EXPECT_EQ(ReadBytes(dir.File("r.jsonl")), jsonl);
+  }
+  const CliResult none = RunIn(
+      dir, "robust '" + path + "' --samples 0 --shard 0/2 --shard-out '" + dir.File("x") + "'");
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_THAT(none.err, HasSubstr("Monte Carlo samples to spread"));
 }
 
 }  // namespace

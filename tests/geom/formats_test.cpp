@@ -138,7 +138,9 @@ TEST(Formats, ThrustspaceFormatCarriesEverything) {
     const Layout layout = load_layout(LayoutPath(name));
     std::vector<std::string> dropped;
     const std::string text = export_layout(layout, LayoutFormat::kThrustspace, &dropped);
-    if (layout.body.vertices_m.rows() == 0) EXPECT_TRUE(dropped.empty()) << dropped.front();
+    if (layout.body.vertices_m.rows() == 0) {
+      EXPECT_TRUE(dropped.empty()) << dropped.front();
+    }
     const Layout back = import_layout_text(text, LayoutPath(name), LayoutFormat::kThrustspace);
     EXPECT_EQ(export_layout(back, LayoutFormat::kThrustspace, nullptr), text);
     ASSERT_EQ(back.failure_groups.size(), layout.failure_groups.size());
