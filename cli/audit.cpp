@@ -1092,10 +1092,10 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
   auto paths = std::make_shared<std::vector<std::string>>();
   CLI::App* command =
       app.add_subcommand("merge",
-                         "combine the shard files of `audit --shard I/N` into the output of the "
-                         "unsharded command (its "
-                         "--jsonl, --csv, --plot files and summary, byte for byte)");
-  command->add_option("SHARD", *paths, "every shard file of one audit, in any order")->required();
+                         "combine the shard files of `audit`, `simulate --fail-all`, "
+                         "`simulate-6dof --fail-all` or `robust` with --shard I/N into the output "
+                         "of the unsharded command, byte for byte");
+  command->add_option("SHARD", *paths, "every shard file of one run, in any order")->required();
   command->callback([paths, &exit_code] {
     const SignalWatch watch;
     const std::vector<ShardFile> files = ReadShardSet(*paths);
