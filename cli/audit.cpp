@@ -892,14 +892,16 @@ int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
 
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
-  if ((!o.shard.empty() || o.mpi || !o.checkpoint.empty()) &&
+  // A batch is sharded by layouts (RunBatchShard); one layout's own audit by its subsets.
+  const bool spread_here = !batch && (!o.shard.empty() || o.mpi);
+  if ((spread_here || !o.checkpoint.empty()) &&
       (batch || o.uncertain || o.pure || layout.has_failure_events())) {
     throw geom::InputError(!o.shard.empty() ? "--shard"
                            : o.mpi          ? "--mpi"
                                             : "--checkpoint",
                            "",
-                           "a thruster-subset audit of one layout (not a batch, --pure, "
-                           "--uncertain or failure events, yet)",
+                           "a thruster-subset audit of one layout (not --pure, --uncertain or "
+                           "failure events, yet; a batch is spread by layouts)",
                            batch         ? "several layouts"
                            : o.pure      ? "--pure"
                            : o.uncertain ? "--uncertain"
@@ -998,11 +1000,174 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   return 0;
 }
 
+// ---- batches past one process (audit FOLDER --shard I/N, --mpi) -----------------------------
+
+// Every layout's summary line (what a batch prints) and whether its mission was met.
+struct BatchLine {
+  std::string line;  // with its newline
+  bool met = true;
+  int code = 0;  // RunOne's: non-zero when interrupted
+};
+
+// One layout of a batch audited with its stdout captured (a batch prints one JSON line per
+// layout on std::cout, nothing else).
+BatchLine AuditCaptured(const AuditCommandOptions& o, const std::string& path) {
+  std::ostringstream captured;
+  std::streambuf* const saved = std::cout.rdbuf(captured.rdbuf());
+  AuditCommandOptions one = o;  // the layout's own audit, in this process
+  one.shard.clear();
+  one.shard_out.clear();
+  one.mpi = false;
+  BatchLine out;
+  try {
+    out.code = RunOne(one, path, true, out.met);
+  } catch (...) {
+    std::cout.rdbuf(saved);
+    throw;
+  }
+  std::cout.rdbuf(saved);
+  out.line = captured.str();
+  return out;
+}
+
+// The batch's layouts in consecutive parts of about equal work (by each layout's subset count).
+std::vector<std::size_t> BatchBoundaries(const AuditCommandOptions& o,
+                                         const std::vector<std::string>& paths, int parts) {
+  std::vector<double> prefix{0.0};
+  for (const std::string& path : paths) {
+    const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
+    prefix.push_back(prefix.back() +
+                     geom::audit_work_estimate(layout.size(), o.max_failures).subsets);
+  }
+  std::vector<std::size_t> bounds{0};
+  for (int k = 1; k < parts; ++k) {
+    const double target = prefix.back() * k / parts;
+    std::size_t i = bounds.back();
+    while (i < paths.size() && prefix[i + 1] <= target) ++i;
+    bounds.push_back(i);
+  }
+  bounds.push_back(paths.size());
+  return bounds;
+}
+
+json BatchOptionsJson(const AuditCommandOptions& o, const std::vector<std::string>& paths) {
+  json options = OptionsJson(o);
+  options["layout"] = paths;
+  return options;
+}
+
+std::string BatchFingerprint(const std::vector<std::string>& paths) {
+  Fnv1a h;
+  for (const std::string& path : paths) h.Add(path + "\n" + FileFingerprint(path) + "\n");
+  return h.Hex();
+}
+
+int RunBatchShard(const AuditCommandOptions& o, const std::vector<std::string>& paths) {
+  if (o.shard_out.empty())
+    throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
+  const auto [shard, shards] = ParseShard(o.shard);
+  const std::vector<std::size_t> bounds = BatchBoundaries(o, paths, shards);
+  const std::size_t first = bounds[static_cast<std::size_t>(shard)],
+                    last = bounds[static_cast<std::size_t>(shard) + 1];
+  AtomicFile file(o.shard_out);
+  file.stream() << json{{"format", kShardFormat},
+                        {"command", "audit-batch"},
+                        {"options", BatchOptionsJson(o, paths)},
+                        {"input_fnv1a64", BatchFingerprint(paths)},
+                        {"shard", shard},
+                        {"shards", shards},
+                        {"range", {first, last}},
+                        {"total", paths.size()},
+                        {"records", true}}
+                       .dump()
+                << "\n";
+  Fnv1a checksum;
+  bool all_met = true;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = first; k < last; ++k) {
+    const BatchLine line = AuditCaptured(o, paths[k]);
+    if (line.code != 0) return line.code;  // interrupted: the shard file is not written
+    checksum.Add(line.line);
+    file.stream() << line.line;
+    all_met = all_met && line.met;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  file.stream() << json{{"summary", {{"met", all_met}}},
+                        {"records", last - first},
+                        {"records_fnv1a64", checksum.Hex()},
+                        {"seconds", seconds}}
+                       .dump()
+                << "\n";
+  file.Commit();
+  std::fprintf(stderr, "audit shard %d/%d of the batch: layouts [%zu, %zu) of %zu -> %s\n", shard,
+               shards, first, last, paths.size(), o.shard_out.c_str());
+  return 0;
+}
+
+int MergeBatchShards(const std::vector<const ShardFile*>& shards) {
+  const ShardFile& first = *shards.front();
+  std::vector<std::string> paths = first.header.at("options").at("layout");
+  if (BatchFingerprint(paths) != first.header.at("input_fnv1a64").get<std::string>()) {
+    throw geom::InputError("merge", "",
+                           "the layouts the shards were computed from (fingerprint " +
+                               first.header.at("input_fnv1a64").get<std::string>() + ")",
+                           "layout files that have changed since");
+  }
+  json options = first.header.at("options");
+  options["layout"] = paths.front();
+  const bool strict = OptionsFromJson(options).strict;
+  bool all_met = true;
+  for (const ShardFile* f : shards) {
+    all_met = all_met && f->footer.at("summary").at("met").get<bool>();
+    ForEachRecordLine(*f, [&](const std::string& line) { std::cout << line << "\n"; });
+  }
+  return strict && !all_met ? 1 : 0;
+}
+
+int RunBatchMpi(const AuditCommandOptions& o, const std::vector<std::string>& paths) {
+  internal::MpiRunner& mpi = LoadMpiRunner("audit --mpi");
+  bool all_met = true;
+  const auto compute = [&](uint64_t k) -> std::string {
+    try {
+      const BatchLine line = AuditCaptured(o, paths[k]);
+      if (line.code != 0) mpi.Abort(line.code);
+      return std::string(line.met ? "1" : "0") + line.line;
+    } catch (const std::exception& error) {
+      std::cerr << "error: audit --mpi, rank " << mpi.Rank() << ": " << paths[k] << ": "
+                << error.what() << "\n";
+      mpi.Abort(3);
+    }
+    return {};  // not reached
+  };
+  const auto consume = [&](uint64_t, std::string&& bytes) {
+    all_met = all_met && bytes.front() == '1';
+    std::cout << bytes.substr(1);
+  };
+  mpi.Run(paths.size(), compute, consume);
+  if (mpi.Rank() != 0) return 0;
+  return o.strict && !all_met ? 1 : 0;
+}
+
 int RunAudit(const AuditCommandOptions& o) {
   const std::vector<std::string> paths = Expand(o.layouts);
   const bool batch = paths.size() > 1;
   if (!o.shard_out.empty() && o.shard.empty()) {
     throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
+  }
+  if (batch && (!o.shard.empty() || o.mpi)) {
+    if (!o.checkpoint.empty() || o.verify) {
+      throw geom::InputError(o.mpi ? "--mpi" : "--shard", "",
+                             "no --checkpoint or --verify beside it in a batch",
+                             o.verify ? "--verify" : "--checkpoint");
+    }
+    if (!o.jsonl.empty() || !o.csv.empty() || !o.plot.empty()) {
+      throw CLI::ValidationError("--jsonl/--csv/--plot",
+                                 "per-subset files take one layout; a batch writes one summary "
+                                 "line per layout on stdout");
+    }
+    const SignalWatch watch;
+    return o.mpi ? RunBatchMpi(o, paths) : RunBatchShard(o, paths);
   }
   if (batch && (!o.jsonl.empty() || !o.csv.empty() || !o.plot.empty())) {
     throw CLI::ValidationError("--jsonl/--csv/--plot",
@@ -1102,9 +1267,10 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
     std::vector<const ShardFile*> by_index;
     for (const ShardFile& f : files) by_index.push_back(&f);
     const std::string command = files.front().header.at("command").get<std::string>();
-    exit_code = command == "audit"    ? MergeAuditShards(by_index)
-                : command == "robust" ? MergeRobustShards(by_index)
-                                      : MergeFailureSweepShards(by_index);
+    exit_code = command == "audit"         ? MergeAuditShards(by_index)
+                : command == "audit-batch" ? MergeBatchShards(by_index)
+                : command == "robust"      ? MergeRobustShards(by_index)
+                                           : MergeFailureSweepShards(by_index);
   });
 }
 

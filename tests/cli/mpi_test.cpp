@@ -140,5 +140,28 @@ TEST(MpiRobust, MonteCarloEqualsOneProcess) {
 #endif
 }
 
+// audit FOLDER --mpi: the layouts of a batch over the ranks, the summary lines in order.
+TEST(MpiAudit, BatchEqualsOneProcess) {
+#ifndef THRUSTSPACE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  std::filesystem::create_directories(dir.File("batch"));
+  for (const char* name : {"ghobadi2020-config1.json", "ghobadi2020-config2.json",
+                           "ghobadi2020-config3.json", "spheres.json"}) {
+    std::filesystem::copy_file(LayoutPath(name), dir.File(std::string("batch/") + name));
+  }
+  const std::string args = "audit '" + dir.File("batch") + "' --max-failures 2 --threads 1";
+  const CliResult one = RunIn(dir, args);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, one.out);
+  }
+#endif
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

@@ -330,5 +330,50 @@ TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
   EXPECT_THAT(none.err, HasSubstr("Monte Carlo samples to spread"));
 }
 
+// A batch over a folder: its layouts in N = 1, 2, 3, 7 shards of about equal work (7 > 5
+// layouts: empty shards too), merged into the batch's summary lines byte for byte; --strict's
+// exit code kept.
+TEST(ShardMerge, BatchOverAFolderMergesByteForByte) {
+  const TempDir dir;
+  std::filesystem::create_directories(dir.File("batch"));
+  for (const char* name :
+       {"ghobadi2020-config1.json", "ghobadi2020-config2.json", "ghobadi2020-config3.json",
+        "spheres.json", "example-bus-geometric.json"}) {
+    std::filesystem::copy_file(LayoutPath(name), dir.File(std::string("batch/") + name));
+  }
+  const std::string command = "audit '" + dir.File("batch") + "' --max-failures 2 --strict";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 1) << whole.err;  // a layout of the batch misses its mission
+  int lines = 0;
+  for (char c : whole.out) lines += c == '\n';
+  ASSERT_EQ(lines, 5);
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    std::string shards;
+    for (int i = 0; i < n; ++i) {
+      const std::string file = dir.File("batch" + std::to_string(i) + ".shard");
+      const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
+                                            std::to_string(n) + " --shard-out '" + file + "'");
+      ASSERT_EQ(part.exit_code, 0) << part.err;
+      EXPECT_EQ(part.out, "");
+      shards += " '" + file + "'";
+    }
+    const CliResult merged = RunIn(dir, "merge" + shards);
+    EXPECT_EQ(merged.exit_code, 1) << merged.err;
+    EXPECT_EQ(merged.out, whole.out);
+  }
+  // A layout changed after the shards ran: refused.
+  std::filesystem::copy_file(LayoutPath("ghobadi2020-config2.json"),
+                             dir.File("batch/ghobadi2020-config1.json"),
+                             std::filesystem::copy_options::overwrite_existing);
+  const CliResult changed =
+      RunIn(dir, "merge '" + dir.File("batch0.shard") + "' '" + dir.File("batch1.shard") + "' '" +
+                     dir.File("batch2.shard") + "' '" + dir.File("batch3.shard") + "' '" +
+                     dir.File("batch4.shard") + "' '" + dir.File("batch5.shard") + "' '" +
+                     dir.File("batch6.shard") + "'");
+  EXPECT_EQ(changed.exit_code, 3);
+  EXPECT_THAT(changed.err, HasSubstr("layout files that have changed since"));
+}
+
 }  // namespace
 }  // namespace thrustspace::testing
