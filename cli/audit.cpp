@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "cli/atomic_file.h"
 #include "cli/audit_events.h"
@@ -632,9 +633,28 @@ int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::Aud
 }
 
 // `merge` of audit shards (cli/shard_file.h has checked them: one run, every shard once).
-int MergeAuditShards(const std::vector<const ShardFile*>& by_index) {
+// Files `merge` writes instead of (or beside) those the shards' command named.
+struct MergeOverrides {
+  std::string jsonl, csv, plot;
+  bool any() const { return !jsonl.empty() || !csv.empty() || !plot.empty(); }
+};
+
+int MergeAuditShards(const std::vector<const ShardFile*>& by_index,
+                     const MergeOverrides& overrides) {
   const ShardFile& first = *by_index.front();
-  const AuditCommandOptions o = OptionsFromJson(first.header.at("options"));
+  AuditCommandOptions o = OptionsFromJson(first.header.at("options"));
+  const bool has_records = first.header.value("records", false);
+  for (const auto& [flag, path, slot] : {std::tuple{"--jsonl", overrides.jsonl, &o.jsonl},
+                                         {"--csv", overrides.csv, &o.csv},
+                                         {"--plot", overrides.plot, &o.plot}}) {
+    if (path.empty()) continue;
+    if (std::string(flag) != "--plot" && !has_records) {
+      throw geom::InputError(flag, "",
+                             "shards that hold their records (run them with --jsonl or --csv)",
+                             "shards of an audit without per-subset files");
+    }
+    *slot = path;
+  }
   if (FileFingerprint(o.layouts.front()) != first.header.at("input_fnv1a64").get<std::string>()) {
     throw geom::InputError(o.layouts.front(), "",
                            "the layout the shards were computed from (fingerprint " +
@@ -1261,13 +1281,26 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
                          "`simulate-6dof --fail-all` or `robust` with --shard I/N into the output "
                          "of the unsharded command, byte for byte");
   command->add_option("SHARD", *paths, "every shard file of one run, in any order")->required();
-  command->callback([paths, &exit_code] {
+  auto overrides = std::make_shared<MergeOverrides>();
+  command->add_option("--jsonl", overrides->jsonl,
+                      "audit shards: write the per-subset JSONL here (instead of the shards' "
+                      "--jsonl)");
+  command->add_option("--csv", overrides->csv, "audit shards: write the per-subset CSV here");
+  command->add_option("--plot", overrides->plot, "audit shards: write the active-states plot here");
+  command->callback([paths, overrides, &exit_code] {
     const SignalWatch watch;
     const std::vector<ShardFile> files = ReadShardSet(*paths);
     std::vector<const ShardFile*> by_index;
     for (const ShardFile& f : files) by_index.push_back(&f);
     const std::string command = files.front().header.at("command").get<std::string>();
-    exit_code = command == "audit"         ? MergeAuditShards(by_index)
+    if (command != "audit" && overrides->any()) {
+      throw geom::InputError(!overrides->jsonl.empty() ? "--jsonl"
+                             : !overrides->csv.empty() ? "--csv"
+                                                       : "--plot",
+                             "", "audit shards (other commands' shards write what they named)",
+                             "shards of " + command);
+    }
+    exit_code = command == "audit"         ? MergeAuditShards(by_index, *overrides)
                 : command == "audit-batch" ? MergeBatchShards(by_index)
                 : command == "robust"      ? MergeRobustShards(by_index)
                                            : MergeFailureSweepShards(by_index);

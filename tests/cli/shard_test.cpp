@@ -142,6 +142,40 @@ std::string GenericLayout(const TempDir& dir, int n) {
                        thrusters + "]}");
 }
 
+// merge --jsonl/--csv/--plot F: the per-subset files written where merge is told (the same bytes);
+// refused for shards that hold no records, and for other commands' shards.
+TEST(ShardMerge, MergeWritesThePerSubsetFilesWhereItIsTold) {
+  const TempDir dir;
+  const std::string layout = "'" + LayoutPath("ghobadi2020-config3.json") + "'";
+  const CliResult whole =
+      RunIn(dir, "audit " + layout + " --jsonl '" + dir.File("w.jsonl") + "' --json");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  std::string shards;
+  for (int i = 0; i < 2; ++i) {
+    const std::string file = dir.File("p" + std::to_string(i));
+    ASSERT_EQ(
+        RunIn(dir, "audit " + layout + " --jsonl '" + dir.File("w.jsonl") + "' --json --shard " +
+                       std::to_string(i) + "/2 --shard-out '" + file + "'")
+            .exit_code,
+        0);
+    shards += " '" + file + "'";
+  }
+  const CliResult merged = RunIn(dir, "merge" + shards + " --jsonl '" + dir.File("m.jsonl") +
+                                          "' --plot '" + dir.File("m.png") + "'");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(merged.out, whole.out);
+  EXPECT_EQ(ReadBytes(dir.File("m.jsonl")), ReadBytes(dir.File("w.jsonl")));
+  EXPECT_TRUE(std::filesystem::exists(dir.File("m.png")));
+  ASSERT_EQ(RunIn(dir, "audit " + layout + " --shard 0/1 --shard-out '" + dir.File("bare") + "'")
+                .exit_code,
+            0);
+  const CliResult bare =
+      RunIn(dir, "merge '" + dir.File("bare") + "' --csv '" + dir.File("m.csv") + "'");
+  EXPECT_EQ(bare.exit_code, 3);
+  EXPECT_THAT(bare.err, HasSubstr("--csv: expected shards that hold their records"));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("m.csv")));
+}
+
 // Stopped after 0, 1 and 2 pieces (4,096, then 8,192 subsets: 0, 4096 and 12288 of the 2^14
 // subsets of a 14-thruster layout) (the test aid
 // THRUSTSPACE_STOP_AFTER_PIECES stands for a kill at that point), with half a line left at the
