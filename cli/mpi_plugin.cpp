@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -44,6 +45,16 @@ class OpenMpiRunner final : public MpiRunner {
   int Rank() const override { return rank_; }
   int Size() const override { return size_; }
   uint64_t BytesSent() const override { return bytes_; }
+  void Broadcast(std::string& bytes) override {
+    uint64_t size = bytes.size();
+    MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    bytes.resize(size);
+    // In pieces below MPI's int count.
+    for (uint64_t at = 0; at < size; at += (1u << 30)) {
+      const int n = static_cast<int>(std::min<uint64_t>(size - at, 1u << 30));
+      MPI_Bcast(bytes.data() + at, n, MPI_BYTE, 0, MPI_COMM_WORLD);
+    }
+  }
   [[noreturn]] void Abort(int code) override {
     MPI_Abort(MPI_COMM_WORLD, code);
     std::abort();

@@ -5,13 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "alloc/sim/failure_sweep.h"
+#include "cli/internal/mpi_runner.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
 #include "cli/output_folder.h"
 #include "cli/progress.h"
+#include "cli/shard_file.h"
 #include "cli/shared_options.h"
 #include "geom/attainable_set.h"
 #include "geom/audit.h"
@@ -33,6 +36,7 @@ struct OptimizeOptions {
   std::optional<int> closed_loop;  // --closed-loop K: fly every subset of at most K failures
   std::string out;
   bool json = false;
+  bool mpi = false;  // the population's evaluations over the MPI ranks
 };
 
 constexpr const char* kDefaultReference = "layouts/ghobadi2020-config3.json";
@@ -120,11 +124,46 @@ std::string Counts(const std::vector<uint64_t>& counts) {
   return out;
 }
 
+// optimize --mpi: pagmo2's batch fitness evaluation (bfe) over the ranks. Every rank runs the same
+// seeded search in lockstep; at each batch the individuals are handed out as ranks finish
+// (cli/internal/mpi_runner.h), rank 0 gathers the fitnesses and broadcasts them all, so that every
+// rank takes the same next step. Rank 0 alone writes. The polish after NSGA-II runs on every rank
+// alike (its result is the same; only the population's evaluations are spread).
+reliability::OptimizerOptions::BatchEvaluator MpiBatchEvaluator(internal::MpiRunner& mpi) {
+  return [&mpi](const std::vector<std::vector<double>>& xs,
+                const std::function<std::vector<double>(const std::vector<double>&)>& fitness) {
+    std::vector<std::string> parts(xs.size());
+    const auto compute = [&](uint64_t k) -> std::string {
+      try {
+        return json(fitness(xs[k])).dump();
+      } catch (const std::exception& error) {
+        std::cerr << "error: optimize --mpi, rank " << mpi.Rank() << ": " << error.what() << "\n";
+        mpi.Abort(4);
+      }
+      return {};  // not reached
+    };
+    const auto consume = [&](uint64_t k, std::string&& bytes) { parts[k] = std::move(bytes); };
+    mpi.Run(xs.size(), compute, consume);
+    std::string all;
+    if (mpi.Rank() == 0) {
+      json list = json::array();
+      for (const std::string& part : parts) list.push_back(json::parse(part));
+      all = list.dump();
+    }
+    mpi.Broadcast(all);
+    return json::parse(all).get<std::vector<std::vector<double>>>();
+  };
+}
+
 int RunOptimize(const OptimizeOptions& o) {
-  OutputFolder folder(o.out, "--out");
+  internal::MpiRunner* mpi = o.mpi ? &LoadMpiRunner("optimize --mpi") : nullptr;
+  const bool lead = mpi == nullptr || mpi->Rank() == 0;
+  std::unique_ptr<OutputFolder> lead_folder;
+  if (lead) lead_folder = std::make_unique<OutputFolder>(o.out, "--out");
   reliability::check_optimizer_options(o.optimizer);  // before the reference uses them
-  const std::optional<Reference> reference = LoadReference(o);
-  if (o.closed_loop && (!reference || !reference->spacecraft.inertia_kgm2)) {
+  // The reference is rank 0's (it writes the outputs; the other ranks only evaluate).
+  const std::optional<Reference> reference = lead ? LoadReference(o) : std::nullopt;
+  if (lead && o.closed_loop && (!reference || !reference->spacecraft.inertia_kgm2)) {
     // Before the search: the constraint needs a vehicle to fly.
     throw geom::InputError("--closed-loop", "",
                            "a --reference layout with spacecraft.inertia_kgm2 (the vehicle the "
@@ -134,11 +173,14 @@ int RunOptimize(const OptimizeOptions& o) {
   reliability::OptimizerOptions options = o.optimizer;
   Progress progress("optimize", "generations");
   options.on_generation = [&](int g, int total, double best) {
-    progress.Update(static_cast<uint64_t>(g), static_cast<uint64_t>(total));
+    if (lead) progress.Update(static_cast<uint64_t>(g), static_cast<uint64_t>(total));
     (void)best;
   };
+  if (mpi) options.batch_evaluator = MpiBatchEvaluator(*mpi);
   const reliability::OptimizerResult result = reliability::optimize_layout(options);
   progress.Finish();
+  if (!lead) return 0;
+  OutputFolder& folder = *lead_folder;
 
   // --closed-loop K (issue 22 item 6): each front member flies paper 1's manoeuvre under every
   // failure subset of at most K (simulate --fail-all K) on the reference's vehicle; a member with
@@ -366,6 +408,9 @@ void AddOptimizeCommand(CLI::App& app) {
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")
       ->required();
   AddJsonFlag(command, o->json, "front.json");
+  command->add_flag("--mpi", o->mpi,
+                    "under mpirun: the population's evaluations (pagmo2's batch evaluator) over "
+                    "the ranks; rank 0 writes --out");
   command->callback([o] { RunOptimize(*o); });
 }
 

@@ -42,6 +42,14 @@ struct OptimizerOptions {
   int polish_evaluations = 4000;
   // Called after every generation with (generation, generations, best reliability so far).
   std::function<void(int, int, double)> on_generation;
+  // NSGA-II's batch fitness evaluation (pagmo2's bfe): given the population's decision vectors
+  // and the fitness of one, their fitnesses in order. Null: pagmo's thread_bfe on this process.
+  // A distributed evaluator (optimize --mpi) runs the same search on every process in lockstep,
+  // each process receiving every fitness, so that all take the same steps.
+  using BatchEvaluator = std::function<std::vector<std::vector<double>>(
+      const std::vector<std::vector<double>>&,
+      const std::function<std::vector<double>(const std::vector<double>&)>&)>;
+  BatchEvaluator batch_evaluator;
 };
 
 struct OptimizedLayout {

@@ -24,6 +24,8 @@ class MpiRunner {
   virtual int Size() const = 0;
   virtual void Run(uint64_t count, const std::function<std::string(uint64_t)>& compute,
                    const std::function<void(uint64_t, std::string&&)>& consume) = 0;
+  // Rank 0's `bytes` to every rank (a collective: every rank calls it).
+  virtual void Broadcast(std::string& bytes) = 0;
   // Bytes sent to rank 0 so far (results), for the benchmark's traffic figure.
   virtual uint64_t BytesSent() const = 0;
   // Ends the run on every rank with this exit code (MPI_Abort): a rank that fails cannot leave

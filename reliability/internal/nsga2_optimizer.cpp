@@ -87,6 +87,30 @@ struct LayoutProblem {
   std::string get_name() const { return "thrustspace layout (reliability, required thrust)"; }
 };
 
+// pagmo's user-defined batch evaluator over OptimizerOptions::batch_evaluator: the population's
+// decision vectors (flattened by pagmo) in, their fitnesses (flattened) out; each fitness from the
+// problem's own UDP, so that pagmo's evaluation counter moves once per vector (in pagmo's bfe).
+struct HookBfe {
+  OptimizerOptions::BatchEvaluator hook;
+
+  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
+    const std::size_t dim = p.get_nx();
+    const std::size_t count = dim ? dvs.size() / dim : 0;
+    std::vector<std::vector<double>> xs(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      xs[k].assign(dvs.begin() + static_cast<std::ptrdiff_t>(k * dim),
+                   dvs.begin() + static_cast<std::ptrdiff_t>((k + 1) * dim));
+    }
+    const LayoutProblem* udp = p.extract<LayoutProblem>();
+    const std::vector<std::vector<double>> fs =
+        hook(xs, [udp](const std::vector<double>& x) { return udp->fitness(x); });
+    pagmo::vector_double out;
+    for (const std::vector<double>& f : fs) out.insert(out.end(), f.begin(), f.end());
+    return out;
+  }
+  std::string get_name() const { return "thrustspace batch evaluator (OptimizerOptions)"; }
+};
+
 }  // namespace
 OptimizerResult Nsga2(const OptimizerOptions& o) {
   std::unique_ptr<tbb::global_control> threads;
@@ -97,8 +121,10 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
   LayoutProblem udp;
   udp.options = o;
   udp.options.on_generation = nullptr;
+  udp.options.batch_evaluator = nullptr;
   const pagmo::problem problem{udp};
-  const pagmo::bfe evaluator{pagmo::thread_bfe{}};
+  const pagmo::bfe evaluator =
+      o.batch_evaluator ? pagmo::bfe{HookBfe{o.batch_evaluator}} : pagmo::bfe{pagmo::thread_bfe{}};
   // Paper 1 Table 3: crossover fraction 0.8; mutation one variable per individual on average.
   pagmo::nsga2 algorithm(1u, o.crossover, 10.0, 1.0 / (4.0 * o.thrusters), 20.0, o.seed);
   algorithm.set_bfe(evaluator);

@@ -163,5 +163,35 @@ TEST(MpiAudit, BatchEqualsOneProcess) {
 #endif
 }
 
+// optimize --mpi: NSGA-II's batch evaluations (pagmo2's bfe) over the ranks in lockstep; the
+// front and every file equal one process's byte for byte.
+TEST(MpiOptimize, FrontEqualsOneProcess) {
+#ifndef THRUSTSPACE_MPIEXEC
+  GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
+#else
+  const TempDir dir;
+  const std::string common =
+      "optimize --thrusters 8 --redundancy 1 --population 32 --generations 3 --polish 200 "
+      "--threads 1 --reference '" +
+      LayoutPath("ghobadi2020-config3.json") + "' --json --out '";
+  const CliResult one = RunIn(dir, common + dir.File("one") + "'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const std::string out = dir.File("mpi" + std::to_string(ranks));
+    const CliResult mpi = RunMpi(dir, ranks, common + out + "' --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, one.out);
+    int files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.File("one"))) {
+      const std::string name = entry.path().filename().string();
+      EXPECT_EQ(ReadBytes(out + "/" + name), ReadBytes(entry.path().string())) << name;
+      ++files;
+    }
+    EXPECT_GE(files, 4);  // front.json, front.png, summary.md and the front layouts
+  }
+#endif
+}
+
 }  // namespace
 }  // namespace thrustspace::testing

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "geom/input_error.h"
 #include "geom/redundancy.h"
@@ -72,6 +73,30 @@ TEST(LayoutOptimizer, FrontIsFeasibleSortedAndReproducible) {
   }
   const OptimizerResult c = optimize_layout(Small(8));
   EXPECT_NE(c.front.front().variables, a.front.front().variables);
+}
+
+// OptimizerOptions::batch_evaluator (what optimize --mpi plugs in): a serial evaluator gives the
+// front and the evaluation count that pagmo's thread_bfe gives, and sees every batch.
+TEST(LayoutOptimizer, ABatchEvaluatorReplacesTheThreadEvaluator) {
+  const OptimizerResult threads = optimize_layout(Small(7));
+  OptimizerOptions o = Small(7);
+  std::size_t batches = 0, evaluated = 0;
+  o.batch_evaluator = [&](const std::vector<std::vector<double>>& xs,
+                          const std::function<std::vector<double>(const std::vector<double>&)>& f) {
+    ++batches;
+    std::vector<std::vector<double>> out;
+    for (const std::vector<double>& x : xs) out.push_back(f(x));
+    evaluated += xs.size();
+    return out;
+  };
+  const OptimizerResult hooked = optimize_layout(o);
+  EXPECT_EQ(batches, 13u);  // the initial population and 12 generations
+  EXPECT_EQ(evaluated, 40u * 13u);
+  EXPECT_EQ(hooked.evaluations, threads.evaluations);
+  ASSERT_EQ(hooked.front.size(), threads.front.size());
+  for (std::size_t k = 0; k < hooked.front.size(); ++k) {
+    EXPECT_EQ(hooked.front[k].variables, threads.front[k].variables);
+  }
 }
 
 TEST(LayoutOptimizer, UnreachableRedundancyGivesAnEmptyFront) {
