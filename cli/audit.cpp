@@ -452,23 +452,21 @@ class AuditOutputs {
 
 // The options that decide an audit's output, as recorded in a shard (not --shard, --threads).
 json OptionsJson(const AuditCommandOptions& o) {
-  return {{"layout", o.layouts.front()},
-          {"max_failures", Optional(o.max_failures)},
-          {"allow_long", o.allow_long},
-          {"space", o.space},
-          {"sphere", Optional(o.sphere)},
-          {"tolerate", Optional(o.tolerate)},
-          {"force_scale_m", o.force_scale_m},
-          {"jsonl", o.jsonl},
-          {"csv", o.csv},
-          {"plot", o.plot},
-          {"json", o.json},
-          {"strict", o.strict},
-          {"mode", o.mode},
-          {"thruster_prefix", Optional(o.scene.thruster_prefix)},
-          {"thrust_axis", Optional(o.scene.thrust_axis)},
-          {"mesh_scale", Optional(o.scene.mesh_scale)},
-          {"snap_grid_m", Optional(o.scene.snap_grid_m)}};
+  json options = {{"layout", o.layouts.front()},
+                  {"max_failures", Optional(o.max_failures)},
+                  {"allow_long", o.allow_long},
+                  {"space", o.space},
+                  {"sphere", Optional(o.sphere)},
+                  {"tolerate", Optional(o.tolerate)},
+                  {"force_scale_m", o.force_scale_m},
+                  {"jsonl", o.jsonl},
+                  {"csv", o.csv},
+                  {"plot", o.plot},
+                  {"json", o.json},
+                  {"strict", o.strict},
+                  {"mode", o.mode}};
+  AddSceneOptionsJson(options, o.scene);
+  return options;
 }
 
 AuditCommandOptions OptionsFromJson(const json& j) {
@@ -486,10 +484,7 @@ AuditCommandOptions OptionsFromJson(const json& j) {
   o.json = j.at("json").get<bool>();
   o.strict = j.at("strict").get<bool>();
   o.mode = j.at("mode").get<std::string>();
-  o.scene.thruster_prefix = OptionalField<std::string>(j, "thruster_prefix");
-  o.scene.thrust_axis = OptionalField<std::string>(j, "thrust_axis");
-  o.scene.mesh_scale = OptionalField<double>(j, "mesh_scale");
-  o.scene.snap_grid_m = OptionalField<double>(j, "snap_grid_m");
+  o.scene = SceneOptionsFromJson(j);
   return o;
 }
 

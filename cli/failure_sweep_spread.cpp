@@ -21,31 +21,26 @@ namespace sim = alloc::sim;
 
 // The options that decide the sweep's output (not --threads, --shard, --policy-cache).
 json JobJson(const SweepJob& job, int max_failures, const std::optional<double>& sphere) {
-  return {{"layout", job.layout_path},
-          {"thruster_prefix", Optional(job.scene.thruster_prefix)},
-          {"thrust_axis", Optional(job.scene.thrust_axis)},
-          {"mesh_scale", Optional(job.scene.mesh_scale)},
-          {"snap_grid_m", Optional(job.scene.snap_grid_m)},
-          {"mode", job.mode},
-          {"scenario", job.scenario},
-          {"max_failures", max_failures},
-          {"sphere_radius", Optional(sphere)},
-          {"controller", job.text.controller},
-          {"criterion", job.text.criterion},
-          {"sphere_source", job.text.sphere_source},
-          {"out", job.out},
-          {"json", job.json},
-          {"strict", job.strict}};
+  json options = {{"layout", job.layout_path},
+                  {"mode", job.mode},
+                  {"scenario", job.scenario},
+                  {"max_failures", max_failures},
+                  {"sphere_radius", Optional(sphere)},
+                  {"controller", job.text.controller},
+                  {"criterion", job.text.criterion},
+                  {"sphere_source", job.text.sphere_source},
+                  {"out", job.out},
+                  {"json", job.json},
+                  {"strict", job.strict}};
+  AddSceneOptionsJson(options, job.scene);
+  return options;
 }
 
 SweepJob JobFromJson(const std::string& command, const json& j) {
   SweepJob job;
   job.command = command;
   job.layout_path = j.at("layout").get<std::string>();
-  job.scene.thruster_prefix = OptionalField<std::string>(j, "thruster_prefix");
-  job.scene.thrust_axis = OptionalField<std::string>(j, "thrust_axis");
-  job.scene.mesh_scale = OptionalField<double>(j, "mesh_scale");
-  job.scene.snap_grid_m = OptionalField<double>(j, "snap_grid_m");
+  job.scene = SceneOptionsFromJson(j);
   job.mode = j.at("mode").get<std::string>();
   job.scenario = j.at("scenario");
   job.text = {command, j.at("controller").get<std::string>(), j.at("criterion").get<std::string>(),
@@ -218,6 +213,19 @@ void AddSweepSpreadOptions(CLI::App& command, SweepSpread& spread) {
   command.add_flag("--mpi", spread.mpi,
                    "with --fail-all, under mpirun: spread the runs over the ranks (rank 0 "
                    "writes --out)");
+}
+
+SweepJob MakeSweepJob(const std::string& command, const LayoutOptions& layout,
+                      const std::string& out, bool json, bool strict) {
+  SweepJob job;
+  job.command = command;
+  job.layout_path = layout.path;
+  job.scene = layout.scene;
+  job.mode = layout.mode;
+  job.out = out;
+  job.json = json;
+  job.strict = strict;
+  return job;
 }
 
 void RequireFailAllForSpread(const SweepSpread& spread) {

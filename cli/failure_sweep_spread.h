@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "alloc/sim/failure_sweep.h"
+#include "cli/layout_options.h"
 #include "cli/shard_file.h"
 #include "cli/simulation_outputs.h"
 #include "geom/layout.h"
@@ -39,6 +40,10 @@ struct SweepJob {
   bool json = false;
   bool strict = false;
 };
+
+// A job from the command's layout options and output flags (scenario and text to fill in).
+SweepJob MakeSweepJob(const std::string& command, const LayoutOptions& layout,
+                      const std::string& out, bool json, bool strict);
 
 // Flies the sweep as `spread` says; `fly` flies the part its options name. The output folder
 // (or the shard file) is checked before any run. Returns the exit code.

@@ -43,33 +43,28 @@ struct RobustOptions {
 
 // The options that decide the command's output (not --threads, --shard, --mpi).
 json OptionsJson(const RobustOptions& o) {
-  return {{"layout", o.layout.path},
-          {"thruster_prefix", Optional(o.layout.scene.thruster_prefix)},
-          {"thrust_axis", Optional(o.layout.scene.thrust_axis)},
-          {"mesh_scale", Optional(o.layout.scene.mesh_scale)},
-          {"snap_grid_m", Optional(o.layout.scene.snap_grid_m)},
-          {"mode", o.layout.mode},
-          {"fail", o.fail},
-          {"space", o.space},
-          {"sphere", Optional(o.sphere)},
-          {"max_failures", o.max_failures},
-          {"samples", o.samples},
-          {"seed", o.seed},
-          {"distribution", o.distribution},
-          {"gap", o.gap},
-          {"no_margins", o.no_margins},
-          {"jsonl", o.jsonl},
-          {"json", o.json},
-          {"strict", o.strict}};
+  json options = {{"layout", o.layout.path},
+                  {"mode", o.layout.mode},
+                  {"fail", o.fail},
+                  {"space", o.space},
+                  {"sphere", Optional(o.sphere)},
+                  {"max_failures", o.max_failures},
+                  {"samples", o.samples},
+                  {"seed", o.seed},
+                  {"distribution", o.distribution},
+                  {"gap", o.gap},
+                  {"no_margins", o.no_margins},
+                  {"jsonl", o.jsonl},
+                  {"json", o.json},
+                  {"strict", o.strict}};
+  AddSceneOptionsJson(options, o.layout.scene);
+  return options;
 }
 
 RobustOptions OptionsFromJson(const json& j) {
   RobustOptions o;
   o.layout.path = j.at("layout").get<std::string>();
-  o.layout.scene.thruster_prefix = OptionalField<std::string>(j, "thruster_prefix");
-  o.layout.scene.thrust_axis = OptionalField<std::string>(j, "thrust_axis");
-  o.layout.scene.mesh_scale = OptionalField<double>(j, "mesh_scale");
-  o.layout.scene.snap_grid_m = OptionalField<double>(j, "snap_grid_m");
+  o.layout.scene = SceneOptionsFromJson(j);
   o.layout.mode = j.at("mode").get<std::string>();
   o.fail = j.at("fail").get<std::string>();
   o.space = j.at("space").get<std::string>();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cli/internal/mpi_runner.h"
+#include "cli/json_util.h"
 #include "geom/audit.h"
 #include "geom/input_error.h"
 #include "geom/json_reader.h"
@@ -25,6 +26,22 @@ std::string FileFingerprint(const std::string& path) {
   Fnv1a h;
   h.Add(geom::read_text_file(path));
   return h.Hex();
+}
+
+void AddSceneOptionsJson(json& options, const geom::SceneOptions& scene) {
+  options["thruster_prefix"] = Optional(scene.thruster_prefix);
+  options["thrust_axis"] = Optional(scene.thrust_axis);
+  options["mesh_scale"] = Optional(scene.mesh_scale);
+  options["snap_grid_m"] = Optional(scene.snap_grid_m);
+}
+
+geom::SceneOptions SceneOptionsFromJson(const json& options) {
+  geom::SceneOptions scene;
+  scene.thruster_prefix = OptionalField<std::string>(options, "thruster_prefix");
+  scene.thrust_axis = OptionalField<std::string>(options, "thrust_axis");
+  scene.mesh_scale = OptionalField<double>(options, "mesh_scale");
+  scene.snap_grid_m = OptionalField<double>(options, "snap_grid_m");
+  return scene;
 }
 
 std::pair<int, int> ParseShard(const std::string& text) {

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "geom/scene.h"
+
 namespace thrustspace::cli {
 
 // Shard files (thrustspace-shard/1), written by `audit --shard I/N` and `simulate[-6dof]
@@ -30,6 +32,11 @@ class Fnv1a {
 
 // The fingerprint of a file's bytes (the input a shard was computed from).
 std::string FileFingerprint(const std::string& path);
+
+// The scene flags in a shard's options (keys thruster_prefix, thrust_axis, mesh_scale,
+// snap_grid_m; null when not given), and back.
+void AddSceneOptionsJson(nlohmann::json& options, const geom::SceneOptions& scene);
+geom::SceneOptions SceneOptionsFromJson(const nlohmann::json& options);
 
 // "I/N" as (I, N), 0 <= I < N; InputError naming --shard otherwise.
 std::pair<int, int> ParseShard(const std::string& text);

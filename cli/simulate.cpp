@@ -139,20 +139,13 @@ int RunFailAll(const SimulateOptions& o, const geom::Layout& layout,
   options.threads = o.threads;
   Progress progress("simulate", "runs");
   options.progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
-  SweepJob job;
-  job.command = "simulate";
-  job.layout_path = o.layout.path;
-  job.scene = o.layout.scene;
-  job.mode = o.layout.mode;
+  SweepJob job = MakeSweepJob("simulate", o.layout, o.out, o.json, o.strict);
   job.scenario = sim::scenario_to_json(scenario);
   job.text = {"simulate", scenario.allocator + " + " + sim::modulator_name(scenario.modulator.kind),
               sphere.radius ? "the " + geom::format_number(*sphere.radius, 6) + " N·m sphere (" +
                                   sphere.source + ") covered"
                             : "zero torque strictly inside",
               sphere.source};
-  job.out = o.out;
-  job.json = o.json;
-  job.strict = o.strict;
   return RunFailureSweep(job, layout, o.spread, options, [&](const sim::FailureSweepOptions& part) {
     sim::FailureSweep sweep = sim::fly_every_failure(layout, scenario, part, "--fail-all");
     progress.Finish();

@@ -75,17 +75,10 @@ int Run(const Simulate6DofOptions& o) {
     sweep_options.progress = [&](std::size_t done, std::size_t total) {
       progress.Update(done, total);
     };
-    SweepJob job;
-    job.command = "simulate-6dof";
-    job.layout_path = o.layout.path;
-    job.scene = o.layout.scene;
-    job.mode = o.layout.mode;
+    SweepJob job = MakeSweepJob("simulate-6dof", o.layout, o.out, o.json, o.strict);
     job.scenario = sim::six_dof_scenario_to_json(scenario);
     job.text = {"simulate-6dof", "DP policies + enum with W_mf",
                 "zero wrench strictly inside (every force and torque direction)", "none"};
-    job.out = o.out;
-    job.json = o.json;
-    job.strict = o.strict;
     return RunFailureSweep(
         job, layout, o.spread, sweep_options, [&](const sim::FailureSweepOptions& part) {
           sim::FailureSweep sweep =

@@ -35,6 +35,18 @@ CliResult RunMpi(const TempDir& dir, int ranks, const std::string& arguments) {
 }
 #endif
 
+#ifdef THRUSTSPACE_MPIEXEC
+// `args --mpi` under -np 2 and -np 3 prints what one process printed.
+void ExpectStdoutOfRanks(const TempDir& dir, const std::string& args, const std::string& out) {
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+    EXPECT_EQ(mpi.out, out);
+  }
+}
+#endif
+
 void ExpectMpiEqualsOneProcess(const std::string& layout, const std::string& extra) {
 #ifndef THRUSTSPACE_MPIEXEC
   (void)layout;
@@ -131,12 +143,7 @@ TEST(MpiRobust, MonteCarloEqualsOneProcess) {
   const std::string args = "robust '" + layout + "' --samples 40 --threads 1 --json";
   const CliResult one = RunIn(dir, args);
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  for (int ranks : {2, 3}) {
-    SCOPED_TRACE(std::to_string(ranks) + " ranks");
-    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
-    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
-    EXPECT_EQ(mpi.out, one.out);
-  }
+  ExpectStdoutOfRanks(dir, args, one.out);
 #endif
 }
 
@@ -154,12 +161,7 @@ TEST(MpiAudit, BatchEqualsOneProcess) {
   const std::string args = "audit '" + dir.File("batch") + "' --max-failures 2 --threads 1";
   const CliResult one = RunIn(dir, args);
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  for (int ranks : {2, 3}) {
-    SCOPED_TRACE(std::to_string(ranks) + " ranks");
-    const CliResult mpi = RunMpi(dir, ranks, args + " --mpi");
-    ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
-    EXPECT_EQ(mpi.out, one.out);
-  }
+  ExpectStdoutOfRanks(dir, args, one.out);
 #endif
 }
 
