@@ -1129,9 +1129,7 @@ int MergeBatchShards(const std::vector<const ShardFile*>& shards) {
                                first.header.at("input_fnv1a64").get<std::string>() + ")",
                            "layout files that have changed since");
   }
-  json options = first.header.at("options");
-  options["layout"] = paths.front();
-  const bool strict = OptionsFromJson(options).strict;
+  const bool strict = first.header.at("options").at("strict").get<bool>();
   bool all_met = true;
   for (const ShardFile* f : shards) {
     all_met = all_met && f->footer.at("summary").at("met").get<bool>();

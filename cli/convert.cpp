@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/atomic_file.h"
 #include "cli/json_util.h"
@@ -53,22 +54,23 @@ json MatrixCheck(const geom::Layout& a, const geom::Layout& b) {
   return out;
 }
 
-// Whether `path` names one of the formats by its extension (anything else is read as a scene).
-bool HasFormatExtension(const std::string& path) {
+// The format `path` names by its extension, or nothing (then it is read as a scene).
+std::optional<geom::LayoutFormat> FormatByExtension(const std::string& path) {
   try {
-    geom::format_of_path(path, false);
-    return true;
+    return geom::format_of_path(path, false);
   } catch (const geom::InputError&) {
-    return false;
+    return std::nullopt;
   }
 }
 
 void RunConvert(const ConvertOptions& o) {
   // Without --from, a scene (glTF, FBX, ...) is read like every command reads it.
-  const bool scene = o.from.empty() && !HasFormatExtension(o.input);
+  const std::optional<geom::LayoutFormat> by_extension =
+      o.from.empty() ? FormatByExtension(o.input) : std::nullopt;
+  const bool scene = o.from.empty() && !by_extension;
   const geom::LayoutFormat from = !o.from.empty() ? geom::parse_layout_format(o.from, "--from")
                                   : scene         ? geom::LayoutFormat::kThrustspace
-                                                  : geom::format_of_path(o.input, false);
+                                                  : *by_extension;
   const std::string from_name = scene ? "scene" : geom::format_info(from).name;
   const geom::LayoutFormat to =
       o.to.empty() ? geom::format_of_path(o.output, true) : geom::parse_layout_format(o.to, "--to");

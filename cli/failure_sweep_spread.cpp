@@ -105,10 +105,8 @@ sim::FailureSweep PartFromJson(const json& j) {
   return part;
 }
 
-int WriteShard(const SweepJob& job, const geom::Layout& layout, const SweepSpread& spread,
-               sim::FailureSweepOptions options,
+int WriteShard(const SweepJob& job, const SweepSpread& spread, sim::FailureSweepOptions options,
                const std::function<sim::FailureSweep(const sim::FailureSweepOptions&)>& fly) {
-  (void)layout;
   if (spread.shard_out.empty())
     throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
   const auto [shard, shards] = ParseShard(spread.shard);
@@ -243,7 +241,7 @@ int RunFailureSweep(const SweepJob& job, const geom::Layout& layout, const Sweep
     throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
   if (!spread.shard.empty() && spread.mpi)
     throw geom::InputError("--mpi", "", "no --shard beside --mpi", "--shard");
-  if (!spread.shard.empty()) return WriteShard(job, layout, spread, options, fly);
+  if (!spread.shard.empty()) return WriteShard(job, spread, options, fly);
   if (spread.mpi) return RunOverMpi(job, layout, options, fly);
   OutputFolder folder(job.out, "--out");
   const sim::FailureSweep sweep = fly(options);

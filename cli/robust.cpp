@@ -14,6 +14,7 @@
 #include "cli/present/robust.h"
 #include "cli/shard_file.h"
 #include "cli/shared_options.h"
+#include "geom/audit.h"
 #include "geom/input_error.h"
 
 namespace thrustspace::cli {
@@ -185,7 +186,7 @@ int RunShard(const RobustOptions& o, const Prepared& p) {
     throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
   const auto [shard, shards] = ParseShard(o.shard);
   const uint64_t total = static_cast<uint64_t>(o.samples);
-  const auto range = ShardRange(total, shard, shards);
+  const auto range = geom::audit_shard_range(total, shard, shards);
   AtomicFile file(o.shard_out);
   const auto start = std::chrono::steady_clock::now();
   geom::MonteCarloResult part;
@@ -241,7 +242,7 @@ int RunMpi(const RobustOptions& o, const Prepared& p) {
   const int pieces = 8 * mpi.Size();
   const auto compute = [&](uint64_t piece) -> std::string {
     try {
-      const auto range = ShardRange(total, static_cast<int>(piece), pieces);
+      const auto range = geom::audit_shard_range(total, static_cast<int>(piece), pieces);
       std::string bytes;
       if (range.second > range.first) {
         const geom::MonteCarloResult part =
@@ -258,7 +259,7 @@ int RunMpi(const RobustOptions& o, const Prepared& p) {
   std::vector<geom::MonteCarloResult> parts;
   const auto consume = [&](uint64_t piece, std::string&& bytes) {
     geom::MonteCarloResult part;
-    part.first_sample = ShardRange(total, static_cast<int>(piece), pieces).first;
+    part.first_sample = geom::audit_shard_range(total, static_cast<int>(piece), pieces).first;
     std::istringstream in(bytes);
     for (std::string line; std::getline(in, line);) AddSampleLine(part, line);
     parts.push_back(std::move(part));

@@ -55,15 +55,6 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
-std::pair<uint64_t, uint64_t> ShardRange(uint64_t total, int shard, int shards) {
-  const auto at = [&](uint64_t k) {
-    // total * k / shards without overflow (total < 2^63, shards small).
-    return (total / static_cast<uint64_t>(shards)) * k +
-           (total % static_cast<uint64_t>(shards)) * k / static_cast<uint64_t>(shards);
-  };
-  return {at(static_cast<uint64_t>(shard)), at(static_cast<uint64_t>(shard) + 1)};
-}
-
 ShardFile ReadShard(const std::string& path) {
   ShardFile shard;
   shard.path = path;

@@ -41,9 +41,6 @@ geom::SceneOptions SceneOptionsFromJson(const nlohmann::json& options);
 // "I/N" as (I, N), 0 <= I < N; InputError naming --shard otherwise.
 std::pair<int, int> ParseShard(const std::string& text);
 
-// The I-th of N consecutive, near-equal parts of [0, total).
-std::pair<uint64_t, uint64_t> ShardRange(uint64_t total, int shard, int shards);
-
 struct ShardFile {
   std::string path;
   nlohmann::json header;

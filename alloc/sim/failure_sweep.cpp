@@ -75,12 +75,8 @@ FailureSweep Sweep(const std::vector<std::vector<int>>& all, const FailureSweepO
   out.max_failures = options.max_failures;
   out.sphere_radius = options.sphere_radius;
   out.total_runs = all.size();
-  const std::size_t parts = static_cast<std::size_t>(options.parts);
-  const auto at = [&](std::size_t k) {
-    return (all.size() / parts) * k + (all.size() % parts) * k / parts;
-  };
-  out.first_run = at(static_cast<std::size_t>(options.part));
-  const std::size_t end = at(static_cast<std::size_t>(options.part) + 1);
+  const auto [first, end] = geom::audit_shard_range(all.size(), options.part, options.parts);
+  out.first_run = first;
   const std::vector<std::vector<int>> subsets(
       all.begin() + static_cast<std::ptrdiff_t>(out.first_run),
       all.begin() + static_cast<std::ptrdiff_t>(end));
