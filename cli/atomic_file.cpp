@@ -41,14 +41,20 @@ std::string OutputTarget(const std::string& path, bool folder) {
   return target;
 }
 
+std::string CheckOutputFile(const std::string& path) {
+  const std::string target = OutputTarget(path, false);
+  const fs::path folder = fs::path(target).parent_path();
+  if (!fs::is_directory(folder.empty() ? fs::path(".") : folder)) {
+    throw geom::InputError(path, "", "an output path in an existing folder",
+                           "no folder " + (folder.empty() ? std::string(".") : folder.string()));
+  }
+  return target;
+}
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
-  target_ = OutputTarget(path_, false);
+  target_ = CheckOutputFile(path_);
   const fs::path target(target_);
   const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  if (!fs::is_directory(folder)) {
-    throw geom::InputError(path_, "", "an output path in an existing folder",
-                           "no folder " + folder.string());
-  }
   // A unique name, so that two outputs of one run naming the same file do not share a temporary.
   std::string pattern = (folder / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::vector<char> name(pattern.begin(), pattern.end());

@@ -39,4 +39,9 @@ class AtomicFile {
 // type (a regular file; or a folder, when `folder` is true).
 std::string OutputTarget(const std::string& path, bool folder);
 
+// What AtomicFile's constructor checks, without creating anything: `path` is an output file in an
+// existing folder (else geom::InputError naming it). Commands call it before their work, so that a
+// bad --out fails at once. Returns OutputTarget(path, false).
+std::string CheckOutputFile(const std::string& path);
+
 }  // namespace thrustspace::cli

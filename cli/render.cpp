@@ -90,6 +90,7 @@ void AddRenderCommands(CLI::App& app) {
   render->callback([o, render] {
     const auto [w, h] = ParseSize(o->size, "--size");
     const render::View3d view = ParseView(o->view, "--view");
+    CheckOutputFile(o->out);  // before the work: a bad --out fails at once
     CheckExportPath(o->export_path);
     const geom::Layout layout = o->layout.Load();
     if (o->coupling) {
@@ -178,6 +179,7 @@ void AddRenderCommands(CLI::App& app) {
   render_layout->callback([l] {
     const auto [w, h] = ParseSize(l->size, "--size");
     const render::View3d view = ParseView(l->view, "--view");
+    CheckOutputFile(l->out);
     const geom::Layout layout = l->layout.Load();
     Write(*l, layout, "render-layout", LayoutFigurePng(layout, view, w, h), w, h,
           {{"thrusters", layout.size()}});

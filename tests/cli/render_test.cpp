@@ -193,7 +193,7 @@ TEST(RenderCommand, BadFlagsExitWithoutOutput) {
   const CliResult missing =
       RunIn(dir, "render '" + layout + "' --out '" + dir.File("no/x.png") + "'");
 #ifdef THRUSTSPACE_HAS_OSMESA
-  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_EQ(missing.exit_code, 3) << missing.err;  // the whole stderr: a sanitizer's report too
   EXPECT_THAT(missing.err, HasSubstr("expected an output path in an existing folder"));
 #else
   EXPECT_NE(missing.exit_code, 0);
