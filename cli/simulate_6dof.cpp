@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "alloc/sim/baseline_sweep.h"
 #include "cli/failure_sweep_spread.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
@@ -30,12 +31,29 @@ struct Simulate6DofOptions {
   std::optional<double> duration;
   std::optional<std::string> policy_cache;
   std::optional<int> fail_all;
+  std::optional<std::string> controller;
+  std::optional<std::string> baseline_sweep;
   int threads = 0;
   std::string out;
   bool json = false;
   bool strict = false;
   SweepSpread spread;  // --shard, --shard-out, --mpi (with --fail-all)
 };
+
+// Paper 2 Table 4's column for a controller.
+struct PaperColumn {
+  double settling_s, impulse_Ns, position_cm, attitude_deg;
+};
+PaperColumn Table4(const std::string& controller) {
+  return controller == "lyapunov" ? PaperColumn{243.7, 4.62, 16.67, 1.06}
+                                  : PaperColumn{238.5, 2.03, 14.01, 0.52};
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 std::string Title(const sim::SixDofResult& r, const std::string& what) {
   std::string title = what + " - " + r.layout + ", " + r.scenario;
@@ -49,6 +67,151 @@ render::Series Component(const std::string& name, const std::vector<double>& t,
   return s;
 }
 
+// --baseline-sweep R1:R2:STEP: the distances R1, R1 + STEP, ... up to R2 (at most 101).
+std::vector<double> ParseDistances(const std::string& text) {
+  const auto refuse = [&] {
+    throw geom::InputError("--baseline-sweep", "",
+                           "R1:R2:STEP with 0 < R1 <= R2 <= 1e4 [m], STEP > 0 and at most 101 "
+                           "distances (e.g. 5:15:1)",
+                           text);
+  };
+  double r1 = 0, r2 = 0, step = 0;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &r1, &r2, &step, &end) != 3) refuse();
+  if (!(r1 > 0 && r1 <= r2 && r2 <= 1e4 && step > 0) || (r2 - r1) / step > 100 + 1e-9) refuse();
+  std::vector<double> out;
+  for (int k = 0; r1 + k * step <= r2 + 1e-9 * step; ++k) out.push_back(r1 + k * step);
+  return out;
+}
+
+json BaselineRunJson(const sim::BaselineRun& r) {
+  return {{"verdict", r.passed ? "pass" : "fail"},
+          {"reason", r.reason},
+          {"settling_time_s", Optional(r.settling_time_s)},
+          {"impulse_to_settling_Ns", r.impulse_to_settling_Ns},
+          {"total_impulse_Ns", r.total_impulse_Ns},
+          {"max_position_error_after_settling_m", r.max_position_error_after_settling_m},
+          {"max_attitude_error_after_settling_deg", r.max_attitude_error_after_settling_deg}};
+}
+
+// Paper 2 Figs. 10 and 11 from both controllers flown from every distance.
+int RunBaselineSweep(const Simulate6DofOptions& o, const geom::Layout& layout,
+                     const sim::SixDofScenario& scenario, const sim::SixDofOptions& options) {
+  const std::vector<double> distances = ParseDistances(*o.baseline_sweep);
+  if (o.fail_all || o.controller) {
+    throw geom::InputError("--baseline-sweep", "", "no --fail-all or --controller beside it",
+                           o.fail_all ? "--fail-all" : "--controller");
+  }
+  OutputFolder folder(o.out, "--out");
+  Progress progress("simulate-6dof", "runs");
+  const std::vector<sim::BaselinePoint> points = sim::sweep_initial_distance(
+      layout, scenario, distances, options,
+      [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  progress.Finish();
+
+  std::string csv =
+      "distance_m,x0_m,y0_m,z0_m,dp_verdict,dp_settling_time_s,dp_impulse_to_settling_Ns,"
+      "dp_total_impulse_Ns,lyapunov_verdict,lyapunov_settling_time_s,"
+      "lyapunov_impulse_to_settling_Ns,lyapunov_total_impulse_Ns,lyapunov_inadmissible_share,"
+      "impulse_ratio\n";
+  json rows = json::array();
+  render::Series dp_settle{"DP", {}, {}, false, true}, ly_settle{"Lyapunov", {}, {}, true, true};
+  render::Series ratio{"Lyapunov / DP impulse", {}, {}, false, true};
+  char line[512];
+  const auto cell = [](const std::optional<double>& v) {
+    char text[32] = "";
+    if (v) std::snprintf(text, sizeof text, "%.6g", *v);
+    return std::string(text);
+  };
+  for (const sim::BaselinePoint& p : points) {
+    std::snprintf(line, sizeof line,
+                  "%.6g,%.6g,%.6g,%.6g,%s,%s,%.6g,%.6g,%s,%s,%.6g,%.6g,%.4f,%s\n", p.distance_m,
+                  p.initial_position_m.x(), p.initial_position_m.y(), p.initial_position_m.z(),
+                  p.dp.passed ? "pass" : "fail", cell(p.dp.settling_time_s).c_str(),
+                  p.dp.impulse_to_settling_Ns, p.dp.total_impulse_Ns,
+                  p.lyapunov.passed ? "pass" : "fail", cell(p.lyapunov.settling_time_s).c_str(),
+                  p.lyapunov.impulse_to_settling_Ns, p.lyapunov.total_impulse_Ns,
+                  p.lyapunov.lyapunov_inadmissible_share, cell(p.impulse_ratio).c_str());
+    csv += line;
+    json lyapunov = BaselineRunJson(p.lyapunov);
+    lyapunov["inadmissible_share"] = p.lyapunov.lyapunov_inadmissible_share;
+    rows.push_back(
+        {{"distance_m", p.distance_m},
+         {"initial_position_m",
+          {p.initial_position_m.x(), p.initial_position_m.y(), p.initial_position_m.z()}},
+         {"dp", BaselineRunJson(p.dp)},
+         {"lyapunov", lyapunov},
+         {"impulse_ratio", Optional(p.impulse_ratio)}});
+    if (p.dp.settling_time_s) {
+      dp_settle.x.push_back(p.distance_m);
+      dp_settle.y.push_back(*p.dp.settling_time_s);
+    }
+    if (p.lyapunov.settling_time_s) {
+      ly_settle.x.push_back(p.distance_m);
+      ly_settle.y.push_back(*p.lyapunov.settling_time_s);
+    }
+    if (p.impulse_ratio) {
+      ratio.x.push_back(p.distance_m);
+      ratio.y.push_back(*p.impulse_ratio);
+    }
+  }
+  render::LineFigure figure{"DP against the Lyapunov baseline by initial distance - " +
+                                layout.name + " (paper 2 Figs. 10 and 11)",
+                            "initial distance r [m] (rho0 = r x start direction)",
+                            {}};
+  render::Panel settle{"max settling time [s]", {dp_settle, ly_settle}, std::nullopt, {}};
+  if (dp_settle.x.empty() && ly_settle.x.empty()) settle.note = "no run settled";
+  render::Panel impulse{"impulse ratio (dashed: 2x)", {ratio}, std::nullopt, {2.0}};
+  if (ratio.x.empty()) impulse.note = "no distance where both settled";
+  figure.panels = {settle, impulse};
+  folder.Add("baseline-sweep.csv", csv);
+  folder.Add("baseline-sweep.png", render::line_plot_png(figure));
+  folder.Add("scenario.json", sim::six_dof_scenario_to_json(scenario).dump(2) + "\n");
+  const std::string base = o.out + "/";
+  const json summary = {
+      {"layout", layout.name},
+      {"scenario", scenario.name},
+      {"distances", rows},
+      {"paper",
+       {{"impulse_ratio_at_10m", 4.62 / 2.03}, {"claim", "DP at least 2x as fuel-efficient"}}},
+      {"files",
+       {base + "baseline-sweep.csv", base + "baseline-sweep.png", base + "scenario.json",
+        base + "summary.json"}}};
+  bool all_passed = true;
+  for (const sim::BaselinePoint& p : points)
+    all_passed = all_passed && p.dp.passed && p.lyapunov.passed;
+  if (CommitWithSummary(folder, summary.dump(2), o.json)) return o.strict && !all_passed ? 1 : 0;
+  std::printf(
+      "simulate-6dof %s: DP against the Lyapunov baseline (paper 2 section 3.4), %zu "
+      "distances\n",
+      layout.name.c_str(), points.size());
+  std::printf("  %8s  %-22s  %-22s  %s\n", "r [m]", "DP settling, impulse", "Lyapunov",
+              "impulse ratio");
+  for (const sim::BaselinePoint& p : points) {
+    const auto run = [&](const sim::BaselineRun& r) {
+      char text[64];
+      if (r.settling_time_s) {
+        std::snprintf(text, sizeof text, "%6.1f s, %6.3f N s", *r.settling_time_s,
+                      r.impulse_to_settling_Ns);
+      } else {
+        std::snprintf(text, sizeof text, "never, %6.3f N s", r.impulse_to_settling_Ns);
+      }
+      return std::string(text);
+    };
+    std::printf("  %8.3g  %-22s  %-22s  %s\n", p.distance_m, run(p.dp).c_str(),
+                run(p.lyapunov).c_str(),
+                p.impulse_ratio ? cell(p.impulse_ratio).c_str() : "- (not both settled)");
+  }
+  std::printf(
+      "  (paper 2 Table 4 at r = 10: 2.03 and 4.62 N s, ratio 2.28; impulse to the "
+      "settling time + 10 s)\n");
+  std::printf(
+      "  wrote %s/{baseline-sweep.csv, baseline-sweep.png, scenario.json, "
+      "summary.json}\n",
+      o.out.c_str());
+  return o.strict && !all_passed ? 1 : 0;
+}
+
 int Run(const Simulate6DofOptions& o) {
   const geom::Layout layout = o.layout.Load();
   sim::SixDofScenario scenario =
@@ -56,6 +219,10 @@ int Run(const Simulate6DofOptions& o) {
   OverrideFailures(layout, o.fail, scenario.failed_ids, scenario.stuck_on_ids,
                    scenario.degraded_ids);
   if (o.duration) scenario.duration_s = *o.duration;
+  if (o.controller) {
+    scenario.controller = *o.controller == "lyapunov" ? sim::SixDofController::kLyapunov
+                                                      : sim::SixDofController::kDynamicProgramming;
+  }
   sim::check_six_dof_scenario(scenario, ScenarioSource(o.scenario));
   sim::six_dof_policy_problems(layout, scenario);  // clear errors before any work or output
   if (o.fail_all && o.fail) {
@@ -66,6 +233,7 @@ int Run(const Simulate6DofOptions& o) {
   sim::SixDofOptions options;
   options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
   options.threads = o.threads;
+  if (o.baseline_sweep) return RunBaselineSweep(o, layout, scenario, options);
   if (o.fail_all) {
     // Every failure subset of at most K thrusters, the runs spread over the cores (each run's
     // policies from the cache, computed once by whichever run needs one first).
@@ -107,12 +275,16 @@ int Run(const Simulate6DofOptions& o) {
   if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
   const std::string failures = FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids);
   const bool nominal = failures.empty();
-  std::printf("simulate-6dof %s: %s, %.1f s%s\n", r.layout.c_str(), r.scenario.c_str(),
-              r.duration_s, failures.c_str());
+  const bool lyapunov = r.controller == "lyapunov";
+  const PaperColumn paper = Table4(r.controller);
+  std::printf("simulate-6dof %s: %s, %.1f s%s, %s\n", r.layout.c_str(), r.scenario.c_str(),
+              r.duration_s, failures.c_str(),
+              lyapunov ? "Lyapunov baseline (paper 2 section 3.4)" : "DP control");
   std::printf("  verdict:            %s - %s\n", r.passed ? "pass" : "fail", r.reason.c_str());
   if (r.settling_time_s) {
-    std::printf("  settling time:      %.1f s%s\n", *r.settling_time_s,
-                nominal ? " (paper 2 Table 4, nominal: 238.5 s)" : "");
+    std::printf(
+        "  settling time:      %.1f s%s\n", *r.settling_time_s,
+        nominal ? (" (paper 2 Table 4, nominal: " + Number(paper.settling_s) + " s)").c_str() : "");
   }
   for (const sim::ChannelSettling& c : r.channels) {
     const bool angle = c.name.rfind("theta", 0) == 0;
@@ -121,9 +293,10 @@ int Run(const Simulate6DofOptions& o) {
     std::printf("    %-7s band %.3g %s, settled %s, final %.3g %s\n", c.name.c_str(), c.band,
                 angle ? "deg" : "m", settled, c.final_error, angle ? "deg" : "m");
   }
-  std::printf("  total impulse:      %.4g N s over the run, %.4g N s to settling + 10 s%s\n",
-              r.total_impulse_Ns, r.impulse_to_settling_Ns,
-              nominal ? " (paper 2 Table 4, nominal: 2.03 N s)" : "");
+  std::printf(
+      "  total impulse:      %.4g N s over the run, %.4g N s to settling + 10 s%s\n",
+      r.total_impulse_Ns, r.impulse_to_settling_Ns,
+      nominal ? (" (paper 2 Table 4, nominal: " + Number(paper.impulse_Ns) + " N s)").c_str() : "");
   std::printf("  steady-state error: %.3g cm position, %.3g deg attitude (max after settling)\n",
               100.0 * r.max_position_error_after_settling_m,
               r.max_attitude_error_after_settling_deg);
@@ -132,8 +305,16 @@ int Run(const Simulate6DofOptions& o) {
       "attitude (from %.0f s to the end)%s\n",
       100.0 * r.late_position_error_mean_m, 100.0 * r.late_position_error_max_m,
       r.late_attitude_error_mean_deg, r.late_attitude_error_max_deg, r.late_window_start_s,
-      nominal ? " (paper 2 Table 4, nominal: 14.01 cm, 0.52 deg)" : "");
-  std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
+      nominal ? (" (paper 2 Table 4, nominal: " + Number(paper.position_cm) + " cm, " +
+                 Number(paper.attitude_deg) + " deg)")
+                    .c_str()
+              : "");
+  if (lyapunov) {
+    std::printf("  inadmissible steps: %.3g %% (no on-off set kept every part of V' <= 0)\n",
+                100.0 * r.lyapunov_inadmissible_share);
+  } else {
+    std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
+  }
   for (const sim::PolicyUse& p : r.policies) {
     std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
                 p.seconds);
@@ -220,7 +401,13 @@ json SixDofSummaryJson(const sim::SixDofResult& r, const std::vector<std::string
           {"final_position_error_m", r.final_position_error_m},
           {"final_attitude_error_deg", r.final_attitude_error_deg},
           {"w_mf_switches", r.w_mf_switches},
-          {"paper", {{"settling_time_s", 238.5}, {"total_impulse_Ns", 2.03}}},
+          {"controller", r.controller},
+          {"lyapunov_inadmissible_share", r.lyapunov_inadmissible_share},
+          {"paper",
+           {{"settling_time_s", Table4(r.controller).settling_s},
+            {"impulse_to_settling_Ns", Table4(r.controller).impulse_Ns},
+            {"max_position_error_cm", Table4(r.controller).position_cm},
+            {"max_attitude_error_deg", Table4(r.controller).attitude_deg}}},
           {"policies", policies},
           {"thrusters", thrusters},
           {"files", files}};
@@ -324,6 +511,16 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
                    "simulated time [s] (default 500); longer than the settling hold "
                    "(settling.hold_s, 30 s by default)")
       ->check(CLI::Range(1e-3, 1e5));
+  command
+      ->add_option("--controller", options->controller,
+                   "dp (paper 2's DP policies, default) or lyapunov (its section 3.4 baseline: "
+                   "reference models with Table 3's gains, thrusters chosen every 10 ms); "
+                   "overrides the scenario's controller")
+      ->check(CLI::IsMember({"dp", "lyapunov"}));
+  command->add_option("--baseline-sweep", options->baseline_sweep,
+                      "R1:R2:STEP: fly DP and the Lyapunov baseline from rho0 = r x the start "
+                      "direction for each r (r = 10 is paper 2's nominal start): settling times, "
+                      "impulse ratios (paper 2 Figs. 10, 11) in baseline-sweep.csv, .png");
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
                       "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");

@@ -1,5 +1,6 @@
 add_library(thrustspace_sim
   attitude.cpp
+  baseline_sweep.cpp
   dp_policy.cpp
   failure_sweep.cpp
   internal/failed_thrusters.cpp
@@ -9,6 +10,7 @@ add_library(thrustspace_sim
   relative_orbit.cpp
   scenario.cpp
   simulation.cpp
+  lyapunov.cpp
   six_dof.cpp
   six_dof_scenario.cpp
 )

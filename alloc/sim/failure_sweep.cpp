@@ -193,6 +193,12 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const SixDofScenario&
   const std::vector<std::vector<int>> subsets =
       CheckedSubsets(Candidates(layout, fixed), options.max_failures, field);
   six_dof_policy_problems(layout, scenario);  // not SPHERES-type, no mass: before any thread
+  if (scenario.controller == SixDofController::kLyapunov && options.max_failures > 0) {
+    throw geom::InputError(field, "",
+                           "0 with the lyapunov controller (it flies no failed thruster: paper 2 "
+                           "section 3.4); the dp controller for failure subsets",
+                           std::to_string(options.max_failures));
+  }
   const geom::Layout static_layout = geom::degraded_layout(layout, fixed.degraded);
   geom::AuditOptions audit;
   audit.space = geom::Space::kWrench;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "alloc/allocator.h"
 #include "alloc/sim/internal/failed_thrusters.h"
@@ -298,6 +299,85 @@ State InitialState(const SixDofScenario& s, Eigen::Quaterniond& q_RB) {
   return x;
 }
 
+Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Modified Rodrigues parameters of a rotation (w >= 0: |sigma| <= 1), and B(sigma) of their
+// kinematics sigma' = B(sigma) omega / 4.
+Eigen::Vector3d Mrp(const Eigen::Quaterniond& q) { return q.vec() / (1.0 + q.w()); }
+Eigen::Matrix3d MrpMatrix(const Eigen::Vector3d& p) {
+  return (1.0 - p.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * Cross(p) +
+         2.0 * p * p.transpose();
+}
+
+// Set in LyapunovStep's result when no on-off set was admissible (above any thruster's bit).
+constexpr std::uint32_t kInadmissible = 1u << 31;
+
+// One step of the Lyapunov baseline at time t: the ideal wrench that makes the tracking error of
+// the reference models decay like them, the switching vector, and the selection (bit i: thruster
+// i on; kInadmissible when no set kept every component of the Lyapunov rate non-positive). The
+// ideal force and torque (body frame) go to `force` and `torque` for the history.
+//   position, RSW: e = rho - rho_m, w_R = m (rho_m'' - K1 e' - K2 e - f(rho, rho')), and
+//   s_F = 2 C_BR (p12 e + p22 e') / m per axis (lyapunov_switching_weights with Q_1L);
+//   attitude, MRPs sigma of body relative to RSW (sigma' = B(sigma) w_rel / 4):
+//   sigma_des'' = sigma_m'' - K3 e' - K4 e, M = J w_B,des' + w_B x J w_B with
+//   w_rel,des' = B^-1 (4 sigma_des'' - B' w_rel), w_B,des' = w_rel,des' - w_rel x w_RSW,B, and
+//   s_M = J^-1 B^T (p12 e + p22 e') / 2 (Q_2L). The Lyapunov function, the sum of the axes'
+//   quadratic forms, then has V' = -(Q terms) + s^T (w - w_ideal).
+std::uint32_t LyapunovStep(const Plant& p, double t, const State& x, const LyapunovGains& k,
+                           const ReferenceAxis (&position_model)[3],
+                           const ReferenceAxis (&attitude_model)[3],
+                           const LyapunovSelection& selection, Eigen::Vector3d& force,
+                           Eigen::Vector3d& torque) {
+  const TargetState target = target_state(p.orbit, t);
+  const Eigen::Quaterniond q = AttitudeRelativeToRsw(target, x);
+  const Eigen::Matrix3d dcm_BR = q.toRotationMatrix().transpose();
+  // Position.
+  const Eigen::Vector3d f = relative_acceleration_R(p.orbit, target, x.rho, x.rho_dot);
+  Eigen::Vector3d ideal_R, switching_R;
+  LyapunovDemand d;
+  d.weight_force = k.position_weight;
+  d.weight_torque = k.attitude_weight;
+  for (int a = 0; a < 3; ++a) {
+    const ReferenceAxis& m = position_model[a];
+    const double e = x.rho[a] - m.x, e_dot = x.rho_dot[a] - m.v;
+    const auto [p12, p22] = lyapunov_switching_weights(k.k1[a], k.k2[a], k.position_weight);
+    switching_R[a] = p12 * e + p22 * e_dot;
+    ideal_R[a] =
+        p.mass_kg * (m.Acceleration(k.k1[a], k.k2[a]) - k.k1[a] * e_dot - k.k2[a] * e - f[a]);
+  }
+  force = dcm_BR * ideal_R;
+  // Attitude.
+  const Eigen::Vector3d w_rel = RateRelativeToRsw(target, x);
+  const Eigen::Vector3d w_frame = x.q_NB.conjugate() * omega_RI_I(target);
+  const Eigen::Vector3d sigma = Mrp(q);
+  const Eigen::Matrix3d b = MrpMatrix(sigma);
+  const Eigen::Vector3d sigma_dot = 0.25 * b * w_rel;
+  const Eigen::Matrix3d b_dot =
+      -2.0 * sigma.dot(sigma_dot) * Eigen::Matrix3d::Identity() + 2.0 * Cross(sigma_dot) +
+      2.0 * (sigma_dot * sigma.transpose() + sigma * sigma_dot.transpose());
+  Eigen::Vector3d sigma_ddot_des, switching_sigma;
+  for (int a = 0; a < 3; ++a) {
+    const ReferenceAxis& m = attitude_model[a];
+    const double e = sigma[a] - m.x, e_dot = sigma_dot[a] - m.v;
+    const auto [p12, p22] = lyapunov_switching_weights(k.k3[a], k.k4[a], k.attitude_weight);
+    switching_sigma[a] = p12 * e + p22 * e_dot;
+    sigma_ddot_des[a] = m.Acceleration(k.k3[a], k.k4[a]) - k.k3[a] * e_dot - k.k4[a] * e;
+  }
+  const Eigen::Vector3d w_rel_dot = b.inverse() * (4.0 * sigma_ddot_des - b_dot * w_rel);
+  const Eigen::Vector3d w_body_dot = w_rel_dot - w_rel.cross(w_frame);
+  torque = p.inertia * w_body_dot + x.omega_B.cross(p.inertia * x.omega_B);
+  // Switching vector and selection.
+  d.s << 2.0 * (dcm_BR * switching_R) / p.mass_kg,
+      0.5 * p.inverse_inertia * b.transpose() * switching_sigma;
+  d.ideal << force, torque;
+  const std::uint32_t mask = selection.select(d);
+  return selection.admissible(mask, d) ? mask : mask | kInadmissible;
+}
+
 // Settling bands of x, y, z [m] then theta1..3 [deg]: the scenario's fraction of the initial
 // error, at least its floors.
 std::vector<Tracker> SettlingTrackers(const SixDofScenario& s, const Eigen::Vector3d& theta0) {
@@ -326,9 +406,26 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   const PolicyPlan plan = Plan(layout, s, channels, failed);
   const int n = layout.size();
 
+  const bool lyapunov = s.controller == SixDofController::kLyapunov;
+  if (lyapunov && (!failures.off.empty() || !failures.stuck_on.empty())) {
+    throw geom::InputError(
+        "scenario", "controller",
+        "\"dp\" when thrusters are failed or stuck on (the Lyapunov selection needs "
+        "translation-only and rotation-only wrenches from every thruster: paper 2 section 3.4)",
+        "\"lyapunov\" with " + std::to_string(failures.off.size() + failures.stuck_on.size()) +
+            " failed or stuck-on thruster(s)");
+  }
+  if (lyapunov && n > 16) {
+    throw geom::InputError(layout.source, "thrusters",
+                           "at most 16 thrusters for the Lyapunov selection (it weighs every "
+                           "on-off set)",
+                           std::to_string(n));
+  }
+
   SixDofResult result;
   result.layout = layout.name;
   result.scenario = s.name;
+  result.controller = lyapunov ? "lyapunov" : "dp";
   for (int i : failures.off) result.failed_ids.push_back(layout.thrusters[i].id);
   for (int i : failures.stuck_on) result.stuck_on_ids.push_back(layout.thrusters[i].id);
   for (int i : failures.degraded) result.degraded_ids.push_back(layout.thrusters[i].id);
@@ -355,7 +452,8 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   }
 
   // Policies (cached on disk by their parameters).
-  const std::vector<DpPolicy> policies = LoadPolicies(plan, s, options, result);
+  const std::vector<DpPolicy> policies =
+      lyapunov ? std::vector<DpPolicy>{} : LoadPolicies(plan, s, options, result);
 
   // Allocation: enum over the wrench columns of the operative thrusters, one block per channel,
   // thrust scaled to the period's mean (u_max = duty x u_on), levels of one step each.
@@ -408,6 +506,24 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
     }
   }
   bool good_side_reached = false;
+
+  // The Lyapunov baseline (section 3.4, alloc/sim/README.md): reference models from the initial
+  // state (zero initial tracking error) and the selection over the thrusters' full-thrust wrenches.
+  std::optional<LyapunovSelection> selection;
+  ReferenceAxis position_model[3], attitude_model[3];
+  std::vector<int> held_steps(n, 0);  // steps a started pulse still has to run (min_on_time_s)
+  long long lyapunov_steps = 0, inadmissible_steps = 0;
+  if (lyapunov) {
+    Eigen::MatrixXd columns(6, n);
+    for (int i = 0; i < n; ++i) columns.col(i) = u_on[i] * wrench.col(i);
+    selection.emplace(columns, std::vector<bool>(n, true));
+    const Eigen::Vector3d sigma0 = Mrp(q_RB);
+    const Eigen::Vector3d sigma0_dot = 0.25 * MrpMatrix(sigma0) * s.initial_rate_radps;
+    for (int a = 0; a < 3; ++a) {
+      position_model[a] = {s.initial_position_m[a], s.initial_velocity_mps[a]};
+      attitude_model[a] = {sigma0[a], sigma0_dot[a]};
+    }
+  }
 
   // Settling trackers: x, y, z [m] then theta1..3 [deg].
   std::vector<Tracker> trackers =
@@ -463,7 +579,7 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   long long step = 0;
   for (; step < steps; ++step) {
     const double t = step * s.step_s;
-    if (s.control && step % per_period == 0) {
+    if (!lyapunov && s.control && step % per_period == 0) {
       // Control: policies on the RSW position channels and the Eq. 16 attitude channels.
       const TargetState target = target_state(plant.orbit, t);
       const Eigen::Quaterniond q = AttitudeRelativeToRsw(target, x);
@@ -503,9 +619,30 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
     }
     // Pulse modulation: thruster i is on for the first on_steps[i] steps of the period.
     const long long in_period = step % per_period;
+    std::uint32_t chosen = 0;  // the Lyapunov selection of this step
+    if (lyapunov && s.control && in_period < levels) {
+      chosen = LyapunovStep(plant, t, x, s.lyapunov, position_model, attitude_model, *selection,
+                            force_command, torque_command);
+      ++lyapunov_steps;
+      if (chosen & kInadmissible) ++inadmissible_steps;
+      chosen &= ~kInadmissible;
+      // A started pulse runs for the valve's minimum on-time; one that would not fit in the
+      // window is not started.
+      for (int i = 0; i < n; ++i) {
+        const bool picked = chosen >> i & 1u;
+        if (held_steps[i] > 0) {
+          chosen |= 1u << i;
+        } else if (picked && in_period + min_on_steps[i] > levels) {
+          chosen &= ~(1u << i);
+        } else if (picked) {
+          held_steps[i] = min_on_steps[i];
+        }
+        if (held_steps[i] > 0) --held_steps[i];
+      }
+    }
     Eigen::Vector3d force_B = Eigen::Vector3d::Zero(), torque_B = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) {
-      const bool on = stuck[i] || in_period < on_steps[i];
+      const bool on = stuck[i] || (lyapunov ? (chosen >> i & 1u) != 0 : in_period < on_steps[i]);
       SixDofThrusterUse& use = result.thrusters[i];
       if (on) {
         force_B += u_on[i] * wrench.col(i).head<3>();
@@ -526,6 +663,12 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
     torque_sum += torque_B;
     ++sum_count;
     x = Step(plant, t, x, force_B, torque_B, s.step_s);
+    if (lyapunov) {
+      for (int a = 0; a < 3; ++a) {
+        position_model[a].Advance(s.lyapunov.k1[a], s.lyapunov.k2[a], s.step_s);
+        attitude_model[a].Advance(s.lyapunov.k3[a], s.lyapunov.k4[a], s.step_s);
+      }
+    }
     const double t_next = (step + 1) * s.step_s;
     if (step % per_period == per_period - 1) impulse_at.emplace_back(t_next, impulse);
 
@@ -569,6 +712,9 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   }
   result.duration_s = end;
   result.total_impulse_Ns = impulse;
+  if (lyapunov_steps > 0) {
+    result.lyapunov_inadmissible_share = static_cast<double>(inadmissible_steps) / lyapunov_steps;
+  }
 
   // Verdict.
   static const char* const kNames[6] = {"x", "y", "z", "theta1", "theta2", "theta3"};

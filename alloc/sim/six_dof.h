@@ -68,6 +68,7 @@ struct PolicyUse {
 struct SixDofResult {
   std::string layout;
   std::string scenario;
+  std::string controller;  // "dp" or "lyapunov"
   std::vector<std::string> failed_ids;
   std::vector<std::string> stuck_on_ids;
   std::vector<std::string> degraded_ids;
@@ -92,6 +93,10 @@ struct SixDofResult {
   double final_position_error_m = 0.0;        // [m] |rho| at the end
   double final_attitude_error_deg = 0.0;      // [deg] rotation angle body-RSW at the end
   int w_mf_switches = 0;                      // changes of W_mf during the run
+  // The Lyapunov controller's steps (inside the firing window) where no on-off set kept every
+  // component of the Lyapunov rate non-positive (the ideal wrench beyond the thrusters, Eq. 29
+  // breached), as a share of its steps; 0 for the DP controller.
+  double lyapunov_inadmissible_share = 0.0;
   std::vector<PolicyUse> policies;
   SixDofHistory history;
   std::vector<SixDofThrusterUse> thrusters;
@@ -111,8 +116,10 @@ std::vector<DpProblem> six_dof_policy_problems(const geom::Layout& layout,
 
 // Runs paper 2's controller (alloc/sim/README.md): DP policies per channel, enum allocation per
 // channel with W_mf, pulse modulation in the firing window, coupled 6-DOF dynamics by RK4 at
-// step_s. Throws geom::InputError when the layout is not SPHERES-type, lacks mass or inertia, or a
-// failed id is unknown.
+// step_s; or, with scenario.controller kLyapunov, the section 3.4 baseline (reference models and
+// the on-off selection of LyapunovSelection every step inside the firing window). Throws
+// geom::InputError when the layout is not SPHERES-type, lacks mass or inertia, a failed id is
+// unknown, or the Lyapunov controller is asked to fly with failed or stuck-on thrusters.
 SixDofResult simulate_six_dof(const geom::Layout& layout, const SixDofScenario& scenario,
                               const SixDofOptions& options = {});
 

@@ -87,6 +87,21 @@ void Fields(Archive& a, SixDofScenario& s) {
     g("divergence_distance_m", r.divergence_distance_m, Range::Above(0.0, "a distance > 0 [m]"));
     g("divergence_rate_radps", r.divergence_rate_radps, Range::Above(0.0, "a rate > 0 [rad/s]"));
   });
+  a.Choice("controller", s.controller,
+           geom::ChoiceNames<SixDofController>{{"dp", SixDofController::kDynamicProgramming},
+                                               {"lyapunov", SixDofController::kLyapunov}},
+           "(paper 2's DP control, or its section 3.4 baseline)");
+  a.Group("lyapunov", [&](auto& g) {
+    LyapunovGains& k = s.lyapunov;
+    const Range gain = Range::AboveUpTo(0.0, 1e4, "a gain in (0, 1e4]");
+    g("k1", k.k1, gain);
+    g("k2", k.k2, gain);
+    g("k3", k.k3, gain);
+    g("k4", k.k4, gain);
+    const Range weight = Range::AboveUpTo(0.0, 1e12, "a weight in (0, 1e12]");
+    g("position_weight", k.position_weight, weight);
+    g("attitude_weight", k.attitude_weight, weight);
+  });
   a("control", s.control);
   a.Choice("attitude_error", s.attitude_error,
            geom::ChoiceNames<AngleError>{{"2sin(theta/2)", AngleError::kHalfAngleSine},

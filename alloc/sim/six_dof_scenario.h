@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "alloc/sim/dp_policy.h"
+#include "alloc/sim/lyapunov.h"
 #include "alloc/sim/relative_orbit.h"
 
 namespace thrustspace::alloc::sim {
@@ -33,6 +34,12 @@ struct SettlingRule {
   double divergence_distance_m = 1000.0;  // [m] the run stops as failed beyond it
   double divergence_rate_radps = 5.0;     // [rad/s]
 };
+
+// Which controller flies the manoeuvre: paper 2's DP policies with enum allocation and W_mf
+// (JSON "dp"), or its baseline, the Lyapunov-based thruster selection of section 3.4
+// ("lyapunov": reference models with Table 3's gains, thrusters chosen every step_s inside the
+// firing window; every thruster commandable, none failed or stuck on).
+enum class SixDofController { kDynamicProgramming, kLyapunov };
 
 // Paper 2's 6-DOF manoeuvre of SPHERES relative to a target on the ISS orbit. Defaults are the
 // nominal case of section 4.1: rho0 = (-10, 10, 10) m in RSW, theta0 = (30, 30, -30) deg (Eq. 16
@@ -79,7 +86,9 @@ struct SixDofScenario {
   double w_mf_hold = 2.0;        // ... and holding within hold_distance_m of the target
   double hold_distance_m = 0.5;  // [m]
   SettlingRule settling;
-  bool control = true;  // false: no thrust at all (a free-motion check of the dynamics)
+  SixDofController controller = SixDofController::kDynamicProgramming;
+  LyapunovGains lyapunov;  // the "lyapunov" controller's reference models (Table 3)
+  bool control = true;     // false: no thrust at all (a free-motion check of the dynamics)
 };
 
 // Reads a `thrustspace-scenario-6dof/1` file (alloc/sim/README.md); every key is optional except

@@ -28,6 +28,7 @@ function(thrustspace_sim_tests target)
 endfunction()
 thrustspace_sim_tests(sim_tests
   sim/attitude_test.cpp
+  sim/lyapunov_test.cpp
   sim/modulator_test.cpp
   sim/pd_control_test.cpp
   sim/propulsion_mass_test.cpp

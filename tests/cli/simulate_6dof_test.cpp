@@ -89,6 +89,65 @@ TEST(Simulate6DofCommand, WritesCsvPlotsAndSummary) {
   EXPECT_EQ(ReadBytes(out + "/position.png"), ReadBytes(again + "/position.png"));
 }
 
+TEST(Simulate6DofCommand, BaselineSweepComparesBothControllersByDistance) {
+  // Paper 2 Figs. 10 and 11 at three distances (full-resolution policies from the shared cache).
+  const TempDir dir;
+  const std::string out = dir.File("sweep");
+  const CliResult r = RunIn(
+      dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --baseline-sweep 8:12:2 " +
+               "--policy-cache '" + THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + out + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  ASSERT_EQ(summary["distances"].size(), 3u);
+  const json& nominal = summary["distances"][1];
+  EXPECT_EQ(nominal["distance_m"], 10.0);
+  EXPECT_EQ(nominal["initial_position_m"], json({-10.0, 10.0, 10.0}));  // the nominal start
+  for (const json& p : summary["distances"]) {
+    EXPECT_EQ(p["dp"]["verdict"], "pass") << p;
+    EXPECT_EQ(p["lyapunov"]["verdict"], "pass") << p;
+    ASSERT_TRUE(p["impulse_ratio"].is_number()) << p;
+    EXPECT_GT(p["impulse_ratio"].get<double>(), 2.0) << p;  // the paper's claim holds
+    EXPECT_DOUBLE_EQ(p["impulse_ratio"].get<double>(),
+                     p["lyapunov"]["impulse_to_settling_Ns"].get<double>() /
+                         p["dp"]["impulse_to_settling_Ns"].get<double>());
+  }
+  // The single runs give the same numbers as the sweep's.
+  const CliResult single =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") +
+                     "' --controller lyapunov --out '" + dir.File("one") + "' --json");
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  EXPECT_EQ(json::parse(single.out)["impulse_to_settling_Ns"],
+            nominal["lyapunov"]["impulse_to_settling_Ns"]);
+  EXPECT_EQ(json::parse(single.out)["controller"], "lyapunov");
+  EXPECT_EQ(json::parse(single.out)["paper"]["settling_time_s"], 243.7);
+  std::ifstream csv(out + "/baseline-sweep.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("distance_m,x0_m,y0_m,z0_m,dp_verdict"));
+  EXPECT_THAT(header, HasSubstr("impulse_ratio"));
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(ReadBytes(out + "/baseline-sweep.png").compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  // Refused: a bad range, beside --fail-all or --controller, with a failure; nothing written.
+  for (const auto& [flags, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--baseline-sweep 5:1:1", "--baseline-sweep: expected R1:R2:STEP"},
+           {"--baseline-sweep 1:500:1", "at most 101 distances"},
+           {"--baseline-sweep 5:6:1 --controller dp", "no --fail-all or --controller"},
+           {"--baseline-sweep 5:6:1 --fail 4", "no failed or stuck-on thrusters"},
+           {"--controller lyapunov --fail 4", "controller: expected \"dp\" when"},
+           {"--controller lyapunov --fail-all 1", "0 with the lyapunov controller"}}) {
+    SCOPED_TRACE(flags);
+    const std::string bad = dir.File("bad");
+    const CliResult refused = RunIn(
+        dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' " + flags + " --policy-cache '" +
+                 THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + bad + "'");
+    EXPECT_EQ(refused.exit_code, 3) << refused.err;
+    EXPECT_THAT(refused.err, HasSubstr(message));
+    EXPECT_FALSE(fs::exists(bad));
+  }
+}
+
 TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
   const TempDir dir;
   const CliResult r =

@@ -139,9 +139,19 @@ TEST(SixDofScenario, WritesWhatItReads) {
   changed.attitude_error = AngleError::kSine;
   changed.settling.hold_s = 12.5;
   changed.orbit.raan_deg = 33.0;
+  changed.controller = SixDofController::kLyapunov;
+  changed.lyapunov.k3 = Eigen::Vector3d(1.0, 2.0, 3.0);
   const nlohmann::json written = six_dof_scenario_to_json(changed);
   EXPECT_EQ(written.at("attitude_error"), "sin(theta)");
+  EXPECT_EQ(written.at("controller"), "lyapunov");
+  EXPECT_EQ(written.at("lyapunov").at("k3"), nlohmann::json({1.0, 2.0, 3.0}));
+  // Table 3's gains are the defaults.
+  EXPECT_EQ(six_dof_scenario_to_json(SixDofScenario{}).at("lyapunov").at("k1"),
+            nlohmann::json({3.44e-2, 3.20e-2, 3.39e-2}));
+  EXPECT_EQ(six_dof_scenario_to_json(SixDofScenario{}).at("controller"), "dp");
   const SixDofScenario back = six_dof_scenario_from_json_text(written.dump(), "w.json");
+  EXPECT_EQ(back.controller, SixDofController::kLyapunov);
+  EXPECT_EQ(back.lyapunov.k3, changed.lyapunov.k3);
   EXPECT_EQ(back.attitude_error, AngleError::kSine);
   EXPECT_EQ(back.settling.hold_s, 12.5);
   EXPECT_EQ(back.orbit.raan_deg, 33.0);
@@ -168,6 +178,10 @@ TEST(SixDofScenario, RangesComeFromTheFieldList) {
   EXPECT_THAT(bad(R"("attitude_error": "cos")"),
               ThrowsMessage<E>(
                   HasSubstr("expected \"2sin(theta/2)\" or \"sin(theta)\" (Eq. 18 as printed)")));
+  EXPECT_THAT(bad(R"("controller": "pid")"),
+              ThrowsMessage<E>(HasSubstr("bad.json: controller: expected \"dp\" or \"lyapunov\"")));
+  EXPECT_THAT(bad(R"("lyapunov": {"k2": [1, 0, 1]})"),
+              ThrowsMessage<E>(HasSubstr("bad.json: lyapunov.k2[1]: expected a gain in (0, 1e4]")));
   // A value set in code is checked by the same list.
   SixDofScenario s;
   s.failed_attitude.horizon_s = -1.0;

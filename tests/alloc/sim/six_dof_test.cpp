@@ -277,6 +277,37 @@ TEST(SixDof, NominalManoeuvreSettlesNearPaperTable4) {
   EXPECT_NEAR(r.late_attitude_error_mean_deg, 0.52, 0.7 * 0.52);
 }
 
+TEST(SixDof, LyapunovBaselineFollowsTable4AndUsesMoreThanTwiceTheImpulse) {
+  // Paper 2 Table 4's second column: settling 243.7 s, 4.62 N s, 16.67 cm, 1.06 deg; and the
+  // claim that DP is at least twice as fuel-efficient on the same manoeuvre (alloc/sim/README.md).
+  SixDofScenario s;
+  s.controller = SixDofController::kLyapunov;
+  const SixDofResult lyapunov = simulate_six_dof(Spheres(), s, Cached());
+  const SixDofResult dp = simulate_six_dof(Spheres(), SixDofScenario{}, Cached());
+  std::printf("lyapunov: %s; settling %.1f s, impulse %.3f N s (DP %.3f N s), %.2f deg\n",
+              lyapunov.reason.c_str(), lyapunov.settling_time_s.value_or(-1),
+              lyapunov.impulse_to_settling_Ns, dp.impulse_to_settling_Ns,
+              lyapunov.max_attitude_error_after_settling_deg);
+  EXPECT_EQ(lyapunov.controller, "lyapunov");
+  EXPECT_TRUE(lyapunov.passed) << lyapunov.reason;
+  ASSERT_TRUE(lyapunov.settling_time_s);
+  EXPECT_NEAR(*lyapunov.settling_time_s, 243.7, 0.25 * 243.7);
+  EXPECT_LT(lyapunov.max_position_error_after_settling_m, 0.2);
+  EXPECT_LT(lyapunov.max_attitude_error_after_settling_deg, 1.06);
+  EXPECT_TRUE(lyapunov.policies.empty());  // no DP policy
+  EXPECT_EQ(lyapunov.w_mf_switches, 0);
+  ASSERT_TRUE(dp.passed);
+  EXPECT_GT(lyapunov.impulse_to_settling_Ns, 2.0 * dp.impulse_to_settling_Ns);
+  // Table 3's models stay inside the thrusters at r = 10 (Eq. 29): an admissible set at most
+  // steps.
+  EXPECT_LT(lyapunov.lyapunov_inadmissible_share, 0.05);
+  // It flies no failed thruster.
+  s.failed_ids = {"4"};
+  EXPECT_THAT([&] { simulate_six_dof(Spheres(), s, Cached()); },
+              ::testing::ThrowsMessage<geom::InputError>(
+                  ::testing::HasSubstr("controller: expected \"dp\" when")));
+}
+
 TEST(SixDof, LostMinusYThrusterApproachesFromTheGoodSide) {
   // Paper 2 section 4.2, case 2: u10 (id 9) failed, rho0 = (-10, -10, -10) m. Position control
   // is suspended on the approach (W_mf high), the spacecraft drifts past the target, W_mf switches
