@@ -33,6 +33,7 @@ struct Simulate6DofOptions {
   std::optional<int> fail_all;
   std::optional<std::string> controller;
   std::optional<std::string> baseline_sweep;
+  bool fit_reference = false;
   int threads = 0;
   std::string out;
   bool json = false;
@@ -65,6 +66,45 @@ render::Series Component(const std::string& name, const std::vector<double>& t,
   render::Series s{name, t, std::vector<double>(t.size()), false};
   for (std::size_t i = 0; i < t.size(); ++i) s.y[i] = v[i][k] * scale;
   return s;
+}
+
+// --fit-reference: the DP run of `scenario` and the reference models fitted to it (Table 3's way).
+struct ReferenceFitRun {
+  sim::SixDofResult dp;
+  sim::LyapunovGains gains;
+  std::vector<double> rms;
+};
+ReferenceFitRun FitReference(const geom::Layout& layout, const sim::SixDofScenario& scenario,
+                             const sim::SixDofOptions& options) {
+  sim::SixDofScenario dp = scenario;
+  dp.controller = sim::SixDofController::kDynamicProgramming;
+  sim::SixDofOptions quiet = options;
+  quiet.progress = nullptr;
+  ReferenceFitRun run;
+  run.dp = sim::simulate_six_dof(layout, dp, quiet);
+  run.gains = sim::fit_lyapunov_gains(run.dp, scenario.lyapunov, scenario.step_s, &run.rms);
+  return run;
+}
+
+json GainsJson(const sim::LyapunovGains& k) {
+  const auto v = [](const Eigen::Vector3d& x) { return json{x[0], x[1], x[2]}; };
+  return {{"k1", v(k.k1)}, {"k2", v(k.k2)}, {"k3", v(k.k3)}, {"k4", v(k.k4)}};
+}
+
+json FitJson(const ReferenceFitRun& fit) {
+  return {{"gains", GainsJson(fit.gains)},
+          {"rms", fit.rms},
+          {"dp_verdict", fit.dp.passed ? "pass" : "fail"},
+          {"dp_settling_time_s", Optional(fit.dp.settling_time_s)},
+          {"dp_impulse_to_settling_Ns", fit.dp.impulse_to_settling_Ns}};
+}
+
+void PrintGains(const sim::LyapunovGains& k) {
+  std::printf(
+      "  reference models fitted to the DP run: K1 = (%.4g, %.4g, %.4g), K2 = (%.4g, %.4g, "
+      "%.4g), K3 = (%.4g, %.4g, %.4g), K4 = (%.4g, %.4g, %.4g)\n",
+      k.k1[0], k.k1[1], k.k1[2], k.k2[0], k.k2[1], k.k2[2], k.k3[0], k.k3[1], k.k3[2], k.k4[0],
+      k.k4[1], k.k4[2]);
 }
 
 // --baseline-sweep R1:R2:STEP: the distances R1, R1 + STEP, ... up to R2 (at most 101).
@@ -103,9 +143,15 @@ int RunBaselineSweep(const Simulate6DofOptions& o, const geom::Layout& layout,
                            o.fail_all ? "--fail-all" : "--controller");
   }
   OutputFolder folder(o.out, "--out");
+  sim::SixDofScenario swept = scenario;
+  std::optional<ReferenceFitRun> fit;
+  if (o.fit_reference) {
+    fit = FitReference(layout, scenario, options);
+    swept.lyapunov = fit->gains;
+  }
   Progress progress("simulate-6dof", "runs");
   const std::vector<sim::BaselinePoint> points = sim::sweep_initial_distance(
-      layout, scenario, distances, options,
+      layout, swept, distances, options,
       [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   progress.Finish();
 
@@ -166,9 +212,9 @@ int RunBaselineSweep(const Simulate6DofOptions& o, const geom::Layout& layout,
   figure.panels = {settle, impulse};
   folder.Add("baseline-sweep.csv", csv);
   folder.Add("baseline-sweep.png", render::line_plot_png(figure));
-  folder.Add("scenario.json", sim::six_dof_scenario_to_json(scenario).dump(2) + "\n");
+  folder.Add("scenario.json", sim::six_dof_scenario_to_json(swept).dump(2) + "\n");
   const std::string base = o.out + "/";
-  const json summary = {
+  json summary = {
       {"layout", layout.name},
       {"scenario", scenario.name},
       {"distances", rows},
@@ -177,6 +223,8 @@ int RunBaselineSweep(const Simulate6DofOptions& o, const geom::Layout& layout,
       {"files",
        {base + "baseline-sweep.csv", base + "baseline-sweep.png", base + "scenario.json",
         base + "summary.json"}}};
+  summary["lyapunov_gains"] = GainsJson(swept.lyapunov);
+  summary["fitted_to_dp"] = fit ? FitJson(*fit) : json();
   bool all_passed = true;
   for (const sim::BaselinePoint& p : points)
     all_passed = all_passed && p.dp.passed && p.lyapunov.passed;
@@ -185,6 +233,7 @@ int RunBaselineSweep(const Simulate6DofOptions& o, const geom::Layout& layout,
       "simulate-6dof %s: DP against the Lyapunov baseline (paper 2 section 3.4), %zu "
       "distances\n",
       layout.name.c_str(), points.size());
+  if (fit) PrintGains(fit->gains);
   std::printf("  %8s  %-22s  %-22s  %s\n", "r [m]", "DP settling, impulse", "Lyapunov",
               "impulse ratio");
   for (const sim::BaselinePoint& p : points) {
@@ -233,7 +282,20 @@ int Run(const Simulate6DofOptions& o) {
   sim::SixDofOptions options;
   options.policy_cache_dir = o.policy_cache ? *o.policy_cache : sim::default_policy_cache_dir();
   options.threads = o.threads;
+  if (o.fit_reference && !o.baseline_sweep &&
+      scenario.controller != sim::SixDofController::kLyapunov) {
+    throw geom::InputError("--fit-reference", "",
+                           "--controller lyapunov or --baseline-sweep beside it", "neither");
+  }
   if (o.baseline_sweep) return RunBaselineSweep(o, layout, scenario, options);
+  std::optional<ReferenceFitRun> fit;
+  if (o.fit_reference) {
+    if (o.fail_all) {
+      throw geom::InputError("--fit-reference", "", "no --fail-all beside it", "--fail-all");
+    }
+    fit = FitReference(layout, scenario, options);
+    scenario.lyapunov = fit->gains;
+  }
   if (o.fail_all) {
     // Every failure subset of at most K thrusters, the runs spread over the cores (each run's
     // policies from the cache, computed once by whichever run needs one first).
@@ -271,7 +333,14 @@ int Run(const Simulate6DofOptions& o) {
   simulation.Finish();
 
   const SimulationFiles files{SixDofCsv(r), SixDofPngs(r), sim::six_dof_scenario_to_json(scenario)};
-  const json summary = SixDofSummaryJson(r, SimulationPaths(o.out, files));
+  json summary = SixDofSummaryJson(r, SimulationPaths(o.out, files));
+  if (fit) {
+    summary["fitted_to_dp"] = FitJson(*fit);
+    summary["fitted_to_dp"]["impulse_ratio"] =
+        fit->dp.impulse_to_settling_Ns > 0
+            ? json(r.impulse_to_settling_Ns / fit->dp.impulse_to_settling_Ns)
+            : json();
+  }
   if (WriteSimulation(folder, files, summary, o.json)) return o.strict && !r.passed ? 1 : 0;
   const std::string failures = FailureSuffix(r.failed_ids, r.stuck_on_ids, r.degraded_ids);
   const bool nominal = failures.empty();
@@ -312,6 +381,15 @@ int Run(const Simulate6DofOptions& o) {
   if (lyapunov) {
     std::printf("  inadmissible steps: %.3g %% (no on-off set kept every part of V' <= 0)\n",
                 100.0 * r.lyapunov_inadmissible_share);
+    if (fit) {
+      PrintGains(fit->gains);
+      std::printf("  the DP run:         %s, %.4g N s to settling + 10 s; Lyapunov / DP = %.3g\n",
+                  fit->dp.settling_time_s
+                      ? ("settles at " + Number(*fit->dp.settling_time_s) + " s").c_str()
+                      : "never settles",
+                  fit->dp.impulse_to_settling_Ns,
+                  r.impulse_to_settling_Ns / std::max(fit->dp.impulse_to_settling_Ns, 1e-300));
+    }
   } else {
     std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
   }
@@ -521,6 +599,10 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
                       "R1:R2:STEP: fly DP and the Lyapunov baseline from rho0 = r x the start "
                       "direction for each r (r = 10 is paper 2's nominal start): settling times, "
                       "impulse ratios (paper 2 Figs. 10, 11) in baseline-sweep.csv, .png");
+  command->add_flag("--fit-reference", options->fit_reference,
+                    "with --controller lyapunov or --baseline-sweep: fit the reference models' "
+                    "K1..K4 to the DP run's trajectory first (paper 2's pattern search), instead "
+                    "of the scenario's (Table 3's) gains");
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
                       "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 
 #include "geom/input_error.h"
 #include "geom/parallel.h"
@@ -46,6 +47,42 @@ class TemporaryFolder {
 };
 
 }  // namespace
+
+LyapunovGains fit_lyapunov_gains(const SixDofResult& dp, const LyapunovGains& start, double step_s,
+                                 std::vector<double>* rms) {
+  const SixDofHistory& h = dp.history;
+  if (h.time_s.size() < 2) throw std::invalid_argument("fit_lyapunov_gains: a run's history");
+  LyapunovGains fitted = start;
+  if (rms) rms->clear();
+  const std::size_t rows = h.time_s.size();
+  const std::vector<double>& times = h.time_s;
+  // The MRPs' initial rate sigma' = B(sigma) omega / 4 from the first row's relative body rate.
+  const Eigen::Vector4d& q0 = h.q_RB[0];
+  const Eigen::Vector3d sigma0 = q0.tail<3>() / (1.0 + q0[0]);
+  Eigen::Matrix3d cross;
+  cross << 0, -sigma0.z(), sigma0.y(), sigma0.z(), 0, -sigma0.x(), -sigma0.y(), sigma0.x(), 0;
+  const Eigen::Vector3d sigma0_dot = 0.25 *
+                                     ((1.0 - sigma0.squaredNorm()) * Eigen::Matrix3d::Identity() +
+                                      2.0 * cross + 2.0 * sigma0 * sigma0.transpose()) *
+                                     h.rate_radps[0];
+  for (int part = 0; part < 2; ++part) {
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> x(rows);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const Eigen::Vector4d& q = h.q_RB[i];
+        x[i] = part == 0 ? h.position_m[i][a] : q[1 + a] / (1.0 + q[0]);  // MRPs, w >= 0
+      }
+      double& k_damp = part == 0 ? fitted.k1[a] : fitted.k3[a];
+      double& k_stiff = part == 0 ? fitted.k2[a] : fitted.k4[a];
+      const ReferenceFit fit = fit_reference_axis(
+          times, x, part == 0 ? h.velocity_mps[0][a] : sigma0_dot[a], k_damp, k_stiff, step_s);
+      k_damp = fit.k1;
+      k_stiff = fit.k2;
+      if (rms) rms->push_back(fit.rms);
+    }
+  }
+  return fitted;
+}
 
 std::vector<BaselinePoint> sweep_initial_distance(
     const geom::Layout& layout, const SixDofScenario& scenario,

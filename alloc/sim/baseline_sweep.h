@@ -32,6 +32,14 @@ struct BaselinePoint {
   std::optional<double> impulse_ratio;
 };
 
+// Table 3's way: the reference models' gains fitted to a DP run's trajectory, axis by axis
+// (fit_reference_axis from the gains of `start` over the whole history: x, y, z of rho in RSW for
+// K1, K2; the MRPs of q_RB for K3, K4), the weights kept. `rms` (if given) receives the six fits'
+// residuals (m, m, m, then MRP units). Throws std::invalid_argument for a history of fewer than two
+// rows.
+LyapunovGains fit_lyapunov_gains(const SixDofResult& dp, const LyapunovGains& start, double step_s,
+                                 std::vector<double>* rms = nullptr);
+
 // Paper 2 Figs. 10 and 11: both controllers flown from rho0(r) = r rho0 / max_i |rho0_i| (the
 // scenario's start direction, so that r = 10 is the nominal (-10, 10, 10) m; the paper prints
 // [r r r]^T) for each distance, the rest of the scenario as given (its controller field aside).

@@ -1,6 +1,7 @@
 #include "alloc/sim/lyapunov.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +21,60 @@ void ReferenceAxis::Advance(double k1, double k2, double h) {
   const double x4 = v + h * v3, v4 = a(x + h * x3, v + h * v3);
   x += h / 6 * (x1 + 2 * x2 + 2 * x3 + x4);
   v += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
+}
+
+namespace {
+
+// The sum of squared residuals of the model (k1, k2) at the samples; once past `limit` (a poll
+// that cannot win) the partial sum.
+double Residual(const std::vector<double>& t, const std::vector<double>& x, double v0, double k1,
+                double k2, double step_s, double limit = HUGE_VAL) {
+  ReferenceAxis m{x[0], v0};
+  double time = t[0], sum = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    while (time < t[i] - 1e-9) {
+      const double h = std::min(step_s, t[i] - time);
+      m.Advance(k1, k2, h);
+      time += h;
+    }
+    sum += (m.x - x[i]) * (m.x - x[i]);
+    if (sum > limit) break;
+  }
+  return sum;
+}
+
+}  // namespace
+
+ReferenceFit fit_reference_axis(const std::vector<double>& t, const std::vector<double>& x,
+                                double v0, double k1, double k2, double step_s) {
+  if (t.size() != x.size() || t.empty() || !(k1 > 0 && k2 > 0 && step_s > 0)) {
+    throw std::invalid_argument("fit_reference_axis: samples and positive gains and step");
+  }
+  ReferenceFit fit{k1, k2, 0.0, 1};
+  double best = Residual(t, x, v0, k1, k2, step_s);
+  double a = std::log(k1), b = std::log(k2);
+  // Generalized pattern search: a successful poll doubles the step (up to ln 2), a failed one
+  // halves it.
+  for (double step = std::log(2.0); step >= 1e-4 && fit.evaluations < 3000;) {
+    bool improved = false;
+    for (const auto& [da, db] : {std::pair{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}}) {
+      const double ta = a + da * step, tb = b + db * step;
+      const double r = Residual(t, x, v0, std::exp(ta), std::exp(tb), step_s, best);
+      ++fit.evaluations;
+      if (r < best) {
+        best = r;
+        a = ta;
+        b = tb;
+        improved = true;
+        break;
+      }
+    }
+    step = improved ? std::min(2.0 * step, std::log(2.0)) : step / 2.0;
+  }
+  fit.k1 = std::exp(a);
+  fit.k2 = std::exp(b);
+  fit.rms = std::sqrt(best / t.size());
+  return fit;
 }
 
 LyapunovSelection::LyapunovSelection(const Eigen::MatrixXd& columns,

@@ -34,6 +34,20 @@ struct ReferenceAxis {
   void Advance(double k1, double k2, double h);
 };
 
+// One reference model's gains fitted to a trajectory (paper 2 section 4.1: "a generalized pattern
+// search ... to find the best set of parameters {K1, ..., K4} that minimize the position and
+// attitude trajectory errors"): the model x'' + k1 x' + k2 x = 0 from (x[0], v0) at t[0], advanced
+// by RK4 at step_s, against the samples x at the times t (increasing); least squares. A pattern
+// search over (ln k1, ln k2) from the given gains: steps of at most ln 2, doubled after a
+// successful poll, halved after a failed one, down to 1e-4 (or 3,000 evaluations).
+struct ReferenceFit {
+  double k1 = 0.0, k2 = 0.0;
+  double rms = 0.0;  // root mean square of the residuals at the samples
+  int evaluations = 0;
+};
+ReferenceFit fit_reference_axis(const std::vector<double>& t, const std::vector<double>& x,
+                                double v0, double k1, double k2, double step_s);
+
 // What one step of paper 2's baseline asks of the thrusters. The Lyapunov function is the sum over
 // the position and attitude axes of lyapunov_switching_weights' quadratic forms (Q = weight_force
 // for the position errors, weight_torque for the attitude ones); its rate is a negative definite

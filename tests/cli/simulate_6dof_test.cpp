@@ -120,6 +120,22 @@ TEST(Simulate6DofCommand, BaselineSweepComparesBothControllersByDistance) {
             nominal["lyapunov"]["impulse_to_settling_Ns"]);
   EXPECT_EQ(json::parse(single.out)["controller"], "lyapunov");
   EXPECT_EQ(json::parse(single.out)["paper"]["settling_time_s"], 243.7);
+  // Table 3's way: the reference models fitted to the DP run first, so both settle alike; the
+  // claim still holds.
+  const CliResult fitted =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") +
+                     "' --controller lyapunov --fit-reference --policy-cache '" +
+                     THRUSTSPACE_TEST_POLICY_CACHE + "' --out '" + dir.File("fitted") + "' --json");
+  ASSERT_EQ(fitted.exit_code, 0) << fitted.err;
+  const json fit = json::parse(fitted.out);
+  EXPECT_EQ(fit["verdict"], "pass");
+  const double dp_settling = fit["fitted_to_dp"]["dp_settling_time_s"].get<double>();
+  EXPECT_NEAR(fit["settling_time_s"].get<double>(), dp_settling, 0.05 * dp_settling);
+  EXPECT_GT(fit["fitted_to_dp"]["impulse_ratio"].get<double>(), 2.0);
+  EXPECT_EQ(fit["fitted_to_dp"]["rms"].size(), 6u);
+  // The scenario written carries the fitted gains: --scenario repeats the run.
+  EXPECT_EQ(json::parse(ReadBytes(dir.File("fitted") + "/scenario.json"))["lyapunov"]["k1"],
+            fit["fitted_to_dp"]["gains"]["k1"]);
   std::ifstream csv(out + "/baseline-sweep.csv");
   std::string header, line;
   std::getline(csv, header);
@@ -136,7 +152,8 @@ TEST(Simulate6DofCommand, BaselineSweepComparesBothControllersByDistance) {
            {"--baseline-sweep 5:6:1 --controller dp", "no --fail-all or --controller"},
            {"--baseline-sweep 5:6:1 --fail 4", "no failed or stuck-on thrusters"},
            {"--controller lyapunov --fail 4", "controller: expected \"dp\" when"},
-           {"--controller lyapunov --fail-all 1", "0 with the lyapunov controller"}}) {
+           {"--controller lyapunov --fail-all 1", "0 with the lyapunov controller"},
+           {"--fit-reference", "--fit-reference: expected --controller lyapunov or"}}) {
     SCOPED_TRACE(flags);
     const std::string bad = dir.File("bad");
     const CliResult refused = RunIn(

@@ -50,6 +50,28 @@ TEST(Lyapunov, ReferenceModelMatchesItsClosedForm) {
   }
 }
 
+TEST(Lyapunov, PatternSearchRecoversTheGainsOfAModelTrajectory) {
+  // Samples every 0.1 s of a model with known gains over a few of its time constants (position-
+  // and attitude-like), the fit started 2x and 0.5x away.
+  for (const auto& [k1, k2, steps] : {std::tuple{0.05, 1e-3, 40000}, std::tuple{2.5, 0.8, 3000}}) {
+    ReferenceAxis m{-3.0, 0.01};
+    std::vector<double> t, x;
+    for (int k = 0; k <= steps; ++k) {
+      if (k % 10 == 0) {
+        t.push_back(k * 0.01);
+        x.push_back(m.x);
+      }
+      m.Advance(k1, k2, 0.01);
+    }
+    const ReferenceFit fit = fit_reference_axis(t, x, 0.01, 2.0 * k1, 0.5 * k2, 0.01);
+    EXPECT_NEAR(fit.k1, k1, 1e-3 * k1);
+    EXPECT_NEAR(fit.k2, k2, 1e-3 * k2);
+    EXPECT_LT(fit.rms, 1e-4);
+    EXPECT_GT(fit.evaluations, 4);
+    EXPECT_LT(fit.evaluations, 3000);  // converged, not stopped by the cap
+  }
+}
+
 // SPHERES' twelve thrusters at full thrust: the selection against an independent brute force.
 TEST(Lyapunov, SelectionIsTheSmallestAdmissibleSet) {
   const geom::Layout layout = geom::load_layout(testing::LayoutPath("spheres.json"));
