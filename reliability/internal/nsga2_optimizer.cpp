@@ -221,6 +221,34 @@ OptimizerResult Nsga2(const OptimizerOptions& o) {
         runs.resize((runs.size() + 1) / 2);
         for (Run& run : runs) run.sigma = 0.05;  // a fresh step for the survivors
       }
+      // The discrete structure the continuous polish never changes: which face (z side) each
+      // jet sits on. From the best run, every single jet moved to the other side is polished for
+      // an eighth of the budget (each with its own seeded stream); the best of them replaces the
+      // run when it keeps the reliability and lowers the thrust; up to kFlipRounds rounds, until
+      // none does (reliability/README.md: what it gains).
+      constexpr int kFlipRounds = 8;
+      const int flip_share = std::max(20, o.polish_evaluations / 8);
+      for (int round = 0; round < kFlipRounds; ++round) {
+        std::vector<Run> flips;
+        for (int i = 0; i < o.thrusters; ++i) {
+          Run flip = runs.front();
+          double& side = flip.x[3 * o.thrusters + i];
+          side = side >= 0.5 ? 0.0 : 1.0;
+          flip.f = udp.fitness(flip.x);
+          flip.sigma = 0.05;
+          flip.rng.seed(o.seed * 0x9E3779B97F4A7C15ull + 11 + 7919ull * (round * 64 + i));
+          flips.push_back(std::move(flip));
+        }
+        tbb::parallel_for(std::size_t{0}, flips.size(),
+                          [&](std::size_t r) { polish(flips[r], flip_share); });
+        result.polish_evaluations += static_cast<unsigned long long>(flip_share + 1) * flips.size();
+        const Run* best = &runs.front();
+        for (const Run& flip : flips) {
+          if (flip.f[0] <= best->f[0] && flip.f[1] < best->f[1]) best = &flip;
+        }
+        if (best == &runs.front()) break;
+        runs.front() = *best;
+      }
       for (const Run& run : runs) {
         xs.push_back(run.x);
         fs.push_back(run.f);

@@ -54,7 +54,11 @@ TEST(LayoutOptimizer, FrontIsFeasibleSortedAndReproducible) {
   const OptimizerResult a = optimize_layout(Small(7));
   ASSERT_FALSE(a.front.empty());
   EXPECT_EQ(a.evaluations, 40u * 13u);  // initial population + 12 generations
-  EXPECT_EQ(a.polish_evaluations, 200u);
+  // The polish's 200, then 1 to 8 rounds of the z-side moves: 8 jets, each polished for
+  // max(20, 200 / 8) = 25 evaluations after its own.
+  ASSERT_GE(a.polish_evaluations, 200u + 8u * 26u);
+  EXPECT_EQ((a.polish_evaluations - 200u) % (8u * 26u), 0u);
+  EXPECT_LE((a.polish_evaluations - 200u) / (8u * 26u), 8u);
   for (std::size_t k = 0; k < a.front.size(); ++k) {
     const OptimizedLayout& f = a.front[k];
     // The hard constraint, re-checked independently on the written layout.
