@@ -233,7 +233,11 @@ TEST(Checkpoint, ResumedRunIsTheWholeRunByteForByte) {
 // finished first, the comparison still holds.)
 TEST(Checkpoint, InterruptedBySignalThenResumed) {
   const TempDir dir;
+#ifdef THRUSTSPACE_SANITIZED
+  const std::string layout = GenericLayout(dir, 19);  // 0.5 M subsets: 3 runs under the sanitizers
+#else
   const std::string layout = GenericLayout(dir, 22);  // 4 M subsets in 256 pieces
+#endif
   const std::string command = "audit '" + layout + "' --json --sphere 0.3";
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
@@ -280,8 +284,14 @@ std::map<std::string, std::string> FolderFiles(const std::string& folder) {
 TEST(ShardMerge, FailAllSweepMergesByteForByte) {
   const TempDir dir;
   const std::string out = dir.File("sweep");
+#ifdef THRUSTSPACE_SANITIZED
+  const std::string duration = "10", other = "11";  // 5 x 37 runs under the sanitizers
+#else
+  const std::string duration = "40", other = "41";
+#endif
   const std::string command = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
-                              "' --fail-all 2 --duration 40 --out '" + out + "' --json";
+                              "' --fail-all 2 --duration " + duration + " --out '" + out +
+                              "' --json";
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   const std::map<std::string, std::string> expected = FolderFiles(out);
@@ -305,11 +315,12 @@ TEST(ShardMerge, FailAllSweepMergesByteForByte) {
     EXPECT_EQ(FolderFiles(out), expected);
   }
   // A shard of the same sweep with another duration is foreign.
-  ASSERT_EQ(RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
-                           "' --fail-all 2 --duration 41 --out '" + out + "' --json --shard 1/2 " +
-                           "--shard-out '" + dir.File("other.shard") + "'")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                     "' --fail-all 2 --duration " + other + " --out '" + out +
+                     "' --json --shard 1/2 " + "--shard-out '" + dir.File("other.shard") + "'")
+          .exit_code,
+      0);
   ASSERT_EQ(
       RunIn(dir, command + " --shard 0/2 --shard-out '" + dir.File("s0.shard") + "'").exit_code, 0);
   const CliResult foreign =
