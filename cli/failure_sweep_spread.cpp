@@ -64,6 +64,8 @@ json RunLine(const sim::FailureRun& r) {
           {"impulse_Ns", r.impulse_Ns},
           {"final_position_error_m", Optional(r.final_position_error_m)},
           {"saturation_fraction", r.saturation_fraction},
+          {"max_rate_radps", r.max_rate_radps},
+          {"diagnosis", r.diagnosis},
           {"static_active", r.static_active},
           {"static_radius_Nm", r.static_radius_Nm},
           {"static_covered", Optional(r.static_covered)}};
@@ -82,6 +84,8 @@ sim::FailureRun RunFromLine(const json& j) {
   r.impulse_Ns = j.at("impulse_Ns").get<double>();
   r.final_position_error_m = OptionalField<double>(j, "final_position_error_m");
   r.saturation_fraction = j.at("saturation_fraction").get<double>();
+  r.max_rate_radps = j.at("max_rate_radps").get<double>();
+  r.diagnosis = j.at("diagnosis").get<std::string>();
   r.static_active = j.at("static_active").get<bool>();
   r.static_radius_Nm = j.at("static_radius_Nm").get<double>();
   r.static_covered = OptionalField<bool>(j, "static_covered");

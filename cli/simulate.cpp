@@ -34,6 +34,7 @@ struct SimulateOptions {
   std::optional<std::string> allocator;
   std::optional<std::string> modulator;
   std::optional<double> duration;
+  std::optional<double> rate_limit;
   std::optional<int> fail_all;
   int threads = 0;
   std::string out;
@@ -162,6 +163,7 @@ int RunSimulate(const SimulateOptions& o) {
   if (o.fail_at) scenario.failure_time_s = *o.fail_at;
   if (o.allocator) scenario.allocator = *o.allocator;
   if (o.duration) scenario.duration_s = *o.duration;
+  if (o.rate_limit) scenario.gains.max_rate_radps = *o.rate_limit;
   if (o.modulator) {
     scenario.modulator.kind =
         *o.modulator == "pwm" ? sim::ModulatorKind::kPwm : sim::ModulatorKind::kPwpf;
@@ -225,6 +227,12 @@ void AddSimulateCommand(CLI::App& app, int& exit_code) {
   AddSweepSpreadOptions(*command, options->spread);
   command->add_option("--allocator", options->allocator, "allocator (default lp, as in paper 1)")
       ->check(CLI::IsMember(alloc::allocator_names()));
+  command
+      ->add_option("--rate-limit", options->rate_limit,
+                   "limit the PD law's commanded body rate to this norm [rad/s] (scenario "
+                   "gains.max_rate_radps; Eq. 18 unchanged below it): 0.1 flies every pair of "
+                   "configuration 3 (alloc/sim/README.md)")
+      ->check(CLI::Range(1e-6, 10.0));
   command->add_option("--modulator", options->modulator, "pwpf (default) or pwm")
       ->check(CLI::IsMember({"pwpf", "pwm"}));
   command

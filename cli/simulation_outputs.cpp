@@ -71,6 +71,8 @@ nlohmann::json FailureRunJson(const geom::Layout& layout, const alloc::sim::Fail
           {"impulse_Ns", run.impulse_Ns},
           {"final_position_error_m", Optional(run.final_position_error_m)},
           {"saturation_fraction", run.saturation_fraction},
+          {"max_rate_radps", run.max_rate_radps},
+          {"diagnosis", run.diagnosis.empty() ? nlohmann::json() : nlohmann::json(run.diagnosis)},
           {"static",
            {{"active", run.static_active},
             {"inscribed_radius", run.static_radius_Nm},
@@ -189,6 +191,7 @@ int WriteFailureSweep(OutputFolder& folder, const geom::Layout& layout,
     std::printf("  %-12s static %s (radius %.4g), closed loop %s - %s\n",
                 IdList(layout, run.failed).c_str(), run.static_pass() ? "pass" : "fail",
                 run.static_radius_Nm, run.passed ? "pass" : "fail", run.reason.c_str());
+    if (!run.diagnosis.empty()) std::printf("  %-12s %s\n", "", run.diagnosis.c_str());
   };
   if (sweep.disagreements > 0) std::printf("  static and closed loop disagree:\n");
   for (const alloc::sim::FailureRun& run : sweep.runs) {

@@ -1,6 +1,7 @@
 #include "alloc/sim/failure_sweep.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "alloc/allocator.h"
@@ -14,6 +15,44 @@
 
 namespace thrustspace::alloc::sim {
 namespace {
+
+// What a run that fails beside a passing static set shows: whether the error overshot its
+// initial value (the body turning past the target faster than the remaining thrusters brake), the
+// peak body rate and when, and how often the allocator could not give the command.
+std::string Diagnosis(const SimulationResult& r, const PdGains& gains) {
+  const TimeHistory& h = r.history;
+  if (h.time_s.empty()) return "";
+  const double initial = h.error_deg.front();
+  double peak = 0.0, peak_t = 0.0;
+  for (std::size_t k = 0; k < h.time_s.size(); ++k) {
+    const double rate = h.omega_radps[k].norm();
+    if (rate > peak) {
+      peak = rate;
+      peak_t = h.time_s[k];
+    }
+  }
+  const int allocations = r.allocations_exact + r.allocations_saturated + r.allocations_infeasible;
+  const double saturated =
+      allocations ? 100.0 * (r.allocations_saturated + r.allocations_infeasible) / allocations
+                  : 0.0;
+  char text[400];
+  if (r.max_error_deg > initial + 1e-6) {
+    std::snprintf(text, sizeof text,
+                  "overshoot: the error grew from %.1f deg to %.1f deg; peak body rate %.3g rad/s "
+                  "at %.1f s, the command saturated in %.0f %% of the steps%s",
+                  initial, r.max_error_deg, peak, peak_t, saturated,
+                  gains.max_rate_radps ? ""
+                                       : " (the PD law's rate is not limited: a commanded-rate "
+                                         "limit stops the build-up, gains.max_rate_radps)");
+  } else {
+    std::snprintf(text, sizeof text,
+                  "no overshoot (largest error %.1f deg, the initial one): it never settled in "
+                  "the band; peak body rate %.3g rad/s, the command saturated in %.0f %% of the "
+                  "steps",
+                  r.max_error_deg, peak, saturated);
+  }
+  return text;
+}
 
 // Every subset of at most k of `candidates`, by size, then lexicographically.
 std::vector<std::vector<int>> Subsets(const std::vector<int>& candidates, int k) {
@@ -179,7 +218,9 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scena
     run.saturation_fraction =
         allocations ? double(r.allocations_saturated + r.allocations_infeasible) / allocations
                     : 0.0;
+    run.max_rate_radps = r.max_rate_radps;
     StaticVerdict(static_layout, audit, failed, run);
+    if (run.static_pass() && !run.passed) run.diagnosis = Diagnosis(r, scenario.gains);
   });
   return out;
 }

@@ -31,6 +31,11 @@ struct FailureRun {
   std::optional<double> final_position_error_m;  // [m] simulate-6dof
   // Share of the control steps whose allocation saturated or was infeasible.
   double saturation_fraction = 0.0;
+  double max_rate_radps = 0.0;  // [rad/s] peak body rate (simulate)
+  // For a run that fails where the static set passes (simulate): what the run shows, computed
+  // from it (alloc/sim/README.md: configuration 3's pairs), e.g. "overshoot: the error grew from
+  // 27.8 deg to 90.1 deg; peak body rate 0.220 rad/s at 2.5 s ...". Empty otherwise.
+  std::string diagnosis;
   // The exact attainable set of the remaining thrusters (geom::exact_subset_record), torque
   // space for `simulate`, wrench space for `simulate-6dof`.
   bool static_active = false;     // zero torque strictly inside (the others cancel any stuck jet)

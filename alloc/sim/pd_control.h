@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 namespace thrustspace::alloc::sim {
 
@@ -8,6 +9,10 @@ namespace thrustspace::alloc::sim {
 struct PdGains {
   Eigen::Vector3d kp = Eigen::Vector3d(21.0, 53.0, 53.0);     // [N·m] per unit DCM error
   Eigen::Vector3d kd = Eigen::Vector3d(-42.0, -91.0, -91.0);  // [N·m·s/rad], negative: damping
+  // A rate limit (not in paper 1): the law written as M = Kd o (w - w_c) with the commanded rate
+  // w_c = -(Kp / Kd) o e, and w_c scaled down along itself to at most this norm. Below the limit
+  // the law is Eq. 18 unchanged; unset: no limit.
+  std::optional<double> max_rate_radps;
 };
 
 // Paper 1 Eq. 18 on the DCM error [A_E] = [A_S][A_T]^T = dcm_BN dcm_TN^T (T the target frame):

@@ -33,6 +33,8 @@ void Fields(Archive& a, Scenario& s) {
     g("kp", s.gains.kp, Range::AtLeast(0.0, "a proportional gain >= 0"));
     g("kd", s.gains.kd,
       Range::AtMost(0.0, "a derivative gain <= 0 (paper 1's sign: negative damps)"));
+    g("max_rate_radps", s.gains.max_rate_radps,
+      Range::AboveUpTo(0.0, 10.0, "a rate limit in (0, 10] [rad/s]"));
   });
   a.Group("modulator", [&](auto& m) {
     m.Choice("type", s.modulator.kind,

@@ -153,6 +153,53 @@ TEST(SimulateCommand, FailAllFliesEverySubsetBesideItsStaticVerdict) {
   EXPECT_FALSE(fs::exists(dir.File("d")));
 }
 
+// Issue 22 item 2: configuration 3's pairs {1,5} and {5,8} keep the static sphere yet diverge
+// with paper 1's PD law; a commanded-rate limit of 0.1 rad/s flies all 28 pairs, the nominal case
+// still passes (and settles sooner on less propellant).
+TEST(SimulateCommand, RateLimitFliesEveryPairOfConfiguration3) {
+  const TempDir dir;
+  const std::string layout = LayoutPath("ghobadi2020-config3.json");
+  const auto sweep = [&](const std::string& flags, const std::string& out) {
+    const CliResult r = RunIn(dir, "simulate '" + layout + "' --fail-all 2 --duration 100 " +
+                                       flags + " --out '" + dir.File(out) + "' --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const json plain = sweep("", "plain"), limited = sweep("--rate-limit 0.1", "limited");
+  EXPECT_EQ(plain["runs"], 37);
+  EXPECT_EQ(plain["passed"], 35);
+  ASSERT_EQ(plain["disagreements"].size(), 2u);
+  EXPECT_EQ(plain["disagreements"][0]["failed"], json({"1", "5"}));
+  EXPECT_EQ(plain["disagreements"][1]["failed"], json({"5", "8"}));
+  // The computed diagnosis of the two: the error overshoots its initial 27.8 deg.
+  for (const json& d : plain["disagreements"]) {
+    EXPECT_THAT(d["diagnosis"].get<std::string>(),
+                HasSubstr("overshoot: the error grew from 27.8 deg to 9"));
+    EXPECT_GT(d["max_rate_radps"].get<double>(), 0.2);
+  }
+  EXPECT_EQ(limited["passed"], 37);
+  EXPECT_TRUE(limited["disagreements"].empty());
+  const json scenario = json::parse(ReadBytes(dir.File("limited") + "/scenario.json"));
+  EXPECT_EQ(scenario["gains"]["max_rate_radps"], 0.1);
+  EXPECT_FALSE(json::parse(ReadBytes(dir.File("plain") + "/scenario.json"))["gains"].contains(
+      "max_rate_radps"));
+  // The nominal run both ways: passes, and the limited one settles sooner on less propellant.
+  const auto nominal = [&](const std::string& flags, const std::string& out) {
+    const CliResult r = RunIn(dir, "simulate '" + layout + "' --duration 100 " + flags +
+                                       " --out '" + dir.File(out) + "' --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const json a = nominal("", "n1"), b = nominal("--rate-limit 0.1", "n2");
+  EXPECT_EQ(a["verdict"], "pass");
+  EXPECT_EQ(b["verdict"], "pass");
+  EXPECT_LT(b["settling_time_s"].get<double>(), a["settling_time_s"].get<double>());
+  EXPECT_LT(b["propellant_kg"].get<double>(), a["propellant_kg"].get<double>());
+  EXPECT_EQ(RunIn(dir, "simulate '" + layout + "' --rate-limit 0 --out '" + dir.File("x") + "'")
+                .exit_code,
+            2);
+}
+
 TEST(SimulateCommand, Config2WithFailures1And8FailsAndStrictExits1) {
   const TempDir dir;
   const std::string command = "simulate '" + LayoutPath("ghobadi2020-config2.json") +

@@ -27,5 +27,31 @@ TEST(PdControl, RestoresEachAxisWithTableSixGains) {
   }
 }
 
+TEST(PdControl, RateLimitKeepsEquation18BelowItAndCapsTheCommandedRate) {
+  PdGains limited;
+  limited.max_rate_radps = 0.1;
+  const Eigen::Matrix3d target = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d rate(0.02, -0.01, 0.03);
+  // A small error: the commanded rate -(Kp/Kd) e is below the limit, the law is Eq. 18's.
+  const Eigen::Matrix3d small =
+      Eigen::AngleAxisd(1e-3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_LT(
+      (pd_torque_Nm(small, target, rate, limited) - pd_torque_Nm(small, target, rate, PdGains{}))
+          .norm(),
+      1e-12);
+  // A large error: M = Kd o (w - w_c) with |w_c| at the limit, w_c along Eq. 18's own.
+  const Eigen::Matrix3d large =
+      Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, -2, 1).normalized()).toRotationMatrix();
+  const PdGains plain;
+  const Eigen::Vector3d unlimited = pd_torque_Nm(large, target, Eigen::Vector3d::Zero(), plain);
+  const Eigen::Vector3d own_rate = unlimited.cwiseQuotient(-plain.kd);  // -(Kp/Kd) e
+  ASSERT_GT(own_rate.norm(), 0.1);
+  const Eigen::Vector3d commanded = own_rate * (0.1 / own_rate.norm());
+  const Eigen::Vector3d m = pd_torque_Nm(large, target, rate, limited);
+  EXPECT_LT((m - plain.kd.cwiseProduct(rate - commanded)).norm(), 1e-12);
+  // Spinning at the commanded rate: no torque.
+  EXPECT_LT(pd_torque_Nm(large, target, commanded, limited).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace thrustspace::alloc::sim
