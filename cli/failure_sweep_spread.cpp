@@ -65,6 +65,7 @@ json RunLine(const sim::FailureRun& r) {
           {"final_position_error_m", Optional(r.final_position_error_m)},
           {"saturation_fraction", r.saturation_fraction},
           {"max_rate_radps", r.max_rate_radps},
+          {"w_mf_failure", Optional(r.w_mf_failure)},
           {"diagnosis", r.diagnosis},
           {"static_active", r.static_active},
           {"static_radius_Nm", r.static_radius_Nm},
@@ -85,6 +86,7 @@ sim::FailureRun RunFromLine(const json& j) {
   r.final_position_error_m = OptionalField<double>(j, "final_position_error_m");
   r.saturation_fraction = j.at("saturation_fraction").get<double>();
   r.max_rate_radps = j.at("max_rate_radps").get<double>();
+  if (!j.at("w_mf_failure").is_null()) r.w_mf_failure = j.at("w_mf_failure").get<double>();
   r.diagnosis = j.at("diagnosis").get<std::string>();
   r.static_active = j.at("static_active").get<bool>();
   r.static_radius_Nm = j.at("static_radius_Nm").get<double>();

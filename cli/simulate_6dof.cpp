@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -34,6 +35,7 @@ struct Simulate6DofOptions {
   std::optional<std::string> controller;
   std::optional<std::string> baseline_sweep;
   bool fit_reference = false;
+  std::optional<std::string> w_mf_tries;
   int threads = 0;
   std::string out;
   bool json = false;
@@ -268,6 +270,21 @@ int Run(const Simulate6DofOptions& o) {
   OverrideFailures(layout, o.fail, scenario.failed_ids, scenario.stuck_on_ids,
                    scenario.degraded_ids);
   if (o.duration) scenario.duration_s = *o.duration;
+  if (o.w_mf_tries) {
+    scenario.w_mf_failure_tries.clear();
+    std::stringstream list(*o.w_mf_tries);
+    for (std::string item; std::getline(list, item, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !(v > 0.0 && v <= 1e6)) {
+        throw geom::InputError("--w-mf-tries", "",
+                               "a comma-separated list of weights in (0, 1e6] (e.g. "
+                               "0.93,0.8,0.7,0.6)",
+                               *o.w_mf_tries);
+      }
+      scenario.w_mf_failure_tries.push_back(v);
+    }
+  }
   if (o.controller) {
     scenario.controller = *o.controller == "lyapunov" ? sim::SixDofController::kLyapunov
                                                       : sim::SixDofController::kDynamicProgramming;
@@ -392,6 +409,14 @@ int Run(const Simulate6DofOptions& o) {
     }
   } else {
     std::printf("  W_mf switches:      %d\n", r.w_mf_switches);
+    if (!r.failed_ids.empty()) {
+      std::printf("  W_mf with the failure: %g%s\n", r.w_mf_failure,
+                  scenario.w_mf_failure_tries.empty()
+                      ? ""
+                      : (" (try " + std::to_string(r.w_mf_tries) + " of " +
+                         std::to_string(scenario.w_mf_failure_tries.size()) + ")")
+                            .c_str());
+    }
   }
   for (const sim::PolicyUse& p : r.policies) {
     std::printf("  policy %-20s %s in %.2f s\n", p.name.c_str(), p.loaded ? "loaded" : "computed",
@@ -479,6 +504,8 @@ json SixDofSummaryJson(const sim::SixDofResult& r, const std::vector<std::string
           {"final_position_error_m", r.final_position_error_m},
           {"final_attitude_error_deg", r.final_attitude_error_deg},
           {"w_mf_switches", r.w_mf_switches},
+          {"w_mf_failure", r.failed_ids.empty() ? json() : json(r.w_mf_failure)},
+          {"w_mf_tries", r.w_mf_tries},
           {"controller", r.controller},
           {"lyapunov_inadmissible_share", r.lyapunov_inadmissible_share},
           {"paper",
@@ -603,6 +630,10 @@ void AddSimulate6DofCommand(CLI::App& app, int& exit_code) {
                     "with --controller lyapunov or --baseline-sweep: fit the reference models' "
                     "K1..K4 to the DP run's trajectory first (paper 2's pattern search), instead "
                     "of the scenario's (Table 3's) gains");
+  command->add_option("--w-mf-tries", options->w_mf_tries,
+                      "W1,W2,...: with a failed thruster, fly with each W_mf in turn until a run "
+                      "passes (paper 2 tunes W_mf per failure case; scenario "
+                      "w_mf_failure_tries): 0.93,0.8,0.7,0.6 flies all twelve single failures");
   command->add_option("--policy-cache", options->policy_cache,
                       "folder for the cached policies (default $THRUSTSPACE_CACHE_DIR, "
                       "$XDG_CACHE_HOME/thrustspace or ~/.cache/thrustspace; \"\" disables)");

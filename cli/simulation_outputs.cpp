@@ -72,6 +72,7 @@ nlohmann::json FailureRunJson(const geom::Layout& layout, const alloc::sim::Fail
           {"final_position_error_m", Optional(run.final_position_error_m)},
           {"saturation_fraction", run.saturation_fraction},
           {"max_rate_radps", run.max_rate_radps},
+          {"w_mf_failure", Optional(run.w_mf_failure)},
           {"diagnosis", run.diagnosis.empty() ? nlohmann::json() : nlohmann::json(run.diagnosis)},
           {"static",
            {{"active", run.static_active},

@@ -139,6 +139,15 @@ class JsonFieldReader {
   void operator()(const char* key, Eigen::Vector3d& v, const Range& = {}) {
     if (const nlohmann::json* j = Find(key)) v = in_.Vector3(*j, Path(key));
   }
+  void operator()(const char* key, std::vector<double>& v, const Range& = {}) {
+    const nlohmann::json* j = Find(key);
+    if (j == nullptr) return;
+    if (!j->is_array()) in_.Fail(Path(key), "an array of numbers", describe_json(*j));
+    v.clear();
+    for (std::size_t k = 0; k < j->size(); ++k) {
+      v.push_back(in_.Number((*j)[k], Path(key) + "[" + std::to_string(k) + "]"));
+    }
+  }
   void operator()(const char* key, bool& v) {
     if (const nlohmann::json* j = Find(key)) v = in_.Boolean(*j, Path(key));
   }
@@ -205,6 +214,9 @@ class JsonFieldWriter {
   void operator()(const char* key, const Eigen::Vector3d& v, const Range& = {}) {
     out[key] = {v[0], v[1], v[2]};
   }
+  void operator()(const char* key, const std::vector<double>& v, const Range& = {}) {
+    out[key] = v;
+  }
   void operator()(const char* key, const bool& v) { out[key] = v; }
   void operator()(const char* key, const std::string& v) { out[key] = v; }
   void operator()(const char* key, const std::string& v, const std::vector<std::string>&) {
@@ -239,6 +251,11 @@ class JsonFieldChecker {
   void operator()(const char* key, const int& v, const Range& r = {}) { Check(Path(key), v, r); }
   void operator()(const char* key, const Eigen::Vector3d& v, const Range& r = {}) {
     for (int k = 0; k < 3; ++k) Check(Path(key) + "[" + std::to_string(k) + "]", v[k], r);
+  }
+  void operator()(const char* key, const std::vector<double>& v, const Range& r = {}) {
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      Check(Path(key) + "[" + std::to_string(k) + "]", v[k], r);
+    }
   }
   void operator()(const char*, const bool&) {}
   void operator()(const char*, const std::string&) {}

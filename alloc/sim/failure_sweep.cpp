@@ -258,6 +258,7 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const SixDofScenario&
     run.duration_s = r.duration_s;
     run.final_error_deg = r.final_attitude_error_deg;
     run.final_position_error_m = r.final_position_error_m;
+    if (!failed.empty()) run.w_mf_failure = r.w_mf_failure;
     run.impulse_Ns = r.total_impulse_Ns;
     StaticVerdict(static_layout, audit, failed, run);
   });

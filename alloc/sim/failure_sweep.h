@@ -32,6 +32,9 @@ struct FailureRun {
   // Share of the control steps whose allocation saturated or was infeasible.
   double saturation_fraction = 0.0;
   double max_rate_radps = 0.0;  // [rad/s] peak body rate (simulate)
+  // simulate-6dof with a failed thruster: the W_mf flown (the passing one of
+  // scenario.w_mf_failure_tries, or the last tried).
+  std::optional<double> w_mf_failure;
   // For a run that fails where the static set passes (simulate): what the run shows, computed
   // from it (alloc/sim/README.md: configuration 3's pairs), e.g. "overshoot: the error grew from
   // 27.8 deg to 90.1 deg; peak body rate 0.220 rad/s at 2.5 s ...". Empty otherwise.

@@ -393,9 +393,12 @@ std::vector<Tracker> SettlingTrackers(const SixDofScenario& s, const Eigen::Vect
 
 }  // namespace
 
-SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s,
-                              const SixDofOptions& options) {
-  check_six_dof_scenario(s, "scenario");
+namespace {
+
+// One flight of the scenario; `policies` are loaded into when empty (the DP controller), else
+// used as they are.
+SixDofResult FlyOnce(const geom::Layout& drawn, const SixDofScenario& s,
+                     const SixDofOptions& options, std::vector<DpPolicy>& policies) {
   const internal::ScenarioFailures failures =
       internal::scenario_failures(drawn, s.failed_ids, s.stuck_on_ids, s.degraded_ids);
   // The layout as flown: degraded thrusters at their fraction for the whole run.
@@ -452,8 +455,8 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
   }
 
   // Policies (cached on disk by their parameters).
-  const std::vector<DpPolicy> policies =
-      lyapunov ? std::vector<DpPolicy>{} : LoadPolicies(plan, s, options, result);
+  if (!lyapunov && policies.empty()) policies = LoadPolicies(plan, s, options, result);
+  result.w_mf_failure = s.w_mf_failure;
 
   // Allocation: enum over the wrench columns of the operative thrusters, one block per channel,
   // thrust scaled to the period's mean (u_max = duty x u_on), levels of one step each.
@@ -795,6 +798,33 @@ SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s
     result.reason = "never settled: channel(s) " + unsettled +
                     " not inside their band for the last " +
                     std::to_string(static_cast<int>(s.settling.hold_s)) + " s";
+  }
+  return result;
+}
+
+}  // namespace
+
+SixDofResult simulate_six_dof(const geom::Layout& drawn, const SixDofScenario& s,
+                              const SixDofOptions& options) {
+  check_six_dof_scenario(s, "scenario");
+  std::vector<DpPolicy> policies;
+  if (s.w_mf_failure_tries.empty() || s.failed_ids.empty() ||
+      s.controller == SixDofController::kLyapunov) {
+    return FlyOnce(drawn, s, options, policies);
+  }
+  // Paper 2 tunes W_mf per failure case: each value in turn until a run passes (the policies
+  // once: they do not depend on W_mf).
+  SixDofScenario flown = s;
+  flown.w_mf_failure_tries.clear();
+  SixDofResult result;
+  std::vector<PolicyUse> loads;
+  for (std::size_t k = 0; k < s.w_mf_failure_tries.size(); ++k) {
+    flown.w_mf_failure = s.w_mf_failure_tries[k];
+    result = FlyOnce(drawn, flown, options, policies);
+    if (k == 0) loads = result.policies;
+    result.policies = loads;
+    result.w_mf_tries = static_cast<int>(k) + 1;
+    if (result.passed) break;
   }
   return result;
 }

@@ -93,6 +93,9 @@ struct SixDofResult {
   double final_position_error_m = 0.0;        // [m] |rho| at the end
   double final_attitude_error_deg = 0.0;      // [deg] rotation angle body-RSW at the end
   int w_mf_switches = 0;                      // changes of W_mf during the run
+  double w_mf_failure =
+      0.0;             // the W_mf flown with a failed thruster (scenario.w_mf_failure or a try)
+  int w_mf_tries = 1;  // runs flown to find it (scenario.w_mf_failure_tries)
   // The Lyapunov controller's steps (inside the firing window) where no on-off set kept every
   // component of the Lyapunov rate non-positive (the ideal wrench beyond the thrusters, Eq. 29
   // breached), as a share of its steps; 0 for the DP controller.

@@ -74,6 +74,7 @@ void Fields(Archive& a, SixDofScenario& s) {
   const Range distance = Range::Closed(0.0, 1e4, "a distance in [0, 1e4] [m]");
   a("w_mf", s.w_mf, weight);
   a("w_mf_failure", s.w_mf_failure, weight);
+  a("w_mf_failure_tries", s.w_mf_failure_tries, weight);
   a("w_mf_suspend", s.w_mf_suspend, weight);
   a("switch_margin_m", s.switch_margin_m, distance);
   a("w_mf_hold", s.w_mf_hold, weight);

@@ -81,6 +81,9 @@ struct SixDofScenario {
   // With a failed thruster (section 3.3): W_mf approaching from the side with two operative
   // thrusters (paper: 0.93; its per-failure tuning may need another value, alloc/sim/README.md) ...
   double w_mf_failure = 0.93;
+  // Paper 2 tunes W_mf "for each of the 12 cases": with a failed thruster, these values in turn,
+  // each a whole run, until one passes (the result says which); empty: w_mf_failure only.
+  std::vector<double> w_mf_failure_tries;
   double w_mf_suspend = 10.0;    // ... approaching from the other side (position suspended) ...
   double switch_margin_m = 0.5;  // [m] ... until this far past the target on the good side ...
   double w_mf_hold = 2.0;        // ... and holding within hold_distance_m of the target

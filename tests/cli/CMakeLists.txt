@@ -11,6 +11,7 @@ function(thrustspace_cli_tests target)
     thrustspace::render GTest::gmock GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE THRUSTSPACE_CLI="$<TARGET_FILE:thrustspace>"
     THRUSTSPACE_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz"
+    THRUSTSPACE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/alloc/sim/scenarios"
     THRUSTSPACE_TEST_POLICY_CACHE="${CMAKE_BINARY_DIR}/policy-cache"
     THRUSTSPACE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
   add_dependencies(${target} thrustspace)

@@ -165,6 +165,54 @@ TEST(Simulate6DofCommand, BaselineSweepComparesBothControllersByDistance) {
   }
 }
 
+// Issue 22 item 4: from paper 2's failure start (-10, -10, -10) m with the printed W_mf = 0.93,
+// 5 of the 12 single failures fly; trying 0.93, 0.8, 0.7, 0.6 in turn (paper 2 tunes W_mf per
+// case) all twelve do (700-point policies from the shared cache).
+TEST(Simulate6DofCommand, EverySingleFailureFliesWithPerCaseWmf) {
+  const TempDir dir;
+  const std::string base = "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                           std::string(THRUSTSPACE_SCENARIOS_DIR) +
+                           "/taheri2020-failure-u10.json' --fail-all 1 --policy-cache '" +
+                           THRUSTSPACE_TEST_POLICY_CACHE + "' --json --out '";
+  const CliResult printed = RunIn(dir, base + dir.File("printed") + "'");
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  EXPECT_EQ(json::parse(printed.out)["passed"], 6);  // the nominal run and ids 1, 3, 6, 9, 10
+  const CliResult tuned = RunIn(dir, base + dir.File("tuned") + "' --w-mf-tries 0.93,0.8,0.7,0.6");
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.err;
+  EXPECT_EQ(json::parse(tuned.out)["passed"], 13);
+  std::map<std::string, double> expected = {{"0", 0.8}, {"1", 0.93}, {"2", 0.8},   {"3", 0.93},
+                                            {"4", 0.8}, {"5", 0.7},  {"6", 0.93},  {"7", 0.7},
+                                            {"8", 0.7}, {"9", 0.93}, {"10", 0.93}, {"11", 0.7}};
+  std::istringstream jsonl(ReadBytes(dir.File("tuned") + "/fail-all.jsonl"));
+  for (std::string line; std::getline(jsonl, line);) {
+    const json run = json::parse(line);
+    if (run["failed"].empty()) {
+      EXPECT_TRUE(run["w_mf_failure"].is_null());
+      continue;
+    }
+    const std::string id = run["failed"][0];
+    EXPECT_EQ(run["verdict"], "pass") << id;
+    EXPECT_EQ(run["w_mf_failure"], expected.at(id)) << id;
+  }
+  // One case alone says which try flew it; the scenario written keeps the list.
+  const CliResult one =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") + "' --scenario '" +
+                     THRUSTSPACE_SCENARIOS_DIR +
+                     "/taheri2020-failure-u10.json' --fail 5 --policy-cache '" +
+                     THRUSTSPACE_TEST_POLICY_CACHE + "' --w-mf-tries 0.93,0.8,0.7,0.6 --out '" +
+                     dir.File("one") + "' --json");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(json::parse(one.out)["w_mf_failure"], 0.7);
+  EXPECT_EQ(json::parse(one.out)["w_mf_tries"], 3);
+  EXPECT_EQ(json::parse(ReadBytes(dir.File("one") + "/scenario.json"))["w_mf_failure_tries"],
+            json({0.93, 0.8, 0.7, 0.6}));
+  const CliResult bad =
+      RunIn(dir, "simulate-6dof '" + LayoutPath("spheres.json") +
+                     "' --fail 5 --w-mf-tries 0.9,x --out '" + dir.File("bad") + "'");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_THAT(bad.err, HasSubstr("--w-mf-tries: expected a comma-separated list"));
+}
+
 TEST(Simulate6DofCommand, StrictExitsOneOnFailedVerdict) {
   const TempDir dir;
   const CliResult r =

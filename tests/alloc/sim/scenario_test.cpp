@@ -140,6 +140,7 @@ TEST(SixDofScenario, WritesWhatItReads) {
   changed.settling.hold_s = 12.5;
   changed.orbit.raan_deg = 33.0;
   changed.controller = SixDofController::kLyapunov;
+  changed.w_mf_failure_tries = {0.93, 0.7};
   changed.lyapunov.k3 = Eigen::Vector3d(1.0, 2.0, 3.0);
   const nlohmann::json written = six_dof_scenario_to_json(changed);
   EXPECT_EQ(written.at("attitude_error"), "sin(theta)");
@@ -151,6 +152,7 @@ TEST(SixDofScenario, WritesWhatItReads) {
   EXPECT_EQ(six_dof_scenario_to_json(SixDofScenario{}).at("controller"), "dp");
   const SixDofScenario back = six_dof_scenario_from_json_text(written.dump(), "w.json");
   EXPECT_EQ(back.controller, SixDofController::kLyapunov);
+  EXPECT_EQ(back.w_mf_failure_tries, changed.w_mf_failure_tries);
   EXPECT_EQ(back.lyapunov.k3, changed.lyapunov.k3);
   EXPECT_EQ(back.attitude_error, AngleError::kSine);
   EXPECT_EQ(back.settling.hold_s, 12.5);
@@ -178,6 +180,10 @@ TEST(SixDofScenario, RangesComeFromTheFieldList) {
   EXPECT_THAT(bad(R"("attitude_error": "cos")"),
               ThrowsMessage<E>(
                   HasSubstr("expected \"2sin(theta/2)\" or \"sin(theta)\" (Eq. 18 as printed)")));
+  EXPECT_THAT(bad(R"("w_mf_failure_tries": [0.9, -1])"),
+              ThrowsMessage<E>(HasSubstr("bad.json: w_mf_failure_tries[1]: expected a weight")));
+  EXPECT_THAT(bad(R"("w_mf_failure_tries": 0.9)"),
+              ThrowsMessage<E>(HasSubstr("w_mf_failure_tries: expected an array of numbers")));
   EXPECT_THAT(bad(R"("controller": "pid")"),
               ThrowsMessage<E>(HasSubstr("bad.json: controller: expected \"dp\" or \"lyapunov\"")));
   EXPECT_THAT(bad(R"("lyapunov": {"k2": [1, 0, 1]})"),
