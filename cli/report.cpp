@@ -1113,11 +1113,13 @@ Section ReportContext::FailureSweepSection() {
     disagree.push_back({{"failed", Ids(layout, run.failed)},
                         {"verdict", run.passed ? "pass" : "fail"},
                         {"reason", run.reason},
+                        {"diagnosis", run.diagnosis.empty() ? json() : json(run.diagnosis)},
                         {"static_inscribed_radius_Nm", run.static_radius_Nm}});
     listed += std::string(listed.empty() ? "" : "; ") + IdList(layout, run.failed) + ": static " +
               (run.static_pass() ? "holds" : "fails") + " (radius " +
               Fixed(run.static_radius_Nm, 4) + " N·m), closed loop " +
-              (run.passed ? "flies" : "fails") + " - " + run.reason;
+              (run.passed ? "flies" : "fails") + " - " + run.reason +
+              (run.diagnosis.empty() ? "" : " (" + run.diagnosis + ")");
   }
   if (!listed.empty()) section.paragraphs.push_back("Where they disagree: " + listed + ".");
   add_figure(section, "fail-all.png", FailureSweepPng(layout.name, sweep),

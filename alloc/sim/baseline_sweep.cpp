@@ -59,12 +59,7 @@ LyapunovGains fit_lyapunov_gains(const SixDofResult& dp, const LyapunovGains& st
   // The MRPs' initial rate sigma' = B(sigma) omega / 4 from the first row's relative body rate.
   const Eigen::Vector4d& q0 = h.q_RB[0];
   const Eigen::Vector3d sigma0 = q0.tail<3>() / (1.0 + q0[0]);
-  Eigen::Matrix3d cross;
-  cross << 0, -sigma0.z(), sigma0.y(), sigma0.z(), 0, -sigma0.x(), -sigma0.y(), sigma0.x(), 0;
-  const Eigen::Vector3d sigma0_dot = 0.25 *
-                                     ((1.0 - sigma0.squaredNorm()) * Eigen::Matrix3d::Identity() +
-                                      2.0 * cross + 2.0 * sigma0 * sigma0.transpose()) *
-                                     h.rate_radps[0];
+  const Eigen::Vector3d sigma0_dot = 0.25 * mrp_kinematics(sigma0) * h.rate_radps[0];
   for (int part = 0; part < 2; ++part) {
     for (int a = 0; a < 3; ++a) {
       std::vector<double> x(rows);

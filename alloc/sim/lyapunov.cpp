@@ -7,6 +7,13 @@
 
 namespace thrustspace::alloc::sim {
 
+Eigen::Matrix3d mrp_kinematics(const Eigen::Vector3d& p) {
+  Eigen::Matrix3d cross;
+  cross << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+  return (1.0 - p.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * cross +
+         2.0 * p * p.transpose();
+}
+
 std::pair<double, double> lyapunov_switching_weights(double k1, double k2, double q) {
   const double p12 = q / (2.0 * k2);
   return {p12, (p12 + q / 2.0) / k1};

@@ -27,6 +27,10 @@ struct LyapunovGains {
 // (a - a_ideal). Returns (p12, p22): p12 = q / (2 k2), p22 = (p12 + q / 2) / k1.
 std::pair<double, double> lyapunov_switching_weights(double k1, double k2, double q);
 
+// B(sigma) of the MRP kinematics sigma' = B(sigma) omega / 4:
+// (1 - |sigma|^2) I + 2 [sigma x] + 2 sigma sigma^T.
+Eigen::Matrix3d mrp_kinematics(const Eigen::Vector3d& sigma);
+
 // One axis of a reference model: x'' + k1 x' + k2 x = 0, advanced by RK4.
 struct ReferenceAxis {
   double x = 0.0, v = 0.0;

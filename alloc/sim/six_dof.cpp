@@ -305,13 +305,8 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
   return m;
 }
 
-// Modified Rodrigues parameters of a rotation (w >= 0: |sigma| <= 1), and B(sigma) of their
-// kinematics sigma' = B(sigma) omega / 4.
+// Modified Rodrigues parameters of a rotation (w >= 0: |sigma| <= 1).
 Eigen::Vector3d Mrp(const Eigen::Quaterniond& q) { return q.vec() / (1.0 + q.w()); }
-Eigen::Matrix3d MrpMatrix(const Eigen::Vector3d& p) {
-  return (1.0 - p.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * Cross(p) +
-         2.0 * p * p.transpose();
-}
 
 // Set in LyapunovStep's result when no on-off set was admissible (above any thruster's bit).
 constexpr std::uint32_t kInadmissible = 1u << 31;
@@ -354,7 +349,7 @@ std::uint32_t LyapunovStep(const Plant& p, double t, const State& x, const Lyapu
   const Eigen::Vector3d w_rel = RateRelativeToRsw(target, x);
   const Eigen::Vector3d w_frame = x.q_NB.conjugate() * omega_RI_I(target);
   const Eigen::Vector3d sigma = Mrp(q);
-  const Eigen::Matrix3d b = MrpMatrix(sigma);
+  const Eigen::Matrix3d b = mrp_kinematics(sigma);
   const Eigen::Vector3d sigma_dot = 0.25 * b * w_rel;
   const Eigen::Matrix3d b_dot =
       -2.0 * sigma.dot(sigma_dot) * Eigen::Matrix3d::Identity() + 2.0 * Cross(sigma_dot) +
@@ -521,7 +516,7 @@ SixDofResult FlyOnce(const geom::Layout& drawn, const SixDofScenario& s,
     for (int i = 0; i < n; ++i) columns.col(i) = u_on[i] * wrench.col(i);
     selection.emplace(columns, std::vector<bool>(n, true));
     const Eigen::Vector3d sigma0 = Mrp(q_RB);
-    const Eigen::Vector3d sigma0_dot = 0.25 * MrpMatrix(sigma0) * s.initial_rate_radps;
+    const Eigen::Vector3d sigma0_dot = 0.25 * mrp_kinematics(sigma0) * s.initial_rate_radps;
     for (int a = 0; a < 3; ++a) {
       position_model[a] = {s.initial_position_m[a], s.initial_velocity_mps[a]};
       attitude_model[a] = {sigma0[a], sigma0_dot[a]};
