@@ -55,7 +55,10 @@ sanitizer_build() {
   cmake --build build-asan -j"$jobs"
 }
 sanitizer_tests() {
-  LSAN_OPTIONS=$lsan UBSAN_OPTIONS=print_stacktrace=1 \
+  # LP_NUM_THREADS=0: llvmpipe (OSMesa) rasterizes in the calling thread. With its worker threads
+  # alive at exit, LeakSanitizer's stop-the-world tracer sometimes crashed ("Tracer caught signal
+  # 11 ... LeakSanitizer has encountered a fatal error", exit 1 of a `render` that was fine).
+  LP_NUM_THREADS=0 LSAN_OPTIONS=$lsan UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" -LE long
 }
 fuzz_smoke() {

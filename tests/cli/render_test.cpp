@@ -51,11 +51,9 @@ TEST(RenderCommand, WritesTheFigureDeterministically) {
   ASSERT_EQ(nominal.exit_code, 0) << nominal.err;
   EXPECT_EQ(PngSize(ReadBytes(dir.File("c.png"))), (std::pair{1024, 1024}));
   for (const char* view : {"x", "-y", "z"}) {
-    EXPECT_EQ(RunIn(dir, "render '" + layout + "' --view " + view + " --size 200x200 --out '" +
-                             dir.File("v.png") + "'")
-                  .exit_code,
-              0)
-        << view;
+    const CliResult r = RunIn(dir, "render '" + layout + "' --view " + view +
+                                       " --size 200x200 --out '" + dir.File("v.png") + "'");
+    EXPECT_EQ(r.exit_code, 0) << view << "\n" << r.err;  // the whole stderr: a sanitizer's report
   }
 }
 
