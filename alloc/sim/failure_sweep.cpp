@@ -19,7 +19,7 @@ namespace {
 // What a run that fails beside a passing static set shows: whether the error overshot its
 // initial value (the body turning past the target faster than the remaining thrusters brake), the
 // peak body rate and when, and how often the allocator could not give the command.
-std::string Diagnosis(const SimulationResult& r, const PdGains& gains) {
+std::string Diagnosis(const SimulationResult& r, double saturation_fraction, const PdGains& gains) {
   const TimeHistory& h = r.history;
   if (h.time_s.empty()) return "";
   const double initial = h.error_deg.front();
@@ -31,10 +31,7 @@ std::string Diagnosis(const SimulationResult& r, const PdGains& gains) {
       peak_t = h.time_s[k];
     }
   }
-  const int allocations = r.allocations_exact + r.allocations_saturated + r.allocations_infeasible;
-  const double saturated =
-      allocations ? 100.0 * (r.allocations_saturated + r.allocations_infeasible) / allocations
-                  : 0.0;
+  const double saturated = 100.0 * saturation_fraction;
   char text[400];
   if (r.max_error_deg > initial + 1e-6) {
     std::snprintf(text, sizeof text,
@@ -220,7 +217,8 @@ FailureSweep fly_every_failure(const geom::Layout& layout, const Scenario& scena
                     : 0.0;
     run.max_rate_radps = r.max_rate_radps;
     StaticVerdict(static_layout, audit, failed, run);
-    if (run.static_pass() && !run.passed) run.diagnosis = Diagnosis(r, scenario.gains);
+    if (run.static_pass() && !run.passed)
+      run.diagnosis = Diagnosis(r, run.saturation_fraction, scenario.gains);
   });
   return out;
 }
