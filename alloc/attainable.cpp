@@ -152,17 +152,19 @@ struct Halfspaces {
     for (std::size_t k = 0; k < size(); ++k) d = std::max(d, -bounds[k] / norms[k]);
     return d;
   }
-  // 3-D volume, with `inside` strictly inside every half-space (shifted there, so the dual hull
-  // applies); -1 when `inside` is not strictly inside.
-  double Volume(const Eigen::Vector3d& inside) const {
-    Eigen::MatrixXd a(size(), 3);
+  // The volume (3-D by the dual hull, higher dimensions by geom's d-dimensional routine), with
+  // `inside` strictly inside every half-space (shifted there, so the dual hull applies); -1 when
+  // `inside` is not strictly inside or the set is unbounded.
+  double Volume(const Eigen::Ref<const Eigen::VectorXd>& inside) const {
+    Eigen::MatrixXd a(size(), dimension);
     Eigen::VectorXd b(size());
     for (std::size_t k = 0; k < size(); ++k) {
       a.row(k) = Row(k).transpose();
       b[k] = bounds[k] - Row(k).dot(inside);
       if (!(b[k] > 1e-12 * norms[k] * (1.0 + inside.norm()))) return -1.0;
     }
-    return geom::halfspace_intersection_volume(a, b);
+    return dimension == 3 ? geom::halfspace_intersection_volume(a, b)
+                          : geom::halfspace_intersection_volume_d(a, b);
   }
 };
 
@@ -277,12 +279,18 @@ RpiPiece TraceRpi(const internal::LiveColumns& live, const Eigen::VectorXd& dema
 // rpi in 3-D: the finite union of pattern polytopes, found from `samples` demands uniform in the
 // AMS. Each piece found is verified by the allocator at the demand that found it; their volumes
 // are exact (up to round-off). Complete when reached + unreached pieces fill the AMS.
+// rpi pieces whose volume is computed above three dimensions (each a 6-D polytope volume).
+constexpr int kRpiPiecesHighDimension = 300;
+
 AllocatorReach RpiReach(const AllocationProblem& problem, const geom::AttainableSet& ams,
                         int samples) {
   const std::unique_ptr<Allocator> rpi = make_allocator("rpi", problem);
   const internal::LiveColumns live = internal::live_columns(problem);
   const int d = problem.dimension();
   double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
+  // 3-D, every lower bound 0: the reached lower-saturation cones at the origin (volume in the
+  // cube [-1, 1]^3) and the nearest half-space cutting them.
+  double origin_cones = 0.0, origin_cut = HUGE_VAL;
   // With every lower bound 0, rpi is positively homogeneous below the upper bounds: a demand
   // left unreached by lower-bound saturations alone is unreached all the way down its ray, so
   // no ball about the origin is reached (radius exactly 0).
@@ -348,17 +356,93 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
         inner += volume;
         if (piece.region.BallRadius() > 0.0)
           origin_ball = std::max(origin_ball, piece.region.BallRadius());
+        if (from_zero && piece.key.find('+') == std::string::npos) {
+          // Lower-bound saturations only: near the origin the piece is the cone of its
+          // half-spaces through the origin (bound 0), cut by the others (bound > 0).
+          Halfspaces cone;
+          double cut = HUGE_VAL;
+          for (std::size_t k = 0; k < piece.region.size(); ++k) {
+            if (piece.region.bounds[k] == 0.0) {
+              cone.Add(Eigen::VectorXd(piece.region.Row(k)), 0.0, 1.0);
+            } else {
+              cut = std::min(cut, piece.region.bounds[k] / piece.region.norms[k]);
+            }
+          }
+          for (int r = 0; r < 3; ++r) {
+            Eigen::VectorXd e = Eigen::VectorXd::Zero(3);
+            e[r] = 1.0;
+            cone.Add(e, 1.0, 1.0);
+            cone.Add(-e, 1.0, 1.0);
+          }
+          const double solid = cone.Volume(0.5 * x / x.cwiseAbs().maxCoeff());
+          if (solid > 0.0 && cut > 0.0) {
+            origin_cones += solid;
+            origin_cut = std::min(origin_cut, cut);
+          }
+        }
       } else {
         unreached += volume;
         radius_lower = std::min(radius_lower, piece.region.DistanceLowerBound());
       }
     }
+  } else {
+    // Higher dimensions (the 6-D wrench space): demands are thrust combinations B u, u in the
+    // thrust box, uniform or pulled towards a random corner of it (so the AMS's rim is reached
+    // too): not uniform in the AMS, which the certificates below do not need. Each new reached
+    // pattern's polytope is verified at its demand and its volume computed in 6-D: they are
+    // disjoint, so their sum is a proven lower bound. Unreached patterns are only recorded (their
+    // volume would need the AMS's thousands of facets in each polytope): the outer bound stays
+    // the AMS. At most kRpiPiecesHighDimension volumes are computed (the largest pieces come
+    // first, as a random demand most likely falls in one), and only for patterns of at most
+    // 2 (m + d) half-spaces (m thrusters).
+    InverseCache inverses;
+    std::mt19937_64 rng(20261218);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Halfspaces> found;
+    const int m = static_cast<int>(live.index.size());
+    Eigen::VectorXd u(m);
+    for (int drawn = 0; drawn < samples && pieces < kRpiPiecesHighDimension; ++drawn) {
+      const double pull = drawn % 2 == 0 ? 0.0 : unit(rng);
+      for (int k = 0; k < m; ++k) {
+        const double corner = unit(rng) < 0.5 ? live.min[k] : live.max[k];
+        const double uniform = live.min[k] + (live.max[k] - live.min[k]) * unit(rng);
+        u[k] = pull * corner + (1.0 - pull) * uniform;
+      }
+      const Eigen::VectorXd x = live.columns * u;
+      bool covered = false;
+      for (const Halfspaces& h : found) covered = covered || h.Contains(x);
+      if (covered) continue;
+      RpiPiece piece = TraceRpi(live, x, inverses);
+      if (seen.count(piece.key)) continue;
+      if (piece.reached != Reaches(*rpi, x)) continue;  // not as modelled: left undiscovered
+      seen.insert(piece.key);
+      if (!piece.reached) {
+        if (from_zero && piece.key.find('+') == std::string::npos) zero_radius = true;
+        continue;
+      }
+      // A 6-D volume costs ~0.05 s for a polytope of ~2m half-spaces (the first rounds' patterns)
+      // and ~1 s for the later, more degenerate ones: only the former count, within the cap.
+      if (piece.region.size() > static_cast<std::size_t>(2 * m + 2 * d)) continue;
+      const double volume = piece.region.Volume(x);
+      if (volume < 0.0) continue;
+      ++pieces;
+      inner += volume;
+      found.push_back(piece.region);
+      if (piece.region.BallRadius() > 0.0) {
+        origin_ball = std::max(origin_ball, piece.region.BallRadius());
+      }
+    }
   }
-  const bool complete = d == 3 && inner + unreached >= ams.volume * (1.0 - 1e-9);
+  const bool complete = inner + unreached >= ams.volume * (1.0 - 1e-9);
   // The ball about the origin avoids every unreached piece (complete), or lies in one reached
   // piece around the origin.
-  const double ball =
+  double ball =
       complete ? std::max(origin_ball, std::min(radius_lower, ams.inscribed_radius)) : origin_ball;
+  // The reached cones at the origin fill every direction (their volumes in the cube [-1, 1]^3
+  // sum to its 8, to 1e-9): the ball of the nearest cut lies in their pieces' union.
+  if (!zero_radius && origin_cones >= 8.0 * (1.0 - 1e-9)) {
+    ball = std::max(ball, std::min(origin_cut, ams.inscribed_radius));
+  }
   AllocatorReach out =
       Bracket("rpi", *rpi, ams, d, inner, ams.volume - unreached, ball, RadiusDirections(samples));
   out.pieces = pieces;
@@ -522,7 +606,8 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
     Halfspaces h;
     if (PinvHalfspaces(problem, h)) {
       const double radius = h.BallRadius();
-      if (d == 3) return Exact(name, "exact", h.Volume(Eigen::Vector3d::Zero()), radius, ams);
+      const double volume = h.Volume(Eigen::VectorXd::Zero(d));
+      if (volume >= 0.0) return Exact(name, "exact", volume, radius, ams);
       AllocatorReach out = Bracket(name, *allocator, ams, d, 0.0, ams.volume, radius, 0);
       out.inscribed_radius = out.inscribed_radius_upper = std::min(radius, ams.inscribed_radius);
       return out;

@@ -14,7 +14,7 @@ namespace thrustspace::alloc {
 // each quantity lies in [value, value_upper]; the two are equal unless method is "bracket".
 //   "exact (= AMS)"  lp, direct and qp (w only breaking ties) reach every attainable vector: the
 //                    exact AMS itself (tests reproduce every AMS vertex and random facet points);
-//   "exact"          pinv's polytope (one-sided thrusters, 3-D), or rpi's finite union of
+//   "exact"          pinv's polytope (one-sided thrusters; 3-D and 6-D), or rpi's finite union of
 //                    polytopes once every saturation pattern inside the AMS is found;
 //   "bracket"        certified inner polytopes (the patterns found, each verified by allocating
 //                    at a point inside it; at least the ball of the proven radius) and an outer

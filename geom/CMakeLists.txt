@@ -22,6 +22,7 @@ add_library(thrustspace_geom
   parallel.cpp
   mesh_file.cpp
   halfspace_volume.cpp
+  halfspace_volume_d.cpp
   icosphere.cpp
   plugin.cpp
   polytope_check.cpp

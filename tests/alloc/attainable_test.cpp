@@ -282,6 +282,104 @@ TEST(AllocatorReach, RandomDemandsFallWithinEveryReportedSet) {
   }
 }
 
+// A coupled 6-D layout: 14 one-sided jets at seeded random points of a 1 m cube's surface,
+// pointing in random directions, redrawn until they positively span the wrench space.
+geom::Layout CoupledWrenchLayout() {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (;;) {
+    geom::Layout l;
+    l.source = "coupled-wrench";
+    for (int i = 0; i < 14; ++i) {
+      geom::Thruster t;
+      t.id = std::to_string(i + 1);
+      Eigen::Vector3d r(unit(rng), unit(rng), unit(rng));
+      r[i % 3] = i % 2 ? 0.5 : -0.5;
+      t.r_TB_B_m = r;
+      t.u_T_B = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      t.max_thrust_N = 1.0;
+      l.thrusters.push_back(t);
+    }
+    geom::AttainableSetOptions o;
+    o.space = geom::Space::kWrench;
+    if (geom::attainable_set(l, o).origin_interior) return l;
+  }
+}
+
+// Uniform demands in the AMS's bounding box: the share pinv (or rpi) meets, times the box's
+// volume, estimates its reach's volume independently of the polytopes (a binomial count).
+struct VolumeEstimate {
+  double volume = 0.0, sigma = 0.0;
+};
+VolumeEstimate EstimateReach(const Allocator& allocator, const AllocationProblem& p, int n) {
+  const int d = p.dimension();
+  Eigen::VectorXd low = Eigen::VectorXd::Zero(d), high = Eigen::VectorXd::Zero(d);
+  for (int k = 0; k < p.thrusters(); ++k) {
+    for (int r = 0; r < d; ++r) {
+      const double a = p.columns(r, k) * p.min_thrust_N[k], b = p.columns(r, k) * p.max_thrust_N[k];
+      low[r] += std::min(a, b);
+      high[r] += std::max(a, b);
+    }
+  }
+  std::mt19937_64 rng(66);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int met = 0;
+  Eigen::VectorXd x(d);
+  for (int i = 0; i < n; ++i) {
+    for (int r = 0; r < d; ++r) x[r] = low[r] + (high[r] - low[r]) * unit(rng);
+    met += allocator.allocate(x).status == AllocationStatus::kExact;
+  }
+  const double box = (high - low).prod();
+  const double share = static_cast<double>(met) / n;
+  return {box * share, box * std::sqrt(std::max(share * (1 - share), 1.0 / n) / n)};
+}
+
+TEST(AllocatorReach, PinvAndRpiInTheWrenchSpaceAreSixDimensionalPolytopeVolumes) {
+  // SPHERES: pinv's polytope is the whole AMS, its volume from its 144 half-spaces equal to the
+  // zonotope's determinant formula (two independent computations); rpi's patterns fill it.
+  {
+    const geom::Layout layout = thrustspace::testing::LoadLayout("spheres.json");
+    geom::AttainableSetOptions o;
+    o.space = geom::Space::kWrench;
+    const geom::AttainableSet ams = geom::attainable_set(layout, o);
+    const AllocationProblem problem = allocation_problem(layout, geom::Space::kWrench);
+    const AllocatorReach pinv = allocator_reach("pinv", problem, ams);
+    EXPECT_EQ(pinv.method, "exact");
+    EXPECT_NEAR(pinv.volume, ams.volume, 1e-9 * ams.volume);
+    const AllocatorReach rpi = allocator_reach("rpi", problem, ams);
+    EXPECT_EQ(rpi.method, "exact");
+    EXPECT_NEAR(rpi.volume, ams.volume, 1e-9 * ams.volume);
+    EXPECT_EQ(rpi.inscribed_radius, ams.inscribed_radius);
+  }
+  // A coupled layout, where pinv reaches a part: its exact volume against a Monte Carlo count of
+  // the demands pinv meets; rpi's proven bracket holds the count too.
+  const geom::Layout layout = CoupledWrenchLayout();
+  geom::AttainableSetOptions o;
+  o.space = geom::Space::kWrench;
+  const geom::AttainableSet ams = geom::attainable_set(layout, o);
+  const AllocationProblem problem = allocation_problem(layout, geom::Space::kWrench);
+#ifdef THRUSTSPACE_SANITIZED
+  GTEST_SKIP() << "the coupled layout's 6-D pinv volume takes ~12 s in Release";
+#endif
+  const int n = 100000;
+  const AllocatorReach pinv = allocator_reach("pinv", problem, ams);
+  EXPECT_EQ(pinv.method, "exact");
+  EXPECT_GT(pinv.volume, 0.0);
+  EXPECT_LT(pinv.volume, 0.9 * ams.volume);
+  const VolumeEstimate p = EstimateReach(*make_allocator("pinv", problem), problem, n);
+  std::printf("coupled 6-D: AMS %.6g, pinv exact %.6g, estimate %.6g +- %.2g\n", ams.volume,
+              pinv.volume, p.volume, p.sigma);
+  EXPECT_NEAR(pinv.volume, p.volume, 4 * p.sigma);
+  const AllocatorReach rpi = allocator_reach("rpi", problem, ams);
+  const VolumeEstimate r = EstimateReach(*make_allocator("rpi", problem), problem, n);
+  std::printf("coupled 6-D: rpi %s [%.6g, %.6g] (%d patterns), estimate %.6g +- %.2g\n",
+              rpi.method.c_str(), rpi.volume, rpi.volume_upper, rpi.pieces, r.volume, r.sigma);
+  EXPECT_GT(rpi.volume, 0.0);
+  EXPECT_LE(rpi.volume, r.volume + 4 * r.sigma);
+  EXPECT_GE(rpi.volume_upper, r.volume - 4 * r.sigma);
+}
+
 TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
   const geom::Layout layout = thrustspace::testing::LoadLayout("ghobadi2020-config3.json");
   const geom::AttainableSet ams = geom::attainable_set(layout, {});
@@ -292,6 +390,20 @@ TEST(AllocatorReach, RpiIsBracketedByTheSaturationPatternsItFindsOnConfig3) {
               rpi.inscribed_radius_upper);
   EXPECT_GT(rpi.pieces, 1);
   EXPECT_LE(rpi.volume_upper - rpi.volume, 0.05 * ams.volume);
+  // The radius's lower bound from the reached lower-saturation cones filling every direction at
+  // the origin (one-sided jets): 0.502 of 0.923; every demand inside that ball is met.
+  EXPECT_GT(rpi.inscribed_radius, 0.5);
+  EXPECT_LE(rpi.inscribed_radius, rpi.inscribed_radius_upper);
+  {
+    const std::unique_ptr<Allocator> allocator = make_allocator("rpi", problem);
+    std::mt19937 rng(502);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (int k = 0; k < 5000; ++k) {
+      const Eigen::Vector3d m = (1.0 - 1e-9) * rpi.inscribed_radius *
+                                Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      EXPECT_EQ(allocator->allocate(m).status, AllocationStatus::kExact) << m.transpose();
+    }
+  }
   // More demands can only find more patterns: the bracket tightens or stays.
 #ifdef THRUSTSPACE_SANITIZED
   const int more_samples = 3000;  // each demand is traced and allocated: ten times slower here

@@ -15,6 +15,7 @@ add_executable(geom_tests
   robust_test.cpp
   scene_test.cpp
   formats_test.cpp
+  halfspace_volume_test.cpp
 )
 thrustspace_module(geom_tests)
 thrustspace_pch(geom_tests test)
