@@ -282,109 +282,168 @@ RpiPiece TraceRpi(const internal::LiveColumns& live, const Eigen::VectorXd& dema
 // rpi pieces whose volume is computed above three dimensions (each a 6-D polytope volume).
 constexpr int kRpiPiecesHighDimension = 300;
 
+// The 3-D polytope rpi's demands are drawn from, { x : normals x < offsets } (the AMS itself, or
+// a pure-torque / pure-force slice of the wrench set), with the map of its points to the
+// allocator's demands (`embed`, D x 3; empty for the identity) and a bounding box.
+struct Container3 {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  double volume = 0.0;
+  double inscribed_radius = 0.0;
+  Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd embed;
+
+  bool Inside(const Eigen::Vector3d& x) const {
+    for (std::size_t k = 0; k < normals.size(); ++k) {
+      if (!(normals[k].dot(x) < offsets[k])) return false;
+    }
+    return true;
+  }
+  Eigen::VectorXd Demand(const Eigen::Vector3d& x) const {
+    return embed.size() == 0 ? Eigen::VectorXd(x) : Eigen::VectorXd(embed * x);
+  }
+  // A piece's half-spaces in the allocator's space, restricted to the container's points.
+  Halfspaces Restrict(const Halfspaces& h) const {
+    if (embed.size() == 0) return h;
+    Halfspaces out;
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      out.Add(embed.transpose() * h.Row(k), h.bounds[k], h.norms[k]);
+    }
+    return out;
+  }
+};
+
+// What the patterns found inside a 3-D container prove.
+struct RpiFound {
+  double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
+  // Every lower bound 0: the reached lower-saturation cones at the origin (volume in the cube
+  // [-1, 1]^3) and the nearest half-space cutting them.
+  double origin_cones = 0.0, origin_cut = HUGE_VAL;
+  bool zero_radius = false;
+  int pieces = 0;
+};
+
+// rpi's saturation-pattern polytopes found from `samples` demands uniform in the container
+// (by rejection from its box). Each piece found is verified by the allocator at the demand that
+// found it; their volumes are exact (up to round-off).
+RpiFound RpiPieces3(const Allocator& rpi, const internal::LiveColumns& live, const Container3& c,
+                    int samples) {
+  RpiFound f;
+  // With every lower bound 0, rpi is positively homogeneous below the upper bounds: a demand
+  // left unreached by lower-bound saturations alone is unreached all the way down its ray, so
+  // no ball about the origin is reached (radius exactly 0).
+  const bool from_zero = (live.min.array() == 0.0).all();
+  std::set<std::string> seen;  // the patterns found
+  InverseCache inverses;
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Demands inside a piece already found are skipped before tracing, so the budget goes to
+  // the part not yet covered; it stops once the pieces fill the container.
+  // (Largest first: a uniform demand most likely falls in a large piece.)
+  std::vector<std::pair<double, Halfspaces>> found;
+  const auto covered = [&](const Eigen::Vector3d& x) {
+    for (const auto& entry : found) {
+      if (entry.second.Contains(x)) return true;
+    }
+    return false;
+  };
+  for (int drawn = 0, tries = 0; drawn < samples && tries < 100 * samples; ++tries) {
+    if (f.inner + f.unreached >= c.volume * (1.0 - 1e-9)) break;
+    Eigen::Vector3d x;
+    for (int r = 0; r < 3; ++r) x[r] = c.low[r] + (c.high[r] - c.low[r]) * unit(rng);
+    if (!c.Inside(x) || covered(x)) continue;
+    ++drawn;
+    const Eigen::VectorXd demand = c.Demand(x);
+    const RpiPiece traced = TraceRpi(live, demand, inverses);
+    if (seen.count(traced.key)) continue;
+    if (traced.reached != Reaches(rpi, demand)) continue;  // not as modelled: left undiscovered
+    Halfspaces region = c.Restrict(traced.region);
+    if (!traced.reached) {
+      for (std::size_t k = 0; k < c.normals.size(); ++k) {
+        region.Add(Eigen::VectorXd(c.normals[k]), c.offsets[k], 1.0);
+      }
+    }
+    const bool lower_only = traced.key.find('+') == std::string::npos;
+    if (from_zero && !traced.reached && lower_only) f.zero_radius = true;
+    const double volume = region.Volume(x);
+    if (volume < 0.0) continue;
+    seen.insert(traced.key);
+    const auto at = std::upper_bound(
+        found.begin(), found.end(), volume,
+        [](double v, const std::pair<double, Halfspaces>& entry) { return v > entry.first; });
+    found.insert(at, {volume, region});
+    ++f.pieces;
+    if (!traced.reached) {
+      f.unreached += volume;
+      f.radius_lower = std::min(f.radius_lower, region.DistanceLowerBound());
+      continue;
+    }
+    f.inner += volume;
+    if (region.BallRadius() > 0.0) f.origin_ball = std::max(f.origin_ball, region.BallRadius());
+    if (from_zero && lower_only) {
+      // Lower-bound saturations only: near the origin the piece is the cone of its half-spaces
+      // through the origin (bound 0), cut by the others (bound > 0).
+      Halfspaces cone;
+      double cut = HUGE_VAL;
+      for (std::size_t k = 0; k < region.size(); ++k) {
+        if (region.bounds[k] == 0.0) {
+          cone.Add(Eigen::VectorXd(region.Row(k)), 0.0, 1.0);
+        } else {
+          cut = std::min(cut, region.bounds[k] / region.norms[k]);
+        }
+      }
+      for (int r = 0; r < 3; ++r) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(3);
+        e[r] = 1.0;
+        cone.Add(e, 1.0, 1.0);
+        cone.Add(-e, 1.0, 1.0);
+      }
+      const double solid = cone.Volume(0.5 * x / x.cwiseAbs().maxCoeff());
+      if (solid > 0.0 && cut > 0.0) {
+        f.origin_cones += solid;
+        f.origin_cut = std::min(f.origin_cut, cut);
+      }
+    }
+  }
+  return f;
+}
+
+// The ball about the origin the pieces prove: it avoids every unreached piece (complete), lies
+// in one reached piece around the origin, or in the union of the reached cones at the origin
+// once they fill every direction (their volumes in the cube [-1, 1]^3 sum to its 8, to 1e-9).
+double ProvenBall(const RpiFound& f, bool complete, double container_radius) {
+  double ball = complete ? std::max(f.origin_ball, std::min(f.radius_lower, container_radius))
+                         : f.origin_ball;
+  if (!f.zero_radius && f.origin_cones >= 8.0 * (1.0 - 1e-9)) {
+    ball = std::max(ball, std::min(f.origin_cut, container_radius));
+  }
+  return ball;
+}
+
 AllocatorReach RpiReach(const AllocationProblem& problem, const geom::AttainableSet& ams,
                         int samples) {
   const std::unique_ptr<Allocator> rpi = make_allocator("rpi", problem);
   const internal::LiveColumns live = internal::live_columns(problem);
   const int d = problem.dimension();
-  double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
-  // 3-D, every lower bound 0: the reached lower-saturation cones at the origin (volume in the
-  // cube [-1, 1]^3) and the nearest half-space cutting them.
-  double origin_cones = 0.0, origin_cut = HUGE_VAL;
-  // With every lower bound 0, rpi is positively homogeneous below the upper bounds: a demand
-  // left unreached by lower-bound saturations alone is unreached all the way down its ray, so
-  // no ball about the origin is reached (radius exactly 0).
-  const bool from_zero = (live.min.array() == 0.0).all();
-  bool zero_radius = false;
-  int pieces = 0;
-  std::set<std::string> seen;  // the patterns found
+  RpiFound found;
+  std::set<std::string> seen;  // the patterns found (6-D)
   if (d == 3) {
-    // The AMS's bounding box, for uniform demands by rejection.
-    Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();
+    // The AMS with its bounding box, for uniform demands by rejection.
+    Container3 c;
+    for (const geom::AttainableFacet& f : ams.facets) {
+      c.normals.emplace_back(f.normal[0], f.normal[1], f.normal[2]);
+      c.offsets.push_back(f.offset);
+    }
+    c.volume = ams.volume;
+    c.inscribed_radius = ams.inscribed_radius;
     for (int k = 0; k < live.columns.cols(); ++k) {
       for (int r = 0; r < 3; ++r) {
         const double a = live.columns(r, k) * live.min[k], b = live.columns(r, k) * live.max[k];
-        low[r] += std::min(a, b);
-        high[r] += std::max(a, b);
+        c.low[r] += std::min(a, b);
+        c.high[r] += std::max(a, b);
       }
     }
-    InverseCache inverses;
-    std::mt19937_64 rng(20261218);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const auto inside = [&](const Eigen::Vector3d& x) {
-      for (const geom::AttainableFacet& f : ams.facets) {
-        if (!(f.normal.dot(x) < f.offset)) return false;
-      }
-      return true;
-    };
-    // Demands inside a piece already found are skipped before tracing, so the budget goes to
-    // the part not yet covered; it stops once the pieces fill the AMS.
-    // (Largest first: a uniform demand most likely falls in a large piece.)
-    std::vector<std::pair<double, Halfspaces>> found;
-    const auto covered = [&](const Eigen::Vector3d& x) {
-      for (const auto& entry : found) {
-        if (entry.second.Contains(x)) return true;
-      }
-      return false;
-    };
-    for (int drawn = 0, tries = 0; drawn < samples && tries < 100 * samples; ++tries) {
-      if (inner + unreached >= ams.volume * (1.0 - 1e-9)) break;
-      Eigen::Vector3d x;
-      for (int r = 0; r < 3; ++r) x[r] = low[r] + (high[r] - low[r]) * unit(rng);
-      if (!inside(x) || covered(x)) continue;
-      ++drawn;
-      RpiPiece piece = TraceRpi(live, x, inverses);
-      if (seen.count(piece.key)) continue;
-      if (piece.reached != Reaches(*rpi, x)) continue;  // not as modelled: left undiscovered
-      if (!piece.reached) {
-        for (const geom::AttainableFacet& f : ams.facets) {
-          piece.region.Add(Eigen::VectorXd(f.normal), f.offset, 1.0);
-        }
-      }
-      if (from_zero && !piece.reached && piece.key.find('+') == std::string::npos) {
-        zero_radius = true;
-      }
-      const double volume = piece.region.Volume(x);
-      if (volume < 0.0) continue;
-      seen.insert(piece.key);
-      const auto at = std::upper_bound(
-          found.begin(), found.end(), volume,
-          [](double v, const std::pair<double, Halfspaces>& entry) { return v > entry.first; });
-      found.insert(at, {volume, piece.region});
-      ++pieces;
-      if (piece.reached) {
-        inner += volume;
-        if (piece.region.BallRadius() > 0.0)
-          origin_ball = std::max(origin_ball, piece.region.BallRadius());
-        if (from_zero && piece.key.find('+') == std::string::npos) {
-          // Lower-bound saturations only: near the origin the piece is the cone of its
-          // half-spaces through the origin (bound 0), cut by the others (bound > 0).
-          Halfspaces cone;
-          double cut = HUGE_VAL;
-          for (std::size_t k = 0; k < piece.region.size(); ++k) {
-            if (piece.region.bounds[k] == 0.0) {
-              cone.Add(Eigen::VectorXd(piece.region.Row(k)), 0.0, 1.0);
-            } else {
-              cut = std::min(cut, piece.region.bounds[k] / piece.region.norms[k]);
-            }
-          }
-          for (int r = 0; r < 3; ++r) {
-            Eigen::VectorXd e = Eigen::VectorXd::Zero(3);
-            e[r] = 1.0;
-            cone.Add(e, 1.0, 1.0);
-            cone.Add(-e, 1.0, 1.0);
-          }
-          const double solid = cone.Volume(0.5 * x / x.cwiseAbs().maxCoeff());
-          if (solid > 0.0 && cut > 0.0) {
-            origin_cones += solid;
-            origin_cut = std::min(origin_cut, cut);
-          }
-        }
-      } else {
-        unreached += volume;
-        radius_lower = std::min(radius_lower, piece.region.DistanceLowerBound());
-      }
-    }
+    found = RpiPieces3(*rpi, live, c, samples);
   } else {
     // Higher dimensions (the 6-D wrench space): demands are thrust combinations B u, u in the
     // thrust box, uniform or pulled towards a random corner of it (so the AMS's rim is reached
@@ -398,10 +457,11 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
     InverseCache inverses;
     std::mt19937_64 rng(20261218);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    std::vector<Halfspaces> found;
+    const bool from_zero = (live.min.array() == 0.0).all();
+    std::vector<Halfspaces> pieces_found;
     const int m = static_cast<int>(live.index.size());
     Eigen::VectorXd u(m);
-    for (int drawn = 0; drawn < samples && pieces < kRpiPiecesHighDimension; ++drawn) {
+    for (int drawn = 0; drawn < samples && found.pieces < kRpiPiecesHighDimension; ++drawn) {
       const double pull = drawn % 2 == 0 ? 0.0 : unit(rng);
       for (int k = 0; k < m; ++k) {
         const double corner = unit(rng) < 0.5 ? live.min[k] : live.max[k];
@@ -410,14 +470,14 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
       }
       const Eigen::VectorXd x = live.columns * u;
       bool covered = false;
-      for (const Halfspaces& h : found) covered = covered || h.Contains(x);
+      for (const Halfspaces& h : pieces_found) covered = covered || h.Contains(x);
       if (covered) continue;
       RpiPiece piece = TraceRpi(live, x, inverses);
       if (seen.count(piece.key)) continue;
       if (piece.reached != Reaches(*rpi, x)) continue;  // not as modelled: left undiscovered
       seen.insert(piece.key);
       if (!piece.reached) {
-        if (from_zero && piece.key.find('+') == std::string::npos) zero_radius = true;
+        if (from_zero && piece.key.find('+') == std::string::npos) found.zero_radius = true;
         continue;
       }
       // A 6-D volume costs ~0.05 s for a polytope of ~2m half-spaces (the first rounds' patterns)
@@ -425,24 +485,19 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
       if (piece.region.size() > static_cast<std::size_t>(2 * m + 2 * d)) continue;
       const double volume = piece.region.Volume(x);
       if (volume < 0.0) continue;
-      ++pieces;
-      inner += volume;
-      found.push_back(piece.region);
+      ++found.pieces;
+      found.inner += volume;
+      pieces_found.push_back(piece.region);
       if (piece.region.BallRadius() > 0.0) {
-        origin_ball = std::max(origin_ball, piece.region.BallRadius());
+        found.origin_ball = std::max(found.origin_ball, piece.region.BallRadius());
       }
     }
   }
-  const bool complete = inner + unreached >= ams.volume * (1.0 - 1e-9);
-  // The ball about the origin avoids every unreached piece (complete), or lies in one reached
-  // piece around the origin.
-  double ball =
-      complete ? std::max(origin_ball, std::min(radius_lower, ams.inscribed_radius)) : origin_ball;
-  // The reached cones at the origin fill every direction (their volumes in the cube [-1, 1]^3
-  // sum to its 8, to 1e-9): the ball of the nearest cut lies in their pieces' union.
-  if (!zero_radius && origin_cones >= 8.0 * (1.0 - 1e-9)) {
-    ball = std::max(ball, std::min(origin_cut, ams.inscribed_radius));
-  }
+  const bool complete = found.inner + found.unreached >= ams.volume * (1.0 - 1e-9);
+  const double ball = ProvenBall(found, complete, ams.inscribed_radius);
+  const double inner = found.inner, unreached = found.unreached;
+  const bool zero_radius = found.zero_radius;
+  const int pieces = found.pieces;
   AllocatorReach out =
       Bracket("rpi", *rpi, ams, d, inner, ams.volume - unreached, ball, RadiusDirections(samples));
   out.pieces = pieces;
@@ -452,7 +507,8 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
   }
   if (complete) {
     out.method = "exact";
-    out.volume = out.volume_upper = std::min(inner, ams.volume);
+    // Reached pieces alone filling the AMS (nothing unreached found): the AMS itself.
+    out.volume = out.volume_upper = unreached == 0.0 ? ams.volume : std::min(inner, ams.volume);
     out.volume_ratio = out.volume_ratio_upper = ams.volume > 0 ? out.volume / ams.volume : 0.0;
     if (out.inscribed_radius_upper - out.inscribed_radius <= 1e-9 * ams.inscribed_radius) {
       out.inscribed_radius_upper = out.inscribed_radius;
@@ -615,6 +671,71 @@ AllocatorReach allocator_reach(const std::string& name, const AllocationProblem&
   }
   if (name == "rpi") return RpiReach(problem, ams, samples);
   return Bracket(name, *allocator, ams, d, 0.0, ams.volume, 0.0, RadiusDirections(samples));
+}
+
+AllocatorReach rpi_pure_reach(const AllocationProblem& problem, const geom::PureSet& pure,
+                              int samples) {
+  AllocatorReach out;
+  out.allocator = "rpi";
+  out.method = "exact";
+  if (problem.dimension() != 6 || pure.status != geom::PureStatus::kFull || !(pure.volume > 0.0) ||
+      problem.live().empty()) {
+    return out;  // nothing of volume to reach: all zero, exact
+  }
+  const std::unique_ptr<Allocator> rpi = make_allocator("rpi", problem);
+  const internal::LiveColumns live = internal::live_columns(problem);
+  Container3 c;
+  for (int k = 0; k < pure.facet_normals.cols(); ++k) {
+    c.normals.emplace_back(pure.facet_normals.col(k));
+    c.offsets.push_back(pure.facet_offsets[k]);
+  }
+  c.volume = pure.volume;
+  c.inscribed_radius = pure.origin_interior ? pure.inscribed_radius : 0.0;
+  c.low = pure.vertices.rowwise().minCoeff();
+  c.high = pure.vertices.rowwise().maxCoeff();
+  c.embed = Eigen::MatrixXd::Zero(6, 3);
+  c.embed.block<3, 3>(pure.kind == geom::PureKind::kTorque ? 3 : 0, 0).setIdentity();
+  const RpiFound found = RpiPieces3(*rpi, live, c, samples);
+  const bool complete = found.inner + found.unreached >= c.volume * (1.0 - 1e-9);
+  double ball = pure.origin_interior ? ProvenBall(found, complete, c.inscribed_radius) : 0.0;
+  // The radius's upper bound: the nearest demand shown unreached along sampled directions, by
+  // bisection up to the slice's boundary.
+  double upper = c.inscribed_radius;
+  if (pure.origin_interior) {
+    for (const Eigen::VectorXd& d : Directions(3, RadiusDirections(samples))) {
+      double outer = HUGE_VAL;
+      for (std::size_t k = 0; k < c.normals.size(); ++k) {
+        const double along = c.normals[k].dot(d);
+        if (along > 0.0) outer = std::min(outer, c.offsets[k] / along);
+      }
+      const Eigen::Vector3d dir = d;
+      if (Reaches(*rpi, c.Demand(outer * (1.0 - 1e-9) * dir))) continue;
+      double low = 0.0, high = outer * (1.0 - 1e-9);
+      for (int step = 0; step < 30 && high - low > 1e-12 * outer; ++step) {
+        const double mid = 0.5 * (low + high);
+        (Reaches(*rpi, c.Demand(mid * dir)) ? low : high) = mid;
+      }
+      upper = std::min(upper, high);
+    }
+  }
+  if (found.zero_radius) ball = upper = 0.0;
+  ball = std::min(ball, upper);
+  out.pieces = found.pieces;
+  out.samples = RadiusDirections(samples);
+  out.inscribed_radius = ball;
+  out.inscribed_radius_upper = upper;
+  const double inner = found.zero_radius ? found.inner : std::max(found.inner, BallVolume(3, ball));
+  // Reached pieces alone filling the set (nothing unreached found): the set itself.
+  out.volume = complete && found.unreached == 0.0 ? c.volume : std::min(inner, c.volume);
+  out.volume_upper =
+      complete ? out.volume : std::clamp(c.volume - found.unreached, out.volume, c.volume);
+  out.volume_ratio = out.volume / c.volume;
+  out.volume_ratio_upper = std::clamp(out.volume_upper / c.volume, out.volume_ratio, 1.0);
+  if (complete && upper - ball <= 1e-9 * std::max(c.inscribed_radius, 1e-300)) {
+    out.inscribed_radius_upper = out.inscribed_radius;
+  }
+  out.method = out.exact() ? "exact" : "bracket";
+  return out;
 }
 
 AllocatorReach shifted_allocator_reach(const std::string& name, const AllocationProblem& problem,

@@ -7,6 +7,7 @@
 
 #include "alloc/allocator.h"
 #include "geom/attainable_set.h"
+#include "geom/pure_set.h"
 
 namespace thrustspace::alloc {
 
@@ -70,6 +71,16 @@ AllocatorReach shifted_allocator_reach(const std::string& name, const Allocation
                                        const geom::AttainableSet& controlled,
                                        const geom::AttainableSet& ams, const Eigen::VectorXd& shift,
                                        int samples = 2000, const AllocatorOptions& options = {});
+
+// rpi given pure demands, the 6-D (0, x) for x in the pure-torque set (or (x, 0) for the
+// pure-force set) of geom::pure_set, `problem` the wrench problem of the same failures: its reach
+// in that 3-D slice is the union of its 6-D saturation patterns' polytopes cut by the slice,
+// found from `samples` demands uniform in the pure set (each verified by allocating at its
+// demand), with exact 3-D volumes: "exact" once reached and unreached pieces fill the pure set,
+// else a "bracket"; the radius as in allocator_reach. Ratios are to the pure set's volume.
+// All zero ("exact") when the pure set has no volume.
+AllocatorReach rpi_pure_reach(const AllocationProblem& problem, const geom::PureSet& pure,
+                              int samples = 2000);
 
 // enum's covering radius of the sphere of radius `sphere_radius` about the origin (3-D): each
 // vertex of an icosphere net (10 x 4^level + 2 points) is allocated, the largest residual is the

@@ -146,9 +146,13 @@ PureComparison compare_pure(const geom::Layout& layout, const geom::PureSetOptio
         row.skipped = std::string("not applicable: ") + e.what();
       }
     } else if (name == "rpi") {
-      row.skipped =
-          "not compared: rpi's reach of pure demands is a union over its 6-D saturation "
-          "patterns, not computed yet";
+      if (!options.stuck_on.empty()) {
+        row.skipped = "not compared with jets stuck on";
+      } else {
+        row.rpi = rpi_pure_reach(allocation_problem(layout, geom::Space::kWrench, options.failed),
+                                 out.set);
+        row.method = row.rpi->method;
+      }
     } else {
       row.skipped = "not compared: enum reaches a finite set of wrenches, not a pure set";
     }

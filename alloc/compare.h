@@ -91,12 +91,14 @@ Bracket required_thrust(double sphere_radius, const Bracket& radius);
 
 // The allocators against the pure-torque (or pure-force) set, each given the 6-D demand (0, x):
 // lp, direct and qp reach exactly the wrench set, so exactly the pure set ("exact (= pure set)");
-// pinv reaches geom::pinv_pure_set ("exact"); rpi and enum are not compared here (the row says
-// why).
+// pinv reaches geom::pinv_pure_set ("exact"); rpi the union of its saturation patterns cut by the
+// slice (alloc::rpi_pure_reach: "exact" or "bracket", in `rpi`); enum is not compared here (the
+// row says why), nor rpi with jets stuck on.
 struct PureComparisonRow {
   std::string name;
-  std::string method;  // "exact (= pure set)", "exact", or empty when skipped
+  std::string method;  // "exact (= pure set)", "exact", "bracket", or empty when skipped
   std::optional<geom::PureSet> reach;
+  std::optional<AllocatorReach> rpi;  // rpi's reach, volume ratios to the pure set
   std::string skipped;
 };
 struct PureComparison {

@@ -151,8 +151,34 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
   const double whole = c.set.status == geom::PureStatus::kFull ? c.set.volume : 0.0;
   json rows = json::array();
   for (const alloc::PureComparisonRow& row : c.rows) {
-    json item = {{"name", row.name}, {"method", row.reach ? json(row.method) : json(nullptr)}};
-    if (row.reach) {
+    json item = {{"name", row.name},
+                 {"method", row.reach || row.rpi ? json(row.method) : json(nullptr)}};
+    if (row.rpi) {
+      const alloc::AllocatorReach& r = *row.rpi;
+      if (r.exact()) {
+        item["volume"] = r.volume;
+        item["volume_ratio"] = whole > 0.0 ? json(r.volume_ratio) : json(nullptr);
+        item["inscribed_radius"] = r.inscribed_radius;
+      } else {  // a bracket: no point value, the proven bounds
+        item["volume"] = nullptr;
+        item["volume_ratio"] = nullptr;
+        item["inscribed_radius"] = nullptr;
+        item["volume_lower"] = r.volume;
+        item["volume_upper"] = r.volume_upper;
+        item["volume_ratio_lower"] = r.volume_ratio;
+        item["volume_ratio_upper"] = r.volume_ratio_upper;
+        item["inscribed_radius_lower"] = r.inscribed_radius;
+        item["inscribed_radius_upper"] = r.inscribed_radius_upper;
+        item["samples"] = r.samples;
+      }
+      item["pieces"] = r.pieces;
+      if (sphere.radius) {
+        item["sphere_covered"] =
+            *sphere.radius <= r.inscribed_radius
+                ? json(true)
+                : (*sphere.radius > r.inscribed_radius_upper ? json(false) : json(nullptr));
+      }
+    } else if (row.reach) {
       item["status"] = geom::pure_status_name(row.reach->status);
       item["volume"] = row.reach->volume;
       item["volume_ratio"] = whole > 0.0 ? json(row.reach->volume / whole) : json(nullptr);
@@ -181,6 +207,29 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
       PureSummary(c.set).c_str());
   std::printf("  %-7s %14s %8s %12s  %s\n", "name", "volume", "ratio", "radius", "method");
   for (const alloc::PureComparisonRow& row : c.rows) {
+    if (row.rpi) {
+      const alloc::AllocatorReach& r = *row.rpi;
+      if (r.exact()) {
+        char ratio[32] = "-";
+        if (whole > 0.0) std::snprintf(ratio, sizeof ratio, "%.4f", r.volume_ratio);
+        std::printf("  %-7s %14.6g %8s %12.6g  exact (%d saturation patterns)", row.name.c_str(),
+                    r.volume, ratio, r.inscribed_radius, r.pieces);
+      } else {
+        std::printf(
+            "  %-7s %14s %8s %12s  bracket: volume [%.6g, %.6g], ratio [%.4f, %.4f], radius "
+            "[%.6g, %.6g] (%d saturation patterns)",
+            row.name.c_str(), "-", "-", "-", r.volume, r.volume_upper, r.volume_ratio,
+            r.volume_ratio_upper, r.inscribed_radius, r.inscribed_radius_upper, r.pieces);
+      }
+      if (sphere.radius) {
+        const char* verdict = *sphere.radius <= r.inscribed_radius        ? "covered"
+                              : *sphere.radius > r.inscribed_radius_upper ? "NOT covered"
+                                                                          : "not decided";
+        std::printf("; sphere %g %s %s", *sphere.radius, unit, verdict);
+      }
+      std::printf("\n");
+      continue;
+    }
     if (!row.reach) {
       std::printf("  %-7s  %s\n", row.name.c_str(), row.skipped.c_str());
       continue;

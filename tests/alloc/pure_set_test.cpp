@@ -418,6 +418,81 @@ TEST(ComparePure, AllocatorsMeetPureDemandsWhereClaimed) {
                InputError);
 }
 
+// rpi's reach of pure demands: SPHERES' pure torques and forces are filled exactly by its
+// patterns; on coupled layouts (two-sided and one-sided random jets) the share of 20,000
+// demands uniform in the pure set that rpi meets lies in the proven bracket, every demand inside
+// the proven ball is met with no parasitic force, and the pieces are those compare_pure reports.
+TEST(ComparePure, RpiReachOfPureDemandsIsItsPatternsCutByTheSlice) {
+  const Layout spheres = thrustspace::testing::LoadLayout("spheres.json");
+  for (PureKind kind : {PureKind::kTorque, PureKind::kForce}) {
+    const alloc::PureComparison c = alloc::compare_pure(spheres, {kind});
+    for (const alloc::PureComparisonRow& row : c.rows) {
+      if (row.name != "rpi") continue;
+      ASSERT_TRUE(row.rpi);
+      EXPECT_EQ(row.method, "exact");
+      EXPECT_NEAR(row.rpi->volume, c.set.volume, 1e-9 * c.set.volume);
+      EXPECT_EQ(row.rpi->inscribed_radius, c.set.inscribed_radius);
+    }
+  }
+  std::mt19937 rng(18);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (double min_thrust : {-0.5, 0.0}) {
+    SCOPED_TRACE(min_thrust);
+    Layout layout;
+    layout.source = "coupled";
+    for (int i = 0; i < 12; ++i) {
+      Thruster t;
+      t.id = std::to_string(i + 1);
+      t.r_TB_B_m = Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+      t.u_T_B = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      t.max_thrust_N = 1.0;
+      t.min_thrust_N = min_thrust;
+      layout.thrusters.push_back(t);
+    }
+    const alloc::PureComparison c = alloc::compare_pure(layout, {PureKind::kTorque});
+    ASSERT_EQ(c.set.status, PureStatus::kFull);
+    const alloc::AllocatorReach* rpi = nullptr;
+    for (const alloc::PureComparisonRow& row : c.rows) {
+      if (row.rpi) rpi = &*row.rpi;
+    }
+    ASSERT_NE(rpi, nullptr);
+    std::printf(
+        "coupled (min %g): pure torque volume %.6g, rpi %s [%.6g, %.6g], radius [%.6g, %.6g] "
+        "of %.6g, %d patterns\n",
+        min_thrust, c.set.volume, rpi->method.c_str(), rpi->volume, rpi->volume_upper,
+        rpi->inscribed_radius, rpi->inscribed_radius_upper, c.set.inscribed_radius, rpi->pieces);
+    EXPECT_GT(rpi->pieces, 1);
+    EXPECT_LE(rpi->volume, rpi->volume_upper);
+    EXPECT_LE(rpi->volume_upper, c.set.volume * (1 + 1e-12));
+    EXPECT_LE(rpi->inscribed_radius, rpi->inscribed_radius_upper);
+    const std::unique_ptr<alloc::Allocator> allocator =
+        alloc::make_allocator("rpi", alloc::allocation_problem(layout, Space::kWrench));
+    const Eigen::Vector3d low = c.set.vertices.rowwise().minCoeff(),
+                          high = c.set.vertices.rowwise().maxCoeff();
+    int inside = 0, met = 0;
+    while (inside < 20000) {
+      Eigen::Vector3d x;
+      for (int r = 0; r < 3; ++r) x[r] = low[r] + (high[r] - low[r]) * unit(rng);
+      if (((c.set.facet_normals.transpose() * x - c.set.facet_offsets).array() >= 0.0).any()) {
+        continue;
+      }
+      ++inside;
+      Eigen::VectorXd demand = Eigen::VectorXd::Zero(6);
+      demand.tail<3>() = x;
+      const alloc::Allocation a = allocator->allocate(demand);
+      const bool exact = a.status == alloc::AllocationStatus::kExact;
+      met += exact;
+      if (exact) EXPECT_LT(a.residual.head<3>().norm(), 1e-9);
+      if (x.norm() < rpi->inscribed_radius * (1 - 1e-9)) EXPECT_TRUE(exact) << x.transpose();
+    }
+    const double share = static_cast<double>(met) / inside;
+    const double sigma = std::sqrt(std::max(share * (1 - share), 1.0 / inside) / inside);
+    EXPECT_GE(share, rpi->volume_ratio - 4 * sigma);
+    EXPECT_LE(share, rpi->volume_ratio_upper + 4 * sigma);
+  }
+}
+
 // min max_k |(B_other u)_k| s.t. B_fixed u = x, u in its bounds (GLPK): the max-norm of the least
 // parasitic part, which brackets the Euclidean one: v_inf <= v_2 <= sqrt(3) v_inf.
 std::optional<double> LpParasiticMaxNorm(const Layout& layout, PureKind kind,

@@ -116,8 +116,9 @@ TEST(CompareCommand, NoRatioAboveOneNoRadiusAboveTheAms) {
   }
 }
 
-// compare --pure: lp, direct and qp reach the whole pure set, pinv its exact part, rpi and enum
-// say why they are not compared.
+// compare --pure: lp, direct and qp reach the whole pure set, pinv its exact part, rpi its
+// saturation patterns cut by the slice (SPHERES: all of it, exact), enum says why it is not
+// compared.
 TEST(CompareCommand, PureTorqueWithSixDimensionalDemands) {
   const TempDir dir;
   const CliResult r =
@@ -137,6 +138,11 @@ TEST(CompareCommand, PureTorqueWithSixDimensionalDemands) {
       EXPECT_EQ(a["method"], "exact");
       EXPECT_EQ(a["status"], "flat");  // one-sided pairs: pinv's commands go negative
       EXPECT_EQ(a["sphere_covered"], false);
+    } else if (a["name"] == "rpi") {
+      EXPECT_EQ(a["method"], "exact");
+      EXPECT_EQ(a["volume_ratio"], 1.0);
+      EXPECT_EQ(a["pieces"], 8);
+      EXPECT_EQ(a["sphere_covered"], true);
     } else {
       EXPECT_EQ(a["method"], nullptr);
       EXPECT_THAT(a["note"].get<std::string>(), HasSubstr("not compared"));
