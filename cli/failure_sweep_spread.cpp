@@ -1,8 +1,13 @@
 #include "cli/failure_sweep_spread.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cli/atomic_file.h"
@@ -207,6 +212,102 @@ int RunOverMpi(const SweepJob& job, const geom::Layout& layout, sim::FailureSwee
                            job.strict);
 }
 
+// --checkpoint FILE: the runs in kCheckpointParts consecutive parts (the shards' partition),
+// flown in order; after each part its summary and runs are appended to FILE as one line and
+// flushed. A rerun of the same command (line 1: the same command, options and layout) reads the
+// complete parts (a line cut short by a kill is dropped), flies the rest and writes the folder
+// from all of them as `merge` does, the uninterrupted run's byte for byte; the checkpoint is
+// removed once the folder is written. Interrupted, it leaves no output.
+// THRUSTSPACE_STOP_AFTER_PIECES=K (a test aid) stops as if interrupted once K parts are saved.
+constexpr int kCheckpointParts = 16;
+
+int RunCheckpointed(const SweepJob& job, const geom::Layout& layout, const std::string& path,
+                    sim::FailureSweepOptions options,
+                    const std::function<sim::FailureSweep(const sim::FailureSweepOptions&)>& fly) {
+  const json header = {{"format", "thrustspace-checkpoint/1"},
+                       {"command", job.command + " --fail-all"},
+                       {"options", JobJson(job, options.max_failures, options.sphere_radius)},
+                       {"input_fnv1a64", FileFingerprint(job.layout_path)},
+                       {"parts", kCheckpointParts}};
+  OutputFolder folder(job.out, "--out");  // a bad --out fails before any run
+  std::vector<sim::FailureSweep> parts;
+  std::size_t runs_done = 0;
+  if (std::filesystem::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || json::parse(line, nullptr, false) != header) {
+      throw geom::InputError(path, "line 1",
+                             "a checkpoint of this sweep (the same command, options and layout)",
+                             "a checkpoint of another run, or another file (remove it, or name "
+                             "another --checkpoint)");
+    }
+    uint64_t good_bytes = static_cast<uint64_t>(in.tellg());
+    while (std::getline(in, line) && !in.eof()) {  // at eof: a last line without its newline
+      const json j = json::parse(line, nullptr, false);
+      if (!j.is_object() || !j.contains("part") || !j["part"].is_number_integer() ||
+          j["part"].get<int>() != static_cast<int>(parts.size()) || !j.contains("summary") ||
+          !j.contains("runs") || !j["runs"].is_array()) {
+        break;  // damaged from here on: flown again
+      }
+      try {
+        sim::FailureSweep part = PartFromJson(j["summary"]);
+        for (const json& run : j["runs"]) part.runs.push_back(RunFromLine(run));
+        runs_done += part.runs.size();
+        parts.push_back(std::move(part));
+      } catch (const json::exception&) {
+        break;
+      }
+      good_bytes = static_cast<uint64_t>(in.tellg());
+    }
+    in.close();
+    std::filesystem::resize_file(path, good_bytes);
+    if (!parts.empty()) {
+      std::cerr << job.command << " --fail-all: resuming from " << path << ": " << parts.size()
+                << " of " << kCheckpointParts << " parts done (" << runs_done << " runs)\n";
+    }
+  } else {
+    std::ofstream create(path, std::ios::binary);
+    if (!(create << header.dump() << "\n")) {
+      throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
+    }
+  }
+  std::ofstream file(path, std::ios::binary | std::ios::app);
+  if (!file) throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
+  const char* stop_env = std::getenv("THRUSTSPACE_STOP_AFTER_PIECES");
+  const std::size_t stop_after =
+      stop_env ? std::strtoull(stop_env, nullptr, 10) : std::numeric_limits<std::size_t>::max();
+  options.progress = nullptr;  // a part's progress is not the run's
+  for (int i = static_cast<int>(parts.size()); i < kCheckpointParts; ++i) {
+    sim::FailureSweep swept;
+    if (parts.size() < stop_after) {
+      sim::FailureSweepOptions part = options;
+      part.part = i;
+      part.parts = kCheckpointParts;
+      swept = fly(part);
+    }
+    if (parts.size() >= stop_after || CaughtSignal() != 0) {
+      file.close();
+      std::cerr << "interrupted: no output files written; " << parts.size() << " of "
+                << kCheckpointParts << " parts (" << runs_done << " runs) saved in " << path
+                << " (rerun the same command to continue)\n";
+      return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+    }
+    json runs = json::array();
+    for (const sim::FailureRun& run : swept.runs) runs.push_back(RunLine(run));
+    file << json{{"part", i}, {"summary", PartJson(swept)}, {"runs", runs}}.dump() << "\n";
+    file.flush();
+    if (!file) throw std::runtime_error(path + ": writing the checkpoint failed");
+    runs_done += swept.runs.size();
+    parts.push_back(std::move(swept));
+  }
+  file.close();
+  const sim::FailureSweep sweep = sim::merge_failure_sweeps(parts);
+  const int code = WriteFailureSweep(folder, layout, sweep, job.out, job.scenario, job.text,
+                                     job.json, job.strict);
+  std::filesystem::remove(path);
+  return code;
+}
+
 }  // namespace
 
 void AddSweepSpreadOptions(CLI::App& command, SweepSpread& spread) {
@@ -217,6 +318,9 @@ void AddSweepSpreadOptions(CLI::App& command, SweepSpread& spread) {
   command.add_flag("--mpi", spread.mpi,
                    "with --fail-all, under mpirun: spread the runs over the ranks (rank 0 "
                    "writes --out)");
+  command.add_option("--checkpoint", spread.checkpoint,
+                     "with --fail-all: save each completed part of the runs in this file; the "
+                     "same command rerun continues from it");
 }
 
 SweepJob MakeSweepJob(const std::string& command, const LayoutOptions& layout,
@@ -233,9 +337,12 @@ SweepJob MakeSweepJob(const std::string& command, const LayoutOptions& layout,
 }
 
 void RequireFailAllForSpread(const SweepSpread& spread) {
-  if (!spread.shard.empty() || !spread.shard_out.empty() || spread.mpi) {
-    throw geom::InputError(spread.mpi ? "--mpi" : "--shard", "",
-                           "--fail-all K beside it (one run has nothing to spread)",
+  if (!spread.shard.empty() || !spread.shard_out.empty() || spread.mpi ||
+      !spread.checkpoint.empty()) {
+    throw geom::InputError(spread.mpi                   ? "--mpi"
+                           : !spread.checkpoint.empty() ? "--checkpoint"
+                                                        : "--shard",
+                           "", "--fail-all K beside it (one run has nothing to spread)",
                            "no --fail-all");
   }
 }
@@ -247,6 +354,13 @@ int RunFailureSweep(const SweepJob& job, const geom::Layout& layout, const Sweep
     throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
   if (!spread.shard.empty() && spread.mpi)
     throw geom::InputError("--mpi", "", "no --shard beside --mpi", "--shard");
+  if (!spread.checkpoint.empty()) {
+    if (!spread.shard.empty() || spread.mpi) {
+      throw geom::InputError("--checkpoint", "", "no --shard or --mpi beside it",
+                             spread.mpi ? "--mpi" : "--shard");
+    }
+    return RunCheckpointed(job, layout, spread.checkpoint, options, fly);
+  }
   if (!spread.shard.empty()) return WriteShard(job, spread, options, fly);
   if (spread.mpi) return RunOverMpi(job, layout, options, fly);
   OutputFolder folder(job.out, "--out");

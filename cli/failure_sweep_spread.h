@@ -19,10 +19,13 @@ namespace thrustspace::cli {
 // --shard-out FILE` flies the I-th of N consecutive parts of the runs into a shard file, which
 // `merge` joins into the unsharded command's output folder byte for byte; `--mpi` (under mpirun)
 // spreads parts over the ranks, rank 0 writing the folder.
+// `--checkpoint FILE` saves each completed part of the runs; a rerun of the same command
+// continues from them and writes the uninterrupted run's folder byte for byte.
 struct SweepSpread {
   std::string shard;      // "I/N"
   std::string shard_out;  // the shard file
   bool mpi = false;
+  std::string checkpoint;  // the checkpoint file
 };
 void AddSweepSpreadOptions(CLI::App& command, SweepSpread& spread);
 // Without --fail-all there is nothing to spread: InputError when `spread` asks for it.

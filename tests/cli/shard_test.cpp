@@ -338,6 +338,62 @@ TEST(ShardMerge, FailAllSweepMergesByteForByte) {
   EXPECT_THAT(single.err, HasSubstr("--fail-all K beside it"));
 }
 
+// simulate --fail-all --checkpoint: stopped after 0, 1 and 5 of its 16 parts (the test aid
+// THRUSTSPACE_STOP_AFTER_PIECES stands for a kill there), with half a line left at the end as a
+// kill mid-write leaves it, the rerun continues and writes the uninterrupted run's folder and
+// stdout byte for byte; a checkpoint of another sweep is refused, naming it.
+TEST(Checkpoint, FailAllSweepResumesByteForByte) {
+  const TempDir dir;
+  const std::string out = dir.File("sweep");
+#ifdef THRUSTSPACE_SANITIZED
+  const std::string duration = "10";
+#else
+  const std::string duration = "40";
+#endif
+  const std::string command = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                              "' --fail-all 2 --duration " + duration + " --out '" + out +
+                              "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::map<std::string, std::string> expected = FolderFiles(out);
+  ASSERT_EQ(expected.size(), 5u);
+  const std::string checkpoint = dir.File("sweep.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (int stop : {0, 1, 5}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " parts");
+    std::filesystem::remove_all(out);
+    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
+    EXPECT_EQ(cut.exit_code, 130) << cut.err;
+    EXPECT_THAT(cut.err, HasSubstr(std::to_string(stop) + " of 16 parts"));
+    EXPECT_EQ(cut.out, "");
+    EXPECT_FALSE(std::filesystem::exists(out));
+    ASSERT_TRUE(std::filesystem::exists(checkpoint));
+    {
+      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
+      std::fputs("{\"part\":99,\"summary\":{\"first_run", f);  // a part cut short
+      std::fclose(f);
+    }
+    const CliResult resumed = RunIn(dir, with);
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    if (stop > 0) {
+      EXPECT_THAT(resumed.err, HasSubstr(std::to_string(stop) + " of 16 parts done"));
+    }
+    EXPECT_EQ(resumed.out, whole.out);
+    EXPECT_EQ(FolderFiles(out), expected);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));  // removed once the folder is written
+  }
+  ASSERT_EQ(RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=1").exit_code, 130);
+  const CliResult other = RunIn(dir, "simulate '" + LayoutPath("ghobadi2020-config3.json") +
+                                         "' --fail-all 1 --duration " + duration + " --out '" +
+                                         out + "' --json --checkpoint '" + checkpoint + "'");
+  EXPECT_EQ(other.exit_code, 3);
+  EXPECT_THAT(other.err, HasSubstr(checkpoint + ": line 1: expected a checkpoint of this sweep"));
+  EXPECT_TRUE(std::filesystem::exists(checkpoint));
+  const CliResult beside = RunIn(dir, with + " --shard 0/2 --shard-out '" + dir.File("s") + "'");
+  EXPECT_EQ(beside.exit_code, 3);
+  EXPECT_THAT(beside.err, HasSubstr("--checkpoint: expected no --shard or --mpi"));
+}
+
 // robust: the Monte Carlo in N = 1, 2, 3, 7 shards (7 > a shard's share of 20 samples: some
 // shards hold 2), merged: the same --json summary and --jsonl as one run.
 TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
