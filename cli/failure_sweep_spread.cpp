@@ -3,11 +3,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <limits>
 #include <sstream>
 
 #include "cli/atomic_file.h"
@@ -232,61 +228,36 @@ int RunCheckpointed(const SweepJob& job, const geom::Layout& layout, const std::
   OutputFolder folder(job.out, "--out");  // a bad --out fails before any run
   std::vector<sim::FailureSweep> parts;
   std::size_t runs_done = 0;
-  if (std::filesystem::exists(path)) {
-    std::ifstream in(path, std::ios::binary);
-    std::string line;
-    if (!std::getline(in, line) || json::parse(line, nullptr, false) != header) {
-      throw geom::InputError(path, "line 1",
-                             "a checkpoint of this sweep (the same command, options and layout)",
-                             "a checkpoint of another run, or another file (remove it, or name "
-                             "another --checkpoint)");
+  PartCheckpoint checkpoint(path, header, "this sweep", [&](const json& j) {
+    if (!j.is_object() || !j.contains("part") || !j["part"].is_number_integer() ||
+        j["part"].get<int>() != static_cast<int>(parts.size()) || !j.contains("summary") ||
+        !j.contains("runs") || !j["runs"].is_array()) {
+      return false;
     }
-    uint64_t good_bytes = static_cast<uint64_t>(in.tellg());
-    while (std::getline(in, line) && !in.eof()) {  // at eof: a last line without its newline
-      const json j = json::parse(line, nullptr, false);
-      if (!j.is_object() || !j.contains("part") || !j["part"].is_number_integer() ||
-          j["part"].get<int>() != static_cast<int>(parts.size()) || !j.contains("summary") ||
-          !j.contains("runs") || !j["runs"].is_array()) {
-        break;  // damaged from here on: flown again
-      }
-      try {
-        sim::FailureSweep part = PartFromJson(j["summary"]);
-        for (const json& run : j["runs"]) part.runs.push_back(RunFromLine(run));
-        runs_done += part.runs.size();
-        parts.push_back(std::move(part));
-      } catch (const json::exception&) {
-        break;
-      }
-      good_bytes = static_cast<uint64_t>(in.tellg());
+    try {
+      sim::FailureSweep part = PartFromJson(j["summary"]);
+      for (const json& run : j["runs"]) part.runs.push_back(RunFromLine(run));
+      runs_done += part.runs.size();
+      parts.push_back(std::move(part));
+    } catch (const json::exception&) {
+      return false;
     }
-    in.close();
-    std::filesystem::resize_file(path, good_bytes);
-    if (!parts.empty()) {
-      std::cerr << job.command << " --fail-all: resuming from " << path << ": " << parts.size()
-                << " of " << kCheckpointParts << " parts done (" << runs_done << " runs)\n";
-    }
-  } else {
-    std::ofstream create(path, std::ios::binary);
-    if (!(create << header.dump() << "\n")) {
-      throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
-    }
+    return true;
+  });
+  if (!parts.empty()) {
+    std::cerr << job.command << " --fail-all: resuming from " << path << ": " << parts.size()
+              << " of " << kCheckpointParts << " parts done (" << runs_done << " runs)\n";
   }
-  std::ofstream file(path, std::ios::binary | std::ios::app);
-  if (!file) throw geom::InputError(path, "", "a writable checkpoint file", "cannot write it");
-  const char* stop_env = std::getenv("THRUSTSPACE_STOP_AFTER_PIECES");
-  const std::size_t stop_after =
-      stop_env ? std::strtoull(stop_env, nullptr, 10) : std::numeric_limits<std::size_t>::max();
   options.progress = nullptr;  // a part's progress is not the run's
   for (int i = static_cast<int>(parts.size()); i < kCheckpointParts; ++i) {
     sim::FailureSweep swept;
-    if (parts.size() < stop_after) {
+    if (!checkpoint.StopRequested(parts.size())) {
       sim::FailureSweepOptions part = options;
       part.part = i;
       part.parts = kCheckpointParts;
       swept = fly(part);
     }
-    if (parts.size() >= stop_after || CaughtSignal() != 0) {
-      file.close();
+    if (checkpoint.StopRequested(parts.size()) || CaughtSignal() != 0) {
       std::cerr << "interrupted: no output files written; " << parts.size() << " of "
                 << kCheckpointParts << " parts (" << runs_done << " runs) saved in " << path
                 << " (rerun the same command to continue)\n";
@@ -294,17 +265,14 @@ int RunCheckpointed(const SweepJob& job, const geom::Layout& layout, const std::
     }
     json runs = json::array();
     for (const sim::FailureRun& run : swept.runs) runs.push_back(RunLine(run));
-    file << json{{"part", i}, {"summary", PartJson(swept)}, {"runs", runs}}.dump() << "\n";
-    file.flush();
-    if (!file) throw std::runtime_error(path + ": writing the checkpoint failed");
+    checkpoint.Append({{"part", i}, {"summary", PartJson(swept)}, {"runs", runs}});
     runs_done += swept.runs.size();
     parts.push_back(std::move(swept));
   }
-  file.close();
   const sim::FailureSweep sweep = sim::merge_failure_sweeps(parts);
   const int code = WriteFailureSweep(folder, layout, sweep, job.out, job.scenario, job.text,
                                      job.json, job.strict);
-  std::filesystem::remove(path);
+  checkpoint.Remove();
   return code;
 }
 

@@ -1,6 +1,7 @@
 #include "cli/robust.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "cli/internal/mpi_runner.h"
 #include "cli/json_util.h"
 #include "cli/layout_options.h"
+#include "cli/output_guard.h"
 #include "cli/present/robust.h"
 #include "cli/shard_file.h"
 #include "cli/shared_options.h"
@@ -37,9 +39,10 @@ struct RobustOptions {
   int threads = 0;
   bool json = false;
   bool strict = false;
-  std::string shard;      // "I/N": only part I of N of the Monte Carlo samples, into shard_out
-  std::string shard_out;  // the shard file
-  bool mpi = false;       // the Monte Carlo samples over the MPI ranks
+  std::string shard;       // "I/N": only part I of N of the Monte Carlo samples, into shard_out
+  std::string shard_out;   // the shard file
+  bool mpi = false;        // the Monte Carlo samples over the MPI ranks
+  std::string checkpoint;  // save the Monte Carlo's completed parts here; a rerun continues
 };
 
 // The options that decide the command's output (not --threads, --shard, --mpi).
@@ -269,6 +272,75 @@ int RunMpi(const RobustOptions& o, const Prepared& p) {
   return FinishWithMonteCarlo(o, p, std::move(parts), std::move(jsonl));
 }
 
+// --checkpoint FILE: the Monte Carlo samples in kCheckpointParts consecutive parts (the shards'
+// partition), each saved as one flushed line of its samples (every digit) once computed; a rerun
+// of the same command takes the complete parts, computes the rest and writes the outputs as
+// `merge` does, the uninterrupted run's byte for byte; FILE is removed once they are written.
+// Interrupted, it writes no output (PartCheckpoint: the test aid THRUSTSPACE_STOP_AFTER_PIECES).
+constexpr int kCheckpointParts = 16;
+
+int RunCheckpointed(const RobustOptions& o, const Prepared& p) {
+  std::unique_ptr<AtomicFile> jsonl;
+  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);  // a bad path fails first
+  const uint64_t total = static_cast<uint64_t>(o.samples);
+  const json header = {{"format", "thrustspace-checkpoint/1"},
+                       {"command", "robust"},
+                       {"options", OptionsJson(o)},
+                       {"input_fnv1a64", FileFingerprint(o.layout.path)},
+                       {"parts", kCheckpointParts}};
+  std::vector<geom::MonteCarloResult> parts;
+  const auto range_of = [&](std::size_t part) {
+    return geom::audit_shard_range(total, static_cast<int>(part), kCheckpointParts);
+  };
+  PartCheckpoint checkpoint(o.checkpoint, header, "this robust run", [&](const json& j) {
+    if (!j.is_object() || !j.contains("part") || !j["part"].is_number_integer() ||
+        j["part"].get<int>() != static_cast<int>(parts.size()) || !j.contains("samples") ||
+        !j["samples"].is_array()) {
+      return false;
+    }
+    const auto range = range_of(parts.size());
+    if (j["samples"].size() != range.second - range.first) return false;
+    geom::MonteCarloResult part;
+    part.first_sample = range.first;
+    try {
+      for (const json& sample : j["samples"]) AddSampleLine(part, sample.dump());
+    } catch (const json::exception&) {
+      return false;
+    }
+    parts.push_back(std::move(part));
+    return true;
+  });
+  if (!parts.empty()) {
+    std::cerr << "robust: resuming from " << o.checkpoint << ": " << parts.size() << " of "
+              << kCheckpointParts << " parts done (" << range_of(parts.size() - 1).second << " of "
+              << total << " samples)\n";
+  }
+  for (std::size_t i = parts.size(); i < static_cast<std::size_t>(kCheckpointParts); ++i) {
+    const auto range = range_of(i);
+    geom::MonteCarloResult part;
+    part.first_sample = range.first;
+    if (!checkpoint.StopRequested(parts.size()) && range.second > range.first) {
+      part = MonteCarloPart(p, range.first, range.second - range.first);
+    }
+    if (checkpoint.StopRequested(parts.size()) || CaughtSignal() != 0) {
+      std::cerr << "interrupted: no output files written; " << parts.size() << " of "
+                << kCheckpointParts << " parts (" << range.first << " of " << total
+                << " samples) saved in " << o.checkpoint
+                << " (rerun the same command to continue)\n";
+      return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+    }
+    json samples = json::array();
+    for (std::size_t k = 0; k < part.inscribed_radius.size(); ++k) {
+      samples.push_back(json::parse(SampleLine(part, k)));
+    }
+    checkpoint.Append({{"part", i}, {"samples", samples}});
+    parts.push_back(std::move(part));
+  }
+  const int code = FinishWithMonteCarlo(o, p, std::move(parts), std::move(jsonl));
+  checkpoint.Remove();
+  return code;
+}
+
 int Run(const RobustOptions& o) {
   if (!o.shard_out.empty() && o.shard.empty())
     throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
@@ -278,7 +350,14 @@ int Run(const RobustOptions& o) {
   }
   if (!o.shard.empty() && o.mpi)
     throw geom::InputError("--mpi", "", "no --shard beside --mpi", "--shard");
+  if (!o.checkpoint.empty() && (!o.shard.empty() || o.mpi || o.samples == 0)) {
+    throw geom::InputError("--checkpoint", "",
+                           "Monte Carlo samples (--samples N >= 1), and no --shard or --mpi "
+                           "beside it",
+                           o.samples == 0 ? "--samples 0" : (o.mpi ? "--mpi" : "--shard"));
+  }
   const Prepared p = Prepare(o);
+  if (!o.checkpoint.empty()) return RunCheckpointed(o, p);
   if (!o.shard.empty()) return RunShard(o, p);
   if (o.mpi) return RunMpi(o, p);
   // Output files are opened before the work so that a bad path fails fast; committed at the end.
@@ -355,6 +434,9 @@ void AddRobustCommand(CLI::App& app, int& exit_code) {
   command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
   command->add_flag("--mpi", o->mpi,
                     "under mpirun: the Monte Carlo samples over the ranks (rank 0 writes)");
+  command->add_option("--checkpoint", o->checkpoint,
+                      "save the Monte Carlo's completed parts in this file; the same command "
+                      "rerun continues from it");
   command->callback([o, &exit_code] { exit_code = Run(*o); });
 }
 

@@ -1,8 +1,11 @@
 #include "cli/shard_file.h"
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 #include "cli/internal/mpi_runner.h"
@@ -20,6 +23,49 @@ std::string Fnv1a::Hex() const {
   char out[17];
   std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash_));
   return out;
+}
+
+PartCheckpoint::PartCheckpoint(std::string path, const json& header, const std::string& what,
+                               const std::function<bool(const json&)>& take)
+    : path_(std::move(path)) {
+  if (std::filesystem::exists(path_)) {
+    std::ifstream in(path_, std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || json::parse(line, nullptr, false) != header) {
+      throw geom::InputError(path_, "line 1",
+                             "a checkpoint of " + what + " (the same command, options and layout)",
+                             "a checkpoint of another run, or another file (remove it, or name "
+                             "another --checkpoint)");
+    }
+    auto good_bytes = static_cast<std::uintmax_t>(in.tellg());
+    while (std::getline(in, line) && !in.eof()) {  // at eof: a last line without its newline
+      const json j = json::parse(line, nullptr, false);
+      if (j.is_discarded() || !take(j)) break;  // damaged from here on: computed again
+      good_bytes = static_cast<std::uintmax_t>(in.tellg());
+    }
+    in.close();
+    std::filesystem::resize_file(path_, good_bytes);
+  } else {
+    std::ofstream create(path_, std::ios::binary);
+    if (!(create << header.dump() << "\n")) {
+      throw geom::InputError(path_, "", "a writable checkpoint file", "cannot write it");
+    }
+  }
+  file_.open(path_, std::ios::binary | std::ios::app);
+  if (!file_) throw geom::InputError(path_, "", "a writable checkpoint file", "cannot write it");
+  const char* stop = std::getenv("THRUSTSPACE_STOP_AFTER_PIECES");
+  stop_after_ = stop ? std::strtoull(stop, nullptr, 10) : std::numeric_limits<std::size_t>::max();
+}
+
+void PartCheckpoint::Append(const json& part) {
+  file_ << part.dump() << "\n";
+  file_.flush();
+  if (!file_) throw std::runtime_error(path_ + ": writing the checkpoint failed");
+}
+
+void PartCheckpoint::Remove() {
+  file_.close();
+  std::filesystem::remove(path_);
 }
 
 std::string FileFingerprint(const std::string& path) {

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -58,6 +60,28 @@ void ForEachRecordLine(const ShardFile& shard, const std::function<void(const st
 // Every shard file of one run, checked (same command, options, input and number of shards; each
 // shard once; none missing), in shard order. InputError naming the file otherwise (exit 3).
 std::vector<ShardFile> ReadShardSet(const std::vector<std::string>& paths);
+
+// A checkpoint of consecutive parts (thrustspace-checkpoint/1): a header line (the command, the
+// options that decide its output, the input's fingerprint), then one flushed JSON line per part
+// saved. Opening an existing file checks its header (InputError naming the file and line 1,
+// `what` naming the run: "this sweep"), hands each complete part line to `take` in order until it
+// returns false or a line is cut short (a kill mid-write), and cuts the file after the last one
+// taken; a new file gets the header. THRUSTSPACE_STOP_AFTER_PIECES=K (a test aid) makes
+// StopRequested true once K parts are saved, as an interrupt would.
+class PartCheckpoint {
+ public:
+  PartCheckpoint(std::string path, const nlohmann::json& header, const std::string& what,
+                 const std::function<bool(const nlohmann::json&)>& take);
+  void Append(const nlohmann::json& part);  // one line, flushed; std::runtime_error on failure
+  bool StopRequested(std::size_t saved) const { return saved >= stop_after_; }
+  void Remove();  // once the outputs are written
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+  std::size_t stop_after_;
+};
 
 namespace internal {
 class MpiRunner;

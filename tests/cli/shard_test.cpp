@@ -431,6 +431,55 @@ TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
   EXPECT_THAT(none.err, HasSubstr("Monte Carlo samples to spread"));
 }
 
+// robust --checkpoint: the Monte Carlo stopped after 0, 1 and 9 of its 16 parts (40 samples:
+// parts of 2 and 3), with a half-written line, resumes into the uninterrupted run's --json and
+// --jsonl byte for byte; a checkpoint of another seed is refused, naming it.
+TEST(Checkpoint, RobustMonteCarloResumesByteForByte) {
+  const TempDir dir;
+  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
+  nlohmann::json layout = nlohmann::json::parse(in);
+  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
+  const std::string path = dir.Write("uncertain.json", layout.dump());
+  const std::string command = "robust '" + path + "' --samples 40 --max-failures 1 --no-margins " +
+                              "--jsonl '" + dir.File("r.jsonl") + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string jsonl = ReadBytes(dir.File("r.jsonl"));
+  const std::string checkpoint = dir.File("mc.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (int stop : {0, 1, 9}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " parts");
+    std::filesystem::remove(dir.File("r.jsonl"));
+    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
+    EXPECT_EQ(cut.exit_code, 130) << cut.err;
+    EXPECT_THAT(cut.err, HasSubstr(std::to_string(stop) + " of 16 parts"));
+    EXPECT_EQ(cut.out, "");
+    EXPECT_FALSE(std::filesystem::exists(dir.File("r.jsonl")));
+    {
+      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
+      std::fputs("{\"part\":", f);  // a part cut short
+      std::fclose(f);
+    }
+    const CliResult resumed = RunIn(dir, with);
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    if (stop > 0) {
+      EXPECT_THAT(resumed.err, HasSubstr(std::to_string(stop) + " of 16 parts done"));
+    }
+    EXPECT_EQ(resumed.out, whole.out);
+    EXPECT_EQ(ReadBytes(dir.File("r.jsonl")), jsonl);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  }
+  ASSERT_EQ(RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=1").exit_code, 130);
+  const CliResult other = RunIn(dir, with + " --seed 2");
+  EXPECT_EQ(other.exit_code, 3);
+  EXPECT_THAT(other.err,
+              HasSubstr(checkpoint + ": line 1: expected a checkpoint of this robust run"));
+  const CliResult none =
+      RunIn(dir, "robust '" + path + "' --samples 0 --checkpoint '" + dir.File("y") + "'");
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_THAT(none.err, HasSubstr("--checkpoint: expected Monte Carlo samples"));
+}
+
 // A batch over a folder: its layouts in N = 1, 2, 3, 7 shards of about equal work (7 > 5
 // layouts: empty shards too), merged into the batch's summary lines byte for byte; --strict's
 // exit code kept.
