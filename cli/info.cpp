@@ -1,6 +1,7 @@
 #include "cli/info.h"
 
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -190,6 +191,34 @@ void PrintInfo(const geom::Layout& layout, const std::vector<SpaceSummary>& spac
     std::printf(" %s:[%g,%g]", t.id.c_str(), t.min_thrust_N, t.max_thrust_N);
   }
   std::cout << "\n";
+  // Per-thruster values beside the bounds, when the layout gives them: one value when all share
+  // it, else id:value (a thruster without it: "-").
+  const auto per_thruster =
+      [&](const char* label,
+          const std::function<std::optional<double>(const geom::Thruster&)>& value) {
+        bool any = false, same = true;
+        for (const geom::Thruster& t : layout.thrusters) {
+          any = any || value(t).has_value();
+          same = same && value(t) == value(layout.thrusters.front());
+        }
+        if (!any) return;
+        std::cout << "  " << label << ":";
+        if (same) {
+          std::printf(" %g (every thruster)", *value(layout.thrusters.front()));
+        } else {
+          for (const geom::Thruster& t : layout.thrusters) {
+            const std::optional<double> v = value(t);
+            if (v) {
+              std::printf(" %s:%g", t.id.c_str(), *v);
+            } else {
+              std::printf(" %s:-", t.id.c_str());
+            }
+          }
+        }
+        std::cout << "\n";
+      };
+  per_thruster("specific impulse [s]", [](const geom::Thruster& t) { return t.isp_s; });
+  per_thruster("minimum on-time [s]", [](const geom::Thruster& t) { return t.min_on_time_s; });
   const geom::Mission& m = layout.mission;
   if (m.duration_s || m.required_torque_Nm || m.required_force_N || m.target_reliability ||
       m.redundancy_level || m.fault_tolerance) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_run.h"
@@ -60,6 +61,24 @@ TEST(InfoCommand, HumanReadableSummaryNamesTheTest) {
   EXPECT_THAT(result.out, HasSubstr("rank 3 of 3 (full)"));
   EXPECT_THAT(result.out, HasSubstr("positive null vector: [1 1 1 1 1 1 1 1]"));
   EXPECT_TRUE(result.err.empty()) << result.err;
+}
+
+// The text names each thruster's specific impulse and minimum on-time when the layout gives
+// them: one value when all share it, id:value otherwise ("-" where one is missing).
+TEST(InfoCommand, TextShowsSpecificImpulseAndMinimumOnTime) {
+  const TempDir dir;
+  std::ifstream in(LayoutPath("spheres.json"));
+  json layout = json::parse(in);
+  for (json& t : layout["thrusters"]) t["isp_s"] = 65.0;
+  layout["thrusters"][0]["min_on_time_s"] = 0.02;
+  layout["thrusters"][1]["min_on_time_s"] = 0.05;
+  const std::string path = dir.Write("timed.json", layout.dump());
+  const CliResult result = RunIn(dir, "info '" + path + "'");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.out, HasSubstr("specific impulse [s]: 65 (every thruster)"));
+  EXPECT_THAT(result.out, HasSubstr("minimum on-time [s]: 0:0.02 1:0.05 2:- "));
+  const CliResult plain = RunIn(dir, "info '" + LayoutPath("ghobadi2020-config3.json") + "'");
+  EXPECT_THAT(plain.out, ::testing::Not(HasSubstr("minimum on-time")));
 }
 
 TEST(InfoCommand, InvalidInputExits3WithFileAndFieldOnStderr) {
