@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
+#include <vector>
 
 #include "geom/formats.h"
 #include "geom/input_error.h"
@@ -64,6 +66,7 @@ std::string parameter_field(const std::string& field, bool columns) {
     if (key == "min_thrust_N") return (columns ? "umin[" : "min_thrust[") + i + "]";
     if (key == "isp_s") return "isp[" + i + "]";
     if (key == "failure_rate_per_s") return "failure_rate[" + i + "]";
+    if (key == "min_on_time_s") return "min_on_time[" + i + "]";
     if (key == "id") return "ids[" + i + "]";
     return field;
   }
@@ -84,8 +87,9 @@ geom::Layout load_built(const json& document, const std::string& source, bool co
 
 // Per-thruster values shared by both factories.
 void add_common(json& document, int n, const py::handle& ids, const py::handle& isp,
-                const py::handle& failure_rate, const py::handle& mission,
-                const py::handle& spacecraft, const std::string& source) {
+                const py::handle& failure_rate, const py::handle& min_on_time,
+                const py::handle& mission, const py::handle& spacecraft,
+                const std::string& source) {
   if (!ids.is_none()) {
     if (!py::isinstance<py::sequence>(ids) || py::isinstance<py::str>(ids) ||
         py::len(ids) != static_cast<std::size_t>(n)) {
@@ -110,6 +114,7 @@ void add_common(json& document, int n, const py::handle& ids, const py::handle& 
   };
   per_thruster(isp, "isp", "isp_s");
   per_thruster(failure_rate, "failure_rate", "failure_rate_per_s");
+  per_thruster(min_on_time, "min_on_time", "min_on_time_s");
   const json m = dict_json(mission, source + "(mission)");
   if (!m.is_null()) document["mission"] = m;
   const json s = dict_json(spacecraft, source + "(spacecraft)");
@@ -121,7 +126,7 @@ LayoutPtr from_arrays(const py::handle& positions, const py::handle& directions,
                       const py::handle& ids, const py::handle& center_of_mass,
                       const py::handle& isp, const py::handle& failure_rate,
                       const std::string& name, const py::handle& mission,
-                      const py::handle& spacecraft) {
+                      const py::handle& spacecraft, const py::handle& min_on_time) {
   const std::string source = "Layout.from_arrays";
   const py::array_t<double> p = py::array_t<double, py::array::forcecast>::ensure(positions);
   if (!p || p.ndim() != 2) {
@@ -149,7 +154,7 @@ LayoutPtr from_arrays(const py::handle& positions, const py::handle& directions,
     require_finite(c, "center_of_mass", false);
     document["center_of_mass_m"] = {c(0), c(1), c(2)};
   }
-  add_common(document, n, ids, isp, failure_rate, mission, spacecraft, source);
+  add_common(document, n, ids, isp, failure_rate, min_on_time, mission, spacecraft, source);
   return std::make_shared<geom::Layout>(load_built(document, source, false));
 }
 
@@ -157,7 +162,8 @@ LayoutPtr from_torque_columns(const py::handle& columns, const py::handle& umin,
                               const py::handle& umax, const py::handle& ids,
                               const py::handle& force_directions, const py::handle& isp,
                               const py::handle& failure_rate, const std::string& name,
-                              const py::handle& mission, const py::handle& spacecraft) {
+                              const py::handle& mission, const py::handle& spacecraft,
+                              const py::handle& min_on_time) {
   const std::string source = "Layout.from_torque_columns";
   const Eigen::MatrixXd b = matrix_argument(columns, 3, -1, source + "(B)");
   const int n = static_cast<int>(b.cols());
@@ -178,7 +184,7 @@ LayoutPtr from_torque_columns(const py::handle& columns, const py::handle& umin,
     for (int k = 0; k < n; ++k)
       document["thrusters"][static_cast<std::size_t>(k)]["force_direction"] = column_json(f, k);
   }
-  add_common(document, n, ids, isp, failure_rate, mission, spacecraft, source);
+  add_common(document, n, ids, isp, failure_rate, min_on_time, mission, spacecraft, source);
   return std::make_shared<geom::Layout>(load_built(document, source, true));
 }
 
@@ -229,10 +235,12 @@ Thrusters are in layout order; ids are strings. Matrices are numpy arrays, one c
                   py::arg("max_thrust"), py::arg("min_thrust") = 0.0, py::arg("ids") = py::none(),
                   py::arg("center_of_mass") = py::none(), py::arg("isp") = py::none(),
                   py::arg("failure_rate") = py::none(), py::arg("name") = "layout",
-                  py::arg("mission") = py::none(), py::arg("spacecraft") = py::none(), R"doc(
+                  py::arg("mission") = py::none(), py::arg("spacecraft") = py::none(),
+                  py::arg("min_on_time") = py::none(), R"doc(
 A geometric layout: positions (n, 3) [m] and force directions (n, 3) (normalised here) in the body
 frame, max_thrust and min_thrust [N] (numbers or n values; min < 0 is a two-sided actuator), ids
-(default "1".."n"), center_of_mass (3,) [m], isp [s] and failure_rate [1/s] (numbers or n values),
+(default "1".."n"), center_of_mass (3,) [m], isp [s], failure_rate [1/s] and min_on_time [s] (the
+shortest pulse the valve gives; numbers or n values),
 mission and spacecraft as dicts with the layout file's keys (e.g. {"duration_s": 400},
 {"mass_kg": 150, "inertia_kgm2": [[9,0,0],[0,13,0],[0,0,13]]}). Validated as a layout file is;
 InputError names the parameter (e.g. max_thrust[3]).)doc")
@@ -240,9 +248,11 @@ InputError names the parameter (e.g. max_thrust[3]).)doc")
                   py::arg("umax"), py::arg("ids") = py::none(),
                   py::arg("force_directions") = py::none(), py::arg("isp") = py::none(),
                   py::arg("failure_rate") = py::none(), py::arg("name") = "layout",
-                  py::arg("mission") = py::none(), py::arg("spacecraft") = py::none(), R"doc(
+                  py::arg("mission") = py::none(), py::arg("spacecraft") = py::none(),
+                  py::arg("min_on_time") = py::none(), R"doc(
 A matrix-form layout from its torque matrix B (3, n) [N·m per N] and thrust bounds umin, umax [N]
-(numbers or n values); force_directions (3, n) adds the force space.)doc")
+(numbers or n values); force_directions (3, n) adds the force space; isp, failure_rate and
+min_on_time as in from_arrays.)doc")
       .def_static(
           "from_json", &from_json, py::arg("document"), py::arg("source") = "<text>",
           py::arg("base_dir") = ".",
@@ -277,6 +287,14 @@ A matrix-form layout from its torque matrix B (3, n) [N·m per N] and thrust bou
             return v;
           },
           "[N] (n,)")
+      .def_property_readonly(
+          "min_on_time",
+          [](const geom::Layout& l) {
+            std::vector<std::optional<double>> v;
+            for (const geom::Thruster& t : l.thrusters) v.push_back(t.min_on_time_s);
+            return v;
+          },
+          "[s] per thruster, None where the layout gives no minimum on-time.")
       .def_property_readonly(
           "positions", [](const geom::Layout& l) { return optional_matrix(l, true); },
           "[m] (n, 3), or None unless every thruster is geometric.")

@@ -50,6 +50,20 @@ def test_from_arrays_by_hand():
     np.testing.assert_array_equal(shifted.torque_matrix()[2], [0.5, -0.5, -1.5, 1.5])
 
 
+def test_min_on_time_from_arrays_reaches_the_layout():
+    """min_on_time (a number or n values) is each thruster's minimum on-time, as in a layout
+    file; a bad value is named by its parameter."""
+    positions = [[1, 0, 0], [1, 0, 0], [-1, 0, 0], [-1, 0, 0]]
+    directions = [[0, 1, 0], [0, -1, 0], [0, 1, 0], [0, -1, 0]]
+    assert ts.Layout.from_arrays(positions, directions, 2.0).min_on_time == [None] * 4
+    layout = ts.Layout.from_arrays(positions, directions, 2.0, min_on_time=[0.02, 0.02, 0.05, 0.05])
+    assert layout.min_on_time == [0.02, 0.02, 0.05, 0.05]
+    columns = ts.Layout.from_torque_columns(layout.torque_matrix(), 0.0, 2.0, min_on_time=0.1)
+    assert columns.min_on_time == [0.1] * 4
+    with pytest.raises(ts.InputError, match=r"min_on_time\[2\]"):
+        ts.Layout.from_arrays(positions, directions, 2.0, min_on_time=[0.02, 0.02, -1.0, 0.05])
+
+
 def test_from_torque_columns_equals_config3():
     original = ts.load_layout(str(REPO / "layouts" / "ghobadi2020-config3.json"))
     built = ts.Layout.from_torque_columns(original.torque_matrix(), 0.0, 2.8, ids=original.ids,
