@@ -155,22 +155,7 @@ void RunComparePure(const CompareOptions& o, const geom::Layout& layout,
                  {"method", row.reach || row.rpi ? json(row.method) : json(nullptr)}};
     if (row.rpi) {
       const alloc::AllocatorReach& r = *row.rpi;
-      if (r.exact()) {
-        item["volume"] = r.volume;
-        item["volume_ratio"] = whole > 0.0 ? json(r.volume_ratio) : json(nullptr);
-        item["inscribed_radius"] = r.inscribed_radius;
-      } else {  // a bracket: no point value, the proven bounds
-        item["volume"] = nullptr;
-        item["volume_ratio"] = nullptr;
-        item["inscribed_radius"] = nullptr;
-        item["volume_lower"] = r.volume;
-        item["volume_upper"] = r.volume_upper;
-        item["volume_ratio_lower"] = r.volume_ratio;
-        item["volume_ratio_upper"] = r.volume_ratio_upper;
-        item["inscribed_radius_lower"] = r.inscribed_radius;
-        item["inscribed_radius_upper"] = r.inscribed_radius_upper;
-        item["samples"] = r.samples;
-      }
+      AddReachJson(item, r, "volume", whole > 0.0);
       item["pieces"] = r.pieces;
       if (sphere.radius) {
         item["sphere_covered"] =

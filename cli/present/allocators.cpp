@@ -2,6 +2,28 @@
 
 namespace thrustspace::cli {
 
+void AddReachJson(nlohmann::json& entry, const alloc::AllocatorReach& r, const char* volume_key,
+                  bool ratio) {
+  using nlohmann::json;
+  if (r.exact()) {
+    entry[volume_key] = r.volume;
+    entry["volume_ratio"] = ratio ? json(r.volume_ratio) : json(nullptr);
+    entry["inscribed_radius"] = r.inscribed_radius;
+    return;
+  }
+  // A bracket: no point value, the proven bounds.
+  entry[volume_key] = nullptr;
+  entry["volume_ratio"] = nullptr;
+  entry["inscribed_radius"] = nullptr;
+  entry["volume_lower"] = r.volume;
+  entry["volume_upper"] = r.volume_upper;
+  entry["volume_ratio_lower"] = r.volume_ratio;
+  entry["volume_ratio_upper"] = r.volume_ratio_upper;
+  entry["inscribed_radius_lower"] = r.inscribed_radius;
+  entry["inscribed_radius_upper"] = r.inscribed_radius_upper;
+  entry["samples"] = r.samples;
+}
+
 nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow>& rows) {
   using nlohmann::json;
   json out = json::array();
@@ -12,22 +34,7 @@ nlohmann::json AllocatorRowsJson(const std::vector<alloc::AllocatorComparisonRow
     }
     const alloc::AllocatorReach& r = *row.reach;
     json entry = {{"name", row.name}, {"method", r.method}};
-    if (r.exact()) {
-      entry["attainable_volume"] = r.volume;
-      entry["volume_ratio"] = r.volume_ratio;
-      entry["inscribed_radius"] = r.inscribed_radius;
-    } else {  // a bracket: no point value, the proven bounds
-      entry["attainable_volume"] = nullptr;
-      entry["volume_ratio"] = nullptr;
-      entry["inscribed_radius"] = nullptr;
-      entry["volume_lower"] = r.volume;
-      entry["volume_upper"] = r.volume_upper;
-      entry["volume_ratio_lower"] = r.volume_ratio;
-      entry["volume_ratio_upper"] = r.volume_ratio_upper;
-      entry["inscribed_radius_lower"] = r.inscribed_radius;
-      entry["inscribed_radius_upper"] = r.inscribed_radius_upper;
-      entry["samples"] = r.samples;
-    }
+    AddReachJson(entry, r, "attainable_volume");
     if (r.pieces > 0) entry["pieces"] = r.pieces;
     if (r.covering_radius >= 0.0) {
       entry["covering_radius_lower"] = r.covering_radius;

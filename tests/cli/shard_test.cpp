@@ -394,14 +394,19 @@ TEST(Checkpoint, FailAllSweepResumesByteForByte) {
   EXPECT_THAT(beside.err, HasSubstr("--checkpoint: expected no --shard or --mpi"));
 }
 
+// Configuration 3 with 2 deg misalignment and 2 % thrust error, written into `dir`.
+std::string UncertainConfig3(const TempDir& dir) {
+  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
+  nlohmann::json layout = nlohmann::json::parse(in);
+  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
+  return dir.Write("uncertain.json", layout.dump());
+}
+
 // robust: the Monte Carlo in N = 1, 2, 3, 7 shards (7 > a shard's share of 20 samples: some
 // shards hold 2), merged: the same --json summary and --jsonl as one run.
 TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
   const TempDir dir;
-  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
-  nlohmann::json layout = nlohmann::json::parse(in);
-  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
-  const std::string path = dir.Write("uncertain.json", layout.dump());
+  const std::string path = UncertainConfig3(dir);
   const std::string command = "robust '" + path + "' --samples 20 --max-failures 1 --no-margins " +
                               "--jsonl '" + dir.File("r.jsonl") + "' --json";
   const CliResult whole = RunIn(dir, command);
@@ -436,10 +441,7 @@ TEST(ShardMerge, RobustMonteCarloMergesByteForByte) {
 // --jsonl byte for byte; a checkpoint of another seed is refused, naming it.
 TEST(Checkpoint, RobustMonteCarloResumesByteForByte) {
   const TempDir dir;
-  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
-  nlohmann::json layout = nlohmann::json::parse(in);
-  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
-  const std::string path = dir.Write("uncertain.json", layout.dump());
+  const std::string path = UncertainConfig3(dir);
   const std::string command = "robust '" + path + "' --samples 40 --max-failures 1 --no-margins " +
                               "--jsonl '" + dir.File("r.jsonl") + "' --json";
   const CliResult whole = RunIn(dir, command);
