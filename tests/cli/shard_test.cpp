@@ -176,6 +176,27 @@ TEST(ShardMerge, MergeWritesThePerSubsetFilesWhereItIsTold) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("m.csv")));
 }
 
+// `with` stopped by the test aid after `stop` pieces: exit 130, nothing on stdout, none of
+// `absent` written, the checkpoint kept and `saved` on stderr; then `partial` appended to it (a
+// line cut short, as a kill mid-write leaves it) and the command rerun, its exit 0 checked.
+CliResult StopThenResume(const TempDir& dir, const std::string& with, const std::string& checkpoint,
+                         int stop, const std::string& saved, const std::vector<std::string>& absent,
+                         const char* partial) {
+  const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
+  EXPECT_EQ(cut.exit_code, 130) << cut.err;
+  EXPECT_THAT(cut.err, HasSubstr(saved));
+  EXPECT_EQ(cut.out, "");
+  for (const std::string& path : absent) EXPECT_FALSE(std::filesystem::exists(path)) << path;
+  EXPECT_TRUE(std::filesystem::exists(checkpoint));
+  if (std::FILE* f = std::fopen(checkpoint.c_str(), "ab")) {
+    std::fputs(partial, f);
+    std::fclose(f);
+  }
+  const CliResult resumed = RunIn(dir, with);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  return resumed;
+}
+
 // Stopped after 0, 1 and 2 pieces (4,096, then 8,192 subsets: 0, 4096 and 12288 of the 2^14
 // subsets of a 14-thruster layout) (the test aid
 // THRUSTSPACE_STOP_AFTER_PIECES stands for a kill at that point), with half a line left at the
@@ -193,20 +214,9 @@ TEST(Checkpoint, ResumedRunIsTheWholeRunByteForByte) {
   for (const auto& [stop, saved] :
        std::vector<std::pair<int, int>>{{0, 0}, {1, 4096}, {2, 12288}}) {
     SCOPED_TRACE("stopped after " + std::to_string(stop) + " pieces");
-    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
-    EXPECT_EQ(cut.exit_code, 130) << cut.err;
-    EXPECT_THAT(cut.err, HasSubstr(std::to_string(saved) + " of 16384 subsets saved"));
-    EXPECT_EQ(cut.out, "");
-    EXPECT_FALSE(std::filesystem::exists(dir.File("r.jsonl")));
-    EXPECT_FALSE(std::filesystem::exists(dir.File("r.csv")));
-    ASSERT_TRUE(std::filesystem::exists(checkpoint));
-    {
-      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
-      std::fputs("[12345,3,true,0,0.5", f);  // a record cut short
-      std::fclose(f);
-    }
-    const CliResult resumed = RunIn(dir, with);
-    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    const CliResult resumed = StopThenResume(
+        dir, with, checkpoint, stop, std::to_string(saved) + " of 16384 subsets saved",
+        {dir.File("r.jsonl"), dir.File("r.csv")}, "[12345,3,true,0,0.5");  // a record cut short
     if (stop > 0) {
       EXPECT_THAT(resumed.err, HasSubstr(std::to_string(saved) + " of 16384 subsets done"));
     }
@@ -362,19 +372,9 @@ TEST(Checkpoint, FailAllSweepResumesByteForByte) {
   for (int stop : {0, 1, 5}) {
     SCOPED_TRACE("stopped after " + std::to_string(stop) + " parts");
     std::filesystem::remove_all(out);
-    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
-    EXPECT_EQ(cut.exit_code, 130) << cut.err;
-    EXPECT_THAT(cut.err, HasSubstr(std::to_string(stop) + " of 16 parts"));
-    EXPECT_EQ(cut.out, "");
-    EXPECT_FALSE(std::filesystem::exists(out));
-    ASSERT_TRUE(std::filesystem::exists(checkpoint));
-    {
-      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
-      std::fputs("{\"part\":99,\"summary\":{\"first_run", f);  // a part cut short
-      std::fclose(f);
-    }
-    const CliResult resumed = RunIn(dir, with);
-    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    const CliResult resumed =
+        StopThenResume(dir, with, checkpoint, stop, std::to_string(stop) + " of 16 parts", {out},
+                       "{\"part\":99,\"summary\":{\"first_run");  // a part cut short
     if (stop > 0) {
       EXPECT_THAT(resumed.err, HasSubstr(std::to_string(stop) + " of 16 parts done"));
     }
@@ -452,18 +452,9 @@ TEST(Checkpoint, RobustMonteCarloResumesByteForByte) {
   for (int stop : {0, 1, 9}) {
     SCOPED_TRACE("stopped after " + std::to_string(stop) + " parts");
     std::filesystem::remove(dir.File("r.jsonl"));
-    const CliResult cut = RunIn(dir, with, "THRUSTSPACE_STOP_AFTER_PIECES=" + std::to_string(stop));
-    EXPECT_EQ(cut.exit_code, 130) << cut.err;
-    EXPECT_THAT(cut.err, HasSubstr(std::to_string(stop) + " of 16 parts"));
-    EXPECT_EQ(cut.out, "");
-    EXPECT_FALSE(std::filesystem::exists(dir.File("r.jsonl")));
-    {
-      std::FILE* f = std::fopen(checkpoint.c_str(), "ab");
-      std::fputs("{\"part\":", f);  // a part cut short
-      std::fclose(f);
-    }
-    const CliResult resumed = RunIn(dir, with);
-    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    const CliResult resumed =
+        StopThenResume(dir, with, checkpoint, stop, std::to_string(stop) + " of 16 parts",
+                       {dir.File("r.jsonl")}, "{\"part\":");  // a part cut short
     if (stop > 0) {
       EXPECT_THAT(resumed.err, HasSubstr(std::to_string(stop) + " of 16 parts done"));
     }
