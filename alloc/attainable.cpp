@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -58,16 +59,21 @@ bool Reaches(const Allocator& allocator, const Eigen::VectorXd& m) {
 struct Radial {
   double low = 0.0, high = 0.0;
 };
-Radial RadialReach(const Allocator& allocator, const geom::AttainableSet& ams,
-                   const Eigen::VectorXd& d, int steps) {
-  const double outer = AmsRadius(ams, d);
-  if (Reaches(allocator, outer * (1.0 - 1e-9) * d)) return {outer * (1.0 - 1e-9), outer};
+// The bisection along one ray: `reaches(r)` says whether the demand at radius r is reached;
+// `outer` is where the set ends.
+Radial Bisect(const std::function<bool(double)>& reaches, double outer, int steps) {
+  if (reaches(outer * (1.0 - 1e-9))) return {outer * (1.0 - 1e-9), outer};
   Radial r{0.0, outer * (1.0 - 1e-9)};
   for (int k = 0; k < steps && r.high - r.low > 1e-12 * outer; ++k) {
     const double mid = 0.5 * (r.low + r.high);
-    (Reaches(allocator, mid * d) ? r.low : r.high) = mid;
+    (reaches(mid) ? r.low : r.high) = mid;
   }
   return r;
+}
+
+Radial RadialReach(const Allocator& allocator, const geom::AttainableSet& ams,
+                   const Eigen::VectorXd& d, int steps) {
+  return Bisect([&](double r) { return Reaches(allocator, r * d); }, AmsRadius(ams, d), steps);
 }
 
 // Directions along which a bracket's radius is bounded from above: a tenth of the samples.
@@ -313,6 +319,9 @@ struct Container3 {
   }
 };
 
+// Every lower bound 0 (one-sided jets): rpi is then positively homogeneous below the upper bounds.
+bool FromZero(const internal::LiveColumns& live) { return (live.min.array() == 0.0).all(); }
+
 // What the patterns found inside a 3-D container prove.
 struct RpiFound {
   double inner = 0.0, unreached = 0.0, radius_lower = HUGE_VAL, origin_ball = 0.0;
@@ -332,7 +341,7 @@ RpiFound RpiPieces3(const Allocator& rpi, const internal::LiveColumns& live, con
   // With every lower bound 0, rpi is positively homogeneous below the upper bounds: a demand
   // left unreached by lower-bound saturations alone is unreached all the way down its ray, so
   // no ball about the origin is reached (radius exactly 0).
-  const bool from_zero = (live.min.array() == 0.0).all();
+  const bool from_zero = FromZero(live);
   std::set<std::string> seen;  // the patterns found
   InverseCache inverses;
   std::mt19937_64 rng(20261218);
@@ -457,7 +466,7 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
     InverseCache inverses;
     std::mt19937_64 rng(20261218);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const bool from_zero = (live.min.array() == 0.0).all();
+    const bool from_zero = FromZero(live);
     std::vector<Halfspaces> pieces_found;
     const int m = static_cast<int>(live.index.size());
     Eigen::VectorXd u(m);
@@ -495,20 +504,18 @@ AllocatorReach RpiReach(const AllocationProblem& problem, const geom::Attainable
   }
   const bool complete = found.inner + found.unreached >= ams.volume * (1.0 - 1e-9);
   const double ball = ProvenBall(found, complete, ams.inscribed_radius);
-  const double inner = found.inner, unreached = found.unreached;
-  const bool zero_radius = found.zero_radius;
-  const int pieces = found.pieces;
-  AllocatorReach out =
-      Bracket("rpi", *rpi, ams, d, inner, ams.volume - unreached, ball, RadiusDirections(samples));
-  out.pieces = pieces;
-  if (zero_radius) {
+  AllocatorReach out = Bracket("rpi", *rpi, ams, d, found.inner, ams.volume - found.unreached, ball,
+                               RadiusDirections(samples));
+  out.pieces = found.pieces;
+  if (found.zero_radius) {
     out.inscribed_radius = out.inscribed_radius_upper = 0.0;
-    out.volume = std::min(inner, ams.volume);  // the ball bound no longer applies
+    out.volume = std::min(found.inner, ams.volume);  // the ball bound no longer applies
   }
   if (complete) {
     out.method = "exact";
     // Reached pieces alone filling the AMS (nothing unreached found): the AMS itself.
-    out.volume = out.volume_upper = unreached == 0.0 ? ams.volume : std::min(inner, ams.volume);
+    out.volume = out.volume_upper =
+        found.unreached == 0.0 ? ams.volume : std::min(found.inner, ams.volume);
     out.volume_ratio = out.volume_ratio_upper = ams.volume > 0 ? out.volume / ams.volume : 0.0;
     if (out.inscribed_radius_upper - out.inscribed_radius <= 1e-9 * ams.inscribed_radius) {
       out.inscribed_radius_upper = out.inscribed_radius;
@@ -709,13 +716,8 @@ AllocatorReach rpi_pure_reach(const AllocationProblem& problem, const geom::Pure
         if (along > 0.0) outer = std::min(outer, c.offsets[k] / along);
       }
       const Eigen::Vector3d dir = d;
-      if (Reaches(*rpi, c.Demand(outer * (1.0 - 1e-9) * dir))) continue;
-      double low = 0.0, high = outer * (1.0 - 1e-9);
-      for (int step = 0; step < 30 && high - low > 1e-12 * outer; ++step) {
-        const double mid = 0.5 * (low + high);
-        (Reaches(*rpi, c.Demand(mid * dir)) ? low : high) = mid;
-      }
-      upper = std::min(upper, high);
+      const auto reaches = [&](double r) { return Reaches(*rpi, c.Demand(r * dir)); };
+      upper = std::min(upper, Bisect(reaches, outer, 30).high);
     }
   }
   if (found.zero_radius) ball = upper = 0.0;

@@ -288,24 +288,42 @@ std::map<std::string, std::string> FolderFiles(const std::string& folder) {
   return out;
 }
 
+// The fail-all sweep of the shard and checkpoint tests: configuration 3, every subset of at most
+// two failures (37 runs) flown `duration` seconds (shorter under the sanitizers) into `out`.
+struct FailAllSweep {
+  std::string duration, command;
+  std::map<std::string, std::string> files;  // the unsharded run's folder
+  CliResult whole;
+};
+
+FailAllSweep RunFailAllSweep(const TempDir& dir, const std::string& out) {
+  FailAllSweep sweep;
+#ifdef THRUSTSPACE_SANITIZED
+  sweep.duration = "10";  // 5 x 37 runs under the sanitizers
+#else
+  sweep.duration = "40";
+#endif
+  sweep.command = "simulate '" + LayoutPath("ghobadi2020-config3.json") + "' --fail-all 2 " +
+                  "--duration " + sweep.duration + " --out '" + out + "' --json";
+  sweep.whole = RunIn(dir, sweep.command);
+  EXPECT_EQ(sweep.whole.exit_code, 0) << sweep.whole.err;
+  sweep.files = FolderFiles(out);
+  EXPECT_EQ(sweep.files.size(), 5u);
+  return sweep;
+}
+
 // simulate --fail-all: N = 1, 2, 3, 7 shards merge into the unsharded run's folder (fail-all
 // JSONL, CSV, PNG, scenario.json, summary.json) and stdout byte for byte; shards of the sweep
 // written in any order; a shard of another sweep refused.
 TEST(ShardMerge, FailAllSweepMergesByteForByte) {
   const TempDir dir;
   const std::string out = dir.File("sweep");
-#ifdef THRUSTSPACE_SANITIZED
-  const std::string duration = "10", other = "11";  // 5 x 37 runs under the sanitizers
-#else
-  const std::string duration = "40", other = "41";
-#endif
-  const std::string command = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
-                              "' --fail-all 2 --duration " + duration + " --out '" + out +
-                              "' --json";
-  const CliResult whole = RunIn(dir, command);
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const std::map<std::string, std::string> expected = FolderFiles(out);
-  ASSERT_EQ(expected.size(), 5u);
+  const FailAllSweep sweep = RunFailAllSweep(dir, out);
+  ASSERT_FALSE(HasFailure());
+  const std::string& command = sweep.command;
+  const CliResult& whole = sweep.whole;
+  const std::map<std::string, std::string>& expected = sweep.files;
+  const std::string other = std::to_string(std::stoi(sweep.duration) + 1);
   EXPECT_THAT(expected.at("summary.json"), HasSubstr("\"runs\": 37"));  // 1 + 8 + 28
   for (int n : {1, 2, 3, 7}) {
     SCOPED_TRACE("N = " + std::to_string(n));
@@ -355,18 +373,12 @@ TEST(ShardMerge, FailAllSweepMergesByteForByte) {
 TEST(Checkpoint, FailAllSweepResumesByteForByte) {
   const TempDir dir;
   const std::string out = dir.File("sweep");
-#ifdef THRUSTSPACE_SANITIZED
-  const std::string duration = "10";
-#else
-  const std::string duration = "40";
-#endif
-  const std::string command = "simulate '" + LayoutPath("ghobadi2020-config3.json") +
-                              "' --fail-all 2 --duration " + duration + " --out '" + out +
-                              "' --json";
-  const CliResult whole = RunIn(dir, command);
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const std::map<std::string, std::string> expected = FolderFiles(out);
-  ASSERT_EQ(expected.size(), 5u);
+  const FailAllSweep sweep = RunFailAllSweep(dir, out);
+  ASSERT_FALSE(HasFailure());
+  const std::string& command = sweep.command;
+  const std::string& duration = sweep.duration;
+  const CliResult& whole = sweep.whole;
+  const std::map<std::string, std::string>& expected = sweep.files;
   const std::string checkpoint = dir.File("sweep.checkpoint");
   const std::string with = command + " --checkpoint '" + checkpoint + "'";
   for (int stop : {0, 1, 5}) {
