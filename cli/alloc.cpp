@@ -375,12 +375,11 @@ void RunCompare(const CompareOptions& o) {
   // no ball is proven), necessary at the lower.
   json required = json::object();
   if (sphere) {
-    const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
     for (const auto& [name, radius] : swept.smallest_radius) {
       const alloc::Bracket thrust = alloc::required_thrust(*sphere, radius);
       required[name] = radius.exact()
-                           ? finite(thrust.upper)
-                           : json{{"lower", finite(thrust.lower)}, {"upper", finite(thrust.upper)}};
+                           ? Finite(thrust.upper)
+                           : json{{"lower", Finite(thrust.lower)}, {"upper", Finite(thrust.upper)}};
     }
   }
   out["required_thrust_N"] = required;

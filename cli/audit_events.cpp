@@ -1,6 +1,7 @@
 #include "cli/audit_events.h"
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -80,11 +81,6 @@ std::string Counts(const geom::Layout& layout, const std::vector<geom::FailureEv
 
 std::string Events(int k) { return std::to_string(k) + (k == 1 ? " event" : " events"); }
 
-struct Check {
-  uint64_t checked = 0, mismatches = 0;
-  std::string first;
-};
-
 }  // namespace
 
 std::vector<std::size_t> VerifyPicks(std::size_t count, std::optional<uint64_t> sample,
@@ -100,7 +96,84 @@ std::vector<std::size_t> VerifyPicks(std::size_t count, std::optional<uint64_t> 
   return picks;
 }
 
-int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& met) {
+json EventRecordLine(const geom::EventRecord& r) {
+  return {r.events,           r.active,
+          r.redundancy_level, r.ams_volume,
+          r.inscribed_radius, r.covered ? json(*r.covered ? 1 : 0) : json(-1),
+          r.isolated,         Optional(r.unisolated_radius)};
+}
+
+geom::EventRecord EventRecordFromLine(const json& j) {
+  geom::EventRecord r;
+  r.events = j.at(0).get<std::vector<int>>();
+  r.active = j.at(1).get<bool>();
+  r.redundancy_level = j.at(2).get<int>();
+  r.ams_volume = j.at(3).get<double>();
+  r.inscribed_radius = j.at(4).get<double>();
+  const int covered = j.at(5).get<int>();
+  if (covered >= 0) r.covered = covered == 1;
+  r.isolated = j.at(6).get<std::vector<int>>();
+  if (!j.at(7).is_null()) r.unisolated_radius = j.at(7).get<double>();
+  return r;
+}
+
+namespace {
+// +inf (an unvisited size, no sizing radius yet) travels as null (json_util.h's Finite).
+double OrInfinity(const json& j) { return j.is_null() ? HUGE_VAL : j.get<double>(); }
+}  // namespace
+
+json EventPartialJson(const geom::EventAuditSummary& s) {
+  json worst = json::array(), volumes = json::array(), candidates = json::array();
+  for (const geom::EventRecord& r : s.worst_by_size) worst.push_back(EventRecordLine(r));
+  for (double v : s.smallest_volume_by_size) volumes.push_back(Finite(v));
+  for (const auto& [fast, exact] : s.sizing_candidates) candidates.push_back({fast, exact});
+  return {{"thrusters", s.thrusters},
+          {"events", s.events.size()},
+          {"max_events", s.max_events},
+          {"tolerate", s.tolerate},
+          {"combinations_by_size", s.combinations_by_size},
+          {"active_by_size", s.active_by_size},
+          {"covered_by_size", Optional(s.covered_by_size)},
+          {"smallest_volume_by_size", volumes},
+          {"worst_by_size", worst},
+          {"exact_fallbacks", s.exact_fallbacks},
+          {"least_sizing_radius", Finite(s.least_sizing_radius)},
+          {"sizing_candidates", candidates}};
+}
+
+geom::EventAuditSummary EventPartialFromJson(const json& j, const geom::Layout& layout,
+                                             const geom::EventAuditOptions& options) {
+  geom::EventAuditSummary s;
+  s.events = geom::layout_failure_events(layout);
+  s.thrusters = j.at("thrusters").get<int>();
+  s.max_events = j.at("max_events").get<int>();
+  if (s.thrusters != layout.size() || j.at("events").get<std::size_t>() != s.events.size() ||
+      s.max_events != options.max_events) {
+    throw geom::InputError("summary", "", "a part of this layout's event audit",
+                           "a part of another audit");
+  }
+  s.tolerate = j.at("tolerate").get<int>();
+  s.sphere_radius = options.sphere_radius;
+  s.combinations_by_size = j.at("combinations_by_size").get<std::vector<uint64_t>>();
+  s.active_by_size = j.at("active_by_size").get<std::vector<uint64_t>>();
+  if (!j.at("covered_by_size").is_null()) {
+    s.covered_by_size = j.at("covered_by_size").get<std::vector<uint64_t>>();
+  }
+  for (const json& v : j.at("smallest_volume_by_size")) {
+    s.smallest_volume_by_size.push_back(OrInfinity(v));
+  }
+  for (const json& w : j.at("worst_by_size")) s.worst_by_size.push_back(EventRecordFromLine(w));
+  s.exact_fallbacks = j.at("exact_fallbacks").get<uint64_t>();
+  s.least_sizing_radius = OrInfinity(j.at("least_sizing_radius"));
+  for (const json& c : j.at("sizing_candidates")) {
+    s.sizing_candidates.emplace_back(c.at(0).get<double>(), c.at(1).get<double>());
+  }
+  s.part = true;
+  return s;
+}
+
+geom::EventAuditOptions EventAuditOptionsFor(const geom::Layout& layout, const EventAuditCommand& o,
+                                             RequiredSphere* sphere_out) {
   geom::EventAuditOptions options;
   options.space = geom::parse_space(o.space, "--space");
   const std::optional<int> asked = layout.mission.fault_tolerance;
@@ -111,79 +184,45 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
   options.allow_long_runs = o.allow_long;
   const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
   options.sphere_radius = sphere.radius;
+  if (sphere_out) *sphere_out = sphere;
+  return options;
+}
 
-  std::unique_ptr<AtomicFile> jsonl, csv, plot;
-  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
-  if (!o.plot.empty()) plot = std::make_unique<AtomicFile>(o.plot);
+EventAuditOutputs::EventAuditOutputs(const geom::Layout& layout, const EventAuditCommand& o)
+    : layout_(layout), o_(o), options_(EventAuditOptionsFor(layout, o, &sphere_)) {
+  if (!o.jsonl.empty()) jsonl_ = std::make_unique<AtomicFile>(o.jsonl);
+  if (!o.plot.empty()) plot_ = std::make_unique<AtomicFile>(o.plot);
   if (!o.csv.empty()) {
-    csv = std::make_unique<AtomicFile>(o.csv);
-    csv->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered,"
-                     "isolated\n";
+    csv_ = std::make_unique<AtomicFile>(o.csv);
+    csv_->stream() << "failed,failures,active,redundancy_level,ams_volume,inscribed_radius,covered,"
+                      "isolated\n";
   }
-  std::vector<geom::EventRecord> kept;
-  geom::EventAuditSummary summary;
-  // The records name events through the summary's list, known before the first record.
-  const std::vector<geom::FailureEvent> events = geom::layout_failure_events(layout);
-  summary.events = events;
-  if (jsonl || csv || o.verify) {
-    options.on_records = [&](const std::vector<geom::EventRecord>& records) {
-      for (const geom::EventRecord& r : records) {
-        if (jsonl) jsonl->stream() << RecordJson(layout, summary, r).dump() << "\n";
-        if (csv) csv->stream() << RecordCsv(layout, summary, r);
-        if (o.verify) kept.push_back(r);
-      }
-    };
-  }
-  Progress progress("audit", "event combinations");
-  options.on_progress = [&](uint64_t done, uint64_t total) { progress.Update(done, total); };
-  summary = geom::event_audit(layout, options);
-  progress.Finish();
-  const double seconds = progress.Seconds();
-  if (summary.cancelled || CaughtSignal() != 0) {
-    std::cerr << "interrupted: no output files written\n";
-    return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
-  }
-  std::optional<Check> check;
-  if (o.verify) {
-    check.emplace();
-    const geom::EventRecord nominal = geom::exact_event_record(layout, options, summary.events, {});
-    const std::vector<std::size_t> picks = VerifyPicks(kept.size(), o.verify_sample, o.seed);
-    Progress verify("verify", "event combinations");
-    for (std::size_t k : picks) {
-      const geom::EventRecord exact =
-          geom::exact_event_record(layout, options, summary.events, kept[k].events);
-      const std::string diff =
-          geom::compare_event_records(kept[k], exact, nominal.ams_volume, nominal.inscribed_radius);
-      ++check->checked;
-      if (!diff.empty() && check->mismatches++ == 0) {
-        check->first =
-            Joined(geom::combination_names(layout, summary.events, kept[k].events)) + ": " + diff;
-      }
-      verify.Update(check->checked, picks.size());
-      if (CaughtSignal() != 0) {
-        std::cerr << "interrupted: no output files written\n";
-        return 128 + CaughtSignal();
-      }
-    }
-    verify.Finish();
-    std::cerr << "verify: " << check->checked
-              << " event combinations checked against the exact path, " << check->mismatches
-              << " mismatches\n";
-    if (check->mismatches > 0) {
-      throw std::logic_error("audit --verify: fast and exact paths differ on " +
-                             std::to_string(check->mismatches) +
-                             " event combinations; first: " + check->first);
-    }
-  }
-  if (plot) {
+  // The records name events through the layout's list, known before the first record.
+  names_.events = geom::layout_failure_events(layout);
+}
+
+EventAuditOutputs::~EventAuditOutputs() = default;
+
+void EventAuditOutputs::Record(const geom::EventRecord& r) {
+  if (jsonl_) jsonl_->stream() << RecordJson(layout_, names_, r).dump() << "\n";
+  if (csv_) csv_->stream() << RecordCsv(layout_, names_, r);
+}
+
+int EventAuditOutputs::Finish(const geom::EventAuditSummary& summary, double seconds,
+                              const EventCheck* check, bool& met) {
+  const geom::Layout& layout = layout_;
+  const EventAuditCommand& o = o_;
+  const geom::EventAuditOptions& options = options_;
+  const RequiredSphere& sphere = sphere_;
+  const std::optional<int> asked = layout.mission.fault_tolerance;
+  if (plot_) {
     const std::string png =
         ActiveStatesPng(layout.name, summary.combinations_by_size, summary.active_by_size, true);
-    plot->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
-    plot->Commit();
+    plot_->stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+    plot_->Commit();
   }
-  if (jsonl) jsonl->Commit();
-  if (csv) csv->Commit();
-
+  if (jsonl_) jsonl_->Commit();
+  if (csv_) csv_->Commit();
   const geom::FaultTolerance& ft = summary.fault_tolerance;
   const int nominal_level =
       summary.worst_by_size.empty() ? -1 : summary.worst_by_size[0].redundancy_level;
@@ -303,6 +342,62 @@ int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& 
                 static_cast<unsigned long long>(summary.exact_fallbacks));
   }
   return 0;
+}
+
+int RunEventAudit(const geom::Layout& layout, const EventAuditCommand& o, bool& met) {
+  EventAuditOutputs outputs(layout, o);
+  geom::EventAuditOptions options = outputs.options();
+  std::vector<geom::EventRecord> kept;
+  if (outputs.WantsRecords() || o.verify) {
+    options.on_records = [&](const std::vector<geom::EventRecord>& records) {
+      for (const geom::EventRecord& r : records) {
+        outputs.Record(r);
+        if (o.verify) kept.push_back(r);
+      }
+    };
+  }
+  Progress progress("audit", "event combinations");
+  options.on_progress = [&](uint64_t done, uint64_t total) { progress.Update(done, total); };
+  const geom::EventAuditSummary summary = geom::event_audit(layout, options);
+  progress.Finish();
+  const double seconds = progress.Seconds();
+  if (summary.cancelled || CaughtSignal() != 0) {
+    std::cerr << "interrupted: no output files written\n";
+    return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+  }
+  std::optional<EventCheck> check;
+  if (o.verify) {
+    check.emplace();
+    const geom::EventRecord nominal = geom::exact_event_record(layout, options, summary.events, {});
+    const std::vector<std::size_t> picks = VerifyPicks(kept.size(), o.verify_sample, o.seed);
+    Progress verify("verify", "event combinations");
+    for (std::size_t k : picks) {
+      const geom::EventRecord exact =
+          geom::exact_event_record(layout, options, summary.events, kept[k].events);
+      const std::string diff =
+          geom::compare_event_records(kept[k], exact, nominal.ams_volume, nominal.inscribed_radius);
+      ++check->checked;
+      if (!diff.empty() && check->mismatches++ == 0) {
+        check->first =
+            Joined(geom::combination_names(layout, summary.events, kept[k].events)) + ": " + diff;
+      }
+      verify.Update(check->checked, picks.size());
+      if (CaughtSignal() != 0) {
+        std::cerr << "interrupted: no output files written\n";
+        return 128 + CaughtSignal();
+      }
+    }
+    verify.Finish();
+    std::cerr << "verify: " << check->checked
+              << " event combinations checked against the exact path, " << check->mismatches
+              << " mismatches\n";
+    if (check->mismatches > 0) {
+      throw std::logic_error("audit --verify: fast and exact paths differ on " +
+                             std::to_string(check->mismatches) +
+                             " event combinations; first: " + check->first);
+    }
+  }
+  return outputs.Finish(summary, seconds, check ? &*check : nullptr, met);
 }
 
 }  // namespace thrustspace::cli

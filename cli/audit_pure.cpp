@@ -17,12 +17,6 @@ namespace thrustspace::cli {
 
 using nlohmann::json;
 
-namespace {
-
-json Finite(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-}  // namespace
-
 int RunPureAudit(const geom::Layout& layout, const PureAuditCommand& o, bool& met) {
   geom::PureAuditOptions options;
   options.kind = geom::parse_pure_kind(o.pure, "--pure");

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -52,6 +53,11 @@ inline nlohmann::json Vector(const Eigen::VectorXd& v) {
 template <typename T>
 nlohmann::json Optional(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+// A number, or null when it is not finite (JSON has no infinity).
+inline nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
 // The inverse of Optional: j[key] as a T, or nothing when it is null.

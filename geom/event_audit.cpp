@@ -227,6 +227,42 @@ struct Outcome {
   std::vector<int> isolated;  // groups closed
 };
 
+// A task: one size and the combinations' largest event (and, for a task split for balance, their
+// second largest), so that tasks in order give the combinations by size, then in colexicographic
+// order (by largest event, then the next largest, ...: for thruster events alone, by increasing
+// failure mask as in geom/audit.h). A run of consecutive records, the unit of parts and threads.
+struct Task {
+  int size = 0;
+  int last = -1;
+  int second = -1;  // >= 0: only the combinations whose second largest event this is
+};
+
+// Tasks for every combination of at most max_events of `count` events; a task estimated at more
+// than 1/64 of all combinations is split by its second largest event (so that parts and threads
+// cost about the same). `weights`: each task's estimated combinations (ignoring that two modes of
+// one thruster never combine), plus 1 for the task itself.
+std::vector<Task> PlanTasks(int count, int max_events, std::vector<double>* weights = nullptr) {
+  std::vector<Task> tasks{{0, -1, -1}};
+  double total = 1.0;
+  for (int k = 1; k <= max_events; ++k) total += static_cast<double>(Choose(count, k));
+  if (weights) weights->assign(1, 2.0);
+  for (int k = 1; k <= max_events; ++k) {
+    for (int e = k - 1; e < count; ++e) {
+      const double w = static_cast<double>(Choose(e, k - 1));
+      if (k >= 2 && w > total / 64.0) {
+        for (int second = k - 2; second < e; ++second) {
+          tasks.push_back({k, e, second});
+          if (weights) weights->push_back(static_cast<double>(Choose(second, k - 2)) + 1.0);
+        }
+      } else {
+        tasks.push_back({k, e, -1});
+        if (weights) weights->push_back(w + 1.0);
+      }
+    }
+  }
+  return tasks;
+}
+
 struct TaskOut {
   std::vector<EventRecord> records;
   uint64_t combinations = 0, active = 0, covered = 0, fallbacks = 0;
@@ -271,19 +307,13 @@ class Auditor {
 
   const Model& model() const { return model_; }
 
-  // Every combination of sizes 0..request.max_events, task by task, emitted in order.
-  void Run(const PassRequest& request, const std::function<void(TaskOut&)>& emit) const {
-    // A task: one size and the combinations' last (largest) event, so that tasks in order give
-    // the combinations by size, then in colexicographic order (by largest event, then the next
-    // largest, ...: for thruster events alone, by increasing failure mask as in geom/audit.h).
-    struct Task {
-      int size;
-      int last;
-    };
-    std::vector<Task> tasks{{0, -1}};
-    const int count = static_cast<int>(events_.size());
-    for (int k = 1; k <= request.max_events; ++k) {
-      for (int e = k - 1; e < count; ++e) tasks.push_back({k, e});
+  // The tasks' combinations (of sizes at most request.max_events), task by task, emitted in
+  // order. False when cancelled before every task was emitted.
+  bool Run(const PassRequest& request, const std::vector<Task>& all,
+           const std::function<void(TaskOut&)>& emit) const {
+    std::vector<Task> tasks;
+    for (const Task& t : all) {
+      if (t.size <= request.max_events) tasks.push_back(t);
     }
     std::vector<TaskOut> outs(tasks.size());
     std::mutex mutex;
@@ -300,7 +330,7 @@ class Auditor {
         if (t >= tasks.size()) break;
         TaskOut out;
         try {
-          worker.RunTask(tasks[t].size, tasks[t].last, out);
+          worker.RunTask(tasks[t], out);
         } catch (...) {
           out.error = std::current_exception();
           stop = true;
@@ -317,6 +347,7 @@ class Auditor {
     std::vector<std::thread> pool;
     for (int w = 0; w < threads; ++w) pool.emplace_back(work);
     std::exception_ptr error;
+    std::size_t emitted = 0;
     for (std::size_t t = 0; t < tasks.size(); ++t) {
       std::unique_lock<std::mutex> lock(mutex);
       // With stop set, a task nobody took is never done.
@@ -330,10 +361,12 @@ class Auditor {
       emit(outs[t]);
       outs[t].records.clear();
       outs[t].records.shrink_to_fit();
+      ++emitted;
     }
     stop = true;
     for (std::thread& w : pool) w.join();
     if (error) std::rethrow_exception(error);
+    return emitted == tasks.size() && !(options_.cancel && options_.cancel->load());
   }
 
  private:
@@ -348,23 +381,39 @@ class Auditor {
       }
     }
 
-    void RunTask(int size, int last, TaskOut& out) {
+    void RunTask(const Task& task, TaskOut& out) {
       Frame& base = frames_[0];
       base.support = m_.base_support;
       base.count = m_.base_count;
       combo_.clear();
-      if (size == 0) {
+      if (task.size == 0) {
         Finish(base, out);
         return;
       }
-      Push(last);
+      Push(task.last);
       Frame& f = frames_[1];
       Copy(base, f);
       ApplyChanges(f);
-      if (size == 1) {
+      if (task.second >= 0) {
+        // A split task: its second largest event fixed too (none when it is another mode of the
+        // largest event's thruster).
+        const int own = a_.own_[task.second];
+        if (own < 0 || own_count_[own] == 0) {
+          Push(task.second);
+          Frame& g = frames_[2];
+          Copy(f, g);
+          ApplyChanges(g);
+          if (task.size == 2) {
+            Finish(g, out);
+          } else {
+            Grow(2, task.size - 2, out);
+          }
+          Pop();
+        }
+      } else if (task.size == 1) {
         Finish(f, out);
       } else {
-        Grow(1, size - 1, out);
+        Grow(1, task.size - 1, out);
       }
       Pop();
     }
@@ -867,7 +916,10 @@ std::string compare_event_records(const EventRecord& fast, const EventRecord& ex
   return out.str();
 }
 
-EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& options) {
+namespace {
+
+// The events, inhibited thrusters and mode of an audit (checked).
+EventAuditSummary Header(const Layout& layout, const EventAuditOptions& options) {
   EventAuditSummary summary;
   summary.thrusters = layout.size();
   summary.inhibited = Inhibited(layout, options);
@@ -875,9 +927,104 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
   summary.events = layout_failure_events(layout, summary.inhibited);
   CheckOptions(layout, options, summary.events);
   summary.max_events = options.max_events;
+  summary.tolerate = std::min(options.max_events,
+                              options.tolerate.value_or(layout.mission.fault_tolerance.value_or(
+                                  layout.mission.redundancy_level.value_or(0))));
+  summary.sphere_radius = options.sphere_radius;
+  return summary;
+}
+
+// A summary's verdicts from its counts: fault tolerance, the required thrust from the sizing
+// candidates, unvisited sizes' smallest volume 0.
+void FinishSummary(EventAuditSummary& summary) {
+  summary.part = false;
+  const int sizes = static_cast<int>(summary.combinations_by_size.size());
+  summary.combinations_checked = 0;
+  for (uint64_t c : summary.combinations_by_size) summary.combinations_checked += c;
+  const bool sizing = summary.sphere_radius.has_value();
+  FaultTolerance& ft = summary.fault_tolerance;
+  ft = FaultTolerance{};
+  ft.by_sphere = sizing;
+  ft.checked_up_to = summary.max_events;
+  ft.level = summary.max_events;
+  for (int k = 0; k < sizes; ++k) {
+    const uint64_t kept = sizing ? (*summary.covered_by_size)[k] : summary.active_by_size[k];
+    if (kept < summary.combinations_by_size[k]) {
+      ft.level = k - 1;
+      ft.counterexample = summary.worst_by_size[k].events;
+      break;
+    }
+  }
+  for (int k = 0; k < sizes; ++k) {
+    if (summary.combinations_by_size[k] == 0) summary.smallest_volume_by_size[k] = 0.0;
+  }
+  summary.required_thrust_N.reset();
+  if (summary.cancelled || !sizing || !(summary.least_sizing_radius > 0.0)) return;
+  double worst = HUGE_VAL;
+  for (const auto& [fast, exact] : summary.sizing_candidates) {
+    if (fast <= summary.least_sizing_radius * (1 + 1e-9)) worst = std::min(worst, exact);
+  }
+  if (worst > 0.0 && std::isfinite(worst))
+    summary.required_thrust_N = *summary.sphere_radius / worst;
+}
+
+}  // namespace
+
+uint64_t event_audit_task_count(const Layout& layout, const EventAuditOptions& options) {
+  const EventAuditSummary h = Header(layout, options);
+  return PlanTasks(static_cast<int>(h.events.size()), options.max_events).size();
+}
+
+std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
+                                                     const EventAuditOptions& options, int part,
+                                                     int parts) {
+  if (parts < 1 || part < 0 || part >= parts) {
+    throw InputError("event_audit_part_range(part)", "", "0 <= part < parts",
+                     std::to_string(part) + " of " + std::to_string(parts));
+  }
+  const EventAuditSummary h = Header(layout, options);
+  std::vector<double> weights;
+  const std::vector<Task> tasks =
+      PlanTasks(static_cast<int>(h.events.size()), options.max_events, &weights);
+  double total = 0.0;
+  for (double w : weights) total += w;
+  // Part p starts at the first task whose preceding weight reaches p / parts of the total.
+  const auto start = [&](int p) -> uint64_t {
+    if (p == 0) return 0;
+    if (p == parts) return tasks.size();
+    const double goal = total * p / parts;
+    double before = 0.0;
+    uint64_t t = 0;
+    while (t < tasks.size() && before + 0.5 * weights[t] < goal) before += weights[t++];
+    return t;
+  };
+  return {start(part), start(part + 1)};
+}
+
+EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& options) {
+  EventAuditSummary summary = Header(layout, options);
   const std::vector<uint64_t> counts = event_combination_counts(summary.events, options.max_events);
   double total = 0.0;
   for (uint64_t c : counts) total += static_cast<double>(c);
+  std::vector<double> weights;
+  std::vector<Task> tasks =
+      PlanTasks(static_cast<int>(summary.events.size()), options.max_events, &weights);
+  if (options.task_range) {
+    const auto [first, last] = *options.task_range;
+    if (first > last || last > tasks.size()) {
+      throw InputError("EventAuditOptions::task_range", "",
+                       "a range within the " + std::to_string(tasks.size()) + " tasks",
+                       "[" + std::to_string(first) + ", " + std::to_string(last) + ")");
+    }
+    double all = 0.0, share = 0.0;
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      all += weights[t];
+      if (t >= first && t < last) share += weights[t];
+    }
+    total *= share / all;
+    tasks = std::vector<Task>(tasks.begin() + static_cast<std::ptrdiff_t>(first),
+                              tasks.begin() + static_cast<std::ptrdiff_t>(last));
+  }
   if (!options.allow_long_runs && EstimatedSeconds(total, layout.size()) > 3600.0) {
     char found[160];
     std::snprintf(found, sizeof found,
@@ -894,12 +1041,8 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
   summary.active_by_size.assign(sizes, 0);
   std::vector<uint64_t> covered(sizes, 0);
   summary.smallest_volume_by_size.assign(sizes, HUGE_VAL);
-  std::vector<bool> has_worst(sizes, false);
   summary.worst_by_size.assign(sizes, {});
 
-  summary.tolerate = std::min(options.max_events,
-                              options.tolerate.value_or(layout.mission.fault_tolerance.value_or(
-                                  layout.mission.redundancy_level.value_or(0))));
   bool uniform = true;
   for (const Thruster& t : layout.thrusters) {
     uniform = uniform && t.max_thrust_N == layout.thrusters.front().max_thrust_N;
@@ -922,75 +1065,102 @@ EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& opt
       candidates.push_back(std::move(c));
     }
   };
-  auditor.Run(request, [&](TaskOut& out) {
+  const bool complete = auditor.Run(request, tasks, [&](TaskOut& out) {
     const int size = out.has_worst ? static_cast<int>(out.worst.events.size()) : 0;
     if (out.combinations > 0) {
+      const bool first = summary.combinations_by_size[size] == 0;
       summary.combinations_by_size[size] += out.combinations;
       summary.active_by_size[size] += out.active;
       covered[size] += out.covered;
       summary.smallest_volume_by_size[size] =
           std::min(summary.smallest_volume_by_size[size], out.smallest_volume);
-      if (!has_worst[size] ||
-          out.worst.inscribed_radius < summary.worst_by_size[size].inscribed_radius) {
+      if (first || out.worst.inscribed_radius < summary.worst_by_size[size].inscribed_radius) {
         summary.worst_by_size[size] = out.worst;
-        has_worst[size] = true;
       }
       summary.exact_fallbacks += out.fallbacks;
       if (request.candidates) take_candidates(out, size);
     }
     if (options.on_records && !out.records.empty()) options.on_records(out.records);
     done += out.combinations;
-    if (options.on_progress) options.on_progress(done, static_cast<uint64_t>(total));
+    if (options.on_progress) {
+      options.on_progress(done, std::max<uint64_t>(done, static_cast<uint64_t>(total)));
+    }
   });
-  for (uint64_t c : summary.combinations_by_size) summary.combinations_checked += c;
-  summary.cancelled = summary.combinations_checked < static_cast<uint64_t>(total);
+  summary.cancelled = !complete;
   if (sizing) summary.covered_by_size = covered;
+  summary.part = true;
 
-  // Fault tolerance.
-  FaultTolerance& ft = summary.fault_tolerance;
-  ft.by_sphere = sizing;
-  ft.checked_up_to = options.max_events;
-  ft.level = options.max_events;
-  for (int k = 0; k < sizes; ++k) {
-    const uint64_t kept = sizing ? covered[k] : summary.active_by_size[k];
-    if (kept < summary.combinations_by_size[k]) {
-      ft.level = k - 1;
-      ft.counterexample = summary.worst_by_size[k].events;
-      break;
+  if (!summary.cancelled && sizing) {
+    // Sizing: the least radius of at most `tolerate` events on the unit-thrust layout, and the
+    // exact radius of every candidate within 1e-9 of it (the merge keeps those of the least).
+    const Layout unit = unit_thrust_layout(layout);
+    if (!uniform) {
+      const Auditor sizer(unit, options, summary.events);
+      PassRequest s;
+      s.max_events = summary.tolerate;
+      s.candidates = true;
+      sizer.Run(s, tasks, [&](TaskOut& out) {
+        const int size = out.has_worst ? static_cast<int>(out.worst.events.size()) : 0;
+        take_candidates(out, size);
+      });
+    }
+    summary.least_sizing_radius = least;
+    if (least > 0.0) {
+      EventAuditOptions probe;
+      probe.space = options.space;
+      probe.mode = options.mode;
+      probe.isolation = options.isolation;
+      for (const auto& [radius, record] : candidates) {
+        if (radius > least * (1 + 1e-9)) continue;
+        summary.sizing_candidates.emplace_back(
+            radius,
+            exact_event_record(unit, probe, summary.events, record.events).inscribed_radius);
+      }
     }
   }
-  // Trim unvisited sizes' placeholders.
-  for (int k = 0; k < sizes; ++k) {
-    if (!has_worst[k]) summary.smallest_volume_by_size[k] = 0.0;
-  }
-  if (summary.cancelled || !sizing) return summary;
+  if (options.task_range) return summary;
+  return merge_event_audit_summaries({summary});
+}
 
-  // Required thrust: the worst combination of <= tolerate events on the unit-thrust layout, exact.
-  const Layout unit = unit_thrust_layout(layout);
-  if (!uniform) {
-    const Auditor sizer(unit, options, summary.events);
-    PassRequest s;
-    s.max_events = summary.tolerate;
-    s.candidates = true;
-    sizer.Run(s, [&](TaskOut& out) {
-      const int size = out.has_worst ? static_cast<int>(out.worst.events.size()) : 0;
-      take_candidates(out, size);
-    });
+EventAuditSummary merge_event_audit_summaries(const std::vector<EventAuditSummary>& parts) {
+  if (parts.empty()) {
+    throw InputError("merge_event_audit_summaries(parts)", "", "at least one part", "none");
   }
-  if (!(least > 0.0)) return summary;
-  EventAuditOptions probe;
-  probe.space = options.space;
-  probe.mode = options.mode;
-  probe.isolation = options.isolation;
-  double worst = HUGE_VAL;
-  for (const auto& [radius, record] : candidates) {
-    if (radius > least * (1 + 1e-9)) continue;
-    worst = std::min(
-        worst, exact_event_record(unit, probe, summary.events, record.events).inscribed_radius);
+  EventAuditSummary out = parts.front();
+  const std::size_t sizes = out.combinations_by_size.size();
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    const EventAuditSummary& part = parts[p];
+    if (part.thrusters != out.thrusters || part.events.size() != out.events.size() ||
+        part.max_events != out.max_events || part.tolerate != out.tolerate ||
+        part.sphere_radius != out.sphere_radius || part.combinations_by_size.size() != sizes ||
+        part.covered_by_size.has_value() != out.covered_by_size.has_value()) {
+      throw InputError("merge_event_audit_summaries(parts)", "[" + std::to_string(p) + "]",
+                       "parts of one audit", "a part of another");
+    }
+    for (std::size_t k = 0; k < sizes; ++k) {
+      const uint64_t c = part.combinations_by_size[k];
+      if (c == 0) continue;
+      if (out.combinations_by_size[k] == 0 ||
+          part.worst_by_size[k].inscribed_radius < out.worst_by_size[k].inscribed_radius) {
+        out.worst_by_size[k] = part.worst_by_size[k];
+      }
+      out.combinations_by_size[k] += c;
+      out.active_by_size[k] += part.active_by_size[k];
+      if (out.covered_by_size) (*out.covered_by_size)[k] += (*part.covered_by_size)[k];
+      out.smallest_volume_by_size[k] =
+          std::min(out.smallest_volume_by_size[k], part.smallest_volume_by_size[k]);
+    }
+    out.exact_fallbacks += part.exact_fallbacks;
+    out.cancelled = out.cancelled || part.cancelled;
+    out.least_sizing_radius = std::min(out.least_sizing_radius, part.least_sizing_radius);
+    out.sizing_candidates.insert(out.sizing_candidates.end(), part.sizing_candidates.begin(),
+                                 part.sizing_candidates.end());
   }
-  if (worst > 0.0 && std::isfinite(worst))
-    summary.required_thrust_N = *options.sphere_radius / worst;
-  return summary;
+  // Only the candidates of the least radius matter.
+  std::erase_if(out.sizing_candidates,
+                [&](const auto& c) { return c.first > out.least_sizing_radius * (1 + 1e-9); });
+  FinishSummary(out);
+  return out;
 }
 
 }  // namespace thrustspace::geom

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geom/effectiveness.h"
@@ -39,6 +40,10 @@ struct EventAuditOptions {
   std::function<void(uint64_t, uint64_t)> on_progress;  // (done, total), calling thread
   const std::atomic<bool>* cancel = nullptr;
   bool allow_long_runs = false;  // run even when the estimate exceeds an hour
+  // A part: only the tasks [first, last) of the record order (event_audit_part_range); the
+  // summary is then the part's (EventAuditSummary::part), and merge_event_audit_summaries of the
+  // parts in order is the whole audit's, field for field.
+  std::optional<std::pair<uint64_t, uint64_t>> task_range;
 };
 
 // One combination's outcome, after the best isolation response.
@@ -87,7 +92,30 @@ struct EventAuditSummary {
   int tolerate = 0;
   uint64_t exact_fallbacks = 0;  // combinations decided by the exact path
   bool cancelled = false;
+  std::optional<double> sphere_radius;  // the options'
+  // Sizing: the least fast-path radius of at most `tolerate` events on the unit-thrust layout
+  // (HUGE_VAL: none seen; 0: some combination inactive, no thrust suffices), and for the
+  // combinations within 1e-9 of it, (fast radius, exact radius).
+  double least_sizing_radius = HUGE_VAL;
+  std::vector<std::pair<double, double>> sizing_candidates;
+  // A part's summary (EventAuditOptions::task_range): counts, worst records and sizing of its
+  // combinations only; fault_tolerance and required_thrust_N unset, smallest volumes +inf where
+  // it has no combination of that size.
+  bool part = false;
 };
+
+// The number of tasks of an audit (runs of consecutive records; split for balance), and the
+// tasks of part `part` (0-based) of `parts`: consecutive ranges of about equal estimated cost.
+// Both check the options as event_audit does (InputError).
+uint64_t event_audit_task_count(const Layout& layout, const EventAuditOptions& options);
+std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
+                                                     const EventAuditOptions& options, int part,
+                                                     int parts);
+
+// The whole audit's summary from its parts' in record order (counts summed, the first least
+// radius per size kept, the sizing from the least candidates, the verdicts recomputed).
+// InputError for parts of different audits.
+EventAuditSummary merge_event_audit_summaries(const std::vector<EventAuditSummary>& parts);
 
 // The names of a combination's events (indices into `events`, e.g. EventAuditSummary::events).
 std::vector<std::string> combination_names(const Layout& layout,

@@ -557,5 +557,96 @@ TEST(EventAudit, SameRecordsOnOneThreadAndOnMany) {
   EXPECT_EQ(one.required_thrust_N, many.required_thrust_N);
 }
 
+// Parts (EventAuditOptions::task_range over event_audit_part_range) merged in order give the
+// whole audit field for field, and their records in order the whole audit's records; on a layout
+// with unequal thrusts (the sizing pass runs per part), stuck-on modes and groups. The tasks are
+// split for balance: the parts' combination counts stay near an equal share, and the records
+// stay in colexicographic order by size.
+TEST(EventAudit, PartsMergeToTheWholeAudit) {
+  std::mt19937 rng(29);
+  Layout layout = testing::RandomLatticeLayout(rng, 9, 9, [](Thruster& t, auto& r) {
+    t.max_thrust_N = std::uniform_int_distribution<int>(1, 3)(r);
+    t.min_thrust_N = 0.0;
+  });
+  // Two-sided jets (a stuck one can be cancelled), each off or stuck on.
+  for (Thruster& t : layout.thrusters) {
+    t.min_thrust_N = -t.max_thrust_N;
+    t.failure_modes = {{FailureMode::kOff, std::nullopt}, {FailureMode::kOn, std::nullopt}};
+  }
+  layout.failure_groups.push_back({"A", "pod", {0, 1, 2}, std::nullopt, true, ""});
+  layout.failure_groups.push_back({"B", "pod", {3, 4}, std::nullopt, false, ""});
+  EventAuditOptions options;
+  options.max_events = 3;
+  options.sphere_radius = 0.25;
+  options.tolerate = 1;
+  std::vector<EventRecord> records;
+  options.on_records = [&](const std::vector<EventRecord>& r) {
+    records.insert(records.end(), r.begin(), r.end());
+  };
+  const EventAuditSummary whole = event_audit(layout, options);
+  const std::vector<EventRecord> all = records;
+  ASSERT_EQ(all.size(), whole.combinations_checked);
+  ASSERT_TRUE(whole.required_thrust_N);
+  // Colexicographic by size: sizes increase; within a size, the events read from the largest.
+  for (std::size_t k = 1; k < all.size(); ++k) {
+    const std::vector<int>& a = all[k - 1].events;
+    const std::vector<int>& b = all[k].events;
+    ASSERT_TRUE(a.size() < b.size() ||
+                (a.size() == b.size() &&
+                 std::lexicographical_compare(a.rbegin(), a.rend(), b.rbegin(), b.rend())))
+        << "record " << k;
+  }
+  const uint64_t tasks = event_audit_task_count(layout, options);
+  EXPECT_GT(tasks, 1u + 20 + 19 + 18);  // more than one task per (size, largest event): split
+  for (int n : {1, 2, 3, 7}) {
+    SCOPED_TRACE("parts " + std::to_string(n));
+    std::vector<EventAuditSummary> parts;
+    records.clear();
+    uint64_t expected_first = 0, largest = 0;
+    for (int p = 0; p < n; ++p) {
+      EventAuditOptions part = options;
+      part.task_range = event_audit_part_range(layout, options, p, n);
+      EXPECT_EQ(part.task_range->first, expected_first);
+      expected_first = part.task_range->second;
+      parts.push_back(event_audit(layout, part));
+      EXPECT_TRUE(parts.back().part);
+      largest = std::max(largest, parts.back().combinations_checked);
+    }
+    EXPECT_EQ(expected_first, tasks);
+    EXPECT_LE(static_cast<double>(largest), 1.3 * whole.combinations_checked / n + 25);
+    const EventAuditSummary merged = merge_event_audit_summaries(parts);
+    ASSERT_EQ(records.size(), all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      ASSERT_EQ(records[k].events, all[k].events);
+      ASSERT_EQ(records[k].inscribed_radius, all[k].inscribed_radius);
+      ASSERT_EQ(records[k].isolated, all[k].isolated);
+    }
+    EXPECT_EQ(merged.combinations_checked, whole.combinations_checked);
+    EXPECT_EQ(merged.combinations_by_size, whole.combinations_by_size);
+    EXPECT_EQ(merged.active_by_size, whole.active_by_size);
+    EXPECT_EQ(merged.covered_by_size, whole.covered_by_size);
+    EXPECT_EQ(merged.smallest_volume_by_size, whole.smallest_volume_by_size);
+    ASSERT_EQ(merged.worst_by_size.size(), whole.worst_by_size.size());
+    for (std::size_t k = 0; k < whole.worst_by_size.size(); ++k) {
+      EXPECT_EQ(merged.worst_by_size[k].events, whole.worst_by_size[k].events);
+      EXPECT_EQ(merged.worst_by_size[k].inscribed_radius, whole.worst_by_size[k].inscribed_radius);
+    }
+    EXPECT_EQ(merged.fault_tolerance.level, whole.fault_tolerance.level);
+    EXPECT_EQ(merged.fault_tolerance.counterexample, whole.fault_tolerance.counterexample);
+    EXPECT_EQ(merged.required_thrust_N, whole.required_thrust_N);
+    EXPECT_EQ(merged.exact_fallbacks, whole.exact_fallbacks);
+    EXPECT_FALSE(merged.part);
+  }
+  // A part of another audit is refused.
+  EventAuditOptions other = options;
+  other.max_events = 2;
+  other.task_range = event_audit_part_range(layout, other, 0, 2);
+  EventAuditOptions mine = options;
+  mine.task_range = event_audit_part_range(layout, options, 1, 2);
+  EXPECT_THROW(merge_event_audit_summaries({event_audit(layout, other), event_audit(layout, mine)}),
+               InputError);
+  EXPECT_THROW(event_audit_part_range(layout, options, 2, 2), InputError);
+}
+
 }  // namespace
 }  // namespace thrustspace::geom
