@@ -557,20 +557,194 @@ geom::SubsetRecord RecordFromLine(const json& j) {
   return r;
 }
 
+// ---- one layout's audit past one process: shards, MPI pieces, checkpoints ----------------------
+
+// What spreading one layout's audit needs, for the thruster-subset audit (units: subsets) and the
+// failure-event audit (units: its tasks, runs of consecutive combinations): parts of the record
+// order computed alone, with their record lines and partial summaries, and the outputs from every
+// part in order, through the objects one process writes with: its output byte for byte.
+class SpreadAudit {
+ public:
+  virtual ~SpreadAudit() = default;
+  virtual const char* Units() const = 0;
+  virtual uint64_t Total() const = 0;
+  // Part `part` (0-based) of `parts`: consecutive ranges of about equal cost.
+  virtual std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const = 0;
+  // The units from fraction `from` to `to` of the estimated cost (0 <= from <= to <= 1).
+  virtual std::pair<uint64_t, uint64_t> Between(double from, double to) const = 0;
+  virtual uint64_t FirstCheckpointPiece() const = 0;  // doubled while pieces take < 0.5 s
+  // MPI pieces: enough for balancing (16 per rank); with per-record files, small enough that a
+  // piece's records stay far below MPI's 2 GiB message. Never empty.
+  virtual uint64_t MpiPieces(int ranks) const = 0;
+  bool Records() const { return records_; }
+  // Units [range): each record line (with its newline) to `line` in order when Records(); the
+  // part's summary; nothing when interrupted. `progress` gets the units done within the part.
+  virtual std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
+                                  const std::function<void(const std::string&)>& line,
+                                  const std::function<void(uint64_t)>& progress) const = 0;
+  // What an MPI message leaves out of a part's summary (the same in every part), and back.
+  virtual void Compact(json&) const {}
+  virtual void Restore(json&) const {}
+  // The outputs (per-record files opened first: a bad path fails before any work).
+  virtual void Open() = 0;
+  virtual void Record(const std::string& line) = 0;
+  // The outputs from every part's summary in order; the exit code.
+  virtual int Finish(const std::vector<json>& parts, double seconds) = 0;
+
+ protected:
+  bool records_ = false;
+};
+
+class SubsetSpread : public SpreadAudit {
+ public:
+  SubsetSpread(const AuditCommandOptions& o, const geom::Layout& layout,
+               const geom::AuditOptions& options, const std::string& sphere_source)
+      : o_(o), layout_(layout), options_(options), sphere_source_(sphere_source) {
+    records_ = !o.jsonl.empty() || !o.csv.empty();
+  }
+  const char* Units() const override { return "subsets"; }
+  uint64_t Total() const override {
+    return geom::audit_subset_count(layout_.size(), o_.max_failures);
+  }
+  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
+    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
+  }
+  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
+    const uint64_t total = Total();
+    const auto edge = [&](double f) {
+      return f >= 1.0 ? total
+                      : std::min(total, static_cast<uint64_t>(f * static_cast<double>(total)));
+    };
+    return {edge(from), edge(to)};
+  }
+  uint64_t FirstCheckpointPiece() const override { return 4096; }
+  uint64_t MpiPieces(int ranks) const override {
+    const uint64_t total = Total();
+    const uint64_t wanted =
+        std::max<uint64_t>(16 * static_cast<uint64_t>(ranks), records_ ? (total >> 20) + 1 : 1);
+    return std::max<uint64_t>(1, std::min(total, wanted));
+  }
+  std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
+                          const std::function<void(const std::string&)>& line,
+                          const std::function<void(uint64_t)>& progress) const override {
+    geom::AuditOptions part = options_;
+    part.record_range = range;
+    if (records_) {
+      part.on_records = [&](const std::vector<geom::SubsetRecord>& batch) {
+        for (const geom::SubsetRecord& r : batch) line(RecordLine(r).dump() + "\n");
+      };
+    }
+    part.on_progress = [&](uint64_t done, uint64_t) { progress(done); };
+    const geom::AuditSummary summary = geom::audit(layout_, part);
+    if (summary.cancelled) return std::nullopt;
+    return PartialJson(summary);
+  }
+  // The minimal cut sets are the whole layout's, the same in every part: rank 0 has them; leaving
+  // them out keeps a piece's message small (eager, unblocking).
+  void Compact(json& partial) const override { partial["minimal_cut_sets"] = json::array(); }
+  void Restore(json& partial) const override {
+    if (!cut_sets_) cut_sets_ = geom::redundancy(layout_, options_.space).minimal_cut_sets;
+    partial["minimal_cut_sets"] = *cut_sets_;
+  }
+  void Open() override { outputs_ = std::make_unique<AuditOutputs>(o_); }
+  void Record(const std::string& line) override {
+    outputs_->Record(layout_, RecordFromLine(json::parse(line)));
+  }
+  int Finish(const std::vector<json>& parts, double seconds) override {
+    std::vector<geom::AuditSummary> summaries;
+    for (const json& p : parts) summaries.push_back(PartialFromJson(p));
+    const geom::AuditSummary summary = geom::merge_audit_summaries(summaries);
+    bool met = true;
+    outputs_->Finish(o_, layout_, options_, summary, sphere_source_, seconds, nullptr, false, met);
+    return o_.strict && !met ? 1 : 0;
+  }
+
+ private:
+  const AuditCommandOptions& o_;
+  const geom::Layout& layout_;
+  geom::AuditOptions options_;
+  std::string sphere_source_;
+  std::unique_ptr<AuditOutputs> outputs_;
+  mutable std::optional<std::vector<std::vector<int>>> cut_sets_;
+};
+
+class EventSpread : public SpreadAudit {
+ public:
+  EventSpread(const AuditCommandOptions& o, const EventAuditCommand& command,
+              const geom::Layout& layout)
+      : o_(o), command_(command), layout_(layout), options_(EventAuditOptionsFor(layout, command)) {
+    records_ = !o.jsonl.empty() || !o.csv.empty();
+    for (uint64_t c :
+         geom::event_combination_counts(geom::layout_failure_events(layout), options_.max_events)) {
+      combinations_ += c;
+    }
+  }
+  const char* Units() const override { return "event tasks"; }
+  uint64_t Total() const override { return geom::event_audit_task_count(layout_, options_); }
+  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
+    return geom::event_audit_part_range(layout_, options_, static_cast<int>(part),
+                                        static_cast<int>(parts));
+  }
+  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
+    return geom::event_audit_fraction_range(layout_, options_, from, to);
+  }
+  uint64_t FirstCheckpointPiece() const override { return 1; }
+  uint64_t MpiPieces(int ranks) const override {
+    const uint64_t wanted = std::max<uint64_t>(16 * static_cast<uint64_t>(ranks),
+                                               records_ ? (combinations_ >> 20) + 1 : 1);
+    return std::max<uint64_t>(1, std::min(Total(), wanted));
+  }
+  std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
+                          const std::function<void(const std::string&)>& line,
+                          const std::function<void(uint64_t)>& progress) const override {
+    geom::EventAuditOptions part = options_;
+    part.task_range = range;
+    if (records_) {
+      part.on_records = [&](const std::vector<geom::EventRecord>& batch) {
+        for (const geom::EventRecord& r : batch) line(EventRecordLine(r).dump() + "\n");
+      };
+    }
+    // Progress in tasks, from the combinations done of the part's estimate.
+    part.on_progress = [&](uint64_t done, uint64_t all) {
+      progress(all > 0 ? (range.second - range.first) * done / all : 0);
+    };
+    const geom::EventAuditSummary summary = geom::event_audit(layout_, part);
+    if (summary.cancelled) return std::nullopt;
+    return EventPartialJson(summary);
+  }
+  void Open() override { outputs_ = std::make_unique<EventAuditOutputs>(layout_, command_); }
+  void Record(const std::string& line) override {
+    outputs_->Record(EventRecordFromLine(json::parse(line)));
+  }
+  int Finish(const std::vector<json>& parts, double seconds) override {
+    std::vector<geom::EventAuditSummary> summaries;
+    for (const json& p : parts) summaries.push_back(EventPartialFromJson(p, layout_, options_));
+    const geom::EventAuditSummary summary = geom::merge_event_audit_summaries(summaries);
+    bool met = true;
+    outputs_->Finish(summary, seconds, nullptr, met);
+    return o_.strict && !met ? 1 : 0;
+  }
+
+ private:
+  const AuditCommandOptions& o_;
+  EventAuditCommand command_;
+  const geom::Layout& layout_;
+  geom::EventAuditOptions options_;
+  uint64_t combinations_ = 0;
+  std::unique_ptr<EventAuditOutputs> outputs_;
+};
+
 // audit --shard I/N --shard-out FILE: the I-th of N consecutive ranges of the record order, its
 // records and partial summary in one file, written atomically; `merge` combines the N files.
-int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::AuditOptions options,
-             const std::string& sphere_source) {
-  (void)sphere_source;
+int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, const SpreadAudit& spread) {
   if (o.shard_out.empty())
     throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
   if (o.verify)
     throw geom::InputError("--verify", "", "no --verify beside --shard (verify the merged run)",
                            "--verify");
   const auto [shard, shards] = ParseShard(o.shard);
-  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
-  const std::pair<uint64_t, uint64_t> range = geom::audit_shard_range(total, shard, shards);
-  options.record_range = range;
+  const uint64_t total = spread.Total();
+  const std::pair<uint64_t, uint64_t> range = spread.Part(shard, shards);
   AtomicFile file(o.shard_out);
   file.stream() << json{{"format", kShardFormat},
                         {"command", "audit"},
@@ -580,31 +754,26 @@ int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::Aud
                         {"shards", shards},
                         {"range", {range.first, range.second}},
                         {"total", total},
-                        {"records", !o.jsonl.empty() || !o.csv.empty()}}
+                        {"records", spread.Records()}}
                        .dump()
                 << "\n";
   Fnv1a checksum;
   uint64_t written = 0;
-  // The records travel in the shard only when the command writes per-subset files.
-  if (!o.jsonl.empty() || !o.csv.empty()) {
-    options.on_records = [&](const std::vector<geom::SubsetRecord>& records) {
-      for (const geom::SubsetRecord& r : records) {
-        const std::string line = RecordLine(r).dump() + "\n";
-        checksum.Add(line);
-        file.stream() << line;
-        ++written;
-      }
-    };
-  }
-  Progress progress("audit shard", "subsets");
-  options.on_progress = [&](uint64_t done, uint64_t all) { progress.Update(done, all); };
-  const geom::AuditSummary summary = geom::audit(layout, options);
+  // The records travel in the shard only when the command writes per-record files.
+  const auto line = [&](const std::string& l) {
+    checksum.Add(l);
+    file.stream() << l;
+    ++written;
+  };
+  Progress progress("audit shard", spread.Units());
+  const auto progressed = [&](uint64_t done) { progress.Update(done, range.second - range.first); };
+  const std::optional<json> summary = spread.Run(range, line, progressed);
   progress.Finish();
-  if (summary.cancelled || CaughtSignal() != 0) {
+  if (!summary || CaughtSignal() != 0) {
     std::cerr << "interrupted: no output files written\n";
     return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
   }
-  file.stream() << json{{"summary", PartialJson(summary)},
+  file.stream() << json{{"summary", *summary},
                         {"records", written},
                         {"records_fnv1a64", checksum.Hex()},
                         {"seconds", progress.Seconds()}}
@@ -619,8 +788,8 @@ int RunShard(const AuditCommandOptions& o, const geom::Layout& layout, geom::Aud
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::printf("audit shard %d/%d of %s: subsets [%llu, %llu) of %llu -> %s\n", shard, shards,
-                layout.name.c_str(), static_cast<unsigned long long>(range.first),
+    std::printf("audit shard %d/%d of %s: %s [%llu, %llu) of %llu -> %s\n", shard, shards,
+                layout.name.c_str(), spread.Units(), static_cast<unsigned long long>(range.first),
                 static_cast<unsigned long long>(range.second),
                 static_cast<unsigned long long>(total), o.shard_out.c_str());
   }
@@ -633,6 +802,8 @@ struct MergeOverrides {
   std::string jsonl, csv, plot;
   bool any() const { return !jsonl.empty() || !csv.empty() || !plot.empty(); }
 };
+
+std::unique_ptr<SpreadAudit> MakeSpread(const AuditCommandOptions& o, const geom::Layout& layout);
 
 int MergeAuditShards(const std::vector<const ShardFile*>& by_index,
                      const MergeOverrides& overrides) {
@@ -657,74 +828,56 @@ int MergeAuditShards(const std::vector<const ShardFile*>& by_index,
                            "a file that has changed since");
   }
   const geom::Layout layout = LoadLayout(o.layouts.front(), o.scene, o.mode);
-  geom::AuditOptions options;
-  options.space = geom::parse_space(o.space, "--space");
-  options.max_failures = o.max_failures;
-  options.tolerate = o.tolerate;
-  options.force_scale_m = o.force_scale_m;
-  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
-  options.sphere_radius = sphere.radius;
-  std::vector<geom::AuditSummary> parts;
+  const std::unique_ptr<SpreadAudit> spread = MakeSpread(o, layout);
+  std::vector<json> parts;
   double seconds = 0.0;
   for (const ShardFile* f : by_index) {
-    parts.push_back(PartialFromJson(f->footer.at("summary")));
+    parts.push_back(f->footer.at("summary"));
     seconds += f->footer.value("seconds", 0.0);
   }
-  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
-  AuditOutputs outputs(o);
-  if (outputs.WantsRecords()) {
+  spread->Open();
+  if (spread->Records()) {
     for (const ShardFile* f : by_index) {
-      ForEachRecordLine(*f, [&](const std::string& line) {
-        outputs.Record(layout, RecordFromLine(json::parse(line)));
-      });
+      ForEachRecordLine(*f, [&](const std::string& line) { spread->Record(line); });
     }
   }
-  bool met = true;
-  outputs.Finish(o, layout, options, summary, sphere.source, seconds, nullptr, false, met);
-  return o.strict && !met ? 1 : 0;
+  return spread->Finish(parts, seconds);
 }
 
-// audit --mpi under mpirun: the subsets in consecutive pieces handed out by rank 0 as ranks
-// finish (dynamic balancing), each piece a record range whose partial summary and records travel
-// to rank 0, which writes them in order through the same outputs as one process: the result is
-// the single-process run's byte for byte. Only rank 0 writes files or stdout.
-int RunMpi(const AuditCommandOptions& o, const geom::Layout& layout, geom::AuditOptions options,
-           const std::string& sphere_source) {
+// The share of the work before MPI piece k of n: pieces shrink linearly from about 1.8 to 0.25
+// of the mean (sizes proportional to n - k + n / 8), so that the last pieces, which a rank may
+// still hold when the others are done, are short.
+double GuidedFraction(uint64_t k, uint64_t n) {
+  if (k >= n) return 1.0;
+  const auto before = [&](double j) { return j * (n + n / 8.0) - j * (j - 1.0) / 2.0; };
+  return before(static_cast<double>(k)) / before(static_cast<double>(n));
+}
+
+// audit --mpi under mpirun: the record order in consecutive pieces handed out by rank 0 as ranks
+// finish (dynamic balancing), each piece's partial summary and records travelling to rank 0,
+// which writes them in order through the same outputs as one process: the result is the
+// single-process run's byte for byte. Only rank 0 writes files or stdout.
+int RunMpi(const AuditCommandOptions& o, SpreadAudit& spread) {
   if (o.verify || !o.shard.empty()) {
     throw geom::InputError("--mpi", "", "no --verify or --shard beside --mpi",
                            o.verify ? "--verify" : "--shard");
   }
   internal::MpiRunner& mpi = LoadMpiRunner("audit --mpi");
   const bool lead = mpi.Rank() == 0;
-  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
-  // Pieces: enough for balancing (16 per rank); with per-subset files asked, at most 2^20
-  // subsets each, so that a piece's records stay far below MPI's 2 GiB message. Never empty.
-  const bool files = !o.jsonl.empty() || !o.csv.empty();
-  const uint64_t wanted =
-      std::max<uint64_t>(16 * static_cast<uint64_t>(mpi.Size()), files ? (total >> 20) + 1 : 1);
-  const uint64_t pieces = std::max<uint64_t>(1, std::min(total, wanted));
-  std::unique_ptr<AuditOutputs> outputs;
-  if (lead) outputs = std::make_unique<AuditOutputs>(o);
-  const bool records = files;
-  std::vector<geom::AuditSummary> parts;
+  const uint64_t pieces = spread.MpiPieces(mpi.Size());
+  if (lead) spread.Open();
+  std::vector<json> parts;
   const auto start = std::chrono::steady_clock::now();
   const auto compute = [&](uint64_t piece) -> std::string {
     try {
-      geom::AuditOptions part = options;
-      part.record_range =
-          geom::audit_shard_range(total, static_cast<int>(piece), static_cast<int>(pieces));
       std::string lines;
-      if (records) {
-        part.on_records = [&](const std::vector<geom::SubsetRecord>& batch) {
-          for (const geom::SubsetRecord& r : batch) lines += RecordLine(r).dump() + "\n";
-        };
-      }
-      geom::AuditSummary summary = geom::audit(layout, part);
-      if (summary.cancelled) mpi.Abort(130);
-      // The minimal cut sets are the whole layout's, the same in every piece: rank 0 has them
-      // (whole_layout below); leaving them out keeps a piece's message small (eager, unblocking).
-      summary.minimal_cut_sets.clear();
-      return PartialJson(summary).dump() + "\n" + lines;
+      const std::optional<json> summary = spread.Run(
+          spread.Between(GuidedFraction(piece, pieces), GuidedFraction(piece + 1, pieces)),
+          [&](const std::string& line) { lines += line; }, [&](uint64_t) { mpi.Poll(); });
+      if (!summary) mpi.Abort(130);
+      json compact = *summary;
+      spread.Compact(compact);
+      return compact.dump() + "\n" + lines;
     } catch (const std::exception& error) {
       std::cerr << "error: audit --mpi, rank " << mpi.Rank() << ": " << error.what() << "\n";
       mpi.Abort(4);
@@ -732,61 +885,55 @@ int RunMpi(const AuditCommandOptions& o, const geom::Layout& layout, geom::Audit
     return {};  // not reached: Abort ends every rank
   };
   uint64_t received = 0;
-  const std::vector<std::vector<int>> whole_layout =
-      lead ? geom::redundancy(layout, options.space).minimal_cut_sets
-           : std::vector<std::vector<int>>{};
   const auto consume = [&](uint64_t, std::string&& bytes) {
     received += bytes.size();
     std::istringstream in(bytes);
     std::string line;
     std::getline(in, line);
-    parts.push_back(PartialFromJson(json::parse(line)));
-    parts.back().minimal_cut_sets = whole_layout;
-    while (std::getline(in, line)) outputs->Record(layout, RecordFromLine(json::parse(line)));
+    parts.push_back(json::parse(line));
+    spread.Restore(parts.back());
+    while (std::getline(in, line)) spread.Record(line);
   };
   mpi.Run(pieces, compute, consume);
   if (!lead) return 0;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
-  bool met = true;
-  outputs->Finish(o, layout, options, summary, sphere_source, seconds, nullptr, false, met);
+  const int code = spread.Finish(parts, seconds);
   if (std::getenv("THRUSTSPACE_MPI_STATS")) {
     std::cerr << "audit --mpi: " << mpi.Size() << " ranks, " << pieces << " pieces, " << received
               << " bytes of results at rank 0, " << seconds << " s\n";
   }
-  return o.strict && !met ? 1 : 0;
+  return code;
 }
 
 // ---- checkpoints (--checkpoint FILE) ------------------------------------------------------------
 
 constexpr const char* kCheckpointFormat = "thrustspace-checkpoint/1";
 
-// audit --checkpoint FILE: the subsets in consecutive pieces of the record order, computed in
-// order; after each piece its range, records and partial summary are appended to FILE and flushed.
-// Pieces start at 4,096 subsets and double while one takes under half a second, so that the
-// per-piece cost stays small and a kill loses about a second of work. A rerun of the same command
-// reads the complete pieces (a piece cut short by a kill is dropped), computes the rest, and
-// writes the outputs from the file, the uninterrupted run's byte for byte; the checkpoint is
-// removed once they are written. Interrupted, it leaves no output file.
+// audit --checkpoint FILE: the record order in consecutive pieces, computed in order; after each
+// piece its range, records and partial summary are appended to FILE and flushed. Pieces start at
+// the spread's first size (4,096 subsets, one event task) and double while one takes under half a
+// second, so that the per-piece cost stays small and a kill loses about a second of work. A rerun
+// of the same command reads the complete pieces (a piece cut short by a kill is dropped),
+// computes the rest, and writes the outputs from the file, the uninterrupted run's byte for byte;
+// the checkpoint is removed once they are written. Interrupted, it leaves no output file.
 // THRUSTSPACE_STOP_AFTER_PIECES=K (a test aid) stops as if interrupted once K pieces are saved.
-int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
-                    geom::AuditOptions options, const std::string& sphere_source) {
+int RunCheckpointed(const AuditCommandOptions& o, SpreadAudit& spread) {
   if (o.verify) {
     throw geom::InputError("--checkpoint", "", "no --verify beside --checkpoint", "--verify");
   }
-  const uint64_t total = geom::audit_subset_count(layout.size(), o.max_failures);
-  const bool records = !o.jsonl.empty() || !o.csv.empty();
+  const uint64_t total = spread.Total();
+  const bool records = spread.Records();
   const json header = {{"format", kCheckpointFormat},
                        {"command", "audit"},
                        {"options", OptionsJson(o)},
                        {"input_fnv1a64", FileFingerprint(o.layouts.front())},
                        {"total", total},
                        {"records", records}};
-  AuditOutputs outputs(o);  // a bad output path fails before any work
-  std::vector<geom::AuditSummary> parts;
+  spread.Open();  // a bad output path fails before any work
+  std::vector<json> parts;
   double seconds = 0.0;
-  uint64_t done = 0;  // subsets [0, done) are in the checkpoint
+  uint64_t done = 0;  // units [0, done) are in the checkpoint
   // Resume: the complete pieces of an existing checkpoint of this command.
   const std::string& path = o.checkpoint;
   if (std::filesystem::exists(path)) {
@@ -809,14 +956,14 @@ int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
         continue;
       }
       if (!j.is_object() || !j.contains("range") || !j["range"].is_array() ||
-          j["range"].size() != 2)
+          j["range"].size() != 2 || !j.contains("records"))
         break;
       const uint64_t first = j["range"][0].get<uint64_t>(), last = j["range"][1].get<uint64_t>();
-      if (first != done || last <= first || last > total || count != (records ? last - first : 0) ||
-          j.value("records_fnv1a64", "") != checksum.Hex()) {
+      if (first != done || last <= first || last > total || count != j["records"].get<uint64_t>() ||
+          (!records && count != 0) || j.value("records_fnv1a64", "") != checksum.Hex()) {
         break;  // damaged from here on: recomputed
       }
-      parts.push_back(PartialFromJson(j.at("summary")));
+      parts.push_back(j.at("summary"));
       seconds += j.value("seconds", 0.0);
       done = last;
       good_bytes = static_cast<uint64_t>(in.tellg());
@@ -826,8 +973,8 @@ int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
     in.close();
     std::filesystem::resize_file(path, good_bytes);
     if (!parts.empty()) {
-      std::cerr << "audit: resuming from " << path << ": " << done << " of " << total
-                << " subsets done in " << parts.size() << " pieces\n";
+      std::cerr << "audit: resuming from " << path << ": " << done << " of " << total << " "
+                << spread.Units() << " done in " << parts.size() << " pieces\n";
     }
   } else {
     std::ofstream create(path, std::ios::binary);
@@ -840,41 +987,32 @@ int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
   const char* stop_env = std::getenv("THRUSTSPACE_STOP_AFTER_PIECES");
   const uint64_t stop_after =
       stop_env ? std::strtoull(stop_env, nullptr, 10) : std::numeric_limits<uint64_t>::max();
-  Progress progress("audit", "subsets");
-  uint64_t size = 4096;
+  Progress progress("audit", spread.Units());
+  uint64_t size = spread.FirstCheckpointPiece();
   while (done < total) {
     const std::pair<uint64_t, uint64_t> range{done, done + std::min(size, total - done)};
-    geom::AuditOptions part = options;
-    part.record_range = range;
     Fnv1a checksum;
     uint64_t written = 0;
-    if (records) {
-      part.on_records = [&](const std::vector<geom::SubsetRecord>& batch) {
-        for (const geom::SubsetRecord& r : batch) {
-          const std::string line = RecordLine(r).dump() + "\n";
-          checksum.Add(line);
-          file << line;
-          ++written;
-        }
-      };
-    }
-    part.on_progress = [&](uint64_t piece_done, uint64_t) {
-      progress.Update(done + piece_done, total);
+    const auto line = [&](const std::string& l) {
+      checksum.Add(l);
+      file << l;
+      ++written;
     };
+    const auto progressed = [&](uint64_t piece_done) { progress.Update(done + piece_done, total); };
     const auto start = std::chrono::steady_clock::now();
-    const geom::AuditSummary summary = geom::audit(layout, part);
-    if (summary.cancelled || CaughtSignal() != 0 || parts.size() >= stop_after) {
+    const std::optional<json> summary = spread.Run(range, line, progressed);
+    if (!summary || CaughtSignal() != 0 || parts.size() >= stop_after) {
       progress.Finish();
       file.close();
-      std::cerr << "interrupted: no output files written; " << done << " of " << total
-                << " subsets saved in " << path << " (" << parts.size()
+      std::cerr << "interrupted: no output files written; " << done << " of " << total << " "
+                << spread.Units() << " saved in " << path << " (" << parts.size()
                 << " pieces; rerun the same command to continue)\n";
       return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
     }
     const double piece_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     file << json{{"range", {range.first, range.second}},
-                 {"summary", PartialJson(summary)},
+                 {"summary", *summary},
                  {"records", written},
                  {"records_fnv1a64", checksum.Hex()},
                  {"seconds", piece_seconds}}
@@ -882,71 +1020,110 @@ int RunCheckpointed(const AuditCommandOptions& o, const geom::Layout& layout,
          << "\n";
     file.flush();
     if (!file) throw std::runtime_error(path + ": writing the checkpoint failed");
-    parts.push_back(summary);
+    parts.push_back(*summary);
     seconds += piece_seconds;
     done = range.second;
     if (piece_seconds < 0.5) size *= 2;
   }
   progress.Finish();
   file.close();
-  const geom::AuditSummary summary = geom::merge_audit_summaries(parts);
-  if (outputs.WantsRecords()) {
+  if (records) {
     std::ifstream in(path, std::ios::binary);
     std::string line;
     std::getline(in, line);  // the header
     while (std::getline(in, line)) {
-      if (!line.empty() && line.front() == '[')
-        outputs.Record(layout, RecordFromLine(json::parse(line)));
+      if (!line.empty() && line.front() == '[') spread.Record(line);
     }
   }
-  bool met = true;
-  outputs.Finish(o, layout, options, summary, sphere_source, seconds, nullptr, false, met);
+  const int code = spread.Finish(parts, seconds);
   std::filesystem::remove(path);
-  return o.strict && !met ? 1 : 0;
+  return code;
+}
+
+// The event audit's command from the audit's options.
+EventAuditCommand EventCommand(const AuditCommandOptions& o, bool batch) {
+  if (o.pure || o.force_scale_m != 1.0) {
+    throw geom::InputError(o.pure ? "--pure" : "--force-scale", "",
+                           "no --pure or --force-scale in an audit over failure events (the "
+                           "layout has failure groups or stuck-on/degraded modes)",
+                           "one of them");
+  }
+  EventAuditCommand events;
+  events.max_failures = o.max_failures;
+  events.space = o.space;
+  events.sphere = o.sphere;
+  events.tolerate = o.tolerate;
+  events.jsonl = o.jsonl;
+  events.csv = o.csv;
+  events.plot = o.plot;
+  events.threads = o.threads;
+  events.verify = o.verify;
+  events.verify_sample = o.verify_sample;
+  events.seed = o.seed;
+  events.allow_long = o.allow_long;
+  events.json = o.json;
+  events.batch = batch;
+  return events;
+}
+
+// The thruster-subset audit's options from the audit's (the sphere resolved into `sphere`).
+geom::AuditOptions SubsetOptions(const AuditCommandOptions& o, const geom::Layout& layout,
+                                 RequiredSphere& sphere) {
+  geom::AuditOptions options;
+  options.space = geom::parse_space(o.space, "--space");
+  options.max_failures = o.max_failures;
+  options.tolerate = o.tolerate;
+  options.force_scale_m = o.force_scale_m;
+  options.threads = o.threads;
+  options.cancel = SignalCancelFlag();
+  options.allow_long_runs = o.allow_long;
+  sphere = ResolveSphere(o.sphere, layout, options.space);
+  options.sphere_radius = sphere.radius;
+  return options;
+}
+
+std::unique_ptr<SpreadAudit> MakeSpread(const AuditCommandOptions& o, const geom::Layout& layout) {
+  if (layout.has_failure_events()) {
+    return std::make_unique<EventSpread>(o, EventCommand(o, false), layout);
+  }
+  RequiredSphere sphere;
+  const geom::AuditOptions options = SubsetOptions(o, layout, sphere);
+  return std::make_unique<SubsetSpread>(o, layout, options, sphere.source);
+}
+
+// One layout's audit as --shard, --mpi or --checkpoint asks.
+int RunSpread(const AuditCommandOptions& o, const geom::Layout& layout) {
+  if (!o.checkpoint.empty() && (!o.shard.empty() || o.mpi)) {
+    throw geom::InputError("--checkpoint", "",
+                           "no --shard or --mpi beside it (rerun a shard alone instead)",
+                           o.mpi ? "--mpi" : "--shard");
+  }
+  const std::unique_ptr<SpreadAudit> spread = MakeSpread(o, layout);
+  if (!o.shard.empty()) return RunShard(o, layout, *spread);
+  if (o.mpi) return RunMpi(o, *spread);
+  return RunCheckpointed(o, *spread);
 }
 
 int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bool& met) {
   const geom::Layout layout = LoadLayout(path, o.scene, o.mode);
-  // A batch is sharded by layouts (RunBatchShard); one layout's own audit by its subsets.
+  // A batch is sharded by layouts (RunBatchShard); one layout's own audit by its record order.
   const bool spread_here = !batch && (!o.shard.empty() || o.mpi);
-  if ((spread_here || !o.checkpoint.empty()) &&
-      (batch || o.uncertain || o.pure || layout.has_failure_events())) {
-    throw geom::InputError(!o.shard.empty() ? "--shard"
-                           : o.mpi          ? "--mpi"
-                                            : "--checkpoint",
-                           "",
-                           "a thruster-subset audit of one layout (not --pure, --uncertain or "
-                           "failure events, yet; a batch is spread by layouts)",
-                           batch         ? "several layouts"
-                           : o.pure      ? "--pure"
-                           : o.uncertain ? "--uncertain"
-                                         : "a layout with failure events");
+  if (spread_here || !o.checkpoint.empty()) {
+    if (batch || o.uncertain || o.pure) {
+      throw geom::InputError(!o.shard.empty() ? "--shard"
+                             : o.mpi          ? "--mpi"
+                                              : "--checkpoint",
+                             "",
+                             "a thruster-subset or failure-event audit of one layout (not --pure "
+                             "or --uncertain, yet; a batch is spread by layouts)",
+                             batch    ? "several layouts"
+                             : o.pure ? "--pure"
+                                      : "--uncertain");
+    }
+    return RunSpread(o, layout);
   }
   if (o.uncertain) return RunUncertainAudit(layout, o, batch, met);
-  if (layout.has_failure_events()) {
-    if (o.pure || o.force_scale_m != 1.0) {
-      throw geom::InputError(o.pure ? "--pure" : "--force-scale", "",
-                             "no --pure or --force-scale in an audit over failure events (the "
-                             "layout has failure groups or stuck-on/degraded modes)",
-                             "one of them");
-    }
-    EventAuditCommand events;
-    events.max_failures = o.max_failures;
-    events.space = o.space;
-    events.sphere = o.sphere;
-    events.tolerate = o.tolerate;
-    events.jsonl = o.jsonl;
-    events.csv = o.csv;
-    events.plot = o.plot;
-    events.threads = o.threads;
-    events.verify = o.verify;
-    events.verify_sample = o.verify_sample;
-    events.seed = o.seed;
-    events.allow_long = o.allow_long;
-    events.json = o.json;
-    events.batch = batch;
-    return RunEventAudit(layout, events, met);
-  }
+  if (layout.has_failure_events()) return RunEventAudit(layout, EventCommand(o, batch), met);
   if (o.pure) {
     if (o.space_or_scale_given || !o.plot.empty()) {
       throw geom::InputError("--pure", "", "no --space, --force-scale or --plot beside it",
@@ -956,26 +1133,9 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
                           o.csv,   o.verify,       o.json,     batch};
     return RunPureAudit(layout, pure, met);
   }
-  geom::AuditOptions options;
-  options.space = geom::parse_space(o.space, "--space");
-  options.max_failures = o.max_failures;
-  options.tolerate = o.tolerate;
-  options.force_scale_m = o.force_scale_m;
-  options.threads = o.threads;
-  options.cancel = SignalCancelFlag();
-  options.allow_long_runs = o.allow_long;
-  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
-  options.sphere_radius = sphere.radius;
+  RequiredSphere sphere;
+  geom::AuditOptions options = SubsetOptions(o, layout, sphere);
   const std::string& sphere_source = sphere.source;
-
-  if (!o.checkpoint.empty() && (!o.shard.empty() || o.mpi)) {
-    throw geom::InputError("--checkpoint", "",
-                           "no --shard or --mpi beside it (rerun a shard alone instead)",
-                           o.mpi ? "--mpi" : "--shard");
-  }
-  if (!o.shard.empty()) return RunShard(o, layout, options, sphere_source);
-  if (o.mpi) return RunMpi(o, layout, options, sphere_source);
-  if (!o.checkpoint.empty()) return RunCheckpointed(o, layout, options, sphere_source);
   AuditOutputs outputs(o);
   std::vector<geom::SubsetRecord> kept;
   if (outputs.WantsRecords() || o.verify) {
@@ -1244,7 +1404,8 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                     "(default --max-failures: the mission's redundancy level, else 2)");
   command->add_option(
       "--shard", o->shard,
-      "I/N: only the I-th (0-based) of N equal consecutive parts of the subsets, into "
+      "I/N: only the I-th (0-based) of N consecutive parts of about equal cost of the record "
+      "order (subsets, or a failure-event audit's tasks), into "
       "--shard-out; `thrustspace merge` combines the N shard files into this command's "
       "output, byte for byte");
   command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
@@ -1252,10 +1413,10 @@ void AddAuditCommand(CLI::App& app, int& exit_code) {
                       "save completed pieces of the audit in FILE as it goes; the same command "
                       "run again continues from them (FILE is removed when the outputs are "
                       "written)");
-  command->add_flag(
-      "--mpi", o->mpi,
-      "under mpirun: spread the subsets over the ranks (rank 0 hands out pieces as ranks "
-      "finish and writes the single-process output, byte for byte)");
+  command->add_flag("--mpi", o->mpi,
+                    "under mpirun: spread the subsets (or event tasks) over the ranks (rank 0 "
+                    "hands out pieces as ranks "
+                    "finish and writes the single-process output, byte for byte)");
   AddJsonFlag(command, o->json, "the summary as one JSON object");
   AddStrictFlag(command, o->strict,
                 "the mission's redundancy level, sphere or fault tolerance is not met");

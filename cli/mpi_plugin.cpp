@@ -103,62 +103,88 @@ class OpenMpiRunner final : public MpiRunner {
     for (auto& [request, buffer] : sending) MPI_Wait(&request, MPI_STATUS_IGNORE);
   }
 
+  // While rank 0 computes an item of its own (called from `compute` now and then): results that
+  // arrived are taken and their ranks handed the next item at once, so that no worker waits for
+  // rank 0's item to end.
+  void Poll() override {
+    if (!leading_) return;
+    for (;;) {
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) return;
+      Receive(status);
+    }
+  }
+
+ private:
+  void HandOut(int worker) {
+    if (stopped_[static_cast<std::size_t>(worker)]) return;  // it was told to stop: once only
+    const uint64_t item = next_ < count_ ? next_++ : kStop;
+    MPI_Send(&item, 1, MPI_UINT64_T, worker, kWorkTag, MPI_COMM_WORLD);
+    if (item != kStop) ++busy_;
+    if (item == kStop) stopped_[static_cast<std::size_t>(worker)] = true;
+  }
+  void Receive(const MPI_Status& status) {
+    int size = 0;
+    MPI_Get_count(&status, MPI_BYTE, &size);
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    MPI_Recv(bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    uint64_t item = 0;
+    std::memcpy(&item, bytes.data(), sizeof item);
+    waiting_.emplace(item, bytes.substr(sizeof item));
+    --busy_;
+    HandOut(status.MPI_SOURCE);
+  }
+
   void Lead(uint64_t count, const std::function<std::string(uint64_t)>& compute,
             const std::function<void(uint64_t, std::string&&)>& consume) {
-    uint64_t next = 0, consumed = 0;
-    int busy = 0;
-    std::map<uint64_t, std::string> waiting;  // results that arrived before an earlier item
-    std::vector<bool> stopped(static_cast<std::size_t>(size_), false);
-    const auto hand_out = [&](int worker) {
-      if (stopped[static_cast<std::size_t>(worker)]) return;  // it was told to stop: once only
-      const uint64_t item = next < count ? next++ : kStop;
-      MPI_Send(&item, 1, MPI_UINT64_T, worker, kWorkTag, MPI_COMM_WORLD);
-      if (item != kStop) ++busy;
-      if (item == kStop) stopped[static_cast<std::size_t>(worker)] = true;
-    };
+    count_ = count;
+    next_ = 0;
+    busy_ = 0;
+    waiting_.clear();  // results that arrived before an earlier item
+    stopped_.assign(static_cast<std::size_t>(size_), false);
+    uint64_t consumed = 0;
     const auto drain = [&] {
-      for (auto it = waiting.find(consumed); it != waiting.end(); it = waiting.find(consumed)) {
+      for (auto it = waiting_.find(consumed); it != waiting_.end(); it = waiting_.find(consumed)) {
         consume(consumed, std::move(it->second));
-        waiting.erase(it);
+        waiting_.erase(it);
         ++consumed;
       }
     };
-    const auto receive = [&](const MPI_Status& status) {
-      int size = 0;
-      MPI_Get_count(&status, MPI_BYTE, &size);
-      std::string bytes(static_cast<std::size_t>(size), '\0');
-      MPI_Recv(bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, kResultTag, MPI_COMM_WORLD,
-               MPI_STATUS_IGNORE);
-      uint64_t item = 0;
-      std::memcpy(&item, bytes.data(), sizeof item);
-      waiting.emplace(item, bytes.substr(sizeof item));
-      --busy;
-      hand_out(status.MPI_SOURCE);
-    };
-    // Two items in flight per worker: while rank 0 computes an item of its own, a worker that
-    // finishes starts on the one queued (the reply comes at rank 0's next poll).
+    // Two items in flight per worker: a worker that finishes starts on the one queued while its
+    // result travels (rank 0 replies from Poll, or between its own items).
     for (int round = 0; round < 2; ++round) {
-      for (int worker = 1; worker < size_; ++worker) hand_out(worker);
+      for (int worker = 1; worker < size_; ++worker) HandOut(worker);
     }
+    leading_ = true;
     while (consumed < count) {
       // Results first (a waiting worker is idle); otherwise rank 0 takes an item itself.
       int flag = 0;
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &flag, &status);
       if (flag) {
-        receive(status);
-      } else if (next < count) {
-        const uint64_t item = next++;
-        waiting.emplace(item, compute(item));
-      } else if (busy > 0) {
+        Receive(status);
+      } else if (next_ < count) {
+        const uint64_t item = next_++;
+        std::string result = compute(item);
+        waiting_.emplace(item, std::move(result));
+      } else if (busy_ > 0) {
         MPI_Probe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &status);
-        receive(status);
+        Receive(status);
       }
       drain();
     }
-    // Every worker was sent kStop when it asked for work after the last item (hand_out).
+    leading_ = false;
+    // Every worker was sent kStop when it asked for work after the last item (HandOut).
   }
 
+  bool leading_ = false;
+  uint64_t count_ = 0, next_ = 0;
+  int busy_ = 0;
+  std::map<uint64_t, std::string> waiting_;
+  std::vector<bool> stopped_;
   int rank_ = 0;
   int size_ = 1;
   uint64_t bytes_ = 0;

@@ -144,10 +144,9 @@ ShardFile ReadShard(const std::string& path) {
                            "a file that stops early: rerun this shard");
   }
   shard.footer = last;
-  const auto range = shard.header.at("range");
-  const uint64_t expected = shard.header.value("records", true)
-                                ? range.at(1).get<uint64_t>() - range.at(0).get<uint64_t>()
-                                : 0;
+  // The records its summary line counts (a range of event tasks holds any number of records).
+  const uint64_t expected =
+      shard.header.value("records", true) ? shard.footer.value("records", uint64_t{0}) : 0;
   if (shard.records != expected || checksum.Hex() != shard.footer.value("records_fnv1a64", "")) {
     throw geom::InputError(path, "records", "the records its summary line counts and fingerprints",
                            "a damaged shard: rerun it");

@@ -237,10 +237,10 @@ struct Task {
   int second = -1;  // >= 0: only the combinations whose second largest event this is
 };
 
-// Tasks for every combination of at most max_events of `count` events; a task estimated at more
-// than 1/64 of all combinations is split by its second largest event (so that parts and threads
-// cost about the same). `weights`: each task's estimated combinations (ignoring that two modes of
-// one thruster never combine), plus 1 for the task itself.
+// Tasks for every combination of at most max_events of `count` events; a task of three or more
+// events estimated at more than 1/64 of all combinations is split by its second largest event (so
+// that parts and threads cost about the same). `weights`: each task's estimated combinations
+// (ignoring that two modes of one thruster never combine), plus 1 for the task itself.
 std::vector<Task> PlanTasks(int count, int max_events, std::vector<double>* weights = nullptr) {
   std::vector<Task> tasks{{0, -1, -1}};
   double total = 1.0;
@@ -249,7 +249,7 @@ std::vector<Task> PlanTasks(int count, int max_events, std::vector<double>* weig
   for (int k = 1; k <= max_events; ++k) {
     for (int e = k - 1; e < count; ++e) {
       const double w = static_cast<double>(Choose(e, k - 1));
-      if (k >= 2 && w > total / 64.0) {
+      if (k >= 3 && w > total / 64.0) {
         for (int second = k - 2; second < e; ++second) {
           tasks.push_back({k, e, second});
           if (weights) weights->push_back(static_cast<double>(Choose(second, k - 2)) + 1.0);
@@ -975,12 +975,12 @@ uint64_t event_audit_task_count(const Layout& layout, const EventAuditOptions& o
   return PlanTasks(static_cast<int>(h.events.size()), options.max_events).size();
 }
 
-std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
-                                                     const EventAuditOptions& options, int part,
-                                                     int parts) {
-  if (parts < 1 || part < 0 || part >= parts) {
-    throw InputError("event_audit_part_range(part)", "", "0 <= part < parts",
-                     std::to_string(part) + " of " + std::to_string(parts));
+std::pair<uint64_t, uint64_t> event_audit_fraction_range(const Layout& layout,
+                                                         const EventAuditOptions& options,
+                                                         double from, double to) {
+  if (!(0.0 <= from && from <= to && to <= 1.0)) {
+    throw InputError("event_audit_fraction_range(from, to)", "", "0 <= from <= to <= 1",
+                     std::to_string(from) + ", " + std::to_string(to));
   }
   const EventAuditSummary h = Header(layout, options);
   std::vector<double> weights;
@@ -988,17 +988,29 @@ std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
       PlanTasks(static_cast<int>(h.events.size()), options.max_events, &weights);
   double total = 0.0;
   for (double w : weights) total += w;
-  // Part p starts at the first task whose preceding weight reaches p / parts of the total.
-  const auto start = [&](int p) -> uint64_t {
-    if (p == 0) return 0;
-    if (p == parts) return tasks.size();
-    const double goal = total * p / parts;
+  // The first task whose preceding weight, plus half its own, reaches the fraction.
+  const auto start = [&](double f) -> uint64_t {
+    if (f <= 0.0) return 0;
+    if (f >= 1.0) return tasks.size();
+    const double goal = total * f;
     double before = 0.0;
     uint64_t t = 0;
     while (t < tasks.size() && before + 0.5 * weights[t] < goal) before += weights[t++];
     return t;
   };
-  return {start(part), start(part + 1)};
+  return {start(from), start(to)};
+}
+
+std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
+                                                     const EventAuditOptions& options, int part,
+                                                     int parts) {
+  if (parts < 1 || part < 0 || part >= parts) {
+    throw InputError("event_audit_part_range(part)", "", "0 <= part < parts",
+                     std::to_string(part) + " of " + std::to_string(parts));
+  }
+  return event_audit_fraction_range(
+      layout, options, static_cast<double>(part) / parts,
+      part + 1 == parts ? 1.0 : static_cast<double>(part + 1) / parts);
 }
 
 EventAuditSummary event_audit(const Layout& layout, const EventAuditOptions& options) {

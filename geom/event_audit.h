@@ -111,6 +111,12 @@ uint64_t event_audit_task_count(const Layout& layout, const EventAuditOptions& o
 std::pair<uint64_t, uint64_t> event_audit_part_range(const Layout& layout,
                                                      const EventAuditOptions& options, int part,
                                                      int parts);
+// The tasks from fraction `from` to `to` (0 <= from <= to <= 1) of the estimated cost: consecutive
+// fractions give consecutive ranges, 1 the end (parts of unequal sizes, e.g. MPI pieces that
+// shrink towards the end).
+std::pair<uint64_t, uint64_t> event_audit_fraction_range(const Layout& layout,
+                                                         const EventAuditOptions& options,
+                                                         double from, double to);
 
 // The whole audit's summary from its parts' in record order (counts summed, the first least
 // radius per size kept, the sizing from the least candidates, the verdicts recomputed).

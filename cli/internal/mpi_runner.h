@@ -24,6 +24,10 @@ class MpiRunner {
   virtual int Size() const = 0;
   virtual void Run(uint64_t count, const std::function<std::string(uint64_t)>& compute,
                    const std::function<void(uint64_t, std::string&&)>& consume) = 0;
+  // From `compute` now and then (on the thread that called Run): on rank 0, takes the results
+  // that arrived and hands their ranks the next item, so that none waits for rank 0's own item
+  // to end; nothing on other ranks.
+  virtual void Poll() = 0;
   // Rank 0's `bytes` to every rank (a collective: every rank calls it).
   virtual void Broadcast(std::string& bytes) = 0;
   // Bytes sent to rank 0 so far (results), for the benchmark's traffic figure.

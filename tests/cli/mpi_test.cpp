@@ -76,6 +76,11 @@ TEST(MpiAudit, FullAuditEqualsOneProcess) {
   ExpectMpiEqualsOneProcess("ghobadi2020-config3.json", "");
 }
 
+// Over failure events (100 events of 38 jets and 24 groups): pieces of its tasks.
+TEST(MpiAudit, EventAuditEqualsOneProcess) {
+  ExpectMpiEqualsOneProcess("shuttle-rcs-like.json", "--max-failures 2");
+}
+
 TEST(MpiAudit, BoundedAuditEqualsOneProcess) {
   ExpectMpiEqualsOneProcess("ghobadi2020-config1.json", "--max-failures 3");
 }

@@ -91,6 +91,51 @@ TEST(ShardMerge, WrenchAuditMergesByteForByte) {
   ExpectShardsMergeToTheWholeRun("example-bus-geometric.json", "--space wrench");
 }
 
+// An audit over failure events (paper-scale: 38 jets off or stuck on, 24 failure groups, 100
+// events): its shards are ranges of its tasks, records and summary merged byte for byte.
+TEST(ShardMerge, EventAuditMergesByteForByte) {
+  ExpectShardsMergeToTheWholeRun("shuttle-rcs-like.json", "--max-failures 2");
+}
+
+// Three events (161,700 combinations in tasks split for balance): the summaries merge, and the
+// shards' record counts stay near an equal share.
+TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
+  const TempDir dir;
+  const std::string command =
+      "audit '" + LayoutPath("shuttle-rcs-like.json") + "' --max-failures 3 --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const uint64_t combinations = nlohmann::json::parse(whole.out)["subsets_checked"];
+  for (int n : {2, 7}) {
+    std::string shards;
+    for (int i = 0; i < n; ++i) {
+      const std::string file = dir.File("p" + std::to_string(i));
+      const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
+                                            std::to_string(n) + " --shard-out '" + file + "'");
+      ASSERT_EQ(part.exit_code, 0) << part.err;
+      shards += " '" + file + "'";
+      // The shard's share: its summary line (the last) counts its combinations.
+      const std::string bytes = ReadBytes(file);
+      const std::size_t last = bytes.rfind('\n', bytes.size() - 2);
+      uint64_t share = 0;
+      for (uint64_t c :
+           nlohmann::json::parse(bytes.substr(last + 1))["summary"]["combinations_by_size"]) {
+        share += c;
+      }
+      EXPECT_LT(static_cast<double>(share), 1.2 * static_cast<double>(combinations) / n);
+    }
+    const CliResult merged = RunIn(dir, "merge" + shards);
+    ASSERT_EQ(merged.exit_code, 0) << merged.err;
+    EXPECT_EQ(merged.out, whole.out);
+  }
+  // Not spread: --pure and --uncertain audits, named.
+  const CliResult pure =
+      RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") +
+                     "' --pure torque --shard 0/2 --shard-out '" + dir.File("x") + "'");
+  EXPECT_EQ(pure.exit_code, 3);
+  EXPECT_THAT(pure.err, HasSubstr("--shard: expected a thruster-subset or failure-event audit"));
+}
+
 TEST(ShardMerge, RefusesMissingDuplicatedForeignAndDamagedShards) {
   const TempDir dir;
   const std::string config3 = LayoutPath("ghobadi2020-config3.json");
@@ -236,6 +281,34 @@ TEST(Checkpoint, ResumedRunIsTheWholeRunByteForByte) {
   const CliResult beside = RunIn(dir, with + " --shard 0/2 --shard-out '" + dir.File("s") + "'");
   EXPECT_EQ(beside.exit_code, 3);
   EXPECT_THAT(beside.err, HasSubstr("--checkpoint: expected no --shard or --mpi"));
+}
+
+// An event audit checkpointed in pieces of tasks (1, 2, 4, ... of its 200): stopped after 0, 1
+// and 3 pieces, resumed to the whole run's summary, JSONL and CSV.
+TEST(Checkpoint, EventAuditResumesByteForByte) {
+  const TempDir dir;
+  const std::string command = "audit '" + LayoutPath("shuttle-rcs-like.json") +
+                              "' --max-failures 2 --jsonl '" + dir.File("r.jsonl") + "' --csv '" +
+                              dir.File("r.csv") + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const Outputs expected = Take(dir, whole);
+  const std::string checkpoint = dir.File("events.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (const auto& [stop, saved] : std::vector<std::pair<int, int>>{{0, 0}, {1, 1}, {3, 7}}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " pieces");
+    const CliResult resumed = StopThenResume(
+        dir, with, checkpoint, stop, std::to_string(saved) + " of 200 event tasks saved",
+        {dir.File("r.jsonl"), dir.File("r.csv")}, "[[3,17],true,0,0.5");  // a record cut short
+    if (stop > 0) {
+      EXPECT_THAT(resumed.err, HasSubstr(std::to_string(saved) + " of 200 event tasks done"));
+    }
+    const Outputs got = Take(dir, resumed);
+    EXPECT_EQ(got.summary, expected.summary);
+    EXPECT_EQ(got.jsonl, expected.jsonl);
+    EXPECT_EQ(got.csv, expected.csv);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  }
 }
 
 // A real SIGINT: sent once the checkpoint holds a piece (the sign, however slow the machine);
