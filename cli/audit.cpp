@@ -464,7 +464,8 @@ json OptionsJson(const AuditCommandOptions& o) {
                   {"plot", o.plot},
                   {"json", o.json},
                   {"strict", o.strict},
-                  {"mode", o.mode}};
+                  {"mode", o.mode},
+                  {"pure", Optional(o.pure)}};
   AddSceneOptionsJson(options, o.scene);
   return options;
 }
@@ -484,6 +485,7 @@ AuditCommandOptions OptionsFromJson(const json& j) {
   o.json = j.at("json").get<bool>();
   o.strict = j.at("strict").get<bool>();
   o.mode = j.at("mode").get<std::string>();
+  o.pure = OptionalField<std::string>(j, "pure");
   o.scene = SceneOptionsFromJson(j);
   return o;
 }
@@ -595,6 +597,15 @@ class SpreadAudit {
   bool records_ = false;
 };
 
+// Units [from total, to total) of `total` (1 is the end).
+std::pair<uint64_t, uint64_t> FractionOf(uint64_t total, double from, double to) {
+  const auto edge = [&](double f) {
+    return f >= 1.0 ? total
+                    : std::min(total, static_cast<uint64_t>(f * static_cast<double>(total)));
+  };
+  return {edge(from), edge(to)};
+}
+
 class SubsetSpread : public SpreadAudit {
  public:
   SubsetSpread(const AuditCommandOptions& o, const geom::Layout& layout,
@@ -610,12 +621,7 @@ class SubsetSpread : public SpreadAudit {
     return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
   }
   std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
-    const uint64_t total = Total();
-    const auto edge = [&](double f) {
-      return f >= 1.0 ? total
-                      : std::min(total, static_cast<uint64_t>(f * static_cast<double>(total)));
-    };
-    return {edge(from), edge(to)};
+    return FractionOf(Total(), from, to);
   }
   uint64_t FirstCheckpointPiece() const override { return 4096; }
   uint64_t MpiPieces(int ranks) const override {
@@ -732,6 +738,76 @@ class EventSpread : public SpreadAudit {
   geom::EventAuditOptions options_;
   uint64_t combinations_ = 0;
   std::unique_ptr<EventAuditOutputs> outputs_;
+};
+
+class PureSpread : public SpreadAudit {
+ public:
+  PureSpread(const AuditCommandOptions& o, const PureAuditCommand& command,
+             const geom::Layout& layout)
+      : o_(o),
+        command_(command),
+        layout_(layout),
+        options_(PureAuditOptionsFor(layout, command, &sphere_)) {
+    records_ = !o.jsonl.empty() || !o.csv.empty();
+  }
+  const char* Units() const override { return "subsets"; }
+  uint64_t Total() const override {
+    return geom::audit_subset_count(layout_.size(), o_.max_failures);
+  }
+  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
+    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
+  }
+  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
+    return FractionOf(Total(), from, to);
+  }
+  // A pure slice costs milliseconds: pieces start small.
+  uint64_t FirstCheckpointPiece() const override { return 16; }
+  uint64_t MpiPieces(int ranks) const override {
+    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
+  }
+  std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
+                          const std::function<void(const std::string&)>& line,
+                          const std::function<void(uint64_t)>& progress) const override {
+    geom::PureAuditOptions part = options_;
+    part.subset_range = range;
+    // A subset's record: its JSONL line and CSV row as the outputs write them.
+    if (records_) {
+      part.on_subset = [&](uint64_t, const geom::PureSet& set) {
+        const std::string jsonl =
+            command_.jsonl.empty() ? "" : PureJsonlLine(layout_, set, sphere_.source);
+        const std::string csv = command_.csv.empty() ? "" : PureCsvRow(layout_, set);
+        line(json::array({jsonl, csv}).dump() + "\n");
+      };
+    }
+    bool interrupted = false;
+    part.on_progress = [&](uint64_t done, uint64_t) {
+      progress(done);
+      interrupted = interrupted || CaughtSignal() != 0;
+    };
+    const geom::PureAudit audit = geom::pure_audit(layout_, part);
+    if (interrupted) return std::nullopt;
+    return PurePartialJson(audit);
+  }
+  void Open() override { outputs_ = std::make_unique<PureAuditOutputs>(layout_, command_); }
+  void Record(const std::string& line) override {
+    const json j = json::parse(line);
+    outputs_->Write(j.at(0).get<std::string>(), j.at(1).get<std::string>());
+  }
+  int Finish(const std::vector<json>& parts, double) override {
+    std::vector<geom::PureAudit> audits;
+    for (const json& p : parts) audits.push_back(PurePartialFromJson(p));
+    bool met = true;
+    outputs_->Finish(geom::merge_pure_audits(audits), nullptr, met);
+    return o_.strict && !met ? 1 : 0;
+  }
+
+ private:
+  const AuditCommandOptions& o_;
+  PureAuditCommand command_;
+  const geom::Layout& layout_;
+  RequiredSphere sphere_;
+  geom::PureAuditOptions options_;
+  std::unique_ptr<PureAuditOutputs> outputs_;
 };
 
 // audit --shard I/N --shard-out FILE: the I-th of N consecutive ranges of the record order, its
@@ -1082,7 +1158,18 @@ geom::AuditOptions SubsetOptions(const AuditCommandOptions& o, const geom::Layou
   return options;
 }
 
+// The pure audit's command from the audit's options.
+PureAuditCommand PureCommand(const AuditCommandOptions& o, bool batch) {
+  if (o.space_or_scale_given || !o.plot.empty()) {
+    throw geom::InputError("--pure", "", "no --space, --force-scale or --plot beside it",
+                           "one of them");
+  }
+  return PureAuditCommand{*o.pure, o.max_failures, o.tolerate, o.sphere, o.jsonl,
+                          o.csv,   o.verify,       o.json,     batch};
+}
+
 std::unique_ptr<SpreadAudit> MakeSpread(const AuditCommandOptions& o, const geom::Layout& layout) {
+  if (o.pure) return std::make_unique<PureSpread>(o, PureCommand(o, false), layout);
   if (layout.has_failure_events()) {
     return std::make_unique<EventSpread>(o, EventCommand(o, false), layout);
   }
@@ -1109,30 +1196,20 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   // A batch is sharded by layouts (RunBatchShard); one layout's own audit by its record order.
   const bool spread_here = !batch && (!o.shard.empty() || o.mpi);
   if (spread_here || !o.checkpoint.empty()) {
-    if (batch || o.uncertain || o.pure) {
+    if (batch || o.uncertain) {
       throw geom::InputError(!o.shard.empty() ? "--shard"
                              : o.mpi          ? "--mpi"
                                               : "--checkpoint",
                              "",
-                             "a thruster-subset or failure-event audit of one layout (not --pure "
-                             "or --uncertain, yet; a batch is spread by layouts)",
-                             batch    ? "several layouts"
-                             : o.pure ? "--pure"
-                                      : "--uncertain");
+                             "a thruster-subset, failure-event or --pure audit of one layout (not "
+                             "--uncertain, yet; a batch is spread by layouts)",
+                             batch ? "several layouts" : "--uncertain");
     }
     return RunSpread(o, layout);
   }
   if (o.uncertain) return RunUncertainAudit(layout, o, batch, met);
   if (layout.has_failure_events()) return RunEventAudit(layout, EventCommand(o, batch), met);
-  if (o.pure) {
-    if (o.space_or_scale_given || !o.plot.empty()) {
-      throw geom::InputError("--pure", "", "no --space, --force-scale or --plot beside it",
-                             "one of them");
-    }
-    PureAuditCommand pure{*o.pure, o.max_failures, o.tolerate, o.sphere, o.jsonl,
-                          o.csv,   o.verify,       o.json,     batch};
-    return RunPureAudit(layout, pure, met);
-  }
+  if (o.pure) return RunPureAudit(layout, PureCommand(o, batch), met);
   RequiredSphere sphere;
   geom::AuditOptions options = SubsetOptions(o, layout, sphere);
   const std::string& sphere_source = sphere.source;

@@ -117,11 +117,6 @@ geom::EventRecord EventRecordFromLine(const json& j) {
   return r;
 }
 
-namespace {
-// +inf (an unvisited size, no sizing radius yet) travels as null (json_util.h's Finite).
-double OrInfinity(const json& j) { return j.is_null() ? HUGE_VAL : j.get<double>(); }
-}  // namespace
-
 json EventPartialJson(const geom::EventAuditSummary& s) {
   json worst = json::array(), volumes = json::array(), candidates = json::array();
   for (const geom::EventRecord& r : s.worst_by_size) worst.push_back(EventRecordLine(r));

@@ -60,6 +60,11 @@ inline nlohmann::json Finite(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+// The inverse of Finite: null as +inf (an unvisited size's least radius, no sizing yet).
+inline double OrInfinity(const nlohmann::json& j) {
+  return j.is_null() ? HUGE_VAL : j.get<double>();
+}
+
 // The inverse of Optional: j[key] as a T, or nothing when it is null.
 template <typename T>
 std::optional<T> OptionalField(const nlohmann::json& j, const char* key) {

@@ -734,7 +734,17 @@ PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options) {
   out.tolerate = options.tolerate;
   out.sphere_radius = options.sphere_radius;
   const Layout unit = unit_thrust_layout(layout);
-  const std::vector<uint64_t> subsets = audit_subsets(n, options.max_failures);
+  std::vector<uint64_t> subsets = audit_subsets(n, options.max_failures);
+  if (options.subset_range) {
+    const auto [first, last] = *options.subset_range;
+    require(first <= last && last <= subsets.size(), layout.source,
+            "PureAuditOptions::subset_range",
+            "a range within the " + std::to_string(subsets.size()) + " subsets",
+            static_cast<double>(last));
+    subsets = std::vector<uint64_t>(subsets.begin() + static_cast<std::ptrdiff_t>(first),
+                                    subsets.begin() + static_cast<std::ptrdiff_t>(last));
+    out.part = true;
+  }
   double worst_unit_radius = HUGE_VAL;
   bool covered = true;
   uint64_t done = 0;
@@ -779,9 +789,53 @@ PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options) {
   }
   if (options.sphere_radius) {
     out.sphere_covered = covered;
+    out.worst_unit_radius = worst_unit_radius;
     out.required_thrust_N =
         worst_unit_radius > 0.0 ? *options.sphere_radius / worst_unit_radius : HUGE_VAL;
   }
+  return out;
+}
+
+PureAudit merge_pure_audits(const std::vector<PureAudit>& parts) {
+  require(!parts.empty(), "merge_pure_audits(parts)", "", "at least one part", 0);
+  PureAudit out = parts.front();
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    const PureAudit& part = parts[p];
+    require(part.kind == out.kind && part.tolerate == out.tolerate &&
+                part.sphere_radius == out.sphere_radius,
+            "merge_pure_audits(parts)", "[" + std::to_string(p) + "]", "parts of one audit",
+            static_cast<double>(p));
+    if (part.rows.size() > out.rows.size()) out.rows.resize(part.rows.size());
+    for (std::size_t k = 0; k < part.rows.size(); ++k) {
+      const PureFailureRow& r = part.rows[k];
+      PureFailureRow& row = out.rows[k];
+      row.subsets += r.subsets;
+      row.full += r.full;
+      row.flat += r.flat;
+      row.empty += r.empty;
+      row.covered += r.covered;
+      if (r.worst_radius < row.worst_radius) {
+        row.worst_radius = r.worst_radius;
+        row.worst_radius_mask = r.worst_radius_mask;
+      }
+      if (r.worst_volume < row.worst_volume) {
+        row.worst_volume = r.worst_volume;
+        row.worst_volume_mask = r.worst_volume_mask;
+      }
+    }
+    if (part.worst_radius < out.worst_radius) {
+      out.worst_radius = part.worst_radius;
+      out.worst_mask = part.worst_mask;
+    }
+    if (out.sphere_covered) out.sphere_covered = *out.sphere_covered && *part.sphere_covered;
+    out.worst_unit_radius = std::min(out.worst_unit_radius, part.worst_unit_radius);
+  }
+  for (std::size_t k = 0; k < out.rows.size(); ++k) out.rows[k].failures = static_cast<int>(k);
+  if (out.sphere_radius) {
+    out.required_thrust_N =
+        out.worst_unit_radius > 0.0 ? *out.sphere_radius / out.worst_unit_radius : HUGE_VAL;
+  }
+  out.part = false;
   return out;
 }
 

@@ -116,6 +116,9 @@ struct PureAuditOptions {
   PureMethod method = PureMethod::kAuto;
   std::function<void(uint64_t done, uint64_t total)> on_progress;
   std::function<void(uint64_t mask, const PureSet& set)> on_subset;  // in audit_subsets order
+  // A part: only the subsets [first, last) of audit_subsets(n, max_failures); the result is then
+  // the part's (PureAudit::part), and merge_pure_audits of the parts in order is the whole's.
+  std::optional<std::pair<uint64_t, uint64_t>> subset_range;
 };
 
 struct PureFailureRow {
@@ -141,10 +144,16 @@ struct PureAudit {
   uint64_t worst_mask = 0;
   std::optional<bool> sphere_covered;
   std::optional<double> required_thrust_N;
+  double worst_unit_radius = HUGE_VAL;  // with a sphere: the sizing's (unit common max thrust)
+  bool part = false;                    // of PureAuditOptions::subset_range
 };
 
 // Throws InputError as pure_set does, for more than kMaxAuditThrusters thrusters, or a tolerance
 // beyond max_failures.
 PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options);
+
+// The whole audit from its parts in subset order: counts summed, the first least radius and
+// volume per size kept, coverage and sizing recomputed. InputError for parts of other audits.
+PureAudit merge_pure_audits(const std::vector<PureAudit>& parts);
 
 }  // namespace thrustspace::geom

@@ -81,6 +81,11 @@ TEST(MpiAudit, EventAuditEqualsOneProcess) {
   ExpectMpiEqualsOneProcess("shuttle-rcs-like.json", "--max-failures 2");
 }
 
+// The exact pure-torque slices of SPHERES after every subset of at most two failures.
+TEST(MpiAudit, PureAuditEqualsOneProcess) {
+  ExpectMpiEqualsOneProcess("spheres.json", "--pure torque --max-failures 2 --sphere 0.01");
+}
+
 TEST(MpiAudit, BoundedAuditEqualsOneProcess) {
   ExpectMpiEqualsOneProcess("ghobadi2020-config1.json", "--max-failures 3");
 }

@@ -128,12 +128,38 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
     ASSERT_EQ(merged.exit_code, 0) << merged.err;
     EXPECT_EQ(merged.out, whole.out);
   }
-  // Not spread: --pure and --uncertain audits, named.
-  const CliResult pure =
+  // Not spread yet: --uncertain audits, named.
+  const CliResult uncertain =
       RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") +
-                     "' --pure torque --shard 0/2 --shard-out '" + dir.File("x") + "'");
-  EXPECT_EQ(pure.exit_code, 3);
-  EXPECT_THAT(pure.err, HasSubstr("--shard: expected a thruster-subset or failure-event audit"));
+                     "' --uncertain --shard 0/2 --shard-out '" + dir.File("x") + "'");
+  EXPECT_EQ(uncertain.exit_code, 3);
+  EXPECT_THAT(uncertain.err,
+              HasSubstr("--shard: expected a thruster-subset, failure-event or --pure audit"));
+}
+
+// audit --pure: paper 2's SPHERES, whose pure-torque slices are full, flat or empty by subset,
+// with a sphere (the sizing travels as the parts' least unit radius): N = 1, 2, 3, 7 merge to the
+// whole run's --json, JSONL and CSV, and in three shards to its text.
+TEST(ShardMerge, PureAuditMergesByteForByte) {
+  ExpectShardsMergeToTheWholeRun("spheres.json", "--pure torque --max-failures 2 --sphere 0.01");
+  const TempDir dir;
+  const std::string command =
+      "audit '" + LayoutPath("spheres.json") + "' --pure force --max-failures 2 --sphere 0.05";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_THAT(whole.out, HasSubstr("a common max thrust of"));
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const std::string file = dir.File("p" + std::to_string(i));
+    ASSERT_EQ(
+        RunIn(dir, command + " --shard " + std::to_string(i) + "/3 --shard-out '" + file + "'")
+            .exit_code,
+        0);
+    shards += " '" + file + "'";
+  }
+  const CliResult merged = RunIn(dir, "merge" + shards);
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(merged.out, whole.out);
 }
 
 TEST(ShardMerge, RefusesMissingDuplicatedForeignAndDamagedShards) {
@@ -303,6 +329,31 @@ TEST(Checkpoint, EventAuditResumesByteForByte) {
     if (stop > 0) {
       EXPECT_THAT(resumed.err, HasSubstr(std::to_string(saved) + " of 200 event tasks done"));
     }
+    const Outputs got = Take(dir, resumed);
+    EXPECT_EQ(got.summary, expected.summary);
+    EXPECT_EQ(got.jsonl, expected.jsonl);
+    EXPECT_EQ(got.csv, expected.csv);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  }
+}
+
+// audit --pure --checkpoint: pieces of 16, 32, ... of SPHERES' 79 subsets; stopped after 0, 1
+// and 2 pieces, resumed to the whole run's summary, JSONL and CSV.
+TEST(Checkpoint, PureAuditResumesByteForByte) {
+  const TempDir dir;
+  const std::string command = "audit '" + LayoutPath("spheres.json") +
+                              "' --pure torque --max-failures 2 --sphere 0.01 --jsonl '" +
+                              dir.File("r.jsonl") + "' --csv '" + dir.File("r.csv") + "' --json";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const Outputs expected = Take(dir, whole);
+  const std::string checkpoint = dir.File("pure.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (const auto& [stop, saved] : std::vector<std::pair<int, int>>{{0, 0}, {1, 16}, {2, 48}}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " pieces");
+    const CliResult resumed = StopThenResume(
+        dir, with, checkpoint, stop, std::to_string(saved) + " of 79 subsets saved",
+        {dir.File("r.jsonl"), dir.File("r.csv")}, "[\"{\\\"failed");  // a record cut short
     const Outputs got = Take(dir, resumed);
     EXPECT_EQ(got.summary, expected.summary);
     EXPECT_EQ(got.jsonl, expected.jsonl);
