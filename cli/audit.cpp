@@ -294,98 +294,136 @@ bool MissionMet(const geom::Layout& layout, const geom::AuditSummary& s) {
 }
 
 // audit --uncertain: each failure subset's certified bracket under the layout's uncertainty
-// (geom/robust.h), one record per subset.
+// (geom/robust.h), one record per subset. The outputs: the per-subset files opened first, each
+// subset's JSONL line and CSV row written in subset order, the summary from every subset's
+// bracket last (shards, checkpoints and MPI runs write through it too).
+class UncertainOutputs {
+ public:
+  UncertainOutputs(const geom::Layout& layout, const AuditCommandOptions& o, bool batch)
+      : layout_(layout), o_(o), batch_(batch) {
+    if (o.pure || o.force_scale_m != 1.0 || o.verify || !o.plot.empty() || o.tolerate) {
+      throw geom::InputError("--uncertain", "",
+                             "no --pure, --force-scale, --verify, --plot or --tolerate beside it",
+                             "one of them");
+    }
+    if (layout.has_failure_events()) {
+      throw geom::InputError("--uncertain", "",
+                             "a layout whose failures are thrusters off (this one has failure "
+                             "groups or stuck-on/degraded modes: audit them without --uncertain)",
+                             "failure events");
+    }
+    options_.space = geom::parse_space(o.space, "--space");
+    sphere_ = ResolveSphere(o.sphere, layout, options_.space);
+    options_.sphere_radius = sphere_.radius;
+    // The subsets: at most K failures (default the mission's redundancy level, else 2).
+    max_failures_ = o.max_failures.value_or(layout.mission.redundancy_level.value_or(2));
+  }
+  void Open() {
+    if (!o_.jsonl.empty()) jsonl_ = std::make_unique<AtomicFile>(o_.jsonl);
+    if (!o_.csv.empty()) {
+      csv_ = std::make_unique<AtomicFile>(o_.csv);
+      csv_->stream() << "failed,failures,guaranteed_lower,witness_upper,relative_gap,verdict\n";
+    }
+  }
+  const geom::RobustOptions& options() const { return options_; }
+  int max_failures() const { return max_failures_; }
+  std::string JsonlLine(const geom::RobustSubset& s) const {
+    return o_.jsonl.empty() ? "" : RobustSubsetJson(layout_, s).dump() + "\n";
+  }
+  std::string CsvRow(const geom::RobustSubset& s) const {
+    if (o_.csv.empty()) return {};
+    std::vector<std::string> ids;
+    for (int i : s.failed) ids.push_back(layout_.thrusters[i].id);
+    char numbers[128];
+    std::snprintf(numbers, sizeof numbers, "%.17g,%.17g,%.6g", s.bracket.guaranteed_lower,
+                  s.bracket.witness_upper, s.bracket.relative_gap);
+    return "\"" + JoinIds(ids) + "\"," + std::to_string(s.failed.size()) + "," + numbers + "," +
+           (s.bracket.verdict ? geom::robust_verdict_name(*s.bracket.verdict) : "") + "\n";
+  }
+  // A subset: its lines written, its bracket kept for the summary (only failed, the bounds and
+  // the verdict are read).
+  void Add(const geom::RobustSubset& s, const std::string& jsonl_line, const std::string& csv_row) {
+    if (jsonl_) jsonl_->stream() << jsonl_line;
+    if (csv_) csv_->stream() << csv_row;
+    subsets_.push_back(s);
+  }
+  int Finish(bool& met) {
+    if (jsonl_) jsonl_->Commit();
+    if (csv_) csv_->Commit();
+    const geom::Layout& layout = layout_;
+    const AuditCommandOptions& o = o_;
+    const std::vector<geom::RobustSubset>& subsets = subsets_;
+    const RequiredSphere& sphere = sphere_;
+    const int k = max_failures_;
+    const std::vector<RobustFailureRow> rows = RobustByFailures(subsets, 0);
+    met = std::all_of(subsets.begin(), subsets.end(), [](const geom::RobustSubset& s) {
+      return !s.bracket.verdict || *s.bracket.verdict == geom::RobustVerdict::kGuaranteed;
+    });
+    json worst_lower = json::array(), worst_upper = json::array();
+    for (const RobustFailureRow& row : rows) {
+      worst_lower.push_back(row.worst_lower);
+      worst_upper.push_back(row.worst_upper);
+    }
+    const json out = {{"name", layout.name},
+                      {"thrusters", layout.size()},
+                      {"uncertain", true},
+                      {"uncertainty", UncertaintySummary(layout)},
+                      {"space", geom::space_name(options_.space)},
+                      {"max_failures", k},
+                      {"subsets_checked", subsets.size()},
+                      {"sphere_radius", Optional(sphere.radius)},
+                      {"sphere_source", sphere.source},
+                      {"guaranteed_lower_by_failures", worst_lower},
+                      {"witness_upper_by_failures", worst_upper},
+                      {"by_failures", RobustFailureRowsJson(layout, rows)},
+                      {"sphere_guaranteed", sphere.radius ? json(met) : json(nullptr)}};
+    if (batch_) {
+      std::cout << out.dump() << "\n";
+    } else if (o.json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "audit under uncertainty of " << layout.name << " (" << layout.size()
+                << " thrusters, every subset of at most " << k << " failed; "
+                << UncertaintySummary(layout) << ")\n";
+      std::cout << "  largest sphere inside every realisation, certified bracket [guaranteed "
+                   "lower, witness upper] per number failed:\n";
+      std::cout << RobustFailureRowsText(layout, rows, options_.space, sphere.radius.has_value());
+      if (sphere.radius) {
+        std::cout << "  required sphere " << *sphere.radius << " (" << sphere.source << "): "
+                  << (met ? "guaranteed after every subset" : "NOT guaranteed after every subset")
+                  << "\n";
+      }
+    }
+    return 0;
+  }
+
+ private:
+  const geom::Layout& layout_;
+  const AuditCommandOptions& o_;
+  bool batch_;
+  geom::RobustOptions options_;
+  RequiredSphere sphere_;
+  int max_failures_ = 0;
+  std::unique_ptr<AtomicFile> jsonl_, csv_;
+  std::vector<geom::RobustSubset> subsets_;
+};
+
 int RunUncertainAudit(const geom::Layout& layout, const AuditCommandOptions& o, bool batch,
                       bool& met) {
-  if (o.pure || o.force_scale_m != 1.0 || o.verify || !o.plot.empty() || o.tolerate) {
-    throw geom::InputError("--uncertain", "",
-                           "no --pure, --force-scale, --verify, --plot or --tolerate beside it",
-                           "one of them");
-  }
-  if (layout.has_failure_events()) {
-    throw geom::InputError("--uncertain", "",
-                           "a layout whose failures are thrusters off (this one has failure "
-                           "groups or stuck-on/degraded modes: audit them without --uncertain)",
-                           "failure events");
-  }
-  geom::RobustOptions options;
-  options.space = geom::parse_space(o.space, "--space");
-  const RequiredSphere sphere = ResolveSphere(o.sphere, layout, options.space);
-  options.sphere_radius = sphere.radius;
-  // The subsets: at most K failures (default the mission's redundancy level, else 2).
-  const int k = o.max_failures.value_or(layout.mission.redundancy_level.value_or(2));
-  std::unique_ptr<AtomicFile> jsonl, csv;
-  if (!o.jsonl.empty()) jsonl = std::make_unique<AtomicFile>(o.jsonl);
-  if (!o.csv.empty()) csv = std::make_unique<AtomicFile>(o.csv);
+  UncertainOutputs outputs(layout, o, batch);
+  outputs.Open();
   Progress progress("audit --uncertain", "subsets");
   const std::vector<geom::RobustSubset> subsets = geom::certified_radius_by_subset(
-      layout, options, k, o.threads,
+      layout, outputs.options(), outputs.max_failures(), o.threads,
       [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   progress.Finish();
   if (CaughtSignal() != 0) {
     std::cerr << "interrupted: no output files written\n";
     return 128 + CaughtSignal();
   }
-  if (jsonl) {
-    for (const geom::RobustSubset& s : subsets) {
-      jsonl->stream() << RobustSubsetJson(layout, s).dump() << "\n";
-    }
-    jsonl->Commit();
-  }
-  if (csv) {
-    csv->stream() << "failed,failures,guaranteed_lower,witness_upper,relative_gap,verdict\n";
-    for (const geom::RobustSubset& s : subsets) {
-      std::vector<std::string> ids;
-      for (int i : s.failed) ids.push_back(layout.thrusters[i].id);
-      char numbers[128];
-      std::snprintf(numbers, sizeof numbers, "%.17g,%.17g,%.6g", s.bracket.guaranteed_lower,
-                    s.bracket.witness_upper, s.bracket.relative_gap);
-      csv->stream() << "\"" << JoinIds(ids) << "\"," << s.failed.size() << "," << numbers << ","
-                    << (s.bracket.verdict ? geom::robust_verdict_name(*s.bracket.verdict) : "")
-                    << "\n";
-    }
-    csv->Commit();
-  }
-  const std::vector<RobustFailureRow> rows = RobustByFailures(subsets, 0);
-  met = std::all_of(subsets.begin(), subsets.end(), [](const geom::RobustSubset& s) {
-    return !s.bracket.verdict || *s.bracket.verdict == geom::RobustVerdict::kGuaranteed;
-  });
-  json worst_lower = json::array(), worst_upper = json::array();
-  for (const RobustFailureRow& row : rows) {
-    worst_lower.push_back(row.worst_lower);
-    worst_upper.push_back(row.worst_upper);
-  }
-  const json out = {{"name", layout.name},
-                    {"thrusters", layout.size()},
-                    {"uncertain", true},
-                    {"uncertainty", UncertaintySummary(layout)},
-                    {"space", geom::space_name(options.space)},
-                    {"max_failures", k},
-                    {"subsets_checked", subsets.size()},
-                    {"sphere_radius", Optional(sphere.radius)},
-                    {"sphere_source", sphere.source},
-                    {"guaranteed_lower_by_failures", worst_lower},
-                    {"witness_upper_by_failures", worst_upper},
-                    {"by_failures", RobustFailureRowsJson(layout, rows)},
-                    {"sphere_guaranteed", sphere.radius ? json(met) : json(nullptr)}};
-  if (batch) {
-    std::cout << out.dump() << "\n";
-  } else if (o.json) {
-    std::cout << out.dump(2) << "\n";
-  } else {
-    std::cout << "audit under uncertainty of " << layout.name << " (" << layout.size()
-              << " thrusters, every subset of at most " << k << " failed; "
-              << UncertaintySummary(layout) << ")\n";
-    std::cout << "  largest sphere inside every realisation, certified bracket [guaranteed "
-                 "lower, witness upper] per number failed:\n";
-    std::cout << RobustFailureRowsText(layout, rows, options.space, sphere.radius.has_value());
-    if (sphere.radius) {
-      std::cout << "  required sphere " << *sphere.radius << " (" << sphere.source << "): "
-                << (met ? "guaranteed after every subset" : "NOT guaranteed after every subset")
-                << "\n";
-    }
-  }
-  return 0;
+  for (const geom::RobustSubset& s : subsets)
+    outputs.Add(s, outputs.JsonlLine(s), outputs.CsvRow(s));
+  return outputs.Finish(met);
 }
 
 // The outputs of one layout's audit: per-subset files opened before the work (a bad path fails
@@ -465,7 +503,8 @@ json OptionsJson(const AuditCommandOptions& o) {
                   {"json", o.json},
                   {"strict", o.strict},
                   {"mode", o.mode},
-                  {"pure", Optional(o.pure)}};
+                  {"pure", Optional(o.pure)},
+                  {"uncertain", o.uncertain}};
   AddSceneOptionsJson(options, o.scene);
   return options;
 }
@@ -486,6 +525,7 @@ AuditCommandOptions OptionsFromJson(const json& j) {
   o.strict = j.at("strict").get<bool>();
   o.mode = j.at("mode").get<std::string>();
   o.pure = OptionalField<std::string>(j, "pure");
+  o.uncertain = j.at("uncertain").get<bool>();
   o.scene = SceneOptionsFromJson(j);
   return o;
 }
@@ -808,6 +848,69 @@ class PureSpread : public SpreadAudit {
   RequiredSphere sphere_;
   geom::PureAuditOptions options_;
   std::unique_ptr<PureAuditOutputs> outputs_;
+};
+
+// audit --uncertain: every subset's record carries what the summary needs (its subset, bounds
+// and verdict) beside its --jsonl line and --csv row; a part's summary is empty.
+class UncertainSpread : public SpreadAudit {
+ public:
+  UncertainSpread(const AuditCommandOptions& o, const geom::Layout& layout)
+      : o_(o), layout_(layout), outputs_(layout, o, false) {
+    records_ = true;
+  }
+  const char* Units() const override { return "subsets"; }
+  uint64_t Total() const override {
+    return geom::certified_subset_count(layout_, outputs_.options(), outputs_.max_failures());
+  }
+  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
+    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
+  }
+  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
+    return FractionOf(Total(), from, to);
+  }
+  uint64_t FirstCheckpointPiece() const override { return 1; }  // a bracket costs up to seconds
+  uint64_t MpiPieces(int ranks) const override {
+    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
+  }
+  std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
+                          const std::function<void(const std::string&)>& line,
+                          const std::function<void(uint64_t)>& progress) const override {
+    const std::vector<geom::RobustSubset> subsets = geom::certified_radius_by_subset(
+        layout_, outputs_.options(), outputs_.max_failures(), o_.threads, {},
+        std::pair<std::size_t, std::size_t>(range.first, range.second));
+    if (CaughtSignal() != 0) return std::nullopt;
+    for (const geom::RobustSubset& s : subsets) {
+      const int verdict = s.bracket.verdict ? static_cast<int>(*s.bracket.verdict) : -1;
+      line(json::array({s.failed, s.bracket.guaranteed_lower, s.bracket.witness_upper, verdict,
+                        outputs_.JsonlLine(s), outputs_.CsvRow(s)})
+               .dump() +
+           "\n");
+    }
+    progress(range.second - range.first);
+    return json::object();
+  }
+  void Open() override { outputs_.Open(); }
+  void Record(const std::string& line) override {
+    const json j = json::parse(line);
+    geom::RobustSubset s;
+    s.failed = j.at(0).get<std::vector<int>>();
+    s.bracket.guaranteed_lower = j.at(1).get<double>();
+    s.bracket.witness_upper = j.at(2).get<double>();
+    if (const int verdict = j.at(3).get<int>(); verdict >= 0) {
+      s.bracket.verdict = static_cast<geom::RobustVerdict>(verdict);
+    }
+    outputs_.Add(s, j.at(4).get<std::string>(), j.at(5).get<std::string>());
+  }
+  int Finish(const std::vector<json>&, double) override {
+    bool met = true;
+    outputs_.Finish(met);
+    return o_.strict && !met ? 1 : 0;
+  }
+
+ private:
+  const AuditCommandOptions& o_;
+  const geom::Layout& layout_;
+  UncertainOutputs outputs_;
 };
 
 // audit --shard I/N --shard-out FILE: the I-th of N consecutive ranges of the record order, its
@@ -1169,6 +1272,7 @@ PureAuditCommand PureCommand(const AuditCommandOptions& o, bool batch) {
 }
 
 std::unique_ptr<SpreadAudit> MakeSpread(const AuditCommandOptions& o, const geom::Layout& layout) {
+  if (o.uncertain) return std::make_unique<UncertainSpread>(o, layout);
   if (o.pure) return std::make_unique<PureSpread>(o, PureCommand(o, false), layout);
   if (layout.has_failure_events()) {
     return std::make_unique<EventSpread>(o, EventCommand(o, false), layout);
@@ -1196,14 +1300,11 @@ int RunOne(const AuditCommandOptions& o, const std::string& path, bool batch, bo
   // A batch is sharded by layouts (RunBatchShard); one layout's own audit by its record order.
   const bool spread_here = !batch && (!o.shard.empty() || o.mpi);
   if (spread_here || !o.checkpoint.empty()) {
-    if (batch || o.uncertain) {
+    if (batch) {
       throw geom::InputError(!o.shard.empty() ? "--shard"
                              : o.mpi          ? "--mpi"
                                               : "--checkpoint",
-                             "",
-                             "a thruster-subset, failure-event or --pure audit of one layout (not "
-                             "--uncertain, yet; a batch is spread by layouts)",
-                             batch ? "several layouts" : "--uncertain");
+                             "", "one layout (a batch is spread by layouts)", "several layouts");
     }
     return RunSpread(o, layout);
   }

@@ -827,13 +827,33 @@ RobustBracket certified_radius(const Layout& layout, const RobustOptions& option
   return out;
 }
 
+std::size_t certified_subset_count(const Layout& layout, const RobustOptions& options,
+                                   int max_failures) {
+  CheckSpace(layout, options);
+  std::size_t count = 0;
+  for (const auto& size : SubsetsBySize(layout, options.failed, max_failures)) count += size.size();
+  return count;
+}
+
 std::vector<RobustSubset> certified_radius_by_subset(
     const Layout& layout, const RobustOptions& options, int max_failures, int threads,
-    const std::function<void(std::size_t, std::size_t)>& progress) {
+    const std::function<void(std::size_t, std::size_t)>& progress,
+    std::optional<std::pair<std::size_t, std::size_t>> range) {
   CheckSpace(layout, options);
   std::vector<std::vector<int>> subsets;
   for (auto& size : SubsetsBySize(layout, options.failed, max_failures)) {
     for (auto& subset : size) subsets.push_back(std::move(subset));
+  }
+  if (range) {
+    if (range->first > range->second || range->second > subsets.size()) {
+      throw InputError(
+          "certified_radius_by_subset(range)", "",
+          "a range within the " + std::to_string(subsets.size()) + " subsets",
+          "[" + std::to_string(range->first) + ", " + std::to_string(range->second) + ")");
+    }
+    subsets =
+        std::vector<std::vector<int>>(subsets.begin() + static_cast<std::ptrdiff_t>(range->first),
+                                      subsets.begin() + static_cast<std::ptrdiff_t>(range->second));
   }
   std::vector<RobustSubset> out(subsets.size());
   parallel_for(

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geom/effectiveness.h"
@@ -96,9 +97,14 @@ struct RobustSubset {
   std::vector<int> failed;
   RobustBracket bracket;
 };
+// `range`: only the subsets [first, last) of that order (a part of the audit: shards, MPI pieces,
+// checkpoints); certified_subset_count gives their number.
 std::vector<RobustSubset> certified_radius_by_subset(
     const Layout& layout, const RobustOptions& options, int max_failures, int threads = 0,
-    const std::function<void(std::size_t, std::size_t)>& progress = {});
+    const std::function<void(std::size_t, std::size_t)>& progress = {},
+    std::optional<std::pair<std::size_t, std::size_t>> range = std::nullopt);
+std::size_t certified_subset_count(const Layout& layout, const RobustOptions& options,
+                                   int max_failures);
 
 // --- tolerance margins ---------------------------------------------------------------------
 

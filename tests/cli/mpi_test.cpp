@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -47,15 +49,19 @@ void ExpectStdoutOfRanks(const TempDir& dir, const std::string& args, const std:
 }
 #endif
 
-void ExpectMpiEqualsOneProcess(const std::string& layout, const std::string& extra) {
+// `layout`: a file of layouts/, or (with `text`) the name of a layout written from `text`.
+void ExpectMpiEqualsOneProcess(const std::string& layout, const std::string& extra,
+                               const std::string& text = "") {
 #ifndef THRUSTSPACE_MPIEXEC
   (void)layout;
   (void)extra;
+  (void)text;
   GTEST_SKIP() << "built without MPI (THRUSTSPACE_MPI)";
 #else
   const TempDir dir;
-  const std::string args = "audit '" + LayoutPath(layout) + "' --jsonl '" + dir.File("r.jsonl") +
-                           "' --csv '" + dir.File("r.csv") + "' --json --threads 1 " + extra;
+  const std::string path = text.empty() ? LayoutPath(layout) : dir.Write(layout, text);
+  const std::string args = "audit '" + path + "' --jsonl '" + dir.File("r.jsonl") + "' --csv '" +
+                           dir.File("r.csv") + "' --json --threads 1 " + extra;
   const CliResult one = RunIn(dir, args);
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const std::string jsonl = ReadBytes(dir.File("r.jsonl")), csv = ReadBytes(dir.File("r.csv"));
@@ -84,6 +90,14 @@ TEST(MpiAudit, EventAuditEqualsOneProcess) {
 // The exact pure-torque slices of SPHERES after every subset of at most two failures.
 TEST(MpiAudit, PureAuditEqualsOneProcess) {
   ExpectMpiEqualsOneProcess("spheres.json", "--pure torque --max-failures 2 --sphere 0.01");
+}
+
+// Configuration 3's certified brackets under 2 deg misalignment and 2 % thrust error.
+TEST(MpiAudit, UncertainAuditEqualsOneProcess) {
+  std::ifstream in(LayoutPath("ghobadi2020-config3.json"));
+  nlohmann::json layout = nlohmann::json::parse(in);
+  layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
+  ExpectMpiEqualsOneProcess("uncertain.json", "--uncertain --max-failures 2", layout.dump());
 }
 
 TEST(MpiAudit, BoundedAuditEqualsOneProcess) {

@@ -31,10 +31,11 @@ Outputs Take(const TempDir& dir, const CliResult& r) {
   return out;
 }
 
-void ExpectShardsMergeToTheWholeRun(const std::string& layout, const std::string& extra) {
-  const TempDir dir;
-  const std::string command = "audit '" + LayoutPath(layout) + "' --jsonl '" + dir.File("r.jsonl") +
-                              "' --csv '" + dir.File("r.csv") + "' --json " + extra;
+// `audit PATH extra` with --jsonl, --csv and --json, against its shards merged.
+void ExpectShardsOfPathMerge(const TempDir& dir, const std::string& path,
+                             const std::string& extra) {
+  const std::string command = "audit '" + path + "' --jsonl '" + dir.File("r.jsonl") + "' --csv '" +
+                              dir.File("r.csv") + "' --json " + extra;
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   const Outputs expected = Take(dir, whole);
@@ -57,6 +58,11 @@ void ExpectShardsMergeToTheWholeRun(const std::string& layout, const std::string
     EXPECT_EQ(got.jsonl, expected.jsonl);
     EXPECT_EQ(got.csv, expected.csv);
   }
+}
+
+void ExpectShardsMergeToTheWholeRun(const std::string& layout, const std::string& extra) {
+  const TempDir dir;
+  ExpectShardsOfPathMerge(dir, LayoutPath(layout), extra);
 }
 
 TEST(ShardMerge, FullAuditMergesByteForByte) {
@@ -128,13 +134,12 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
     ASSERT_EQ(merged.exit_code, 0) << merged.err;
     EXPECT_EQ(merged.out, whole.out);
   }
-  // Not spread yet: --uncertain audits, named.
-  const CliResult uncertain =
-      RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") +
-                     "' --uncertain --shard 0/2 --shard-out '" + dir.File("x") + "'");
-  EXPECT_EQ(uncertain.exit_code, 3);
-  EXPECT_THAT(uncertain.err,
-              HasSubstr("--shard: expected a thruster-subset, failure-event or --pure audit"));
+  // A checkpoint is of one layout's audit (a batch is spread by layouts), named.
+  const CliResult batch = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' '" +
+                                         LayoutPath("ghobadi2020-config1.json") +
+                                         "' --checkpoint '" + dir.File("x") + "'");
+  EXPECT_EQ(batch.exit_code, 3);
+  EXPECT_THAT(batch.err, HasSubstr("--checkpoint: expected one layout"));
 }
 
 // audit --pure: paper 2's SPHERES, whose pure-torque slices are full, flat or empty by subset,
@@ -536,6 +541,33 @@ std::string UncertainConfig3(const TempDir& dir) {
   nlohmann::json layout = nlohmann::json::parse(in);
   layout["uncertainty"] = {{"direction_error_deg", 2.0}, {"thrust_error_fraction", 0.02}};
   return dir.Write("uncertain.json", layout.dump());
+}
+
+// audit --uncertain: each subset's certified bracket under 2 deg misalignment and 2 % thrust
+// error (some subsets violated): N = 1, 2, 3, 7 shards merge to the whole run's --json, JSONL and
+// CSV; a checkpoint stopped after 1 and 3 pieces (1, 2, 4, ... subsets) resumes to them.
+TEST(ShardMerge, UncertainAuditMergesAndResumesByteForByte) {
+  const TempDir dir;
+  const std::string layout = UncertainConfig3(dir);
+  ExpectShardsOfPathMerge(dir, layout, "--uncertain --max-failures 2");
+  const std::string command = "audit '" + layout + "' --uncertain --max-failures 2 --jsonl '" +
+                              dir.File("r.jsonl") + "' --csv '" + dir.File("r.csv") + "'";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_THAT(whole.out, HasSubstr("8 violated"));
+  const Outputs expected = Take(dir, whole);
+  const std::string checkpoint = dir.File("uncertain.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (const auto& [stop, saved] : std::vector<std::pair<int, int>>{{1, 1}, {3, 7}}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " pieces");
+    const CliResult resumed =
+        StopThenResume(dir, with, checkpoint, stop, std::to_string(saved) + " of 37 subsets saved",
+                       {dir.File("r.jsonl"), dir.File("r.csv")}, "[[1,4],0.04");
+    const Outputs got = Take(dir, resumed);
+    EXPECT_EQ(got.summary, expected.summary);
+    EXPECT_EQ(got.jsonl, expected.jsonl);
+    EXPECT_EQ(got.csv, expected.csv);
+  }
 }
 
 // robust: the Monte Carlo in N = 1, 2, 3, 7 shards (7 > a shard's share of 20 samples: some
