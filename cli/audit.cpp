@@ -601,6 +601,15 @@ geom::SubsetRecord RecordFromLine(const json& j) {
 
 // ---- one layout's audit past one process: shards, MPI pieces, checkpoints ----------------------
 
+// Units [from total, to total) of `total` (1 is the end).
+std::pair<uint64_t, uint64_t> FractionOf(uint64_t total, double from, double to) {
+  const auto edge = [&](double f) {
+    return f >= 1.0 ? total
+                    : std::min(total, static_cast<uint64_t>(f * static_cast<double>(total)));
+  };
+  return {edge(from), edge(to)};
+}
+
 // What spreading one layout's audit needs, for the thruster-subset audit (units: subsets) and the
 // failure-event audit (units: its tasks, runs of consecutive combinations): parts of the record
 // order computed alone, with their record lines and partial summaries, and the outputs from every
@@ -610,14 +619,21 @@ class SpreadAudit {
   virtual ~SpreadAudit() = default;
   virtual const char* Units() const = 0;
   virtual uint64_t Total() const = 0;
-  // Part `part` (0-based) of `parts`: consecutive ranges of about equal cost.
-  virtual std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const = 0;
+  // Part `part` (0-based) of `parts`: consecutive ranges of about equal cost (by default, of
+  // equal numbers of units).
+  virtual std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const {
+    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
+  }
   // The units from fraction `from` to `to` of the estimated cost (0 <= from <= to <= 1).
-  virtual std::pair<uint64_t, uint64_t> Between(double from, double to) const = 0;
+  virtual std::pair<uint64_t, uint64_t> Between(double from, double to) const {
+    return FractionOf(Total(), from, to);
+  }
   virtual uint64_t FirstCheckpointPiece() const = 0;  // doubled while pieces take < 0.5 s
   // MPI pieces: enough for balancing (16 per rank); with per-record files, small enough that a
   // piece's records stay far below MPI's 2 GiB message. Never empty.
-  virtual uint64_t MpiPieces(int ranks) const = 0;
+  virtual uint64_t MpiPieces(int ranks) const {
+    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
+  }
   bool Records() const { return records_; }
   // Units [range): each record line (with its newline) to `line` in order when Records(); the
   // part's summary; nothing when interrupted. `progress` gets the units done within the part.
@@ -637,15 +653,6 @@ class SpreadAudit {
   bool records_ = false;
 };
 
-// Units [from total, to total) of `total` (1 is the end).
-std::pair<uint64_t, uint64_t> FractionOf(uint64_t total, double from, double to) {
-  const auto edge = [&](double f) {
-    return f >= 1.0 ? total
-                    : std::min(total, static_cast<uint64_t>(f * static_cast<double>(total)));
-  };
-  return {edge(from), edge(to)};
-}
-
 class SubsetSpread : public SpreadAudit {
  public:
   SubsetSpread(const AuditCommandOptions& o, const geom::Layout& layout,
@@ -656,12 +663,6 @@ class SubsetSpread : public SpreadAudit {
   const char* Units() const override { return "subsets"; }
   uint64_t Total() const override {
     return geom::audit_subset_count(layout_.size(), o_.max_failures);
-  }
-  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
-    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
-  }
-  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
-    return FractionOf(Total(), from, to);
   }
   uint64_t FirstCheckpointPiece() const override { return 4096; }
   uint64_t MpiPieces(int ranks) const override {
@@ -794,17 +795,8 @@ class PureSpread : public SpreadAudit {
   uint64_t Total() const override {
     return geom::audit_subset_count(layout_.size(), o_.max_failures);
   }
-  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
-    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
-  }
-  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
-    return FractionOf(Total(), from, to);
-  }
   // A pure slice costs milliseconds: pieces start small.
   uint64_t FirstCheckpointPiece() const override { return 16; }
-  uint64_t MpiPieces(int ranks) const override {
-    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
-  }
   std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
                           const std::function<void(const std::string&)>& line,
                           const std::function<void(uint64_t)>& progress) const override {
@@ -862,16 +854,7 @@ class UncertainSpread : public SpreadAudit {
   uint64_t Total() const override {
     return geom::certified_subset_count(layout_, outputs_.options(), outputs_.max_failures());
   }
-  std::pair<uint64_t, uint64_t> Part(uint64_t part, uint64_t parts) const override {
-    return geom::audit_shard_range(Total(), static_cast<int>(part), static_cast<int>(parts));
-  }
-  std::pair<uint64_t, uint64_t> Between(double from, double to) const override {
-    return FractionOf(Total(), from, to);
-  }
   uint64_t FirstCheckpointPiece() const override { return 1; }  // a bracket costs up to seconds
-  uint64_t MpiPieces(int ranks) const override {
-    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
-  }
   std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
                           const std::function<void(const std::string&)>& line,
                           const std::function<void(uint64_t)>& progress) const override {
