@@ -28,6 +28,7 @@ add_executable(thrustspace
   progress.cpp
   reliability.cpp
   report.cpp
+  report_batch.cpp
   robust.cpp
   render.cpp
   simulate.cpp

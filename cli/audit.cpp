@@ -27,6 +27,7 @@
 #include "cli/present/plots.h"
 #include "cli/present/robust.h"
 #include "cli/progress.h"
+#include "cli/report.h"
 #include "cli/robust.h"
 #include "cli/shard_file.h"
 #include "cli/shared_options.h"
@@ -69,32 +70,6 @@ struct AuditCommandOptions {
   bool mpi = false;        // spread the subsets over the MPI ranks (mpirun -np P)
   std::string checkpoint;  // save completed pieces here; a rerun continues from them
 };
-
-// Files named on the command line, with each directory replaced by its layout files, sorted.
-std::vector<std::string> Expand(const std::vector<std::string>& paths) {
-  std::vector<std::string> out;
-  for (const std::string& path : paths) {
-    if (!std::filesystem::is_directory(path)) {
-      out.push_back(path);
-      continue;
-    }
-    std::vector<std::string> inside;
-    for (const auto& entry : std::filesystem::directory_iterator(path)) {
-      const std::string ext = geom::lowercase_extension(entry.path().string());
-      if (entry.is_regular_file() &&
-          (ext == ".json" || ext == ".gltf" || ext == ".glb" || ext == ".fbx" || ext == ".dae")) {
-        inside.push_back(entry.path().string());
-      }
-    }
-    if (inside.empty()) {
-      throw geom::InputError(path, "", "a folder with layout files (.json, .gltf, .glb, ...)",
-                             "none");
-    }
-    std::sort(inside.begin(), inside.end());
-    out.insert(out.end(), inside.begin(), inside.end());
-  }
-  return out;
-}
 
 json RecordJson(const geom::Layout& layout, const geom::SubsetRecord& r) {
   return {{"failed", Ids(layout, geom::mask_indices(r.failed))},
@@ -1484,7 +1459,7 @@ int RunBatchMpi(const AuditCommandOptions& o, const std::vector<std::string>& pa
 }
 
 int RunAudit(const AuditCommandOptions& o) {
-  const std::vector<std::string> paths = Expand(o.layouts);
+  const std::vector<std::string> paths = ExpandLayoutPaths(o.layouts);
   const bool batch = paths.size() > 1;
   if (!o.shard_out.empty() && o.shard.empty()) {
     throw geom::InputError("--shard-out", "", "--shard I/N beside it", "no --shard");
@@ -1615,10 +1590,11 @@ void AddMergeCommand(CLI::App& app, int& exit_code) {
                              "", "audit shards (other commands' shards write what they named)",
                              "shards of " + command);
     }
-    exit_code = command == "audit"         ? MergeAuditShards(by_index, *overrides)
-                : command == "audit-batch" ? MergeBatchShards(by_index)
-                : command == "robust"      ? MergeRobustShards(by_index)
-                                           : MergeFailureSweepShards(by_index);
+    exit_code = command == "audit"          ? MergeAuditShards(by_index, *overrides)
+                : command == "audit-batch"  ? MergeBatchShards(by_index)
+                : command == "report-batch" ? MergeReportShards(by_index)
+                : command == "robust"       ? MergeRobustShards(by_index)
+                                            : MergeFailureSweepShards(by_index);
   });
 }
 

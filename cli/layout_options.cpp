@@ -1,9 +1,13 @@
 #include "cli/layout_options.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/field_flags.h"
 #include "geom/failure_events.h"
+#include "geom/input_error.h"
+#include "geom/json_reader.h"
 #include "geom/layout_json.h"
 
 namespace thrustspace::cli {
@@ -43,6 +47,32 @@ void LayoutOptions::AddTo(CLI::App& command) {
       ->required();
   AddSceneOptions(command, scene);
   AddModeOption(command, mode);
+}
+
+// Files named on the command line, with each directory replaced by its layout files, sorted.
+std::vector<std::string> ExpandLayoutPaths(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& path : paths) {
+    if (!std::filesystem::is_directory(path)) {
+      out.push_back(path);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& entry : std::filesystem::directory_iterator(path)) {
+      const std::string ext = geom::lowercase_extension(entry.path().string());
+      if (entry.is_regular_file() &&
+          (ext == ".json" || ext == ".gltf" || ext == ".glb" || ext == ".fbx" || ext == ".dae")) {
+        inside.push_back(entry.path().string());
+      }
+    }
+    if (inside.empty()) {
+      throw geom::InputError(path, "", "a folder with layout files (.json, .gltf, .glb, ...)",
+                             "none");
+    }
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
 }
 
 geom::Layout LayoutOptions::Load() const { return LoadLayout(path, scene, mode); }

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "geom/layout.h"
 #include "geom/scene.h"
@@ -27,5 +28,9 @@ struct LayoutOptions {
   // Loads the layout; prints its load warnings to stderr. Throws geom::InputError.
   geom::Layout Load() const;
 };
+
+// Files named on the command line, each folder replaced by its layout files (.json, .gltf, .glb,
+// .fbx, .dae), sorted; InputError for a folder without any.
+std::vector<std::string> ExpandLayoutPaths(const std::vector<std::string>& paths);
 
 }  // namespace thrustspace::cli

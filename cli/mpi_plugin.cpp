@@ -155,8 +155,12 @@ class OpenMpiRunner final : public MpiRunner {
     };
     // Two items in flight per worker: a worker that finishes starts on the one queued while its
     // result travels (rank 0 replies from Poll, or between its own items).
-    for (int round = 0; round < 2; ++round) {
-      for (int worker = 1; worker < size_; ++worker) HandOut(worker);
+    // The second only while enough items remain for rank 0 to have its share (a batch of two
+    // layouts on two ranks: one each, not both queued at the worker).
+    for (int worker = 1; worker < size_; ++worker) HandOut(worker);
+    for (int worker = 1; worker < size_ && count_ - next_ > static_cast<uint64_t>(size_);
+         ++worker) {
+      HandOut(worker);
     }
     leading_ = true;
     while (consumed < count) {

@@ -48,19 +48,6 @@ namespace {
 
 using nlohmann::json;
 
-struct ReportOptions {
-  LayoutOptions layout;
-  std::string out;
-  std::string fail;              // --fail: thrusters failed for the whole report
-  std::optional<double> sphere;  // --sphere: the required sphere instead of the mission's
-  std::string scenario;          // --scenario: the closed-loop run's (attitude or 6-DOF) file
-  std::optional<std::string> policy_cache;  // --policy-cache: the 6-DOF run's DP policies
-  int samples = kDefaultSamples;
-  std::string size = kDefaultFigureSize;
-  bool json = false;
-  bool strict = false;
-};
-
 std::string Fixed(double v, int digits = 6) { return geom::format_number(v, digits); }
 
 // "x" for an exact value, "[lower, upper]" for a bracket.
@@ -1375,7 +1362,9 @@ Section ReportContext::WrenchSection() {
   return section;
 }
 
-int RunReport(const ReportOptions& o) {
+}  // namespace
+
+ReportResult WriteReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const geom::Layout drawn = o.layout.Load();
   const auto [width, height] = ParseSize(o.size, "--size");
@@ -1463,13 +1452,20 @@ int RunReport(const ReportOptions& o) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Step("done in " + Fixed(seconds, 3) + " s");
+  return {layout.name, c.all_met, figures};
+}
+
+namespace {
+
+int RunReport(const ReportOptions& o) {
+  const ReportResult r = WriteReport(o);
   if (o.json) {
-    std::cout << json{{"report", o.out + "/report.html"}, {"figures", figures}}.dump(2) << "\n";
+    std::cout << json{{"report", o.out + "/report.html"}, {"figures", r.figures}}.dump(2) << "\n";
   } else {
     std::printf("report of %s: %s/report.html (with report.md, report.json and %zu figures)\n",
-                layout.name.c_str(), o.out.c_str(), figures.size());
+                r.name.c_str(), o.out.c_str(), r.figures.size());
   }
-  return o.strict && !c.all_met ? 1 : 0;
+  return o.strict && !r.met ? 1 : 0;
 }
 
 }  // namespace
@@ -1480,7 +1476,14 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
       "report",
       "the main job: info, audit, reliability, allocators and the simulation, as "
       "report.html, report.md and report.json with PNG figures in one folder");
-  o->layout.AddTo(*command);
+  command
+      ->add_option("LAYOUT", o->layouts,
+                   "layout: a thrustspace-layout/1 JSON file or a scene file; several, or a folder "
+                   "of them: a batch, each layout's report in DIR/NAME (NAME: its file name "
+                   "without extension) beside DIR/index.json and index.md")
+      ->required();
+  AddSceneOptions(*command, o->layout.scene);
+  AddModeOption(*command, o->layout.mode);
   command->add_option("--out", o->out, "output folder (created; its parent must exist)")
       ->required();
   AddFailOption(command, o->fail,
@@ -1498,7 +1501,27 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
   AddStrictFlag(command, o->strict,
                 "a verdict of the report (redundancy level, target reliability, simulation) is "
                 "not met; the report is written either way");
-  command->callback([o, &exit_code] { exit_code = RunReport(*o); });
+  command->add_option(
+      "--shard", o->shard,
+      "I/N, a batch: only the I-th (0-based) of N consecutive parts of its layouts, "
+      "into --shard-out; `thrustspace merge` writes the batch's folder from the N "
+      "shard files, byte for byte");
+  command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
+  command->add_flag("--mpi", o->mpi,
+                    "a batch under mpirun: the layouts handed to the ranks as they finish; rank 0 "
+                    "writes the batch's folder, byte for byte");
+  command->callback([o, &exit_code] {
+    const std::vector<std::string> paths = ExpandLayoutPaths(o->layouts);
+    const bool batch = paths.size() > 1 || o->layouts.size() > 1 ||
+                       std::filesystem::is_directory(o->layouts.front());
+    if (batch || !o->shard.empty() || o->mpi) {
+      exit_code = RunReportBatch(*o, paths);
+      return;
+    }
+    ReportOptions one = *o;
+    one.layout.path = paths.front();
+    exit_code = RunReport(one);
+  });
 }
 
 }  // namespace thrustspace::cli
