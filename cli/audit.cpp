@@ -606,9 +606,7 @@ class SpreadAudit {
   virtual uint64_t FirstCheckpointPiece() const = 0;  // doubled while pieces take < 0.5 s
   // MPI pieces: enough for balancing (16 per rank); with per-record files, small enough that a
   // piece's records stay far below MPI's 2 GiB message. Never empty.
-  virtual uint64_t MpiPieces(int ranks) const {
-    return std::max<uint64_t>(1, std::min(Total(), 16 * static_cast<uint64_t>(ranks)));
-  }
+  virtual uint64_t MpiPieces(int ranks) const { return PiecesFor(ranks, 0); }
   bool Records() const { return records_; }
   // Units [range): each record line (with its newline) to `line` in order when Records(); the
   // part's summary; nothing when interrupted. `progress` gets the units done within the part.
@@ -625,6 +623,12 @@ class SpreadAudit {
   virtual int Finish(const std::vector<json>& parts, double seconds) = 0;
 
  protected:
+  // 16 per rank; with records (`records` in all), at least one per 2^20 of them; at most Total().
+  uint64_t PiecesFor(int ranks, uint64_t records) const {
+    const uint64_t wanted =
+        std::max<uint64_t>(16 * static_cast<uint64_t>(ranks), records_ ? (records >> 20) + 1 : 1);
+    return std::max<uint64_t>(1, std::min(Total(), wanted));
+  }
   bool records_ = false;
 };
 
@@ -640,12 +644,7 @@ class SubsetSpread : public SpreadAudit {
     return geom::audit_subset_count(layout_.size(), o_.max_failures);
   }
   uint64_t FirstCheckpointPiece() const override { return 4096; }
-  uint64_t MpiPieces(int ranks) const override {
-    const uint64_t total = Total();
-    const uint64_t wanted =
-        std::max<uint64_t>(16 * static_cast<uint64_t>(ranks), records_ ? (total >> 20) + 1 : 1);
-    return std::max<uint64_t>(1, std::min(total, wanted));
-  }
+  uint64_t MpiPieces(int ranks) const override { return PiecesFor(ranks, Total()); }
   std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
                           const std::function<void(const std::string&)>& line,
                           const std::function<void(uint64_t)>& progress) const override {
@@ -711,11 +710,7 @@ class EventSpread : public SpreadAudit {
     return geom::event_audit_fraction_range(layout_, options_, from, to);
   }
   uint64_t FirstCheckpointPiece() const override { return 1; }
-  uint64_t MpiPieces(int ranks) const override {
-    const uint64_t wanted = std::max<uint64_t>(16 * static_cast<uint64_t>(ranks),
-                                               records_ ? (combinations_ >> 20) + 1 : 1);
-    return std::max<uint64_t>(1, std::min(Total(), wanted));
-  }
+  uint64_t MpiPieces(int ranks) const override { return PiecesFor(ranks, combinations_); }
   std::optional<json> Run(std::pair<uint64_t, uint64_t> range,
                           const std::function<void(const std::string&)>& line,
                           const std::function<void(uint64_t)>& progress) const override {
@@ -1329,6 +1324,7 @@ BatchLine AuditCaptured(const AuditCommandOptions& o, const std::string& path) {
   one.shard.clear();
   one.shard_out.clear();
   one.mpi = false;
+  one.checkpoint.clear();  // a batch's checkpoint is of its layouts
   BatchLine out;
   try {
     out.code = RunOne(one, path, true, out.met);
@@ -1367,12 +1363,6 @@ json BatchOptionsJson(const AuditCommandOptions& o, const std::vector<std::strin
   return options;
 }
 
-std::string BatchFingerprint(const std::vector<std::string>& paths) {
-  Fnv1a h;
-  for (const std::string& path : paths) h.Add(path + "\n" + FileFingerprint(path) + "\n");
-  return h.Hex();
-}
-
 int RunBatchShard(const AuditCommandOptions& o, const std::vector<std::string>& paths) {
   if (o.shard_out.empty())
     throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
@@ -1384,7 +1374,7 @@ int RunBatchShard(const AuditCommandOptions& o, const std::vector<std::string>& 
   file.stream() << json{{"format", kShardFormat},
                         {"command", "audit-batch"},
                         {"options", BatchOptionsJson(o, paths)},
-                        {"input_fnv1a64", BatchFingerprint(paths)},
+                        {"input_fnv1a64", FilesFingerprint(paths)},
                         {"shard", shard},
                         {"shards", shards},
                         {"range", {first, last}},
@@ -1419,7 +1409,7 @@ int RunBatchShard(const AuditCommandOptions& o, const std::vector<std::string>& 
 int MergeBatchShards(const std::vector<const ShardFile*>& shards) {
   const ShardFile& first = *shards.front();
   std::vector<std::string> paths = first.header.at("options").at("layout");
-  if (BatchFingerprint(paths) != first.header.at("input_fnv1a64").get<std::string>()) {
+  if (FilesFingerprint(paths) != first.header.at("input_fnv1a64").get<std::string>()) {
     throw geom::InputError("merge", "",
                            "the layouts the shards were computed from (fingerprint " +
                                first.header.at("input_fnv1a64").get<std::string>() + ")",
@@ -1458,6 +1448,49 @@ int RunBatchMpi(const AuditCommandOptions& o, const std::vector<std::string>& pa
   return o.strict && !all_met ? 1 : 0;
 }
 
+// audit LAYOUT... --checkpoint FILE: the batch's layouts audited in order, each one's summary
+// line saved to FILE (PartCheckpoint) as it is done; a rerun of the same command continues after
+// the last saved layout and prints every line, the uninterrupted batch's stdout byte for byte.
+int RunBatchCheckpointed(const AuditCommandOptions& o, const std::vector<std::string>& paths) {
+  const json header = {{"format", "thrustspace-checkpoint/1"},
+                       {"command", "audit-batch"},
+                       {"options", BatchOptionsJson(o, paths)},
+                       {"input_fnv1a64", FilesFingerprint(paths)}};
+  std::vector<BatchLine> done;
+  PartCheckpoint checkpoint(o.checkpoint, header, "this batch", [&](const json& part) {
+    if (!part.is_object() || part.value("part", -1) != static_cast<int>(done.size()) ||
+        done.size() >= paths.size()) {
+      return false;
+    }
+    done.push_back({part.at("line").get<std::string>(), part.at("met").get<bool>(), 0});
+    return true;
+  });
+  if (!done.empty()) {
+    std::cerr << "audit: resuming from " << o.checkpoint << ": " << done.size() << " of "
+              << paths.size() << " layouts done\n";
+  }
+  const auto interrupted = [&](int code) {
+    std::cerr << "interrupted: nothing printed; " << done.size() << " of " << paths.size()
+              << " layouts saved in " << o.checkpoint << " (rerun the same command to continue)\n";
+    return code;
+  };
+  for (std::size_t k = done.size(); k < paths.size(); ++k) {
+    if (checkpoint.StopRequested(done.size())) return interrupted(128 + SIGINT);
+    BatchLine line = AuditCaptured(o, paths[k]);
+    if (line.code != 0) return interrupted(line.code);  // the layouts before are saved
+    checkpoint.Append({{"part", k}, {"line", line.line}, {"met", line.met}});
+    done.push_back(std::move(line));
+  }
+  bool all_met = true;
+  for (const BatchLine& line : done) {
+    std::cout << line.line;
+    all_met = all_met && line.met;
+  }
+  std::cout.flush();
+  checkpoint.Remove();
+  return o.strict && !all_met ? 1 : 0;
+}
+
 int RunAudit(const AuditCommandOptions& o) {
   const std::vector<std::string> paths = ExpandLayoutPaths(o.layouts);
   const bool batch = paths.size() > 1;
@@ -1486,6 +1519,12 @@ int RunAudit(const AuditCommandOptions& o) {
   // SIGINT, SIGTERM and SIGHUP stop the workers; the outputs' temporaries are removed as the
   // command unwinds (cli/output_guard.h).
   const SignalWatch watch;
+  if (batch && !o.checkpoint.empty()) {
+    if (o.verify) {
+      throw geom::InputError("--checkpoint", "", "no --verify beside it in a batch", "--verify");
+    }
+    return RunBatchCheckpointed(o, paths);
+  }
   bool all_met = true;
   for (const std::string& path : paths) {
     bool met = true;

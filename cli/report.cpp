@@ -1507,6 +1507,10 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
       "into --shard-out; `thrustspace merge` writes the batch's folder from the N "
       "shard files, byte for byte");
   command->add_option("--shard-out", o->shard_out, "the shard file --shard writes (atomically)");
+  command->add_option("--checkpoint", o->checkpoint,
+                      "a batch: save each finished layout's report in FILE; the same command run "
+                      "again continues after them, and writes --out only once all are done (FILE "
+                      "is removed then)");
   command->add_flag("--mpi", o->mpi,
                     "a batch under mpirun: the layouts handed to the ranks as they finish; rank 0 "
                     "writes the batch's folder, byte for byte");
@@ -1514,7 +1518,7 @@ void AddReportCommand(CLI::App& app, int& exit_code) {
     const std::vector<std::string> paths = ExpandLayoutPaths(o->layouts);
     const bool batch = paths.size() > 1 || o->layouts.size() > 1 ||
                        std::filesystem::is_directory(o->layouts.front());
-    if (batch || !o->shard.empty() || o->mpi) {
+    if (batch || !o->shard.empty() || o->mpi || !o->checkpoint.empty()) {
       exit_code = RunReportBatch(*o, paths);
       return;
     }

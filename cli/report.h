@@ -26,6 +26,7 @@ struct ReportOptions {
   bool strict = false;
   std::string shard, shard_out;  // a batch's --shard I/N and its file
   bool mpi = false;              // a batch under mpirun
+  std::string checkpoint;        // a batch's --checkpoint FILE
 };
 
 struct ReportResult {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "cli/atomic_file.h"
 #include "cli/internal/mpi_runner.h"
 #include "cli/output_folder.h"
+#include "cli/output_guard.h"
 #include "cli/report.h"
 #include "cli/shard_file.h"
 #include "geom/audit.h"
@@ -232,15 +234,8 @@ ReportOptions ReportOptionsFromJson(const json& j) {
   return o;
 }
 
-// The input fingerprint of a batch: every layout file's, in order.
-std::string BatchFingerprint(const std::vector<std::string>& paths) {
-  Fnv1a all;
-  for (const std::string& path : paths) all.Add(FileFingerprint(path));
-  return all.Hex();
-}
-
 int RunReportShard(const ReportOptions& o, const std::vector<std::string>& paths,
-             const std::vector<std::string>& folders) {
+                   const std::vector<std::string>& folders) {
   if (o.shard_out.empty()) {
     throw geom::InputError("--shard-out", "", "the shard file to write beside --shard", "nothing");
   }
@@ -250,7 +245,7 @@ int RunReportShard(const ReportOptions& o, const std::vector<std::string>& paths
   file.stream() << json{{"format", kShardFormat},
                         {"command", "report-batch"},
                         {"options", ReportOptionsJson(o, paths)},
-                        {"input_fnv1a64", BatchFingerprint(paths)},
+                        {"input_fnv1a64", FilesFingerprint(paths)},
                         {"shard", shard},
                         {"shards", shards},
                         {"range", {range.first, range.second}},
@@ -284,7 +279,7 @@ int RunReportShard(const ReportOptions& o, const std::vector<std::string>& paths
 }
 
 int RunReportMpi(const ReportOptions& o, const std::vector<std::string>& paths,
-           const std::vector<std::string>& folders) {
+                 const std::vector<std::string>& folders) {
   internal::MpiRunner& mpi = LoadMpiRunner("report --mpi");
   std::unique_ptr<BatchOutputs> outputs;
   if (mpi.Rank() == 0) outputs = std::make_unique<BatchOutputs>(o);
@@ -315,6 +310,62 @@ int RunReportMpi(const ReportOptions& o, const std::vector<std::string>& paths,
   return outputs ? outputs->Finish() : 0;
 }
 
+// report LAYOUT... --checkpoint FILE: the batch's layouts in order, each one's report (index
+// entry and files, every byte) saved to FILE as one line once done; a rerun of the same command
+// continues after the last saved layout. Nothing is written to --out until every layout is done;
+// then the folder is written from FILE, the uninterrupted batch's byte for byte, and FILE removed.
+int RunReportCheckpointed(const ReportOptions& o, const std::vector<std::string>& paths,
+                          const std::vector<std::string>& folders) {
+  const json header = {{"format", "thrustspace-checkpoint/1"},
+                       {"command", "report-batch"},
+                       {"options", ReportOptionsJson(o, paths)},
+                       {"input_fnv1a64", FilesFingerprint(paths)}};
+  std::size_t done = 0;
+  PartCheckpoint checkpoint(o.checkpoint, header, "this batch", [&](const json& part) {
+    if (!part.is_object() || part.value("part", -1) != static_cast<int>(done) ||
+        done >= paths.size()) {
+      return false;
+    }
+    ++done;
+    return true;
+  });
+  if (done > 0) {
+    std::cerr << "report: resuming from " << o.checkpoint << ": " << done << " of " << paths.size()
+              << " layouts done\n";
+  }
+  for (std::size_t k = done; k < paths.size(); ++k) {
+    if (checkpoint.StopRequested(done) || CaughtSignal() != 0) {
+      std::cerr << "interrupted: no output written; " << done << " of " << paths.size()
+                << " layouts saved in " << o.checkpoint
+                << " (rerun the same command to continue)\n";
+      return 128 + (CaughtSignal() != 0 ? CaughtSignal() : SIGINT);
+    }
+    const Entry entry = Computed(o, paths[k], folders[k], o.checkpoint);
+    json files = json::array();
+    for (const auto& [name, bytes] : entry.files) files.push_back({name, Hex(bytes)});
+    checkpoint.Append({{"part", k}, {"index", entry.index}, {"files", files}});
+    ++done;
+  }
+  BatchOutputs outputs(o);
+  {
+    std::ifstream in(o.checkpoint, std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      const json part = json::parse(line);
+      std::map<std::string, std::string> files;
+      for (const json& f : part.at("files")) {
+        files[f.at(0).get<std::string>()] = FromHex(f.at(1).get<std::string>());
+      }
+      outputs.WriteFolder(part.at("index").at("folder").get<std::string>(), files);
+      outputs.Add(part.at("index"));
+    }
+  }
+  const int code = outputs.Finish();
+  checkpoint.Remove();
+  return code;
+}
+
 }  // namespace
 
 int RunReportBatch(const ReportOptions& o, const std::vector<std::string>& paths) {
@@ -322,6 +373,11 @@ int RunReportBatch(const ReportOptions& o, const std::vector<std::string>& paths
   if (!o.shard.empty() && o.mpi) {
     throw geom::InputError("--mpi", "", "no --shard beside --mpi", "--shard");
   }
+  if (!o.checkpoint.empty() && (!o.shard.empty() || o.mpi)) {
+    throw geom::InputError("--checkpoint", "", "no --shard or --mpi beside it",
+                           o.mpi ? "--mpi" : "--shard");
+  }
+  if (!o.checkpoint.empty()) return RunReportCheckpointed(o, paths, folders);
   if (!o.shard.empty()) return RunReportShard(o, paths, folders);
   if (o.mpi) return RunReportMpi(o, paths, folders);
   BatchOutputs outputs(o);
@@ -335,7 +391,7 @@ int RunReportBatch(const ReportOptions& o, const std::vector<std::string>& paths
 int MergeReportShards(const std::vector<const ShardFile*>& by_index) {
   const ShardFile& first = *by_index.front();
   const ReportOptions o = ReportOptionsFromJson(first.header.at("options"));
-  if (BatchFingerprint(o.layouts) != first.header.at("input_fnv1a64").get<std::string>()) {
+  if (FilesFingerprint(o.layouts) != first.header.at("input_fnv1a64").get<std::string>()) {
     throw geom::InputError(first.path, "input_fnv1a64", "the layouts the shards were computed from",
                            "layout files that have changed since");
   }

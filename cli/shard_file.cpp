@@ -74,6 +74,12 @@ std::string FileFingerprint(const std::string& path) {
   return h.Hex();
 }
 
+std::string FilesFingerprint(const std::vector<std::string>& paths) {
+  Fnv1a h;
+  for (const std::string& path : paths) h.Add(path + "\n" + FileFingerprint(path) + "\n");
+  return h.Hex();
+}
+
 void AddSceneOptionsJson(json& options, const geom::SceneOptions& scene) {
   options["thruster_prefix"] = Optional(scene.thruster_prefix);
   options["thrust_axis"] = Optional(scene.thrust_axis);

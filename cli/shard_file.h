@@ -34,6 +34,8 @@ class Fnv1a {
 
 // The fingerprint of a file's bytes (the input a shard was computed from).
 std::string FileFingerprint(const std::string& path);
+// A batch's: every file's path and fingerprint, in order.
+std::string FilesFingerprint(const std::vector<std::string>& paths);
 
 // The scene flags in a shard's options (keys thruster_prefix, thrust_axis, mesh_scale,
 // snap_grid_m; null when not given), and back.

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -66,6 +67,22 @@ void ExpectShardsMergeToTheWholeRun(const std::string& layout, const std::string
   ExpectShardsOfPathMerge(dir, LayoutPath(layout), extra);
 }
 
+// `command` run as `n` shards (files p0, p1, ... in `dir`; `each` sees every shard file), then
+// merged: the merge's result.
+CliResult ShardedThenMerged(const TempDir& dir, const std::string& command, int n,
+                            const std::function<void(const std::string&)>& each = {}) {
+  std::string shards;
+  for (int i = 0; i < n; ++i) {
+    const std::string file = dir.File("p" + std::to_string(i));
+    const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
+                                          std::to_string(n) + " --shard-out '" + file + "'");
+    EXPECT_EQ(part.exit_code, 0) << part.err;
+    if (each) each(file);
+    shards += " '" + file + "'";
+  }
+  return RunIn(dir, "merge" + shards);
+}
+
 TEST(ShardMerge, FullAuditMergesByteForByte) {
   ExpectShardsMergeToTheWholeRun("ghobadi2020-config3.json", "");
 }
@@ -76,16 +93,7 @@ TEST(ShardMerge, LargeFullAuditSummaryMerges) {
   const std::string command = "audit '" + LayoutPath("ghobadi2020-config1.json") + "' --json";
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  std::string shards;
-  for (int i = 0; i < 3; ++i) {
-    const std::string file = dir.File("p" + std::to_string(i));
-    ASSERT_EQ(
-        RunIn(dir, command + " --shard " + std::to_string(i) + "/3 --shard-out '" + file + "'")
-            .exit_code,
-        0);
-    shards += " '" + file + "'";
-  }
-  const CliResult merged = RunIn(dir, "merge" + shards);
+  const CliResult merged = ShardedThenMerged(dir, command, 3);
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_EQ(merged.out, whole.out);
 }
@@ -114,14 +122,8 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   const uint64_t combinations = nlohmann::json::parse(whole.out)["subsets_checked"];
   for (int n : {2, 7}) {
-    std::string shards;
-    for (int i = 0; i < n; ++i) {
-      const std::string file = dir.File("p" + std::to_string(i));
-      const CliResult part = RunIn(dir, command + " --shard " + std::to_string(i) + "/" +
-                                            std::to_string(n) + " --shard-out '" + file + "'");
-      ASSERT_EQ(part.exit_code, 0) << part.err;
-      shards += " '" + file + "'";
-      // The shard's share: its summary line (the last) counts its combinations.
+    // Each shard's share: its summary line (the last) counts its combinations.
+    const CliResult merged = ShardedThenMerged(dir, command, n, [&](const std::string& file) {
       const std::string bytes = ReadBytes(file);
       const std::size_t last = bytes.rfind('\n', bytes.size() - 2);
       uint64_t share = 0;
@@ -130,17 +132,10 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
         share += c;
       }
       EXPECT_LT(static_cast<double>(share), 1.2 * static_cast<double>(combinations) / n);
-    }
-    const CliResult merged = RunIn(dir, "merge" + shards);
+    });
     ASSERT_EQ(merged.exit_code, 0) << merged.err;
     EXPECT_EQ(merged.out, whole.out);
   }
-  // A checkpoint is of one layout's audit (a batch is spread by layouts), named.
-  const CliResult batch = RunIn(dir, "audit '" + LayoutPath("ghobadi2020-config3.json") + "' '" +
-                                         LayoutPath("ghobadi2020-config1.json") +
-                                         "' --checkpoint '" + dir.File("x") + "'");
-  EXPECT_EQ(batch.exit_code, 3);
-  EXPECT_THAT(batch.err, HasSubstr("--checkpoint: expected one layout"));
 }
 
 // audit --pure: paper 2's SPHERES, whose pure-torque slices are full, flat or empty by subset,
@@ -154,16 +149,7 @@ TEST(ShardMerge, PureAuditMergesByteForByte) {
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   EXPECT_THAT(whole.out, HasSubstr("a common max thrust of"));
-  std::string shards;
-  for (int i = 0; i < 3; ++i) {
-    const std::string file = dir.File("p" + std::to_string(i));
-    ASSERT_EQ(
-        RunIn(dir, command + " --shard " + std::to_string(i) + "/3 --shard-out '" + file + "'")
-            .exit_code,
-        0);
-    shards += " '" + file + "'";
-  }
-  const CliResult merged = RunIn(dir, "merge" + shards);
+  const CliResult merged = ShardedThenMerged(dir, command, 3);
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_EQ(merged.out, whole.out);
 }
@@ -364,6 +350,30 @@ TEST(Checkpoint, PureAuditResumesByteForByte) {
     EXPECT_EQ(got.summary, expected.summary);
     EXPECT_EQ(got.jsonl, expected.jsonl);
     EXPECT_EQ(got.csv, expected.csv);
+    EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  }
+}
+
+// A batch (three layouts) with --checkpoint: stopped after 0 and 2 layouts, with half a line
+// left, the rerun prints the uninterrupted batch's summary lines byte for byte.
+TEST(Checkpoint, BatchResumesByteForByte) {
+  const TempDir dir;
+  const std::string command = "audit '" + LayoutPath("ghobadi2020-config3.json") + "' '" +
+                              LayoutPath("shuttle-rcs-like.json") + "' '" +
+                              LayoutPath("ghobadi2020-config2.json") + "' --max-failures 2";
+  const CliResult whole = RunIn(dir, command);
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string checkpoint = dir.File("batch.checkpoint");
+  const std::string with = command + " --checkpoint '" + checkpoint + "'";
+  for (int stop : {0, 2}) {
+    SCOPED_TRACE("stopped after " + std::to_string(stop) + " layouts");
+    const CliResult resumed =
+        StopThenResume(dir, with, checkpoint, stop, std::to_string(stop) + " of 3 layouts saved",
+                       {}, "{\"part\":2,\"line\":\"{");
+    if (stop > 0) {
+      EXPECT_THAT(resumed.err, HasSubstr("2 of 3 layouts done"));
+    }
+    EXPECT_EQ(resumed.out, whole.out);
     EXPECT_FALSE(std::filesystem::exists(checkpoint));
   }
 }
@@ -700,7 +710,8 @@ std::map<std::string, std::string> TreeFiles(const std::string& folder) {
 
 // report FOLDER --out DIR: a batch of reports (DIR/NAME per layout, index.json, index.md); its two
 // shards merged in either order write the same folder and stdout byte for byte; a shard of
-// another batch (another figure size) is refused; under MPI (-np 2) the same folder.
+// another batch (another figure size) is refused; resumed from a checkpoint and under MPI
+// (-np 2), the same folder.
 TEST(ShardMerge, BatchReportMergesByteForByte) {
   const TempDir dir;
   std::filesystem::create_directories(dir.File("layouts"));
@@ -746,6 +757,17 @@ TEST(ShardMerge, BatchReportMergesByteForByte) {
   const CliResult foreign = RunIn(dir, "merge '" + shard0 + "' '" + foreign_file + "'");
   EXPECT_EQ(foreign.exit_code, 3);
   EXPECT_THAT(foreign.err, HasSubstr("expected the same options"));
+#ifndef THRUSTSPACE_SANITIZED
+  // --checkpoint: stopped after the first layout, nothing in --out; resumed, the same folder.
+  std::filesystem::remove_all(out);
+  const std::string checkpoint = dir.File("reports.checkpoint");
+  const CliResult resumed = StopThenResume(dir, command + " --checkpoint '" + checkpoint + "'",
+                                           checkpoint, 1, "1 of 2 layouts saved", {out}, "{\"part");
+  EXPECT_THAT(resumed.err, HasSubstr("1 of 2 layouts done"));
+  EXPECT_EQ(resumed.out, whole.out);
+  EXPECT_EQ(TreeFiles(out), expected);
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
+#endif
 #ifdef THRUSTSPACE_MPIEXEC
   std::filesystem::remove_all(out);
   const std::string mpi = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
