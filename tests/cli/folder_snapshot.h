@@ -19,6 +19,18 @@ inline std::map<std::string, std::string> Snapshot(const std::string& folder) {
   return files;
 }
 
+// Every regular file under `folder`, by path relative to it, with its bytes.
+inline std::map<std::string, std::string> TreeSnapshot(const std::string& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    if (entry.is_regular_file()) {
+      files[std::filesystem::relative(entry.path(), folder).string()] =
+          ReadBytes(entry.path().string());
+    }
+  }
+  return files;
+}
+
 // Names in `folder` that look like the CLI's temporaries (".NAME.tmp.XXXXXX", cli/output_guard.h).
 inline std::vector<std::string> Temporaries(const std::string& folder) {
   std::vector<std::string> found;

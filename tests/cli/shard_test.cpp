@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -695,89 +694,6 @@ TEST(ShardMerge, BatchOverAFolderMergesByteForByte) {
                      dir.File("batch6.shard") + "'");
   EXPECT_EQ(changed.exit_code, 3);
   EXPECT_THAT(changed.err, HasSubstr("layout files that have changed since"));
-}
-
-// Every file under `folder` (relative path -> bytes).
-std::map<std::string, std::string> TreeFiles(const std::string& folder) {
-  std::map<std::string, std::string> out;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
-    if (!entry.is_regular_file()) continue;
-    out[std::filesystem::relative(entry.path(), folder).string()] =
-        ReadBytes(entry.path().string());
-  }
-  return out;
-}
-
-// report FOLDER --out DIR: a batch of reports (DIR/NAME per layout, index.json, index.md); its two
-// shards merged in either order write the same folder and stdout byte for byte; a shard of
-// another batch (another figure size) is refused; resumed from a checkpoint and under MPI
-// (-np 2), the same folder.
-TEST(ShardMerge, BatchReportMergesByteForByte) {
-  const TempDir dir;
-  std::filesystem::create_directories(dir.File("layouts"));
-#ifdef THRUSTSPACE_SANITIZED
-  const std::vector<const char*> names = {"ghobadi2020-config2.json"};  // one layout: 2 shards
-#else
-  const std::vector<const char*> names = {"ghobadi2020-config2.json", "ghobadi2020-config3.json"};
-#endif
-  for (const char* name : names) {
-    std::filesystem::copy_file(LayoutPath(name), dir.File(std::string("layouts/") + name));
-  }
-  const std::string out = dir.File("reports");
-  const std::string command =
-      "report '" + dir.File("layouts") + "' --out '" + out + "' --size 96x96 --json";
-  const CliResult whole = RunIn(dir, command);
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const std::map<std::string, std::string> expected = TreeFiles(out);
-  ASSERT_TRUE(expected.count("index.json"));
-  ASSERT_TRUE(expected.count("ghobadi2020-config2/report.html"));
-  const nlohmann::json index = nlohmann::json::parse(expected.at("index.json"));
-  EXPECT_EQ(index["reports"].size(), names.size());
-  EXPECT_EQ(index["reports"][0]["report"], "ghobadi2020-config2/report.html");
-  const std::string shard0 = dir.File("r0.shard"), shard1 = dir.File("r1.shard");
-  std::filesystem::remove_all(out);
-  for (const std::string& file : {shard1, shard0}) {
-    const CliResult part = RunIn(dir, command + " --shard " + (file == shard0 ? "0" : "1") +
-                                          "/2 --shard-out '" + file + "'");
-    ASSERT_EQ(part.exit_code, 0) << part.err;
-    EXPECT_FALSE(std::filesystem::exists(out));  // a shard writes its file only
-  }
-  for (const std::string& shards :
-       {"'" + shard0 + "' '" + shard1 + "'", "'" + shard1 + "' '" + shard0 + "'"}) {
-    std::filesystem::remove_all(out);
-    const CliResult merged = RunIn(dir, "merge " + shards);
-    ASSERT_EQ(merged.exit_code, 0) << merged.err;
-    EXPECT_EQ(merged.out, whole.out);
-    EXPECT_EQ(TreeFiles(out), expected);
-  }
-  // A shard of another batch (its header's figure size changed) is refused.
-  std::string other = ReadBytes(shard1);
-  other.replace(other.find("96x96"), 5, "64x64");
-  const std::string foreign_file = dir.Write("other.shard", other);
-  const CliResult foreign = RunIn(dir, "merge '" + shard0 + "' '" + foreign_file + "'");
-  EXPECT_EQ(foreign.exit_code, 3);
-  EXPECT_THAT(foreign.err, HasSubstr("expected the same options"));
-#ifndef THRUSTSPACE_SANITIZED
-  // --checkpoint: stopped after the first layout, nothing in --out; resumed, the same folder.
-  std::filesystem::remove_all(out);
-  const std::string checkpoint = dir.File("reports.checkpoint");
-  const CliResult resumed = StopThenResume(dir, command + " --checkpoint '" + checkpoint + "'",
-                                           checkpoint, 1, "1 of 2 layouts saved", {out}, "{\"part");
-  EXPECT_THAT(resumed.err, HasSubstr("1 of 2 layouts done"));
-  EXPECT_EQ(resumed.out, whole.out);
-  EXPECT_EQ(TreeFiles(out), expected);
-  EXPECT_FALSE(std::filesystem::exists(checkpoint));
-#endif
-#ifdef THRUSTSPACE_MPIEXEC
-  std::filesystem::remove_all(out);
-  const std::string mpi = "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-                          std::string(THRUSTSPACE_MPIEXEC) + "' --oversubscribe -np 2 '" +
-                          THRUSTSPACE_CLI + "' " + command + " --mpi > '" + dir.File("mpi.out") +
-                          "' 2> '" + dir.File("mpi.err") + "'";
-  ASSERT_EQ(std::system(mpi.c_str()), 0) << ReadBytes(dir.File("mpi.err"));
-  EXPECT_EQ(ReadBytes(dir.File("mpi.out")), whole.out);
-  EXPECT_EQ(TreeFiles(out), expected);
-#endif
 }
 
 }  // namespace
