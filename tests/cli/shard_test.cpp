@@ -125,11 +125,9 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
     const CliResult merged = ShardedThenMerged(dir, command, n, [&](const std::string& file) {
       const std::string bytes = ReadBytes(file);
       const std::size_t last = bytes.rfind('\n', bytes.size() - 2);
+      const nlohmann::json footer = nlohmann::json::parse(bytes.substr(last + 1));
       uint64_t share = 0;
-      for (uint64_t c :
-           nlohmann::json::parse(bytes.substr(last + 1))["summary"]["combinations_by_size"]) {
-        share += c;
-      }
+      for (uint64_t c : footer["summary"]["combinations_by_size"]) share += c;
       EXPECT_LT(static_cast<double>(share), 1.2 * static_cast<double>(combinations) / n);
     });
     ASSERT_EQ(merged.exit_code, 0) << merged.err;
