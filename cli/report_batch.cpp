@@ -285,7 +285,10 @@ int RunReportMpi(const ReportOptions& o, const std::vector<std::string>& paths,
   if (mpi.Rank() == 0) outputs = std::make_unique<BatchOutputs>(o);
   const auto compute = [&](uint64_t k) -> std::string {
     try {
-      const Entry entry = Computed(o, paths[k], folders[k], o.out + "/");
+      // The scratch folder in this node's temporary folder: the output folder may not be
+      // shared with the other nodes (rank 0 alone writes it).
+      const Entry entry =
+          Computed(o, paths[k], folders[k], (fs::temp_directory_path() / "report").string());
       return entry.index.dump() + "\n" + EntryLines(entry);
     } catch (const std::exception& error) {
       std::cerr << "error: report --mpi, rank " << mpi.Rank() << ": " << error.what() << "\n";

@@ -120,7 +120,12 @@ TEST(ShardMerge, ThreeEventAuditSummaryMerges) {
   const CliResult whole = RunIn(dir, command);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   const uint64_t combinations = nlohmann::json::parse(whole.out)["subsets_checked"];
-  for (int n : {2, 7}) {
+#ifdef THRUSTSPACE_SANITIZED
+  const std::vector<int> counts = {3};  // 4 runs of 161,700 combinations under the sanitizers
+#else
+  const std::vector<int> counts = {2, 7};
+#endif
+  for (int n : counts) {
     // Each shard's share: its summary line (the last) counts its combinations.
     const CliResult merged = ShardedThenMerged(dir, command, n, [&](const std::string& file) {
       const std::string bytes = ReadBytes(file);
