@@ -217,7 +217,6 @@ geom::PureAudit PurePartialFromJson(const json& j) {
   a.worst_mask = j.at("worst_mask").get<uint64_t>();
   a.sphere_covered = OptionalField<bool>(j, "sphere_covered");
   a.worst_unit_radius = OrInfinity(j.at("worst_unit_radius"));
-  a.part = true;
   return a;
 }
 

@@ -743,7 +743,6 @@ PureAudit pure_audit(const Layout& layout, const PureAuditOptions& options) {
             static_cast<double>(last));
     subsets = std::vector<uint64_t>(subsets.begin() + static_cast<std::ptrdiff_t>(first),
                                     subsets.begin() + static_cast<std::ptrdiff_t>(last));
-    out.part = true;
   }
   double worst_unit_radius = HUGE_VAL;
   bool covered = true;
@@ -835,7 +834,6 @@ PureAudit merge_pure_audits(const std::vector<PureAudit>& parts) {
     out.required_thrust_N =
         out.worst_unit_radius > 0.0 ? *out.sphere_radius / out.worst_unit_radius : HUGE_VAL;
   }
-  out.part = false;
   return out;
 }
 

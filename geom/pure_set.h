@@ -117,7 +117,7 @@ struct PureAuditOptions {
   std::function<void(uint64_t done, uint64_t total)> on_progress;
   std::function<void(uint64_t mask, const PureSet& set)> on_subset;  // in audit_subsets order
   // A part: only the subsets [first, last) of audit_subsets(n, max_failures); the result is then
-  // the part's (PureAudit::part), and merge_pure_audits of the parts in order is the whole's.
+  // the part's, and merge_pure_audits of the parts in order is the whole's.
   std::optional<std::pair<uint64_t, uint64_t>> subset_range;
 };
 
@@ -145,7 +145,6 @@ struct PureAudit {
   std::optional<bool> sphere_covered;
   std::optional<double> required_thrust_N;
   double worst_unit_radius = HUGE_VAL;  // with a sphere: the sizing's (unit common max thrust)
-  bool part = false;                    // of PureAuditOptions::subset_range
 };
 
 // Throws InputError as pure_set does, for more than kMaxAuditThrusters thrusters, or a tolerance

@@ -483,8 +483,12 @@ TEST(ComparePure, RpiReachOfPureDemandsIsItsPatternsCutByTheSlice) {
       const alloc::Allocation a = allocator->allocate(demand);
       const bool exact = a.status == alloc::AllocationStatus::kExact;
       met += exact;
-      if (exact) EXPECT_LT(a.residual.head<3>().norm(), 1e-9);
-      if (x.norm() < rpi->inscribed_radius * (1 - 1e-9)) EXPECT_TRUE(exact) << x.transpose();
+      if (exact) {
+        EXPECT_LT(a.residual.head<3>().norm(), 1e-9);
+      }
+      if (x.norm() < rpi->inscribed_radius * (1 - 1e-9)) {
+        EXPECT_TRUE(exact) << x.transpose();
+      }
     }
     const double share = static_cast<double>(met) / inside;
     const double sigma = std::sqrt(std::max(share * (1 - share), 1.0 / inside) / inside);
