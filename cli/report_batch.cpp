@@ -272,9 +272,18 @@ int RunReportShard(const ReportOptions& o, const std::vector<std::string>& paths
                        .dump()
                 << "\n";
   file.Commit();
-  std::printf("report shard %d/%d: layouts [%llu, %llu) of %zu -> %s\n", shard, shards,
-              static_cast<unsigned long long>(range.first),
-              static_cast<unsigned long long>(range.second), paths.size(), o.shard_out.c_str());
+  if (o.json) {  // stdout stays one JSON object
+    std::cout << json{{"shard", shard},
+                      {"shards", shards},
+                      {"range", {range.first, range.second}},
+                      {"file", o.shard_out}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("report shard %d/%d: layouts [%llu, %llu) of %zu -> %s\n", shard, shards,
+                static_cast<unsigned long long>(range.first),
+                static_cast<unsigned long long>(range.second), paths.size(), o.shard_out.c_str());
+  }
   return 0;
 }
 

@@ -557,7 +557,8 @@ TEST(ReportCommand, BatchOfLayoutsShardsMergesAndResumesByteForByte) {
     const CliResult part = RunIn(dir, command + " --shard " + (file == shard0 ? "0" : "1") +
                                           "/2 --shard-out '" + file + "'");
     ASSERT_EQ(part.exit_code, 0) << part.err;
-    EXPECT_FALSE(std::filesystem::exists(out));  // a shard writes its file only
+    EXPECT_EQ(nlohmann::json::parse(part.out)["file"], file);  // --json: stdout is JSON
+    EXPECT_FALSE(std::filesystem::exists(out));                // a shard writes its file only
   }
   for (const std::string& shards :
        {"'" + shard0 + "' '" + shard1 + "'", "'" + shard1 + "' '" + shard0 + "'"}) {
